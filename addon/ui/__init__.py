@@ -1,0 +1,1 @@
+"""ui of the MIDI Motion add-on (see the package docstring for registration)."""

@@ -1,0 +1,68 @@
+"""Fixtures for the tests that run inside headless Blender.
+
+The session installs the staged add-on zip through Blender's own operator
+(as a user would), enables it, and each test starts from an empty file.
+"""
+
+import os
+import sys
+
+import bpy
+import pytest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPO = os.path.dirname(HERE)
+BUILD = os.environ.get("MIDIMOTION_BUILD_DIR", os.path.join(REPO, "build"))
+ADDON = "midi_motion"
+
+
+def _addon_zip():
+    zips = sorted(f for f in os.listdir(BUILD) if f.startswith("midi_motion-") and f.endswith("-addon.zip"))
+    if not zips:
+        raise RuntimeError("no add-on zip in %s: build the 'addon' target first" % BUILD)
+    return os.path.join(BUILD, zips[-1])
+
+
+def pytest_sessionstart(session):
+    if "--factory-startup" not in sys.argv:
+        raise RuntimeError("run Blender with --factory-startup for the tests")
+    result = bpy.ops.preferences.addon_install(filepath=_addon_zip(), overwrite=True)
+    if "FINISHED" not in result:
+        raise RuntimeError("installing the add-on zip failed: %s" % result)
+    bpy.ops.preferences.addon_enable(module=ADDON)
+    if ADDON not in bpy.context.preferences.addons:
+        raise RuntimeError("the add-on did not enable")
+
+
+@pytest.fixture(autouse=True)
+def empty_file():
+    """Every test starts from an empty scene with the add-on still enabled."""
+    bpy.ops.wm.read_homefile(use_empty=True)
+    yield
+
+
+@pytest.fixture
+def mm():
+    """The bundled midimotion package (with its compiled core) of the installed add-on."""
+    import importlib
+
+    return importlib.import_module(ADDON + ".midimotion")
+
+
+@pytest.fixture
+def shared_data():
+    """../shared/data beside the checkout, or a skip with the reason."""
+    path = os.environ.get("MIDIMOTION_SHARED_DATA") or os.path.join(os.path.dirname(REPO), "shared", "data")
+    if not os.path.isdir(path):
+        pytest.skip("../shared/data is not beside this checkout (set MIDIMOTION_SHARED_DATA); skipping a real-file test")
+    return path
+
+
+@pytest.fixture
+def repo_dir():
+    return REPO
+
+
+@pytest.fixture
+def build_dir():
+    return BUILD

@@ -1,0 +1,141 @@
+// Python bindings of the native 'core' module: the error type, warnings,
+// takes, note arrays and the seeded RNG. Defined at the top of _core.
+#include <pybind11/eigen.h>
+#include <pybind11/pybind11.h>
+
+#include "bind_util.h"
+#include "midimotion/core/error.h"
+#include "midimotion/core/rng.h"
+#include "midimotion/core/types.h"
+
+namespace py = pybind11;
+
+namespace midimotion::python {
+
+py::list warnings_to_python(const core::Warnings& warnings) {
+  py::list out;
+  for (const auto& w : warnings) {
+    py::dict d;
+    d["message"] = w.message;
+    d["path"] = w.where.path;
+    d["byte_offset"] = w.where.byte_offset;
+    d["line"] = w.where.line;
+    d["field"] = w.where.field;
+    d["text"] = w.describe();
+    out.append(d);
+  }
+  return out;
+}
+
+void bind_core(py::module_& m) {
+  // MidiMotionError(ValueError) with attributes kind, message, path,
+  // byte_offset, line, field. str(e) is "<where>: <message>".
+  static py::exception<core::Error> error_type(m, "MidiMotionError", PyExc_ValueError);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const core::Error& e) {
+      py::object inst = py::reinterpret_borrow<py::object>(error_type.ptr())(py::str(e.what()));
+      inst.attr("kind") = core::error_kind_name(e.kind());
+      inst.attr("message") = e.message();
+      inst.attr("path") = e.where().path;
+      inst.attr("byte_offset") = e.where().byte_offset;
+      inst.attr("line") = e.where().line;
+      inst.attr("field") = e.where().field;
+      PyErr_SetObject(error_type.ptr(), inst.ptr());
+    }
+  });
+
+  py::class_<core::Take>(m, "Take",
+                         "Hand positions per frame in the body frame (SPEC 1.2), metres.")
+      .def(py::init<>())
+      .def(py::init([](double fps, core::Positions left, core::Positions right,
+                       double left_arm_length, double right_arm_length, std::string source,
+                       double start_s) {
+             core::Take t;
+             t.fps = fps;
+             t.left = std::move(left);
+             t.right = std::move(right);
+             t.left_arm_length = left_arm_length;
+             t.right_arm_length = right_arm_length;
+             t.source = std::move(source);
+             t.start_s = start_s;
+             t.validate();
+             return t;
+           }),
+           py::arg("fps"), py::arg("left"), py::arg("right"), py::arg("left_arm_length") = 0.0,
+           py::arg("right_arm_length") = 0.0, py::arg("source") = "", py::arg("start_s") = 0.0)
+      .def_readwrite("fps", &core::Take::fps)
+      .def_readwrite("start_s", &core::Take::start_s)
+      .def_readwrite("left", &core::Take::left)
+      .def_readwrite("right", &core::Take::right)
+      .def_readwrite("left_arm_length", &core::Take::left_arm_length)
+      .def_readwrite("right_arm_length", &core::Take::right_arm_length)
+      .def_readwrite("source", &core::Take::source)
+      .def_property_readonly("frames", &core::Take::frames)
+      .def_property_readonly("duration_s", &core::Take::duration_s)
+      .def("validate", &core::Take::validate)
+      .def("__repr__", [](const core::Take& t) {
+        return "<Take " + std::to_string(t.frames()) + " frames at " + std::to_string(t.fps) +
+               " fps from '" + t.source + "'>";
+      });
+
+  py::class_<core::NoteArrays>(m, "NoteArrays",
+                               "Notes of one track as parallel arrays (times in seconds).")
+      .def(py::init<>())
+      .def(py::init([](py::array_t<double, py::array::c_style | py::array::forcecast> onset_s,
+                       py::array_t<double, py::array::c_style | py::array::forcecast> offset_s,
+                       py::array_t<int, py::array::c_style | py::array::forcecast> pitch,
+                       py::array_t<int, py::array::c_style | py::array::forcecast> velocity,
+                       py::object channel) {
+             auto on = from_numpy<double>(onset_s, "onset_s");
+             auto off = from_numpy<double>(offset_s, "offset_s");
+             auto p = from_numpy<int>(pitch, "pitch");
+             auto v = from_numpy<int>(velocity, "velocity");
+             std::vector<int> c(on.size(), 0);
+             if (!channel.is_none())
+               c = from_numpy<int>(channel.cast<py::array_t<int, py::array::c_style |
+                                                                py::array::forcecast>>(),
+                                   "channel");
+             if (off.size() != on.size() || p.size() != on.size() || v.size() != on.size() ||
+                 c.size() != on.size()) {
+               core::Location where;
+               where.field = "notes";
+               throw core::Error(core::ErrorKind::kInvalidArgument,
+                                 "onset_s, offset_s, pitch, velocity and channel must have the "
+                                 "same length",
+                                 where);
+             }
+             core::NoteArrays n;
+             n.reserve(on.size());
+             for (std::size_t i = 0; i < on.size(); ++i) {
+               if (p[i] < 0 || p[i] > 127 || v[i] < 1 || v[i] > 127 || c[i] < 0 || c[i] > 15 ||
+                   !(off[i] >= on[i])) {
+                 core::Location where;
+                 where.field = "notes[" + std::to_string(i) + "]";
+                 throw core::Error(core::ErrorKind::kInvalidArgument,
+                                   "pitch must be 0..127, velocity 1..127, channel 0..15 and "
+                                   "offset_s >= onset_s",
+                                   where);
+               }
+               n.push_back(on[i], off[i], p[i], v[i], c[i]);
+             }
+             return n;
+           }),
+           py::arg("onset_s"), py::arg("offset_s"), py::arg("pitch"), py::arg("velocity"),
+           py::arg("channel") = py::none())
+      .def_property_readonly("onset_s", [](const core::NoteArrays& n) { return to_numpy(n.onset_s); })
+      .def_property_readonly("offset_s", [](const core::NoteArrays& n) { return to_numpy(n.offset_s); })
+      .def_property_readonly("pitch", [](const core::NoteArrays& n) { return to_numpy(n.pitch); })
+      .def_property_readonly("velocity", [](const core::NoteArrays& n) { return to_numpy(n.velocity); })
+      .def_property_readonly("channel", [](const core::NoteArrays& n) { return to_numpy(n.channel); })
+      .def("__len__", &core::NoteArrays::size);
+
+  py::class_<core::Rng>(m, "Rng", "Seeded random numbers, identical on every platform.")
+      .def(py::init<std::uint64_t>(), py::arg("seed") = 0)
+      .def("uniform", py::overload_cast<>(&core::Rng::uniform))
+      .def("normal", py::overload_cast<>(&core::Rng::normal))
+      .def("next_u64", &core::Rng::next_u64);
+}
+
+}  // namespace midimotion::python

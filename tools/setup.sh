@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# Installs what MIDI Motion needs from Debian's packages, and nothing else.
+# Quick when everything is there (one dpkg query). As root it runs apt-get;
+# otherwise it prints the exact command to run and fails.
+set -euo pipefail
+
+packages=(
+  cmake g++ make pkg-config git
+  python3 python3-dev pybind11-dev libeigen3-dev nlohmann-json3-dev libhidapi-dev
+  googletest libgtest-dev
+  blender python3-numpy python3-pytest python3-mido python3-scipy
+  fluidsynth fluid-soundfont-gm
+  libsmf-dev libportsmf-dev
+)
+# Optional extras a caller may ask for (tools/fuzz_midi.sh asks for clang).
+if [ "$#" -gt 0 ]; then packages+=("$@"); fi
+
+missing=()
+for p in "${packages[@]}"; do
+  status=$(dpkg-query -W -f='${Status}' "$p" 2>/dev/null || true)
+  case "$status" in
+    *"install ok installed"*) ;;
+    *) missing+=("$p") ;;
+  esac
+done
+
+if [ "${#missing[@]}" -eq 0 ]; then
+  exit 0
+fi
+
+echo "setup: installing missing Debian packages: ${missing[*]}"
+if [ "$(id -u)" -ne 0 ]; then
+  echo "setup: not root; run this and try again:" >&2
+  echo "  sudo apt-get update && sudo apt-get install -y ${missing[*]}" >&2
+  exit 1
+fi
+export DEBIAN_FRONTEND=noninteractive
+apt-get update -q
+apt-get install -y -q "${missing[@]}"
