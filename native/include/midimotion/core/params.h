@@ -1,0 +1,137 @@
+// Parameters of every stage, with the SPEC's defaults.
+//
+// Each struct lists its fields once in visit(), which serialisers (the model
+// JSON in learn/), the Python bindings and validate() use, so a field added
+// here is saved, loaded and exposed without further edits. Every field's
+// comment gives its unit and range; validate() throws core::Error
+// (kInvalidArgument) naming the field and the rule it breaks.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace midimotion::core {
+
+// How a note's loudness behaves while it is held (SPEC 3, loudness).
+enum class Sustain : int {
+  kAuto = 0,         // from the General MIDI program: organ, strings, ensemble,
+                     // brass, reed, pipe, synth lead and pad do not decay
+  kDecaying = 1,     // l_j(t) = vel/127 * kappa^(t - on)
+  kNonDecaying = 2,  // l_j(t) = vel/127 while held
+};
+
+// Music analysis, SPEC 3. Times in seconds, pitches in semitones.
+struct MusicParams {
+  double window_s = 4.0;         // T_W: the whole window W = [t - T_W, t]; > 0
+  double split2_s = 1.5;         // T_2: W1/W2 split at t - T_2; 0 < T_3 < T_2 < T_W
+  double split3_s = 0.5;         // T_3: W2/W3 split at t - T_3
+  double contour_smoothing_s = 0.3;  // width of the triangular moving average of p(t); >= 0
+  double kappa = 0.5;            // loudness decay per second; 0 < kappa <= 1
+  int sustain = static_cast<int>(Sustain::kAuto);  // a Sustain value
+  double pitch_prominence = 1.0;     // semitones; > 0
+  double loudness_prominence = 0.05; // loudness units; > 0
+  double flag_dt_s = 0.1;        // dt: a flag is set within t +- dt; > 0
+  double phrase_factor = 2.0;    // IOI above this times the mean IOI ends a phrase; > 1
+  double missing_peak_cap_s = 8.0;   // value for a peak time that does not exist; > 0
+
+  template <class V>
+  void visit(V&& v) {
+    v("window_s", window_s);
+    v("split2_s", split2_s);
+    v("split3_s", split3_s);
+    v("contour_smoothing_s", contour_smoothing_s);
+    v("kappa", kappa);
+    v("sustain", sustain);
+    v("pitch_prominence", pitch_prominence);
+    v("loudness_prominence", loudness_prominence);
+    v("flag_dt_s", flag_dt_s);
+    v("phrase_factor", phrase_factor);
+    v("missing_peak_cap_s", missing_peak_cap_s);
+  }
+  void validate() const;
+};
+
+// Motion analysis, SPEC 2.
+struct MotionParams {
+  double peak_prominence = 0.05;  // fraction of the take's dist range; 0 < x < 1
+  double peak_dt_s = 0.1;         // dt of peak_k(t): a peak within t +- dt; > 0
+  double limit_percentile = 99.0; // percentile of speed/acceleration for v_max/a_max; (0, 100]
+  int window_frames = 0;          // S in frames (even); 0 = derived from the examples
+
+  template <class V>
+  void visit(V&& v) {
+    v("peak_prominence", peak_prominence);
+    v("peak_dt_s", peak_dt_s);
+    v("limit_percentile", limit_percentile);
+    v("window_frames", window_frames);
+  }
+  void validate() const;
+};
+
+// Learning, SPEC 4.
+struct LearnParams {
+  double fps = 60.0;              // frame rate of the training examples; > 0
+  int hidden_units = 6;           // tanh units of each network's hidden layer; >= 1
+  int max_iterations = 300;       // SCG iteration limit per network; >= 1
+  double error_threshold = 0.0;   // stop when the mean error falls below this; >= 0
+  double step_tolerance = 1e-7;   // with error_tolerance: stop when both changes fall below; >= 0
+  double error_tolerance = 1e-9;  // relative change of the error per iteration; >= 0
+  double weight_decay = 0.0;      // alpha in E + alpha/2 |w|^2 (biases excluded); >= 0
+  double target_scale = 1.25;     // spatial targets divided by this times their maximum; >= 1
+  double trim_start_s = 3.0;      // default start trim of a take; >= 0
+  double trim_end_s = 2.0;        // default end trim of a take; >= 0
+  std::uint64_t seed = 1;         // initial weights
+  int threads = 0;                // networks trained at once; 0 = hardware threads
+
+  template <class V>
+  void visit(V&& v) {
+    v("fps", fps);
+    v("hidden_units", hidden_units);
+    v("max_iterations", max_iterations);
+    v("error_threshold", error_threshold);
+    v("step_tolerance", step_tolerance);
+    v("error_tolerance", error_tolerance);
+    v("weight_decay", weight_decay);
+    v("target_scale", target_scale);
+    v("trim_start_s", trim_start_s);
+    v("trim_end_s", trim_end_s);
+    v("seed", seed);
+    v("threads", threads);
+  }
+  void validate() const;
+};
+
+// The speed setting s of SPEC 5 step 2.
+enum class Speed : int { kFast = 0, kMedium = 1, kSlow = 2, kVerySlow = 3 };
+double speed_factor(Speed s);          // 1, 1.5, 2.5, 4
+const char* speed_name(Speed s);       // "fast", "medium", "slow", "very_slow"
+Speed speed_from_name(const std::string& name);  // throws kInvalidArgument
+
+// Generation, SPEC 5.
+struct GenerateParams {
+  double fps = 60.0;               // output frame rate; > 0
+  int speed = static_cast<int>(Speed::kMedium);  // a Speed value
+  std::uint64_t seed = 1;          // every random choice of one variation
+  int primary_axes = 3;            // r: primary axes per hand; >= 1
+  double axis_hold_s = 2.0;        // dT_theta when no phrase is known; > 0
+  bool hold_axis_per_phrase = true;  // hold each axis for a musical phrase when known
+  double axis_sigma_max_deg = 5.0; // sigma_theta drawn in (0, this); > 0
+  double wrist_exaggeration = 0.05;  // C in phi_z = C v_x, radians per (m/s); any finite
+  double reach_margin = 1e-3;      // fraction of the reach kept off the shell's ends; [0, 0.1]
+
+  template <class V>
+  void visit(V&& v) {
+    v("fps", fps);
+    v("speed", speed);
+    v("seed", seed);
+    v("primary_axes", primary_axes);
+    v("axis_hold_s", axis_hold_s);
+    v("hold_axis_per_phrase", hold_axis_per_phrase);
+    v("axis_sigma_max_deg", axis_sigma_max_deg);
+    v("wrist_exaggeration", wrist_exaggeration);
+    v("reach_margin", reach_margin);
+  }
+  void validate() const;
+};
+
+}  // namespace midimotion::core

@@ -1,0 +1,109 @@
+#include "midimotion/core/params.h"
+
+#include <cmath>
+#include <string>
+
+#include "midimotion/core/error.h"
+
+namespace midimotion::core {
+
+namespace {
+[[noreturn]] void bad(const char* strct, const char* field, const std::string& rule) {
+  Location where;
+  where.field = std::string(strct) + "." + field;
+  throw Error(ErrorKind::kInvalidArgument, rule, where);
+}
+void positive(const char* s, const char* f, double x) {
+  if (!(x > 0.0) || !std::isfinite(x)) bad(s, f, "must be a finite number > 0");
+}
+void non_negative(const char* s, const char* f, double x) {
+  if (!(x >= 0.0) || !std::isfinite(x)) bad(s, f, "must be a finite number >= 0");
+}
+}  // namespace
+
+void MusicParams::validate() const {
+  const char* s = "MusicParams";
+  positive(s, "window_s", window_s);
+  positive(s, "split2_s", split2_s);
+  positive(s, "split3_s", split3_s);
+  if (!(split3_s < split2_s && split2_s < window_s))
+    bad(s, "split2_s", "the windows need 0 < split3_s < split2_s < window_s");
+  non_negative(s, "contour_smoothing_s", contour_smoothing_s);
+  if (!(kappa > 0.0 && kappa <= 1.0)) bad(s, "kappa", "must be in (0, 1]");
+  if (sustain < 0 || sustain > 2) bad(s, "sustain", "must be 0 (auto), 1 (decaying) or 2 (non-decaying)");
+  positive(s, "pitch_prominence", pitch_prominence);
+  positive(s, "loudness_prominence", loudness_prominence);
+  positive(s, "flag_dt_s", flag_dt_s);
+  if (!(phrase_factor > 1.0) || !std::isfinite(phrase_factor)) bad(s, "phrase_factor", "must be > 1");
+  positive(s, "missing_peak_cap_s", missing_peak_cap_s);
+}
+
+void MotionParams::validate() const {
+  const char* s = "MotionParams";
+  if (!(peak_prominence > 0.0 && peak_prominence < 1.0)) bad(s, "peak_prominence", "must be in (0, 1)");
+  positive(s, "peak_dt_s", peak_dt_s);
+  if (!(limit_percentile > 0.0 && limit_percentile <= 100.0))
+    bad(s, "limit_percentile", "must be in (0, 100]");
+  if (window_frames < 0 || window_frames % 2 != 0)
+    bad(s, "window_frames", "must be 0 (derived) or an even number of frames");
+}
+
+void LearnParams::validate() const {
+  const char* s = "LearnParams";
+  positive(s, "fps", fps);
+  if (hidden_units < 1 || hidden_units > 1000) bad(s, "hidden_units", "must be in 1..1000");
+  if (max_iterations < 1) bad(s, "max_iterations", "must be >= 1");
+  non_negative(s, "error_threshold", error_threshold);
+  non_negative(s, "step_tolerance", step_tolerance);
+  non_negative(s, "error_tolerance", error_tolerance);
+  non_negative(s, "weight_decay", weight_decay);
+  if (!(target_scale >= 1.0) || !std::isfinite(target_scale)) bad(s, "target_scale", "must be >= 1");
+  non_negative(s, "trim_start_s", trim_start_s);
+  non_negative(s, "trim_end_s", trim_end_s);
+  if (threads < 0) bad(s, "threads", "must be >= 0 (0 = all hardware threads)");
+}
+
+double speed_factor(Speed sp) {
+  switch (sp) {
+    case Speed::kFast: return 1.0;
+    case Speed::kMedium: return 1.5;
+    case Speed::kSlow: return 2.5;
+    case Speed::kVerySlow: return 4.0;
+  }
+  return 1.0;
+}
+
+const char* speed_name(Speed sp) {
+  switch (sp) {
+    case Speed::kFast: return "fast";
+    case Speed::kMedium: return "medium";
+    case Speed::kSlow: return "slow";
+    case Speed::kVerySlow: return "very_slow";
+  }
+  return "fast";
+}
+
+Speed speed_from_name(const std::string& name) {
+  for (int i = 0; i < 4; ++i) {
+    const auto sp = static_cast<Speed>(i);
+    if (name == speed_name(sp)) return sp;
+  }
+  if (name == "very slow" || name == "very-slow") return Speed::kVerySlow;
+  Location where;
+  where.field = "speed";
+  throw Error(ErrorKind::kInvalidArgument,
+              "unknown speed '" + name + "'; expected fast, medium, slow or very_slow", where);
+}
+
+void GenerateParams::validate() const {
+  const char* s = "GenerateParams";
+  positive(s, "fps", fps);
+  if (speed < 0 || speed > 3) bad(s, "speed", "must be 0 (fast), 1 (medium), 2 (slow) or 3 (very slow)");
+  if (primary_axes < 1 || primary_axes > 64) bad(s, "primary_axes", "must be in 1..64");
+  positive(s, "axis_hold_s", axis_hold_s);
+  positive(s, "axis_sigma_max_deg", axis_sigma_max_deg);
+  if (!std::isfinite(wrist_exaggeration)) bad(s, "wrist_exaggeration", "must be finite");
+  if (!(reach_margin >= 0.0 && reach_margin <= 0.1)) bad(s, "reach_margin", "must be in [0, 0.1]");
+}
+
+}  // namespace midimotion::core
