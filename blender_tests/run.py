@@ -20,8 +20,10 @@ def main():
     argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
     if HERE not in sys.path:
         sys.path.insert(0, HERE)
+    # Test paths given after "--" narrow the run; otherwise run the whole folder.
+    paths = [a for a in argv if not a.startswith("-") and (a.endswith(".py") or "::" in a or os.path.isdir(a))]
     code = pytest.main(["-p", "no:cacheprovider", "--rootdir", HERE, "-c",
-                        os.path.join(HERE, "pytest.ini"), HERE] + argv)
+                        os.path.join(HERE, "pytest.ini")] + ([] if paths else [HERE]) + argv)
     # pytest's 5 means "no tests collected": that is a failure here.
     sys.stdout.flush()
     sys.exit(int(code) if int(code) != 5 else 1)

@@ -5,6 +5,7 @@
 
 #include "bind_util.h"
 #include "midimotion/core/error.h"
+#include "midimotion/core/params.h"
 #include "midimotion/core/rng.h"
 #include "midimotion/core/types.h"
 
@@ -26,6 +27,106 @@ py::list warnings_to_python(const core::Warnings& warnings) {
   }
   return out;
 }
+
+namespace {
+
+// Binds a parameter struct generically through its visit(): one read-write
+// property per field, to_dict(), from_dict() (unknown keys refused), fields(),
+// validate() and keyword construction P(field=value, ...).
+template <class P>
+void bind_params(py::module_& m, const char* name, const char* doc) {
+  auto get = [](P& p, const std::string& key) -> py::object {
+    py::object out;
+    p.visit([&](const char* field, auto& value) {
+      if (key == field) out = py::cast(value);
+    });
+    if (!out) throw py::attribute_error(key);
+    return out;
+  };
+  auto set = [](P& p, const std::string& key, py::handle value) {
+    bool found = false;
+    p.visit([&](const char* field, auto& ref) {
+      if (key != field) return;
+      found = true;
+      using T = std::decay_t<decltype(ref)>;
+      try {
+        if constexpr (std::is_same_v<T, bool>) {
+          ref = py::cast<bool>(value);
+        } else if constexpr (std::is_integral_v<T>) {
+          if (py::isinstance<py::float_>(value)) {
+            const double d = py::cast<double>(value);
+            if (d != static_cast<double>(static_cast<long long>(d))) throw py::cast_error();
+          }
+          ref = static_cast<T>(py::cast<long long>(value));
+        } else {
+          ref = py::cast<T>(value);
+        }
+      } catch (py::cast_error&) {
+        core::Location where;
+        where.field = key;
+        throw core::Error(core::ErrorKind::kInvalidArgument,
+                          std::string("has the wrong type: ") + py::str(value.get_type()).cast<std::string>(),
+                          where);
+      }
+    });
+    if (!found) {
+      core::Location where;
+      where.field = key;
+      throw core::Error(core::ErrorKind::kInvalidArgument, "is not a parameter of this stage", where);
+    }
+  };
+  py::class_<P> cls(m, name, doc);
+  cls.def(py::init([set](py::kwargs kwargs) {
+        P p;
+        for (auto item : kwargs) set(p, py::cast<std::string>(item.first), item.second);
+        return p;
+      }))
+      .def("validate", &P::validate)
+      .def("to_dict", [get](P& p) {
+        py::dict d;
+        P copy = p;
+        copy.visit([&](const char* field, auto& value) { d[field] = py::cast(value); });
+        return d;
+      })
+      .def_static("from_dict", [set](const py::dict& d) {
+        P p;
+        for (auto item : d) set(p, py::cast<std::string>(item.first), item.second);
+        return p;
+      })
+      .def_static("fields", []() {
+        py::list names;
+        P p;
+        p.visit([&](const char* field, auto&) { names.append(field); });
+        return names;
+      })
+      .def("__eq__", [](P& a, P& b) {
+        bool same = true;
+        std::vector<double> va, vb;
+        a.visit([&](const char*, auto& x) { va.push_back(static_cast<double>(x)); });
+        b.visit([&](const char*, auto& x) { vb.push_back(static_cast<double>(x)); });
+        same = va == vb;
+        return same;
+      })
+      .def("__repr__", [name](P& p) {
+        std::string out = std::string(name) + "(";
+        bool first = true;
+        p.visit([&](const char* field, auto& value) {
+          out += (first ? "" : ", ") + std::string(field) + "=" +
+                 py::repr(py::cast(value)).template cast<std::string>();
+          first = false;
+        });
+        return out + ")";
+      });
+  P probe;
+  probe.visit([&](const char* field, auto&) {
+    const std::string key = field;
+    cls.def_property(
+        field, [get, key](P& p) { return get(p, key); },
+        [set, key](P& p, py::handle v) { set(p, key, v); });
+  });
+}
+
+}  // namespace
 
 void bind_core(py::module_& m) {
   // MidiMotionError(ValueError) with attributes kind, message, path,
@@ -130,6 +231,17 @@ void bind_core(py::module_& m) {
       .def_property_readonly("velocity", [](const core::NoteArrays& n) { return to_numpy(n.velocity); })
       .def_property_readonly("channel", [](const core::NoteArrays& n) { return to_numpy(n.channel); })
       .def("__len__", &core::NoteArrays::size);
+
+  bind_params<core::MusicParams>(m, "MusicParams", "Music analysis parameters (SPEC 3).");
+  bind_params<core::MotionParams>(m, "MotionParams", "Motion analysis parameters (SPEC 2).");
+  bind_params<core::LearnParams>(m, "LearnParams", "Learning parameters (SPEC 4).");
+  bind_params<core::GenerateParams>(m, "GenerateParams", "Generation parameters (SPEC 5).");
+  m.def("speed_factor", [](const std::string& name) {
+    return core::speed_factor(core::speed_from_name(name));
+  }, py::arg("name"), "The factor s of a speed name (fast 1, medium 1.5, slow 2.5, very_slow 4).");
+  m.def("speed_index", [](const std::string& name) {
+    return static_cast<int>(core::speed_from_name(name));
+  }, py::arg("name"));
 
   py::class_<core::Rng>(m, "Rng", "Seeded random numbers, identical on every platform.")
       .def(py::init<std::uint64_t>(), py::arg("seed") = 0)

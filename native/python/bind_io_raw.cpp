@@ -1,0 +1,12 @@
+// Python bindings of the io module's raw part.
+#include <pybind11/pybind11.h>
+
+namespace py = pybind11;
+
+namespace midimotion::python {
+
+void bind_io_raw(py::module_& m) {
+  (void)m;  // filled in with this part's bindings
+}
+
+}  // namespace midimotion::python
