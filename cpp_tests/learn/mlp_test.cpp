@@ -1,0 +1,142 @@
+#include "midimotion/learn/mlp.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "midimotion/core/error.h"
+#include "midimotion/core/rng.h"
+
+namespace midimotion::learn {
+namespace {
+
+core::RowMatrix random_matrix(core::Rng& rng, Eigen::Index r, Eigen::Index c, double lo, double hi) {
+  core::RowMatrix m(r, c);
+  for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = rng.uniform(lo, hi);
+  return m;
+}
+
+struct Shape {
+  int inputs, outputs;
+  double decay;
+};
+
+class GradientTest : public ::testing::TestWithParam<Shape> {};
+
+// The analytic gradient of both network shapes of SPEC 4 (22 -> 6 -> 1 and
+// 41 -> 6 -> 4) equals central differences, with and without weight decay;
+// 700 rows span more than one evaluation block.
+TEST_P(GradientTest, MatchesCentralDifferences) {
+  const Shape s = GetParam();
+  core::Rng rng(7);
+  const core::RowMatrix x = random_matrix(rng, 700, s.inputs, -2.0, 2.0);
+  const core::RowMatrix t = random_matrix(rng, 700, s.outputs, 0.0, 1.0);
+  CrossEntropyObjective f(s.inputs, 6, s.outputs, x, t, s.decay);
+  Network net(s.inputs, 6, s.outputs);
+  net.initialise(rng);
+  const GradientCheck check = check_gradient(f.as_function(), net.pack(), 1e-5);
+  EXPECT_LT(check.max_abs_error, 1e-8) << "worst weight " << check.worst_index;
+  EXPECT_GT(check.analytic.norm(), 1e-3);  // the check compares something
+}
+
+INSTANTIATE_TEST_SUITE_P(Shapes, GradientTest,
+                         ::testing::Values(Shape{22, 1, 0.0}, Shape{41, 4, 0.0},
+                                           Shape{22, 1, 0.01}, Shape{41, 4, 0.01}));
+
+// The error is the mean cross-entropy minus the targets' entropy, computed
+// directly here for a tiny net.
+TEST(CrossEntropyObjective, ValueEqualsDirectComputation) {
+  core::Rng rng(3);
+  const core::RowMatrix x = random_matrix(rng, 5, 3, -1.0, 1.0);
+  core::RowMatrix t = random_matrix(rng, 5, 2, 0.0, 1.0);
+  t(0, 0) = 0.0;
+  t(1, 1) = 1.0;
+  Network net(3, 4, 2);
+  net.initialise(rng);
+  const double alpha = 0.05;
+  CrossEntropyObjective f(3, 4, 2, x, t, alpha);
+  double expect = 0.0;
+  for (int n = 0; n < 5; ++n) {
+    for (int k = 0; k < 2; ++k) {
+      double a = net.b2[k];
+      for (int j = 0; j < 4; ++j) {
+        double h = net.b1[j];
+        for (int i = 0; i < 3; ++i) h += x(n, i) * net.w1(i, j);
+        a += std::tanh(h) * net.w2(j, k);
+      }
+      const double y = 1.0 / (1.0 + std::exp(-a));
+      const double tt = t(n, k);
+      double e = -(tt * std::log(y) + (1 - tt) * std::log(1 - y));
+      if (tt > 0) e += tt * std::log(tt);
+      if (tt < 1) e += (1 - tt) * std::log(1 - tt);
+      expect += e / 5.0;
+    }
+  }
+  expect += 0.5 * alpha * (net.w1.squaredNorm() + net.w2.squaredNorm());
+  EXPECT_NEAR(f(net.pack(), nullptr), expect, 1e-12);
+  // evaluate() agrees with the objective's forward pass.
+  const core::RowMatrix y = net.evaluate(x);
+  EXPECT_EQ(y.rows(), 5);
+  EXPECT_EQ(y.cols(), 2);
+  // A perfect fit has error 0: targets equal to the network's own outputs.
+  CrossEntropyObjective self(3, 4, 2, x, y, 0.0);
+  EXPECT_NEAR(self(net.pack(), nullptr), 0.0, 1e-12);
+}
+
+TEST(Network, PackUnpackRoundTrip) {
+  core::Rng rng(1);
+  Network a(41, 6, 4);
+  a.initialise(rng);
+  EXPECT_EQ(a.weight_count(), 42 * 6 + 7 * 4);
+  Network b(41, 6, 4);
+  b.unpack(a.pack());
+  EXPECT_EQ(a.pack(), b.pack());
+  EXPECT_EQ(a.w1, b.w1);
+  EXPECT_THROW(b.unpack(core::Vector::Zero(3)), core::Error);
+}
+
+TEST(Network, SameSeedSameWeights) {
+  core::Rng r1(99), r2(99), r3(100);
+  Network a(22, 6, 1), b(22, 6, 1), c(22, 6, 1);
+  a.initialise(r1);
+  b.initialise(r2);
+  c.initialise(r3);
+  EXPECT_EQ(a.pack(), b.pack());
+  EXPECT_NE(a.pack(), c.pack());
+}
+
+TEST(Network, SaturatedActivationsStayFinite) {
+  Network net(1, 1, 1);
+  net.w1(0, 0) = 1000.0;
+  net.w2(0, 0) = 1000.0;
+  core::RowMatrix x(2, 1);
+  x << 5.0, -5.0;
+  core::RowMatrix t(2, 1);
+  t << 1.0, 0.0;
+  CrossEntropyObjective f(1, 1, 1, x, t);
+  core::Vector g;
+  const double e = f(net.pack(), &g);
+  EXPECT_TRUE(std::isfinite(e));
+  EXPECT_NEAR(e, 0.0, 1e-12);
+  EXPECT_TRUE(g.allFinite());
+}
+
+TEST(CrossEntropyObjective, RefusesBadData) {
+  core::RowMatrix x = core::RowMatrix::Zero(4, 3), t = core::RowMatrix::Zero(4, 1);
+  EXPECT_THROW(CrossEntropyObjective(3, 2, 1, x, core::RowMatrix::Zero(3, 1)), core::Error);
+  EXPECT_THROW(CrossEntropyObjective(2, 2, 1, x, t), core::Error);
+  EXPECT_THROW(CrossEntropyObjective(3, 2, 2, x, t), core::Error);
+  core::RowMatrix bad = t;
+  bad(1, 0) = 1.5;
+  EXPECT_THROW(CrossEntropyObjective(3, 2, 1, x, bad), core::Error);
+  core::RowMatrix nan = x;
+  nan(0, 0) = std::nan("");
+  EXPECT_THROW(CrossEntropyObjective(3, 2, 1, nan, t), core::Error);
+  EXPECT_THROW(CrossEntropyObjective(3, 2, 1, x, t, -1.0), core::Error);
+  EXPECT_THROW(CrossEntropyObjective(3, 2, 1, core::RowMatrix(0, 3), core::RowMatrix(0, 1)),
+               core::Error);
+  EXPECT_THROW(Network(0, 2, 1), core::Error);
+}
+
+}  // namespace
+}  // namespace midimotion::learn

@@ -1,0 +1,93 @@
+// The feed-forward networks of SPEC 4 and their error function.
+//
+// A Network has one hidden layer of tanh units and logistic outputs:
+//   y = logistic(tanh(x W1 + b1) W2 + b2)
+// with x one row of inputs (1 x inputs), W1 inputs x hidden, W2 hidden x
+// outputs. Its error over a data set is the cross-entropy of the logistic
+// outputs against targets in [0, 1] (Bishop 1995, 6.9), measured relative
+// to its minimum (the targets' own entropy) so that a perfect fit has error 0
+// also for fractional targets, averaged over rows and summed over outputs,
+// plus optional weight decay alpha/2 |w|^2 over the non-bias weights.
+#pragma once
+
+#include <functional>
+
+#include "midimotion/core/rng.h"
+#include "midimotion/core/types.h"
+
+namespace midimotion::learn {
+
+struct Network {
+  core::RowMatrix w1;  // inputs x hidden
+  core::Vector b1;     // hidden
+  core::RowMatrix w2;  // hidden x outputs
+  core::Vector b2;     // outputs
+
+  Network() = default;
+  // All weights zero; inputs, hidden, outputs >= 1 (kInvalidArgument otherwise).
+  Network(int inputs, int hidden, int outputs);
+
+  int inputs() const { return static_cast<int>(w1.rows()); }
+  int hidden() const { return static_cast<int>(w1.cols()); }
+  int outputs() const { return static_cast<int>(w2.cols()); }
+  // Number of weights and biases: (inputs + 1) hidden + (hidden + 1) outputs.
+  Eigen::Index weight_count() const;
+
+  // All weights as one vector in the order w1 (row by row), b1, w2 (row by
+  // row), b2 -- the layout of the objective's weight vector.
+  core::Vector pack() const;
+  // The inverse of pack(); w must have weight_count() entries.
+  void unpack(const core::Vector& w);
+
+  // Seeded initial weights: each drawn from N(0, 1 / (fan_in + 1)).
+  void initialise(core::Rng& rng);
+
+  // Outputs in (0, 1), one row per row of x (x has inputs() columns).
+  core::RowMatrix evaluate(const core::RowMatrix& x) const;
+};
+
+// A differentiable function of a weight vector: returns the value and, when
+// grad is not null, writes the gradient there (resized as needed).
+using Objective = std::function<double(const core::Vector& w, core::Vector* grad)>;
+
+// The error of SPEC 4 of a network of the given shape over inputs x
+// (rows x inputs) and targets t (rows x outputs, in [0, 1]), as a function of
+// the packed weights. Holds references: x and t must outlive it. Evaluation
+// works through the rows in cache-sized blocks with matrix products per
+// block, allocation-free inside the loop and single-threaded, so the result
+// is the same bit for bit whatever else runs.
+class CrossEntropyObjective {
+ public:
+  // Throws kInvalidArgument on mismatched shapes, an empty data set, targets
+  // outside [0, 1] or non-finite inputs, or a negative weight decay.
+  CrossEntropyObjective(int inputs, int hidden, int outputs, const core::RowMatrix& x,
+                        const core::RowMatrix& t, double weight_decay = 0.0);
+
+  double operator()(const core::Vector& w, core::Vector* grad) const;
+  Objective as_function() const;
+
+  Eigen::Index weight_count() const { return shape_.weight_count(); }
+  Eigen::Index rows() const { return x_.rows(); }
+  // The mean over rows of the targets' entropy (summed over outputs): the
+  // plain cross-entropy is error + this.
+  double target_entropy() const { return target_entropy_; }
+
+ private:
+  Network shape_;
+  const core::RowMatrix& x_;
+  const core::RowMatrix& t_;
+  double weight_decay_;
+  double target_entropy_ = 0.0;
+};
+
+// Compares an objective's analytic gradient with central differences
+// (f(w + h e_i) - f(w - h e_i)) / 2h at w.
+struct GradientCheck {
+  double max_abs_error = 0.0;   // max_i |analytic_i - numeric_i|
+  double max_rel_error = 0.0;   // max_i |a - n| / max(|a| + |n|, 1e-8)
+  Eigen::Index worst_index = -1;
+  core::Vector analytic, numeric;
+};
+GradientCheck check_gradient(const Objective& f, const core::Vector& w, double step = 1e-5);
+
+}  // namespace midimotion::learn

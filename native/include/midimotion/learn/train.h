@@ -1,0 +1,52 @@
+// Training all networks of a model (SPEC 4) from per-piece music features
+// and motion targets, the networks in parallel threads.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "midimotion/core/params.h"
+#include "midimotion/core/progress.h"
+#include "midimotion/learn/model.h"
+
+namespace midimotion::learn {
+
+// Motion targets of one hand on a piece's frame grid (SPEC 2), columns
+// mu_m, sigma_m, mu_v, sigma_v (metres, metres^2) and peak ([0, 1]).
+struct HandTargetData {
+  core::RowMatrix targets;        // frames x 5, or 0 rows when the hand has no takes
+  std::vector<std::uint8_t> valid;  // frames entries; nonzero = use this frame
+};
+
+struct PieceData {
+  core::RowMatrix spatial;   // frames x 41
+  core::RowMatrix temporal;  // frames x 22
+  HandTargetData left, right;
+};
+
+struct HandMotionStats {
+  double arm_length = 0.0, v_max = 0.0, a_max = 0.0;
+  core::Vec3 centre = core::Vec3::Zero();
+};
+
+struct MotionStats {
+  int window_frames = 0;
+  HandMotionStats left, right;
+};
+
+// Trains the temporal and spatial network of each hand that has valid
+// frames, each network from its own seed derived from learn.seed, on
+// learn.threads threads (0 = hardware). The result does not depend on the
+// thread count. progress(step, total, error) is called from worker threads
+// (one call at a time) with step = iterations done over all networks and
+// total = their sum of iteration limits; returning false cancels all and
+// throws Error(kCancelled). Throws kInvalidArgument on inconsistent shapes
+// or parameters, kInvalidData when no hand has a valid frame.
+Model train(const std::vector<PieceData>& pieces, const MotionStats& stats,
+            const core::MusicParams& music, const core::MotionParams& motion,
+            const core::LearnParams& learn, const core::ProgressFn& progress = {});
+
+// The column of the targets matrix of each output.
+enum TargetColumn : int { kMuM = 0, kSigmaM = 1, kMuV = 2, kSigmaV = 3, kPeak = 4 };
+
+}  // namespace midimotion::learn

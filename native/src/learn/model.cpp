@@ -1,0 +1,84 @@
+#include "midimotion/learn/model.h"
+
+#include <cmath>
+#include <string>
+
+#include "midimotion/core/error.h"
+
+namespace midimotion::learn {
+
+namespace {
+[[noreturn]] void invalid(const std::string& field, const std::string& message) {
+  core::Location where;
+  where.field = field;
+  throw core::Error(core::ErrorKind::kInvalidArgument, message, where);
+}
+}  // namespace
+
+Standardisation Standardisation::fit(const core::RowMatrix& x) {
+  Standardisation s;
+  const double n = static_cast<double>(std::max<Eigen::Index>(x.rows(), 1));
+  s.mean = x.colwise().sum().transpose() / n;
+  s.scale.resize(x.cols());
+  for (Eigen::Index j = 0; j < x.cols(); ++j) {
+    const double var = (x.col(j).array() - s.mean[j]).square().sum() / n;
+    const double sd = std::sqrt(var);
+    // A constant (or numerically constant) column keeps scale 1.
+    s.scale[j] = (sd > 1e-12 * std::max(1.0, std::abs(s.mean[j])) && std::isfinite(sd)) ? sd : 1.0;
+  }
+  return s;
+}
+
+core::RowMatrix Standardisation::apply(const core::RowMatrix& x) const {
+  if (x.cols() != mean.size())
+    invalid("inputs", "expected " + std::to_string(mean.size()) + " columns, got " +
+                          std::to_string(x.cols()));
+  core::RowMatrix out = x.rowwise() - mean.transpose();
+  out.array().rowwise() /= scale.transpose().array();
+  return out;
+}
+
+HandModel& Model::hand(int index) {
+  if (index == 0) return left;
+  if (index == 1) return right;
+  invalid("hand", "must be 0 (left) or 1 (right)");
+}
+
+const HandModel& Model::hand(int index) const {
+  if (index == 0) return left;
+  if (index == 1) return right;
+  invalid("hand", "must be 0 (left) or 1 (right)");
+}
+
+Prediction Model::predict(int index, const core::RowMatrix& spatial,
+                          const core::RowMatrix& temporal) const {
+  const HandModel& h = hand(index);
+  if (spatial.cols() != kSpatialInputs)
+    invalid("spatial", "expected " + std::to_string(kSpatialInputs) + " columns, got " +
+                           std::to_string(spatial.cols()));
+  if (temporal.cols() != kTemporalInputs)
+    invalid("temporal", "expected " + std::to_string(kTemporalInputs) + " columns, got " +
+                            std::to_string(temporal.cols()));
+  if (spatial.rows() != temporal.rows())
+    invalid("temporal", "spatial has " + std::to_string(spatial.rows()) +
+                            " frames but temporal " + std::to_string(temporal.rows()));
+  if (!h.trained) {
+    core::Location where;
+    where.field = index == 0 ? "hands.left" : "hands.right";
+    throw core::Error(core::ErrorKind::kInvalidData,
+                      "the model has no trained networks for this hand (its examples had no "
+                      "motion of it)",
+                      where);
+  }
+  Prediction p;
+  const core::RowMatrix yt = h.temporal.evaluate(h.temporal_norm.apply(temporal));
+  p.peak = yt.col(0);
+  const core::RowMatrix ys = h.spatial.evaluate(h.spatial_norm.apply(spatial));
+  p.mu_m = ys.col(0) * h.target_scale[0];
+  p.sigma_m = ys.col(1) * h.target_scale[1];
+  p.mu_v = ys.col(2) * h.target_scale[2];
+  p.sigma_v = ys.col(3) * h.target_scale[3];
+  return p;
+}
+
+}  // namespace midimotion::learn

@@ -1,0 +1,422 @@
+// The model file: plain JSON, versioned, validated field by field on load.
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <type_traits>
+
+#include "midimotion/core/error.h"
+#include "midimotion/learn/model.h"
+
+namespace midimotion::learn {
+
+namespace {
+
+using json = nlohmann::json;
+
+// ---- writing ---------------------------------------------------------------
+
+[[noreturn]] void not_finite(const std::string& path) {
+  core::Location where;
+  where.field = path;
+  throw core::Error(core::ErrorKind::kInvalidData, "is not a finite number; the model cannot be saved",
+                    where);
+}
+
+json number(double v, const std::string& path) {
+  if (!std::isfinite(v)) not_finite(path);
+  return v;
+}
+
+json vector_json(const Eigen::Ref<const core::Vector>& v, const std::string& path) {
+  json a = json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i)
+    a.push_back(number(v[i], path + "[" + std::to_string(i) + "]"));
+  return a;
+}
+
+json matrix_json(const core::RowMatrix& m, const std::string& path) {
+  json a = json::array();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    json row = json::array();
+    for (Eigen::Index j = 0; j < m.cols(); ++j)
+      row.push_back(number(m(i, j), path + "[" + std::to_string(i) + "][" + std::to_string(j) + "]"));
+    a.push_back(std::move(row));
+  }
+  return a;
+}
+
+template <class P>
+json params_json(P p, const std::string& path) {
+  json o = json::object();
+  p.visit([&](const char* field, auto& value) {
+    using T = std::decay_t<decltype(value)>;
+    if constexpr (std::is_floating_point_v<T>)
+      o[field] = number(value, path + "." + field);
+    else
+      o[field] = value;
+  });
+  return o;
+}
+
+json network_json(const Network& net, const Standardisation& norm, const std::string& path) {
+  json o = json::object();
+  o["inputs"] = net.inputs();
+  o["hidden"] = net.hidden();
+  o["outputs"] = net.outputs();
+  o["mean"] = vector_json(norm.mean, path + ".mean");
+  o["scale"] = vector_json(norm.scale, path + ".scale");
+  o["w1"] = matrix_json(net.w1, path + ".w1");
+  o["b1"] = vector_json(net.b1, path + ".b1");
+  o["w2"] = matrix_json(net.w2, path + ".w2");
+  o["b2"] = vector_json(net.b2, path + ".b2");
+  return o;
+}
+
+json network_report_json(const NetworkReport& r, const std::string& path) {
+  json o = json::object();
+  o["trained"] = r.trained;
+  o["rows"] = r.rows;
+  o["iterations"] = r.iterations;
+  o["successful_steps"] = r.successful_steps;
+  o["initial_error"] = number(r.initial_error, path + ".initial_error");
+  o["final_error"] = number(r.final_error, path + ".final_error");
+  o["function_evaluations"] = r.function_evaluations;
+  o["gradient_evaluations"] = r.gradient_evaluations;
+  o["stop_reason"] = r.stop_reason;
+  o["seconds"] = number(r.seconds, path + ".seconds");
+  return o;
+}
+
+json hand_json(const HandModel& h, const std::string& path) {
+  json o = json::object();
+  o["trained"] = h.trained;
+  o["arm_length"] = number(h.arm_length, path + ".arm_length");
+  o["v_max"] = number(h.v_max, path + ".v_max");
+  o["a_max"] = number(h.a_max, path + ".a_max");
+  o["centre"] = vector_json(h.centre, path + ".centre");
+  o["target_scale"] = vector_json(h.target_scale, path + ".target_scale");
+  if (h.trained) {
+    o["temporal"] = network_json(h.temporal, h.temporal_norm, path + ".temporal");
+    o["spatial"] = network_json(h.spatial, h.spatial_norm, path + ".spatial");
+  }
+  return o;
+}
+
+// ---- reading ---------------------------------------------------------------
+
+class Reader {
+ public:
+  explicit Reader(std::string source) : source_(std::move(source)) {}
+
+  [[noreturn]] void fail(const std::string& path, const std::string& message,
+                         core::ErrorKind kind = core::ErrorKind::kCorrupt) const {
+    core::Location where;
+    where.path = source_;
+    where.field = path;
+    throw core::Error(kind, message, where);
+  }
+
+  const json& member(const json& obj, const std::string& path, const char* key) const {
+    const std::string at = path.empty() ? key : path + "." + key;
+    if (!obj.is_object()) fail(path, "must be an object");
+    auto it = obj.find(key);
+    if (it == obj.end()) fail(at, "is missing");
+    return *it;
+  }
+
+  void only_keys(const json& obj, const std::string& path,
+                 std::initializer_list<const char*> keys) const {
+    for (auto it = obj.begin(); it != obj.end(); ++it) {
+      bool known = false;
+      for (const char* k : keys) known = known || it.key() == k;
+      if (!known) fail(path + "." + it.key(), "is not a field of this object");
+    }
+  }
+
+  double real(const json& v, const std::string& path) const {
+    if (!v.is_number()) fail(path, "must be a number");
+    const double d = v.get<double>();
+    if (!std::isfinite(d)) fail(path, "must be a finite number");
+    return d;
+  }
+
+  long long integer(const json& v, const std::string& path, long long lo, long long hi) const {
+    if (!v.is_number_integer()) fail(path, "must be an integer");
+    if (v.is_number_unsigned() && v.get<unsigned long long>() > static_cast<unsigned long long>(hi))
+      fail(path, "must be at most " + std::to_string(hi));
+    const long long i = v.get<long long>();
+    if (i < lo || i > hi)
+      fail(path, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    return i;
+  }
+
+  bool boolean(const json& v, const std::string& path) const {
+    if (!v.is_boolean()) fail(path, "must be true or false");
+    return v.get<bool>();
+  }
+
+  std::string string(const json& v, const std::string& path) const {
+    if (!v.is_string()) fail(path, "must be a string");
+    return v.get<std::string>();
+  }
+
+  core::Vector vector(const json& v, const std::string& path, Eigen::Index size) const {
+    if (!v.is_array()) fail(path, "must be an array of " + std::to_string(size) + " numbers");
+    if (static_cast<Eigen::Index>(v.size()) != size)
+      fail(path, "must have " + std::to_string(size) + " entries, has " + std::to_string(v.size()));
+    core::Vector out(size);
+    for (Eigen::Index i = 0; i < size; ++i) out[i] = real(v[i], path + "[" + std::to_string(i) + "]");
+    return out;
+  }
+
+  core::RowMatrix matrix(const json& v, const std::string& path, Eigen::Index rows,
+                         Eigen::Index cols) const {
+    const std::string shape = std::to_string(rows) + " x " + std::to_string(cols);
+    if (!v.is_array()) fail(path, "must be an array of " + std::to_string(rows) + " rows (" + shape + ")");
+    if (static_cast<Eigen::Index>(v.size()) != rows)
+      fail(path, "must have " + std::to_string(rows) + " rows (" + shape + "), has " +
+                     std::to_string(v.size()));
+    core::RowMatrix out(rows, cols);
+    for (Eigen::Index i = 0; i < rows; ++i) {
+      const std::string at = path + "[" + std::to_string(i) + "]";
+      const json& row = v[i];
+      if (!row.is_array() || static_cast<Eigen::Index>(row.size()) != cols)
+        fail(at, "must be an array of " + std::to_string(cols) + " numbers (" + shape + ")");
+      for (Eigen::Index j = 0; j < cols; ++j)
+        out(i, j) = real(row[j], at + "[" + std::to_string(j) + "]");
+    }
+    return out;
+  }
+
+  template <class P>
+  P params(const json& v, const std::string& path) const {
+    if (!v.is_object()) fail(path, "must be an object");
+    P p;
+    p.visit([&](const char* field, auto& value) {
+      using T = std::decay_t<decltype(value)>;
+      const json& f = member(v, path, field);
+      const std::string at = path + "." + field;
+      if constexpr (std::is_same_v<T, bool>) {
+        value = boolean(f, at);
+      } else if constexpr (std::is_same_v<T, std::uint64_t>) {
+        if (!f.is_number_unsigned() && !(f.is_number_integer() && f.get<long long>() >= 0))
+          fail(at, "must be a non-negative integer");
+        value = f.get<std::uint64_t>();
+      } else if constexpr (std::is_integral_v<T>) {
+        value = static_cast<T>(integer(f, at, std::numeric_limits<T>::min(), std::numeric_limits<T>::max()));
+      } else {
+        value = real(f, at);
+      }
+    });
+    for (auto it = v.begin(); it != v.end(); ++it) {
+      bool known = false;
+      p.visit([&](const char* field, auto&) { known = known || it.key() == field; });
+      if (!known) fail(path + "." + it.key(), "is not a parameter of this stage");
+    }
+    try {
+      p.validate();
+    } catch (const core::Error& e) {
+      std::string field = e.where().field;
+      const auto dot = field.find('.');
+      if (dot != std::string::npos) field = field.substr(dot + 1);
+      fail(path + "." + field, e.message());
+    }
+    return p;
+  }
+
+  void network(const json& v, const std::string& path, int inputs, int hidden, int outputs,
+               Network& net, Standardisation& norm) const {
+    if (!v.is_object()) fail(path, "must be an object");
+    only_keys(v, path, {"inputs", "hidden", "outputs", "mean", "scale", "w1", "b1", "w2", "b2"});
+    if (integer(member(v, path, "inputs"), path + ".inputs", 1, 1 << 20) != inputs)
+      fail(path + ".inputs", "must be " + std::to_string(inputs));
+    if (integer(member(v, path, "hidden"), path + ".hidden", 1, 1 << 20) != hidden)
+      fail(path + ".hidden", "must equal learn.hidden_units (" + std::to_string(hidden) + ")");
+    if (integer(member(v, path, "outputs"), path + ".outputs", 1, 1 << 20) != outputs)
+      fail(path + ".outputs", "must be " + std::to_string(outputs));
+    net = Network(inputs, hidden, outputs);
+    norm.mean = vector(member(v, path, "mean"), path + ".mean", inputs);
+    norm.scale = vector(member(v, path, "scale"), path + ".scale", inputs);
+    for (Eigen::Index i = 0; i < inputs; ++i)
+      if (!(norm.scale[i] > 0.0)) fail(path + ".scale[" + std::to_string(i) + "]", "must be > 0");
+    net.w1 = matrix(member(v, path, "w1"), path + ".w1", inputs, hidden);
+    net.b1 = vector(member(v, path, "b1"), path + ".b1", hidden);
+    net.w2 = matrix(member(v, path, "w2"), path + ".w2", hidden, outputs);
+    net.b2 = vector(member(v, path, "b2"), path + ".b2", outputs);
+  }
+
+  NetworkReport network_report(const json& v, const std::string& path) const {
+    if (!v.is_object()) fail(path, "must be an object");
+    only_keys(v, path, {"trained", "rows", "iterations", "successful_steps", "initial_error",
+                        "final_error", "function_evaluations", "gradient_evaluations",
+                        "stop_reason", "seconds"});
+    NetworkReport r;
+    constexpr long long kBig = 1LL << 50;
+    r.trained = boolean(member(v, path, "trained"), path + ".trained");
+    r.rows = static_cast<long>(integer(member(v, path, "rows"), path + ".rows", 0, kBig));
+    r.iterations = static_cast<int>(integer(member(v, path, "iterations"), path + ".iterations", 0, 1 << 30));
+    r.successful_steps = static_cast<int>(
+        integer(member(v, path, "successful_steps"), path + ".successful_steps", 0, 1 << 30));
+    r.initial_error = real(member(v, path, "initial_error"), path + ".initial_error");
+    r.final_error = real(member(v, path, "final_error"), path + ".final_error");
+    r.function_evaluations = static_cast<long>(
+        integer(member(v, path, "function_evaluations"), path + ".function_evaluations", 0, kBig));
+    r.gradient_evaluations = static_cast<long>(
+        integer(member(v, path, "gradient_evaluations"), path + ".gradient_evaluations", 0, kBig));
+    r.stop_reason = string(member(v, path, "stop_reason"), path + ".stop_reason");
+    if (!r.stop_reason.empty() && r.stop_reason != "max_iterations" &&
+        r.stop_reason != "error_threshold" && r.stop_reason != "converged" &&
+        r.stop_reason != "cancelled")
+      fail(path + ".stop_reason", "'" + r.stop_reason + "' is not a stop reason");
+    r.seconds = real(member(v, path, "seconds"), path + ".seconds");
+    if (r.seconds < 0) fail(path + ".seconds", "must be >= 0");
+    return r;
+  }
+
+  void hand(const json& v, const std::string& path, int hidden, HandModel& h) const {
+    if (!v.is_object()) fail(path, "must be an object");
+    only_keys(v, path, {"trained", "arm_length", "v_max", "a_max", "centre", "target_scale",
+                        "temporal", "spatial"});
+    h.trained = boolean(member(v, path, "trained"), path + ".trained");
+    h.arm_length = real(member(v, path, "arm_length"), path + ".arm_length");
+    if (h.arm_length < 0) fail(path + ".arm_length", "must be >= 0");
+    h.v_max = real(member(v, path, "v_max"), path + ".v_max");
+    if (h.v_max < 0) fail(path + ".v_max", "must be >= 0");
+    h.a_max = real(member(v, path, "a_max"), path + ".a_max");
+    if (h.a_max < 0) fail(path + ".a_max", "must be >= 0");
+    h.centre = vector(member(v, path, "centre"), path + ".centre", 3);
+    h.target_scale = vector(member(v, path, "target_scale"), path + ".target_scale", 4);
+    for (int k = 0; k < 4; ++k)
+      if (!(h.target_scale[k] > 0.0))
+        fail(path + ".target_scale[" + std::to_string(k) + "]", "must be > 0");
+    if (h.trained) {
+      network(member(v, path, "temporal"), path + ".temporal", kTemporalInputs, hidden, 1,
+              h.temporal, h.temporal_norm);
+      network(member(v, path, "spatial"), path + ".spatial", kSpatialInputs, hidden,
+              kSpatialOutputs, h.spatial, h.spatial_norm);
+    } else if (v.contains("temporal") || v.contains("spatial")) {
+      fail(path + ".trained", "is false but networks are present");
+    }
+  }
+
+ private:
+  std::string source_;
+};
+
+}  // namespace
+
+std::string model_to_json(const Model& m) {
+  json o = json::object();
+  o["format"] = kModelFormat;
+  o["version"] = kModelVersion;
+  o["music"] = params_json(m.music, "music");
+  o["motion"] = params_json(m.motion, "motion");
+  o["learn"] = params_json(m.learn, "learn");
+  o["window_frames"] = m.window_frames;
+  o["hands"] = json::object();
+  o["hands"]["left"] = hand_json(m.left, "hands.left");
+  o["hands"]["right"] = hand_json(m.right, "hands.right");
+  json r = json::object();
+  r["pieces"] = m.report.pieces;
+  r["frames"] = m.report.frames;
+  r["threads"] = m.report.threads;
+  r["seconds"] = number(m.report.seconds, "report.seconds");
+  for (int h = 0; h < 2; ++h) {
+    const HandReport& hr = h == 0 ? m.report.left : m.report.right;
+    const std::string name = h == 0 ? "left" : "right";
+    r[name]["temporal"] = network_report_json(hr.temporal, "report." + name + ".temporal");
+    r[name]["spatial"] = network_report_json(hr.spatial, "report." + name + ".spatial");
+  }
+  o["report"] = std::move(r);
+  return o.dump(1);
+}
+
+Model model_from_json(const std::string& text, const std::string& source) {
+  const Reader rd(source);
+  json doc;
+  try {
+    doc = json::parse(text);
+  } catch (const json::parse_error& e) {
+    core::Location where;
+    where.path = source;
+    where.byte_offset = static_cast<std::int64_t>(e.byte) - (e.byte > 0 ? 1 : 0);
+    throw core::Error(core::ErrorKind::kNotFormat,
+                      std::string("not a model file: the text is not JSON (") + e.what() + ")", where);
+  }
+  if (!doc.is_object() || !doc.contains("format") || !doc["format"].is_string() ||
+      doc["format"].get<std::string>() != kModelFormat)
+    rd.fail("format", std::string("not a model file: expected \"format\": \"") + kModelFormat + "\"",
+            core::ErrorKind::kNotFormat);
+  const long long version = rd.integer(rd.member(doc, "", "version"), "version", 0, 1 << 30);
+  if (version != kModelVersion)
+    rd.fail("version", "model format version " + std::to_string(version) +
+                           " is not supported (this build reads version " +
+                           std::to_string(kModelVersion) + ")",
+            core::ErrorKind::kUnsupported);
+  rd.only_keys(doc, "", {"format", "version", "music", "motion", "learn", "window_frames", "hands", "report"});
+  Model m;
+  m.version = static_cast<int>(version);
+  m.music = rd.params<core::MusicParams>(rd.member(doc, "", "music"), "music");
+  m.motion = rd.params<core::MotionParams>(rd.member(doc, "", "motion"), "motion");
+  m.learn = rd.params<core::LearnParams>(rd.member(doc, "", "learn"), "learn");
+  m.window_frames = static_cast<int>(
+      rd.integer(rd.member(doc, "", "window_frames"), "window_frames", 0, 1 << 30));
+  const json& hands = rd.member(doc, "", "hands");
+  rd.only_keys(hands, "hands", {"left", "right"});
+  rd.hand(rd.member(hands, "hands", "left"), "hands.left", m.learn.hidden_units, m.left);
+  rd.hand(rd.member(hands, "hands", "right"), "hands.right", m.learn.hidden_units, m.right);
+  const json& r = rd.member(doc, "", "report");
+  rd.only_keys(r, "report", {"pieces", "frames", "threads", "seconds", "left", "right"});
+  m.report.pieces = static_cast<int>(rd.integer(rd.member(r, "report", "pieces"), "report.pieces", 0, 1 << 30));
+  m.report.frames = static_cast<long>(rd.integer(rd.member(r, "report", "frames"), "report.frames", 0, 1LL << 50));
+  m.report.threads = static_cast<int>(rd.integer(rd.member(r, "report", "threads"), "report.threads", 0, 1 << 20));
+  m.report.seconds = rd.real(rd.member(r, "report", "seconds"), "report.seconds");
+  for (int h = 0; h < 2; ++h) {
+    const std::string name = h == 0 ? "left" : "right";
+    const std::string at = "report." + name;
+    const json& hr = rd.member(r, "report", name.c_str());
+    rd.only_keys(hr, at, {"temporal", "spatial"});
+    HandReport& out = h == 0 ? m.report.left : m.report.right;
+    out.temporal = rd.network_report(rd.member(hr, at, "temporal"), at + ".temporal");
+    out.spatial = rd.network_report(rd.member(hr, at, "spatial"), at + ".spatial");
+  }
+  return m;
+}
+
+void save_model(const Model& model, const std::string& path) {
+  const std::string text = model_to_json(model);
+  const std::string tmp = path + ".tmp-write";
+  core::Location where;
+  where.path = path;
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    if (!f) throw core::Error(core::ErrorKind::kIo, "cannot open the file for writing", where);
+    f.write(text.data(), static_cast<std::streamsize>(text.size()));
+    f.flush();
+    if (!f) {
+      f.close();
+      std::remove(tmp.c_str());
+      throw core::Error(core::ErrorKind::kIo, "writing the model failed", where);
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw core::Error(core::ErrorKind::kIo, "cannot replace the file", where);
+  }
+}
+
+Model load_model(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  core::Location where;
+  where.path = path;
+  if (!f) throw core::Error(core::ErrorKind::kIo, "cannot open the model file", where);
+  std::ostringstream ss;
+  ss << f.rdbuf();
+  return model_from_json(ss.str(), path);
+}
+
+}  // namespace midimotion::learn
