@@ -1,0 +1,414 @@
+#include "midimotion/capture/recorder.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace midimotion::capture {
+
+namespace {
+
+core::Error invalid_data(const std::string& field, const std::string& msg) {
+  core::Location where;
+  where.field = field;
+  return core::Error(core::ErrorKind::kInvalidData, msg, where);
+}
+
+bool same_pose(const Sample& a, const Sample& b) {
+  return a.position == b.position && a.quat_wxyz == b.quat_wxyz && a.status == b.status &&
+         a.buttons == b.buttons;
+}
+
+}  // namespace
+
+// ------------------------------------------------------------ FrameChecker
+
+bool FrameChecker::accept(const Sample& s) {
+  if (!have_last_) {
+    have_last_ = true;
+    last_ = s;
+    ++accepted_;
+    return true;
+  }
+  const double dt = s.time_s - last_.time_s;
+  if (use_sequence_ && s.sequence >= 0 && last_.sequence >= 0) {
+    const std::int64_t d = ((s.sequence - last_.sequence) % modulus_ + modulus_) % modulus_;
+    if (d == 0) {
+      ++duplicates_;
+      return false;
+    }
+    std::int64_t missing = d - 1;
+    // The counter wraps: a silence longer than half its cycle is measured by time.
+    if (rate_ > 0 && dt * rate_ > modulus_ / 2.0)
+      missing = std::max<std::int64_t>(missing, std::llround(dt * rate_) - 1);
+    dropped_ += static_cast<std::uint64_t>(missing);
+  } else if (rate_ > 0) {
+    const double periods = dt * rate_;
+    if (periods < 0.5 && same_pose(s, last_)) {
+      ++duplicates_;
+      return false;
+    }
+    if (periods > 1.5) {
+      pending_ += static_cast<std::uint64_t>(std::llround(periods) - 1);
+    } else if (periods < 0.5 && pending_ > 0) {
+      --pending_;  // a late record arriving in a burst was not lost
+    }
+  }
+  last_ = s;
+  ++accepted_;
+  return true;
+}
+
+// --------------------------------------------------------- SampleProcessor
+
+SampleProcessor::SampleProcessor(const std::string& kind, double nominal_rate_hz, int sensors)
+    : decoder_(make_decoder(kind)) {
+  const double rate = nominal_rate_hz > 0 ? nominal_rate_hz : decoder_->nominal_rate_hz(sensors);
+  for (int i = 0; i < std::max(1, sensors); ++i) checkers_.emplace_back(rate, decoder_->has_sequence());
+}
+
+void SampleProcessor::process(const io::RawChunk& chunk, std::vector<Sample>& out) {
+  if (chunk.kind != io::RawChunk::kBytes) return;
+  scratch_.clear();
+  decoder_->feed(chunk.bytes.data(), chunk.bytes.size(), chunk.time_s, scratch_);
+  for (const Sample& s : scratch_) {
+    if (s.sensor < 0 || s.sensor >= static_cast<int>(checkers_.size())) {
+      ++bad_sensor_;
+      continue;
+    }
+    if (checkers_[s.sensor].accept(s)) out.push_back(s);
+  }
+}
+
+std::uint64_t SampleProcessor::dropped() const {
+  std::uint64_t n = 0;
+  for (const auto& c : checkers_) n += c.dropped();
+  return n;
+}
+
+std::uint64_t SampleProcessor::duplicates() const {
+  std::uint64_t n = 0;
+  for (const auto& c : checkers_) n += c.duplicates();
+  return n;
+}
+
+// ---------------------------------------------------------------- takes
+
+CapturedTake build_take(const std::vector<Sample>& samples, const io::TrackerCalibration& cal, double fps,
+                        double music_start_time_s, double begin_s, double end_s, const std::string& source) {
+  if (!(fps > 0) || !std::isfinite(fps)) {
+    core::Location where;
+    where.field = "fps";
+    throw core::Error(core::ErrorKind::kInvalidArgument, "must be a finite number > 0", where);
+  }
+  const int left_sensor = cal.valid ? cal.left_sensor : 0;
+  std::vector<double> t[2];
+  std::vector<core::Vec3> p[2];
+  for (const Sample& s : samples) {
+    const int hand = s.sensor == left_sensor ? 0 : (s.sensor == 1 - left_sensor ? 1 : -1);
+    if (hand < 0) continue;
+    if (!t[hand].empty() && s.time_s < t[hand].back()) continue;  // never go back in time
+    t[hand].push_back(s.time_s);
+    p[hand].push_back(to_body(cal, s.position));
+  }
+  for (int h = 0; h < 2; ++h)
+    if (t[h].empty())
+      throw invalid_data(h == 0 ? "left" : "right",
+                         std::string("no samples of the ") + (h == 0 ? "left" : "right") +
+                             " hand's sensor were recorded");
+  const double t0 = std::max({t[0].front(), t[1].front(), begin_s});
+  const double t1 = std::min({t[0].back(), t[1].back(), end_s});
+  if (!(t1 >= t0)) throw invalid_data("samples", "the two sensors have no time span in common in the take");
+  const auto n = static_cast<Eigen::Index>(std::floor((t1 - t0) * fps + 1e-9)) + 1;
+  CapturedTake out;
+  out.take.fps = fps;
+  out.take.start_s = 0.0;
+  out.take.source = source;
+  out.first_time_s = t0;
+  out.offset_s = music_start_time_s - t0;
+  for (int h = 0; h < 2; ++h) {
+    core::Positions& dst = h == 0 ? out.take.left : out.take.right;
+    dst.resize(n, 3);
+    std::size_t j = 0;
+    const auto& tt = t[h];
+    const auto& pp = p[h];
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double tg = t0 + static_cast<double>(i) / fps;
+      while (j + 1 < tt.size() && tt[j + 1] <= tg) ++j;
+      core::Vec3 v;
+      if (j + 1 >= tt.size() || tg <= tt[j]) {
+        v = pp[j];
+      } else {
+        const double u = (tg - tt[j]) / (tt[j + 1] - tt[j]);
+        v = (1 - u) * pp[j] + u * pp[j + 1];
+      }
+      dst.row(i) = v.transpose();
+    }
+  }
+  if (cal.valid) {
+    out.take.left_arm_length = cal.left_arm_length;
+    out.take.right_arm_length = cal.right_arm_length;
+  } else {
+    out.warnings.push_back({"the take was not calibrated: positions are in the tracker's frame (not the "
+                            "body frame) and the arm lengths are unknown",
+                            {}});
+  }
+  out.take.validate();
+  return out;
+}
+
+std::vector<Sample> decode_raw_recording(const io::RawRecording& rec, core::Warnings* warnings) {
+  rec.validate();
+  SampleProcessor proc(rec.device_kind, rec.nominal_rate_hz, rec.sensors);
+  const auto state = rec.metadata.find("decoder_state");
+  if (state != rec.metadata.end()) proc.decoder().restore_state(state->second);
+  std::vector<Sample> out;
+  for (const auto& c : rec.chunks) {
+    if (c.kind == io::RawChunk::kEvent && warnings)
+      warnings->push_back({"recorded event at " + std::to_string(c.time_s) + " s: " +
+                               std::string(c.bytes.begin(), c.bytes.end()),
+                           {}});
+    proc.process(c, out);
+  }
+  if (warnings) {
+    for (const auto& w : proc.decoder().warnings()) warnings->push_back(w);
+    if (proc.dropped())
+      warnings->push_back({std::to_string(proc.dropped()) + " frames were lost by the device", {}});
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------- Recorder
+
+void RecorderOptions::validate() const {
+  core::Location where;
+  if (ring_capacity < 2 || (ring_capacity & (ring_capacity - 1)) != 0) {
+    where.field = "ring_capacity";
+    throw core::Error(core::ErrorKind::kInvalidArgument, "must be a power of two >= 2", where);
+  }
+  if (!(read_timeout_s > 0 && read_timeout_s <= 1.0)) {
+    where.field = "read_timeout_s";
+    throw core::Error(core::ErrorKind::kInvalidArgument, "must be in (0, 1] seconds", where);
+  }
+}
+
+Recorder::Recorder(std::unique_ptr<Device> device, std::shared_ptr<Clock> clock, RecorderOptions options)
+    : device_(std::move(device)), clock_(clock ? std::move(clock) : steady_clock()), options_(options) {
+  options_.validate();
+  if (!device_) {
+    core::Location where;
+    where.field = "device";
+    throw core::Error(core::ErrorKind::kInvalidArgument, "no device given", where);
+  }
+  info_ = device_->info();
+  ring_.resize(options_.ring_capacity);
+  processor_ = std::make_unique<SampleProcessor>(info_.kind, info_.nominal_rate_hz, info_.sensors);
+  raw_.device_kind = info_.kind;
+  raw_.device_name = info_.name;
+  raw_.nominal_rate_hz = info_.nominal_rate_hz;
+  raw_.sensors = info_.sensors;
+  raw_.clock = "steady";
+}
+
+Recorder::~Recorder() { stop(); }
+
+void Recorder::start() {
+  if (running_.load()) return;
+  if (thread_.joinable()) thread_.join();
+  device_->start();
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    state_ = "running";
+    message_.clear();
+  }
+  stop_requested_ = false;
+  running_ = true;
+  thread_ = std::thread([this] { run(); });
+}
+
+void Recorder::stop() {
+  stop_requested_ = true;
+  if (thread_.joinable()) thread_.join();
+  if (running_.exchange(false) || true) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (state_ == "running") state_ = "stopped";
+  }
+  device_->stop();
+}
+
+void Recorder::push_live(const Sample& s) {
+  const std::size_t head = head_.load(std::memory_order_relaxed);
+  const std::size_t tail = tail_.load(std::memory_order_acquire);
+  if (head - tail >= ring_.size()) {
+    overruns_.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
+  ring_[head & (ring_.size() - 1)] = s;
+  head_.store(head + 1, std::memory_order_release);
+}
+
+std::size_t Recorder::poll(std::vector<Sample>& out, std::size_t max) {
+  std::size_t tail = tail_.load(std::memory_order_relaxed);
+  const std::size_t head = head_.load(std::memory_order_acquire);
+  std::size_t n = 0;
+  while (tail != head && n < max) {
+    out.push_back(ring_[tail & (ring_.size() - 1)]);
+    ++tail;
+    ++n;
+  }
+  tail_.store(tail, std::memory_order_release);
+  return n;
+}
+
+void Recorder::run() {
+  std::vector<io::RawChunk> chunks;
+  std::vector<Sample> fresh;
+  while (!stop_requested_.load()) {
+    chunks.clear();
+    fresh.clear();
+    ReadStatus st;
+    std::string why;
+    try {
+      st = device_->read(options_.read_timeout_s, chunks);
+      if (st == ReadStatus::kDisconnected) why = device_->message();
+    } catch (const std::exception& e) {
+      st = ReadStatus::kDisconnected;
+      why = e.what();
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      for (auto& c : chunks) {
+        processor_->process(c, fresh);
+        raw_bytes_ += c.bytes.size();
+        if (options_.keep_raw) raw_.chunks.push_back(std::move(c));
+      }
+      history_.insert(history_.end(), fresh.begin(), fresh.end());
+      if (st != ReadStatus::kOk) {
+        const double t = clock_->now();
+        if (st == ReadStatus::kEnded) {
+          state_ = "ended";
+          message_ = "the source has no more data";
+        } else {
+          state_ = "disconnected";
+          message_ = why.empty() ? "the device stopped responding" : why;
+          std::ostringstream w;
+          w << "the device disconnected " << (history_.empty() ? 0.0 : t - history_.front().time_s)
+            << " s into the take (" << message_ << "); the " << history_.size()
+            << " samples recorded so far are kept";
+          warnings_.push_back({w.str(), {}});
+          if (options_.keep_raw) {
+            const std::string text = "disconnected: " + message_;
+            const double stamp = raw_.chunks.empty() ? t : std::max(t, raw_.chunks.back().time_s);
+            raw_.chunks.push_back({stamp, io::RawChunk::kEvent, {text.begin(), text.end()}});
+          }
+        }
+      }
+    }
+    for (const Sample& s : fresh) push_live(s);
+    if (st != ReadStatus::kOk) break;
+  }
+  running_ = false;
+}
+
+RecorderStatus Recorder::status() const {
+  RecorderStatus s;
+  std::lock_guard<std::mutex> lock(mutex_);
+  s.state = state_;
+  s.message = message_;
+  s.samples = history_.size();
+  s.samples_per_sensor.assign(std::max(1, info_.sensors), 0);
+  for (const auto& x : history_)
+    if (x.sensor >= 0 && x.sensor < static_cast<int>(s.samples_per_sensor.size())) ++s.samples_per_sensor[x.sensor];
+  s.dropped = processor_->dropped() - dropped_base_;
+  s.duplicates = processor_->duplicates() - duplicates_base_;
+  s.live_overruns = overruns_.load();
+  s.raw_bytes = raw_bytes_;
+  if (!history_.empty()) {
+    s.first_time_s = history_.front().time_s;
+    s.last_time_s = history_.back().time_s;
+    const double span = s.last_time_s - s.first_time_s;
+    if (span > 0 && s.samples_per_sensor[0] > 1)
+      s.measured_rate_hz = static_cast<double>(s.samples_per_sensor[0] - 1) / span;
+  }
+  s.warnings = warnings_;
+  for (const auto& w : processor_->decoder().warnings()) s.warnings.push_back(w);
+  if (s.dropped)
+    s.warnings.push_back({std::to_string(s.dropped) + " frames were lost by the device during the take", {}});
+  if (s.duplicates)
+    s.warnings.push_back({std::to_string(s.duplicates) + " repeated frames were removed", {}});
+  return s;
+}
+
+void Recorder::clear() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  history_.clear();
+  raw_.chunks.clear();
+  raw_.metadata["decoder_state"] = processor_->decoder().save_state();
+  raw_bytes_ = 0;
+  dropped_base_ = processor_->dropped();
+  duplicates_base_ = processor_->duplicates();
+  warnings_.clear();
+}
+
+std::vector<core::Vec3> Recorder::recent_mean(double seconds) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const int n = std::max(1, info_.sensors);
+  std::vector<core::Vec3> sum(n, core::Vec3::Zero());
+  std::vector<int> count(n, 0);
+  if (!history_.empty()) {
+    const double from = history_.back().time_s - seconds;
+    for (auto it = history_.rbegin(); it != history_.rend() && it->time_s >= from; ++it) {
+      if (it->sensor < 0 || it->sensor >= n) continue;
+      sum[it->sensor] += it->position;
+      ++count[it->sensor];
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    if (!count[i])
+      throw invalid_data("sensor " + std::to_string(i),
+                         "no samples in the last " + std::to_string(seconds) +
+                             " s: is the device streaming and the sensor plugged in?");
+    sum[i] /= count[i];
+  }
+  return sum;
+}
+
+void Recorder::set_calibration(const io::TrackerCalibration& c) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  calibration_ = c;
+}
+
+io::TrackerCalibration Recorder::calibration() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return calibration_;
+}
+
+std::vector<Sample> Recorder::samples() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return history_;
+}
+
+io::RawRecording Recorder::raw_recording() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  io::RawRecording r = raw_;
+  r.calibration = calibration_;
+  return r;
+}
+
+CapturedTake Recorder::take(double fps, double music_start_time_s, double begin_s, double end_s) const {
+  std::vector<Sample> copy;
+  io::TrackerCalibration cal;
+  core::Warnings warnings;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    copy = history_;
+    cal = calibration_;
+    warnings = warnings_;
+  }
+  CapturedTake t = build_take(copy, cal, fps, music_start_time_s, begin_s, end_s, info_.name);
+  warnings.insert(warnings.end(), t.warnings.begin(), t.warnings.end());
+  t.warnings = std::move(warnings);
+  return t;
+}
+
+}  // namespace midimotion::capture
