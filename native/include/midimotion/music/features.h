@@ -1,0 +1,143 @@
+// Music analysis (SPEC 3, thesis 3.3): the per-frame inputs of the spatial
+// (41) and temporal (22) networks, computed from the notes of one track.
+//
+// Frame grid: frame i is at music time t_i = i / fps seconds (i = 0..frames-1).
+//
+// Every continuous quantity is evaluated at exact times, never by scanning
+// the frames, so the features at a given time do not depend on the frame
+// rate. The work is a few sweeps over the notes and the frames:
+// O(notes + frames * polyphony + fine samples).
+//
+// Decisions [D] taken here (SPEC 3 leaves them open):
+// - Simultaneous onsets: notes whose onsets lie within kChordTolerance_s
+//   (20 ms, about the limit at which onsets are heard as one) of the first
+//   onset of a group form one onset group (a chord, or a slightly rolled
+//   one). The contour steps at the group's first onset to the group's highest
+//   pitch. Inter-onset intervals (phrases) are taken between groups; density
+//   counts every note.
+// - Contour before the first onset holds the first group's pitch; with no
+//   notes at all the contour is 0 and every feature is 0 or the cap.
+// - Smoothing: the held contour r(t) (a step function) is convolved in
+//   continuous time with a centred triangular kernel whose full base width is
+//   contour_smoothing_s (half width h = width / 2). 0 leaves the steps.
+// - Loudness: a note sounds on [onset, offset). Sustain::kAuto makes notes
+//   non-decaying for GM programs (0-based) 16-23 organ, 40-44 bowed strings
+//   and tremolo strings (45 pizzicato, 46 harp and 47 timpani are plucked or
+//   struck, so they decay), 48-54 ensembles and voices (55 orchestra hit
+//   decays), 56-63 brass, 64-71 reed, 72-79 pipe, 80-87 synth lead, 88-95
+//   synth pad; every other program decays. The channel is not consulted.
+// - Window statistics (inputs 24-35) are time averages over each window,
+//   mean = (1/|W|) integral of x, variance = mean of (x - mean)^2, computed
+//   from prefix sums of x sampled at kFineRate_hz (1 kHz, sample j at
+//   (j + 0.5) / 1000 s, independent of fps); window ends between two fine
+//   samples take the fraction of the sample they cover.
+// - Windows: W1 = [t - T_W, t - T_2), W2 = [t - T_2, t - T_3),
+//   W3 = [t - T_3, t] for counting onsets; a window reaching before time 0
+//   keeps its full duration (the music there is silence, held contour).
+// - Contour and loudness extrema (peaks) are found on the same 1 kHz samples
+//   with core::find_extrema (prominence as in SciPy; plateaus give their
+//   middle; runs touching the ends of the analysed span are not extrema).
+//   The span is [min(0, first onset) - T_W - 1 s, max(last frame, last
+//   offset) + 1 s]; outside the notes both series are constant, so the span
+//   does not move any extremum.
+// - Flags (36, 37): +1 when a maximum lies within [t - dt, t + dt], -1 when a
+//   minimum does, and when both do the nearer one wins (a tie gives +1).
+// - Inputs 38/39: the most recent maximum at or before t and the first
+//   minimum after it (that minimum may lie after t); no such maximum or no
+//   such minimum gives the cap.
+// - Temporal inputs: maxima at or before t for "time since" (most recent
+//   first), the first maximum strictly after t for "time to next". Missing
+//   maxima give the cap, and every time is clamped to at most the cap so a
+//   very old peak and a missing one look alike (bounded inputs).
+// - Phrases: IOIs between consecutive onset groups; an IOI above
+//   phrase_factor times their mean ends a phrase. The phrase end is the
+//   latest offset among the notes of its last onset group, clamped to the
+//   next phrase's first onset; the last phrase ends at its last group's
+//   latest offset. Every phrase end (the last one too) sets the flag within
+//   end +- dt. Phrase k owns [its first onset, next phrase's first onset)
+//   (the gap belongs to it); times before the first onset belong to the
+//   first phrase, times after the last onset to the last. With fewer than
+//   two onset groups the whole track is one phrase.
+#pragma once
+
+#include <array>
+#include <utility>
+#include <vector>
+
+#include "midimotion/core/error.h"
+#include "midimotion/core/params.h"
+#include "midimotion/core/types.h"
+
+namespace midimotion::music {
+
+inline constexpr int kSpatialInputs = 41;
+inline constexpr int kTemporalInputs = 22;
+inline constexpr int kWindowSamples = 10;           // p and L samples across W
+inline constexpr int kPeakHistory = 10;             // maxima in the temporal inputs
+inline constexpr double kChordTolerance_s = 0.02;   // onsets this close are one group
+inline constexpr double kFineRate_hz = 1000.0;      // samples for window statistics and extrema
+
+// Column indices into Features::spatial (0-based; SPEC numbers are 1-based).
+namespace spatial {
+inline constexpr int kPitch = 0;          // 10 samples of p, oldest first, the last at t
+inline constexpr int kLoudness = 10;      // 10 samples of L
+inline constexpr int kDensity = 20;       // W1, W2, W3; notes per second
+inline constexpr int kPitchMean = 23;     // semitones
+inline constexpr int kPitchVar = 26;      // semitones^2
+inline constexpr int kLoudnessMean = 29;
+inline constexpr int kLoudnessVar = 32;
+inline constexpr int kPitchFlag = 35;     // -1, 0, +1
+inline constexpr int kLoudnessFlag = 36;  // -1, 0, +1
+inline constexpr int kPitchMaxToMin = 37;     // seconds
+inline constexpr int kLoudnessMaxToMin = 38;  // seconds
+inline constexpr int kPhraseEndFlag = 39;     // 0 or 1
+inline constexpr int kPhraseDuration = 40;    // seconds
+}  // namespace spatial
+
+// Column indices into Features::temporal.
+namespace temporal {
+inline constexpr int kSincePitchMax = 0;      // 10 columns, most recent first, seconds
+inline constexpr int kUntilPitchMax = 10;
+inline constexpr int kSinceLoudnessMax = 11;  // 10 columns
+inline constexpr int kUntilLoudnessMax = 21;
+}  // namespace temporal
+
+struct Features {
+  core::RowMatrix spatial;   // frames x 41, SPEC 3 order
+  core::RowMatrix temporal;  // frames x 22, SPEC 3 order
+  double fps = 60.0;
+  core::Vector contour;      // p(t_i), semitones (smoothed)
+  core::Vector loudness;     // L(t_i)
+  bool sustained = false;    // true when notes were treated as non-decaying
+  std::vector<double> pitch_maxima_s, pitch_minima_s;        // contour extrema, seconds
+  std::vector<double> loudness_maxima_s, loudness_minima_s;  // loudness extrema, seconds
+  std::vector<double> phrase_end_s;                          // one per phrase
+  std::vector<std::pair<double, double>> phrases;            // (first onset, end), seconds
+  core::Warnings warnings;
+
+  Eigen::Index frames() const { return spatial.rows(); }
+};
+
+// True when the General MIDI program (0-based) sustains its notes (see above).
+bool program_sustains(int program);
+// Whether the notes are treated as non-decaying under params.sustain.
+bool is_sustained(int program, const core::MusicParams& params);
+
+// The features of `notes` on frames 0..frames-1 at `fps`. frames = -1 covers
+// the notes: ceil(last offset * fps) + 1 frames (0 without notes). Throws
+// core::Error(kInvalidArgument) naming the field for bad params, fps, frames
+// or inconsistent note arrays.
+Features extract_features(const core::NoteArrays& notes, int program,
+                          const core::MusicParams& params, double fps, Eigen::Index frames);
+
+// Continuous-time evaluation at sorted times (non-decreasing), for tests and
+// displays: the smoothed pitch contour p(t) and the loudness L(t).
+std::vector<double> pitch_contour_at(const core::NoteArrays& notes, const core::MusicParams& params,
+                                     const std::vector<double>& times_s);
+std::vector<double> loudness_at(const core::NoteArrays& notes, int program,
+                                const core::MusicParams& params, const std::vector<double>& times_s);
+
+const std::array<const char*, kSpatialInputs>& spatial_names();
+const std::array<const char*, kTemporalInputs>& temporal_names();
+
+}  // namespace midimotion::music

@@ -1,0 +1,301 @@
+#include "midimotion/music/features.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "midimotion/core/peaks.h"
+#include "signals.h"
+
+namespace midimotion::music {
+
+using detail::FineSeries;
+using detail::Track;
+
+bool program_sustains(int p) {
+  return (p >= 16 && p <= 23) ||  // organ
+         (p >= 40 && p <= 44) ||  // bowed and tremolo strings (not pizzicato, harp, timpani)
+         (p >= 48 && p <= 54) ||  // ensembles and voices (not orchestra hit)
+         (p >= 56 && p <= 95);    // brass, reed, pipe, synth lead, synth pad
+}
+
+bool is_sustained(int program, const core::MusicParams& params) {
+  switch (static_cast<core::Sustain>(params.sustain)) {
+    case core::Sustain::kDecaying: return false;
+    case core::Sustain::kNonDecaying: return true;
+    case core::Sustain::kAuto: break;
+  }
+  return program_sustains(program);
+}
+
+namespace {
+
+[[noreturn]] void bad_argument(const char* field, const std::string& rule) {
+  core::Location where;
+  where.field = field;
+  throw core::Error(core::ErrorKind::kInvalidArgument, rule, where);
+}
+
+double effective_kappa(int program, const core::MusicParams& params) {
+  return is_sustained(program, params) ? 1.0 : params.kappa;
+}
+
+// Index of the last element <= t, or -1.
+inline long last_at_or_before(const std::vector<double>& v, double t) {
+  return static_cast<long>(std::upper_bound(v.begin(), v.end(), t) - v.begin()) - 1;
+}
+
+// +1 / -1 / 0 flag of SPEC 3 (nearer one wins; tie gives +1).
+double extremum_flag(const std::vector<double>& maxima, const std::vector<double>& minima, double t,
+                     double dt) {
+  auto nearest = [t](const std::vector<double>& v) {
+    double best = std::numeric_limits<double>::infinity();
+    const long k = last_at_or_before(v, t);
+    if (k >= 0) best = t - v[static_cast<std::size_t>(k)];
+    if (k + 1 < static_cast<long>(v.size())) best = std::min(best, v[static_cast<std::size_t>(k + 1)] - t);
+    return best;
+  };
+  const double dmax = nearest(maxima), dmin = nearest(minima);
+  const bool in_max = dmax <= dt, in_min = dmin <= dt;
+  if (in_max && (!in_min || dmax <= dmin)) return 1.0;
+  if (in_min) return -1.0;
+  return 0.0;
+}
+
+// Input 38/39: most recent maximum at or before t to the minimum after it.
+double max_to_min(const std::vector<double>& maxima, const std::vector<double>& minima, double t,
+                  double cap) {
+  const long k = last_at_or_before(maxima, t);
+  if (k < 0) return cap;
+  const double m = maxima[static_cast<std::size_t>(k)];
+  auto it = std::upper_bound(minima.begin(), minima.end(), m);
+  if (it == minima.end()) return cap;
+  return std::min(cap, *it - m);
+}
+
+std::vector<double> times_of(const std::vector<core::Extremum>& e, const FineSeries& s) {
+  std::vector<double> out;
+  out.reserve(e.size());
+  for (const auto& x : e) out.push_back(s.time_of(x.position));
+  return out;
+}
+
+struct Phrasing {
+  std::vector<double> start, end;
+};
+
+Phrasing phrases_of(const Track& tr, double factor) {
+  Phrasing ph;
+  const std::size_t g = tr.group_on.size();
+  if (g == 0) return ph;
+  double mean_ioi = 0.0;
+  if (g >= 2) mean_ioi = (tr.group_on[g - 1] - tr.group_on[0]) / static_cast<double>(g - 1);
+  std::size_t first = 0;
+  for (std::size_t k = 0; k < g; ++k) {
+    const bool last = k + 1 == g;
+    const bool breaks = !last && (tr.group_on[k + 1] - tr.group_on[k]) > factor * mean_ioi;
+    if (last || breaks) {
+      double end = tr.group_last_off[k];
+      if (!last) end = std::min(end, tr.group_on[k + 1]);
+      ph.start.push_back(tr.group_on[first]);
+      ph.end.push_back(end);
+      first = k + 1;
+    }
+  }
+  return ph;
+}
+
+}  // namespace
+
+std::vector<double> pitch_contour_at(const core::NoteArrays& notes, const core::MusicParams& params,
+                                     const std::vector<double>& times_s) {
+  params.validate();
+  if (!std::is_sorted(times_s.begin(), times_s.end())) bad_argument("times_s", "must be sorted");
+  const Track tr = detail::make_track(notes);
+  return detail::contour_at(tr, params.contour_smoothing_s, times_s.data(), times_s.size());
+}
+
+std::vector<double> loudness_at(const core::NoteArrays& notes, int program,
+                                const core::MusicParams& params, const std::vector<double>& times_s) {
+  params.validate();
+  if (!std::is_sorted(times_s.begin(), times_s.end())) bad_argument("times_s", "must be sorted");
+  const Track tr = detail::make_track(notes);
+  return detail::loudness_at(tr, effective_kappa(program, params), times_s.data(), times_s.size());
+}
+
+Features extract_features(const core::NoteArrays& notes, int program,
+                          const core::MusicParams& params, double fps, Eigen::Index frames) {
+  params.validate();
+  if (!(fps > 0.0) || !std::isfinite(fps) || fps > 10000.0)
+    bad_argument("fps", "must be a finite number in (0, 10000]");
+  if (frames < -1) bad_argument("frames", "must be -1 (cover the notes) or >= 0");
+  const Track tr = detail::make_track(notes);
+  if (frames == -1)
+    frames = tr.empty() ? 0 : static_cast<Eigen::Index>(std::ceil(tr.last_offset() * fps - 1e-9)) + 1;
+  if (frames > 100000000) bad_argument("frames", "is too large (more than 1e8 frames)");
+
+  Features f;
+  f.fps = fps;
+  f.sustained = is_sustained(program, params);
+  const double kappa = effective_kappa(program, params);
+  const double cap = params.missing_peak_cap_s;
+  const double dt = params.flag_dt_s;
+  const Eigen::Index n = frames;
+  f.spatial.setZero(n, kSpatialInputs);
+  f.temporal.setConstant(n, kTemporalInputs, cap);
+  f.contour.setZero(n);
+  f.loudness.setZero(n);
+  if (tr.empty()) {
+    f.warnings.push_back({"the track has no notes: every feature is 0 or the cap", {}});
+    if (n > 0) f.spatial.col(spatial::kPhraseDuration).setZero();
+    for (int c = spatial::kPitchMaxToMin; c <= spatial::kLoudnessMaxToMin; ++c)
+      f.spatial.col(c).setConstant(cap);
+    return f;
+  }
+
+  std::vector<double> times(static_cast<std::size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) times[static_cast<std::size_t>(i)] = static_cast<double>(i) / fps;
+  const double last_frame = n > 0 ? times.back() : 0.0;
+
+  // Fine samples over a span that does not depend on fps beyond the last frame.
+  FineSeries pf, lf;
+  {
+    const double start = std::min(0.0, tr.on.front()) - params.window_s - 1.0;
+    const double stop = std::max(last_frame, tr.last_offset()) + 1.0;
+    const double j0 = std::floor(start * kFineRate_hz);
+    const auto count = static_cast<std::size_t>(std::ceil(stop * kFineRate_hz) - j0);
+    std::vector<double> ft(count);
+    for (std::size_t k = 0; k < count; ++k) ft[k] = (j0 + static_cast<double>(k) + 0.5) / kFineRate_hz;
+    for (FineSeries* s : {&pf, &lf}) {
+      s->t0 = j0 / kFineRate_hz;
+      s->rate = kFineRate_hz;
+    }
+    pf.x = detail::contour_at(tr, params.contour_smoothing_s, ft.data(), count);
+    lf.x = detail::loudness_at(tr, kappa, ft.data(), count);
+    pf.build_prefix();
+    lf.build_prefix();
+  }
+  const auto pe = core::find_extrema(pf.x.data(), static_cast<Eigen::Index>(pf.x.size()),
+                                     params.pitch_prominence);
+  const auto le = core::find_extrema(lf.x.data(), static_cast<Eigen::Index>(lf.x.size()),
+                                     params.loudness_prominence);
+  f.pitch_maxima_s = times_of(pe.maxima, pf);
+  f.pitch_minima_s = times_of(pe.minima, pf);
+  f.loudness_maxima_s = times_of(le.maxima, lf);
+  f.loudness_minima_s = times_of(le.minima, lf);
+
+  const Phrasing ph = phrases_of(tr, params.phrase_factor);
+  f.phrase_end_s = ph.end;
+  for (std::size_t k = 0; k < ph.start.size(); ++k) f.phrases.emplace_back(ph.start[k], ph.end[k]);
+  if (n == 0) return f;
+
+  // 1-20: p and L at 10 evenly spaced times across W, oldest first.
+  std::vector<double> shifted(times.size());
+  for (int k = 0; k < kWindowSamples; ++k) {
+    const double d = params.window_s * static_cast<double>(kWindowSamples - 1 - k) /
+                     static_cast<double>(kWindowSamples - 1);
+    for (std::size_t i = 0; i < times.size(); ++i) shifted[i] = times[i] - d;
+    const auto p = detail::contour_at(tr, params.contour_smoothing_s, shifted.data(), shifted.size());
+    const auto l = detail::loudness_at(tr, kappa, shifted.data(), shifted.size());
+    for (Eigen::Index i = 0; i < n; ++i) {
+      f.spatial(i, spatial::kPitch + k) = p[static_cast<std::size_t>(i)];
+      f.spatial(i, spatial::kLoudness + k) = l[static_cast<std::size_t>(i)];
+    }
+  }
+  f.contour = f.spatial.col(spatial::kPitch + kWindowSamples - 1);
+  f.loudness = f.spatial.col(spatial::kLoudness + kWindowSamples - 1);
+
+  const std::vector<double>& onsets = tr.on;  // sorted
+  auto count_before = [&](double x) {  // onsets < x
+    return static_cast<double>(std::lower_bound(onsets.begin(), onsets.end(), x) - onsets.begin());
+  };
+  auto count_at_or_before = [&](double x) {
+    return static_cast<double>(std::upper_bound(onsets.begin(), onsets.end(), x) - onsets.begin());
+  };
+  const double tw = params.window_s, t2 = params.split2_s, t3 = params.split3_s;
+  const double edges_start[3] = {tw, t2, t3};
+  const double edges_end[3] = {t2, t3, 0.0};
+
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double t = times[static_cast<std::size_t>(i)];
+    auto row = f.spatial.row(i);
+    // 21-23 density.
+    row(spatial::kDensity + 0) = (count_before(t - t2) - count_before(t - tw)) / (tw - t2);
+    row(spatial::kDensity + 1) = (count_before(t - t3) - count_before(t - t2)) / (t2 - t3);
+    row(spatial::kDensity + 2) = (count_at_or_before(t) - count_before(t - t3)) / t3;
+    // 24-35 window means and variances.
+    for (int w = 0; w < 3; ++w) {
+      const double a = t - edges_start[w], b = t - edges_end[w];
+      double m, v;
+      pf.window(a, b, m, v);
+      row(spatial::kPitchMean + w) = m;
+      row(spatial::kPitchVar + w) = v;
+      lf.window(a, b, m, v);
+      row(spatial::kLoudnessMean + w) = m;
+      row(spatial::kLoudnessVar + w) = v;
+    }
+    // 36-39 flags and maximum-to-minimum times.
+    row(spatial::kPitchFlag) = extremum_flag(f.pitch_maxima_s, f.pitch_minima_s, t, dt);
+    row(spatial::kLoudnessFlag) = extremum_flag(f.loudness_maxima_s, f.loudness_minima_s, t, dt);
+    row(spatial::kPitchMaxToMin) = max_to_min(f.pitch_maxima_s, f.pitch_minima_s, t, cap);
+    row(spatial::kLoudnessMaxToMin) = max_to_min(f.loudness_maxima_s, f.loudness_minima_s, t, cap);
+    // 40-41 phrases.
+    {
+      const long k = last_at_or_before(ph.end, t + dt);  // latest end <= t + dt
+      bool flag = k >= 0 && ph.end[static_cast<std::size_t>(k)] >= t - dt;
+      row(spatial::kPhraseEndFlag) = flag ? 1.0 : 0.0;
+      long p = last_at_or_before(ph.start, t);
+      if (p < 0) p = 0;
+      row(spatial::kPhraseDuration) = ph.end[static_cast<std::size_t>(p)] - ph.start[static_cast<std::size_t>(p)];
+    }
+    // Temporal inputs.
+    auto trow = f.temporal.row(i);
+    for (int which = 0; which < 2; ++which) {
+      const auto& mx = which == 0 ? f.pitch_maxima_s : f.loudness_maxima_s;
+      const int since = which == 0 ? temporal::kSincePitchMax : temporal::kSinceLoudnessMax;
+      const int until = which == 0 ? temporal::kUntilPitchMax : temporal::kUntilLoudnessMax;
+      const long k = last_at_or_before(mx, t);
+      for (int j = 0; j < kPeakHistory; ++j) {
+        const long q = k - j;
+        trow(since + j) = q >= 0 ? std::min(cap, t - mx[static_cast<std::size_t>(q)]) : cap;
+      }
+      trow(until) = (k + 1 < static_cast<long>(mx.size()))
+                        ? std::min(cap, mx[static_cast<std::size_t>(k + 1)] - t)
+                        : cap;
+    }
+  }
+  return f;
+}
+
+const std::array<const char*, kSpatialInputs>& spatial_names() {
+  static const std::array<const char*, kSpatialInputs> names = {
+      "pitch_w0", "pitch_w1", "pitch_w2", "pitch_w3", "pitch_w4",
+      "pitch_w5", "pitch_w6", "pitch_w7", "pitch_w8", "pitch_w9",
+      "loudness_w0", "loudness_w1", "loudness_w2", "loudness_w3", "loudness_w4",
+      "loudness_w5", "loudness_w6", "loudness_w7", "loudness_w8", "loudness_w9",
+      "density_1", "density_2", "density_3",
+      "pitch_mean_1", "pitch_mean_2", "pitch_mean_3",
+      "pitch_var_1", "pitch_var_2", "pitch_var_3",
+      "loudness_mean_1", "loudness_mean_2", "loudness_mean_3",
+      "loudness_var_1", "loudness_var_2", "loudness_var_3",
+      "pitch_peak_flag", "loudness_peak_flag",
+      "pitch_max_to_min_s", "loudness_max_to_min_s",
+      "phrase_end_flag", "phrase_duration_s"};
+  return names;
+}
+
+const std::array<const char*, kTemporalInputs>& temporal_names() {
+  static const std::array<const char*, kTemporalInputs> names = {
+      "since_pitch_max_1_s", "since_pitch_max_2_s", "since_pitch_max_3_s",
+      "since_pitch_max_4_s", "since_pitch_max_5_s", "since_pitch_max_6_s",
+      "since_pitch_max_7_s", "since_pitch_max_8_s", "since_pitch_max_9_s",
+      "since_pitch_max_10_s", "until_pitch_max_s",
+      "since_loudness_max_1_s", "since_loudness_max_2_s", "since_loudness_max_3_s",
+      "since_loudness_max_4_s", "since_loudness_max_5_s", "since_loudness_max_6_s",
+      "since_loudness_max_7_s", "since_loudness_max_8_s", "since_loudness_max_9_s",
+      "since_loudness_max_10_s", "until_loudness_max_s"};
+  return names;
+}
+
+}  // namespace midimotion::music
