@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 
 #include "midimotion/core/error.h"
@@ -136,6 +137,35 @@ TEST(CrossEntropyObjective, RefusesBadData) {
   EXPECT_THROW(CrossEntropyObjective(3, 2, 1, core::RowMatrix(0, 3), core::RowMatrix(0, 1)),
                core::Error);
   EXPECT_THROW(Network(0, 2, 1), core::Error);
+}
+
+}  // namespace
+}  // namespace midimotion::learn
+
+namespace midimotion::learn {
+namespace {
+
+// The vectorised kernel (when this CPU has one) and the portable path agree
+// to rounding, on both network shapes and a ragged row count.
+TEST(CrossEntropyObjective, VectorKernelMatchesPortablePath) {
+  for (auto [nin, nh, nout] : {std::array<int, 3>{22, 6, 1}, std::array<int, 3>{41, 6, 4},
+                                std::array<int, 3>{41, 13, 3}, std::array<int, 3>{3, 1, 1}}) {
+    core::Rng rng(21);
+    core::RowMatrix x(1003, nin), t(1003, nout);
+    for (Eigen::Index i = 0; i < x.size(); ++i) x.data()[i] = rng.normal() * 2.0;
+    for (Eigen::Index i = 0; i < t.size(); ++i) t.data()[i] = rng.uniform();
+    Network net(nin, nh, nout);
+    net.initialise(rng);
+    net.w1 *= 4.0;  // reach the saturated ends of tanh and logistic too
+    net.w2 *= 4.0;
+    CrossEntropyObjective fast(nin, nh, nout, x, t, 0.01), slow(nin, nh, nout, x, t, 0.01);
+    slow.use_portable_path(true);
+    core::Vector gf, gs;
+    const double ef = fast(net.pack(), &gf), es = slow(net.pack(), &gs);
+    EXPECT_NEAR(ef, es, 1e-12 * std::max(1.0, std::abs(es))) << nin << "-" << nh << "-" << nout;
+    EXPECT_LT((gf - gs).cwiseAbs().maxCoeff(), 1e-12) << nin << "-" << nh << "-" << nout;
+    EXPECT_EQ(fast(net.pack(), nullptr), ef);  // value alone = value with gradient
+  }
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "midimotion/core/error.h"
+#include "mlp_kernel.h"
 
 namespace midimotion::learn {
 
@@ -127,6 +128,7 @@ CrossEntropyObjective::CrossEntropyObjective(int inputs, int hidden, int outputs
   double h = 0.0;
   for (Eigen::Index i = 0; i < t.size(); ++i) h += entropy(t.data()[i]);
   target_entropy_ = h / static_cast<double>(x.rows());
+  kernel_ = reinterpret_cast<void*>(detail::select_kernel(inputs, hidden, outputs));
 }
 
 Objective CrossEntropyObjective::as_function() const {
@@ -134,6 +136,40 @@ Objective CrossEntropyObjective::as_function() const {
 }
 
 double CrossEntropyObjective::operator()(const core::Vector& w, core::Vector* grad) const {
+  if (!uses_vector_kernel()) return evaluate_portable(w, grad);
+  const Eigen::Index nin = shape_.inputs(), nh = shape_.hidden(), nout = shape_.outputs();
+  if (w.size() != shape_.weight_count())
+    invalid("weights", "expected " + std::to_string(shape_.weight_count()) + " weights, got " +
+                           std::to_string(w.size()));
+  if (grad) grad->setZero(shape_.weight_count());
+  detail::KernelArgs args;
+  args.x = x_.data();
+  args.t = t_.data();
+  args.rows = x_.rows();
+  args.nin = static_cast<int>(nin);
+  args.nh = static_cast<int>(nh);
+  args.nout = static_cast<int>(nout);
+  args.w = w.data();
+  args.grad = grad ? grad->data() : nullptr;
+  const double loss = reinterpret_cast<detail::KernelFn>(kernel_)(args);
+  const double inv_n = 1.0 / static_cast<double>(x_.rows());
+  double error = loss * inv_n - target_entropy_;
+  if (grad) *grad *= inv_n;
+  if (weight_decay_ > 0.0) {
+    ConstMatMap w1(w.data(), nin, nh);
+    ConstMatMap w2(w.data() + nin * nh + nh, nh, nout);
+    error += 0.5 * weight_decay_ * (w1.squaredNorm() + w2.squaredNorm());
+    if (grad) {
+      MatMap gw1(grad->data(), nin, nh);
+      MatMap gw2(grad->data() + nin * nh + nh, nh, nout);
+      gw1 += weight_decay_ * w1;
+      gw2 += weight_decay_ * w2;
+    }
+  }
+  return error;
+}
+
+double CrossEntropyObjective::evaluate_portable(const core::Vector& w, core::Vector* grad) const {
   const Eigen::Index nin = shape_.inputs(), nh = shape_.hidden(), nout = shape_.outputs();
   if (w.size() != shape_.weight_count())
     invalid("weights", "expected " + std::to_string(shape_.weight_count()) + " weights, got " +

@@ -72,12 +72,23 @@ class CrossEntropyObjective {
   // plain cross-entropy is error + this.
   double target_entropy() const { return target_entropy_; }
 
+  // On x86 CPUs with AVX2+FMA or AVX-512 a hand-vectorised kernel is used
+  // (chosen at construction); this forces the portable Eigen path instead,
+  // e.g. to compare the two. Both agree to rounding.
+  void use_portable_path(bool portable) { portable_ = portable; }
+  bool uses_vector_kernel() const { return kernel_ != nullptr && !portable_; }
+
  private:
+  double evaluate_portable(const core::Vector& w, core::Vector* grad) const;
+
+
   Network shape_;
   const core::RowMatrix& x_;
   const core::RowMatrix& t_;
   double weight_decay_;
   double target_entropy_ = 0.0;
+  void* kernel_ = nullptr;  // detail::KernelFn, or null
+  bool portable_ = false;
 };
 
 // Compares an objective's analytic gradient with central differences
