@@ -1,0 +1,293 @@
+"""Generate: a song's track(s) danced onto armatures as new Actions.
+
+What the Generate operator calls. Per (track, armature) pair and per
+variation (seed, seed + 1, ...):
+
+1. the armature's bone mapping and rest/current pose as arrays (rig.py);
+2. the body frame of the rig from its shoulders and chest
+   (``_core.generate.body_frame_from_shoulders``) and the rig's arm lengths;
+3. the hands' motion from the model (``midimotion.generation.generate``,
+   retargeted onto the rig's shoulders and arm lengths, body frame);
+4. the wrist targets in armature space (``_core.generate.body_to_armature``)
+   and the arm IK (``_core.generate.solve_arm``) giving each pose bone's
+   local rotation in its own rotation mode;
+5. optionally key reduction within a tolerance in degrees
+   (``_core.generate.reduce_keys``);
+6. the keys, in bulk, into a new Action (keyframes.py), named after the
+   song, track, speed and seed; the first variation becomes the active
+   Action (the user's own Action is stashed on a muted NLA track, never
+   changed), the others go onto NLA tracks of their own;
+7. optionally timeline markers at the generated peaks.
+
+All numbers come from the native core; this module moves arrays between it
+and Blender. It is also what the tests and the benchmark call, with the same
+settings the panel edits.
+"""
+
+import time
+
+import numpy as np
+
+import bpy
+
+from .core import midimotion
+from . import keyframes, rig
+SIDES = ("left", "right")
+
+
+def _error(message, field=""):
+    # MidiMotionError is a ValueError subclass built by the native module; a
+    # plain ValueError reports the same way through report_errors.
+    return ValueError(message + ((" (%s)" % field) if field else ""))
+
+
+def scene_fps(scene):
+    return scene.render.fps / scene.render.fps_base
+
+
+def _song_track(song, track_index):
+    tracks = song.tracks
+    if track_index < 0:
+        for i, tr in enumerate(tracks):
+            if np.asarray(tr.notes.onset_s).size:
+                return i, tr
+        raise _error("the song has no track with notes")
+    if track_index >= len(tracks):
+        raise _error("the song has %d tracks (0..%d); track %d does not exist"
+                     % (len(tracks), len(tracks) - 1, track_index), "track")
+    tr = tracks[track_index]
+    if not np.asarray(tr.notes.onset_s).size:
+        raise _error("track %d (%s) has no notes" % (track_index, tr.name or "unnamed"), "track")
+    return track_index, tr
+
+
+def rig_arms(obj):
+    """The armature's arm description for generation and IK: mapping, rest
+    and pose arrays, body frame, shoulders and arm lengths (armature space)."""
+    bone_map = rig.mapping(obj)
+    rest = rig.rest_pose(obj, bone_map)
+    gen = midimotion._core.generate
+    # Shoulders where the (possibly posed) clavicles put them; up along the chest bone.
+    pose = rest["pose"]
+    left_shoulder = pose[1][:3, 3]
+    right_shoulder = pose[4][:3, 3]
+    chest_up = pose[0][:3, 1]
+    origin, rotation = gen.body_frame_from_shoulders(left_shoulder, right_shoulder, chest_up)
+    lengths = rest["length"]
+    # Shoulder-to-wrist reach at full extension: upper arm + forearm.
+    arm_length = {"left": float(lengths[1] + lengths[2]), "right": float(lengths[4] + lengths[5])}
+    shoulders_body = gen.armature_to_body(np.stack([left_shoulder, right_shoulder]), origin, rotation)
+    return {
+        "object": obj,
+        "map": bone_map,
+        "rest": rest,
+        "origin": np.asarray(origin),
+        "rotation": np.asarray(rotation),
+        "arm_length": arm_length,
+        "shoulder_body": {"left": shoulders_body[0], "right": shoulders_body[1]},
+    }
+
+
+def solve_arms(arms, motion, fps, wrist_exaggeration, reach_margin):
+    """IK of both arms for the generated body-frame positions. Returns
+    {side: dict of the native solution plus 'targets' (frames x 3, armature
+    space)}."""
+    gen = midimotion._core.generate
+    rest = arms["rest"]
+    out = {}
+    for s, side in enumerate(SIDES):
+        i0 = 1 + 3 * s  # upper arm, forearm, hand at i0, i0+1, i0+2 in ROLES order
+        targets = gen.body_to_armature(np.ascontiguousarray(motion[side]), arms["origin"], arms["rotation"])
+        parent_pose = None
+        if not np.allclose(rest["parent_pose"][i0], rest["parent_rest"][i0], atol=1e-9):
+            # The clavicle is posed (constant over the new Action): hold that pose.
+            parent_pose = np.repeat(rest["parent_pose"][i0][None], targets.shape[0], axis=0)
+        modes = rest["rotation_modes"][i0:i0 + 3]
+        orders = [m if m in keyframes.EULER_MODES else "XYZ" for m in modes]
+        sol = gen.solve_arm(rest["rest"][i0], rest["rest"][i0 + 1], rest["rest"][i0 + 2], targets,
+                            parent=rest["parent_rest"][i0], parent_pose=parent_pose,
+                            body=arms["rotation"], fps=fps, wrist_exaggeration=wrist_exaggeration,
+                            reach_margin=reach_margin, euler_orders=orders)
+        sol = dict(sol)
+        sol["targets"] = targets
+        out[side] = sol
+    return out
+
+
+def bone_rotations(arms, solution):
+    """[(pose bone, rotation mode, values (frames x k))] for the six arm bones,
+    each in its own rotation mode (quaternion, or Euler in its own order)."""
+    obj = arms["object"]
+    rest = arms["rest"]
+    result = []
+    for s, side in enumerate(SIDES):
+        for b, part in enumerate(("upper_arm", "forearm", "hand")):
+            i = 1 + 3 * s + b
+            pb = obj.pose.bones[rest["names"][i]]
+            mode = pb.rotation_mode
+            if mode == "QUATERNION":
+                values = solution[side][part + "_quaternion"]
+            elif mode in keyframes.EULER_MODES:
+                values = solution[side][part + "_euler"]
+            else:
+                raise _error("bone %r uses rotation mode %s; use quaternion or an Euler order" % (pb.name, mode))
+            result.append((pb, mode, np.asarray(values)))
+    return result
+
+
+def _action_name(song_name, track_index, track_name, speed, seed):
+    label = track_name.strip() if track_name and track_name.strip() else "track %d" % track_index
+    return "%s - %s - %s - seed %d" % (song_name, label, speed.replace("_", " "), seed)
+
+
+def solve_variation(scene, arms, model, notes, program, duration_s, settings, seed):
+    """Generation and IK of one variation, nothing written. Returns
+    (native generation result, IK solution per side, fps, seconds)."""
+    from ..midimotion import generation as gen_module
+
+    fps = scene_fps(scene)
+    params = midimotion._core.GenerateParams()
+    params.fps = fps
+    params.speed = ["fast", "medium", "slow", "very_slow"].index(settings["speed"])
+    params.seed = int(seed)
+    params.wrist_exaggeration = float(settings["wrist_exaggeration"])
+    t0 = time.perf_counter()
+    result = gen_module.generate(model, notes, program, params, duration_s=duration_s,
+                                 rig_arm_length=(arms["arm_length"]["left"], arms["arm_length"]["right"]),
+                                 rig_shoulders=(arms["shoulder_body"]["left"], arms["shoulder_body"]["right"]))
+    t1 = time.perf_counter()
+    take = result.take
+    motion = {"left": np.asarray(take.left), "right": np.asarray(take.right)}
+    solution = solve_arms(arms, motion, fps, params.wrist_exaggeration, params.reach_margin)
+    t2 = time.perf_counter()
+    return result, solution, fps, {"generate": t1 - t0, "ik": t2 - t1}
+
+
+def generate_variation(scene, arms, model, notes, program, duration_s, settings, seed, start_frame):
+    """One variation on one armature, written into a new Action. Returns
+    (channels, info dict)."""
+    result, solution, fps, seconds = solve_variation(scene, arms, model, notes, program, duration_s, settings, seed)
+    t2 = time.perf_counter()
+    rotations = bone_rotations(arms, solution)
+    n = solution["left"]["targets"].shape[0]
+    frames = start_frame + np.arange(n, dtype=np.float64)
+
+    name = settings["action_name"](seed)
+    channels = keyframes.new_action(name, slot_name=arms["object"].name)
+    reduce_info = None
+    if settings["reduce_keys"]:
+        reduce_info = {"kept": 0, "total": 0, "max_error_deg": 0.0}
+        for pb, mode, values in rotations:
+            red = midimotion._core.generate.reduce_keys(values, mode, tolerance_deg=settings["tolerance_deg"])
+            per_curve = [(frames[np.asarray(idx)], np.asarray(values)[np.asarray(idx), j])
+                         for j, idx in enumerate(red["kept"])]
+            keyframes.write_bone_rotation(channels, pb, None, per_curve, interpolation=settings["interpolation"])
+            reduce_info["kept"] += int(sum(len(idx) for idx in red["kept"]))
+            reduce_info["total"] += int(values.size)
+            reduce_info["max_error_deg"] = max(reduce_info["max_error_deg"], float(red["max_error_deg"]))
+    else:
+        for pb, mode, values in rotations:
+            keyframes.write_bone_rotation(channels, pb, frames, values, interpolation=settings["interpolation"])
+    t3 = time.perf_counter()
+    info = {
+        "action": channels.action.name,
+        "frames": n,
+        "keys": keyframes.count_keys(channels),
+        "reduce": reduce_info,
+        "report": dict(result.report) if hasattr(result, "report") else {},
+        "peak_times_s": result.peak_times_s if hasattr(result, "peak_times_s") else {},
+        "unreachable": int(solution["left"]["unreachable"] + solution["right"]["unreachable"]),
+        "solution": solution,
+        "seconds": dict(seconds, keys=t3 - t2),
+    }
+    return channels, info
+
+
+def _add_markers(scene, peak_times_s, start_frame, fps, prefix):
+    """Timeline markers at the generated peaks ('L'/'R' plus the armature)."""
+    count = 0
+    if isinstance(peak_times_s, dict):
+        items = peak_times_s.items()
+    else:
+        items = zip(SIDES, peak_times_s)
+    for side, times in items:
+        label = "%s %s" % (prefix, side[0].upper())
+        for t in np.asarray(times, dtype=np.float64):
+            scene.timeline_markers.new(label, frame=int(round(start_frame + t * fps)))
+            count += 1
+    return count
+
+
+def jobs(context, settings):
+    """[(track index, armature object)] to generate: the performers list when
+    it has any in use, else the chosen track on the active armature."""
+    pairs = [(p.track, p.armature) for p in settings.performers if p.use and p.armature is not None]
+    if pairs:
+        return pairs
+    obj = context.active_object
+    if obj is None or obj.type != "ARMATURE":
+        raise _error("select an armature to dance, or add performers")
+    return [(settings.track, obj)]
+
+
+def generate(context):
+    """Runs Generate with the scene's settings (scene.midimotion_generate).
+    Returns a report dict: 'summary' (one line), 'warnings', 'actions' and
+    per action the numbers."""
+    from . import models, songs
+
+    scene = context.scene
+    settings = scene.midimotion_generate
+    if not settings.model:
+        raise _error("choose a trained model", "model")
+    model = models.load_model(scene, settings.model)
+    song_pg = songs.find_song(scene, settings.song)
+    if song_pg is None:
+        raise _error("no song named %r in this scene" % settings.song, "song")
+    song = songs.load_song(song_pg)
+    fps = scene_fps(scene)
+    start_frame = scene.frame_start
+    opts = {
+        "speed": settings.speed,
+        "wrist_exaggeration": settings.wrist_exaggeration,
+        "reduce_keys": settings.reduce_keys,
+        "tolerance_deg": settings.tolerance_deg,
+        "interpolation": settings.interpolation,
+    }
+    actions, warnings, markers = [], [], 0
+    t_start = time.perf_counter()
+    for track_index, obj in jobs(context, settings):
+        track_index, track = _song_track(song, track_index)
+        arms = rig_arms(obj)
+        keyframes.stash_current_action(obj)
+        for k in range(settings.variations):
+            seed = settings.seed + k
+            opts["action_name"] = lambda s, ti=track_index, tn=track.name: _action_name(
+                song_pg.name, ti, tn, settings.speed, s)
+            channels, info = generate_variation(scene, arms, model, track.notes, int(track.program),
+                                                float(song.duration_s), opts, seed, start_frame)
+            if k == 0:
+                keyframes.assign_action(obj, channels)
+            else:
+                keyframes.push_to_nla(obj, channels, start_frame)
+            if settings.add_markers and k == 0:
+                markers += _add_markers(scene, info["peak_times_s"], start_frame, fps, obj.name)
+            if info["unreachable"]:
+                warnings.append("%s: %d wrist targets out of reach were clamped" % (info["action"], info["unreachable"]))
+            info["armature"] = obj.name
+            info["track"] = track_index
+            actions.append(info)
+    elapsed = time.perf_counter() - t_start
+    keys = sum(a["keys"] for a in actions)
+    summary = "Generated %d Action%s, %d keys in %.2f s" % (len(actions), "" if len(actions) == 1 else "s", keys, elapsed)
+    reduced = [a["reduce"] for a in actions if a["reduce"]]
+    if reduced:
+        kept = sum(r["kept"] for r in reduced)
+        total = sum(r["total"] for r in reduced)
+        summary += "; key reduction kept %d of %d keys (%.1f%%), largest error %.3f deg" % (
+            kept, total, 100.0 * kept / max(total, 1), max(r["max_error_deg"] for r in reduced))
+    if markers:
+        summary += "; %d markers" % markers
+    lines = [summary] + ["%s on %s" % (a["action"], a["armature"]) for a in actions[:6]]
+    settings.last_report = "\n".join(lines)
+    return {"summary": summary, "warnings": warnings, "actions": actions, "seconds": elapsed, "keys": keys}

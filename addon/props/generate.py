@@ -1,0 +1,103 @@
+"""Scene and armature data of the Generate step.
+
+``scene.midimotion_generate`` (MIDIMOTION_PG_generate): which model, song
+and track, the speed, seed, variations, wrist exaggeration ``C``, key
+reduction and markers; and optionally a list of performers, each a (track,
+armature) pair, to dance several tracks at once (the thesis's jazz combo).
+
+``armature.midimotion_bone_map`` (MIDIMOTION_PG_bone_map, on the Armature
+data): which bones are the chest and each side's upper arm, forearm and
+hand. Filled by auto-detection on first use, corrected in the panel.
+"""
+
+import bpy
+from bpy.props import (BoolProperty, CollectionProperty, EnumProperty, FloatProperty, IntProperty,
+                       PointerProperty, StringProperty)
+
+ORDER = 40
+
+# Identifiers are the native speed names (core::speed_name).
+SPEEDS = (
+    ("fast", "Fast", "Every predicted peak the performer's speed and acceleration allow"),
+    ("medium", "Medium", "Peaks at least 1.5 times the shortest feasible spacing apart"),
+    ("slow", "Slow", "Peaks at least 2.5 times the shortest feasible spacing apart"),
+    ("very_slow", "Very Slow", "Peaks at least 4 times the shortest feasible spacing apart"),
+)
+
+# The bone roles of a mapping, as named by the native detect_arm_joints.
+BONE_ROLES = (
+    ("chest", "Chest", "The body-frame bone: generated positions are relative to it"),
+    ("left_upper_arm", "Left Upper Arm", "Head at the left shoulder joint"),
+    ("left_forearm", "Left Forearm", "Head at the left elbow"),
+    ("left_hand", "Left Hand", "Head at the left wrist"),
+    ("right_upper_arm", "Right Upper Arm", "Head at the right shoulder joint"),
+    ("right_forearm", "Right Forearm", "Head at the right elbow"),
+    ("right_hand", "Right Hand", "Head at the right wrist"),
+)
+
+
+def _is_armature(_self, obj):
+    return obj.type == "ARMATURE"
+
+
+class MIDIMOTION_PG_bone_map(bpy.types.PropertyGroup):
+    convention: StringProperty(name="Convention", description="Naming convention found by auto-detection")
+    chest: StringProperty(name="Chest", description=BONE_ROLES[0][2])
+    left_upper_arm: StringProperty(name="Left Upper Arm", description=BONE_ROLES[1][2])
+    left_forearm: StringProperty(name="Left Forearm", description=BONE_ROLES[2][2])
+    left_hand: StringProperty(name="Left Hand", description=BONE_ROLES[3][2])
+    right_upper_arm: StringProperty(name="Right Upper Arm", description=BONE_ROLES[4][2])
+    right_forearm: StringProperty(name="Right Forearm", description=BONE_ROLES[5][2])
+    right_hand: StringProperty(name="Right Hand", description=BONE_ROLES[6][2])
+
+
+class MIDIMOTION_PG_performer(bpy.types.PropertyGroup):
+    """One (track, armature) pair of a multi-track generation."""
+
+    use: BoolProperty(name="Use", default=True, description="Generate for this performer")
+    track: IntProperty(name="Track", default=1, min=0,
+                       description="Index of the song's track this armature dances to (as `midimotion midi` lists them)")
+    armature: PointerProperty(name="Armature", type=bpy.types.Object, poll=_is_armature,
+                              description="The armature that dances to this track")
+
+
+class MIDIMOTION_PG_generate(bpy.types.PropertyGroup):
+    model: StringProperty(name="Model", description="Trained model (of this scene's models) to generate with")
+    song: StringProperty(name="Song", description="Song (of this scene's songs) to dance to")
+    track: IntProperty(name="Track", default=-1, min=-1,
+                       description="Track index in the song; -1 for the first track with notes")
+    speed: EnumProperty(name="Speed", items=SPEEDS, default="medium",
+                        description="How many of the predicted peaks are kept")
+    seed: IntProperty(name="Seed", default=1, min=0, description="Seed of the first variation; variation k uses seed + k")
+    variations: IntProperty(name="Variations", default=1, min=1, max=64,
+                            description="How many Actions to make, each with its own seed")
+    wrist_exaggeration: FloatProperty(name="Wrist C", default=0.05, soft_min=0.0, soft_max=1.0,
+                                      description="C in phi_z = C v_x: hand roll per unit of sideways hand speed "
+                                                  "(radians per m/s); larger is more exaggerated")
+    interpolation: EnumProperty(name="Interpolation", default="LINEAR",
+                                items=(("LINEAR", "Linear", "Straight lines between keys (what key reduction "
+                                                             "measures its error against)"),
+                                       ("BEZIER", "Bezier", "Automatic Bezier handles")),
+                                description="Interpolation of the written keys")
+    reduce_keys: BoolProperty(name="Reduce Keys", default=False,
+                              description="Keep only the keys needed to stay within the tolerance, for easier editing")
+    tolerance_deg: FloatProperty(name="Tolerance", default=0.5, min=0.001, soft_max=5.0,
+                                 description="Largest rotation error of the reduced curves, in degrees")
+    add_markers: BoolProperty(name="Markers at Peaks", default=False,
+                              description="Add timeline markers at the generated motion peaks")
+    performers: CollectionProperty(type=MIDIMOTION_PG_performer, name="Performers")
+    performer_index: IntProperty(name="Active Performer", default=0)
+    last_report: StringProperty(name="Last Report", description="What the last Generate did")
+
+
+CLASSES = (MIDIMOTION_PG_bone_map, MIDIMOTION_PG_performer, MIDIMOTION_PG_generate)
+
+
+def register():
+    bpy.types.Scene.midimotion_generate = PointerProperty(type=MIDIMOTION_PG_generate)
+    bpy.types.Armature.midimotion_bone_map = PointerProperty(type=MIDIMOTION_PG_bone_map)
+
+
+def unregister():
+    del bpy.types.Armature.midimotion_bone_map
+    del bpy.types.Scene.midimotion_generate

@@ -1,0 +1,115 @@
+"""Sidebar panels of the Generate step: settings, performers, bone mapping."""
+
+import bpy
+
+from .main_panel import CATEGORY
+
+ORDER = 60
+
+
+class MIDIMOTION_UL_performers(bpy.types.UIList):
+    def draw_item(self, context, layout, data, item, icon, active_data, active_propname, index=0):
+        row = layout.row(align=True)
+        row.prop(item, "use", text="")
+        row.prop(item, "track", text="Track")
+        row.prop(item, "armature", text="")
+
+
+class MIDIMOTION_PT_generate(bpy.types.Panel):
+    bl_label = "Generate"
+    bl_idname = "MIDIMOTION_PT_generate"
+    bl_space_type = "VIEW_3D"
+    bl_region_type = "UI"
+    bl_category = CATEGORY
+    bl_parent_id = "MIDIMOTION_PT_main"
+    bl_order = 60
+
+    def draw(self, context):
+        scene = context.scene
+        settings = scene.midimotion_generate
+        layout = self.layout
+        layout.use_property_split = True
+        layout.use_property_decorate = False
+        col = layout.column()
+        if hasattr(scene, "midimotion_models"):
+            col.prop_search(settings, "model", scene, "midimotion_models")
+        else:
+            col.prop(settings, "model")
+        if hasattr(scene, "midimotion_songs"):
+            col.prop_search(settings, "song", scene, "midimotion_songs")
+        else:
+            col.prop(settings, "song")
+        sub = col.column()
+        sub.enabled = not any(p.use for p in settings.performers)
+        sub.prop(settings, "track")
+        col.prop(settings, "speed")
+        col.prop(settings, "seed")
+        col.prop(settings, "variations")
+        col.prop(settings, "wrist_exaggeration")
+        col.prop(settings, "interpolation")
+        col.prop(settings, "reduce_keys")
+        sub = col.column()
+        sub.enabled = settings.reduce_keys
+        sub.prop(settings, "tolerance_deg")
+        col.prop(settings, "add_markers")
+        layout.operator("midimotion.generate", icon="PLAY_SOUND")
+        if settings.last_report:
+            box = layout.box()
+            for line in settings.last_report.split("\n"):
+                box.label(text=line)
+
+
+class MIDIMOTION_PT_generate_performers(bpy.types.Panel):
+    """Several tracks at once, each on its own armature."""
+
+    bl_label = "Performers"
+    bl_idname = "MIDIMOTION_PT_generate_performers"
+    bl_space_type = "VIEW_3D"
+    bl_region_type = "UI"
+    bl_category = CATEGORY
+    bl_parent_id = "MIDIMOTION_PT_generate"
+    bl_options = {"DEFAULT_CLOSED"}
+
+    def draw(self, context):
+        settings = context.scene.midimotion_generate
+        row = self.layout.row()
+        row.template_list("MIDIMOTION_UL_performers", "", settings, "performers", settings, "performer_index", rows=3)
+        col = row.column(align=True)
+        col.operator("midimotion.performer_add", icon="ADD", text="")
+        col.operator("midimotion.performer_remove", icon="REMOVE", text="")
+        if not len(settings.performers):
+            self.layout.label(text="Empty: the selected armature dances the track above", icon="INFO")
+
+
+class MIDIMOTION_PT_generate_bones(bpy.types.Panel):
+    """The active armature's bone mapping, auto-detected and correctable."""
+
+    bl_label = "Bones"
+    bl_idname = "MIDIMOTION_PT_generate_bones"
+    bl_space_type = "VIEW_3D"
+    bl_region_type = "UI"
+    bl_category = CATEGORY
+    bl_parent_id = "MIDIMOTION_PT_generate"
+    bl_options = {"DEFAULT_CLOSED"}
+
+    def draw(self, context):
+        from ..props.generate import BONE_ROLES
+
+        layout = self.layout
+        obj = context.active_object
+        if obj is None or obj.type != "ARMATURE":
+            layout.label(text="Select an armature", icon="INFO")
+            return
+        bone_map = obj.data.midimotion_bone_map
+        layout.operator("midimotion.detect_bones", icon="VIEWZOOM")
+        if bone_map.convention:
+            layout.label(text="Detected: %s" % bone_map.convention)
+        col = layout.column()
+        col.use_property_split = True
+        col.use_property_decorate = False
+        for role, _label, _desc in BONE_ROLES:
+            col.prop_search(bone_map, role, obj.data, "bones")
+
+
+CLASSES = (MIDIMOTION_UL_performers, MIDIMOTION_PT_generate, MIDIMOTION_PT_generate_performers,
+           MIDIMOTION_PT_generate_bones)
