@@ -109,7 +109,7 @@ std::vector<std::uint8_t> serialise_raw_recording(const RawRecording& rec) {
   for (const auto& c : rec.chunks) total += kChunkHead + c.bytes.size();
   std::vector<std::uint8_t> out;
   out.reserve(total);
-  out.insert(out.end(), kMagic, kMagic + 8);
+  for (char c : kMagic) out.push_back(static_cast<std::uint8_t>(c));
   put_u32(out, kVersion);
   put_u32(out, static_cast<std::uint32_t>(header.size()));
   out.insert(out.end(), header.begin(), header.end());
