@@ -1,0 +1,200 @@
+// Motion analysis (SPEC 2) on sine oscillations whose peaks, S, m and v are
+// known, with 1, 2 and 3 takes, sync offsets, trims and partial coverage.
+#include "midimotion/motion/analysis.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+namespace mm = midimotion;
+using mm::motion::PieceTakes;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// A take at fps whose left hand swings A sin(pi (t - shift)) along x about
+// (0.2, -0.3, 0.1) and right hand B sin(...) along y about (-0.2, -0.3, 0.1):
+// dist = |A sin|, maxima every second at t = shift + 0.5 + k.
+mm::core::Take sine_take(double fps, int frames, double a, double b, double shift = 0.0) {
+  mm::core::Take t;
+  t.fps = fps;
+  t.left.resize(frames, 3);
+  t.right.resize(frames, 3);
+  for (int i = 0; i < frames; ++i) {
+    const double s = std::sin(kPi * (i / fps - shift));
+    t.left.row(i) << 0.2 + a * s, -0.3, 0.1;
+    t.right.row(i) << -0.2, -0.3 + b * s, 0.1;
+  }
+  t.left_arm_length = 0.6;
+  t.right_arm_length = 0.62;
+  t.source = "sine";
+  return t;
+}
+
+PieceTakes piece(std::vector<mm::core::Take> takes, Eigen::Index frames) {
+  PieceTakes p;
+  p.takes = std::move(takes);
+  p.frames = frames;
+  return p;
+}
+
+// Direct O(n w) window mean / variance of |A sin(pi i / fps)| on frames lo..hi.
+void direct_window(double a, double fps, Eigen::Index lo, Eigen::Index hi, double& m, double& v) {
+  double s = 0.0, s2 = 0.0;
+  for (Eigen::Index j = lo; j <= hi; ++j) s += a * std::abs(std::sin(kPi * j / fps));
+  m = s / static_cast<double>(hi - lo + 1);
+  for (Eigen::Index j = lo; j <= hi; ++j) s2 += std::pow(a * std::abs(std::sin(kPi * j / fps)) - m, 2);
+  v = s2 / static_cast<double>(hi - lo + 1);
+}
+
+}  // namespace
+
+TEST(MotionAnalysis, Percentile) {
+  EXPECT_DOUBLE_EQ(mm::motion::percentile({4, 1, 3, 2}, 50.0), 2.5);
+  EXPECT_DOUBLE_EQ(mm::motion::percentile({4, 1, 3, 2}, 100.0), 4.0);
+  EXPECT_DOUBLE_EQ(mm::motion::percentile({4, 1, 3, 2}, 0.0), 1.0);
+  std::vector<double> v;
+  for (int i = 100; i >= 0; --i) v.push_back(i);
+  EXPECT_DOUBLE_EQ(mm::motion::percentile(v, 99.0), 99.0);
+  EXPECT_DOUBLE_EQ(mm::motion::percentile(v, 99.5), 99.5);
+  EXPECT_EQ(mm::motion::percentile({}, 99.0), 0.0);
+}
+
+TEST(MotionAnalysis, SineOneTake) {
+  const double fps = 60.0, a = 0.2, b = 0.1;
+  const int n = 1200;  // 20 s: whole periods, so the centre is exact
+  const auto res = mm::motion::analyse({piece({sine_take(fps, n, a, b)}, n)}, {}, fps);
+  // Peaks at 0.5 + k s = frames 30 + 60 k; S = 60.
+  EXPECT_EQ(res.window_frames, 60);
+  const auto& L = res.pieces[0].left;
+  ASSERT_EQ(L.peak_times_s[0].size(), 20u);
+  for (int k = 0; k < 20; ++k) EXPECT_NEAR(L.peak_times_s[0][k], 0.5 + k, 1e-12);
+  EXPECT_EQ(res.left.peak_count, 20);
+  EXPECT_EQ(res.right.peak_count, 20);
+  EXPECT_NEAR(res.left.centre.x(), 0.2, 1e-12);
+  EXPECT_NEAR(res.right.centre.y(), -0.3, 1e-12);
+  EXPECT_DOUBLE_EQ(res.left.arm_length, 0.6);
+  EXPECT_DOUBLE_EQ(res.right.arm_length, 0.62);
+  // m and v equal the direct window computation, and the continuous values
+  // 2A/pi and A^2 (1/2 - 4/pi^2) within the sampling error.
+  double worst = 0.0;
+  for (Eigen::Index i = 0; i < n; i += 13) {
+    double m, v;
+    direct_window(a, fps, std::max<Eigen::Index>(0, i - 30), std::min<Eigen::Index>(n - 1, i + 30), m, v);
+    worst = std::max({worst, std::abs(L.mu_m(i) - m), std::abs(L.mu_v(i) - v)});
+  }
+  EXPECT_LT(worst, 1e-12);
+  // The window holds S + 1 = 61 frames, one more than a period of |sin|, so
+  // it differs from the continuous average by at most max / S.
+  EXPECT_NEAR(L.mu_m(600), 2 * a / kPi, a / 60);
+  EXPECT_NEAR(L.mu_v(600), a * a * (0.5 - 4 / (kPi * kPi)), a * a / 60);
+  EXPECT_NEAR(L.mu_m(630), 2 * a / kPi, a / 60);
+  // One take: sigmas are 0 and the user is told.
+  EXPECT_EQ(L.sigma_m.cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(L.sigma_v.cwiseAbs().maxCoeff(), 0.0);
+  bool told = false;
+  for (const auto& w : res.warnings) told |= w.message.find("at least two takes") != std::string::npos;
+  EXPECT_TRUE(told);
+  // peak(t): 1 on frames 24..36 around the peak at frame 30 (dt = 0.1 s), 0 between.
+  EXPECT_EQ(L.peak(23), 0.0);
+  for (int i = 24; i <= 36; ++i) EXPECT_EQ(L.peak(i), 1.0) << i;
+  EXPECT_EQ(L.peak(37), 0.0);
+  EXPECT_EQ(L.peak(60), 0.0);
+  // Limits: the 99th percentile of |central difference| speed, close to A pi.
+  std::vector<double> speed;
+  const auto t = sine_take(fps, n, a, b);
+  for (int i = 1; i + 1 < n; ++i) speed.push_back((t.left.row(i + 1) - t.left.row(i - 1)).norm() * fps / 2);
+  EXPECT_NEAR(res.left.v_max, mm::motion::percentile(speed, 99.0), 1e-12);
+  EXPECT_NEAR(res.left.v_max, a * kPi, 1e-3 * a * kPi);
+  EXPECT_NEAR(res.left.a_max, a * kPi * kPi, 2e-3 * a * kPi * kPi);
+  EXPECT_NEAR(res.right.v_max, b * kPi, 1e-3 * b * kPi);
+  for (auto x : L.valid) ASSERT_EQ(x, 1);
+}
+
+TEST(MotionAnalysis, TwoAndThreeTakesSyncTrimsAndCoverage) {
+  const double fps = 60.0;
+  const int n = 1200;
+  // Take 0: amplitude 0.1; take 1: 0.3, recorded with the music starting 1 s
+  // into it (offset 1); take 2: 0.2, covering only music 6..14 s via trims.
+  PieceTakes p;
+  p.frames = n;
+  p.takes = {sine_take(fps, n, 0.1, 0.1), sine_take(fps, n + 60, 0.3, 0.3, 1.0), sine_take(fps, n, 0.2, 0.2)};
+  p.offset_s = {0.0, 1.0, 0.0};
+  p.trim_start_s = {0.0, 1.0, 6.0};
+  p.trim_end_s = {0.0, 0.0, 1200 / fps - 1 / fps - 14.0};
+  p.hands = {0, 0, 1};  // take 2 gives only its left hand
+  const auto res = mm::motion::analyse({p}, {}, fps);
+  const auto& L = res.pieces[0].left;
+  const auto& R = res.pieces[0].right;
+  // Take 1's peaks, in music time, are the same as take 0's.
+  ASSERT_EQ(L.peak_times_s[1].size(), 20u);
+  EXPECT_NEAR(L.peak_times_s[1][3], 3.5, 1e-9);
+  EXPECT_TRUE(R.peak_times_s[2].empty());
+  EXPECT_EQ(L.takes_covering[300], 2);
+  EXPECT_EQ(L.takes_covering[600], 3);
+  EXPECT_EQ(L.takes_covering[6 * 60], 3);
+  EXPECT_EQ(L.takes_covering[6 * 60 - 1], 2);
+  EXPECT_EQ(L.takes_covering[14 * 60], 3);
+  EXPECT_EQ(L.takes_covering[14 * 60 + 1], 2);
+  EXPECT_EQ(R.takes_covering[600], 2);
+  // m_k = c A_k in the interior with c = mean |sin| over the window.
+  double c, v1;
+  direct_window(1.0, fps, 600 - 30, 600 + 30, c, v1);
+  EXPECT_NEAR(L.mu_m(600), c * 0.2, 1e-9);
+  EXPECT_NEAR(L.sigma_m(600), c * 0.1, 1e-9);  // sd of (0.1, 0.3, 0.2) c, unbiased
+  EXPECT_NEAR(L.mu_v(600), v1 * (0.01 + 0.09 + 0.04) / 3, 1e-9);
+  EXPECT_NEAR(L.mu_m(300), c * 0.2, 1e-9);  // takes 0 and 1
+  EXPECT_NEAR(L.sigma_m(300), c * 0.2 / std::sqrt(2.0), 1e-9);
+  EXPECT_NEAR(R.sigma_m(600), c * 0.2 / std::sqrt(2.0), 1e-9);
+  // Take 2's window at 6 s is clipped to its first covered frame.
+  double m2, v2;
+  direct_window(0.2, fps, 360, 390, m2, v2);
+  double m0, v0, mt1, vt1;
+  direct_window(0.1, fps, 330, 390, m0, v0);
+  direct_window(0.3, fps, 330, 390, mt1, vt1);
+  EXPECT_NEAR(L.mu_m(360), (m0 + mt1 + m2) / 3, 1e-9);
+  // All three have peaks at the same times: peak = 1 there.
+  EXPECT_EQ(L.peak(6 * 60 + 30), 1.0);
+  EXPECT_EQ(L.peak(6 * 60), 0.0);
+  bool told = false;
+  for (const auto& w : res.warnings) told |= w.message.find("at least two takes") != std::string::npos;
+  EXPECT_FALSE(told);
+}
+
+TEST(MotionAnalysis, PeakFractionAndOverride) {
+  // Take 1's peaks are 0.25 s later than take 0's: peak = 0.5 near each.
+  const double fps = 60.0;
+  const int n = 600;
+  PieceTakes p = piece({sine_take(fps, n, 0.2, 0.2), sine_take(fps, n, 0.2, 0.2, 0.25)}, n);
+  mm::core::MotionParams params;
+  params.window_frames = 20;
+  const auto res = mm::motion::analyse({p}, params, fps);
+  EXPECT_EQ(res.window_frames, 20);
+  const auto& L = res.pieces[0].left;
+  EXPECT_EQ(L.peak(90), 0.5);        // take 0's peak at 1.5 s
+  EXPECT_EQ(L.peak(90 + 15), 0.5);   // take 1's at 1.75 s
+  EXPECT_EQ(L.peak(90 + 45), 0.0);
+}
+
+TEST(MotionAnalysis, ResamplesOtherRatesAndRejectsBadInput) {
+  // A 120 fps take analysed at 60 fps gives the same peaks.
+  const auto res = mm::motion::analyse({piece({sine_take(120.0, 2400, 0.2, 0.1)}, 1200)}, {}, 60.0);
+  EXPECT_EQ(res.window_frames, 60);
+  ASSERT_EQ(res.pieces[0].left.peak_times_s[0].size(), 20u);
+  EXPECT_NEAR(res.pieces[0].left.peak_times_s[0][0], 0.5, 1e-12);
+  // A take entirely before the music after sync is skipped with a warning.
+  PieceTakes before = piece({sine_take(60.0, 120, 0.2, 0.1)}, 600);
+  before.offset_s = {10.0};
+  const auto r2 = mm::motion::analyse({before}, {}, 60.0);
+  EXPECT_FALSE(r2.warnings.empty());
+  EXPECT_EQ(r2.pieces[0].left.valid[0], 0);
+  PieceTakes bad = piece({sine_take(60.0, 120, 0.2, 0.1)}, 120);
+  bad.offset_s = {0.0, 1.0};
+  EXPECT_THROW(mm::motion::analyse({bad}, {}, 60.0), mm::core::Error);
+  bad.offset_s = {};
+  bad.hands = {3};
+  EXPECT_THROW(mm::motion::analyse({bad}, {}, 60.0), mm::core::Error);
+  EXPECT_THROW(mm::motion::analyse({}, {}, 0.0), mm::core::Error);
+}

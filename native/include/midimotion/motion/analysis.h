@@ -1,0 +1,109 @@
+// Motion analysis (SPEC 2, thesis 3.2): from the takes danced to each piece,
+// the per-frame training targets of the two networks (mu_m, sigma_m, mu_v,
+// sigma_v, peak) and the performer's limits (v_max, a_max), arm length and
+// global motion centre.
+//
+// Frame grid: frame i of a piece is at music time t_i = i / fps.
+// Alignment: music_time = take_time - offset_s, take_time of take frame j
+// being take.start_s + j / take.fps. Each take is linearly interpolated onto
+// the piece grid (which also resamples a take recorded at another rate).
+// A take covers piece frame i when take_time(t_i) lies inside
+// [first frame + trim_start_s, last frame - trim_end_s] of the take; frames
+// outside are not counted for that take. Every per-take quantity (its centre
+// c_k, dist range, peaks, windows, speeds) uses only its covered frames.
+//
+// Decisions [D] taken here:
+// - c_k is the mean hand position over the take's covered frames (the
+//   trimmed-off seconds are where the dancer was not dancing yet/any more).
+// - HandStats::centre is the mean of all covered hand positions of all takes
+//   (each frame weighs the same); arm_length is the mean of the takes' known
+//   (non-zero) arm lengths for that hand, 0 when none is known (a warning).
+// - Motion peaks: core::find_extrema on dist_k with prominence at least
+//   peak_prominence x (max - min of dist_k); a plateau gives its middle, so
+//   a peak time may fall between frames.
+// - S (window_frames): the mean interval between consecutive peaks of the
+//   same take and hand, over all takes, both hands and all pieces, in frames,
+//   rounded to the nearest even number, at least 2. Without any interval it
+//   falls back to round(fps) made even (a warning). MotionParams::window_frames
+//   > 0 overrides it.
+// - V(t_i) = frames i - S/2 .. i + S/2 clipped to the take's covered frames;
+//   m_k and v_k are the mean and the variance (divided by the count) of dist_k
+//   there (prefix sums, O(frames)).
+// - Across takes: at each frame only the takes covering it count
+//   (N_i of them): mu = mean, sigma^2 = sum (x - mu)^2 / (N_i - 1); sigma = 0
+//   where N_i = 1 (a warning when a piece has only one take of a hand).
+//   peak(t_i) = mean over the covering takes of peak_k(t_i), peak_k = 1 when a
+//   peak of take k lies within [t_i - dt, t_i + dt]. valid[i] = 1 when
+//   N_i >= 1; all targets are 0 where it is 0.
+// - v_max / a_max: the limit_percentile (99th) percentile, linear between
+//   order statistics (as numpy's default), of |velocity| and |acceleration|
+//   from central differences on the piece grid,
+//   (h[i+1] - h[i-1]) fps / 2 and (h[i+1] - 2 h[i] + h[i-1]) fps^2, over
+//   every covered frame whose two neighbours are covered too, of all takes.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "midimotion/core/error.h"
+#include "midimotion/core/params.h"
+#include "midimotion/core/types.h"
+
+namespace midimotion::motion {
+
+enum class Hands : int { kBoth = 0, kLeft = 1, kRight = 2 };
+
+// The takes danced to one piece. The per-take vectors have one entry per take
+// (offset_s, trim_start_s, trim_end_s may also be empty: 0 each; hands empty:
+// both).
+struct PieceTakes {
+  std::vector<core::Take> takes;
+  std::vector<double> offset_s;      // music_time = take_time - offset_s
+  std::vector<double> trim_start_s;  // seconds excluded at the take's start; >= 0
+  std::vector<double> trim_end_s;    // seconds excluded at the take's end; >= 0
+  std::vector<int> hands;            // a Hands value per take
+  Eigen::Index frames = 0;           // the piece's frames at fps (music duration)
+};
+
+struct HandStats {
+  double v_max = 0.0;       // m/s, limit_percentile of hand speed
+  double a_max = 0.0;       // m/s^2, limit_percentile of hand acceleration
+  double arm_length = 0.0;  // m, 0 = unknown
+  core::Vec3 centre = core::Vec3::Zero();  // global motion centre, body frame, m
+  long frames_used = 0;     // covered frames of all takes for this hand
+  long peak_count = 0;      // motion peaks found in all takes
+};
+
+struct HandTargets {
+  core::Vector mu_m, sigma_m;  // m: mean and sd over takes of the window mean of dist
+  core::Vector mu_v, sigma_v;  // m^2: mean and sd over takes of the window variance of dist
+  core::Vector peak;           // [0, 1]: fraction of covering takes with a peak within dt
+  std::vector<std::uint8_t> valid;  // 1 where at least one take covers the frame
+  std::vector<int> takes_covering;  // N_i per frame
+  // Per take (in the order given; empty for a take that does not use this
+  // hand), its motion peak times in music seconds.
+  std::vector<std::vector<double>> peak_times_s;
+};
+
+struct PieceTargets {
+  HandTargets left, right;
+};
+
+struct Analysis {
+  int window_frames = 0;  // S
+  double fps = 60.0;
+  HandStats left, right;
+  std::vector<PieceTargets> pieces;
+  core::Warnings warnings;
+};
+
+// Throws core::Error(kInvalidArgument) naming the field for bad params, fps,
+// inconsistent per-take vectors or frames < 0, and kInvalidData for a take
+// that fails Take::validate().
+Analysis analyse(const std::vector<PieceTakes>& pieces, const core::MotionParams& params, double fps);
+
+// The q-th percentile (0..100) of values, linear between order statistics;
+// 0 for no values.
+double percentile(std::vector<double> values, double q);
+
+}  // namespace midimotion::motion

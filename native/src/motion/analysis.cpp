@@ -1,0 +1,311 @@
+#include "midimotion/motion/analysis.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <string>
+
+#include "midimotion/core/peaks.h"
+
+namespace midimotion::motion {
+
+namespace {
+
+[[noreturn]] void bad_argument(const std::string& field, const std::string& rule) {
+  core::Location where;
+  where.field = field;
+  throw core::Error(core::ErrorKind::kInvalidArgument, rule, where);
+}
+
+// One hand of one take on its piece's grid: covered frames a..b.
+struct Aligned {
+  std::size_t piece = 0, take = 0;
+  int hand = 0;  // 0 left, 1 right
+  Eigen::Index a = 0, b = -1;
+  core::Positions pos;        // rows = b - a + 1
+  std::vector<double> dist;   // |pos - c_k|
+  std::vector<double> peaks;  // piece frame positions (may be half frames)
+  double arm_length = 0.0;
+  Eigen::Index count() const { return b - a + 1; }
+};
+
+double vec_or(const std::vector<double>& v, std::size_t k, double dflt) {
+  return v.empty() ? dflt : v[k];
+}
+
+void check_piece(const PieceTakes& p, std::size_t index) {
+  const std::string f = "pieces[" + std::to_string(index) + "].";
+  const std::size_t n = p.takes.size();
+  auto same = [&](std::size_t size, const char* name) {
+    if (size != 0 && size != n)
+      bad_argument(f + name, "has " + std::to_string(size) + " entries for " + std::to_string(n) + " takes");
+  };
+  same(p.offset_s.size(), "offset_s");
+  same(p.trim_start_s.size(), "trim_start_s");
+  same(p.trim_end_s.size(), "trim_end_s");
+  same(p.hands.size(), "hands");
+  if (p.frames < 0) bad_argument(f + "frames", "must be >= 0");
+  for (std::size_t k = 0; k < n; ++k) {
+    p.takes[k].validate();
+    const std::string t = "[" + std::to_string(k) + "]";
+    if (!std::isfinite(vec_or(p.offset_s, k, 0.0))) bad_argument(f + "offset_s" + t, "must be finite");
+    const double ts = vec_or(p.trim_start_s, k, 0.0), te = vec_or(p.trim_end_s, k, 0.0);
+    if (!(ts >= 0.0) || !std::isfinite(ts)) bad_argument(f + "trim_start_s" + t, "must be finite and >= 0");
+    if (!(te >= 0.0) || !std::isfinite(te)) bad_argument(f + "trim_end_s" + t, "must be finite and >= 0");
+    const int h = p.hands.empty() ? 0 : p.hands[k];
+    if (h < 0 || h > 2) bad_argument(f + "hands" + t, "must be 0 (both), 1 (left) or 2 (right)");
+  }
+}
+
+// The covered piece frames of take k and its positions there (both hands).
+void align(const PieceTakes& p, std::size_t k, double fps, Eigen::Index& a, Eigen::Index& b,
+           core::Positions& left, core::Positions& right) {
+  const core::Take& take = p.takes[k];
+  const Eigen::Index n = take.frames();
+  a = 0;
+  b = -1;
+  if (n < 2 || p.frames == 0) return;
+  const double offset = vec_or(p.offset_s, k, 0.0);
+  const double first = take.start_s, last = take.start_s + static_cast<double>(n - 1) / take.fps;
+  const double lo = first + vec_or(p.trim_start_s, k, 0.0) - offset;  // music seconds
+  const double hi = last - vec_or(p.trim_end_s, k, 0.0) - offset;
+  if (!(hi >= lo)) return;
+  a = std::max<Eigen::Index>(0, static_cast<Eigen::Index>(std::ceil(lo * fps - 1e-9)));
+  b = std::min<Eigen::Index>(p.frames - 1, static_cast<Eigen::Index>(std::floor(hi * fps + 1e-9)));
+  if (b < a) return;
+  const Eigen::Index m = b - a + 1;
+  left.resize(m, 3);
+  right.resize(m, 3);
+  for (Eigen::Index i = 0; i < m; ++i) {
+    const double tau = static_cast<double>(a + i) / fps + offset;
+    double u = (tau - take.start_s) * take.fps;
+    u = std::clamp(u, 0.0, static_cast<double>(n - 1));
+    Eigen::Index j = std::min<Eigen::Index>(static_cast<Eigen::Index>(u), n - 2);
+    const double w = u - static_cast<double>(j);
+    left.row(i) = (1.0 - w) * take.left.row(j) + w * take.left.row(j + 1);
+    right.row(i) = (1.0 - w) * take.right.row(j) + w * take.right.row(j + 1);
+  }
+}
+
+}  // namespace
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  q = std::clamp(q, 0.0, 100.0);
+  const double pos = q / 100.0 * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const double frac = pos - static_cast<double>(lo);
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(lo), v.end());
+  const double x0 = v[lo];
+  if (frac == 0.0 || lo + 1 >= v.size()) return x0;
+  const double x1 = *std::min_element(v.begin() + static_cast<std::ptrdiff_t>(lo) + 1, v.end());
+  return x0 + frac * (x1 - x0);
+}
+
+Analysis analyse(const std::vector<PieceTakes>& pieces, const core::MotionParams& params, double fps) {
+  params.validate();
+  if (!(fps > 0.0) || !std::isfinite(fps)) bad_argument("fps", "must be a finite number > 0");
+  for (std::size_t p = 0; p < pieces.size(); ++p) check_piece(pieces[p], p);
+
+  Analysis out;
+  out.fps = fps;
+  std::vector<Aligned> al;
+  for (std::size_t p = 0; p < pieces.size(); ++p) {
+    const PieceTakes& pc = pieces[p];
+    for (std::size_t k = 0; k < pc.takes.size(); ++k) {
+      Eigen::Index a, b;
+      core::Positions left, right;
+      align(pc, k, fps, a, b, left, right);
+      if (b < a) {
+        core::Location where;
+        where.path = pc.takes[k].source;
+        where.field = "pieces[" + std::to_string(p) + "].takes[" + std::to_string(k) + "]";
+        out.warnings.push_back({"the take covers no frame of its piece after trims and sync; it is not used",
+                                where});
+        continue;
+      }
+      const int hands = pc.hands.empty() ? 0 : pc.hands[k];
+      for (int h = 0; h < 2; ++h) {
+        if ((h == 0 && hands == 2) || (h == 1 && hands == 1)) continue;
+        Aligned x;
+        x.piece = p;
+        x.take = k;
+        x.hand = h;
+        x.a = a;
+        x.b = b;
+        x.pos = h == 0 ? left : right;
+        x.arm_length = h == 0 ? pc.takes[k].left_arm_length : pc.takes[k].right_arm_length;
+        al.push_back(std::move(x));
+      }
+    }
+  }
+
+  // Centres, dist, peaks.
+  for (Aligned& x : al) {
+    const core::Vec3 c = x.pos.colwise().mean().transpose();
+    const Eigen::Index m = x.count();
+    x.dist.resize(static_cast<std::size_t>(m));
+    double lo = 1e300, hi = -1e300;
+    for (Eigen::Index i = 0; i < m; ++i) {
+      const double d = (x.pos.row(i).transpose() - c).norm();
+      x.dist[static_cast<std::size_t>(i)] = d;
+      lo = std::min(lo, d);
+      hi = std::max(hi, d);
+    }
+    const auto ex = core::find_extrema(x.dist.data(), m, params.peak_prominence * (hi - lo));
+    for (const auto& e : ex.maxima) x.peaks.push_back(static_cast<double>(x.a) + e.position);
+  }
+
+  // S: mean interval between consecutive peaks.
+  double interval_sum = 0.0;
+  long intervals = 0;
+  for (const Aligned& x : al)
+    for (std::size_t q = 1; q < x.peaks.size(); ++q) {
+      interval_sum += x.peaks[q] - x.peaks[q - 1];
+      ++intervals;
+    }
+  int s = params.window_frames;
+  if (s == 0) {
+    double mean = intervals > 0 ? interval_sum / static_cast<double>(intervals) : std::round(fps);
+    if (intervals == 0)
+      out.warnings.push_back({"no two consecutive motion peaks in any take: the window S falls back to one second",
+                              {}});
+    s = 2 * static_cast<int>(std::lround(mean / 2.0));
+    s = std::max(2, s);
+  }
+  out.window_frames = s;
+  const Eigen::Index half = s / 2;
+
+  // Hand statistics.
+  for (int h = 0; h < 2; ++h) {
+    HandStats& st = h == 0 ? out.left : out.right;
+    std::vector<double> speed, accel;
+    core::Vec3 sum = core::Vec3::Zero();
+    double arm_sum = 0.0;
+    int arm_count = 0;
+    for (const Aligned& x : al) {
+      if (x.hand != h) continue;
+      sum += x.pos.colwise().sum().transpose();
+      st.frames_used += static_cast<long>(x.count());
+      st.peak_count += static_cast<long>(x.peaks.size());
+      if (x.arm_length > 0.0) {
+        arm_sum += x.arm_length;
+        ++arm_count;
+      }
+      for (Eigen::Index i = 1; i + 1 < x.count(); ++i) {
+        speed.push_back((x.pos.row(i + 1) - x.pos.row(i - 1)).norm() * fps * 0.5);
+        accel.push_back((x.pos.row(i + 1) - 2.0 * x.pos.row(i) + x.pos.row(i - 1)).norm() * fps * fps);
+      }
+    }
+    if (st.frames_used > 0) st.centre = sum / static_cast<double>(st.frames_used);
+    st.arm_length = arm_count > 0 ? arm_sum / arm_count : 0.0;
+    if (st.frames_used > 0 && arm_count == 0)
+      out.warnings.push_back({std::string("no take gives the ") + (h == 0 ? "left" : "right") +
+                                  " arm length: it stays 0 (unknown)",
+                              {}});
+    st.v_max = percentile(std::move(speed), params.limit_percentile);
+    st.a_max = percentile(std::move(accel), params.limit_percentile);
+  }
+
+  // Per piece targets.
+  out.pieces.resize(pieces.size());
+  const double dt = params.peak_dt_s;
+  for (std::size_t p = 0; p < pieces.size(); ++p) {
+    const Eigen::Index n = pieces[p].frames;
+    for (int h = 0; h < 2; ++h) {
+      HandTargets& tg = h == 0 ? out.pieces[p].left : out.pieces[p].right;
+      tg.mu_m.setZero(n);
+      tg.sigma_m.setZero(n);
+      tg.mu_v.setZero(n);
+      tg.sigma_v.setZero(n);
+      tg.peak.setZero(n);
+      tg.valid.assign(static_cast<std::size_t>(n), 0);
+      tg.takes_covering.assign(static_cast<std::size_t>(n), 0);
+      tg.peak_times_s.assign(pieces[p].takes.size(), {});
+      std::vector<const Aligned*> mine;
+      for (const Aligned& x : al)
+        if (x.piece == p && x.hand == h) mine.push_back(&x);
+      if (mine.empty()) continue;
+      // m_k and v_k per take, then the two passes across takes.
+      std::vector<std::vector<double>> mk(mine.size()), vk(mine.size());
+      for (std::size_t q = 0; q < mine.size(); ++q) {
+        const Aligned& x = *mine[q];
+        const Eigen::Index m = x.count();
+        const double ref = std::accumulate(x.dist.begin(), x.dist.end(), 0.0) / static_cast<double>(m);
+        std::vector<double> s1(static_cast<std::size_t>(m) + 1, 0.0), s2(s1);
+        for (Eigen::Index i = 0; i < m; ++i) {
+          const double d = x.dist[static_cast<std::size_t>(i)] - ref;
+          s1[static_cast<std::size_t>(i) + 1] = s1[static_cast<std::size_t>(i)] + d;
+          s2[static_cast<std::size_t>(i) + 1] = s2[static_cast<std::size_t>(i)] + d * d;
+        }
+        mk[q].resize(static_cast<std::size_t>(m));
+        vk[q].resize(static_cast<std::size_t>(m));
+        for (Eigen::Index i = 0; i < m; ++i) {
+          const auto lo = static_cast<std::size_t>(std::max<Eigen::Index>(0, i - half));
+          const auto hi = static_cast<std::size_t>(std::min<Eigen::Index>(m - 1, i + half)) + 1;
+          const double cnt = static_cast<double>(hi - lo);
+          const double mean = (s1[hi] - s1[lo]) / cnt;
+          mk[q][static_cast<std::size_t>(i)] = mean + ref;
+          vk[q][static_cast<std::size_t>(i)] = std::max(0.0, (s2[hi] - s2[lo]) / cnt - mean * mean);
+        }
+        auto& times = tg.peak_times_s[x.take];
+        for (double pk : x.peaks) times.push_back(pk / fps);
+      }
+      // peak_k: 1 within dt of any peak of take k (a take adds at most 1).
+      for (std::size_t q = 0; q < mine.size(); ++q) {
+        const Aligned& x = *mine[q];
+        std::vector<std::uint8_t> hit(static_cast<std::size_t>(x.count()), 0);
+        for (double pk : x.peaks) {
+          const double tp = pk / fps;
+          const auto f0 = std::max<Eigen::Index>(x.a, static_cast<Eigen::Index>(std::ceil((tp - dt) * fps - 1e-9)));
+          const auto f1 = std::min<Eigen::Index>(x.b, static_cast<Eigen::Index>(std::floor((tp + dt) * fps + 1e-9)));
+          for (Eigen::Index i = f0; i <= f1; ++i) hit[static_cast<std::size_t>(i - x.a)] = 1;
+        }
+        for (Eigen::Index i = x.a; i <= x.b; ++i) {
+          tg.peak(i) += hit[static_cast<std::size_t>(i - x.a)];
+          tg.mu_m(i) += mk[q][static_cast<std::size_t>(i - x.a)];
+          tg.mu_v(i) += vk[q][static_cast<std::size_t>(i - x.a)];
+          tg.takes_covering[static_cast<std::size_t>(i)] += 1;
+        }
+      }
+      for (Eigen::Index i = 0; i < n; ++i) {
+        const int c = tg.takes_covering[static_cast<std::size_t>(i)];
+        if (c == 0) continue;
+        tg.valid[static_cast<std::size_t>(i)] = 1;
+        tg.mu_m(i) /= c;
+        tg.mu_v(i) /= c;
+        tg.peak(i) /= c;
+      }
+      for (std::size_t q = 0; q < mine.size(); ++q) {
+        const Aligned& x = *mine[q];
+        for (Eigen::Index i = x.a; i <= x.b; ++i) {
+          tg.sigma_m(i) += std::pow(mk[q][static_cast<std::size_t>(i - x.a)] - tg.mu_m(i), 2);
+          tg.sigma_v(i) += std::pow(vk[q][static_cast<std::size_t>(i - x.a)] - tg.mu_v(i), 2);
+        }
+      }
+      bool single = false;
+      for (Eigen::Index i = 0; i < n; ++i) {
+        const int c = tg.takes_covering[static_cast<std::size_t>(i)];
+        if (c >= 2) {
+          tg.sigma_m(i) = std::sqrt(tg.sigma_m(i) / (c - 1));
+          tg.sigma_v(i) = std::sqrt(tg.sigma_v(i) / (c - 1));
+        } else {
+          tg.sigma_m(i) = 0.0;
+          tg.sigma_v(i) = 0.0;
+          if (c == 1) single = true;
+        }
+      }
+      if (single) {
+        core::Location where;
+        where.field = "pieces[" + std::to_string(p) + "]";
+        out.warnings.push_back({std::string("only one take of the ") + (h == 0 ? "left" : "right") +
+                                    " hand covers some frames: sigma_m and sigma_v are 0 there "
+                                    "(variation needs at least two takes)",
+                                where});
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace midimotion::motion

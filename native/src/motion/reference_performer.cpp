@@ -1,0 +1,229 @@
+#include "midimotion/motion/reference_performer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <string>
+
+#include "midimotion/core/error.h"
+#include "midimotion/core/rng.h"
+
+namespace midimotion::motion {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kGroupTolerance_s = 0.02;
+
+[[noreturn]] void bad(const char* field, const std::string& rule) {
+  core::Location where;
+  where.field = std::string("PerformerHabits.") + field;
+  throw core::Error(core::ErrorKind::kInvalidArgument, rule, where);
+}
+
+struct Group {
+  double on;
+  double top;       // highest pitch
+  double loudness;  // sum of velocity / 127
+};
+
+std::vector<Group> groups_of(const core::NoteArrays& notes) {
+  const std::size_t n = notes.size();
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return notes.onset_s[a] < notes.onset_s[b]; });
+  std::vector<Group> g;
+  for (std::size_t k : order) {
+    const double on = notes.onset_s[k];
+    if (!std::isfinite(on) || !(notes.offset_s[k] >= on)) {
+      core::Location where;
+      where.field = "notes[" + std::to_string(k) + "]";
+      throw core::Error(core::ErrorKind::kInvalidArgument,
+                        "onset and offset must be finite with offset >= onset", where);
+    }
+    if (g.empty() || on - g.back().on > kGroupTolerance_s)
+      g.push_back({on, static_cast<double>(notes.pitch[k]), notes.velocity[k] / 127.0});
+    else {
+      g.back().top = std::max<double>(g.back().top, notes.pitch[k]);
+      g.back().loudness += notes.velocity[k] / 127.0;
+    }
+  }
+  return g;
+}
+
+struct Call {
+  double time;
+  double score;
+  double pitch;
+  double loudness;
+};
+
+std::vector<Call> scored_calls(const std::vector<Group>& g, const PerformerHabits& h) {
+  std::vector<Call> calls;
+  for (std::size_t k = 0; k < g.size(); ++k) {
+    const bool has_prev = k > 0, has_next = k + 1 < g.size();
+    const double prev_l = has_prev ? g[k - 1].loudness : 0.0;
+    const double prev_p = has_prev ? g[k - 1].top : g[k].top;
+    const bool accent = g[k].loudness - prev_l >= h.accent_threshold &&
+                        (!has_next || g[k].loudness >= g[k + 1].loudness);
+    const bool leap = has_prev && g[k].top - prev_p >= h.leap_semitones &&
+                      (!has_next || g[k].top >= g[k + 1].top);
+    const double score = h.loudness_accent_weight * (accent ? 1.0 : 0.0) +
+                         h.pitch_leap_weight * (leap ? 1.0 : 0.0) + h.onset_weight;
+    if (score >= h.peak_threshold) calls.push_back({g[k].on, score, g[k].top, g[k].loudness});
+  }
+  // Thin: of two calls closer than min_interval_s the higher score stays.
+  std::vector<Call> kept;
+  for (const Call& c : calls) {
+    if (!kept.empty() && c.time - kept.back().time < h.min_interval_s) {
+      if (c.score > kept.back().score) kept.back() = c;
+      continue;
+    }
+    kept.push_back(c);
+  }
+  return kept;
+}
+
+// Half-cosine ease through (time, point) pairs; rests at the ends.
+void ease(const std::vector<double>& times, const std::vector<core::Vec3>& pts, const std::vector<double>& at,
+          core::Positions& out) {
+  out.resize(static_cast<Eigen::Index>(at.size()), 3);
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < at.size(); ++i) {
+    const double t = at[i];
+    while (k + 1 < times.size() && times[k + 1] <= t) ++k;
+    core::Vec3 p;
+    if (t <= times.front()) p = pts.front();
+    else if (k + 1 >= times.size()) p = pts.back();
+    else {
+      const double u = (t - times[k]) / (times[k + 1] - times[k]);
+      const double w = 0.5 * (1.0 - std::cos(kPi * u));
+      p = (1.0 - w) * pts[k] + w * pts[k + 1];
+    }
+    out.row(static_cast<Eigen::Index>(i)) = p.transpose();
+  }
+}
+
+}  // namespace
+
+void PerformerHabits::validate() const {
+  auto finite = [](double x) { return std::isfinite(x); };
+  if (!(loudness_accent_weight >= 0) || !finite(loudness_accent_weight)) bad("loudness_accent_weight", "must be >= 0");
+  if (!(pitch_leap_weight >= 0) || !finite(pitch_leap_weight)) bad("pitch_leap_weight", "must be >= 0");
+  if (!(onset_weight >= 0) || !finite(onset_weight)) bad("onset_weight", "must be >= 0");
+  if (!(accent_threshold > 0) || !finite(accent_threshold)) bad("accent_threshold", "must be > 0");
+  if (!(leap_semitones > 0) || !finite(leap_semitones)) bad("leap_semitones", "must be > 0");
+  if (!(peak_threshold > 0) || !finite(peak_threshold)) bad("peak_threshold", "must be > 0");
+  if (!(min_interval_s >= 0) || !finite(min_interval_s)) bad("min_interval_s", "must be >= 0");
+  if (!(timing_jitter_s >= 0) || !finite(timing_jitter_s)) bad("timing_jitter_s", "must be >= 0");
+  if (!(skip_probability >= 0 && skip_probability < 1)) bad("skip_probability", "must be in [0, 1)");
+  if (!(reach_m > 0) || !finite(reach_m)) bad("reach_m", "must be > 0");
+  if (!finite(register_reach_m)) bad("register_reach_m", "must be finite");
+  if (!finite(loudness_reach_m)) bad("loudness_reach_m", "must be finite");
+  if (!(spatial_jitter_m >= 0) || !finite(spatial_jitter_m)) bad("spatial_jitter_m", "must be >= 0");
+  if (!finite(direction_deg)) bad("direction_deg", "must be finite");
+  if (!finite(register_direction_deg)) bad("register_direction_deg", "must be finite");
+  if (!finite(forward_m)) bad("forward_m", "must be finite");
+  if (!(arm_length_m > 0.3) || !finite(arm_length_m)) bad("arm_length_m", "must be > 0.3");
+}
+
+ReferencePerformer::ReferencePerformer(PerformerHabits habits) : habits_(habits) { habits_.validate(); }
+
+std::vector<double> ReferencePerformer::calls(const core::NoteArrays& notes) const {
+  std::vector<double> out;
+  for (const Call& c : scored_calls(groups_of(notes), habits_)) out.push_back(c.time);
+  return out;
+}
+
+Performance ReferencePerformer::perform(const core::NoteArrays& notes, int program, std::uint64_t seed,
+                                        double fps, Eigen::Index frames, double offset_s) const {
+  const PerformerHabits& h = habits_;
+  if (!(fps > 0) || !std::isfinite(fps)) bad("fps", "must be a finite number > 0");
+  if (!(offset_s >= 0) || !std::isfinite(offset_s)) bad("offset_s", "must be finite and >= 0");
+  if (frames < -1) bad("frames", "must be -1 (cover the music) or >= 0");
+  const std::vector<Group> groups = groups_of(notes);
+  const std::vector<Call> calls = scored_calls(groups, h);
+  double last_off = 0.0;
+  for (double o : notes.offset_s) last_off = std::max(last_off, o);
+  if (frames == -1) frames = static_cast<Eigen::Index>(std::ceil((offset_s + last_off + 1.0) * fps));
+
+  Performance perf;
+  for (const Call& c : calls) perf.called_s.push_back(c.time);
+  core::Rng rng(seed);
+  std::vector<double> at(static_cast<std::size_t>(frames));
+  for (Eigen::Index i = 0; i < frames; ++i)
+    at[static_cast<std::size_t>(i)] = static_cast<double>(i) / fps - offset_s;  // music time
+
+  for (int side_index = 0; side_index < 2; ++side_index) {
+    const double s = side_index == 0 ? 1.0 : -1.0;
+    const core::Vec3 rest(s * 0.25, -0.20, 0.30);
+    const core::Vec3 shoulder(s * 0.18, 0.0, 0.0);
+    auto reachable = [&](core::Vec3 p) {
+      const core::Vec3 d = p - shoulder;
+      const double lim = 0.95 * h.arm_length_m;
+      return d.norm() > lim ? core::Vec3(shoulder + d * (lim / d.norm())) : p;
+    };
+    // Step 3: skips and jitter (the random draws happen for every call, in
+    // order, so one skipped peak does not shift the others' draws).
+    struct Peak { double time; double reach; double theta; };
+    std::vector<Peak> peaks;
+    for (const Call& c : calls) {
+      const double u = rng.uniform();
+      const double jitter = rng.normal() * h.timing_jitter_s;
+      const double reach_noise = rng.normal() * h.spatial_jitter_m;
+      if (u < h.skip_probability) continue;
+      const double oct = (c.pitch - 60.0) / 12.0;
+      const double d = std::max(0.05, h.reach_m + h.register_reach_m * oct +
+                                          h.loudness_reach_m * std::min(c.loudness, 1.5) + reach_noise);
+      const double theta = (h.direction_deg + h.register_direction_deg * oct) * kPi / 180.0;
+      peaks.push_back({c.time + jitter, d, theta});
+    }
+    std::sort(peaks.begin(), peaks.end(), [](const Peak& a, const Peak& b) { return a.time < b.time; });
+    struct Point { double time; core::Vec3 point; };
+    std::vector<Point> thin;
+    for (const Peak& p : peaks) {
+      if (!thin.empty() && p.time - thin.back().time < 0.5 * h.min_interval_s) continue;
+      const double sign = (thin.size() % 2 == 0) ? 1.0 : -1.0;  // out-up, in-down, out-up...
+      const core::Vec3 pt = rest + sign * p.reach * core::Vec3(s * std::sin(p.theta), std::cos(p.theta), 0.0) +
+                            core::Vec3(0.0, 0.0, h.forward_m);
+      thin.push_back({p.time, reachable(pt)});
+    }
+    // Control points: rest, peak, rest at midpoints, ..., peak, rest.
+    std::vector<double> times;
+    std::vector<core::Vec3> pts;
+    auto& record = side_index == 0 ? perf.left_peaks_s : perf.right_peaks_s;
+    if (thin.empty()) {
+      times = {0.0};
+      pts = {rest};
+    } else {
+      const double lead = thin.size() > 1 ? std::min(1.0, 0.5 * (thin[1].time - thin[0].time)) : 0.5;
+      times.push_back(thin.front().time - lead);
+      pts.push_back(rest);
+      for (std::size_t q = 0; q < thin.size(); ++q) {
+        if (q > 0) {
+          times.push_back(0.5 * (thin[q - 1].time + thin[q].time));
+          pts.push_back(rest);
+        }
+        times.push_back(thin[q].time);
+        pts.push_back(thin[q].point);
+        record.push_back(thin[q].time);
+      }
+      const double tail = thin.size() > 1 ? std::min(1.0, 0.5 * (thin[thin.size() - 1].time -
+                                                                 thin[thin.size() - 2].time))
+                                          : 0.5;
+      times.push_back(thin.back().time + tail);
+      pts.push_back(rest);
+    }
+    ease(times, pts, at, side_index == 0 ? perf.take.left : perf.take.right);
+  }
+  perf.take.fps = fps;
+  perf.take.start_s = 0.0;
+  perf.take.left_arm_length = h.arm_length_m;
+  perf.take.right_arm_length = h.arm_length_m;
+  perf.take.source = "SYNTHETIC reference performer (seed " + std::to_string(seed) + ", program " +
+                     std::to_string(program) + ")";
+  return perf;
+}
+
+}  // namespace midimotion::motion
