@@ -245,29 +245,40 @@ void bind_capture(py::module_& m) {
     }
     return py::make_tuple(samples_dict(s), warnings_to_python(w));
   }, py::arg("recording"), "Decodes every byte of a recording: (samples dict, warnings).");
-  m.def("take_from_raw", [](const io::RawRecording& rec, double fps, py::object music_start_time) {
-    double music = 0.0;
-    bool have_music = !music_start_time.is_none();
-    if (have_music) music = music_start_time.cast<double>();
+  m.def("take_from_raw", [](const io::RawRecording& rec, double fps, py::object music_start_time,
+                            py::object begin, py::object end) {
+    auto meta = [&rec](const char* key, double fallback) {
+      const auto it = rec.metadata.find(key);
+      if (it == rec.metadata.end()) return fallback;
+      try {
+        return std::stod(it->second);
+      } catch (const std::exception&) {
+        core::Location where;
+        where.field = std::string("metadata.") + key;
+        throw core::Error(core::ErrorKind::kCorrupt, "is not a number: '" + it->second + "'", where);
+      }
+    };
+    const double b = begin.is_none() ? meta("take_start_s", -1e300) : begin.cast<double>();
+    const double e = end.is_none() ? meta("take_end_s", 1e300) : end.cast<double>();
+    const bool have_music = !music_start_time.is_none() || rec.metadata.count("music_start_s");
+    double music = music_start_time.is_none() ? meta("music_start_s", 0.0) : music_start_time.cast<double>();
     CapturedTake t;
     {
       py::gil_scoped_release nogil;
       core::Warnings w;
       const auto s = decode_raw_recording(rec, &w);
-      if (!have_music) {
-        const auto it = rec.metadata.find("music_start_s");
-        if (it != rec.metadata.end()) music = std::stod(it->second);
-        else if (!s.empty()) music = s.front().time_s;
-      }
-      t = build_take(s, rec.calibration, fps, music, -1e300, 1e300,
+      if (!have_music && !s.empty()) music = s.front().time_s;
+      t = build_take(s, rec.calibration, fps, music, b, e,
                      rec.device_name.empty() ? rec.device_kind : rec.device_name);
       w.insert(w.end(), t.warnings.begin(), t.warnings.end());
       t.warnings = w;
     }
     return take_dict(t);
   }, py::arg("recording"), py::arg("fps") = 60.0, py::arg("music_start_time") = py::none(),
-     "The take of a raw recording: {'take', 'offset_s', 'first_time_s', 'warnings'}. The music start "
-     "defaults to the recording's metadata 'music_start_s', else its first sample.");
+     py::arg("begin") = py::none(), py::arg("end") = py::none(),
+     "The take of a raw recording: {'take', 'offset_s', 'first_time_s', 'warnings'}. The music start, "
+     "begin and end default to the recording's metadata 'music_start_s', 'take_start_s' and "
+     "'take_end_s' (else: its first sample, the whole recording).");
 
   py::class_<Recorder>(m, "Recorder",
                        "Reads a device on its own thread; poll() drains new samples without blocking.")
