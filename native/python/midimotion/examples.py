@@ -191,16 +191,17 @@ class TakeRef:
         return HANDS.index(self.hands)
 
     def load(self, fps=60.0):
-        """The take as a ``core.Take`` at ``fps`` frames per second."""
+        """The take as a ``core.Take`` at ``fps`` frames per second (``None``:
+        at its own rate; a skeletal clip's is its frame rate)."""
         if self.take is not None:
-            return resample_take(self.take, fps)
+            return self.take if fps is None else resample_take(self.take, fps)
         if not self.motion:
             raise make_error("the take has neither a motion file nor an in-memory take", field="motion")
         io = _core.io
         ext = os.path.splitext(self.motion)[1].lower()
         if ext == ".csv":
             take, _meta = io.read_take_csv(self.motion)
-            return resample_take(take, fps)
+            return take if fps is None else resample_take(take, fps)
         if ext == ".bvh":
             clip = io.read_bvh(self.motion)
         elif ext == ".amc":
@@ -211,6 +212,8 @@ class TakeRef:
             raise make_error("unknown motion file type '%s' (expected one of %s)"
                              % (ext, ", ".join(MOTION_EXTENSIONS)), kind="unsupported", path=self.motion,
                              field="motion")
+        if fps is None:
+            fps = clip.fps() if callable(getattr(clip, "fps", None)) else getattr(clip, "fps", 60.0)
         return io.extract_take(clip, joints=self.joints, fps=float(fps))
 
     def to_dict(self, base_dir):
@@ -240,12 +243,14 @@ class Piece:
     """One MIDI track and the takes danced to it. ``midi`` is a file path or
     the bytes of a Standard MIDI File; ``extra`` keeps unknown manifest keys."""
 
-    def __init__(self, name, midi, track=0, takes=None, extra=None):
+    def __init__(self, name, midi, track=0, takes=None, extra=None, midi_name=""):
         self.name = name
         self.midi = midi
         self.track = int(track)
         self.takes = list(takes or [])
         self.extra = dict(extra or {})
+        # File name (without folder) to write in-memory MIDI to; the piece's name when empty.
+        self.midi_name = midi_name
         self._song = None
 
     def load_song(self):
@@ -481,13 +486,18 @@ class ExampleSet:
             used.add(candidate)
             return candidate
 
+        midi_files = {}  # bytes -> path: pieces sharing a song share its file
         for i, piece in enumerate(self.pieces):
             stem = _safe_file_name(piece.name, "piece%d" % (i + 1))
             midi = piece.midi
             if isinstance(midi, (bytes, bytearray, memoryview)):
-                midi_path = unique(songs_dir, stem, ".mid")
-                _write_bytes_atomic(midi_path, bytes(midi))
-                midi = midi_path
+                data = bytes(midi)
+                if data not in midi_files:
+                    midi_stem = _safe_file_name(os.path.splitext(piece.midi_name)[0], stem) \
+                        if piece.midi_name else stem
+                    midi_files[data] = unique(songs_dir, midi_stem, ".mid")
+                    _write_bytes_atomic(midi_files[data], data)
+                midi = midi_files[data]
             takes = []
             for k, t in enumerate(piece.takes):
                 motion = t.motion

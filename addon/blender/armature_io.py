@@ -1,0 +1,128 @@
+"""Armatures and their Actions to and from the native core's arrays.
+
+* ``build_armature``: an armature object from the native rest pose
+  (``_core.io.armature_rest``: bone names, parents, heads, tails and rest
+  matrices in Blender's z-up world, metres).
+* ``write_clip_action``: an Action from the native ``pose_tracks`` (per bone
+  local rotations as quaternions, root translation), every curve written in
+  bulk by ``blender/keyframes.py``.
+* ``take_from_action``: the hand trajectories of any armature's Action read
+  from the evaluated poses (one ``frame_set`` and one ``foreach_get`` per
+  frame, only the bones needed kept) and turned into a ``core.Take`` by the
+  native ``take_from_world_positions``.
+
+No parsing and no kinematics here: the arrays come from and go to the core.
+"""
+
+import numpy as np
+
+import bpy
+
+from .core import midimotion
+from . import keyframes
+from ..midimotion import examples as mm_examples
+
+ROLES = ("left_upper_arm", "left_forearm", "left_hand", "right_upper_arm", "right_forearm", "right_hand",
+         "chest")
+
+
+# ---- bone mapping -------------------------------------------------------------
+
+def _given(mapping, names):
+    given = {}
+    for role in ROLES:
+        value = getattr(mapping, role, "") if mapping is not None else ""
+        if value:
+            if value not in names:
+                raise mm_examples.make_error("the %s bone '%s' is not in the armature" % (role, value),
+                                             kind="invalid_argument", field=role)
+            given[role] = value
+    return given
+
+
+def resolve_joints(obj, mapping=None):
+    """The arm bones of ``obj``: the mapping's non-empty fields as given, the
+    others detected from the bone names (native ``resolve_arm_joints``)."""
+    names = [b.name for b in obj.data.bones]
+    return dict(midimotion._core.io.resolve_arm_joints(names, _given(mapping, names) or None))
+
+
+def detect_mapping(obj, mapping):
+    """Fills ``mapping`` (a MIDIMOTION_PG_bone_mapping) with the bones detected
+    for ``obj``, replacing what it held; returns the detected dict."""
+    names = [b.name for b in obj.data.bones]
+    found = dict(midimotion._core.io.detect_arm_joints(names))
+    mapping.armature = obj
+    for role in ROLES:
+        setattr(mapping, role, found.get(role, ""))
+    mapping.convention = found.get("convention", "")
+    return found
+
+
+# ---- reading evaluated poses --------------------------------------------------
+
+def _matrix_rows(m):
+    return np.array([list(row) for row in m], dtype=np.float64)
+
+
+def sample_bone_matrices(scene, obj, bone_names, frames):
+    """World matrices (len(frames), len(bone_names), 4, 4) of the named pose
+    bones at each scene frame, read from the evaluated pose. The scene's
+    current frame is restored afterwards."""
+    bones = obj.pose.bones
+    index = np.array([bones.find(n) for n in bone_names], dtype=np.int64)
+    if (index < 0).any():
+        missing = [n for n, i in zip(bone_names, index) if i < 0]
+        raise mm_examples.make_error("bones not in '%s': %s" % (obj.name, ", ".join(missing)),
+                                     kind="invalid_argument")
+    count = len(bones)
+    buf = np.empty(count * 16, dtype=np.float32)
+    local = np.empty((len(frames), len(bone_names), 4, 4), dtype=np.float64)
+    world = np.empty((len(frames), 4, 4), dtype=np.float64)
+    current = scene.frame_current, scene.frame_subframe
+    try:
+        for k, frame in enumerate(frames):
+            whole = int(np.floor(frame))
+            scene.frame_set(whole, subframe=float(frame - whole))
+            bones.foreach_get("matrix", buf)
+            # RNA stores matrices column by column: transpose to row-major.
+            local[k] = buf.reshape(count, 4, 4)[index].transpose(0, 2, 1)
+            world[k] = _matrix_rows(obj.matrix_world)
+    finally:
+        scene.frame_set(current[0], subframe=current[1])
+    return np.einsum("fij,fbjk->fbik", world, local)
+
+
+def action_frames(obj):
+    """Integer scene frames spanned by the object's Action."""
+    start, end = obj.animation_data.action.frame_range
+    start, end = int(np.floor(start + 1e-6)), int(np.ceil(end - 1e-6))
+    return np.arange(start, max(start, end) + 1, dtype=np.float64)
+
+
+def take_from_action(scene, obj, mapping=None, frames=None, fps=None, metres_per_unit=None):
+    """The take of ``obj``'s current Action: hand positions in the body frame
+    (SPEC 1.2), at the scene's frame rate unless ``fps`` resamples it. The
+    armature's rest pose fixes the body axes (as for skeletal files)."""
+    joints = resolve_joints(obj, mapping)
+    if frames is None:
+        frames = action_frames(obj)
+    scene_fps = scene.render.fps / scene.render.fps_base
+    names = [joints[r] for r in ("left_upper_arm", "right_upper_arm", "left_hand", "right_hand",
+                                 "left_forearm", "right_forearm", "chest")]
+    m = sample_bone_matrices(scene, obj, names, frames)
+    heads = m[:, :, :3, 3]
+    rest_world = _matrix_rows(obj.matrix_world)
+    bones = obj.data.bones
+    rest_chest = rest_world @ _matrix_rows(bones[joints["chest"]].matrix_local)
+    rest_ls = rest_world[:3, :3] @ np.array(bones[joints["left_upper_arm"]].head_local) + rest_world[:3, 3]
+    rest_rs = rest_world[:3, :3] @ np.array(bones[joints["right_upper_arm"]].head_local) + rest_world[:3, 3]
+    if metres_per_unit is None:
+        metres_per_unit = (mapping.metres_per_unit if mapping is not None else 1.0)
+        metres_per_unit *= scene.unit_settings.scale_length
+    action = obj.animation_data.action
+    return midimotion._core.io.take_from_world_positions(
+        scene_fps, heads[:, 0], heads[:, 1], heads[:, 2], heads[:, 3], np.ascontiguousarray(m[:, 6]),
+        out_fps=float(fps or 0.0), left_elbow=heads[:, 4], right_elbow=heads[:, 5], up=(0.0, 0.0, 1.0),
+        metres_per_unit=float(metres_per_unit), chest_rest=rest_chest, left_shoulder_rest=rest_ls,
+        right_shoulder_rest=rest_rs, source="action:%s/%s" % (obj.name, action.name))
