@@ -221,9 +221,12 @@ class MIDIMOTION_OT_capture_live(bpy.types.Operator):
     def poll(cls, context):
         return _poll_message(cls, "" if not _state["modal"] else "The live view is already running")
 
-    @report_errors
     def invoke(self, context, event):
-        open_session(context.scene)
+        try:
+            open_session(context.scene)
+        except (midimotion.MidiMotionError, OSError, ValueError) as exc:
+            self.report({"ERROR"}, str(exc))
+            return {"CANCELLED"}
         _state["modal"] = True
         _state["stop"] = False
         self._timer = context.window_manager.event_timer_add(TIMER_S, window=context.window)
