@@ -18,5 +18,6 @@ if(TARGET test_generate)
   target_link_libraries(test_generate PRIVATE midimotion::io)
 endif()
 if(TARGET test_learn)
-  target_link_libraries(test_learn PRIVATE midimotion::io midimotion::music midimotion::motion midimotion::generate)
+  target_link_libraries(test_learn PRIVATE midimotion::io midimotion::music midimotion::motion midimotion::generate
+                        nlohmann_json::nlohmann_json)
 endif()

@@ -133,7 +133,7 @@ class Reader {
     for (auto it = obj.begin(); it != obj.end(); ++it) {
       bool known = false;
       for (const char* k : keys) known = known || it.key() == k;
-      if (!known) fail(path + "." + it.key(), "is not a field of this object");
+      if (!known) fail(path.empty() ? it.key() : path + "." + it.key(), "is not a field of this object");
     }
   }
 

@@ -1,0 +1,297 @@
+#include "midimotion/learn/model.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <nlohmann/json.hpp>
+
+#include "midimotion/core/error.h"
+#include "midimotion/core/rng.h"
+#include "midimotion/learn/train.h"
+
+namespace midimotion::learn {
+namespace {
+
+using json = nlohmann::json;
+
+// Two small made-up pieces whose targets depend on the features, so that
+// training has something to learn; the right hand has no takes in piece 1.
+std::vector<PieceData> made_up_pieces() {
+  core::Rng rng(4);
+  std::vector<PieceData> pieces(2);
+  for (int p = 0; p < 2; ++p) {
+    const Eigen::Index n = 300 + 50 * p;
+    PieceData& pd = pieces[p];
+    pd.spatial.resize(n, kSpatialInputs);
+    pd.temporal.resize(n, kTemporalInputs);
+    for (Eigen::Index i = 0; i < pd.spatial.size(); ++i) pd.spatial.data()[i] = rng.normal();
+    for (Eigen::Index i = 0; i < pd.temporal.size(); ++i) pd.temporal.data()[i] = rng.uniform(0, 8);
+    pd.spatial.col(5).setConstant(3.0);  // a constant input: scale 1
+    for (int h = 0; h < 2; ++h) {
+      HandTargetData& ht = h == 0 ? pd.left : pd.right;
+      if (h == 1 && p == 1) continue;
+      ht.targets.resize(n, 5);
+      ht.valid.assign(n, 1);
+      for (Eigen::Index i = 0; i < n; ++i) {
+        ht.targets(i, kMuM) = 0.2 + 0.05 * std::tanh(pd.spatial(i, 0));
+        ht.targets(i, kSigmaM) = 0.01 * (1 + std::tanh(pd.spatial(i, 1)));
+        ht.targets(i, kMuV) = 0.002 * (1 + std::tanh(pd.spatial(i, 2)));
+        ht.targets(i, kSigmaV) = 0.0;  // one take: no variation
+        ht.targets(i, kPeak) = pd.temporal(i, 0) < 1.0 ? 0.75 : 0.0;
+      }
+      for (Eigen::Index i = 0; i < 40; ++i) ht.valid[i] = 0;  // trimmed start
+    }
+  }
+  return pieces;
+}
+
+MotionStats made_up_stats() {
+  MotionStats s;
+  s.window_frames = 24;
+  s.left = {0.55, 1.5, 20.0, core::Vec3(0.2, -0.3, 0.25)};
+  s.right = {0.56, 1.4, 19.0, core::Vec3(-0.2, -0.3, 0.25)};
+  return s;
+}
+
+core::LearnParams quick(int threads = 1) {
+  core::LearnParams p;
+  p.max_iterations = 40;
+  p.threads = threads;
+  p.seed = 17;
+  return p;
+}
+
+Model trained_model(int threads = 1) {
+  return train(made_up_pieces(), made_up_stats(), {}, {}, quick(threads));
+}
+
+TEST(Train, TrainsEveryHandWithFramesAndRecordsEverything) {
+  const Model m = trained_model();
+  EXPECT_TRUE(m.left.trained);
+  EXPECT_TRUE(m.right.trained);
+  EXPECT_EQ(m.report.left.temporal.rows, 260 + 310);
+  EXPECT_EQ(m.report.right.spatial.rows, 260);
+  EXPECT_EQ(m.report.frames, 650);
+  EXPECT_EQ(m.report.pieces, 2);
+  EXPECT_EQ(m.window_frames, 24);
+  EXPECT_DOUBLE_EQ(m.left.arm_length, 0.55);
+  EXPECT_DOUBLE_EQ(m.right.v_max, 1.4);
+  EXPECT_EQ(m.left.centre, core::Vec3(0.2, -0.3, 0.25));
+  EXPECT_LT(m.report.left.spatial.final_error, m.report.left.spatial.initial_error);
+  EXPECT_LT(m.report.left.temporal.final_error, m.report.left.temporal.initial_error);
+  EXPECT_EQ(m.report.left.temporal.iterations, 40);
+  EXPECT_EQ(m.report.left.temporal.stop_reason, "max_iterations");
+  // Standardisation: constant column keeps scale 1; target scale 1.25 x max,
+  // and 1 for an all-zero target.
+  EXPECT_EQ(m.left.spatial_norm.scale[5], 1.0);
+  EXPECT_DOUBLE_EQ(m.left.spatial_norm.mean[5], 3.0);
+  EXPECT_EQ(m.left.target_scale[kSigmaV], 1.0);
+  EXPECT_GT(m.left.target_scale[kMuM], 1.25 * 0.2);
+  EXPECT_LT(m.left.target_scale[kMuM], 1.25 * 0.25);
+}
+
+TEST(Train, PredictionsAreInTargetUnits) {
+  const Model m = trained_model();
+  const auto pieces = made_up_pieces();
+  const Prediction p = m.predict(0, pieces[0].spatial, pieces[0].temporal);
+  ASSERT_EQ(p.mu_m.size(), 300);
+  EXPECT_GT(p.mu_m.minCoeff(), 0.0);
+  EXPECT_LT(p.mu_m.maxCoeff(), m.left.target_scale[kMuM]);
+  EXPECT_NEAR(p.mu_m.mean(), 0.2, 0.03);
+  EXPECT_GE(p.peak.minCoeff(), 0.0);
+  EXPECT_LE(p.peak.maxCoeff(), 1.0);
+  EXPECT_THROW(m.predict(2, pieces[0].spatial, pieces[0].temporal), core::Error);
+  EXPECT_THROW(m.predict(0, pieces[0].temporal, pieces[0].temporal), core::Error);
+  Model untrained = m;
+  untrained.right.trained = false;
+  EXPECT_THROW(untrained.predict(1, pieces[0].spatial, pieces[0].temporal), core::Error);
+}
+
+TEST(Train, SameSeedSameModelBitForBitAlsoAcrossThreadCounts) {
+  const std::string one = model_to_json(trained_model(1));
+  const Model m2 = trained_model(2);
+  EXPECT_EQ(m2.report.threads, 2);
+  Model a = trained_model(1), b = m2;
+  EXPECT_EQ(a.left.spatial.pack(), b.left.spatial.pack());
+  EXPECT_EQ(a.right.temporal.pack(), b.right.temporal.pack());
+  // Identical apart from timings and the thread count.
+  for (Model* m : {&a, &b}) {
+    m->report.threads = 0;
+    m->learn.threads = 0;
+    m->report.seconds = 0;
+    for (HandReport* h : {&m->report.left, &m->report.right}) h->temporal.seconds = h->spatial.seconds = 0;
+  }
+  EXPECT_TRUE(model_to_json(a) == model_to_json(b));
+  core::LearnParams other = quick();
+  other.seed = 18;
+  const Model c = train(made_up_pieces(), made_up_stats(), {}, {}, other);
+  EXPECT_NE(c.left.spatial.pack(), a.left.spatial.pack());
+}
+
+TEST(Train, ProgressCountsAllNetworksAndCancelThrows) {
+  long last = 0, total = 0;
+  int calls = 0;
+  train(made_up_pieces(), made_up_stats(), {}, {}, quick(2), [&](long step, long tot, double err) {
+    EXPECT_TRUE(std::isfinite(err));
+    last = std::max(last, step);
+    total = tot;
+    ++calls;
+    return true;
+  });
+  EXPECT_EQ(total, 4 * 40);
+  EXPECT_EQ(last, 4 * 40);
+  EXPECT_EQ(calls, 4 * 40);
+  try {
+    train(made_up_pieces(), made_up_stats(), {}, {}, quick(2), [&](long step, long, double) { return step < 5; });
+    FAIL() << "expected kCancelled";
+  } catch (const core::Error& e) {
+    EXPECT_EQ(e.kind(), core::ErrorKind::kCancelled);
+  }
+}
+
+TEST(Train, RefusesUnusableData) {
+  auto pieces = made_up_pieces();
+  for (auto& p : pieces) {
+    std::fill(p.left.valid.begin(), p.left.valid.end(), 0);
+    std::fill(p.right.valid.begin(), p.right.valid.end(), 0);
+  }
+  EXPECT_THROW(train(pieces, made_up_stats(), {}, {}, quick()), core::Error);
+  pieces = made_up_pieces();
+  pieces[0].temporal.conservativeResize(Eigen::NoChange, 21);
+  EXPECT_THROW(train(pieces, made_up_stats(), {}, {}, quick()), core::Error);
+  pieces = made_up_pieces();
+  pieces[0].left.valid.pop_back();
+  EXPECT_THROW(train(pieces, made_up_stats(), {}, {}, quick()), core::Error);
+  core::LearnParams bad = quick();
+  bad.hidden_units = 0;
+  EXPECT_THROW(train(made_up_pieces(), made_up_stats(), {}, {}, bad), core::Error);
+}
+
+// ---- JSON ------------------------------------------------------------------
+
+TEST(ModelJson, RoundTripIsExact) {
+  const Model m = trained_model();
+  const std::string text = model_to_json(m);
+  const Model back = model_from_json(text, "model.json");
+  EXPECT_TRUE(model_to_json(back) == text);
+  EXPECT_EQ(back.left.spatial.w1, m.left.spatial.w1);  // every bit
+  EXPECT_EQ(back.right.temporal_norm.scale, m.right.temporal_norm.scale);
+  EXPECT_EQ(back.learn.seed, 17u);
+  const json doc = json::parse(text);
+  EXPECT_EQ(doc["format"], "midimotion-model");
+  EXPECT_EQ(doc["version"], 1);
+}
+
+TEST(ModelJson, SaveIsAtomicAndLoadReadsIt) {
+  const Model m = trained_model();
+  const auto dir = std::filesystem::temp_directory_path() / "midimotion_model_test";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "m.json").string();
+  save_model(m, path);
+  EXPECT_FALSE(std::filesystem::exists(path + ".tmp-write"));
+  EXPECT_EQ(model_to_json(load_model(path)), model_to_json(m));
+  EXPECT_THROW(save_model(m, (dir / "no_such_dir" / "m.json").string()), core::Error);
+  EXPECT_THROW(load_model((dir / "missing.json").string()), core::Error);
+  std::filesystem::remove_all(dir);
+}
+
+// Loads `doc` after `edit` and expects an error of `kind` naming `field`.
+void expect_refused(const std::function<void(json&)>& edit, const std::string& field,
+                    core::ErrorKind kind = core::ErrorKind::kCorrupt) {
+  static const std::string base = model_to_json(trained_model());
+  json doc = json::parse(base);
+  edit(doc);
+  try {
+    model_from_json(doc.dump(), "edited.json");
+    ADD_FAILURE() << "accepted a model with a bad " << field;
+  } catch (const core::Error& e) {
+    EXPECT_EQ(e.where().field, field) << e.what();
+    EXPECT_EQ(e.kind(), kind) << e.what();
+    EXPECT_EQ(e.where().path, "edited.json");
+  }
+}
+
+TEST(ModelJson, RefusesWrongFormatOrVersion) {
+  EXPECT_THROW(model_from_json("not json", "x"), core::Error);
+  try {
+    model_from_json("{\"a\": [1, 2,, 3]}", "x");
+  } catch (const core::Error& e) {
+    EXPECT_EQ(e.kind(), core::ErrorKind::kNotFormat);
+    EXPECT_GE(e.where().byte_offset, 10);
+  }
+  expect_refused([](json& d) { d["format"] = "midimotion-takes"; }, "format", core::ErrorKind::kNotFormat);
+  expect_refused([](json& d) { d.erase("format"); }, "format", core::ErrorKind::kNotFormat);
+  expect_refused([](json& d) { d["version"] = 2; }, "version", core::ErrorKind::kUnsupported);
+  expect_refused([](json& d) { d["version"] = "1"; }, "version");
+  expect_refused([](json& d) { d.erase("version"); }, "version");
+}
+
+TEST(ModelJson, RefusesMissingOrUnknownFields) {
+  expect_refused([](json& d) { d.erase("music"); }, "music");
+  expect_refused([](json& d) { d["motion"].erase("peak_dt_s"); }, "motion.peak_dt_s");
+  expect_refused([](json& d) { d["learn"]["speed"] = 1; }, "learn.speed");
+  expect_refused([](json& d) { d["hands"].erase("right"); }, "hands.right");
+  expect_refused([](json& d) { d["hands"]["left"].erase("v_max"); }, "hands.left.v_max");
+  expect_refused([](json& d) { d["hands"]["left"]["spatial"].erase("b2"); }, "hands.left.spatial.b2");
+  expect_refused([](json& d) { d["hands"]["left"]["extra"] = 1; }, "hands.left.extra");
+  expect_refused([](json& d) { d["report"]["left"]["temporal"].erase("rows"); }, "report.left.temporal.rows");
+  expect_refused([](json& d) { d["surprise"] = true; }, "surprise");
+}
+
+TEST(ModelJson, RefusesWrongShapes) {
+  expect_refused([](json& d) { d["hands"]["left"]["spatial"]["w1"].erase(3); }, "hands.left.spatial.w1");
+  expect_refused([](json& d) { d["hands"]["left"]["spatial"]["w1"][3].erase(2); },
+                 "hands.left.spatial.w1[3]");
+  expect_refused([](json& d) { d["hands"]["right"]["temporal"]["mean"].push_back(0.0); },
+                 "hands.right.temporal.mean");
+  expect_refused([](json& d) { d["hands"]["left"]["centre"] = json::array({1, 2}); }, "hands.left.centre");
+  expect_refused([](json& d) { d["hands"]["left"]["temporal"]["inputs"] = 23; }, "hands.left.temporal.inputs");
+  expect_refused([](json& d) { d["hands"]["left"]["spatial"]["outputs"] = 3; }, "hands.left.spatial.outputs");
+  expect_refused([](json& d) { d["learn"]["hidden_units"] = 7; }, "hands.left.temporal.hidden");
+  expect_refused([](json& d) { d["hands"]["left"]["spatial"]["b1"] = 0.5; }, "hands.left.spatial.b1");
+}
+
+TEST(ModelJson, RefusesBadNumbers) {
+  expect_refused([](json& d) { d["hands"]["left"]["spatial"]["w1"][3][2] = nullptr; },
+                 "hands.left.spatial.w1[3][2]");
+  expect_refused([](json& d) { d["hands"]["left"]["spatial"]["w1"][3][2] = "0.1"; },
+                 "hands.left.spatial.w1[3][2]");
+  expect_refused([](json& d) { d["hands"]["right"]["temporal"]["scale"][0] = 0.0; },
+                 "hands.right.temporal.scale[0]");
+  expect_refused([](json& d) { d["hands"]["right"]["target_scale"][1] = -1.0; }, "hands.right.target_scale[1]");
+  expect_refused([](json& d) { d["hands"]["left"]["a_max"] = -2.0; }, "hands.left.a_max");
+  expect_refused([](json& d) { d["music"]["kappa"] = 1.5; }, "music.kappa");
+  expect_refused([](json& d) { d["learn"]["seed"] = -1; }, "learn.seed");
+  expect_refused([](json& d) { d["learn"]["max_iterations"] = 2.5; }, "learn.max_iterations");
+  expect_refused([](json& d) { d["window_frames"] = -4; }, "window_frames");
+  expect_refused([](json& d) { d["hands"]["left"]["trained"] = 1; }, "hands.left.trained");
+  expect_refused([](json& d) { d["report"]["right"]["spatial"]["stop_reason"] = "tired"; },
+                 "report.right.spatial.stop_reason");
+  // Non-finite numbers cannot be written either.
+  Model m = trained_model();
+  m.left.spatial.w1(3, 2) = std::nan("");
+  try {
+    model_to_json(m);
+    ADD_FAILURE() << "wrote a NaN";
+  } catch (const core::Error& e) {
+    EXPECT_EQ(e.where().field, "hands.left.spatial.w1[3][2]");
+  }
+}
+
+TEST(ModelJson, UntrainedHandHasNoNetworks) {
+  Model m = trained_model();
+  m.right.trained = false;
+  const std::string text = model_to_json(m);
+  const Model back = model_from_json(text);
+  EXPECT_FALSE(back.right.trained);
+  json doc = json::parse(text);
+  EXPECT_FALSE(doc["hands"]["right"].contains("spatial"));
+  doc["hands"]["right"]["spatial"] = doc["hands"]["left"]["spatial"];
+  EXPECT_THROW(model_from_json(doc.dump()), core::Error);
+}
+
+}  // namespace
+}  // namespace midimotion::learn
