@@ -1,12 +1,382 @@
-// Python bindings of the native 'generate' module (submodule midimotion._core.generate).
+// Python bindings of the native 'generate' module (submodule midimotion._core.generate):
+// generation of hand motion from predicted curves (SPEC 5 steps 1-8), arm IK
+// producing pose-bone rotations (step 9), key reduction and the BVH writer.
+// Every heavy call releases the GIL; arrays cross as numpy (row-major doubles).
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cstring>
+
+#include "bind_util.h"
+#include "midimotion/core/error.h"
+#include "midimotion/core/params.h"
+#include "midimotion/generate/generator.h"
+#include "midimotion/generate/ik.h"
+#include "midimotion/generate/quartic.h"
 
 namespace py = pybind11;
 
 namespace midimotion::python {
 
+namespace {
+
+using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+[[noreturn]] void bad(const std::string& field, const std::string& msg) {
+  core::Location where;
+  where.field = field;
+  throw core::Error(core::ErrorKind::kInvalidArgument, msg, where);
+}
+
+core::Vector vector_of(const Array& a, const char* field) {
+  if (a.ndim() != 1) bad(field, "expected a 1-D array");
+  core::Vector v(a.shape(0));
+  if (a.size()) std::memcpy(v.data(), a.data(), sizeof(double) * static_cast<std::size_t>(a.size()));
+  return v;
+}
+
+core::Positions positions_of(const Array& a, const char* field) {
+  if (a.ndim() != 2 || a.shape(1) != 3) bad(field, "expected an N x 3 array");
+  core::Positions p(a.shape(0), 3);
+  if (a.size()) std::memcpy(p.data(), a.data(), sizeof(double) * static_cast<std::size_t>(a.size()));
+  return p;
+}
+
+core::Vec3 vec3_of(py::handle h, const char* field, const core::Vec3& fallback) {
+  if (h.is_none()) return fallback;
+  Array a = py::cast<Array>(h);
+  if (a.size() != 3) bad(field, "expected 3 values");
+  return core::Vec3(a.data()[0], a.data()[1], a.data()[2]);
+}
+
+core::Mat4 mat4_of(py::handle h, const char* field, const core::Mat4& fallback) {
+  if (h.is_none()) return fallback;
+  Array a = py::cast<Array>(h);
+  if (a.ndim() != 2 || a.shape(0) != 4 || a.shape(1) != 4) bad(field, "expected a 4 x 4 matrix");
+  core::Mat4 m;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) m(r, c) = a.data()[r * 4 + c];
+  return m;
+}
+
+core::Mat3 mat3_of(py::handle h, const char* field, const core::Mat3& fallback) {
+  if (h.is_none()) return fallback;
+  Array a = py::cast<Array>(h);
+  if (a.ndim() != 2 || a.shape(0) < 3 || a.shape(1) < 3 || a.shape(0) > 4 || a.shape(1) > 4)
+    bad(field, "expected a 3 x 3 rotation (or a 4 x 4 matrix whose rotation is used)");
+  core::Mat3 m;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) m(r, c) = a.data()[r * a.shape(1) + c];
+  return m;
+}
+
+// frames x 4 x 4 (or frames x 16) -> frames x 16 row-major.
+core::RowMatrix matrices_of(py::handle h, const char* field) {
+  if (h.is_none()) return core::RowMatrix();
+  Array a = py::cast<Array>(h);
+  const bool ok = (a.ndim() == 3 && a.shape(1) == 4 && a.shape(2) == 4) ||
+                  (a.ndim() == 2 && a.shape(1) == 16);
+  if (!ok) bad(field, "expected frames x 4 x 4 matrices");
+  core::RowMatrix m(a.shape(0), 16);
+  if (a.size()) std::memcpy(m.data(), a.data(), sizeof(double) * static_cast<std::size_t>(a.size()));
+  return m;
+}
+
+py::array_t<double> to_array(const core::RowMatrix& m) {
+  py::array_t<double> out({static_cast<py::ssize_t>(m.rows()), static_cast<py::ssize_t>(m.cols())});
+  if (m.size()) std::memcpy(out.mutable_data(), m.data(), sizeof(double) * static_cast<std::size_t>(m.size()));
+  return out;
+}
+
+py::array_t<double> to_array(const core::Positions& m) {
+  py::array_t<double> out({static_cast<py::ssize_t>(m.rows()), py::ssize_t{3}});
+  if (m.size()) std::memcpy(out.mutable_data(), m.data(), sizeof(double) * static_cast<std::size_t>(m.size()));
+  return out;
+}
+
+py::array_t<double> to_matrices(const core::RowMatrix& m) {
+  py::array_t<double> out({static_cast<py::ssize_t>(m.rows()), py::ssize_t{4}, py::ssize_t{4}});
+  if (m.size()) std::memcpy(out.mutable_data(), m.data(), sizeof(double) * static_cast<std::size_t>(m.size()));
+  return out;
+}
+
+py::dict report_dict(const generate::GenerationReport& r) {
+  py::dict d;
+  d["humps"] = r.humps;
+  d["candidates"] = r.candidates;
+  d["peaks"] = r.peaks;
+  d["trimmed"] = r.trimmed;
+  d["clamps"] = r.clamps;
+  d["minima_first"] = r.minima_first;
+  d["minima_second"] = r.minima_second;
+  d["minima_centre"] = r.minima_centre;
+  d["axis_changes"] = r.axis_changes;
+  d["resampled"] = r.resampled;
+  d["unreachable"] = r.unreachable;
+  d["t_seg_min_s"] = r.t_seg_min_s;
+  return d;
+}
+
+std::vector<std::pair<double, double>> phrases_of(py::handle h) {
+  std::vector<std::pair<double, double>> out;
+  if (h.is_none()) return out;
+  Array a = py::cast<Array>(h);
+  if (a.size() == 0) return out;
+  if (a.ndim() != 2 || a.shape(1) != 2) bad("phrases", "expected an N x 2 array of (start_s, end_s)");
+  for (py::ssize_t i = 0; i < a.shape(0); ++i) out.emplace_back(a.data()[2 * i], a.data()[2 * i + 1]);
+  return out;
+}
+
+}  // namespace
+
+py::dict hand_motion_dict(const generate::HandMotion& m) {
+  py::dict d;
+  d["positions"] = to_array(m.positions);
+  d["velocities"] = to_array(m.velocities);
+  d["peak_times_s"] = to_numpy(m.peak_times_s);
+  d["peak_probability"] = to_numpy(m.peak_probability);
+  d["control_times_s"] = to_numpy(m.control_times_s);
+  d["control_points"] = to_array(m.control_points);
+  d["axes_rad"] = to_numpy(m.axes_rad);
+  d["fps"] = m.fps;
+  d["report"] = report_dict(m.report);
+  return d;
+}
+
 void bind_generate(py::module_& m) {
-  (void)m;  // filled in with the module's bindings
+  m.attr("QUARTIC_SPEED_FACTOR") = generate::kQuarticSpeedFactor;
+  m.attr("QUARTIC_ACCEL_FACTOR") = generate::kQuarticAccelFactor;
+  m.attr("EULER_ORDERS") = py::make_tuple("XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX");
+
+  m.def("min_segment_duration", &generate::min_segment_duration, py::arg("amplitude"),
+        py::arg("v_max"), py::arg("a_max"), py::arg("speed_factor") = 1.0,
+        "Shortest duration (s) of one quartic segment of rise `amplitude` (m) within v_max "
+        "(m/s) and a_max (m/s^2), times the speed factor s (SPEC 5 step 2).");
+
+  m.def(
+      "quartic_curve",
+      [](Array times, Array values, double fps, long frames, double start_accel) {
+        auto t = vector_of(times, "times");
+        auto v = vector_of(values, "values");
+        generate::QuarticCurve c(std::vector<double>(t.data(), t.data() + t.size()),
+                                 std::vector<double>(v.data(), v.data() + v.size()), start_accel);
+        core::RowMatrix out(frames, 2);
+        c.sample(fps, frames, out.data(), out.data() + 1, 2);
+        py::dict d;
+        core::Vector val = out.col(0), vel = out.col(1);
+        d["values"] = py::array_t<double>(val.size(), val.data());
+        d["velocities"] = py::array_t<double>(vel.size(), vel.data());
+        d["clamps"] = c.clamps();
+        d["segment_accel"] = to_numpy(c.segment_accel());
+        return d;
+      },
+      py::arg("times"), py::arg("values"), py::arg("fps") = 60.0, py::arg("frames") = 0,
+      py::arg("start_accel") = 0.0,
+      "The chained quartic through control points (t_i, p_i) with zero velocity at each, "
+      "sampled at frames i / fps: dict(values, velocities, clamps, segment_accel).");
+
+  m.def(
+      "generate_hand",
+      [](Array peak, Array mu_m, Array sigma_m, Array mu_v, Array sigma_v, double curve_fps,
+         int hand, py::object params, double v_max, double a_max, double arm_length,
+         py::object centre, double rig_arm_length, py::object performer_shoulder,
+         py::object rig_shoulder, py::object phrases, long frames, double min_hump_prominence) {
+        generate::HandGenerationJob job;
+        job.hand = hand;
+        job.curves.fps = curve_fps;
+        job.curves.peak = vector_of(peak, "peak");
+        job.curves.mu_m = vector_of(mu_m, "mu_m");
+        job.curves.sigma_m = vector_of(sigma_m, "sigma_m");
+        job.curves.mu_v = vector_of(mu_v, "mu_v");
+        job.curves.sigma_v = vector_of(sigma_v, "sigma_v");
+        if (!params.is_none()) job.params = params.cast<core::GenerateParams>();
+        job.limits.v_max = v_max;
+        job.limits.a_max = a_max;
+        job.limits.arm_length = arm_length;
+        job.limits.centre = vec3_of(centre, "centre", core::Vec3::Zero());
+        job.retarget.rig_arm_length = rig_arm_length;
+        job.retarget.performer_shoulder = vec3_of(performer_shoulder, "performer_shoulder", core::Vec3::Zero());
+        job.retarget.rig_shoulder = vec3_of(rig_shoulder, "rig_shoulder", core::Vec3::Zero());
+        job.phrases = phrases_of(phrases);
+        job.frames = frames;
+        job.min_hump_prominence = min_hump_prominence;
+        generate::HandMotion motion;
+        {
+          py::gil_scoped_release release;
+          motion = generate::generate_hand(job);
+        }
+        return hand_motion_dict(motion);
+      },
+      py::arg("peak"), py::arg("mu_m"), py::arg("sigma_m"), py::arg("mu_v"), py::arg("sigma_v"),
+      py::kw_only(), py::arg("curve_fps") = 60.0, py::arg("hand") = 0, py::arg("params") = py::none(),
+      py::arg("v_max"), py::arg("a_max"), py::arg("arm_length"), py::arg("centre") = py::none(),
+      py::arg("rig_arm_length") = 0.0, py::arg("performer_shoulder") = py::none(),
+      py::arg("rig_shoulder") = py::none(), py::arg("phrases") = py::none(), py::arg("frames") = -1,
+      py::arg("min_hump_prominence") = 0.02,
+      R"doc(One hand's motion from predicted curves (SPEC 5 steps 1-8).
+
+peak, mu_m, sigma_m (m), mu_v, sigma_v (m^2): 1-D arrays on the grid i / curve_fps.
+hand: 0 left, 1 right (its own random stream of params.seed). params: GenerateParams
+(fps = output rate, speed, seed, axes...). v_max (m/s), a_max (m/s^2), arm_length (m),
+centre (3,) body frame: the performer's (model's) hand. rig_arm_length: 0 = same as the
+performer; positions become rig_shoulder + k (p - performer_shoulder), k = rig/performer.
+phrases: N x 2 (start_s, end_s) or None. frames: output frames at params.fps (-1 covers
+the curves).
+
+Returns dict: positions (frames x 3, body frame, m), velocities (frames x 3, m/s),
+peak_times_s, peak_probability, control_times_s, control_points (x 3), axes_rad, fps,
+report {humps, candidates, peaks, trimmed, clamps, minima_first, minima_second,
+minima_centre, axis_changes, resampled, unreachable, t_seg_min_s}.)doc");
+
+  // ---- IK ---------------------------------------------------------------
+  m.def(
+      "solve_arm",
+      [](py::object upper_arm, py::object forearm, py::object hand, Array targets,
+         py::object parent, py::object parent_pose, py::object body, py::object finger_axis,
+         py::object palm_normal, py::object hinge, double fps, double wrist_exaggeration,
+         double reach_margin, std::vector<std::string> euler_orders, bool matrices) {
+        generate::ArmRig rig;
+        rig.upper_arm = mat4_of(upper_arm, "upper_arm", core::Mat4::Identity());
+        rig.forearm = mat4_of(forearm, "forearm", core::Mat4::Identity());
+        rig.hand = mat4_of(hand, "hand", core::Mat4::Identity());
+        rig.parent = mat4_of(parent, "parent", core::Mat4::Identity());
+        rig.body = mat3_of(body, "body", generate::blender_body_rotation());
+        rig.finger_axis = vec3_of(finger_axis, "finger_axis", core::Vec3(0, 1, 0));
+        rig.palm_normal = vec3_of(palm_normal, "palm_normal", core::Vec3::Zero());
+        rig.hinge = vec3_of(hinge, "hinge", core::Vec3::Zero());
+        core::Positions tgt = positions_of(targets, "targets");
+        core::RowMatrix pp = matrices_of(parent_pose, "parent_pose");
+        generate::ArmSolveOptions opt;
+        opt.fps = fps;
+        opt.wrist_exaggeration = wrist_exaggeration;
+        opt.reach_margin = reach_margin;
+        if (euler_orders.size() == 1) euler_orders.resize(3, euler_orders[0]);
+        if (euler_orders.size() != 3) bad("euler_orders", "expected 1 or 3 order names");
+        for (int b = 0; b < 3; ++b) opt.euler[b] = generate::euler_order_from_name(euler_orders[b]);
+        generate::ArmSolution s;
+        {
+          py::gil_scoped_release release;
+          s = generate::solve_arm(rig, tgt, pp, opt);
+        }
+        py::dict d;
+        const char* names[3] = {"upper_arm", "forearm", "hand"};
+        for (int b = 0; b < 3; ++b) {
+          d[(std::string(names[b]) + "_quaternion").c_str()] = to_array(s.quaternion[b]);
+          d[(std::string(names[b]) + "_euler").c_str()] = to_array(s.euler[b]);
+          if (matrices) d[(std::string(names[b]) + "_matrix").c_str()] = to_matrices(s.pose[b]);
+        }
+        d["shoulder"] = to_array(s.shoulder);
+        d["elbow"] = to_array(s.elbow);
+        d["wrist"] = to_array(s.wrist);
+        d["roll"] = py::array_t<double>(s.roll.size(), s.roll.data());
+        d["unreachable"] = s.unreachable;
+        d["upper_length"] = s.upper_length;
+        d["lower_length"] = s.lower_length;
+        return d;
+      },
+      py::arg("upper_arm"), py::arg("forearm"), py::arg("hand"), py::arg("targets"), py::kw_only(),
+      py::arg("parent") = py::none(), py::arg("parent_pose") = py::none(),
+      py::arg("body") = py::none(), py::arg("finger_axis") = py::none(),
+      py::arg("palm_normal") = py::none(), py::arg("hinge") = py::none(), py::arg("fps") = 60.0,
+      py::arg("wrist_exaggeration") = 0.05, py::arg("reach_margin") = 1e-3,
+      py::arg("euler_orders") = std::vector<std::string>{"XYZ", "XYZ", "XYZ"},
+      py::arg("matrices") = false,
+      R"doc(Two-link arm IK with the thesis's hand and arm-plane heuristics (SPEC 5 step 9).
+
+upper_arm, forearm, hand: 4x4 rest matrices in armature space (Blender bone.matrix_local:
+translation = head, local Y along head->tail). The forearm's parent must be the upper arm
+and the hand's parent the forearm. targets: frames x 3 wrist positions in armature space
+(see body_to_armature). parent: 4x4 rest matrix of the upper arm's parent (None: no parent);
+parent_pose: frames x 4 x 4 armature-space pose matrices of that parent (None: at rest).
+body: 3x3 (or 4x4) whose columns are the body x (performer's left), y (up), z (forward)
+axes in armature space (None: a Blender character facing -Y, Z up). finger_axis: hand-local
+wrist->fingertip direction (None: +Y); palm_normal: hand-local direction the palm faces
+(None: body down at rest); hinge: elbow axis in armature space at rest (None: derived).
+fps: the targets' frame rate (for the hand's x velocity). euler_orders: one or three
+Blender rotation_mode names (upper arm, forearm, hand).
+
+Returns dict with, for each of upper_arm / forearm / hand: <bone>_quaternion (frames x 4,
+w x y z, sign-continuous: pose_bone.rotation_quaternion), <bone>_euler (frames x 3,
+x y z angles in radians, continuous: pose_bone.rotation_euler in that order) and with
+matrices=True <bone>_matrix (frames x 4 x 4 pose matrices, armature space); shoulder,
+elbow, wrist (frames x 3 solved positions), roll (phi_z per frame), unreachable (targets
+clamped to the reachable shell), upper_length, lower_length.)doc");
+
+  m.def(
+      "body_frame_from_shoulders",
+      [](py::object left, py::object right, py::object up) {
+        auto f = generate::body_frame_from_shoulders(vec3_of(left, "left_shoulder", core::Vec3::Zero()),
+                                                     vec3_of(right, "right_shoulder", core::Vec3::Zero()),
+                                                     vec3_of(up, "up", core::Vec3(0, 0, 1)));
+        core::RowMatrix r = f.rotation;
+        return py::make_tuple(py::array_t<double>(3, f.origin.data()), to_array(r));
+      },
+      py::arg("left_shoulder"), py::arg("right_shoulder"), py::arg("up") = py::none(),
+      "(origin (3,), rotation (3,3)) of the body frame in armature space: origin the shoulders' "
+      "midpoint, x towards the left shoulder, y = up made perpendicular to x (default +Z; pass the "
+      "chest bone's Y axis), z = x cross y (forward). armature = origin + rotation @ body.");
+
+  m.def(
+      "body_to_armature",
+      [](Array positions, py::object origin, py::object rotation) {
+        generate::BodyFrame f;
+        f.origin = vec3_of(origin, "origin", core::Vec3::Zero());
+        f.rotation = mat3_of(rotation, "rotation", generate::blender_body_rotation());
+        return to_array(generate::body_to_armature(positions_of(positions, "positions"), f));
+      },
+      py::arg("positions"), py::arg("origin"), py::arg("rotation") = py::none(),
+      "Body-frame positions (N x 3) to armature space: origin + rotation @ p.");
+  m.def(
+      "armature_to_body",
+      [](Array positions, py::object origin, py::object rotation) {
+        generate::BodyFrame f;
+        f.origin = vec3_of(origin, "origin", core::Vec3::Zero());
+        f.rotation = mat3_of(rotation, "rotation", generate::blender_body_rotation());
+        return to_array(generate::armature_to_body(positions_of(positions, "positions"), f));
+      },
+      py::arg("positions"), py::arg("origin"), py::arg("rotation") = py::none(),
+      "Armature-space positions (N x 3) to the body frame: rotation^T @ (p - origin).");
+
+  m.def(
+      "euler_to_matrix",
+      [](Array angles, const std::string& order) {
+        const auto o = generate::euler_order_from_name(order);
+        if (angles.ndim() != 2 || angles.shape(1) != 3) bad("angles", "expected an N x 3 array");
+        const py::ssize_t n = angles.shape(0);
+        py::array_t<double> out({n, py::ssize_t{3}, py::ssize_t{3}});
+        double* o_ptr = out.mutable_data();
+        for (py::ssize_t i = 0; i < n; ++i) {
+          const core::Vec3 e(angles.data()[3 * i], angles.data()[3 * i + 1], angles.data()[3 * i + 2]);
+          const core::Mat3 r = generate::euler_to_matrix(e, o);
+          for (int a = 0; a < 3; ++a)
+            for (int b = 0; b < 3; ++b) o_ptr[9 * i + 3 * a + b] = r(a, b);
+        }
+        return out;
+      },
+      py::arg("angles"), py::arg("order") = "XYZ",
+      "Rotation matrices (N x 3 x 3) of Euler angles (N x 3, x y z by axis, radians) in a Blender order.");
+  m.def(
+      "matrix_to_euler",
+      [](Array matrices, const std::string& order) {
+        const auto o = generate::euler_order_from_name(order);
+        if (matrices.ndim() != 3 || matrices.shape(1) != 3 || matrices.shape(2) != 3)
+          bad("matrices", "expected N x 3 x 3 rotations");
+        const py::ssize_t n = matrices.shape(0);
+        core::Positions out(n, 3);
+        core::Vec3 prev;
+        for (py::ssize_t i = 0; i < n; ++i) {
+          core::Mat3 r;
+          for (int a = 0; a < 3; ++a)
+            for (int b = 0; b < 3; ++b) r(a, b) = matrices.data()[9 * i + 3 * a + b];
+          prev = generate::matrix_to_euler(r, o, i == 0 ? nullptr : &prev);
+          out.row(i) = prev.transpose();
+        }
+        return to_array(out);
+      },
+      py::arg("matrices"), py::arg("order") = "XYZ",
+      "Continuous Euler angles (N x 3, x y z by axis) of rotations (N x 3 x 3) in a Blender order.");
 }
 
 }  // namespace midimotion::python

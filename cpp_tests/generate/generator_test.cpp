@@ -1,0 +1,262 @@
+// Generation of one hand (SPEC 5 steps 1-8) on synthetic predicted curves.
+#include "midimotion/generate/generator.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numeric>
+#include <set>
+
+#include "midimotion/core/error.h"
+#include "midimotion/core/rng.h"
+
+namespace mg = midimotion::generate;
+namespace core = midimotion::core;
+
+namespace {
+
+// Gaussian humps of peak(t) (width 0.05 s) at random spacing 0.6..2.2 s
+// with heights 0.3..0.9; constant spatial predictions.
+struct Synthetic {
+  mg::HandGenerationJob job;
+  double expected_peaks = 0.0;  // sum of the hump heights
+  int humps = 0;
+};
+
+Synthetic make_synthetic(double duration_s = 120.0) {
+  Synthetic s;
+  const double fps = 60.0;
+  const auto n = static_cast<Eigen::Index>(duration_s * fps);
+  auto& c = s.job.curves;
+  c.fps = fps;
+  c.peak = core::Vector::Zero(n);
+  c.mu_m = core::Vector::Constant(n, 0.2);
+  c.sigma_m = core::Vector::Constant(n, 0.03);
+  c.mu_v = core::Vector::Constant(n, 0.0025);  // sqrt = 0.05 m, A = 0.1 m
+  c.sigma_v = core::Vector::Constant(n, 0.0005);
+  core::Rng rng(99);
+  for (double t = 1.0; t < duration_s - 1.0; t += rng.uniform(0.6, 2.2)) {
+    const double tc = std::round(t * fps) / fps;
+    const double h = rng.uniform(0.3, 0.9);
+    s.expected_peaks += h;
+    ++s.humps;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double x = (static_cast<double>(i) / fps - tc) / 0.05;
+      if (std::abs(x) < 6) c.peak[i] = std::max(c.peak[i], h * std::exp(-0.5 * x * x));
+    }
+  }
+  s.job.limits.v_max = 1.0;
+  s.job.limits.a_max = 20.0;  // T_seg(0.1 m) = max(0.178, 0.245) = 0.245 s
+  s.job.limits.arm_length = 0.6;
+  s.job.limits.centre = core::Vec3(0.15, -0.3, 0.25);
+  s.job.params.fps = 60.0;
+  return s;
+}
+
+double mean_peaks(mg::HandGenerationJob job, int speed, int seeds) {
+  job.params.speed = speed;
+  double sum = 0.0;
+  for (int k = 0; k < seeds; ++k) {
+    job.params.seed = 1000 + static_cast<std::uint64_t>(k);
+    sum += mg::generate_hand(job).report.peaks;
+  }
+  return sum / seeds;
+}
+
+}  // namespace
+
+TEST(Generator, SegmentDurationUsesTheQuarticFactors) {
+  EXPECT_NEAR(mg::min_segment_duration(0.1, 1.0, 1000.0, 1.0), 16.0 / 9.0 * 0.1, 1e-15);
+  EXPECT_NEAR(mg::min_segment_duration(0.1, 1000.0, 20.0, 1.0), std::sqrt(12.0 * 0.1 / 20.0), 1e-15);
+  EXPECT_NEAR(mg::min_segment_duration(0.1, 1000.0, 20.0, 2.5), 2.5 * std::sqrt(0.06), 1e-15);
+}
+
+TEST(Generator, FastPeakRateMatchesThePrediction) {
+  const Synthetic s = make_synthetic();
+  const auto one = mg::generate_hand(s.job);
+  EXPECT_EQ(one.report.humps, s.humps);
+  const double fast = mean_peaks(s.job, 0, 200);
+  // The count per seed has sd ~ 4 (sum of Bernoulli variances), so the mean
+  // over 200 seeds is within ~0.3 of sum(h); trimming at fast never bites here.
+  EXPECT_NEAR(fast, s.expected_peaks, 1.5) << "expected " << s.expected_peaks;
+}
+
+TEST(Generator, EachSlowerSettingHasFewerPeaks) {
+  const Synthetic s = make_synthetic();
+  double previous = 1e9;
+  for (int speed = 0; speed <= 3; ++speed) {
+    const double m = mean_peaks(s.job, speed, 40);
+    EXPECT_LT(m, previous) << "speed " << speed;
+    previous = m;
+  }
+}
+
+TEST(Generator, KeptPeaksRespectTheLimits) {
+  Synthetic s = make_synthetic();
+  // Also with varying amplitude: mu_v grows along the piece.
+  for (Eigen::Index i = 0; i < s.job.curves.size(); ++i)
+    s.job.curves.mu_v[i] = 0.0005 + 0.01 * static_cast<double>(i) / s.job.curves.size();
+  for (int speed = 0; speed <= 3; ++speed) {
+    s.job.params.speed = speed;
+    const double f = core::speed_factor(static_cast<core::Speed>(speed));
+    for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+      s.job.params.seed = seed;
+      const auto m = mg::generate_hand(s.job);
+      EXPECT_EQ(m.report.candidates, m.report.peaks + m.report.trimmed);
+      for (std::size_t q = 1; q < m.peak_times_s.size(); ++q) {
+        const double t0 = m.peak_times_s[q - 1], t1 = m.peak_times_s[q];
+        ASSERT_GT(t1, t0);
+        const double v = std::max(s.job.curves.mu_v[static_cast<Eigen::Index>(t0 * 60)],
+                                  s.job.curves.mu_v[static_cast<Eigen::Index>(t1 * 60)]);
+        // Two segments of rise A = 2 sqrt(mu_v), each within v_max and a_max.
+        const double seg = std::max(16.0 / 9.0 * 2 * std::sqrt(v) / 1.0, std::sqrt(12.0 * 2 * std::sqrt(v) / 20.0));
+        EXPECT_GE(t1 - t0, 2.0 * seg * f * (1 - 1e-3)) << "speed " << speed << " seed " << seed;
+      }
+    }
+  }
+}
+
+TEST(Generator, SameSeedSameMotionAndHandsAreIndependent) {
+  Synthetic s = make_synthetic(30.0);
+  s.job.params.seed = 3;
+  const auto a = mg::generate_hand(s.job);
+  const auto b = mg::generate_hand(s.job);
+  EXPECT_EQ(a.positions, b.positions);
+  EXPECT_EQ(a.peak_times_s, b.peak_times_s);
+  s.job.params.seed = 4;
+  const auto c = mg::generate_hand(s.job);
+  EXPECT_NE(a.positions, c.positions);
+  s.job.params.seed = 3;
+  s.job.hand = 1;
+  const auto d = mg::generate_hand(s.job);
+  EXPECT_NE(a.positions, d.positions);
+}
+
+TEST(Generator, ControlPointsFollowTheSpatialRules) {
+  Synthetic s = make_synthetic(60.0);
+  s.job.curves.sigma_m.setZero();
+  s.job.curves.sigma_v.setZero();  // m = 0.2, sqrt(v) = 0.05 exactly
+  s.job.params.seed = 11;
+  const auto m = mg::generate_hand(s.job);
+  const core::Vec3 centre = s.job.limits.centre;
+  ASSERT_GE(m.peak_times_s.size(), 5u);
+  // Rest, then peak, minimum, peak, ..., peak, rest.
+  ASSERT_EQ(m.control_times_s.size(), 2 * m.peak_times_s.size() + 1);
+  for (Eigen::Index i = 0; i < m.control_points.rows(); ++i) {
+    const core::Vec3 off = m.control_points.row(i).transpose() - centre;
+    EXPECT_NEAR(off.z(), 0.0, 1e-15);  // frontal plane
+    const double dist = off.norm();
+    if (i == 0 || i + 1 == m.control_points.rows()) EXPECT_NEAR(dist, 0.0, 1e-15);
+    else if (i % 2 == 1) EXPECT_NEAR(dist, 0.25, 1e-12);  // peak: m + sqrt(v)
+    else EXPECT_NEAR(dist, 0.15, 1e-12);                  // minimum: m - sqrt(v) (rule 1)
+  }
+  EXPECT_EQ(m.report.minima_first, static_cast<int>(m.peak_times_s.size()) - 1);
+  // Minima lie at the midpoint times.
+  for (std::size_t q = 0; q + 1 < m.peak_times_s.size(); ++q)
+    EXPECT_NEAR(m.control_times_s[2 * q + 2], 0.5 * (m.peak_times_s[q] + m.peak_times_s[q + 1]), 1e-12);
+  // The motion passes through every control point at its time (frame grid aside).
+  for (std::size_t j = 0; j < m.control_times_s.size(); ++j) {
+    const double t = m.control_times_s[j];
+    if (t < 0) continue;
+    const auto f = static_cast<Eigen::Index>(std::llround(t * 60.0));
+    if (f >= m.positions.rows()) continue;
+    EXPECT_LT((m.positions.row(f) - m.control_points.row(static_cast<Eigen::Index>(j))).norm(), 0.02);
+  }
+}
+
+TEST(Generator, AxesAreHeldPerPhrase) {
+  Synthetic s = make_synthetic(60.0);
+  s.job.params.primary_axes = 64;  // so a new choice is almost always a new axis
+  s.job.params.axis_sigma_max_deg = 1e-6;
+  s.job.curves.sigma_m.setZero();
+  s.job.curves.sigma_v.setZero();
+  s.job.phrases = {{0.0, 20.0}, {20.0, 41.0}, {41.0, 60.0}};
+  const auto m = mg::generate_hand(s.job);
+  EXPECT_EQ(m.report.axis_changes, 3);
+  // Peak directions are constant within each phrase.
+  auto angle_of = [&](std::size_t q) {
+    const core::Vec3 off = m.control_points.row(static_cast<Eigen::Index>(2 * q + 1)).transpose() - s.job.limits.centre;
+    return std::atan2(off.x(), off.y());
+  };
+  for (std::size_t q = 1; q < m.peak_times_s.size(); ++q) {
+    const bool same_phrase = (m.peak_times_s[q] < 20) == (m.peak_times_s[q - 1] < 20) &&
+                             (m.peak_times_s[q] < 41) == (m.peak_times_s[q - 1] < 41);
+    if (same_phrase) EXPECT_NEAR(angle_of(q), angle_of(q - 1), 1e-6);
+  }
+  // Without phrases the axis is held for axis_hold_s.
+  s.job.phrases.clear();
+  s.job.params.axis_hold_s = 10.0;
+  const auto h = mg::generate_hand(s.job);
+  std::set<long> epochs;
+  for (double t : h.peak_times_s) epochs.insert(static_cast<long>(std::floor(t / 10.0)));
+  EXPECT_EQ(h.report.axis_changes, static_cast<int>(epochs.size()));
+  EXPECT_GE(epochs.size(), 5u);
+}
+
+TEST(Generator, RetargetScalesAboutTheShoulders) {
+  Synthetic s = make_synthetic(20.0);
+  const auto base = mg::generate_hand(s.job);
+  s.job.retarget.rig_arm_length = 0.9;  // k = 1.5
+  s.job.retarget.performer_shoulder = core::Vec3(0.18, 0, 0);
+  s.job.retarget.rig_shoulder = core::Vec3(0.25, 0.01, 0);
+  const auto r = mg::generate_hand(s.job);
+  ASSERT_EQ(base.positions.rows(), r.positions.rows());
+  for (Eigen::Index i = 0; i < r.positions.rows(); i += 7) {
+    const core::Vec3 expect = s.job.retarget.rig_shoulder +
+                              1.5 * (base.positions.row(i).transpose() - s.job.retarget.performer_shoulder);
+    EXPECT_LT((r.positions.row(i).transpose() - expect).norm(), 1e-12);
+  }
+  EXPECT_EQ(base.report.clamps, r.report.clamps);
+}
+
+TEST(Generator, OutputCoversTheCurvesAtTheOutputRate) {
+  Synthetic s = make_synthetic(10.0);
+  s.job.params.fps = 24.0;
+  const auto m = mg::generate_hand(s.job);
+  EXPECT_EQ(m.positions.rows(), 240);
+  s.job.frames = 100;
+  EXPECT_EQ(mg::generate_hand(s.job).positions.rows(), 100);
+}
+
+TEST(Generator, FlatPredictionRestsAtTheCentre) {
+  Synthetic s = make_synthetic(10.0);
+  s.job.curves.peak.setZero();
+  const auto m = mg::generate_hand(s.job);
+  EXPECT_EQ(m.report.peaks, 0);
+  for (Eigen::Index i = 0; i < m.positions.rows(); ++i)
+    EXPECT_EQ(m.positions.row(i), s.job.limits.centre.transpose());
+}
+
+TEST(Generator, ValidateNamesTheField) {
+  Synthetic s = make_synthetic(5.0);
+  auto expect_field = [](mg::HandGenerationJob j, const std::string& field) {
+    try {
+      mg::generate_hand(j);
+      ADD_FAILURE() << "no error for " << field;
+    } catch (const core::Error& e) {
+      EXPECT_EQ(e.where().field, field);
+      EXPECT_EQ(e.kind(), core::ErrorKind::kInvalidArgument);
+    }
+  };
+  auto j = s.job;
+  j.curves.mu_m.resize(3);
+  expect_field(j, "curves.mu_m");
+  j = s.job;
+  j.limits.v_max = 0;
+  expect_field(j, "limits.v_max");
+  j = s.job;
+  j.limits.a_max = -1;
+  expect_field(j, "limits.a_max");
+  j = s.job;
+  j.curves.sigma_v[2] = -1;
+  expect_field(j, "curves.sigma_v");
+  j = s.job;
+  j.hand = 2;
+  expect_field(j, "hand");
+  j = s.job;
+  j.phrases = {{5.0, 6.0}, {1.0, 2.0}};
+  expect_field(j, "phrases[1]");
+  j = s.job;
+  j.params.speed = 7;
+  expect_field(j, "GenerateParams.speed");
+}

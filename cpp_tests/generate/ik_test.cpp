@@ -1,0 +1,364 @@
+// Arm IK (SPEC 5 step 9): forward kinematics of the returned local rotations,
+// evaluated with Blender's pose formula, reaches the targets on moved,
+// rotated and scaled rigs; the lower elbow; clamping; Euler conversions.
+#include "midimotion/generate/ik.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+
+#include "midimotion/core/error.h"
+#include "midimotion/core/rng.h"
+
+namespace mg = midimotion::generate;
+namespace core = midimotion::core;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+core::Mat3 random_rotation(core::Rng& rng) {
+  Eigen::Quaterniond q(rng.normal(), rng.normal(), rng.normal(), rng.normal());
+  return q.normalized().toRotationMatrix();
+}
+
+core::Mat4 make(const core::Mat3& r, const core::Vec3& p) {
+  core::Mat4 m = core::Mat4::Identity();
+  m.topLeftCorner<3, 3>() = r;
+  m.topRightCorner<3, 1>() = p;
+  return m;
+}
+
+// A bone from head to tail with a roll: Blender's convention, local Y along
+// the bone.
+core::Mat4 bone(const core::Vec3& head, const core::Vec3& tail, double roll) {
+  const core::Vec3 y = (tail - head).normalized();
+  core::Vec3 ref = std::abs(y.z()) < 0.9 ? core::Vec3(0, 0, 1) : core::Vec3(1, 0, 0);
+  const core::Vec3 x0 = y.cross(ref).normalized();
+  const core::Vec3 x = Eigen::AngleAxisd(roll, y) * x0;
+  core::Mat3 r;
+  r.col(0) = x;
+  r.col(1) = y;
+  r.col(2) = x.cross(y);
+  return make(r, head);
+}
+
+struct TestRig {
+  mg::ArmRig rig;
+  double l1, l2;
+};
+
+// A left arm of a Blender character facing -Y (T-pose along +X, elbow
+// slightly bent back when `bent`), under a similarity transform (g, t, scale).
+TestRig make_rig(const core::Mat3& g, const core::Vec3& t, double scale, bool bent, core::Rng& rng) {
+  auto X = [&](const core::Vec3& p) -> core::Vec3 { return t + scale * (g * p); };
+  const core::Vec3 clav(0.03, 0.0, 1.40), sh(0.18, 0.0, 1.42);
+  const core::Vec3 el = bent ? core::Vec3(0.47, 0.03, 1.42) : core::Vec3(0.47, 0.0, 1.42);
+  const core::Vec3 wr(0.74, 0.0, 1.42), tip(0.84, 0.0, 1.42);
+  TestRig out;
+  auto& r = out.rig;
+  r.parent = bone(X(clav), X(sh), rng.uniform(-1, 1));
+  r.upper_arm = bone(X(sh), X(el), rng.uniform(-3, 3));
+  r.forearm = bone(X(el), X(wr), rng.uniform(-3, 3));
+  r.hand = bone(X(wr), X(tip), rng.uniform(-3, 3));
+  r.body = g * mg::blender_body_rotation();
+  out.l1 = scale * (el - sh).norm();
+  out.l2 = scale * (wr - el).norm();
+  return out;
+}
+
+core::Mat3 rot(const core::Mat4& m) { return m.topLeftCorner<3, 3>(); }
+core::Vec3 pos(const core::Mat4& m) { return m.topRightCorner<3, 1>(); }
+
+core::Mat4 rigid_inverse(const core::Mat4& m) {
+  return make(rot(m).transpose(), -(rot(m).transpose() * pos(m)));
+}
+
+core::Mat3 quat_row(const core::RowMatrix& q, Eigen::Index i) {
+  return Eigen::Quaterniond(q(i, 0), q(i, 1), q(i, 2), q(i, 3)).normalized().toRotationMatrix();
+}
+
+// Blender: M = M_parent * (R_parent^-1 * R_bone) * L.
+struct Fk {
+  core::Mat4 upper, fore, hand;
+};
+Fk forward(const mg::ArmRig& r, const core::Mat4& parent_pose, const core::Mat3 local[3]) {
+  Fk f;
+  f.upper = parent_pose * rigid_inverse(r.parent) * r.upper_arm * make(local[0], core::Vec3::Zero());
+  f.fore = f.upper * rigid_inverse(r.upper_arm) * r.forearm * make(local[1], core::Vec3::Zero());
+  f.hand = f.fore * rigid_inverse(r.forearm) * r.hand * make(local[2], core::Vec3::Zero());
+  return f;
+}
+
+core::Positions reachable_targets(const core::Vec3& shoulder, double l1, double l2, int n, core::Rng& rng) {
+  core::Positions t(n, 3);
+  const double lo = std::abs(l1 - l2) + 0.01 * (l1 + l2), hi = 0.99 * (l1 + l2);
+  for (int i = 0; i < n; ++i) {
+    core::Vec3 d(rng.normal(), rng.normal(), rng.normal());
+    t.row(i) = (shoulder + d.normalized() * rng.uniform(lo, hi)).transpose();
+  }
+  return t;
+}
+
+}  // namespace
+
+TEST(ArmIk, ForwardKinematicsReachesTargetsUnderMovedRotatedScaledRigs) {
+  core::Rng rng(5);
+  for (int trial = 0; trial < 12; ++trial) {
+    const core::Mat3 g = trial == 0 ? core::Mat3::Identity() : random_rotation(rng);
+    const core::Vec3 t = trial == 0 ? core::Vec3::Zero() : core::Vec3(rng.normal(), rng.normal(), rng.normal());
+    const double scale = trial == 0 ? 1.0 : std::exp(rng.uniform(-2.0, 2.0));
+    const TestRig tr = make_rig(g, t, scale, trial % 2 == 0, rng);
+    const core::Vec3 sh = pos(tr.rig.upper_arm);
+    const core::Positions targets = reachable_targets(sh, tr.l1, tr.l2, 200, rng);
+    mg::ArmSolveOptions opt;
+    opt.euler = {mg::EulerOrder::kXYZ, mg::EulerOrder::kZXY, mg::EulerOrder::kYZX};
+    opt.wrist_exaggeration = 0.3;
+    const auto s = mg::solve_arm(tr.rig, targets, core::RowMatrix(), opt);
+    EXPECT_EQ(s.unreachable, 0);
+    EXPECT_NEAR(s.upper_length, tr.l1, 1e-12 * (1 + scale));
+    for (Eigen::Index i = 0; i < targets.rows(); ++i) {
+      core::Mat3 lq[3], le[3];
+      for (int b = 0; b < 3; ++b) {
+        lq[b] = quat_row(s.quaternion[b], i);
+        le[b] = mg::euler_to_matrix(s.euler[b].row(i).transpose(), opt.euler[b]);
+        EXPECT_LT((lq[b] - le[b]).cwiseAbs().maxCoeff(), 1e-9);
+      }
+      const Fk fq = forward(tr.rig, tr.rig.parent, lq);
+      const Fk fe = forward(tr.rig, tr.rig.parent, le);
+      EXPECT_LT((pos(fq.hand) - targets.row(i).transpose()).norm(), 1e-6) << "trial " << trial;
+      EXPECT_LT((pos(fe.hand) - targets.row(i).transpose()).norm(), 1e-6) << "trial " << trial;
+      EXPECT_LT((pos(fq.fore) - s.elbow.row(i).transpose()).norm(), 1e-6 * (1 + scale));
+      // Bone lengths are kept: the elbow is L1 from the shoulder.
+      EXPECT_NEAR((s.elbow.row(i) - s.shoulder.row(i)).norm(), tr.l1, 1e-9 * (1 + scale));
+      // The returned pose matrices equal the FK.
+      core::Mat4 ph;
+      for (int a = 0; a < 4; ++a)
+        for (int b = 0; b < 4; ++b) ph(a, b) = s.pose[mg::kHand](i, a * 4 + b);
+      EXPECT_LT((ph - fq.hand).cwiseAbs().maxCoeff(), 1e-9 * (1 + scale));
+    }
+  }
+}
+
+TEST(ArmIk, AnimatedParentCarriesTheShoulder) {
+  core::Rng rng(8);
+  const TestRig tr = make_rig(core::Mat3::Identity(), core::Vec3::Zero(), 1.0, true, rng);
+  const int n = 100;
+  core::RowMatrix parent_pose(n, 16);
+  core::Positions targets(n, 3);
+  std::vector<core::Mat4> poses(n);
+  for (int i = 0; i < n; ++i) {
+    const core::Mat3 small = Eigen::AngleAxisd(0.3 * std::sin(0.1 * i), core::Vec3(0.2, 1, 0.3).normalized()).toRotationMatrix();
+    poses[i] = make(small * rot(tr.rig.parent), pos(tr.rig.parent) + core::Vec3(0.01 * i, 0, 0));
+    for (int a = 0; a < 4; ++a)
+      for (int b = 0; b < 4; ++b) parent_pose(i, a * 4 + b) = poses[i](a, b);
+    const core::Vec3 shoulder = pos(poses[i] * rigid_inverse(tr.rig.parent) * tr.rig.upper_arm);
+    targets.row(i) = reachable_targets(shoulder, tr.l1, tr.l2, 1, rng).row(0);
+  }
+  const auto s = mg::solve_arm(tr.rig, targets, parent_pose, {});
+  EXPECT_EQ(s.unreachable, 0);
+  for (int i = 0; i < n; ++i) {
+    core::Mat3 lq[3];
+    for (int b = 0; b < 3; ++b) lq[b] = quat_row(s.quaternion[b], i);
+    const Fk f = forward(tr.rig, poses[i], lq);
+    EXPECT_LT((pos(f.hand) - targets.row(i).transpose()).norm(), 1e-6);
+  }
+}
+
+TEST(ArmIk, ChoosesTheLowerElbow) {
+  core::Rng rng(9);
+  for (int trial = 0; trial < 4; ++trial) {
+    const core::Mat3 g = random_rotation(rng);
+    const TestRig tr = make_rig(g, core::Vec3(1, 2, 3), 0.7, trial % 2 == 1, rng);
+    const core::Vec3 up = tr.rig.body.col(1);
+    const core::Vec3 sh = pos(tr.rig.upper_arm);
+    int strictly_lower = 0;
+    for (int k = 0; k < 150; ++k) {
+      // One frame per call: no hysteresis from a previous frame.
+      const core::Positions t = reachable_targets(sh, tr.l1, tr.l2, 1, rng);
+      const auto s = mg::solve_arm(tr.rig, t, core::RowMatrix(), {});
+      const core::Vec3 e = s.elbow.row(0).transpose(), w = s.wrist.row(0).transpose();
+      const core::Vec3 axis = (w - sh).normalized();
+      const core::Vec3 other = sh + 2.0 * (e - sh).dot(axis) * axis - (e - sh);  // mirror in the plane
+      EXPECT_LE(e.dot(up), other.dot(up) + 1e-9);
+      if (e.dot(up) < other.dot(up) - 1e-6) ++strictly_lower;
+    }
+    EXPECT_GT(strictly_lower, 100);
+  }
+}
+
+TEST(ArmIk, HandHeuristics) {
+  core::Rng rng(10);
+  TestRig tr = make_rig(random_rotation(rng), core::Vec3(0.3, 0, 0), 1.3, true, rng);
+  tr.rig.palm_normal = core::Vec3(0, 0, 1);  // hand-local, perpendicular to the finger axis (Y)
+  const core::Vec3 sh = pos(tr.rig.upper_arm);
+  const int n = 120;
+  core::Positions targets(n, 3);
+  const core::Vec3 left = tr.rig.body.col(0), up = tr.rig.body.col(1), fwd = tr.rig.body.col(2);
+  for (int i = 0; i < n; ++i) {
+    const double t = i / 60.0;
+    targets.row(i) = (sh + 0.4 * fwd - 0.3 * up + 0.25 * std::sin(3 * t) * left).transpose();
+  }
+  mg::ArmSolveOptions opt;
+  opt.wrist_exaggeration = 0.4;
+  const auto s = mg::solve_arm(tr.rig, targets, core::RowMatrix(), opt);
+  for (int i = 1; i + 1 < n; ++i) {
+    core::Mat3 g;
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) g(a, b) = s.pose[mg::kHand](i, a * 4 + b);
+    const core::Vec3 w = (targets.row(i).transpose() - sh).normalized();
+    // phi_x: the palm normal is along shoulder -> hand.
+    EXPECT_LT((g * core::Vec3(0, 0, 1) - w).norm(), 1e-9);
+    // The arm plane contains the palm-to-fingertip line.
+    const core::Vec3 e = s.elbow.row(i).transpose();
+    const core::Vec3 normal = (e - sh).cross(targets.row(i).transpose() - e).normalized();
+    EXPECT_NEAR(normal.dot(g * core::Vec3(0, 1, 0)), 0.0, 1e-9);
+    // phi_z = C v_x (central differences).
+    const double vx = (targets.row(i + 1) - targets.row(i - 1)).dot(left.transpose()) * 60.0 / 2.0;
+    EXPECT_NEAR(s.roll[i], 0.4 * vx, 1e-9);
+  }
+  // The roll turns the hand about its palm normal relative to C = 0.
+  opt.wrist_exaggeration = 0.0;
+  const auto s0 = mg::solve_arm(tr.rig, targets, core::RowMatrix(), opt);
+  const int i = 30;
+  core::Mat3 g1, g0;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) {
+      g1(a, b) = s.pose[mg::kHand](i, a * 4 + b);
+      g0(a, b) = s0.pose[mg::kHand](i, a * 4 + b);
+    }
+  const Eigen::AngleAxisd rel(g1 * g0.transpose());
+  EXPECT_NEAR(rel.angle(), std::abs(s.roll[i]), 1e-9);
+}
+
+TEST(ArmIk, UnreachableTargetsAreClampedAndCounted) {
+  core::Rng rng(11);
+  const TestRig tr = make_rig(random_rotation(rng), core::Vec3::Zero(), 2.0, false, rng);
+  const core::Vec3 sh = pos(tr.rig.upper_arm);
+  core::Positions t(4, 3);
+  const core::Vec3 dir = core::Vec3(0.3, -1, 0.2).normalized();
+  t.row(0) = (sh + dir * 3.0 * (tr.l1 + tr.l2)).transpose();  // far
+  t.row(1) = (sh + dir * 0.5 * (tr.l1 + tr.l2)).transpose();  // reachable
+  t.row(2) = (sh + dir * 1e-4).transpose();                    // too close (|L1 - L2| ~ 0)
+  t.row(3) = (sh + dir * 1.0001 * (tr.l1 + tr.l2)).transpose();
+  mg::ArmSolveOptions opt;
+  opt.reach_margin = 0.01;
+  const auto s = mg::solve_arm(tr.rig, t, core::RowMatrix(), opt);
+  EXPECT_EQ(s.unreachable, 3);
+  const double hi = 0.99 * (tr.l1 + tr.l2), lo = std::abs(tr.l1 - tr.l2) + 0.01 * (tr.l1 + tr.l2);
+  EXPECT_NEAR((s.wrist.row(0).transpose() - sh).norm(), hi, 1e-9);
+  EXPECT_LT(((s.wrist.row(0).transpose() - sh).normalized() - dir).norm(), 1e-9);
+  EXPECT_LT((s.wrist.row(1) - t.row(1)).norm(), 1e-9);
+  EXPECT_NEAR((s.wrist.row(2).transpose() - sh).norm(), lo, 1e-9);
+  EXPECT_NEAR((s.wrist.row(3).transpose() - sh).norm(), hi, 1e-9);
+}
+
+TEST(ArmIk, QuaternionsAndEulersAreContinuous) {
+  core::Rng rng(12);
+  const TestRig tr = make_rig(core::Mat3::Identity(), core::Vec3::Zero(), 1.0, true, rng);
+  const core::Vec3 sh = pos(tr.rig.upper_arm);
+  const int n = 600;
+  core::Positions t(n, 3);
+  for (int i = 0; i < n; ++i) {  // a slow circle around the shoulder
+    const double a = 2 * kPi * i / n;
+    t.row(i) = (sh + 0.45 * core::Vec3(std::cos(a) * 0.3 + 0.2, -std::sin(a) * 0.6 - 0.3, std::sin(a) * 0.8)).transpose();
+  }
+  for (int o = 0; o < 6; ++o) {
+    mg::ArmSolveOptions opt;
+    opt.euler = {static_cast<mg::EulerOrder>(o), static_cast<mg::EulerOrder>(o), static_cast<mg::EulerOrder>(o)};
+    const auto s = mg::solve_arm(tr.rig, t, core::RowMatrix(), opt);
+    int jumps = 0;  // frames where the elbow changes side (the lower-elbow rule)
+    for (int b = 0; b < 3; ++b) {
+      for (int i = 1; i < n; ++i) {
+        EXPECT_GE(s.quaternion[b].row(i).dot(s.quaternion[b].row(i - 1)), 0.0);
+        // Euler angles move with the rotation: no 2 pi wraps, no switch to
+        // the other solution while the rotation itself moves a little.
+        const double step = 2.0 * std::acos(std::min(1.0, std::abs(s.quaternion[b].row(i).dot(s.quaternion[b].row(i - 1)))));
+        // Near gimbal lock (middle angle near +-90 degrees) Euler angles move
+        // fast for any small rotation; those frames are not judged.
+        const int mid = (o == 0 || o == 5) ? 1 : (o == 1 || o == 3) ? 2 : 0;
+        const bool gimbal = std::abs(std::cos(s.euler[b](i, mid))) < 0.3;
+        if (step < 0.05 && !gimbal) {
+          EXPECT_LT((s.euler[b].row(i) - s.euler[b].row(i - 1)).cwiseAbs().maxCoeff(), 0.3)
+              << "order " << o << " bone " << b << " frame " << i;
+        } else if (step >= 0.05) {
+          ++jumps;
+        }
+      }
+    }
+    EXPECT_LE(jumps, 3 * 4) << "order " << o;
+  }
+}
+
+TEST(Euler, RoundTripsInEveryOrder) {
+  core::Rng rng(13);
+  for (int o = 0; o < 6; ++o) {
+    const auto order = static_cast<mg::EulerOrder>(o);
+    EXPECT_EQ(mg::euler_order_from_name(mg::euler_order_name(order)), order);
+    for (int k = 0; k < 300; ++k) {
+      const core::Mat3 r = random_rotation(rng);
+      const core::Vec3 e = mg::matrix_to_euler(r, order);
+      EXPECT_LT((mg::euler_to_matrix(e, order) - r).cwiseAbs().maxCoeff(), 1e-9) << mg::euler_order_name(order);
+      // And angles -> matrix -> angles (inside the principal range).
+      const core::Vec3 a(rng.uniform(-3, 3), rng.uniform(-1.5, 1.5), rng.uniform(-3, 3));
+      core::Vec3 e0;
+      const int i = o / 2, j = (o == 0 || o == 5) ? 1 : (o == 1 || o == 3) ? 2 : 0;
+      e0[i] = a[0];
+      e0[j] = a[1];
+      e0[3 - i - j] = a[2];
+      const core::Vec3 back = mg::matrix_to_euler(mg::euler_to_matrix(e0, order), order, &e0);
+      EXPECT_LT((back - e0).cwiseAbs().maxCoeff(), 1e-9);
+    }
+    // Gimbal lock still gives the same rotation.
+    core::Vec3 e(0.3, 0.2, -0.4);
+    const int mid = (o == 0 || o == 5) ? 1 : (o == 1 || o == 3) ? 2 : 0;
+    e[mid] = kPi / 2;
+    const core::Mat3 r = mg::euler_to_matrix(e, order);
+    EXPECT_LT((mg::euler_to_matrix(mg::matrix_to_euler(r, order), order) - r).cwiseAbs().maxCoeff(), 1e-9);
+  }
+  // Blender's XYZ is Rz * Ry * Rx.
+  const core::Vec3 e(0.1, 0.2, 0.3);
+  const core::Mat3 expect = (Eigen::AngleAxisd(0.3, core::Vec3::UnitZ()) * Eigen::AngleAxisd(0.2, core::Vec3::UnitY()) *
+                             Eigen::AngleAxisd(0.1, core::Vec3::UnitX())).toRotationMatrix();
+  EXPECT_LT((mg::euler_to_matrix(e, mg::EulerOrder::kXYZ) - expect).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_THROW(mg::euler_order_from_name("QUATERNION"), core::Error);
+}
+
+TEST(BodyFrame, FromShouldersAndBack) {
+  const auto f = mg::body_frame_from_shoulders(core::Vec3(0.2, 0, 1.4), core::Vec3(-0.2, 0, 1.4), core::Vec3(0, 0, 1));
+  EXPECT_LT((f.rotation - mg::blender_body_rotation()).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_LT((f.origin - core::Vec3(0, 0, 1.4)).norm(), 1e-15);
+  core::Positions p(2, 3);
+  p << 0.1, 0.2, 0.3, -0.4, 0.0, 0.5;
+  const core::Positions a = mg::body_to_armature(p, f);
+  // Body z is forward = Blender -Y.
+  EXPECT_NEAR(a(0, 1), -0.3, 1e-15);
+  EXPECT_NEAR(a(0, 2), 1.6, 1e-15);
+  EXPECT_LT((mg::armature_to_body(a, f) - p).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_THROW(mg::body_frame_from_shoulders(core::Vec3(0, 0, 1), core::Vec3(0, 0, 1), core::Vec3(0, 0, 1)), core::Error);
+}
+
+TEST(ArmIk, ValidateNamesTheField) {
+  mg::ArmRig r;
+  r.forearm(0, 3) = 0.3;
+  r.hand(0, 3) = 0.6;
+  core::Positions t(1, 3);
+  t << 0.3, 0.2, 0.0;
+  EXPECT_NO_THROW(mg::solve_arm(r, t, core::RowMatrix(), {}));
+  auto field_of = [&](mg::ArmRig rig, const core::RowMatrix& pp) -> std::string {
+    try {
+      mg::solve_arm(rig, t, pp, {});
+    } catch (const core::Error& e) {
+      return e.where().field;
+    }
+    return "";
+  };
+  mg::ArmRig bad = r;
+  bad.upper_arm(0, 0) = 2.0;  // scaled
+  EXPECT_EQ(field_of(bad, {}), "upper_arm");
+  bad = r;
+  bad.hand = bad.forearm;
+  EXPECT_EQ(field_of(bad, {}), "hand");
+  EXPECT_EQ(field_of(r, core::RowMatrix::Zero(2, 16)), "parent_pose");
+}

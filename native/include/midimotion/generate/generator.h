@@ -1,0 +1,135 @@
+// Generation of one hand's motion from predicted curves (SPEC 5 steps 1-8,
+// thesis 4.2).
+//
+// The generator works on plain inputs -- the predicted curves on a frame
+// grid, the performer's limits, the musical phrases -- so it is testable
+// without a trained model; generate/model_generation.h adds the thin wrapper
+// that runs a learn::Model on music features.
+//
+// Steps, per hand, with a core::Rng seeded from GenerateParams::seed and the
+// hand index (so the two hands are independent streams of one seed):
+//  1. Candidates: the predicted peak(t) is cut into humps at its valleys
+//     (a valley must lie at least min_hump_prominence below both
+//     neighbouring maxima, so flat noise does not split a hump [D]); each
+//     hump is a candidate with probability equal to its height, at a time
+//     drawn within the hump with density proportional to peak(t).
+//  2. Trimming: a pair of candidates is too close when they are less than
+//     2 T_seg apart, T_seg = max(16/9 A / v_max, sqrt(12 A / a_max)) * s with
+//     A = 2 sqrt(max mu_v at the two times) [D: SPEC's T_min bounds ONE
+//     quartic segment of rise A; between two peaks there are two segments,
+//     peak -> minimum -> peak, so the peaks need 2 T_min for the curve to stay
+//     within v_max and a_max]. Candidates are taken in decreasing probability
+//     and kept when they are far enough from every candidate kept before, so
+//     of two close candidates the more probable survives.
+//  3. At each kept peak: m ~ N(mu_m, sigma_m^2), m > 0 and v ~ N(mu_v,
+//     sigma_v^2), v > 0 (resampled; after 64 tries the mean, floored at 0),
+//     dist = m + sqrt(v).
+//  4. r primary axes drawn once per hand uniformly in [-pi, pi); a new axis
+//     (one of the r at random, with a new sigma_theta uniform in
+//     (0, axis_sigma_max_deg]) whenever a peak enters a new musical phrase
+//     (phrases known and hold_axis_per_phrase) or a new axis_hold_s interval;
+//     theta(t_q) ~ N(theta_k, sigma_theta^2).
+//  5. Peak point relative to the global motion centre, frontal plane:
+//     x = dist sin(theta), y = dist cos(theta), z = 0 (body frame).
+//  6. Minimum between peaks q and q+1 at the midpoint time: candidate r,
+//     dist = m_q - sqrt(v_q) along theta_q, if it is below both peaks' dists;
+//     else candidate r+1, dist = m_{q+1} - sqrt(v_{q+1}) along theta_{q+1}, if
+//     below both; else the global motion centre.
+//  7. Per-axis quartic interpolation through all control points (see
+//     quartic.h). The hand rests at the motion centre before the first and
+//     after the last peak; it leaves and returns over one lead segment of
+//     2 T_seg (at least lead_min_s) [D].
+//  8. Retarget: body-frame positions p become
+//     rig_shoulder + k (p - performer_shoulder), k = rig / performer arm
+//     length (the shoulders default to the body origin, i.e. scaling about
+//     the midpoint of the shoulders).
+#pragma once
+
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "midimotion/core/params.h"
+#include "midimotion/core/types.h"
+
+namespace midimotion::generate {
+
+// What the model predicts for one hand, on a frame grid: sample i at time
+// i / fps (music time, seconds). Units of the motion targets (SPEC 2):
+// peak in [0, 1], mu_m and sigma_m in metres, mu_v and sigma_v in metres^2.
+struct PredictedCurves {
+  double fps = 60.0;  // > 0
+  core::Vector peak, mu_m, sigma_m, mu_v, sigma_v;  // same length >= 1
+  Eigen::Index size() const { return peak.size(); }
+};
+
+// The performer's hand, from the training examples (SPEC 2).
+struct HandLimits {
+  double v_max = 1.0;        // hand speed limit, m/s; > 0
+  double a_max = 10.0;       // hand acceleration limit, m/s^2; > 0
+  double arm_length = 0.6;   // performer's shoulder-to-wrist length, m; > 0
+  core::Vec3 centre = core::Vec3::Zero();  // global motion centre, body frame, m
+};
+
+// Placement on the target rig (SPEC 5 step 8).
+struct Retarget {
+  double rig_arm_length = 0.0;  // target shoulder-to-wrist length, m; 0 = the performer's
+  core::Vec3 performer_shoulder = core::Vec3::Zero();  // body frame, m (0 = body origin)
+  core::Vec3 rig_shoulder = core::Vec3::Zero();        // body frame of the rig, m
+};
+
+// Everything one hand's generation needs. validate() throws InvalidArgument
+// naming the field.
+struct HandGenerationJob {
+  int hand = 0;  // 0 left, 1 right: selects the random stream
+  PredictedCurves curves;
+  HandLimits limits;
+  Retarget retarget;
+  // Musical phrases (start_s, end_s), sorted; empty = unknown.
+  std::vector<std::pair<double, double>> phrases;
+  core::GenerateParams params;
+  Eigen::Index frames = -1;          // output frames at params.fps; -1 = cover the curves
+  double min_hump_prominence = 0.02; // peak(t) units; [0, 1)
+  double lead_min_s = 0.5;           // shortest lead-in / lead-out, s; > 0
+
+  void validate() const;
+};
+
+// Counts of one hand's generation (and the IK's, filled by the caller).
+struct GenerationReport {
+  int humps = 0;         // humps of the predicted peak(t)
+  int candidates = 0;    // humps that became candidates (step 1)
+  int peaks = 0;         // kept after trimming (step 2)
+  int trimmed = 0;       // candidates - peaks
+  int clamps = 0;        // quartic accelerations clamped, all axes (step 7)
+  int minima_first = 0;  // minimum from peak q (rule 1)
+  int minima_second = 0; // from peak q+1 (rule 2)
+  int minima_centre = 0; // at the motion centre (rule 3)
+  int axis_changes = 0;  // new theta_k choices
+  int resampled = 0;     // m or v draws rejected for being <= 0
+  int unreachable = 0;   // IK targets clamped to the reachable shell (filled by the IK)
+  double t_seg_min_s = 0.0;  // shortest segment duration allowed (at the median mu_v), s
+};
+
+struct HandMotion {
+  core::Positions positions;   // frames x 3, body frame, retargeted, m
+  core::Positions velocities;  // frames x 3, m/s (analytic derivative of the curve)
+  std::vector<double> peak_times_s;      // kept peaks, increasing
+  std::vector<double> peak_probability;  // their hump heights
+  std::vector<double> control_times_s;   // all control points (rest, peaks, minima)
+  core::Positions control_points;        // body frame, retargeted
+  std::vector<double> axes_rad;          // the r primary axes theta_1..theta_r
+  GenerationReport report;
+  double fps = 60.0;
+};
+
+// The random stream of one hand: the same (seed, hand) gives the same motion.
+std::uint64_t hand_stream_seed(std::uint64_t seed, int hand);
+
+// Minimum duration of one quartic segment of rise `amplitude` (m) within
+// the limits, times the speed factor s (SPEC 5 step 2).
+double min_segment_duration(double amplitude, double v_max, double a_max, double speed_factor);
+
+HandMotion generate_hand(const HandGenerationJob& job);
+
+}  // namespace midimotion::generate

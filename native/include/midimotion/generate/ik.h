@@ -1,0 +1,122 @@
+// Arm inverse kinematics and hand orientation (SPEC 5 step 9, thesis 4.3
+// and A.2), producing the local rotations a rig's pose bones need.
+//
+// Conventions (those of Blender, so the add-on only moves arrays):
+// - Matrices are 4x4 rigid transforms in ARMATURE space. A bone's rest
+//   matrix is Blender's bone.matrix_local: translation = head, local Y axis
+//   along head -> tail.
+// - A pose bone's matrix is M = M_parent * (R_parent^-1 * R_bone) * L, where
+//   R are rest matrices and L the pose bone's local transform (rotation only
+//   here). The chain is upper arm -> forearm -> hand: the forearm's parent is
+//   the upper arm and the hand's parent the forearm (Blender's
+//   "Connected" is not required; offsets between a bone's tail and its
+//   child's head are kept rigid). The upper arm's parent (clavicle,
+//   shoulder, chest) is given by its rest matrix and, when it is animated,
+//   its pose matrix per frame.
+// - Quaternions are (w, x, y, z). Euler angles are stored by axis (x, y, z)
+//   like Blender's rotation_euler; the order names the axis applied first:
+//   "XYZ" means R = Rz * Ry * Rx.
+// - The body frame (SPEC 1.2) is x to the performer's left, y up, z forward.
+//   ArmRig::body gives its axes in armature space (columns). For a Blender
+//   character facing -Y with Z up that is x = +X, y = +Z, z = -Y.
+//
+// The solution per frame (thesis 4.3): S = shoulder (the upper arm's head,
+// moved by the parent's pose), target T for the wrist (the hand bone's head).
+//  - Reach: d = |T - S| is clamped into [|L1 - L2| + m (L1 + L2),
+//    (L1 + L2)(1 - m)], m = reach_margin; targets outside are counted.
+//  - Hand: the palm normal is aligned with w = T - S (phi_x of the thesis;
+//    the minimal swing from the default hand, palm forward and fingers up,
+//    which is a rotation about the hand's x when w lies in the y-z plane),
+//    then the hand rolls about that normal by phi_z = C v_x, v_x the hand's
+//    body-frame x velocity (central differences of the targets).
+//  - Arm plane: the plane through S and T containing the palm-to-fingertip
+//    line; of the two elbows in it, the lower one (body y). When the fingers
+//    are almost horizontal (|f . up| < 0.1) the side of the previous frame
+//    is kept so the elbow does not flip back and forth [D].
+//  - Twist: each arm bone is rotated so that the elbow hinge axis (the rest
+//    plane normal (E - S) x (W - E), or for a straight rest arm
+//    upper_arm_direction x forward) maps onto the solved plane normal: the
+//    elbow is a pure hinge and the forearm's twist goes to the wrist [D].
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "midimotion/core/types.h"
+
+namespace midimotion::generate {
+
+// Euler orders, named as Blender's rotation_mode ("XYZ": X applied first).
+enum class EulerOrder : int { kXYZ = 0, kXZY = 1, kYXZ = 2, kYZX = 3, kZXY = 4, kZYX = 5 };
+EulerOrder euler_order_from_name(const std::string& name);  // throws InvalidArgument
+const char* euler_order_name(EulerOrder order);
+
+// Rotation matrix of Euler angles (x, y, z by axis, radians) in `order`.
+core::Mat3 euler_to_matrix(const core::Vec3& xyz, EulerOrder order);
+// Euler angles (x, y, z by axis) of a rotation matrix. With `previous`, of
+// the two solutions (and their 2 pi shifts) the one closest to it, so a
+// sequence has no jumps (like Blender's compatible Euler); without it the
+// solution with the smaller angles.
+core::Vec3 matrix_to_euler(const core::Mat3& rotation, EulerOrder order,
+                           const core::Vec3* previous = nullptr);
+
+// The body frame of a rig in armature space: armature = origin + rotation * body.
+struct BodyFrame {
+  core::Vec3 origin = core::Vec3::Zero();     // midpoint of the shoulders
+  core::Mat3 rotation = core::Mat3::Identity();  // columns: body x (left), y (up), z (forward)
+};
+// x from the right to the left shoulder, y = `up` made perpendicular to x,
+// z = x cross y; origin the shoulders' midpoint. Throws when degenerate.
+BodyFrame body_frame_from_shoulders(const core::Vec3& left_shoulder,
+                                    const core::Vec3& right_shoulder,
+                                    const core::Vec3& up);
+// The default orientation of a Blender character facing -Y, Z up.
+core::Mat3 blender_body_rotation();
+core::Positions body_to_armature(const core::Positions& body, const BodyFrame& frame);
+core::Positions armature_to_body(const core::Positions& armature, const BodyFrame& frame);
+
+// One arm of a rig at rest, armature space.
+struct ArmRig {
+  core::Mat4 upper_arm = core::Mat4::Identity();  // rest matrices (bone.matrix_local)
+  core::Mat4 forearm = core::Mat4::Identity();
+  core::Mat4 hand = core::Mat4::Identity();
+  core::Mat4 parent = core::Mat4::Identity();  // rest of the upper arm's parent; identity if none
+  core::Mat3 body = blender_body_rotation();   // body axes in armature space (columns x, y, z)
+  core::Vec3 finger_axis = core::Vec3(0, 1, 0);  // hand-local wrist -> fingertips (bone Y)
+  // Hand-local direction the palm faces; zero = body down made perpendicular
+  // to the finger axis at rest (palms face down in a T- or A-pose).
+  core::Vec3 palm_normal = core::Vec3::Zero();
+  // Elbow hinge axis in armature space at rest; zero = derived (see above).
+  core::Vec3 hinge = core::Vec3::Zero();
+
+  void validate() const;  // throws InvalidArgument naming the field
+};
+
+struct ArmSolveOptions {
+  double fps = 60.0;                 // frame rate of the targets (for v_x); > 0
+  double wrist_exaggeration = 0.05;  // C in phi_z = C v_x, rad per (m/s)
+  double reach_margin = 1e-3;        // [0, 0.1]
+  // Euler order of the upper arm, forearm and hand outputs.
+  std::array<EulerOrder, 3> euler = {EulerOrder::kXYZ, EulerOrder::kXYZ, EulerOrder::kXYZ};
+};
+
+enum ArmBone : int { kUpperArm = 0, kForearm = 1, kHand = 2 };
+
+struct ArmSolution {
+  // Per bone (ArmBone): local rotations L per frame.
+  std::array<core::RowMatrix, 3> quaternion;  // frames x 4 (w, x, y, z), sign-continuous
+  std::array<core::RowMatrix, 3> euler;       // frames x 3 (x, y, z), continuous
+  std::array<core::RowMatrix, 3> pose;        // frames x 16: pose matrices, row-major
+  core::Positions shoulder, elbow, wrist;     // solved joint positions, armature space
+  core::Vector roll;                          // phi_z per frame, rad
+  int unreachable = 0;                        // targets clamped to the reachable shell
+  double upper_length = 0.0, lower_length = 0.0;  // L1, L2
+};
+
+// Solves every frame. `parent_pose` is frames x 16 (row-major 4x4 per row)
+// or empty for the parent at rest. Throws InvalidArgument naming the field.
+ArmSolution solve_arm(const ArmRig& rig, const core::Positions& targets,
+                      const core::RowMatrix& parent_pose, const ArmSolveOptions& options);
+
+}  // namespace midimotion::generate

@@ -1,0 +1,336 @@
+#include "midimotion/generate/generator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <set>
+#include <string>
+
+#include "midimotion/core/error.h"
+#include "midimotion/core/rng.h"
+#include "midimotion/generate/quartic.h"
+
+namespace midimotion::generate {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+[[noreturn]] void fail(const std::string& field, const std::string& msg) {
+  core::Location where;
+  where.field = field;
+  throw core::Error(core::ErrorKind::kInvalidArgument, msg, where);
+}
+
+// Linear interpolation of a curve sampled at i / fps, held at the ends.
+double at(const core::Vector& v, double fps, double t) {
+  const double x = t * fps;
+  if (!(x > 0.0)) return v[0];
+  const Eigen::Index n = v.size();
+  if (x >= static_cast<double>(n - 1)) return v[n - 1];
+  const auto i = static_cast<Eigen::Index>(x);
+  const double f = x - static_cast<double>(i);
+  return v[i] + f * (v[i + 1] - v[i]);
+}
+
+struct Hump {
+  Eigen::Index lo, hi, top;
+  double height;
+};
+
+// Humps of peak(t) separated by valleys at least `prominence` below the
+// maxima on both sides (hysteresis scan).
+std::vector<Hump> find_humps(const core::Vector& p, double prominence) {
+  const Eigen::Index n = p.size();
+  std::vector<Eigen::Index> maxima, valleys;
+  bool seek_max = true;
+  Eigen::Index imax = 0, imin = 0;
+  for (Eigen::Index i = 1; i < n; ++i) {
+    if (seek_max) {
+      if (p[i] > p[imax]) {
+        imax = i;
+      } else {
+        const double drop = p[imax] - p[i];
+        if (drop > 0.0 && drop >= prominence) {
+          maxima.push_back(imax);
+          seek_max = false;
+          imin = i;
+        }
+      }
+    } else {
+      if (p[i] < p[imin]) {
+        imin = i;
+      } else {
+        const double rise = p[i] - p[imin];
+        if (rise > 0.0 && rise >= prominence) {
+          valleys.push_back(imin);
+          seek_max = true;
+          imax = i;
+        }
+      }
+    }
+  }
+  if (seek_max) maxima.push_back(imax);
+  std::vector<Hump> humps;
+  for (std::size_t j = 0; j < maxima.size(); ++j) {
+    Hump h;
+    h.lo = j == 0 ? 0 : valleys[j - 1];
+    h.hi = j < valleys.size() ? valleys[j] : n - 1;
+    h.top = maxima[j];
+    h.height = std::clamp(p[maxima[j]], 0.0, 1.0);
+    if (h.height > 0.0) humps.push_back(h);
+  }
+  return humps;
+}
+
+// Draws a time within the hump, density proportional to peak(t).
+double draw_time(const core::Vector& p, double fps, const Hump& h, core::Rng& rng) {
+  double total = 0.0;
+  for (Eigen::Index i = h.lo; i <= h.hi; ++i) total += std::max(0.0, p[i]);
+  const double target = rng.uniform() * total;
+  const double jitter = rng.uniform() - 0.5;
+  Eigen::Index pick = h.top;
+  double acc = 0.0;
+  for (Eigen::Index i = h.lo; i <= h.hi; ++i) {
+    acc += std::max(0.0, p[i]);
+    if (acc > target) {
+      pick = i;
+      break;
+    }
+  }
+  const double t = (static_cast<double>(pick) + jitter) / fps;
+  return std::clamp(t, static_cast<double>(h.lo) / fps, static_cast<double>(h.hi) / fps);
+}
+
+// A truncated normal draw (> 0) by resampling; the mean floored at 0 when
+// 64 draws fail (a prediction whose mass is far below zero).
+double positive_normal(double mean, double sd, core::Rng& rng, int* rejected) {
+  for (int i = 0; i < 64; ++i) {
+    const double x = rng.normal(mean, std::max(0.0, sd));
+    if (x > 0.0) return x;
+    ++*rejected;
+  }
+  return std::max(mean, 0.0);
+}
+
+}  // namespace
+
+std::uint64_t hand_stream_seed(std::uint64_t seed, int hand) {
+  return seed ^ (0x9E3779B97F4A7C15ULL * static_cast<std::uint64_t>(hand + 1));
+}
+
+double min_segment_duration(double amplitude, double v_max, double a_max, double speed_factor) {
+  const double A = std::abs(amplitude);
+  return std::max(kQuarticSpeedFactor * A / v_max, std::sqrt(kQuarticAccelFactor * A / a_max)) *
+         speed_factor;
+}
+
+void HandGenerationJob::validate() const {
+  params.validate();
+  if (hand != 0 && hand != 1) fail("hand", "must be 0 (left) or 1 (right)");
+  if (!(curves.fps > 0.0) || !std::isfinite(curves.fps)) fail("curves.fps", "must be > 0");
+  const Eigen::Index n = curves.peak.size();
+  if (n < 1) fail("curves.peak", "needs at least one frame");
+  const std::pair<const char*, const core::Vector*> all[] = {
+      {"curves.peak", &curves.peak},       {"curves.mu_m", &curves.mu_m},
+      {"curves.sigma_m", &curves.sigma_m}, {"curves.mu_v", &curves.mu_v},
+      {"curves.sigma_v", &curves.sigma_v}};
+  for (const auto& [name, v] : all) {
+    if (v->size() != n) fail(name, "must have as many frames as curves.peak");
+    if (!v->allFinite()) fail(name, "must be finite");
+  }
+  if ((curves.sigma_m.array() < 0).any()) fail("curves.sigma_m", "must be >= 0");
+  if ((curves.sigma_v.array() < 0).any()) fail("curves.sigma_v", "must be >= 0");
+  if (!(limits.v_max > 0.0) || !std::isfinite(limits.v_max)) fail("limits.v_max", "must be > 0");
+  if (!(limits.a_max > 0.0) || !std::isfinite(limits.a_max)) fail("limits.a_max", "must be > 0");
+  if (!(limits.arm_length > 0.0) || !std::isfinite(limits.arm_length))
+    fail("limits.arm_length", "must be > 0");
+  if (!limits.centre.allFinite()) fail("limits.centre", "must be finite");
+  if (!(retarget.rig_arm_length >= 0.0) || !std::isfinite(retarget.rig_arm_length))
+    fail("retarget.rig_arm_length", "must be >= 0 (0 = the performer's)");
+  if (!retarget.performer_shoulder.allFinite() || !retarget.rig_shoulder.allFinite())
+    fail("retarget", "shoulder positions must be finite");
+  for (std::size_t i = 0; i < phrases.size(); ++i) {
+    if (!(phrases[i].second >= phrases[i].first) || !std::isfinite(phrases[i].first) ||
+        !std::isfinite(phrases[i].second) || (i > 0 && phrases[i].first < phrases[i - 1].first))
+      fail("phrases[" + std::to_string(i) + "]", "phrases must be (start, end) pairs, sorted by start");
+  }
+  if (frames < -1) fail("frames", "must be >= 0, or -1 to cover the curves");
+  if (!(min_hump_prominence >= 0.0 && min_hump_prominence < 1.0))
+    fail("min_hump_prominence", "must be in [0, 1)");
+  if (!(lead_min_s > 0.0) || !std::isfinite(lead_min_s)) fail("lead_min_s", "must be > 0");
+}
+
+HandMotion generate_hand(const HandGenerationJob& job) {
+  job.validate();
+  const auto& c = job.curves;
+  const auto& P = job.params;
+  const double s = core::speed_factor(static_cast<core::Speed>(P.speed));
+  const double fps = c.fps;
+  core::Rng rng(hand_stream_seed(P.seed, job.hand));
+  HandMotion out;
+  out.fps = P.fps;
+  GenerationReport& rep = out.report;
+
+  // Primary axes, once per hand (step 4).
+  out.axes_rad.resize(static_cast<std::size_t>(P.primary_axes));
+  for (auto& th : out.axes_rad) th = rng.uniform(-kPi, kPi);
+
+  // Step 1: candidates.
+  const std::vector<Hump> humps = find_humps(c.peak, job.min_hump_prominence);
+  rep.humps = static_cast<int>(humps.size());
+  struct Candidate {
+    double t, prob;
+  };
+  std::vector<Candidate> cand;
+  for (const Hump& h : humps) {
+    if (rng.uniform() < h.height) cand.push_back({draw_time(c.peak, fps, h, rng), h.height});
+  }
+  rep.candidates = static_cast<int>(cand.size());
+
+  // Step 2: trimming, most probable first.
+  auto seg_min = [&](double amplitude) {
+    return min_segment_duration(amplitude, job.limits.v_max, job.limits.a_max, s);
+  };
+  auto gap_needed = [&](double t1, double t2) {
+    const double v = std::max({at(c.mu_v, fps, t1), at(c.mu_v, fps, t2), 0.0});
+    return 2.0 * seg_min(2.0 * std::sqrt(v));
+  };
+  std::vector<std::size_t> order(cand.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    if (cand[a].prob != cand[b].prob) return cand[a].prob > cand[b].prob;
+    return cand[a].t < cand[b].t;
+  });
+  std::set<std::pair<double, std::size_t>> kept;
+  for (std::size_t i : order) {
+    const double t = cand[i].t;
+    auto next = kept.lower_bound({t, 0});
+    bool ok = true;
+    if (next != kept.end() && next->first - t < gap_needed(t, next->first)) ok = false;
+    if (ok && next != kept.begin()) {
+      auto prev = std::prev(next);
+      if (t - prev->first < gap_needed(prev->first, t)) ok = false;
+    }
+    if (ok) kept.insert({t, i});
+  }
+  rep.peaks = static_cast<int>(kept.size());
+  rep.trimmed = rep.candidates - rep.peaks;
+  {
+    std::vector<double> muv(c.mu_v.data(), c.mu_v.data() + c.mu_v.size());
+    std::nth_element(muv.begin(), muv.begin() + static_cast<long>(muv.size() / 2), muv.end());
+    rep.t_seg_min_s = seg_min(2.0 * std::sqrt(std::max(0.0, muv[muv.size() / 2])));
+  }
+
+  // Steps 3-5: spatial sampling and directions at each kept peak.
+  struct Peak {
+    double t, prob, m, sv, theta;
+  };
+  std::vector<Peak> peaks;
+  long epoch = std::numeric_limits<long>::min();
+  double theta_k = 0.0, sigma_theta = 0.0;
+  const bool by_phrase = P.hold_axis_per_phrase && !job.phrases.empty();
+  for (const auto& [t, idx] : kept) {
+    long e;
+    if (by_phrase) {
+      auto it = std::upper_bound(job.phrases.begin(), job.phrases.end(), t,
+                                 [](double x, const std::pair<double, double>& ph) { return x < ph.first; });
+      e = static_cast<long>(it - job.phrases.begin()) - 1;  // -1: before the first phrase
+    } else {
+      e = static_cast<long>(std::floor(t / P.axis_hold_s));
+    }
+    if (e != epoch) {
+      epoch = e;
+      theta_k = out.axes_rad[static_cast<std::size_t>(rng.below(out.axes_rad.size()))];
+      sigma_theta = (1.0 - rng.uniform()) * P.axis_sigma_max_deg * kPi / 180.0;  // (0, max]
+      ++rep.axis_changes;
+    }
+    Peak q;
+    q.t = t;
+    q.prob = cand[idx].prob;
+    q.theta = rng.normal(theta_k, sigma_theta);
+    q.m = positive_normal(at(c.mu_m, fps, t), at(c.sigma_m, fps, t), rng, &rep.resampled);
+    q.sv = std::sqrt(positive_normal(at(c.mu_v, fps, t), at(c.sigma_v, fps, t), rng, &rep.resampled));
+    peaks.push_back(q);
+  }
+
+  // Steps 5-6: control points (offsets from the global centre, frontal plane).
+  std::vector<double> ct;
+  std::vector<core::Vec3> cp;
+  auto along = [](double dist, double theta) {
+    return core::Vec3(dist * std::sin(theta), dist * std::cos(theta), 0.0);
+  };
+  if (!peaks.empty()) {
+    const double d0 = peaks.front().m + peaks.front().sv;
+    ct.push_back(peaks.front().t - std::max(job.lead_min_s, seg_min(d0)));
+    cp.push_back(core::Vec3::Zero());
+  }
+  for (std::size_t q = 0; q < peaks.size(); ++q) {
+    const Peak& a = peaks[q];
+    const double da = a.m + a.sv;
+    ct.push_back(a.t);
+    cp.push_back(along(da, a.theta));
+    if (q + 1 < peaks.size()) {
+      const Peak& b = peaks[q + 1];
+      const double db = b.m + b.sv;
+      const double r1 = a.m - a.sv, r2 = b.m - b.sv;
+      ct.push_back(0.5 * (a.t + b.t));
+      if (r1 < da && r1 < db) {
+        cp.push_back(along(r1, a.theta));
+        ++rep.minima_first;
+      } else if (r2 < da && r2 < db) {
+        cp.push_back(along(r2, b.theta));
+        ++rep.minima_second;
+      } else {
+        cp.push_back(core::Vec3::Zero());
+        ++rep.minima_centre;
+      }
+    }
+  }
+  if (!peaks.empty()) {
+    const double dn = peaks.back().m + peaks.back().sv;
+    ct.push_back(peaks.back().t + std::max(job.lead_min_s, seg_min(dn)));
+    cp.push_back(core::Vec3::Zero());
+  }
+  if (ct.empty()) {  // no peak at all: the hand rests at the centre
+    ct.push_back(0.0);
+    cp.push_back(core::Vec3::Zero());
+  }
+
+  // Step 8 (applied to the control points: the quartic is affine-equivariant,
+  // so interpolating retargeted points equals retargeting the curve).
+  const double k = job.retarget.rig_arm_length > 0.0
+                       ? job.retarget.rig_arm_length / job.limits.arm_length
+                       : 1.0;
+  out.control_times_s = ct;
+  out.control_points.resize(static_cast<Eigen::Index>(cp.size()), 3);
+  for (std::size_t i = 0; i < cp.size(); ++i) {
+    const core::Vec3 body = job.limits.centre + cp[i];
+    out.control_points.row(static_cast<Eigen::Index>(i)) =
+        (job.retarget.rig_shoulder + k * (body - job.retarget.performer_shoulder)).transpose();
+  }
+  for (const Peak& q : peaks) {
+    out.peak_times_s.push_back(q.t);
+    out.peak_probability.push_back(q.prob);
+  }
+
+  // Step 7: per-axis quartic interpolation, sampled at the output rate.
+  const Eigen::Index frames =
+      job.frames >= 0 ? job.frames
+                      : static_cast<Eigen::Index>(std::llround(static_cast<double>(c.size()) * P.fps / fps));
+  out.positions.resize(frames, 3);
+  out.velocities.resize(frames, 3);
+  for (int axis = 0; axis < 3; ++axis) {
+    std::vector<double> vals(cp.size());
+    for (std::size_t i = 0; i < cp.size(); ++i)
+      vals[i] = out.control_points(static_cast<Eigen::Index>(i), axis);
+    const QuarticCurve curve(ct, std::move(vals));
+    rep.clamps += curve.clamps();
+    if (frames > 0)
+      curve.sample(P.fps, frames, out.positions.data() + axis, out.velocities.data() + axis, 3);
+  }
+  return out;
+}
+
+}  // namespace midimotion::generate

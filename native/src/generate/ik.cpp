@@ -1,0 +1,347 @@
+#include "midimotion/generate/ik.h"
+
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+
+#include "midimotion/core/error.h"
+
+namespace midimotion::generate {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+[[noreturn]] void fail(const std::string& field, const std::string& msg) {
+  core::Location where;
+  where.field = field;
+  throw core::Error(core::ErrorKind::kInvalidArgument, msg, where);
+}
+
+struct OrderAxes {
+  int i, j, k;  // first, second, third axis applied
+  double parity; // +1 for cyclic orders (XYZ, YZX, ZXY), -1 otherwise
+};
+
+OrderAxes axes_of(EulerOrder o) {
+  switch (o) {
+    case EulerOrder::kXYZ: return {0, 1, 2, 1.0};
+    case EulerOrder::kXZY: return {0, 2, 1, -1.0};
+    case EulerOrder::kYXZ: return {1, 0, 2, -1.0};
+    case EulerOrder::kYZX: return {1, 2, 0, 1.0};
+    case EulerOrder::kZXY: return {2, 0, 1, 1.0};
+    case EulerOrder::kZYX: return {2, 1, 0, -1.0};
+  }
+  return {0, 1, 2, 1.0};
+}
+
+core::Mat3 axis_rotation(int axis, double angle) {
+  return Eigen::AngleAxisd(angle, core::Vec3::Unit(axis)).toRotationMatrix();
+}
+
+// Rotation with columns (a, b', a x b'), b' = b made perpendicular to a.
+core::Mat3 frame_of(const core::Vec3& a, const core::Vec3& b) {
+  const core::Vec3 x = a.normalized();
+  const core::Vec3 y = (b - b.dot(x) * x).normalized();
+  core::Mat3 m;
+  m.col(0) = x;
+  m.col(1) = y;
+  m.col(2) = x.cross(y);
+  return m;
+}
+
+// Rotation R with R * a_local = a_world, R * b_local = b_world (both pairs
+// orthogonal to each other up to the Gram-Schmidt step).
+core::Mat3 map_frame(const core::Vec3& a_local, const core::Vec3& b_local,
+                     const core::Vec3& a_world, const core::Vec3& b_world) {
+  return frame_of(a_world, b_world) * frame_of(a_local, b_local).transpose();
+}
+
+core::Mat3 rot(const core::Mat4& m) { return m.topLeftCorner<3, 3>(); }
+core::Vec3 pos(const core::Mat4& m) { return m.topRightCorner<3, 1>(); }
+
+bool is_rigid(const core::Mat4& m) {
+  if (!m.allFinite()) return false;
+  const core::Mat3 r = rot(m);
+  if ((r.transpose() * r - core::Mat3::Identity()).cwiseAbs().maxCoeff() > 1e-5) return false;
+  if (r.determinant() < 0.0) return false;
+  return std::abs(m(3, 0)) + std::abs(m(3, 1)) + std::abs(m(3, 2)) + std::abs(m(3, 3) - 1.0) < 1e-9;
+}
+
+// Rotation taking unit vector a to unit vector b by the shortest arc; for
+// opposite vectors a half turn about `fallback_axis`.
+core::Mat3 swing(const core::Vec3& a, const core::Vec3& b, const core::Vec3& fallback_axis) {
+  const core::Vec3 axis = a.cross(b);
+  const double sn = axis.norm();
+  const double cs = a.dot(b);
+  if (sn < 1e-12) {
+    if (cs > 0.0) return core::Mat3::Identity();
+    return Eigen::AngleAxisd(kPi, fallback_axis.normalized()).toRotationMatrix();
+  }
+  return Eigen::AngleAxisd(std::atan2(sn, cs), axis / sn).toRotationMatrix();
+}
+
+double wrap_near(double x, double ref) {
+  return x + 2.0 * kPi * std::round((ref - x) / (2.0 * kPi));
+}
+
+void store_pose(core::RowMatrix& out, Eigen::Index row, const core::Mat3& r, const core::Vec3& p) {
+  for (int a = 0; a < 3; ++a) {
+    for (int b = 0; b < 3; ++b) out(row, a * 4 + b) = r(a, b);
+    out(row, a * 4 + 3) = p[a];
+  }
+  out(row, 12) = 0.0;
+  out(row, 13) = 0.0;
+  out(row, 14) = 0.0;
+  out(row, 15) = 1.0;
+}
+
+}  // namespace
+
+EulerOrder euler_order_from_name(const std::string& name) {
+  static const char* names[] = {"XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"};
+  for (int i = 0; i < 6; ++i)
+    if (name == names[i]) return static_cast<EulerOrder>(i);
+  fail("euler_order", "must be one of XYZ, XZY, YXZ, YZX, ZXY, ZYX, got '" + name + "'");
+}
+
+const char* euler_order_name(EulerOrder order) {
+  static const char* names[] = {"XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"};
+  return names[static_cast<int>(order)];
+}
+
+core::Mat3 euler_to_matrix(const core::Vec3& e, EulerOrder order) {
+  const OrderAxes o = axes_of(order);
+  return axis_rotation(o.k, e[o.k]) * axis_rotation(o.j, e[o.j]) * axis_rotation(o.i, e[o.i]);
+}
+
+core::Vec3 matrix_to_euler(const core::Mat3& R, EulerOrder order, const core::Vec3* previous) {
+  // R = R_k(g) R_j(b) R_i(a): R[k][i] = -p sin b, R[k][j] = p cos b sin a,
+  // R[k][k] = cos b cos a, R[j][i] = p cos b sin g, R[i][i] = cos b cos g.
+  const OrderAxes o = axes_of(order);
+  const double p = o.parity;
+  const double cb = std::hypot(R(o.k, o.j), R(o.k, o.k));
+  core::Vec3 e1, e2;
+  if (cb > 1e-9) {
+    const double a = std::atan2(p * R(o.k, o.j), R(o.k, o.k));
+    const double b = std::atan2(-p * R(o.k, o.i), cb);
+    const double g = std::atan2(p * R(o.j, o.i), R(o.i, o.i));
+    e1[o.i] = a;
+    e1[o.j] = b;
+    e1[o.k] = g;
+    const double a2 = std::atan2(-p * R(o.k, o.j), -R(o.k, o.k));
+    const double b2 = std::atan2(-p * R(o.k, o.i), -cb);
+    const double g2 = std::atan2(-p * R(o.j, o.i), -R(o.i, o.i));
+    e2[o.i] = a2;
+    e2[o.j] = b2;
+    e2[o.k] = g2;
+  } else {  // gimbal lock: the third angle is folded into the first
+    const double a = std::atan2(-p * R(o.j, o.k), R(o.j, o.j));
+    const double b = std::atan2(-p * R(o.k, o.i), cb);
+    e1[o.i] = a;
+    e1[o.j] = b;
+    e1[o.k] = 0.0;
+    e2 = e1;
+  }
+  if (!previous) return e1.cwiseAbs().sum() <= e2.cwiseAbs().sum() ? e1 : e2;
+  for (int a = 0; a < 3; ++a) {
+    e1[a] = wrap_near(e1[a], (*previous)[a]);
+    e2[a] = wrap_near(e2[a], (*previous)[a]);
+  }
+  return (e1 - *previous).cwiseAbs().sum() <= (e2 - *previous).cwiseAbs().sum() ? e1 : e2;
+}
+
+core::Mat3 blender_body_rotation() {
+  core::Mat3 r;
+  r.col(0) = core::Vec3(1, 0, 0);   // left = +X
+  r.col(1) = core::Vec3(0, 0, 1);   // up = +Z
+  r.col(2) = core::Vec3(0, -1, 0);  // forward = -Y
+  return r;
+}
+
+BodyFrame body_frame_from_shoulders(const core::Vec3& left, const core::Vec3& right,
+                                    const core::Vec3& up) {
+  const core::Vec3 x = left - right;
+  if (!(x.norm() > 1e-9) || !x.allFinite()) fail("left_shoulder", "the shoulders must be apart");
+  const core::Vec3 xn = x.normalized();
+  const core::Vec3 y = up - up.dot(xn) * xn;
+  if (!(y.norm() > 1e-9) || !y.allFinite()) fail("up", "must not be parallel to the shoulder line");
+  BodyFrame f;
+  f.origin = 0.5 * (left + right);
+  f.rotation.col(0) = xn;
+  f.rotation.col(1) = y.normalized();
+  f.rotation.col(2) = xn.cross(f.rotation.col(1));
+  return f;
+}
+
+core::Positions body_to_armature(const core::Positions& body, const BodyFrame& f) {
+  core::Positions out(body.rows(), 3);
+  out = (body * f.rotation.transpose()).rowwise() + f.origin.transpose();
+  return out;
+}
+
+core::Positions armature_to_body(const core::Positions& arm, const BodyFrame& f) {
+  core::Positions out(arm.rows(), 3);
+  out = (arm.rowwise() - f.origin.transpose()) * f.rotation;
+  return out;
+}
+
+void ArmRig::validate() const {
+  const std::pair<const char*, const core::Mat4*> mats[] = {
+      {"upper_arm", &upper_arm}, {"forearm", &forearm}, {"hand", &hand}, {"parent", &parent}};
+  for (const auto& [name, m] : mats)
+    if (!is_rigid(*m)) fail(name, "must be a rigid 4x4 transform (rotation and translation, no scale)");
+  if ((body.transpose() * body - core::Mat3::Identity()).cwiseAbs().maxCoeff() > 1e-5 ||
+      body.determinant() < 0.0)
+    fail("body", "must be a rotation (columns: body x, y, z in armature space)");
+  const double l1 = (pos(forearm) - pos(upper_arm)).norm();
+  const double l2 = (pos(hand) - pos(forearm)).norm();
+  if (!(l1 > 1e-9)) fail("forearm", "the elbow (forearm head) must be away from the shoulder");
+  if (!(l2 > 1e-9)) fail("hand", "the wrist (hand head) must be away from the elbow");
+  if (!(finger_axis.norm() > 1e-9) || !finger_axis.allFinite())
+    fail("finger_axis", "must be a non-zero vector");
+  if (!palm_normal.allFinite()) fail("palm_normal", "must be finite");
+  if (palm_normal.norm() > 0.0 && palm_normal.normalized().cross(finger_axis.normalized()).norm() < 1e-3)
+    fail("palm_normal", "must not be parallel to finger_axis");
+  if (!hinge.allFinite()) fail("hinge", "must be finite");
+}
+
+ArmSolution solve_arm(const ArmRig& rig, const core::Positions& targets,
+                      const core::RowMatrix& parent_pose, const ArmSolveOptions& opt) {
+  rig.validate();
+  if (!(opt.fps > 0.0) || !std::isfinite(opt.fps)) fail("fps", "must be > 0");
+  if (!std::isfinite(opt.wrist_exaggeration)) fail("wrist_exaggeration", "must be finite");
+  if (!(opt.reach_margin >= 0.0 && opt.reach_margin <= 0.1)) fail("reach_margin", "must be in [0, 0.1]");
+  if (!targets.allFinite()) fail("targets", "must be finite");
+  const Eigen::Index n = targets.rows();
+  if (parent_pose.size() != 0 && (parent_pose.rows() != n || parent_pose.cols() != 16))
+    fail("parent_pose", "must be empty or frames x 16 (one 4x4 matrix per frame)");
+
+  const core::Vec3 head_u = pos(rig.upper_arm), head_f = pos(rig.forearm), head_h = pos(rig.hand);
+  const core::Mat3 ru = rot(rig.upper_arm), rf = rot(rig.forearm), rh = rot(rig.hand);
+  const core::Mat3 rp = rot(rig.parent);
+  const core::Vec3 left = rig.body.col(0), up = rig.body.col(1), fwd = rig.body.col(2);
+  const double l1 = (head_f - head_u).norm(), l2 = (head_h - head_f).norm();
+
+  // Rest vectors in each bone's local frame.
+  const core::Vec3 r1 = ru.transpose() * (head_f - head_u);
+  const core::Vec3 r2 = rf.transpose() * (head_h - head_f);
+  core::Vec3 hinge = rig.hinge;
+  if (!(hinge.norm() > 1e-12)) {
+    hinge = (head_f - head_u).cross(head_h - head_f);
+    if (hinge.norm() < 1e-4 * l1 * l2) {
+      const core::Vec3 dir = (head_f - head_u).normalized();
+      hinge = dir.cross(fwd);
+      if (hinge.norm() < 1e-3) hinge = dir.cross(up);
+    }
+  }
+  const core::Vec3 hinge_u = ru.transpose() * hinge.normalized();
+  const core::Vec3 hinge_f = rf.transpose() * hinge.normalized();
+  const core::Vec3 fingers_l = rig.finger_axis.normalized();
+  core::Vec3 palm_l = rig.palm_normal;
+  if (!(palm_l.norm() > 0.0)) {
+    const core::Vec3 down_l = rh.transpose() * (-up);
+    palm_l = down_l - down_l.dot(fingers_l) * fingers_l;
+    if (palm_l.norm() < 1e-3) {  // fingers pointing down at rest: the palm faces back
+      const core::Vec3 back_l = rh.transpose() * (-fwd);
+      palm_l = back_l - back_l.dot(fingers_l) * fingers_l;
+    }
+  }
+  palm_l = (palm_l - palm_l.dot(fingers_l) * fingers_l).normalized();
+
+  const double lo = std::abs(l1 - l2) + opt.reach_margin * (l1 + l2);
+  const double hi = (l1 + l2) * (1.0 - opt.reach_margin);
+
+  ArmSolution out;
+  out.upper_length = l1;
+  out.lower_length = l2;
+  for (int b = 0; b < 3; ++b) {
+    out.quaternion[b].resize(n, 4);
+    out.euler[b].resize(n, 3);
+    out.pose[b].resize(n, 16);
+  }
+  out.shoulder.resize(n, 3);
+  out.elbow.resize(n, 3);
+  out.wrist.resize(n, 3);
+  out.roll.resize(n);
+
+  Eigen::Quaterniond prev_q[3];
+  core::Vec3 prev_e[3];
+  double side = -1.0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    // The parent's motion carries the shoulder (rigid).
+    core::Mat3 pr = rp;
+    core::Vec3 pp = pos(rig.parent);
+    if (parent_pose.size() != 0) {
+      core::Mat4 m;
+      for (int a = 0; a < 4; ++a)
+        for (int b = 0; b < 4; ++b) m(a, b) = parent_pose(i, a * 4 + b);
+      if (!is_rigid(m)) fail("parent_pose[" + std::to_string(i) + "]", "must be a rigid transform");
+      pr = rot(m);
+      pp = pos(m);
+    }
+    const core::Mat3 carry = pr * rp.transpose();  // rest -> pose rotation of the parent
+    const core::Vec3 s = pp + carry * (head_u - pos(rig.parent));
+
+    const core::Vec3 target = targets.row(i).transpose();
+    core::Vec3 w = target - s;
+    double d = w.norm();
+    core::Vec3 wn = d > 1e-12 ? core::Vec3(w / d) : core::Vec3(carry * (head_h - head_u).normalized());
+    if (d < lo - 1e-12 || d > hi + 1e-12) ++out.unreachable;
+    d = std::clamp(d, lo, hi);
+    const core::Vec3 wrist = s + d * wn;
+
+    // Hand: palm normal along w, then the roll phi_z = C v_x.
+    const Eigen::Index i0 = i > 0 ? i - 1 : i, i1 = i + 1 < n ? i + 1 : i;
+    const double vx = i1 > i0 ? (targets.row(i1) - targets.row(i0)).dot(left.transpose()) * opt.fps /
+                                    static_cast<double>(i1 - i0)
+                              : 0.0;
+    const double phi_z = opt.wrist_exaggeration * vx;
+    out.roll[i] = phi_z;
+    const core::Vec3 f0 = swing(fwd, wn, up) * up;
+    const core::Vec3 fingers = (Eigen::AngleAxisd(phi_z, wn) * f0).normalized();
+
+    // Arm plane containing the palm line; the lower elbow.
+    const double fu = fingers.dot(up);
+    if (i == 0 || std::abs(fu) >= 0.1) side = fu >= 0.0 ? -1.0 : 1.0;
+    const double ca = std::clamp((l1 * l1 + d * d - l2 * l2) / (2.0 * l1 * d), -1.0, 1.0);
+    const double sa = std::sqrt(std::max(0.0, 1.0 - ca * ca));
+    const core::Vec3 elbow = s + l1 * (ca * wn + side * sa * fingers);
+    const core::Vec3 normal = side * fingers.cross(wn);
+
+    core::Mat3 g[3];
+    g[kUpperArm] = map_frame(r1, hinge_u, elbow - s, normal);
+    g[kForearm] = map_frame(r2, hinge_f, wrist - elbow, normal);
+    g[kHand] = map_frame(fingers_l, palm_l, fingers, wn);
+
+    core::Mat3 local[3];
+    local[kUpperArm] = ru.transpose() * rp * pr.transpose() * g[kUpperArm];
+    local[kForearm] = rf.transpose() * ru * g[kUpperArm].transpose() * g[kForearm];
+    local[kHand] = rh.transpose() * rf * g[kForearm].transpose() * g[kHand];
+
+    store_pose(out.pose[kUpperArm], i, g[kUpperArm], s);
+    store_pose(out.pose[kForearm], i, g[kForearm], elbow);
+    store_pose(out.pose[kHand], i, g[kHand], wrist);
+    out.shoulder.row(i) = s.transpose();
+    out.elbow.row(i) = elbow.transpose();
+    out.wrist.row(i) = wrist.transpose();
+
+    for (int b = 0; b < 3; ++b) {
+      Eigen::Quaterniond q(local[b]);
+      q.normalize();
+      if (i == 0 ? q.w() < 0.0 : q.coeffs().dot(prev_q[b].coeffs()) < 0.0) q.coeffs() = -q.coeffs();
+      prev_q[b] = q;
+      out.quaternion[b](i, 0) = q.w();
+      out.quaternion[b](i, 1) = q.x();
+      out.quaternion[b](i, 2) = q.y();
+      out.quaternion[b](i, 3) = q.z();
+      const core::Vec3 e = matrix_to_euler(local[b], opt.euler[b], i == 0 ? nullptr : &prev_e[b]);
+      prev_e[b] = e;
+      out.euler[b].row(i) = e.transpose();
+    }
+  }
+  return out;
+}
+
+}  // namespace midimotion::generate
