@@ -1,0 +1,264 @@
+"""Generate onto the sample rigs: the hands go where the native core says, in
+new Actions, nothing of the user's changed, one undo step, reduced keys
+within their tolerance, quaternion and Euler bones.
+
+A tiny model is trained in-test (the learn pipeline on the bundled synthetic
+example set, few iterations: only the plumbing is under test here, not the
+model's quality) and the held-out synthetic piece is danced to.
+"""
+
+import importlib
+import math
+import os
+import sys
+
+import bpy
+import numpy as np
+import pytest
+
+ADDON = "midi_motion"
+HELD_OUT = os.path.join("examples", "synthetic", "songs", "synthetic_heldout.mid")
+MANIFEST = os.path.join("examples", "synthetic", "examples.json")
+FPS = 30
+MM_TOL = 1e-3  # metres: evaluated hand positions against the native targets
+
+
+@pytest.fixture(scope="module")
+def model_json(repo_dir):
+    """A tiny model trained on the bundled synthetic set, as JSON (kept for the module)."""
+    mm = importlib.import_module(ADDON + ".midimotion")
+    from importlib import import_module
+
+    examples = import_module(ADDON + ".midimotion.examples")
+    training = import_module(ADDON + ".midimotion.training")
+    manifest = os.path.join(repo_dir, MANIFEST)
+    if not os.path.exists(manifest):
+        pytest.fail("the bundled synthetic example set is missing: %s" % manifest)
+    example_set = examples.ExampleSet.load(manifest)
+    learn = mm._core.LearnParams()
+    learn.max_iterations = 15
+    learn.hidden_units = 4
+    model = training.train_example_set(example_set, learn=learn)
+    return model.to_json()
+
+
+@pytest.fixture
+def make_rigs(repo_dir):
+    path = os.path.join(repo_dir, "sample_rigs")
+    if path not in sys.path:
+        sys.path.insert(0, path)
+    return importlib.import_module("make_rigs")
+
+
+def _gen():
+    return importlib.import_module(ADDON + ".blender.generate")
+
+
+def _scene_with(make_rigs, repo_dir, model_json, kinds=("metarig",), moved=False):
+    """Scene at FPS with the rigs, the held-out song and the model; settings filled in."""
+    mm = importlib.import_module(ADDON + ".midimotion")
+    models = importlib.import_module(ADDON + ".blender.models")
+    scene = bpy.context.scene
+    scene.render.fps = FPS
+    scene.render.fps_base = 1.0
+    scene.frame_start = 1
+    rigs = []
+    for kind in kinds:
+        rig = make_rigs.build(kind)
+        if moved:
+            # Off the origin and turned: world and armature space differ.
+            rig.location = (0.7, -0.4, 0.1)
+            rig.rotation_euler = (0.0, 0.0, math.radians(25.0))
+        rigs.append(rig)
+    bpy.context.view_layer.update()
+    result = bpy.ops.midimotion.import_midi(filepath=os.path.join(repo_dir, HELD_OUT), add_sound=False)
+    assert "FINISHED" in result
+    model = mm._core.learn.Model.from_json(model_json, "test")
+    models.store_model(scene, model, "tiny")
+    settings = scene.midimotion_generate
+    settings.model = "tiny"
+    settings.song = scene.midimotion_songs[len(scene.midimotion_songs) - 1].name
+    settings.track = 1
+    settings.speed = "fast"
+    settings.seed = 3
+    settings.variations = 1
+    settings.interpolation = "LINEAR"
+    bpy.context.view_layer.objects.active = rigs[0]
+    return scene, settings, rigs
+
+
+def _native_targets(scene, settings, rig, seed):
+    """The same generation through the API (no Blender writes): per side the
+    armature-space wrist targets and where the IK put the wrist."""
+    gen = _gen()
+    songs = importlib.import_module(ADDON + ".blender.songs")
+    models = importlib.import_module(ADDON + ".blender.models")
+    song = songs.load_song(songs.find_song(scene, settings.song))
+    track = song.tracks[settings.track]
+    arms = gen.rig_arms(rig)
+    opts = {"speed": settings.speed, "wrist_exaggeration": settings.wrist_exaggeration}
+    _result, solution, _fps, _s = gen.solve_variation(scene, arms, models.load_model(scene, settings.model),
+                                                     track.notes, int(track.program), float(song.duration_s),
+                                                     opts, seed)
+    return arms, solution
+
+
+def _world_hands(rig, bone_names, frames):
+    """Evaluated world positions of the bones' heads at the frames."""
+    scene = bpy.context.scene
+    out = np.empty((len(frames), len(bone_names), 3))
+    for i, f in enumerate(frames):
+        scene.frame_set(int(f))
+        mw = rig.matrix_world
+        for j, name in enumerate(bone_names):
+            out[i, j] = np.array(mw @ rig.pose.bones[name].head)
+    return out
+
+
+def _to_world(rig, points):
+    m = np.array(rig.matrix_world)
+    return points @ m[:3, :3].T + m[:3, 3]
+
+
+@pytest.mark.parametrize("kind", ["metarig", "mixamo"])
+def test_hands_reach_the_native_targets(make_rigs, repo_dir, model_json, kind):
+    scene, settings, (rig,) = _scene_with(make_rigs, repo_dir, model_json, (kind,), moved=(kind == "mixamo"))
+    result = bpy.ops.midimotion.generate()
+    assert result == {"FINISHED"}, settings.last_report
+    action = rig.animation_data.action
+    assert action is not None and action.name.startswith(settings.song)
+    assert "seed 3" in action.name and "fast" in action.name
+
+    arms, solution = _native_targets(scene, settings, rig, settings.seed)
+    n = solution["left"]["targets"].shape[0]
+    assert n > 5 * FPS  # the whole held-out piece, not a stub
+    frames = np.linspace(0, n - 1, 25).astype(int)
+    hands = [arms["map"]["left_hand"], arms["map"]["right_hand"]]
+    got = _world_hands(rig, hands, scene.frame_start + frames)
+    moved_somewhere = 0.0
+    for j, side in enumerate(("left", "right")):
+        sol = solution[side]
+        target = _to_world(rig, sol["targets"][frames])
+        wrist = _to_world(rig, sol["wrist"][frames])
+        reachable = np.linalg.norm(target - wrist, axis=1) < 1e-9
+        assert reachable.mean() > 0.8, "%s: most targets should be reachable" % side
+        np.testing.assert_allclose(got[:, j][reachable], target[reachable], atol=MM_TOL)
+        np.testing.assert_allclose(got[:, j], wrist, atol=MM_TOL)  # clamped ones too, where the IK put them
+        moved_somewhere = max(moved_somewhere, float(np.ptp(got[:, j], axis=0).max()))
+    assert moved_somewhere > 0.05  # the hands really move (metres)
+
+    # Each arm bone was keyed in its own rotation mode.
+    paths = {fc.data_path for fc in action.fcurves}
+    for role in ("left_upper_arm", "left_forearm", "left_hand", "right_upper_arm", "right_forearm", "right_hand"):
+        pb = rig.pose.bones[arms["map"][role]]
+        prop = "rotation_quaternion" if pb.rotation_mode == "QUATERNION" else "rotation_euler"
+        assert pb.path_from_id(prop) in paths
+    if kind == "mixamo":
+        assert {rig.pose.bones[arms["map"]["left_forearm"]].rotation_mode,
+                rig.pose.bones[arms["map"]["left_upper_arm"]].rotation_mode} == {"YZX", "XYZ"}
+
+
+def test_new_actions_keep_the_users_and_undo_removes_them(make_rigs, repo_dir, model_json):
+    scene, settings, (rig,) = _scene_with(make_rigs, repo_dir, model_json, ("metarig",))
+    bone = rig.pose.bones["forearm.L"]
+    bone.rotation_quaternion = (0.8, 0.6, 0.0, 0.0)
+    bone.keyframe_insert("rotation_quaternion", frame=5)
+    users = rig.animation_data.action
+    users.name = "MyOwnAction"
+    users_keys = [tuple(k.co) for fc in users.fcurves for k in fc.keyframe_points]
+    settings.variations = 3
+    settings.add_markers = True
+    names_before = {a.name for a in bpy.data.actions}
+    markers_before = len(scene.timeline_markers)
+
+    bpy.ops.ed.undo_push(message="before generate")
+    # The UI pushes an undo step after an operator with UNDO; from Python that
+    # is the third positional argument of the call.
+    assert bpy.ops.midimotion.generate("EXEC_DEFAULT", True) == {"FINISHED"}
+    new = sorted({a.name for a in bpy.data.actions} - names_before)
+    assert len(new) == 3
+    assert all(settings.song in n for n in new)
+    assert sorted("seed %d" % s in " ".join(new) for s in (3, 4, 5)) == [True] * 3
+    anim = rig.animation_data
+    assert anim.action.name in new and "seed 3" in anim.action.name
+    tracks = {t.name: t for t in anim.nla_tracks}
+    assert "[Action Stash]" in tracks and tracks["[Action Stash]"].strips[0].action.name == "MyOwnAction"
+    assert sum(1 for t in anim.nla_tracks if t.strips[0].action.name in new) == 2
+    assert [tuple(k.co) for fc in bpy.data.actions["MyOwnAction"].fcurves for k in fc.keyframe_points] == users_keys
+    assert len(scene.timeline_markers) > markers_before
+
+    assert bpy.ops.ed.undo() == {"FINISHED"}
+    # Undo reloads the data: look everything up again.
+    rig = bpy.data.objects["MetarigDancer"]
+    assert {a.name for a in bpy.data.actions} == names_before
+    assert rig.animation_data.action.name == "MyOwnAction"
+    assert len(rig.animation_data.nla_tracks) == 0
+    assert len(bpy.context.scene.timeline_markers) == markers_before
+
+
+def _angle_errors_deg(gen_mod, mode, full, reduced):
+    """Angles (degrees) between full-rate and reduced-curve rotations per frame."""
+    if mode == "QUATERNION":
+        r = reduced / np.linalg.norm(reduced, axis=1, keepdims=True)
+        dot = np.abs(np.sum(full / np.linalg.norm(full, axis=1, keepdims=True) * r, axis=1))
+        return np.degrees(2.0 * np.arccos(np.clip(dot, -1.0, 1.0)))
+    a = gen_mod.euler_to_matrix(np.ascontiguousarray(full), mode)
+    b = gen_mod.euler_to_matrix(np.ascontiguousarray(reduced), mode)
+    trace = np.einsum("nij,nij->n", a, b)
+    return np.degrees(np.arccos(np.clip((trace - 1.0) / 2.0, -1.0, 1.0)))
+
+
+@pytest.mark.parametrize("kind", ["metarig", "mixamo"])
+def test_reduced_keys_stay_within_the_tolerance(make_rigs, repo_dir, model_json, kind):
+    mm = importlib.import_module(ADDON + ".midimotion")
+    scene, settings, (rig,) = _scene_with(make_rigs, repo_dir, model_json, (kind,))
+    settings.reduce_keys = True
+    settings.tolerance_deg = 0.5
+    assert bpy.ops.midimotion.generate() == {"FINISHED"}
+    assert "kept" in settings.last_report and "largest error" in settings.last_report
+    action = rig.animation_data.action
+
+    gen = _gen()
+    arms, solution = _native_targets(scene, settings, rig, settings.seed)
+    rotations = gen.bone_rotations(arms, solution)
+    n = solution["left"]["targets"].shape[0]
+    frames = scene.frame_start + np.arange(n, dtype=np.float64)
+    kept = total = 0
+    modes = set()
+    for pb, mode, values in rotations:
+        prop = "rotation_quaternion" if mode == "QUATERNION" else "rotation_euler"
+        path = pb.path_from_id(prop)
+        curves = sorted((fc for fc in action.fcurves if fc.data_path == path), key=lambda fc: fc.array_index)
+        assert len(curves) == values.shape[1]
+        evaluated = np.array([[fc.evaluate(f) for fc in curves] for f in frames])
+        err = _angle_errors_deg(mm._core.generate, mode, values, evaluated)
+        assert err.max() <= settings.tolerance_deg * 1.02 + 1e-4, "%s: %.4f deg" % (pb.name, err.max())
+        kept += sum(len(fc.keyframe_points) for fc in curves)
+        total += values.size
+        modes.add(mode)
+    assert kept < 0.5 * total  # reduction reduces
+    if kind == "mixamo":
+        assert {"QUATERNION", "XYZ", "YZX"} <= modes
+
+
+def test_several_tracks_each_on_its_own_armature(make_rigs, repo_dir, model_json):
+    scene, settings, rigs = _scene_with(make_rigs, repo_dir, model_json, ("metarig", "mixamo"))
+    for rig, track in zip(rigs, (1, 1)):
+        bpy.context.view_layer.objects.active = rig
+        assert bpy.ops.midimotion.performer_add() == {"FINISHED"}
+        settings.performers[len(settings.performers) - 1].track = track
+    settings.seed = 7
+    assert bpy.ops.midimotion.generate() == {"FINISHED"}
+    a, b = (r.animation_data.action for r in rigs)
+    assert a is not None and b is not None and a != b
+    assert all("seed 7" in x.name for x in (a, b))
+
+
+def test_poll_says_why_not(make_rigs, repo_dir, model_json):
+    _scene, settings, (rig,) = _scene_with(make_rigs, repo_dir, model_json, ("metarig",))
+    assert bpy.ops.midimotion.generate.poll()
+    bpy.context.view_layer.objects.active = None
+    assert not bpy.ops.midimotion.generate.poll()
+    bpy.context.view_layer.objects.active = rig
+    settings.model = ""
+    assert not bpy.ops.midimotion.generate.poll()
