@@ -104,7 +104,7 @@ def test_two_fake_takes_land_in_the_example_set(mm):
         # The raw recording was saved and decodes to the same take again.
         assert stored.source.endswith(".mmraw") and os.path.isfile(stored.source)
         again = mm.capture.replay_to_take(stored.source, fps=60.0)
-        assert again["offset_s"] == pytest.approx(stored.offset_s, abs=1e-9)
+        assert again["offset_s"] == pytest.approx(stored.offset_s, abs=1e-6)  # a float32 property
         take = examples.take_from_pg(stored)
         assert again["take"].frames == stored.frames
         assert again["take"].left.tolist() == take.left.tolist()
