@@ -314,7 +314,7 @@ TEST(SmfRead, ZeroLengthNotesAreKept) {
 }
 
 TEST(SmfRead, FourByteDeltaTimes) {
-  // 0x8F 0xFF 0xFF 0x7F = 0x0FFFFFFF ticks, the largest delta.
+  // FF FF FF 7F = 0x0FFFFFFF ticks, the largest delta.
   const Song s = parse(smf_file(0, 96, {{0x00, 0x90, 60, 10, 0xFF, 0xFF, 0xFF, 0x7F, 0x80, 60, 0}}));
   EXPECT_EQ(s.tracks[0].note_off_tick[0], 0x0FFFFFFF);
   EXPECT_DOUBLE_EQ(s.tracks[0].notes.offset_s[0], 0x0FFFFFFF / 96.0 * 0.5);

@@ -196,7 +196,11 @@ void bind_io_midi(py::module_& m) {
            }),
            py::arg("name") = "", py::arg("notes") = py::none(), py::arg("program") = -1,
            "A track built from parts (for writing); program -1 writes no program change.")
-      .def_readwrite("name", &Track::name)
+      .def_property(
+          "name", [](const Track& t) { return text_of(t.name); },
+          [](Track& t, const std::string& name) { t.name = name; },
+          "The track name (UTF-8, or Latin-1 when the bytes are not UTF-8; name_bytes has them as stored).")
+      .def_property_readonly("name_bytes", [](const Track& t) { return as_bytes(t.name); })
       .def_property(
           "notes", [](Track& t) -> core::NoteArrays& { return t.notes; },
           [](Track& t, const core::NoteArrays& n) {
@@ -277,7 +281,7 @@ void bind_io_midi(py::module_& m) {
            py::arg("notes") = false)
       .def("__len__", [](const Track& t) { return t.notes.size(); })
       .def("__repr__", [](const Track& t) {
-        return "<midimotion Track '" + t.name + "': " + std::to_string(t.notes.size()) + " notes>";
+        return py::str("<midimotion Track '{}': {} notes>").format(text_of(t.name), t.notes.size());
       });
 
   py::class_<Song>(m, "Song", "A MIDI file: tracks, tempo map, signatures and the warnings of reading it.")
