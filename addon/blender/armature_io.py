@@ -126,3 +126,128 @@ def take_from_action(scene, obj, mapping=None, frames=None, fps=None, metres_per
         out_fps=float(fps or 0.0), left_elbow=heads[:, 4], right_elbow=heads[:, 5], up=(0.0, 0.0, 1.0),
         metres_per_unit=float(metres_per_unit), chest_rest=rest_chest, left_shoulder_rest=rest_ls,
         right_shoulder_rest=rest_rs, source="action:%s/%s" % (obj.name, action.name))
+
+
+# ---- skeletal clips into armatures and Actions --------------------------------
+
+def _link_and_activate(context, obj):
+    collection = context.collection or context.scene.collection
+    collection.objects.link(obj)
+    for other in context.view_layer.objects.selected:
+        other.select_set(False)
+    context.view_layer.objects.active = obj
+    obj.select_set(True)
+
+
+def build_armature(context, name, rest):
+    """An armature object from a native ``ArmatureRest``: one edit bone per
+    rest bone (head, tail, then the rest matrix, which sets the roll),
+    parented as the skeleton. Linked to the active collection and made
+    active. Returns the object."""
+    from mathutils import Matrix
+
+    arm = bpy.data.armatures.new(name)
+    obj = bpy.data.objects.new(name, arm)
+    _link_and_activate(context, obj)
+    heads = np.asarray(rest.heads, dtype=np.float64)
+    tails = np.asarray(rest.tails, dtype=np.float64)
+    matrices = np.asarray(rest.matrices, dtype=np.float64)
+    parents = list(rest.parents)
+    previous_mode = obj.mode
+    bpy.ops.object.mode_set(mode="EDIT")
+    try:
+        bones = []
+        for i, bone_name in enumerate(rest.names):
+            eb = arm.edit_bones.new(bone_name)
+            eb.head = heads[i]
+            eb.tail = tails[i]
+            eb.matrix = Matrix(matrices[i].tolist())
+            eb.use_connect = False
+            bones.append(eb)
+        for eb, parent in zip(bones, parents):
+            if parent >= 0:
+                eb.parent = bones[parent]
+    finally:
+        bpy.ops.object.mode_set(mode=previous_mode if previous_mode != "EDIT" else "OBJECT")
+    for pb in obj.pose.bones:
+        pb.rotation_mode = "QUATERNION"
+    return obj
+
+
+def _curves(frames, values):
+    """(frames, values) per column of ``values`` (n, k); a column that is
+    exactly constant gets one key (it holds that value everywhere)."""
+    out = []
+    for j in range(values.shape[1]):
+        column = values[:, j]
+        if column.size and np.ptp(column) <= 1e-12:
+            out.append((frames[:1], column[:1]))
+        else:
+            out.append((frames, column))
+    return out
+
+
+def write_clip_action(obj, clip, rest, name, frame_start=1.0, scene_fps=None):
+    """A new Action on ``obj`` (built by ``build_armature`` from ``rest``)
+    playing ``clip``: per bone its quaternion curves, plus location curves
+    for bones whose location moves (the root). Keys are at ``frame_start +
+    i * scene_fps / clip.fps`` (one per clip frame; whole frames when the
+    rates match); a curve that is exactly constant gets a single key.
+    Returns (channels, keys written)."""
+    tracks = midimotion._core.io.pose_tracks(clip, rest)
+    quats = np.asarray(tracks["quaternions"])
+    locs = np.asarray(tracks["locations"])
+    n = quats.shape[0]
+    step = 1.0 if not scene_fps else float(scene_fps) / float(clip.fps)
+    frames = frame_start + np.arange(n, dtype=np.float64) * step
+    channels = keyframes.new_action(name, slot_name=obj.name)
+    moving = np.abs(locs).max(axis=0).max(axis=1) > 1e-9 if n else np.zeros(len(rest.names), bool)
+    keys = 0
+    for b, bone_name in enumerate(rest.names):
+        pb = obj.pose.bones[bone_name]
+        rotation = _curves(frames, quats[:, b, :])
+        keyframes.write_bone_rotation(channels, pb, frames, rotation, rotation_mode="QUATERNION")
+        keys += sum(f.size for f, _v in rotation)
+        if moving[b]:
+            path = pb.path_from_id("location")
+            for k, (f_k, v_k) in enumerate(_curves(frames, locs[:, b, :])):
+                keyframes.write_fcurve(channels, path, k, f_k, v_k, bone_name)
+                keys += f_k.size
+    return channels, keys
+
+
+def import_clip(context, clip, name, action_names, clips=None, set_scene_fps=True):
+    """Builds the armature of ``clip`` and one Action per clip in ``clips``
+    (default: just ``clip``; all on the same skeleton). The first Action is
+    active, the others wait on muted NLA tracks. With ``set_scene_fps`` the
+    scene runs at the clip's rate (keys on whole frames) and its frame range
+    covers the first clip. Returns (object, [channels], keys written,
+    seconds spent writing keys)."""
+    import time
+
+    scene = context.scene
+    clips = clips or [clip]
+    rest = midimotion._core.io.armature_rest(clip.skeleton)
+    obj = build_armature(context, name, rest)
+    scene_fps = None
+    if set_scene_fps:
+        rate = float(clip.fps)
+        scene.render.fps = max(1, int(round(rate)))
+        scene.render.fps_base = scene.render.fps / rate
+    else:
+        scene_fps = scene.render.fps / scene.render.fps_base
+    start = float(scene.frame_start)
+    written, keys, seconds = [], 0, 0.0
+    for k, (c, action_name) in enumerate(zip(clips, action_names)):
+        t0 = time.perf_counter()
+        channels, n = write_clip_action(obj, c, rest, action_name, frame_start=start, scene_fps=scene_fps)
+        seconds += time.perf_counter() - t0
+        keys += n
+        written.append(channels)
+        if k == 0:
+            keyframes.assign_action(obj, channels)
+        else:
+            keyframes.push_to_nla(obj, channels, start, mute=True)
+    if set_scene_fps and clips:
+        scene.frame_end = int(start) + int(clips[0].frames) - 1
+    return obj, written, keys, seconds
