@@ -14,28 +14,37 @@ struct Turn {
   bool boundary;  // touches an end of the series: a barrier/base, never reported
 };
 
-// Runs of equal samples reduced to the alternating turning points.
+// Runs of equal samples reduced to the alternating turning points, in one
+// streaming pass (no per-sample storage).
 std::vector<Turn> turning_points(const double* x, Eigen::Index n) {
-  struct Run { double v; Eigen::Index first, last; };
-  std::vector<Run> runs;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    if (!runs.empty() && x[i] == runs.back().v) runs.back().last = i;
-    else runs.push_back({x[i], i, i});
-  }
   std::vector<Turn> out;
-  const std::size_t r = runs.size();
-  if (r < 2) return out;
-  for (std::size_t k = 0; k < r; ++k) {
-    const double v = runs[k].v;
-    const double pos = 0.5 * static_cast<double>(runs[k].first + runs[k].last);
-    if (k == 0 || k + 1 == r) {
-      const double nb = (k == 0) ? runs[1].v : runs[r - 2].v;
-      out.push_back({v, pos, v > nb, true});
-      continue;
+  if (n == 0) return out;
+  // The previous run's value, and the current run [first, i) with value v.
+  bool have_prev = false;
+  double prev = 0.0;
+  double v = x[0];
+  Eigen::Index first = 0;
+  bool first_run = true;
+  for (Eigen::Index i = 1; i <= n; ++i) {
+    if (i < n && x[i] == v) continue;
+    const double pos = 0.5 * static_cast<double>(first + (i - 1));
+    if (i == n) {  // the last run
+      if (have_prev) out.push_back({v, pos, v > prev, true});
+      break;
     }
-    const double a = runs[k - 1].v, b = runs[k + 1].v;
-    if (v > a && v > b) out.push_back({v, pos, true, false});
-    else if (v < a && v < b) out.push_back({v, pos, false, false});
+    const double next = x[i];
+    if (first_run) {
+      out.push_back({v, pos, v > next, true});
+      first_run = false;
+    } else if (v > prev && v > next) {
+      out.push_back({v, pos, true, false});
+    } else if (v < prev && v < next) {
+      out.push_back({v, pos, false, false});
+    }
+    have_prev = true;
+    prev = v;
+    v = next;
+    first = i;
   }
   return out;
 }

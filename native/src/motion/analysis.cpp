@@ -283,7 +283,6 @@ Analysis analyse(const std::vector<PieceTakes>& pieces, const core::MotionParams
           tg.sigma_v(i) += std::pow(vk[q][static_cast<std::size_t>(i - x.a)] - tg.mu_v(i), 2);
         }
       }
-      bool single = false;
       for (Eigen::Index i = 0; i < n; ++i) {
         const int c = tg.takes_covering[static_cast<std::size_t>(i)];
         if (c >= 2) {
@@ -292,15 +291,13 @@ Analysis analyse(const std::vector<PieceTakes>& pieces, const core::MotionParams
         } else {
           tg.sigma_m(i) = 0.0;
           tg.sigma_v(i) = 0.0;
-          if (c == 1) single = true;
         }
       }
-      if (single) {
+      if (mine.size() == 1) {
         core::Location where;
         where.field = "pieces[" + std::to_string(p) + "]";
-        out.warnings.push_back({std::string("only one take of the ") + (h == 0 ? "left" : "right") +
-                                    " hand covers some frames: sigma_m and sigma_v are 0 there "
-                                    "(variation needs at least two takes)",
+        out.warnings.push_back({std::string("the piece has one usable take of the ") + (h == 0 ? "left" : "right") +
+                                    " hand: sigma_m and sigma_v are 0 (variation needs at least two takes)",
                                 where});
       }
     }

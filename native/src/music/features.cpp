@@ -113,7 +113,9 @@ std::vector<double> pitch_contour_at(const core::NoteArrays& notes, const core::
   params.validate();
   if (!std::is_sorted(times_s.begin(), times_s.end())) bad_argument("times_s", "must be sorted");
   const Track tr = detail::make_track(notes);
-  return detail::contour_at(tr, params.contour_smoothing_s, times_s.data(), times_s.size());
+  std::vector<double> out(times_s.size());
+  detail::contour_at(tr, params.contour_smoothing_s, {times_s.data()}, times_s.size(), out.data());
+  return out;
 }
 
 std::vector<double> loudness_at(const core::NoteArrays& notes, int program,
@@ -121,7 +123,9 @@ std::vector<double> loudness_at(const core::NoteArrays& notes, int program,
   params.validate();
   if (!std::is_sorted(times_s.begin(), times_s.end())) bad_argument("times_s", "must be sorted");
   const Track tr = detail::make_track(notes);
-  return detail::loudness_at(tr, effective_kappa(program, params), times_s.data(), times_s.size());
+  std::vector<double> out(times_s.size());
+  detail::loudness_at(tr, effective_kappa(program, params), {times_s.data()}, times_s.size(), out.data());
+  return out;
 }
 
 Features extract_features(const core::NoteArrays& notes, int program,
@@ -165,16 +169,18 @@ Features extract_features(const core::NoteArrays& notes, int program,
     const double stop = std::max(last_frame, tr.last_offset()) + 1.0;
     const double j0 = std::floor(start * kFineRate_hz);
     const auto count = static_cast<std::size_t>(std::ceil(stop * kFineRate_hz) - j0);
-    std::vector<double> ft(count);
-    for (std::size_t k = 0; k < count; ++k) ft[k] = (j0 + static_cast<double>(k) + 0.5) / kFineRate_hz;
+    detail::Times ft;
+    ft.first = (j0 + 0.5) / kFineRate_hz;
+    ft.step = 1.0 / kFineRate_hz;
     for (FineSeries* s : {&pf, &lf}) {
       s->t0 = j0 / kFineRate_hz;
       s->rate = kFineRate_hz;
+      s->x.resize(count);
     }
-    pf.x = detail::contour_at(tr, params.contour_smoothing_s, ft.data(), count);
-    lf.x = detail::loudness_at(tr, kappa, ft.data(), count);
-    pf.build_prefix();
-    lf.build_prefix();
+    detail::contour_at(tr, params.contour_smoothing_s, ft, count, pf.x.data());
+    detail::loudness_at(tr, kappa, ft, count, lf.x.data());
+    pf.set_reference();
+    lf.set_reference();
   }
   const auto pe = core::find_extrema(pf.x.data(), static_cast<Eigen::Index>(pf.x.size()),
                                      params.pitch_prominence);
@@ -191,13 +197,13 @@ Features extract_features(const core::NoteArrays& notes, int program,
   if (n == 0) return f;
 
   // 1-20: p and L at 10 evenly spaced times across W, oldest first.
-  std::vector<double> shifted(times.size());
+  std::vector<double> shifted(times.size()), p(times.size()), l(times.size());
   for (int k = 0; k < kWindowSamples; ++k) {
     const double d = params.window_s * static_cast<double>(kWindowSamples - 1 - k) /
                      static_cast<double>(kWindowSamples - 1);
     for (std::size_t i = 0; i < times.size(); ++i) shifted[i] = times[i] - d;
-    const auto p = detail::contour_at(tr, params.contour_smoothing_s, shifted.data(), shifted.size());
-    const auto l = detail::loudness_at(tr, kappa, shifted.data(), shifted.size());
+    detail::contour_at(tr, params.contour_smoothing_s, {shifted.data()}, shifted.size(), p.data());
+    detail::loudness_at(tr, kappa, {shifted.data()}, shifted.size(), l.data());
     for (Eigen::Index i = 0; i < n; ++i) {
       f.spatial(i, spatial::kPitch + k) = p[static_cast<std::size_t>(i)];
       f.spatial(i, spatial::kLoudness + k) = l[static_cast<std::size_t>(i)];
@@ -214,8 +220,9 @@ Features extract_features(const core::NoteArrays& notes, int program,
     return static_cast<double>(std::upper_bound(onsets.begin(), onsets.end(), x) - onsets.begin());
   };
   const double tw = params.window_s, t2 = params.split2_s, t3 = params.split3_s;
-  const double edges_start[3] = {tw, t2, t3};
-  const double edges_end[3] = {t2, t3, 0.0};
+  // Running integrals at the four window edges t - T_W, t - T_2, t - T_3, t.
+  const double edges[4] = {tw, t2, t3, 0.0};
+  std::vector<detail::RunningIntegral> pcur(4, detail::RunningIntegral(pf)), lcur(4, detail::RunningIntegral(lf));
 
   for (Eigen::Index i = 0; i < n; ++i) {
     const double t = times[static_cast<std::size_t>(i)];
@@ -225,13 +232,18 @@ Features extract_features(const core::NoteArrays& notes, int program,
     row(spatial::kDensity + 1) = (count_before(t - t3) - count_before(t - t2)) / (t2 - t3);
     row(spatial::kDensity + 2) = (count_at_or_before(t) - count_before(t - t3)) / t3;
     // 24-35 window means and variances.
+    double p1[4], p2[4], l1[4], l2[4];
+    for (int e = 0; e < 4; ++e) {
+      pcur[static_cast<std::size_t>(e)].at(t - edges[e], p1[e], p2[e]);
+      lcur[static_cast<std::size_t>(e)].at(t - edges[e], l1[e], l2[e]);
+    }
     for (int w = 0; w < 3; ++w) {
-      const double a = t - edges_start[w], b = t - edges_end[w];
+      const double len = edges[w] - edges[w + 1];
       double m, v;
-      pf.window(a, b, m, v);
+      detail::window_stats(pf, len, p1[w], p2[w], p1[w + 1], p2[w + 1], m, v);
       row(spatial::kPitchMean + w) = m;
       row(spatial::kPitchVar + w) = v;
-      lf.window(a, b, m, v);
+      detail::window_stats(lf, len, l1[w], l2[w], l1[w + 1], l2[w + 1], m, v);
       row(spatial::kLoudnessMean + w) = m;
       row(spatial::kLoudnessVar + w) = v;
     }

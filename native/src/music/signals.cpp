@@ -60,6 +60,16 @@ Track make_track(const core::NoteArrays& notes) {
       tr.group_last_off.back() = std::max(tr.group_last_off.back(), tr.off[i]);
     }
   }
+  tr.events.reserve(2 * n);
+  for (std::size_t j = 0; j < n; ++j) {
+    tr.events.push_back({tr.on[j], 0, j});
+    tr.events.push_back({tr.off[j], 1, j});
+  }
+  std::sort(tr.events.begin(), tr.events.end(), [](const Track::Event& a, const Track::Event& b) {
+    if (a.time != b.time) return a.time < b.time;
+    if (a.type != b.type) return a.type < b.type;
+    return a.note < b.note;
+  });
   return tr;
 }
 
@@ -74,10 +84,12 @@ inline double tri_cdf(double x, double h) {
 }
 }  // namespace
 
-std::vector<double> contour_at(const Track& tr, double width_s, const double* t, std::size_t n) {
-  std::vector<double> out(n, 0.0);
+void contour_at(const Track& tr, double width_s, Times t, std::size_t n, double* out) {
   const std::size_t g = tr.group_on.size();
-  if (g == 0) return out;
+  if (g == 0) {
+    std::fill(out, out + n, 0.0);
+    return;
+  }
   const double h = 0.5 * width_s;
   const auto& gon = tr.group_on;
   const auto& gv = tr.group_pitch;
@@ -91,26 +103,15 @@ std::vector<double> contour_at(const Track& tr, double width_s, const double* t,
       v += (gv[k] - gv[k - 1]) * tri_cdf(ti - gon[k], h);
     out[i] = v;
   }
-  return out;
 }
 
-std::vector<double> loudness_at(const Track& tr, double kappa, const double* t, std::size_t n) {
-  std::vector<double> out(n, 0.0);
+void loudness_at(const Track& tr, double kappa, Times t, std::size_t n, double* out) {
   const std::size_t m = tr.on.size();
-  if (m == 0 || n == 0) return out;
-  // Events in time order; an onset before an offset at the same time.
-  struct Event { double time; int type; std::size_t note; };  // type 0 onset, 1 offset
-  std::vector<Event> ev;
-  ev.reserve(2 * m);
-  for (std::size_t j = 0; j < m; ++j) {
-    ev.push_back({tr.on[j], 0, j});
-    ev.push_back({tr.off[j], 1, j});
+  if (m == 0 || n == 0) {
+    std::fill(out, out + n, 0.0);
+    return;
   }
-  std::sort(ev.begin(), ev.end(), [](const Event& a, const Event& b) {
-    if (a.time != b.time) return a.time < b.time;
-    if (a.type != b.type) return a.type < b.type;
-    return a.note < b.note;
-  });
+  const auto& ev = tr.events;
   const double lk = std::log(kappa);
   // S = sum of the held notes' loudness at time `cur`; decays by kappa^dt.
   double s = 0.0, cur = std::min(t[0], ev[0].time);
@@ -145,44 +146,35 @@ std::vector<double> loudness_at(const Track& tr, double kappa, const double* t, 
     decay(ti);
     out[i] = active > 0 ? std::max(0.0, s) : 0.0;
   }
-  return out;
 }
 
-void FineSeries::build_prefix() {
-  const std::size_t n = x.size();
+void FineSeries::set_reference() {
   double sum = 0.0;
   for (double v : x) sum += v;
-  ref = n ? sum / static_cast<double>(n) : 0.0;
-  s1.assign(n + 1, 0.0);
-  s2.assign(n + 1, 0.0);
-  const double dt = 1.0 / rate;
-  for (std::size_t k = 0; k < n; ++k) {
-    const double d = x[k] - ref;
-    s1[k + 1] = s1[k] + d * dt;
-    s2[k + 1] = s2[k] + d * d * dt;
-  }
+  ref = x.empty() ? 0.0 : sum / static_cast<double>(x.size());
 }
 
-void FineSeries::integrals(double tau, double& i1, double& i2) const {
-  const std::size_t n = x.size();
-  double u = (tau - t0) * rate;
-  if (!(u > 0.0)) { i1 = i2 = 0.0; return; }
-  if (u >= static_cast<double>(n)) { i1 = s1[n]; i2 = s2[n]; return; }
+void RunningIntegral::at(double tau, double& i1, double& i2) {
+  const std::size_t n = s_.x.size();
+  const double dt = 1.0 / s_.rate;
+  double u = (tau - s_.t0) * s_.rate;
+  if (!(u > 0.0)) u = 0.0;
+  if (u > static_cast<double>(n)) u = static_cast<double>(n);
   const auto k = static_cast<std::size_t>(u);
-  const double frac = (u - static_cast<double>(k)) / rate;
-  const double d = x[k] - ref;
-  i1 = s1[k] + frac * d;
-  i2 = s2[k] + frac * d * d;
-}
-
-void FineSeries::window(double a, double b, double& mean, double& var) const {
-  double a1, a2, b1, b2;
-  integrals(a, a1, a2);
-  integrals(b, b1, b2);
-  const double len = b - a;
-  const double m = (b1 - a1) / len;
-  mean = m + ref;
-  var = std::max(0.0, (b2 - a2) / len - m * m);
+  while (k_ < k) {
+    const double d = s_.x[k_] - s_.ref;
+    a1_ += d * dt;
+    a2_ += d * d * dt;
+    ++k_;
+  }
+  i1 = a1_;
+  i2 = a2_;
+  if (k_ < n) {
+    const double frac = (u - static_cast<double>(k_)) * dt;
+    const double d = s_.x[k_] - s_.ref;
+    i1 += frac * d;
+    i2 += frac * d * d;
+  }
 }
 
 }  // namespace midimotion::music::detail

@@ -31,7 +31,10 @@
 //   there (prefix sums, O(frames)).
 // - Across takes: at each frame only the takes covering it count
 //   (N_i of them): mu = mean, sigma^2 = sum (x - mu)^2 / (N_i - 1); sigma = 0
-//   where N_i = 1 (a warning when a piece has only one take of a hand).
+//   where N_i = 1.
+//   The warning comes when a piece has only one usable take of a hand;
+//   frames covered by one of several takes (different sync or trims) get
+//   sigma 0 silently.
 //   peak(t_i) = mean over the covering takes of peak_k(t_i), peak_k = 1 when a
 //   peak of take k lies within [t_i - dt, t_i + dt]. valid[i] = 1 when
 //   N_i >= 1; all targets are 0 where it is 0.

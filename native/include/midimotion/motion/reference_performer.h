@@ -52,7 +52,7 @@ struct PerformerHabits {
   double loudness_accent_weight = 1.0;  // >= 0: score of a loudness accent
   double pitch_leap_weight = 1.0;       // >= 0: score of a melodic high point reached by a leap
   double onset_weight = 0.0;            // >= 0: score of every onset group (pulse following)
-  double accent_threshold = 0.15;       // loudness units (velocity / 127 summed); > 0
+  double accent_threshold = 0.12;       // loudness units (velocity / 127 summed); > 0
   double leap_semitones = 3.0;          // semitones; > 0
   double peak_threshold = 0.5;          // score that calls for a peak; > 0
   double min_interval_s = 0.3;          // s; >= 0
