@@ -14,6 +14,9 @@
 #include "midimotion/core/params.h"
 #include "midimotion/generate/generator.h"
 #include "midimotion/generate/ik.h"
+#include "midimotion/generate/model_generation.h"
+#include "midimotion/learn/model.h"
+#include "midimotion/music/features.h"
 #include "midimotion/generate/quartic.h"
 
 namespace py = pybind11;
@@ -131,7 +134,7 @@ std::vector<std::pair<double, double>> phrases_of(py::handle h) {
 
 }  // namespace
 
-py::dict hand_motion_dict(const generate::HandMotion& m) {
+static py::dict hand_motion_dict(const generate::HandMotion& m) {
   py::dict d;
   d["positions"] = to_array(m.positions);
   d["velocities"] = to_array(m.velocities);
@@ -229,6 +232,48 @@ Returns dict: positions (frames x 3, body frame, m), velocities (frames x 3, m/s
 peak_times_s, peak_probability, control_times_s, control_points (x 3), axes_rad, fps,
 report {humps, candidates, peaks, trimmed, clamps, minima_first, minima_second,
 minima_centre, axis_changes, resampled, unreachable, t_seg_min_s}.)doc");
+
+  m.def(
+      "generate",
+      [](const learn::Model& model, const music::Features& features, py::object params,
+         py::object rig_arm_length, py::object rig_shoulders, long frames) {
+        core::GenerateParams p;
+        if (!params.is_none()) p = params.cast<core::GenerateParams>();
+        generate::RigPlacement rig;
+        if (!rig_arm_length.is_none()) {
+          auto l = rig_arm_length.cast<std::vector<double>>();
+          if (l.size() != 2) bad("rig_arm_length", "expected (left, right)");
+          rig.arm_length = {l[0], l[1]};
+        }
+        if (!rig_shoulders.is_none()) {
+          auto sh = rig_shoulders.cast<std::vector<py::object>>();
+          if (sh.size() != 2) bad("rig_shoulders", "expected (left, right) body-frame positions");
+          rig.shoulder = {vec3_of(sh[0], "rig_shoulders[0]", core::Vec3::Zero()),
+                          vec3_of(sh[1], "rig_shoulders[1]", core::Vec3::Zero())};
+        }
+        generate::MotionResult r;
+        {
+          py::gil_scoped_release release;
+          r = generate::generate_motion(model, features, p, rig, frames);
+        }
+        py::dict d;
+        d["take"] = r.take;
+        d["left"] = hand_motion_dict(r.hands[0]);
+        d["right"] = hand_motion_dict(r.hands[1]);
+        d["trained"] = py::make_tuple(r.trained[0], r.trained[1]);
+        return d;
+      },
+      py::arg("model"), py::arg("features"), py::arg("params") = py::none(), py::kw_only(),
+      py::arg("rig_arm_length") = py::none(), py::arg("rig_shoulders") = py::none(),
+      py::arg("frames") = -1,
+      R"doc(Both hands from a trained model (_core.learn.Model) and a piece's features
+(_core.music.extract_features at any fps; the output is at params.fps).
+
+rig_arm_length: (left, right) target shoulder-to-wrist lengths in m (0 or None: the
+performer's); rig_shoulders: (left, right) body-frame shoulder positions of the rig.
+frames: output frames (-1 covers the features). Returns dict: take (core.Take, body frame,
+retargeted), left / right (as generate_hand), trained (bool, bool): an untrained hand
+rests at its motion centre.)doc");
 
   // ---- IK ---------------------------------------------------------------
   m.def(

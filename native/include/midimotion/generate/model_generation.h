@@ -1,0 +1,40 @@
+// Generation of both hands from a trained model and a piece's music
+// features: the thin wrapper that runs learn::Model::predict per hand and
+// hands the predicted curves, the performer's limits and the phrases to
+// generate_hand (generator.h).
+#pragma once
+
+#include <array>
+
+#include "midimotion/core/params.h"
+#include "midimotion/core/types.h"
+#include "midimotion/generate/generator.h"
+#include "midimotion/learn/model.h"
+#include "midimotion/music/features.h"
+
+namespace midimotion::generate {
+
+// Where the motion goes (SPEC 5 step 8), per hand (0 left, 1 right).
+struct RigPlacement {
+  // Target shoulder-to-wrist lengths, m; 0 = the performer's (no scaling).
+  std::array<double, 2> arm_length = {0.0, 0.0};
+  // The rig's shoulders in its body frame, m. The model does not record the
+  // performer's shoulders, so they are taken as the rig's scaled by
+  // performer/rig arm length (same proportions) [D]: the positions are then
+  // scaled about the body origin (the shoulders' midpoint).
+  std::array<core::Vec3, 2> shoulder = {core::Vec3::Zero(), core::Vec3::Zero()};
+};
+
+struct MotionResult {
+  core::Take take;                // both hands, body frame, retargeted, at params.fps
+  std::array<HandMotion, 2> hands;  // details per hand (positions duplicated in take)
+  std::array<bool, 2> trained = {false, false};  // false: that hand rests at its centre
+};
+
+// frames = -1 covers the features. The model's hands that were not trained
+// rest at their motion centre (reported through `trained`).
+MotionResult generate_motion(const learn::Model& model, const music::Features& features,
+                             const core::GenerateParams& params, const RigPlacement& rig = {},
+                             Eigen::Index frames = -1);
+
+}  // namespace midimotion::generate

@@ -1,0 +1,104 @@
+"""The generation pipeline (SPEC 5): a trained model and a MIDI track in,
+hand motion in the body frame out.
+
+``generate(model, notes, program, params)`` extracts the track's music
+features with the model's own music parameters at the output frame rate,
+predicts each hand's curves and generates the motion natively
+(``_core.generate.generate``). The result's take can be written as a CSV
+take, solved onto a rig (``_core.generate.solve_arm``) or written as BVH
+(``_core.generate.write_bvh``).
+"""
+
+import numpy as np
+
+from . import _core
+
+SIDES = ("left", "right")
+SPEEDS = ("fast", "medium", "slow", "very_slow")
+_TOTALS = ("humps", "candidates", "peaks", "trimmed", "clamps", "minima_first", "minima_second",
+           "minima_centre", "axis_changes", "resampled")
+
+
+class GenerationResult:
+    """What ``generate`` returns.
+
+    take          core.Take: both hands per frame, body frame (metres), retargeted
+    report        dict: per-hand reports under "left"/"right", their totals at the top
+                  level (peaks, trimmed, clamps, ...), frames, fps, duration_s, speed, seed
+    peak_times_s  {"left": array, "right": array}: kept motion peaks, seconds
+    phrases       N x 2 array of musical phrases (start_s, end_s)
+    hands         {"left": dict, "right": dict}: everything generate_hand returns
+    """
+
+    def __init__(self, take, report, peak_times_s, phrases, hands):
+        self.take = take
+        self.report = report
+        self.peak_times_s = peak_times_s
+        self.phrases = phrases
+        self.hands = hands
+
+    def __repr__(self):
+        return "<GenerationResult %d frames, %d + %d peaks>" % (
+            self.take.frames, len(self.peak_times_s["left"]), len(self.peak_times_s["right"]))
+
+
+def _params(params):
+    if params is None:
+        return _core.GenerateParams()
+    if isinstance(params, dict):
+        return _core.GenerateParams.from_dict(params)
+    return params
+
+
+def features_for(model, notes, program, fps, duration_s=None):
+    """The track's music features with the model's music parameters at fps."""
+    frames = -1 if duration_s is None else int(round(float(duration_s) * fps))
+    return _core.music.extract_features(notes, int(program), model.music, fps=float(fps), frames=frames)
+
+
+def generate(model, notes, program=0, params=None, duration_s=None, features=None,
+             rig_arm_length=None, rig_shoulders=None):
+    """Motion for one track.
+
+    model           _core.learn.Model
+    notes           core.NoteArrays of the track; program its General MIDI program (0-based)
+    params          GenerateParams (or a dict of its fields; None: defaults)
+    duration_s      output length in seconds (None: the notes' duration)
+    features        precomputed features (then notes/program are not read again)
+    rig_arm_length  (left, right) target arm lengths in metres (None: the performer's)
+    rig_shoulders   (left, right) the rig's shoulders in its body frame (3 values each)
+    """
+    params = _params(params)
+    params.validate()
+    if features is None:
+        features = features_for(model, notes, program, params.fps, duration_s)
+    frames = -1 if duration_s is None else int(round(float(duration_s) * params.fps))
+    out = _core.generate.generate(model, features, params, rig_arm_length=rig_arm_length,
+                                  rig_shoulders=rig_shoulders, frames=frames)
+    hands = {side: out[side] for side in SIDES}
+    report = {side: dict(hands[side]["report"]) for side in SIDES}
+    for key in _TOTALS:
+        report[key] = int(sum(report[side].get(key, 0) for side in SIDES))
+    take = out["take"]
+    report.update(frames=int(take.frames), fps=float(params.fps), duration_s=float(take.duration_s),
+                  speed=SPEEDS[params.speed],
+                  seed=int(params.seed), trained={side: bool(t) for side, t in zip(SIDES, out["trained"])})
+    peaks = {side: np.asarray(hands[side]["peak_times_s"], dtype=np.float64) for side in SIDES}
+    phrases = np.asarray(features.phrases, dtype=np.float64).reshape(-1, 2)
+    return GenerationResult(take, report, peaks, phrases, hands)
+
+
+def generate_variations(model, notes, program=0, params=None, count=1, **kwargs):
+    """``count`` variations with seeds params.seed, params.seed + 1, ...; the
+    music features are extracted once."""
+    params = _params(params)
+    duration_s = kwargs.pop("duration_s", None)
+    features = kwargs.pop("features", None)
+    if features is None:
+        features = features_for(model, notes, program, params.fps, duration_s)
+    results = []
+    for k in range(int(count)):
+        p = _core.GenerateParams.from_dict(params.to_dict())
+        p.seed = int(params.seed) + k
+        results.append(generate(model, notes, program, p, duration_s=duration_s, features=features, **kwargs))
+    return results
