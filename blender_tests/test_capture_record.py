@@ -136,8 +136,17 @@ def test_training_on_captured_takes(mm):
         ops.close_session()
     example_set = examples.example_set_from_scene(scene)
     learn = mm._core.LearnParams(max_iterations=5, hidden_units=3, threads=1)
+    assert [len(p.takes) for p in example_set.pieces] == [2]
     model = training.train_example_set(example_set, learn=learn)
-    assert model is not None
+    text = model.to_json()
+    assert '"version"' in text and len(text) > 200
+    # The model knows the captured performer's arm length (from the calibration).
+    import json
+    import re
+
+    lengths = [float(m) for m in re.findall(r'"arm_length":\s*([0-9.eE+-]+)', text)]
+    assert lengths and all(abs(v - 0.6) < 0.01 for v in lengths)
+    json.loads(text)
 
 
 def test_panel_operators_say_why_not(mm):
