@@ -334,3 +334,21 @@ TEST(Hardware, OpeningAbsentDevicesFailsCleanly) {
   const Enumeration en = enumerate_devices();
   EXPECT_FALSE(en.message.empty());
 }
+
+TEST(Recorder, ForgettingOldHistoryKeepsTheRecentPastConsistent) {
+  auto clock = std::make_shared<SimulatedClock>();
+  FakeOptions o;
+  o.duration_s = 30;
+  Recorder rec(make_fake_device(o, clock), clock);
+  rec.start();
+  run_to_end(rec);
+  rec.forget_older_than(5.0);
+  const auto st = rec.status();
+  EXPECT_EQ(st.samples_per_sensor[0], 5u * 240u + 1u);  // (last - 5 s) .. last, both ends in
+  EXPECT_EQ(st.samples, 2u * (5u * 240u + 1u));
+  const auto samples = rec.samples();
+  const auto offline = decode_raw_recording(rec.raw_recording());
+  ASSERT_EQ(offline.size(), samples.size());
+  EXPECT_EQ(offline.front().position, samples.front().position);
+  EXPECT_EQ(offline.back().time_s, samples.back().time_s);
+}

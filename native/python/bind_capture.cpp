@@ -332,6 +332,8 @@ void bind_capture(py::module_& m) {
         return d;
       })
       .def("clear", &Recorder::clear, "Forget the history (start of a new take); keeps reading.")
+      .def("forget_older_than", &Recorder::forget_older_than, py::arg("seconds"),
+           "Forget the history older than this many seconds before the newest sample.")
       .def("recent_mean", [](const Recorder& r, double seconds) {
         const auto m = r.recent_mean(seconds);
         core::RowMatrix out(static_cast<Eigen::Index>(m.size()), 3);

@@ -54,6 +54,7 @@ class CaptureSession:
         self.duration_s = 0.0
         self._latest = np.zeros((2, 3))
         self._have = [False, False]
+        self._since_trim = 0
 
     @classmethod
     def open(cls, source, path="", layout="hydra", rate_hz=240.0, baud=115200, sensors=2, speed=1.0,
@@ -101,6 +102,12 @@ class CaptureSession:
         """Newest position of each hand (row 0 left, row 1 right), in the body
         frame once calibrated (else the tracker's frame); drains the live ring."""
         s = self.recorder.poll()
+        if self.phase == "live":
+            # Between takes only the last moments matter (calibration poses).
+            self._since_trim += len(s["sensor"])
+            if self._since_trim > 20000:
+                self.recorder.forget_older_than(10.0)
+                self._since_trim = 0
         sensors = s["sensor"]
         cal = self.recorder.calibration
         left_sensor = cal.left_sensor if cal.valid else 0

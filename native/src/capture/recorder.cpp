@@ -202,6 +202,7 @@ Recorder::Recorder(std::unique_ptr<Device> device, std::shared_ptr<Clock> clock,
   }
   info_ = device_->info();
   ring_.resize(options_.ring_capacity);
+  per_sensor_.assign(std::max(1, info_.sensors), 0);
   processor_ = std::make_unique<SampleProcessor>(info_.kind, info_.nominal_rate_hz, info_.sensors);
   raw_.device_kind = info_.kind;
   raw_.device_name = info_.name;
@@ -283,6 +284,8 @@ void Recorder::run() {
         if (options_.keep_raw) raw_.chunks.push_back(std::move(c));
       }
       history_.insert(history_.end(), fresh.begin(), fresh.end());
+      for (const Sample& x : fresh)
+        if (x.sensor >= 0 && x.sensor < static_cast<int>(per_sensor_.size())) ++per_sensor_[x.sensor];
       if (st != ReadStatus::kOk) {
         const double t = clock_->now();
         if (st == ReadStatus::kEnded) {
@@ -316,9 +319,7 @@ RecorderStatus Recorder::status() const {
   s.state = state_;
   s.message = message_;
   s.samples = history_.size();
-  s.samples_per_sensor.assign(std::max(1, info_.sensors), 0);
-  for (const auto& x : history_)
-    if (x.sensor >= 0 && x.sensor < static_cast<int>(s.samples_per_sensor.size())) ++s.samples_per_sensor[x.sensor];
+  s.samples_per_sensor = per_sensor_;
   s.dropped = processor_->dropped() - dropped_base_;
   s.duplicates = processor_->duplicates() - duplicates_base_;
   s.live_overruns = overruns_.load();
@@ -342,12 +343,40 @@ RecorderStatus Recorder::status() const {
 void Recorder::clear() {
   std::lock_guard<std::mutex> lock(mutex_);
   history_.clear();
+  per_sensor_.assign(per_sensor_.size(), 0);
   raw_.chunks.clear();
   raw_.metadata["decoder_state"] = processor_->decoder().save_state();
   raw_bytes_ = 0;
   dropped_base_ = processor_->dropped();
   duplicates_base_ = processor_->duplicates();
   warnings_.clear();
+}
+
+void Recorder::forget_older_than(double seconds) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (history_.empty()) return;
+  const double from = history_.back().time_s - seconds;
+  const auto keep = std::lower_bound(history_.begin(), history_.end(), from,
+                                     [](const Sample& a, double t) { return a.time_s < t; });
+  for (auto it = history_.begin(); it != keep; ++it)
+    if (it->sensor >= 0 && it->sensor < static_cast<int>(per_sensor_.size())) --per_sensor_[it->sensor];
+  history_.erase(history_.begin(), keep);
+  const auto raw_keep = std::lower_bound(raw_.chunks.begin(), raw_.chunks.end(), from,
+                                         [](const io::RawChunk& c, double t) { return c.time_s < t; });
+  if (raw_keep != raw_.chunks.begin()) {
+    // What is left must replay from the decoder's state at its first chunk:
+    // run the forgotten chunks through a decoder started where they started.
+    auto replay = make_decoder(info_.kind);
+    const auto state = raw_.metadata.find("decoder_state");
+    if (state != raw_.metadata.end()) replay->restore_state(state->second);
+    std::vector<Sample> scratch;
+    for (auto it = raw_.chunks.begin(); it != raw_keep; ++it) {
+      if (it->kind == io::RawChunk::kBytes) replay->feed(it->bytes.data(), it->bytes.size(), it->time_s, scratch);
+      scratch.clear();
+    }
+    raw_.metadata["decoder_state"] = replay->save_state();
+    raw_.chunks.erase(raw_.chunks.begin(), raw_keep);
+  }
 }
 
 std::vector<core::Vec3> Recorder::recent_mean(double seconds) const {

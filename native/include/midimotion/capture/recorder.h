@@ -133,6 +133,9 @@ class Recorder {
   // Forgets the history (samples, raw bytes, counts) but keeps running: the
   // start of a new take.
   void clear();
+  // Forgets the history older than `seconds` before the newest sample (a long
+  // live view before a take need not hold hours of samples).
+  void forget_older_than(double seconds);
 
   // Mean position of each sensor over the last `seconds` of the history
   // (tracker frame); throws InvalidData when a sensor has no sample there.
@@ -166,6 +169,7 @@ class Recorder {
   mutable std::mutex mutex_;  // guards everything below
   std::unique_ptr<SampleProcessor> processor_;
   std::vector<Sample> history_;
+  std::vector<std::uint64_t> per_sensor_;  // samples of each sensor in history_
   io::RawRecording raw_;
   std::uint64_t raw_bytes_ = 0;
   std::uint64_t dropped_base_ = 0, duplicates_base_ = 0;
