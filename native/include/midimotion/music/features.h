@@ -6,7 +6,9 @@
 // Every continuous quantity is evaluated at exact times, never by scanning
 // the frames, so the features at a given time do not depend on the frame
 // rate. The work is a few sweeps over the notes and the frames:
-// O(notes + frames * polyphony + fine samples).
+// O(notes + (frames + fine samples) * notes within +- smoothing / 2).
+// Measured: about 14 ms of computation for a dense 3-minute track (3960
+// notes, 16 a second plus chords) at 60 fps.
 //
 // Decisions [D] taken here (SPEC 3 leaves them open):
 // - Simultaneous onsets: notes whose onsets lie within kChordTolerance_s
@@ -27,10 +29,12 @@
 //   decays), 56-63 brass, 64-71 reed, 72-79 pipe, 80-87 synth lead, 88-95
 //   synth pad; every other program decays. The channel is not consulted.
 // - Window statistics (inputs 24-35) are time averages over each window,
-//   mean = (1/|W|) integral of x, variance = mean of (x - mean)^2, computed
-//   from prefix sums of x sampled at kFineRate_hz (1 kHz, sample j at
-//   (j + 0.5) / 1000 s, independent of fps); window ends between two fine
-//   samples take the fraction of the sample they cover.
+//   mean = (1/|W|) integral of x, variance = mean of (x - mean)^2, with x
+//   sampled at kFineRate_hz (1 kHz, sample j at (j + 0.5) / 1000 s,
+//   independent of fps) and held over its 1 ms cell; the integrals up to the
+//   four window edges are running sums that only move forward with t (no
+//   per-frame scans, no stored prefix arrays); a window edge inside a cell
+//   takes the fraction of the cell it covers.
 // - Windows: W1 = [t - T_W, t - T_2), W2 = [t - T_2, t - T_3),
 //   W3 = [t - T_3, t] for counting onsets; a window reaching before time 0
 //   keeps its full duration (the music there is silence, held contour).

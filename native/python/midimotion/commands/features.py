@@ -1,0 +1,82 @@
+"""``midimotion features SONG.mid --track N -o FEATURES.csv``: the music inputs.
+
+Writes, for every frame (frame i at i / fps seconds), the 41 spatial and 22
+temporal inputs of SPEC 3 as CSV with the header ``time`` + the names in
+``_core.music.SPATIAL_NAMES`` + ``_core.music.TEMPORAL_NAMES``, and prints a
+short summary (frames, extrema, phrases, sustain). Every ``MusicParams``
+field is an option (``--window-s 4``...), generated from
+``MusicParams.fields()`` so a new parameter needs no edit here.
+"""
+
+import os
+import sys
+import tempfile
+
+
+def _option(field):
+    return "--" + field.replace("_", "-")
+
+
+def register(subparsers):
+    from .. import _core
+
+    parser = subparsers.add_parser(
+        "features", help="write the music features (SPEC 3) of a MIDI track as CSV",
+        description="Compute the 41 spatial and 22 temporal network inputs of one MIDI track, per frame.")
+    parser.add_argument("midi", metavar="SONG.mid")
+    parser.add_argument("--track", type=int, required=True,
+                        help="track index as 'midimotion midi' lists it (every MTrk chunk in file order)")
+    parser.add_argument("--fps", type=float, default=60.0, help="frame rate (default 60)")
+    parser.add_argument("--frames", type=int, default=-1,
+                        help="number of frames (default: cover the track's notes)")
+    parser.add_argument("--program", type=int, default=None,
+                        help="General MIDI program for the sustain rule (default: the track's first)")
+    parser.add_argument("-o", "--output", required=True, metavar="FEATURES.csv", help="'-' for stdout")
+    defaults = _core.MusicParams()
+    group = parser.add_argument_group("music analysis parameters (SPEC 3)")
+    for field in _core.MusicParams.fields():
+        value = getattr(defaults, field)
+        kind = int if isinstance(value, int) and not isinstance(value, bool) else float
+        group.add_argument(_option(field), dest="param_" + field, type=kind, default=None,
+                           metavar=kind.__name__.upper(), help="default %r" % (value,))
+    parser.set_defaults(func=run)
+
+
+def run(args):
+    import numpy as np
+
+    from .. import _core
+
+    song = _core.io.read_midi(args.midi)
+    tracks = song.tracks
+    if not 0 <= args.track < len(tracks):
+        raise _core.MidiMotionError("%s: track %d does not exist (the file has %d tracks, 0..%d)"
+                                    % (args.midi, args.track, len(tracks), len(tracks) - 1))
+    track = tracks[args.track]
+    params = _core.MusicParams(**{f: getattr(args, "param_" + f) for f in _core.MusicParams.fields()
+                                  if getattr(args, "param_" + f) is not None})
+    program = int(track.program) if args.program is None else args.program
+    f = _core.music.extract_features(track.notes, program, params, args.fps, args.frames)
+    table = np.column_stack([f.times, f.spatial, f.temporal])
+    header = ",".join(("time",) + tuple(_core.music.SPATIAL_NAMES) + tuple(_core.music.TEMPORAL_NAMES))
+    if args.output == "-":
+        np.savetxt(sys.stdout, table, delimiter=",", fmt="%.9g", header=header, comments="")
+    else:
+        folder = os.path.dirname(os.path.abspath(args.output))
+        fd, tmp = tempfile.mkstemp(prefix=".features-", suffix=".csv", dir=folder)
+        try:
+            with os.fdopen(fd, "w", newline="") as out:
+                np.savetxt(out, table, delimiter=",", fmt="%.9g", header=header, comments="")
+            os.replace(tmp, args.output)
+        except BaseException:
+            if os.path.exists(tmp):
+                os.unlink(tmp)
+            raise
+        print("%s track %d (program %d, %d notes): %d frames at %g fps -> %s"
+              % (args.midi, args.track, program, len(track.notes), f.frames, args.fps, args.output))
+        print("  %d pitch maxima, %d loudness maxima, %d phrases, notes %s"
+              % (len(f.pitch_maxima_s), len(f.loudness_maxima_s), len(f.phrases),
+                 "sustained (non-decaying)" if f.sustained else "decaying"))
+        for w in f.warnings:
+            print("  warning: %s" % w["text"])
+    return 0
