@@ -221,15 +221,22 @@ Clip parse_bvh(const std::string& text, const std::string& name, const BvhOption
     sk.units_note = "given";
   } else {
     const double e = sk.rest_extent();
+    const std::string tall = " (rest figure " + detail::format_double(e) + " units tall)";
     if (e <= 5.0) {
       sk.metres_per_unit = 1.0;
-      sk.units_note = "metres (rest figure " + detail::format_double(e) + " units tall)";
+      sk.units_note = "metres" + tall;
+    } else if (e <= 40.0) {
+      sk.metres_per_unit = 0.0254 / 0.45;
+      sk.units_note = "CMU ASF units, inches x 0.45" + tall;
+    } else if (e <= 100.0) {
+      sk.metres_per_unit = 0.0254;
+      sk.units_note = "inches" + tall;
     } else if (e <= 400.0) {
       sk.metres_per_unit = 0.01;
-      sk.units_note = "centimetres (rest figure " + detail::format_double(e) + " units tall)";
+      sk.units_note = "centimetres" + tall;
     } else {
       sk.metres_per_unit = 0.001;
-      sk.units_note = "millimetres (rest figure " + detail::format_double(e) + " units tall)";
+      sk.units_note = "millimetres" + tall;
     }
   }
   sk.validate();

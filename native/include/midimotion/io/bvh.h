@@ -18,9 +18,11 @@ namespace midimotion::io {
 
 struct BvhOptions {
   // Metres per file unit. 0 = detect from the rest pose's extent E (the
-  // standing figure's height in file units): E <= 5 -> metres (1), E <= 400 ->
-  // centimetres (0.01), larger -> millimetres (0.001). Figures in inches
-  // (about 70 units tall) are taken as centimetres; give 0.0254 for them.
+  // standing figure's height in file units; a human is 1.5-1.9 m): E <= 5 ->
+  // metres; E <= 40 -> CMU ASF units (inches x 0.45, 0.0254 / 0.45 m, as in
+  // CMU conversions that kept the ASF scale); E <= 100 -> inches (0.0254);
+  // E <= 400 -> centimetres (0.01); larger -> millimetres (0.001). Give the
+  // factor when a figure is far from human size.
   double metres_per_unit = 0.0;
 };
 
