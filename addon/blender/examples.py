@@ -10,6 +10,7 @@ and from a take's stored samples), ``take_overlap_s`` (for the panel).
 """
 
 import base64
+import hashlib
 import json
 import os
 
@@ -175,13 +176,12 @@ def _song_for_file(scene, midi_path):
     songs = _songs()
     with open(midi_path, "rb") as f:
         data = f.read()
+    digest = hashlib.sha1(data).hexdigest()
     for song in scene.midimotion_songs:
-        try:
-            if songs.song_bytes(song) == data:
-                return song
-        except Exception:  # a song without stored bytes cannot match
-            continue
-    return songs.add_song(scene, midi_path)
+        if getattr(song, "data_sha1", "") == digest or songs.song_bytes(song) == data:
+            return song
+    song, _parsed = songs.store_song(scene, data, filepath=midi_path)
+    return song
 
 
 def import_manifest(scene, path, replace=True):
@@ -192,7 +192,8 @@ def import_manifest(scene, path, replace=True):
     changed when the manifest or one of its files is bad."""
     loaded = mm_examples.ExampleSet.load(path)
     # Read everything first so that an error leaves the scene as it was.
-    takes = [[ref.load(None) for ref in piece.takes] for piece in loaded.pieces]
+    takes = [[mm_examples.load_take_ref(piece, k, None) for k in range(len(piece.takes))]
+             for piece in loaded.pieces]
     for piece in loaded.pieces:
         piece.load_notes()  # refuses a bad MIDI file or track index now
     ex = scene.midimotion_examples

@@ -523,7 +523,7 @@ class ExampleSet:
         """The takes of ``piece`` loaded at the set's fps, as the dict
         ``_core.motion.analyse`` takes (takes, offset_s, trim_start_s,
         trim_end_s, hands, frames), ``frames`` covering the song."""
-        takes = [t.load(self.fps) for t in piece.takes]
+        takes = [load_take_ref(piece, k, self.fps) for k, t in enumerate(piece.takes)]
         _notes, _program, duration_s = piece.load_notes()
         return {"takes": takes,
                 "offset_s": [t.offset_s for t in piece.takes],
@@ -541,7 +541,7 @@ class ExampleSet:
             notes, program, duration_s = piece.load_notes()
             rows = []
             for k, ref in enumerate(piece.takes):
-                take = ref.load(self.fps)
+                take = load_take_ref(piece, k, self.fps)
                 rows.append({
                     "label": ref.label(k), "motion": ref.motion, "frames": int(take.frames),
                     "fps": float(take.fps), "duration_s": float(take.duration_s),
@@ -559,6 +559,20 @@ class ExampleSet:
     def __repr__(self):
         return "<ExampleSet %d pieces, %d takes at %g fps>" % (
             len(self.pieces), sum(len(p.takes) for p in self.pieces), self.fps)
+
+
+def load_take_ref(piece, k, fps):
+    """``piece.takes[k].load(fps)`` with errors naming the piece and take (the
+    native error's kind, path, line and field are kept)."""
+    ref = piece.takes[k]
+    try:
+        return ref.load(fps)
+    except MidiMotionError as exc:
+        message = "piece '%s', %s: %s" % (piece.name, ref.label(k), getattr(exc, "message", None) or exc)
+        err = make_error(message, kind=getattr(exc, "kind", "invalid_data"), path=getattr(exc, "path", ""),
+                         field=getattr(exc, "field", ""), line=getattr(exc, "line", -1))
+        err.byte_offset = getattr(exc, "byte_offset", -1)
+        raise err from exc
 
 
 def _write_bytes_atomic(path, data):
