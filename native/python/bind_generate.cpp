@@ -7,6 +7,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <Eigen/Geometry>
 #include <cstring>
 
 #include "bind_util.h"
@@ -14,6 +15,9 @@
 #include "midimotion/core/params.h"
 #include "midimotion/generate/generator.h"
 #include "midimotion/generate/ik.h"
+#include "midimotion/generate/keys.h"
+#include "midimotion/io/bvh_writer.h"
+#include "midimotion/io/skeleton.h"
 #include "midimotion/generate/model_generation.h"
 #include "midimotion/learn/model.h"
 #include "midimotion/music/features.h"
@@ -130,6 +134,107 @@ std::vector<std::pair<double, double>> phrases_of(py::handle h) {
   if (a.ndim() != 2 || a.shape(1) != 2) bad("phrases", "expected an N x 2 array of (start_s, end_s)");
   for (py::ssize_t i = 0; i < a.shape(0); ++i) out.emplace_back(a.data()[2 * i], a.data()[2 * i + 1]);
   return out;
+}
+
+
+// A bone's rest matrix (Blender convention: local Y from head to tail).
+core::Mat4 rest_bone(const core::Vec3& head, const core::Vec3& tail) {
+  const core::Vec3 y = (tail - head).normalized();
+  const core::Vec3 x = y.cross(core::Vec3::UnitZ()).normalized();
+  core::Mat4 m = core::Mat4::Identity();
+  m.block<3, 1>(0, 0) = x;
+  m.block<3, 1>(0, 1) = y;
+  m.block<3, 1>(0, 2) = x.cross(y);
+  m.block<3, 1>(0, 3) = head;
+  return m;
+}
+
+core::Mat3 pose_rot(const core::RowMatrix& pose, Eigen::Index i) {
+  core::Mat3 r;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) r(a, b) = pose(i, a * 4 + b);
+  return r;
+}
+
+// The solved arms of a take on a small skeleton in the body frame (BVH is Y
+// up; the body frame's x left, y up, z forward is used as is): Chest at the
+// shoulders' midpoint, then per side upper arm, forearm, hand, fingertip.
+// Arm segments from the take's arm length (0: 0.6 m): upper arm 52 %,
+// forearm 48 %, hand 18 %, shoulders 30 % of it either side of the chest.
+io::Clip arms_clip(const core::Take& take, double wrist_exaggeration, double reach_margin,
+                   int* unreachable) {
+  io::Clip clip;
+  clip.frame_time = 1.0 / take.fps;
+  clip.radians_per_unit = 3.14159265358979323846 / 180.0;
+  auto& joints = clip.skeleton.joints;
+  const int channel_root = 6, channel_joint = 3;
+  io::Joint chest;
+  chest.name = "Chest";
+  chest.channels = {io::Channel::kXpos, io::Channel::kYpos, io::Channel::kZpos,
+                    io::Channel::kZrot, io::Channel::kXrot, io::Channel::kYrot};
+  joints.push_back(chest);
+  const Eigen::Index n = take.frames();
+  clip.values = core::RowMatrix::Zero(n, channel_root + 6 * channel_joint);
+  *unreachable = 0;
+  for (int side = 0; side < 2; ++side) {
+    const double arm = (side == 0 ? take.left_arm_length : take.right_arm_length) > 0
+                           ? (side == 0 ? take.left_arm_length : take.right_arm_length)
+                           : 0.6;
+    const double sx = side == 0 ? 1.0 : -1.0;  // body x is the performer's left
+    const core::Vec3 sh(sx * 0.3 * arm, 0, 0), el = sh + core::Vec3(sx * 0.52 * arm, 0, 0);
+    const core::Vec3 wr = el + core::Vec3(sx * 0.48 * arm, 0, 0), tip = wr + core::Vec3(sx * 0.18 * arm, 0, 0);
+    const std::string prefix = side == 0 ? "Left" : "Right";
+    const int base = static_cast<int>(joints.size());
+    const core::Vec3 offsets[4] = {sh, el - sh, wr - el, tip - wr};
+    const char* names[4] = {"UpperArm", "Forearm", "Hand", "Tip"};
+    for (int b = 0; b < 4; ++b) {
+      io::Joint j;
+      j.name = prefix + names[b];
+      j.parent = b == 0 ? 0 : base + b - 1;
+      j.offset = offsets[b];
+      if (b < 3) {
+        j.channels = {io::Channel::kZrot, io::Channel::kXrot, io::Channel::kYrot};
+        j.first_channel = channel_root + (side * 3 + b) * channel_joint;
+      } else {
+        j.end_site = true;
+        j.first_channel = channel_root + 6 * channel_joint;
+      }
+      joints.push_back(j);
+    }
+    generate::ArmRig rig;
+    rig.upper_arm = rest_bone(sh, el);
+    rig.forearm = rest_bone(el, wr);
+    rig.hand = rest_bone(wr, tip);
+    rig.body = core::Mat3::Identity();
+    generate::ArmSolveOptions opt;
+    opt.fps = take.fps;
+    opt.wrist_exaggeration = wrist_exaggeration;
+    opt.reach_margin = reach_margin;
+    const auto sol = generate::solve_arm(rig, side == 0 ? take.left : take.right, core::RowMatrix(), opt);
+    *unreachable += sol.unreachable;
+    const core::Mat3 rests[3] = {rig.upper_arm.topLeftCorner<3, 3>(), rig.forearm.topLeftCorner<3, 3>(),
+                                 rig.hand.topLeftCorner<3, 3>()};
+    core::Vec3 prev[3];
+    for (Eigen::Index i = 0; i < n; ++i) {
+      // BVH joints have identity rest frames: world W = G R_rest^-1.
+      core::Mat3 w[3];
+      for (int b = 0; b < 3; ++b) w[b] = pose_rot(sol.pose[b], i) * rests[b].transpose();
+      const core::Mat3 local[3] = {w[0], w[0].transpose() * w[1], w[1].transpose() * w[2]};
+      for (int b = 0; b < 3; ++b) {
+        // Zrotation Xrotation Yrotation: R = Rz Rx Ry, Blender's order "YXZ".
+        const core::Vec3 e = generate::matrix_to_euler(local[b], generate::EulerOrder::kYXZ,
+                                                       i == 0 ? nullptr : &prev[b]);
+        prev[b] = e;
+        const int c = channel_root + (side * 3 + b) * channel_joint;
+        const double k = 180.0 / 3.14159265358979323846;
+        clip.values(i, c) = e.z() * k;
+        clip.values(i, c + 1) = e.x() * k;
+        clip.values(i, c + 2) = e.y() * k;
+      }
+    }
+  }
+  // Joints must be parent-first with contiguous channels: Chest, Left..., Right...
+  return clip;
 }
 
 }  // namespace
@@ -348,6 +453,59 @@ x y z angles in radians, continuous: pose_bone.rotation_euler in that order) and
 matrices=True <bone>_matrix (frames x 4 x 4 pose matrices, armature space); shoulder,
 elbow, wrist (frames x 3 solved positions), roll (phi_z per frame), unreachable (targets
 clamped to the reachable shell), upper_length, lower_length.)doc");
+
+  m.def(
+      "reduce_keys",
+      [](Array values, const std::string& mode, double tolerance_deg) {
+        if (values.ndim() != 2) bad("values", "expected a frames x channels array");
+        core::RowMatrix v(values.shape(0), values.shape(1));
+        if (values.size())
+          std::memcpy(v.data(), values.data(), sizeof(double) * static_cast<std::size_t>(values.size()));
+        generate::KeyReduction r;
+        {
+          py::gil_scoped_release release;
+          r = generate::reduce_keys(v, mode, tolerance_deg);
+        }
+        py::list kept;
+        for (const auto& k : r.kept) {
+          py::array_t<std::int64_t> a(static_cast<py::ssize_t>(k.size()));
+          for (std::size_t i = 0; i < k.size(); ++i) a.mutable_data()[i] = static_cast<std::int64_t>(k[i]);
+          kept.append(a);
+        }
+        py::dict d;
+        d["kept"] = kept;
+        d["max_error_deg"] = r.max_error_deg;
+        d["max_channel_error"] = r.max_channel_error;
+        d["total_keys"] = r.total_keys;
+        return d;
+      },
+      py::arg("values"), py::arg("mode") = "QUATERNION", py::arg("tolerance_deg") = 0.5,
+      R"doc(Key reduction for the Graph Editor (see generate/keys.h).
+
+values: frames x channels sampled every frame (quaternion w x y z, or Euler x y z radians).
+mode: "QUATERNION", an Euler order ("XYZ" ... "ZYX") or "SCALAR". tolerance_deg: the largest
+rotation error (SCALAR: channel units). Keys are meant to be written with LINEAR
+interpolation (what the bound is computed for). Returns dict: kept (one int64 array of
+frame indices per channel, first and last always kept), max_error_deg (largest rotation
+error of the rebuilt curves), max_channel_error, total_keys.)doc");
+
+  m.def(
+      "write_bvh",
+      [](const std::string& path, const core::Take& take, double wrist_exaggeration, double reach_margin) {
+        take.validate();
+        int unreachable = 0;
+        {
+          py::gil_scoped_release release;
+          io::Clip clip = arms_clip(take, wrist_exaggeration, reach_margin, &unreachable);
+          io::write_bvh(clip, path);
+        }
+        return unreachable;
+      },
+      py::arg("path"), py::arg("take"), py::arg("wrist_exaggeration") = 0.05, py::arg("reach_margin") = 1e-3,
+      R"doc(Writes the take's arms, solved by the IK, as BVH on a small skeleton (Chest, then per
+side UpperArm, Forearm, Hand, Tip; body frame axes: x left, y up, z forward, metres; rotations
+Zrotation Xrotation Yrotation in degrees). Segment lengths from the take's arm lengths
+(0.6 m when unknown). Atomic write. Returns the number of targets clamped to reach.)doc");
 
   m.def(
       "body_frame_from_shoulders",

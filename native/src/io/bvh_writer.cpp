@@ -1,0 +1,144 @@
+#include "midimotion/io/bvh_writer.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "midimotion/core/error.h"
+
+namespace midimotion::io {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+[[noreturn]] void fail(const std::string& field, const std::string& msg) {
+  core::Location where;
+  where.field = field;
+  throw core::Error(core::ErrorKind::kInvalidArgument, msg, where);
+}
+
+void number(std::string& out, double v) {
+  char buf[32];
+  if (std::abs(v) < 5e-13) v = 0.0;  // no "-0" or 1e-17 noise in the file
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  out += buf;
+}
+
+bool is_rotation(Channel c) { return c == Channel::kXrot || c == Channel::kYrot || c == Channel::kZrot; }
+
+}  // namespace
+
+std::string format_bvh(const Clip& clip) {
+  const Skeleton& s = clip.skeleton;
+  if (s.joints.empty()) fail("skeleton", "has no joints");
+  if (!(clip.frame_time > 0.0) || !std::isfinite(clip.frame_time)) fail("frame_time", "must be > 0");
+  const int channels = s.channel_count();
+  if (clip.values.cols() != channels && clip.values.rows() > 0)
+    fail("values", "must have one column per channel (" + std::to_string(channels) + ")");
+  std::vector<std::vector<int>> children(s.joints.size());
+  for (std::size_t j = 0; j < s.joints.size(); ++j) {
+    const Joint& jt = s.joints[j];
+    if (jt.parent >= static_cast<int>(j)) fail(jt.name, "joints must be parent-first");
+    if (j > 0 && jt.parent < 0) fail(jt.name, "a BVH file has a single root");
+    if (j == 0 && jt.parent >= 0) fail(jt.name, "the first joint must be the root");
+    if (!jt.axis.isIdentity(1e-12)) fail(jt.name, "BVH joints have no axis rotation");
+    if (jt.euler != EulerConvention::kChannelOrder || jt.translation != TranslationMode::kReplace)
+      fail(jt.name, "uses ASF conventions that BVH cannot express");
+    if (jt.end_site && !jt.channels.empty()) fail(jt.name, "an end site has no channels");
+    if (jt.name.empty() || jt.name.find_first_of(" \t\r\n{}") != std::string::npos)
+      fail("joint " + std::to_string(j), "a BVH joint name must be one word");
+    for (Channel c : jt.channels)
+      if (c == Channel::kLength) fail(jt.name, "BVH has no length channel");
+    if (jt.parent >= 0) children[static_cast<std::size_t>(jt.parent)].push_back(static_cast<int>(j));
+  }
+
+  std::string out = "HIERARCHY\n";
+  // Depth-first, in the skeleton's order (children of a joint by index).
+  struct Item {
+    int joint;
+    int depth;
+    bool close;
+  };
+  std::vector<Item> stack{{0, 0, false}};
+  while (!stack.empty()) {
+    const Item it = stack.back();
+    stack.pop_back();
+    const std::string pad(static_cast<std::size_t>(it.depth) * 2, ' ');
+    if (it.close) {
+      out += pad + "}\n";
+      continue;
+    }
+    const Joint& jt = s.joints[static_cast<std::size_t>(it.joint)];
+    if (jt.end_site) out += pad + "End Site\n";
+    else out += pad + (it.joint == 0 ? "ROOT " : "JOINT ") + jt.name + "\n";
+    out += pad + "{\n" + pad + "  OFFSET ";
+    for (int k = 0; k < 3; ++k) {
+      if (k) out += ' ';
+      number(out, jt.offset[k]);
+    }
+    out += "\n";
+    if (!jt.end_site) {
+      out += pad + "  CHANNELS " + std::to_string(jt.channels.size());
+      for (Channel c : jt.channels) out += std::string(" ") + channel_name(c);
+      out += "\n";
+      if (children[static_cast<std::size_t>(it.joint)].empty())
+        fail(jt.name, "a joint without children needs an end site");
+    }
+    stack.push_back({it.joint, it.depth, true});
+    const auto& ch = children[static_cast<std::size_t>(it.joint)];
+    for (auto c = ch.rbegin(); c != ch.rend(); ++c) stack.push_back({*c, it.depth + 1, false});
+  }
+
+  // Each column's unit factor.
+  std::vector<double> factor(static_cast<std::size_t>(channels), 1.0);
+  for (const Joint& jt : s.joints)
+    for (std::size_t k = 0; k < jt.channels.size(); ++k)
+      if (is_rotation(jt.channels[k]))
+        factor[static_cast<std::size_t>(jt.first_channel) + k] = clip.radians_per_unit * 180.0 / kPi;
+
+  out += "MOTION\nFrames: " + std::to_string(clip.values.rows()) + "\nFrame Time: ";
+  number(out, clip.frame_time);
+  out += "\n";
+  for (Eigen::Index f = 0; f < clip.values.rows(); ++f) {
+    for (int c = 0; c < channels; ++c) {
+      if (c) out += ' ';
+      const double v = clip.values(f, c) * factor[static_cast<std::size_t>(c)];
+      if (!std::isfinite(v)) fail("values", "frame " + std::to_string(f) + " is not finite");
+      number(out, v);
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+void write_bvh(const Clip& clip, const std::string& path) {
+  const std::string text = format_bvh(clip);
+  std::random_device rd;
+  const std::string tmp = path + ".tmp" + std::to_string(rd() % 1000000);
+  core::Location where;
+  where.path = path;
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    if (!f) throw core::Error(core::ErrorKind::kIo, std::string("cannot write: ") + std::strerror(errno), where);
+    f.write(text.data(), static_cast<std::streamsize>(text.size()));
+    f.close();
+    if (!f) {
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      throw core::Error(core::ErrorKind::kIo, "writing failed (disk full?)", where);
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    throw core::Error(core::ErrorKind::kIo, "cannot rename the temporary file: " + ec.message(), where);
+  }
+}
+
+}  // namespace midimotion::io
