@@ -23,15 +23,18 @@ FPS = 30
 MM_TOL = 1e-3  # metres: evaluated hand positions against the native targets
 
 
+REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
 @pytest.fixture(scope="module")
-def model_json(repo_dir):
+def model_json():
     """A tiny model trained on the bundled synthetic set, as JSON (kept for the module)."""
     mm = importlib.import_module(ADDON + ".midimotion")
     from importlib import import_module
 
     examples = import_module(ADDON + ".midimotion.examples")
     training = import_module(ADDON + ".midimotion.training")
-    manifest = os.path.join(repo_dir, MANIFEST)
+    manifest = os.path.join(REPO, MANIFEST)
     if not os.path.exists(manifest):
         pytest.fail("the bundled synthetic example set is missing: %s" % manifest)
     example_set = examples.ExampleSet.load(manifest)
@@ -97,9 +100,9 @@ def _native_targets(scene, settings, rig, seed):
     track = song.tracks[settings.track]
     arms = gen.rig_arms(rig)
     opts = {"speed": settings.speed, "wrist_exaggeration": settings.wrist_exaggeration}
-    _result, solution, _fps, _s = gen.solve_variation(scene, arms, models.load_model(scene, settings.model),
-                                                     track.notes, int(track.program), float(song.duration_s),
-                                                     opts, seed)
+    _motion, _peaks, _report, solution, _s = gen.solve_variation(
+        scene, arms, models.load_model(scene, settings.model), track.notes, int(track.program),
+        float(song.duration_s), opts, seed)
     return arms, solution
 
 

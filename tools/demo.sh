@@ -29,8 +29,11 @@ echo "=== demo: train on $synthetic/examples.json ==="
 "$repo/midimotion" train "$synthetic/examples.json" -o "$out/model.json"
 
 echo "=== demo: generate for the held-out piece $(basename "$song") ==="
+# The command-line generation (a CSV take and a BVH of the solved arms, for
+# other tools); the Blender step below generates onto the rigs itself.
 "$repo/midimotion" generate "$out/model.json" "$song" --track "$track" --speed "$speed" --seed "$seed" \
-  --fps 60 -o "$out/heldout_take.csv" --bvh "$out/heldout_arms.bvh"
+  --fps 60 -o "$out/heldout_take.csv" --bvh "$out/heldout_arms.bvh" \
+  || echo "demo: warning: 'midimotion generate' failed; continuing with the Blender step" >&2
 
 addon_zip="$(ls "$build"/midi_motion-*-addon.zip | tail -n 1)"
 profile="$(mktemp -d)"

@@ -135,38 +135,58 @@ def bone_rotations(arms, solution):
     return result
 
 
-def _action_name(song_name, track_index, track_name, speed, seed):
-    label = track_name.strip() if track_name and track_name.strip() else "track %d" % track_index
-    return "%s - %s - %s - seed %d" % (song_name, label, speed.replace("_", " "), seed)
+def _action_name(song_name, track_index, speed, seed):
+    """'<song> - track <i> - <speed> - seed <n>', the song cut so the whole
+    fits Blender's 63-character names (Blender adds .001 on clashes)."""
+    rest = " - track %d - %s - seed %d" % (track_index, speed.replace("_", " "), seed)
+    return song_name[:max(8, 63 - len(rest))] + rest
+
+
+def _hands_motion(model, notes, program, params, duration_s, arms):
+    """Body-frame hand positions per frame at params.fps, retargeted by the
+    rig's arm lengths (scaled about the body origin, the shoulders'
+    midpoint), the peak times per hand and the generation report, from the
+    package's pipeline ``midimotion.generation.generate``."""
+    from ..midimotion import generation
+
+    result = generation.generate(model, notes, program, params, duration_s=duration_s,
+                                 rig_arm_length=(arms["arm_length"]["left"], arms["arm_length"]["right"]))
+    report = dict(result.report)
+    for side in SIDES:
+        if not report.get("trained", {}).get(side, True):
+            raise _error("the model has no trained %s hand" % side, "model")
+    return ({"left": np.asarray(result.take.left), "right": np.asarray(result.take.right)},
+            dict(result.peak_times_s), report)
+
+
+def make_params(scene, settings, seed):
+    params = midimotion._core.GenerateParams()
+    params.fps = scene_fps(scene)
+    params.speed = ["fast", "medium", "slow", "very_slow"].index(settings["speed"])
+    params.seed = int(seed)
+    params.wrist_exaggeration = float(settings["wrist_exaggeration"])
+    params.validate()
+    return params
 
 
 def solve_variation(scene, arms, model, notes, program, duration_s, settings, seed):
     """Generation and IK of one variation, nothing written. Returns
-    (native generation result, IK solution per side, fps, seconds)."""
-    from ..midimotion import generation as gen_module
-
-    fps = scene_fps(scene)
-    params = midimotion._core.GenerateParams()
-    params.fps = fps
-    params.speed = ["fast", "medium", "slow", "very_slow"].index(settings["speed"])
-    params.seed = int(seed)
-    params.wrist_exaggeration = float(settings["wrist_exaggeration"])
+    (motion {side: frames x 3 body frame}, peaks {side: times s}, report,
+    IK solution per side, seconds per stage)."""
+    params = make_params(scene, settings, seed)
     t0 = time.perf_counter()
-    result = gen_module.generate(model, notes, program, params, duration_s=duration_s,
-                                 rig_arm_length=(arms["arm_length"]["left"], arms["arm_length"]["right"]),
-                                 rig_shoulders=(arms["shoulder_body"]["left"], arms["shoulder_body"]["right"]))
+    motion, peaks, report = _hands_motion(model, notes, program, params, duration_s, arms)
     t1 = time.perf_counter()
-    take = result.take
-    motion = {"left": np.asarray(take.left), "right": np.asarray(take.right)}
-    solution = solve_arms(arms, motion, fps, params.wrist_exaggeration, params.reach_margin)
+    solution = solve_arms(arms, motion, params.fps, params.wrist_exaggeration, params.reach_margin)
     t2 = time.perf_counter()
-    return result, solution, fps, {"generate": t1 - t0, "ik": t2 - t1}
+    return motion, peaks, report, solution, {"generate": t1 - t0, "ik": t2 - t1}
 
 
 def generate_variation(scene, arms, model, notes, program, duration_s, settings, seed, start_frame):
     """One variation on one armature, written into a new Action. Returns
     (channels, info dict)."""
-    result, solution, fps, seconds = solve_variation(scene, arms, model, notes, program, duration_s, settings, seed)
+    _motion, peaks, report, solution, seconds = solve_variation(scene, arms, model, notes, program, duration_s,
+                                                                settings, seed)
     t2 = time.perf_counter()
     rotations = bone_rotations(arms, solution)
     n = solution["left"]["targets"].shape[0]
@@ -176,12 +196,15 @@ def generate_variation(scene, arms, model, notes, program, duration_s, settings,
     channels = keyframes.new_action(name, slot_name=arms["object"].name)
     reduce_info = None
     if settings["reduce_keys"]:
+        if not hasattr(midimotion._core.generate, "reduce_keys"):
+            raise _error("key reduction is not available in this build of the core (no _core.generate.reduce_keys)")
         reduce_info = {"kept": 0, "total": 0, "max_error_deg": 0.0}
         for pb, mode, values in rotations:
             red = midimotion._core.generate.reduce_keys(values, mode, tolerance_deg=settings["tolerance_deg"])
             per_curve = [(frames[np.asarray(idx)], np.asarray(values)[np.asarray(idx), j])
                          for j, idx in enumerate(red["kept"])]
-            keyframes.write_bone_rotation(channels, pb, None, per_curve, interpolation=settings["interpolation"])
+            # The native bound holds for straight lines between the kept keys.
+            keyframes.write_bone_rotation(channels, pb, None, per_curve, interpolation="LINEAR")
             reduce_info["kept"] += int(sum(len(idx) for idx in red["kept"]))
             reduce_info["total"] += int(values.size)
             reduce_info["max_error_deg"] = max(reduce_info["max_error_deg"], float(red["max_error_deg"]))
@@ -194,8 +217,8 @@ def generate_variation(scene, arms, model, notes, program, duration_s, settings,
         "frames": n,
         "keys": keyframes.count_keys(channels),
         "reduce": reduce_info,
-        "report": dict(result.report) if hasattr(result, "report") else {},
-        "peak_times_s": result.peak_times_s if hasattr(result, "peak_times_s") else {},
+        "report": report,
+        "peak_times_s": peaks,
         "unreachable": int(solution["left"]["unreachable"] + solution["right"]["unreachable"]),
         "solution": solution,
         "seconds": dict(seconds, keys=t3 - t2),
@@ -262,8 +285,7 @@ def generate(context):
         keyframes.stash_current_action(obj)
         for k in range(settings.variations):
             seed = settings.seed + k
-            opts["action_name"] = lambda s, ti=track_index, tn=track.name: _action_name(
-                song_pg.name, ti, tn, settings.speed, s)
+            opts["action_name"] = lambda s, ti=track_index: _action_name(song_pg.name, ti, settings.speed, s)
             channels, info = generate_variation(scene, arms, model, track.notes, int(track.program),
                                                 float(song.duration_s), opts, seed, start_frame)
             if k == 0:

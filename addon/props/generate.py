@@ -80,7 +80,9 @@ class MIDIMOTION_PG_generate(bpy.types.PropertyGroup):
                                        ("BEZIER", "Bezier", "Automatic Bezier handles")),
                                 description="Interpolation of the written keys")
     reduce_keys: BoolProperty(name="Reduce Keys", default=False,
-                              description="Keep only the keys needed to stay within the tolerance, for easier editing")
+                              description="Keep only the keys needed to stay within the tolerance, for easier "
+                                          "editing (reduced curves are always Linear: the bound is for straight "
+                                          "lines between keys)")
     tolerance_deg: FloatProperty(name="Tolerance", default=0.5, min=0.001, soft_max=5.0,
                                  description="Largest rotation error of the reduced curves, in degrees")
     add_markers: BoolProperty(name="Markers at Peaks", default=False,

@@ -6,8 +6,8 @@ into Blender, against per-key ``keyframe_insert`` and Blender's BVH importer.
 
 Run it through bench/generate/run.sh (throw-away user profile, model and
 song prepared). Everything is measured in the same run on the same rig (the
-Rigify-named sample rig), at 60 fps, both arms (6 bones: 22 F-curves, two
-quaternion arms = 3 x 4 curves each... see the printed counts).
+Rigify-named sample rig), at 60 fps, both arms (6 quaternion bones: 24
+F-curves of 10,800 keys for three minutes).
 
 (a) per-key ``keyframe_insert``: the same values written one key at a time
     (set the pose bone's rotation, insert a key) on the first K frames of
