@@ -1,0 +1,118 @@
+"""``midimotion generate MODEL.json SONG.mid --track N -o TAKE.csv``: dance to new music.
+
+Generates hand motion for one MIDI track with a trained model (SPEC 5) and
+writes it in the CSV take format (so it can be fed back as an example or
+compared with a recorded take); ``--bvh`` also writes the arms solved by the
+IK on a small skeleton. The report (peaks kept and trimmed, clamps, targets
+out of reach) goes to stdout, ``--json`` for machine-readable output.
+With ``--variations K`` the seeds seed .. seed+K-1 are generated and the
+outputs are named ``TAKE-seedS.csv`` (and ``OUT-seedS.bvh``).
+"""
+
+import json
+import os
+import time
+
+
+def register(subparsers):
+    parser = subparsers.add_parser("generate", help="generate hand motion for a MIDI track",
+                                   description="Generate hand motion for a MIDI track with a trained model (SPEC 5).")
+    parser.add_argument("model", metavar="MODEL.json")
+    parser.add_argument("song", metavar="SONG.mid")
+    parser.add_argument("--track", type=int, default=-1,
+                        help="track index as `midimotion midi` lists it (default: the first with notes)")
+    parser.add_argument("--speed", default="medium", choices=("fast", "medium", "slow", "very_slow"))
+    parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--fps", type=float, default=60.0)
+    parser.add_argument("--duration", type=float, default=None, metavar="S",
+                        help="length in seconds (default: the track's)")
+    parser.add_argument("--wrist-exaggeration", type=float, default=None, metavar="C",
+                        help="C in phi_z = C v_x for the BVH's hands")
+    parser.add_argument("--variations", type=int, default=1, metavar="K")
+    parser.add_argument("-o", "--output", required=True, metavar="TAKE.csv")
+    parser.add_argument("--bvh", default=None, metavar="OUT.bvh", help="also write the solved arms as BVH")
+    parser.add_argument("--json", action="store_true", help="print the report as JSON")
+    parser.set_defaults(func=run)
+
+
+def _with_seed(path, seed, many):
+    if not many or path is None:
+        return path
+    root, ext = os.path.splitext(path)
+    return "%s-seed%d%s" % (root, seed, ext)
+
+
+def _track(song, index):
+    from .. import MidiMotionError  # noqa: F401  (errors from the core print as one line)
+    tracks = song.tracks
+    if index < 0:
+        for i, t in enumerate(tracks):
+            if len(t.notes):
+                return i, t
+        raise ValueError("%s has no track with notes" % song_name(song))
+    if index >= len(tracks):
+        raise ValueError("the song has %d tracks (0..%d); track %d does not exist" % (len(tracks), len(tracks) - 1, index))
+    if not len(tracks[index].notes):
+        raise ValueError("track %d has no notes" % index)
+    return index, tracks[index]
+
+
+def song_name(song):
+    return getattr(song, "name", "") or "the song"
+
+
+def run(args):
+    from .. import _core, generation
+
+    if args.variations < 1:
+        raise ValueError("--variations must be >= 1")
+    model = _core.learn.load_model(args.model)
+    song = _core.io.read_midi(args.song)
+    index, track = _track(song, args.track)
+    params = _core.GenerateParams()
+    params.fps = args.fps
+    params.speed = _core.speed_index(args.speed)
+    params.seed = args.seed
+    if args.wrist_exaggeration is not None:
+        params.wrist_exaggeration = args.wrist_exaggeration
+    params.validate()
+    t0 = time.perf_counter()
+    results = generation.generate_variations(model, track.notes, track.program, params, count=args.variations,
+                                             duration_s=args.duration)
+    seconds = time.perf_counter() - t0
+    many = args.variations > 1
+    reports = []
+    for k, result in enumerate(results):
+        seed = args.seed + k
+        csv_path = _with_seed(args.output, seed, many)
+        metadata = {"generator": "midimotion generate", "model": os.path.basename(args.model),
+                    "song": os.path.basename(args.song), "track": str(index), "speed": args.speed,
+                    "seed": str(seed)}
+        _core.io.write_take_csv(csv_path, result.take, metadata)
+        report = dict(result.report)
+        report.update(track=index, output=csv_path)
+        if args.bvh:
+            bvh_path = _with_seed(args.bvh, seed, many)
+            report["unreachable"] = int(_core.generate.write_bvh(bvh_path, result.take,
+                                                                 wrist_exaggeration=params.wrist_exaggeration,
+                                                                 reach_margin=params.reach_margin))
+            report["bvh"] = bvh_path
+        report["peak_times_s"] = {s: [round(float(t), 6) for t in result.peak_times_s[s]] for s in ("left", "right")}
+        reports.append(report)
+    if args.json:
+        print(json.dumps({"seconds": seconds, "variations": reports}, indent=2, sort_keys=True))
+        return 0
+    for r in reports:
+        print("track %d, %s, seed %d: %d frames at %g fps (%.2f s)" % (
+            r["track"], r["speed"], r["seed"], r["frames"], r["fps"], r["duration_s"]))
+        for side in ("left", "right"):
+            h = r[side]
+            state = "" if r["trained"][side] else "  (hand not trained: rests at its centre)"
+            print("  %-5s %3d peaks kept of %3d candidates (%d trimmed), %d clamps, minima %d/%d/%d%s" % (
+                side, h["peaks"], h["candidates"], h["trimmed"], h["clamps"], h["minima_first"],
+                h["minima_second"], h["minima_centre"], state))
+        if "bvh" in r:
+            print("  wrote %s (%d targets out of reach)" % (r["bvh"], r["unreachable"]))
+        print("  wrote %s" % r["output"])
+    print("generated in %.1f ms" % (seconds * 1e3))
+    return 0
