@@ -360,8 +360,10 @@ Asf parse_asf(const std::string& text, const std::string& name, const AsfOptions
   } else {
     const double e = sk.rest_extent();
     sk.metres_per_unit = e <= 5 ? 1.0 : e <= 100 ? 0.0254 : e <= 400 ? 0.01 : 0.001;
-    sk.units_note = std::string(e <= 5 ? "metres" : e <= 100 ? "inches" : e <= 400 ? "centimetres" : "millimetres") +
-                    " (rest figure " + detail::format_double(e) + " units tall)";
+    char tall[64];
+    std::snprintf(tall, sizeof tall, " (rest figure %.4g units tall)", e);
+    sk.units_note =
+        std::string(e <= 5 ? "metres" : e <= 100 ? "inches" : e <= 400 ? "centimetres" : "millimetres") + tall;
   }
   sk.validate();
   return asf;

@@ -221,7 +221,9 @@ Clip parse_bvh(const std::string& text, const std::string& name, const BvhOption
     sk.units_note = "given";
   } else {
     const double e = sk.rest_extent();
-    const std::string tall = " (rest figure " + detail::format_double(e) + " units tall)";
+    char tall_buf[64];
+    std::snprintf(tall_buf, sizeof tall_buf, " (rest figure %.4g units tall)", e);
+    const std::string tall = tall_buf;
     if (e <= 5.0) {
       sk.metres_per_unit = 1.0;
       sk.units_note = "metres" + tall;
