@@ -1,0 +1,234 @@
+"""Models in the .blend, background training, and the learned curves.
+
+Contract: ``load_model(scene, name) -> _core.learn.Model``,
+``store_model(scene, model, name) -> PG``, ``model_names(scene)``.
+
+Training runs in a ``TrainingJob``: the example set and the features are
+prepared on the calling (UI) thread, which reads Blender data, then the
+native training runs in a Python thread with the GIL released; its progress
+callback (called from native worker threads) records the step and error and
+returns False once ``cancel()`` was called. Nothing here touches Blender
+data from the worker thread.
+
+``show_learned_curves`` writes what was learned on one piece (thesis
+Figures 5.1-5.7) as animated custom properties of a helper Empty, in bulk,
+for the Graph Editor, and the phrase ends as timeline markers.
+"""
+
+import threading
+
+import bpy
+import numpy as np
+
+from .core import midimotion
+from ..midimotion import training as mm_training
+
+HELPER_NAME = "MIDI Motion Learned Curves"
+MARKER_PREFIX = "phrase end"
+
+_cache = {}  # model name -> (json text, Model)
+
+
+def _error(message, field=""):
+    e = midimotion.MidiMotionError(message)
+    e.kind, e.message, e.path, e.byte_offset, e.line, e.field = "invalid_argument", message, "", -1, -1, field
+    return e
+
+
+def model_names(scene):
+    return [m.name for m in scene.midimotion_models]
+
+
+def find_model(scene, name):
+    return scene.midimotion_models.get(name)
+
+
+def _summary(model):
+    r = model.report
+    parts = []
+    for hand in ("left", "right"):
+        if not model.hand(hand).trained:
+            parts.append("%s: untrained" % hand)
+            continue
+        parts.append("%s: peak %.3g, spatial %.3g" % (hand, r[hand]["temporal"]["final_error"],
+                                                       r[hand]["spatial"]["final_error"]))
+    return "%d frames; %s" % (r["frames"], "; ".join(parts))
+
+
+def store_model(scene, model, name):
+    """Stores ``model`` (its JSON) under ``name``, replacing a model of that name."""
+    pg = find_model(scene, name)
+    if pg is None:
+        pg = scene.midimotion_models.add()
+        pg.name = name
+    text = model.to_json()
+    pg.json = text
+    pg.summary = _summary(model)
+    _cache[pg.name] = (text, model)
+    scene.midimotion_model_index = list(scene.midimotion_models).index(pg)
+    return pg
+
+
+def load_model(scene, name):
+    """The stored model ``name`` as a ``_core.learn.Model`` (parsed once per text)."""
+    pg = find_model(scene, name)
+    if pg is None:
+        raise _error("no model named %r in this scene" % name, "model")
+    hit = _cache.get(name)
+    if hit is not None and hit[0] == pg.json:
+        return hit[1]
+    model = midimotion._core.learn.Model.from_json(pg.json, "model '%s' in the .blend" % name)
+    _cache[name] = (pg.json, model)
+    return model
+
+
+def remove_model(scene, name):
+    i = scene.midimotion_models.find(name)
+    if i >= 0:
+        scene.midimotion_models.remove(i)
+        _cache.pop(name, None)
+        scene.midimotion_model_index = max(0, min(scene.midimotion_model_index, len(scene.midimotion_models) - 1))
+
+
+def export_model(scene, name, path):
+    """Writes the stored JSON unchanged (atomically, through the native saver)."""
+    load_model(scene, name).save(path)
+
+
+def import_model(scene, path, name=None):
+    model = midimotion._core.learn.load_model(path)
+    if not name:
+        import os
+
+        name = os.path.splitext(os.path.basename(path))[0] or "Model"
+    return store_model(scene, model, name)
+
+
+def learn_params(scene):
+    """LearnParams from the scene's training settings and the example set's fps."""
+    settings = scene.midimotion_train
+    p = midimotion._core.LearnParams()
+    p.fps = float(scene.midimotion_examples.fps)
+    p.hidden_units = settings.hidden_units
+    p.max_iterations = settings.max_iterations
+    p.seed = settings.seed
+    p.weight_decay = settings.weight_decay
+    p.threads = settings.threads
+    return p
+
+
+def prepare_scene(scene):
+    """The scene's example set prepared for training (features and targets)."""
+    from . import examples
+
+    example_set = examples.example_set_from_scene(scene)
+    if not example_set.pieces:
+        raise _error("the example set has no pieces", "pieces")
+    return mm_training.prepare(example_set, learn=learn_params(scene))
+
+
+class TrainingJob:
+    """One training in a background thread; poll ``step``/``total``/``error``
+    and ``done``; ``result`` is the Model, ``failure`` the exception."""
+
+    def __init__(self, prepared):
+        self.prepared = prepared
+        self.step, self.total, self.error = 0, max(1, 4 * prepared.learn.max_iterations), float("nan")
+        self.result = None
+        self.failure = None
+        self._cancel = threading.Event()
+        self._thread = None
+
+    def _progress(self, step, total, error):
+        self.step, self.total, self.error = step, max(total, 1), error
+        return not self._cancel.is_set()
+
+    def _run(self):
+        try:
+            self.result = mm_training.train_prepared(self.prepared, self._progress)
+        except Exception as exc:  # handed to the UI thread, which reports it
+            self.failure = exc
+
+    def start(self):
+        self._thread = threading.Thread(target=self._run, name="midimotion-train", daemon=True)
+        self._thread.start()
+        return self
+
+    def run(self):
+        """Synchronously, on the calling thread (scripts and tests)."""
+        self._run()
+        return self
+
+    def cancel(self):
+        self._cancel.set()
+
+    @property
+    def cancelled(self):
+        return self._cancel.is_set()
+
+    @property
+    def done(self):
+        return self._thread is None or not self._thread.is_alive()
+
+    @property
+    def fraction(self):
+        return min(1.0, self.step / float(self.total))
+
+    def join(self, timeout=None):
+        if self._thread is not None:
+            self._thread.join(timeout)
+
+
+# ---- what was learned --------------------------------------------------------
+
+def _scene_fps(scene):
+    return scene.render.fps / scene.render.fps_base
+
+
+def show_learned_curves(scene, model, prepared_piece, name=HELPER_NAME):
+    """Creates (or replaces the animation of) the helper Empty ``name`` with
+    custom properties '<hand>_<quantity>_target' / '_predicted' for mu_m,
+    sigma_m, mu_v, sigma_v (metres, m^2) and peak, plus 'contour',
+    'loudness', 'density_w1..3' of the piece's music, keyed on every frame
+    (music time 0 at the scene's start frame); phrase ends become timeline
+    markers. Returns the object."""
+    from . import keyframes
+
+    curves = mm_training.learned_curves(model, prepared_piece)
+    frames = scene.frame_start + curves["times"] * _scene_fps(scene)
+    obj = bpy.data.objects.get(name)
+    if obj is None:
+        obj = bpy.data.objects.new(name, None)
+        obj.empty_display_type = "PLAIN_AXES"
+        scene.collection.objects.link(obj)
+    if obj.animation_data and obj.animation_data.action:
+        old = obj.animation_data.action
+        obj.animation_data.action = None
+        if old.users == 0:
+            bpy.data.actions.remove(old)
+    series = []  # (property, group, values)
+    for key, values in curves["features"].items():
+        if key.endswith("_s"):
+            continue
+        series.append((key, "Music", values))
+    for hand in ("left", "right"):
+        if hand not in curves:
+            continue
+        for kind in ("target", "predicted"):
+            for q, values in curves[hand].get(kind, {}).items():
+                series.append(("%s_%s_%s" % (hand, q, kind), "%s %s" % (hand.title(), q), values))
+    for prop, _group, values in series:
+        obj[prop] = float(values[0]) if len(values) else 0.0
+    channels = keyframes.new_action(name + " Action", slot_name=name)
+    for prop, group, values in series:
+        keyframes.write_fcurve(channels, '["%s"]' % prop, 0, frames, np.asarray(values, dtype=np.float64),
+                               group_name=group)
+    keyframes.assign_action(obj, channels)
+    obj["midimotion_piece"] = prepared_piece.name
+    # Phrase ends as markers (ours replaced, the user's kept).
+    for m in [m for m in scene.timeline_markers if m.name.startswith(MARKER_PREFIX)]:
+        scene.timeline_markers.remove(m)
+    for k, t in enumerate(curves["features"]["phrase_end_s"]):
+        scene.timeline_markers.new("%s %d" % (MARKER_PREFIX, k + 1),
+                                   frame=int(round(scene.frame_start + t * _scene_fps(scene))))
+    return obj

@@ -1,0 +1,55 @@
+"""Trained models stored in the .blend: ``scene.midimotion_models``.
+
+Each model is its JSON text (the format of ``midimotion train``), so a saved
+file carries its models and they can be exported unchanged. Training settings
+and the state of a running training live in ``scene.midimotion_train``.
+"""
+
+import bpy
+from bpy.props import (BoolProperty, CollectionProperty, FloatProperty, IntProperty, PointerProperty,
+                       StringProperty)
+
+ORDER = 30
+
+
+class MIDIMOTION_PG_model(bpy.types.PropertyGroup):
+    # name (StringProperty) comes with PropertyGroup.
+    json: StringProperty(name="JSON", description="The model file's text (format midimotion-model)")
+    summary: StringProperty(name="Summary", description="Networks, rows and final errors")
+
+
+class MIDIMOTION_PG_train(bpy.types.PropertyGroup):
+    model_name: StringProperty(name="Model Name", default="Model",
+                               description="Name to store the trained model under (replaced if it exists)")
+    hidden_units: IntProperty(name="Hidden Units", default=6, min=1, max=64,
+                              description="Tanh units of each network's hidden layer")
+    max_iterations: IntProperty(name="Iterations", default=300, min=1, max=100000,
+                                description="Scaled conjugate gradient iterations per network")
+    seed: IntProperty(name="Seed", default=1, min=0, description="Seed of the initial weights")
+    weight_decay: FloatProperty(name="Weight Decay", default=0.0, min=0.0, precision=4,
+                                description="alpha of the weight decay term (0 = none)")
+    threads: IntProperty(name="Threads", default=0, min=0, max=64,
+                         description="Networks trained at once (0 = all cores)")
+    # State of a running training (written by the modal operator).
+    running: BoolProperty(name="Running", default=False, options={"SKIP_SAVE"})
+    progress: FloatProperty(name="Progress", default=0.0, min=0.0, max=1.0, subtype="FACTOR",
+                            options={"SKIP_SAVE"})
+    status: StringProperty(name="Status", default="", options={"SKIP_SAVE"})
+    # What to show after training.
+    show_piece: IntProperty(name="Piece", default=0, min=0,
+                            description="Piece of the example set whose learned curves are shown")
+
+
+CLASSES = (MIDIMOTION_PG_model, MIDIMOTION_PG_train)
+
+
+def register():
+    bpy.types.Scene.midimotion_models = CollectionProperty(type=MIDIMOTION_PG_model)
+    bpy.types.Scene.midimotion_model_index = IntProperty(name="Active Model", default=0, min=0)
+    bpy.types.Scene.midimotion_train = PointerProperty(type=MIDIMOTION_PG_train)
+
+
+def unregister():
+    for attr in ("midimotion_train", "midimotion_model_index", "midimotion_models"):
+        if hasattr(bpy.types.Scene, attr):
+            delattr(bpy.types.Scene, attr)

@@ -1,0 +1,66 @@
+"""The Train sub-panel: settings, the Train button with progress, stored models."""
+
+import bpy
+
+ORDER = 30
+
+
+class MIDIMOTION_UL_models(bpy.types.UIList):
+    def draw_item(self, context, layout, data, item, icon, active_data, active_propname, index):
+        row = layout.row(align=True)
+        row.prop(item, "name", text="", emboss=False, icon="NETWORK_DRIVE")
+
+
+class MIDIMOTION_PT_train(bpy.types.Panel):
+    bl_label = "Train"
+    bl_idname = "MIDIMOTION_PT_train"
+    bl_space_type = "VIEW_3D"
+    bl_region_type = "UI"
+    bl_category = "MIDI Motion"
+    bl_parent_id = "MIDIMOTION_PT_main"
+    bl_order = 30
+
+    @classmethod
+    def poll(cls, context):
+        return hasattr(context.scene, "midimotion_train")
+
+    def draw(self, context):
+        scene = context.scene
+        settings = scene.midimotion_train
+        layout = self.layout
+        col = layout.column(align=True)
+        col.prop(settings, "model_name")
+        col.prop(settings, "hidden_units")
+        col.prop(settings, "max_iterations")
+        col.prop(settings, "seed")
+        col.prop(settings, "weight_decay")
+        col.prop(settings, "threads")
+        if settings.running:
+            if hasattr(layout, "progress"):  # Blender 4.0+
+                layout.progress(factor=settings.progress, type="BAR",
+                                text="Training %d%% (Esc cancels)" % (100 * settings.progress))
+            else:
+                row = layout.row()
+                row.enabled = False
+                row.prop(settings, "progress", text="Training (Esc cancels)", slider=True)
+        else:
+            layout.operator("midimotion.train", icon="PLAY")
+        if settings.status:
+            layout.label(text=settings.status)
+
+        layout.label(text="Models in this file:")
+        layout.template_list("MIDIMOTION_UL_models", "", scene, "midimotion_models", scene,
+                             "midimotion_model_index", rows=2)
+        if len(scene.midimotion_models):
+            pg = scene.midimotion_models[min(scene.midimotion_model_index, len(scene.midimotion_models) - 1)]
+            layout.label(text=pg.summary)
+        row = layout.row(align=True)
+        row.operator("midimotion.model_import", text="Load", icon="IMPORT")
+        row.operator("midimotion.model_export", text="Export", icon="EXPORT")
+        row.operator("midimotion.model_remove", text="", icon="X")
+        row = layout.row(align=True)
+        row.prop(settings, "show_piece")
+        row.operator("midimotion.show_learned", text="Show Curves", icon="GRAPH")
+
+
+CLASSES = (MIDIMOTION_UL_models, MIDIMOTION_PT_train)
