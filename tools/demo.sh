@@ -6,6 +6,7 @@
 #
 #   bash tools/demo.sh            # everything
 #   DEMO_SECONDS=8 bash tools/demo.sh   # a shorter preview
+#   DEMO_SKIP_BUILD=1 bash tools/demo.sh  # reuse the build in MIDIMOTION_BUILD_DIR
 #
 # Blender runs headless with a throw-away user profile (the add-on is
 # installed from the built zip there), so nothing of yours is touched.
@@ -22,7 +23,7 @@ seed=3
 speed=medium
 
 echo "=== demo: build ==="
-bash "$repo/tools/build.sh"
+if [ "${DEMO_SKIP_BUILD:-0}" = 1 ]; then echo "(DEMO_SKIP_BUILD=1: using the build in $build)"; else bash "$repo/tools/build.sh"; fi
 mkdir -p "$out"
 
 echo "=== demo: train on $synthetic/examples.json ==="
@@ -57,8 +58,8 @@ done
 echo
 echo "=== demo: outputs in $out ==="
 echo "  model (trained on the synthetic set): $out/model.json"
-echo "  generated take (CSV, body frame):     $out/heldout_take.csv"
-echo "  generated arms (BVH):                 $out/heldout_arms.bvh"
+[ -e "$out/heldout_take.csv" ] && echo "  generated take (CSV, body frame):     $out/heldout_take.csv"
+[ -e "$out/heldout_arms.bvh" ] && echo "  generated arms (BVH):                 $out/heldout_arms.bvh"
 for rig in metarig mixamo; do
   echo "  $rig rig scene:   $out/${rig}_dance.blend"
   if [ -e "$out/${rig}_dance.mp4" ]; then
