@@ -118,7 +118,10 @@ def add_take(scene, piece_index, take, source, offset_s, hands="both", name=None
     piece = ex.pieces[piece_index]
     pg = piece.takes.add()
     if not name:
-        base = os.path.splitext(os.path.basename(source or ""))[0] if source else ""
+        # 'a/b/take3.csv' -> 'take3'; 'capture:hydra' -> 'hydra'.
+        base = os.path.splitext(os.path.basename(source or ""))[0]
+        if ":" in base and not os.path.isabs(source or ""):
+            base = base.split(":", 1)[1]
         name = base or "Take %d" % len(piece.takes)
     pg.name = _unique_name([t.name for t in piece.takes if t != pg], name)
     pg.source = source or take.source or ""
