@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 #include <chrono>
+#include <ctime>
 #include <thread>
 
 using namespace midimotion;
@@ -48,10 +49,11 @@ TEST(Recorder, TenSimulatedMinutesAt240HzLoseNothing) {
   RecorderOptions ro;
   ro.ring_capacity = 1 << 12;
   Recorder rec(make_fake_device(o, clock), clock, ro);
-  const auto wall0 = std::chrono::steady_clock::now();
+  // CPU time of the process (both threads): wall time depends on the machine's load.
+  const std::clock_t cpu0 = std::clock();
   rec.start();
   const std::uint64_t polled = run_to_end(rec);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const double cpu = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
   const RecorderStatus st = rec.status();
   EXPECT_EQ(st.state, "ended");
   ASSERT_EQ(st.samples_per_sensor.size(), 2u);
@@ -63,8 +65,8 @@ TEST(Recorder, TenSimulatedMinutesAt240HzLoseNothing) {
   EXPECT_EQ(polled + st.live_overruns, 288000u);
   EXPECT_NEAR(st.measured_rate_hz, 240.0, 1e-6);
   EXPECT_DOUBLE_EQ(st.first_time_s, 100.0);
-  EXPECT_LT(wall, 20.0);
-  RecordProperty("wall_seconds", std::to_string(wall));
+  EXPECT_LT(cpu, 10.0);
+  RecordProperty("cpu_seconds", std::to_string(cpu));
 
   rec.set_calibration(truth_calibration(o));
   const double music_start = 102.0;

@@ -5,9 +5,9 @@
 // frame sequence and keeps everything: every sample in the take history and
 // every raw byte in a raw recording. The caller (Blender's timer, a test)
 // drains new samples with poll() from a bounded lock-free single-producer /
-// single-consumer ring; when the caller is too slow the ring drops the oldest
-// *live view* samples (counted as live_overruns) but the take history never
-// loses one. If the device vanishes the thread stops, the take so far stays,
+// single-consumer ring; when the caller is too slow, samples that find the
+// ring full are left out of the *live view* (counted as live_overruns) but
+// the take history never loses one. If the device vanishes the thread stops, the take so far stays,
 // and status() says disconnected with a warning.
 #pragma once
 
@@ -103,7 +103,8 @@ struct RecorderStatus {
   std::string state = "idle";  // idle, running, stopped, ended, disconnected, failed
   std::uint64_t samples = 0;   // accepted samples in the history (all sensors)
   std::vector<std::uint64_t> samples_per_sensor;
-  std::uint64_t dropped = 0;       // frames the device lost (sequence or timing)
+  std::uint64_t dropped = 0;       // records the device lost, summed over sensors (a lost
+                                   // Hydra report counts twice: one record per controller)
   std::uint64_t duplicates = 0;    // repeated frames removed
   std::uint64_t live_overruns = 0; // live-view samples the caller did not poll in time
   std::uint64_t raw_bytes = 0;
