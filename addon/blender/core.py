@@ -8,15 +8,30 @@ from ..midimotion import MidiMotionError
 
 def report_errors(method):
     """Decorates an operator's execute/invoke/modal so that a MidiMotionError
-    (or an OSError) becomes an error report and ``{'CANCELLED'}`` instead of a
-    traceback. Other exceptions still propagate: they are bugs."""
+    (or an OSError or ValueError) becomes an error report and ``{'CANCELLED'}``
+    instead of a traceback. Other exceptions still propagate: they are bugs.
 
-    @functools.wraps(method)
-    def wrapper(self, context, *args, **kwargs):
+    Blender checks the argument count of ``invoke`` and ``modal`` (self,
+    context, event) and of ``execute`` (self, context), so the wrapper keeps
+    the wrapped method's exact arity rather than taking ``*args``."""
+
+    def _guard(self, call):
         try:
-            return method(self, context, *args, **kwargs)
+            return call()
         except (MidiMotionError, OSError, ValueError) as exc:
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}
 
+    arity = method.__code__.co_argcount
+    if arity == 2:
+        @functools.wraps(method)
+        def wrapper(self, context):
+            return _guard(self, lambda: method(self, context))
+    elif arity == 3:
+        @functools.wraps(method)
+        def wrapper(self, context, event):
+            return _guard(self, lambda: method(self, context, event))
+    else:
+        raise TypeError("report_errors wraps (self, context) or (self, context, event) methods, "
+                        "not %s with %d arguments" % (method.__name__, arity))
     return wrapper
