@@ -11,12 +11,13 @@ F-curves of 10,800 keys for three minutes).
 
 (a) per-key ``keyframe_insert``: the same values written one key at a time
     (set the pose bone's rotation, insert a key) on the first K frames of
-    every curve, K in --per-key-frames (default 600 and 1200). The cost of
-    one insertion grows with the curve's length (the key array is copied on
-    every insertion), so the full-length time is extrapolated from the two
-    sizes with t(K) = a K + b K^2 per curve set; both the measured and the
-    extrapolated figures are printed. Writing all 10,800 frames this way
-    would take minutes, which is the point.
+    one bone's 4 curves, K in --per-key-frames (default 750, 1500, 3000).
+    The cost of one insertion grows with the curve's length (the key array
+    is reallocated and its handles recomputed on every insertion), so the
+    full-length time is extrapolated with a power law t = c K^p through the
+    two largest sizes, times the 6 bones; the measured and the extrapolated
+    figures are both printed. Writing every frame of three minutes this way
+    would take many minutes, which is the point.
 (b) Blender's own BVH importer (io_anim_bvh) loading a BVH with the same
     frame count and the same arm joints; on Blender 3.4 its file open mode
     'rU' (removed in Python 3.11) is shimmed to 'r'.
@@ -26,6 +27,7 @@ import argparse
 import builtins
 import importlib
 import json
+import math
 import os
 import sys
 import tempfile
@@ -48,7 +50,7 @@ def parse_args():
     p.add_argument("--track", type=int, default=-1)
     p.add_argument("--fps", type=int, default=60)
     p.add_argument("--repeat", type=int, default=3, help="Generate runs (the best is reported)")
-    p.add_argument("--per-key-frames", type=int, nargs=2, default=(600, 1200))
+    p.add_argument("--per-key-frames", type=int, nargs="+", default=(750, 1500, 3000))
     p.add_argument("--json", default="")
     return p.parse_args(argv)
 
@@ -71,7 +73,7 @@ def setup_scene(args):
     rig = make_rigs.build("metarig")
     bpy.context.view_layer.objects.active = rig
     before = {s.name for s in scene.midimotion_songs}
-    bpy.ops.import_scene.midimotion_midi(filepath=os.path.abspath(args.song))
+    bpy.ops.midimotion.import_midi(filepath=os.path.abspath(args.song), add_sound=False)
     song = [s.name for s in scene.midimotion_songs if s.name not in before][0]
     models = importlib.import_module(ADDON + ".blender.models")
     mm = importlib.import_module(ADDON + ".midimotion")
@@ -117,31 +119,32 @@ def bench_generate(scene, rig, repeat):
 
 
 def bench_per_key(rig, info, sizes):
-    """keyframe_insert, one key at a time, on the first K frames of the same curves."""
+    """keyframe_insert, one key at a time (set the rotation, insert), on the
+    first K frames of one arm bone's curves (4 quaternion curves), for each K
+    in ``sizes``. The cost per key grows with the curve's length, so the time
+    of the full length is extrapolated with the power law t = c K^p fitted
+    through the two largest sizes, times the number of bones."""
     gen = importlib.import_module(ADDON + ".blender.generate")
     arms = gen.rig_arms(rig)
     rotations = gen.bone_rotations(arms, info["solution"])
+    pb, mode, values = rotations[0]
+    prop = "rotation_quaternion" if mode == "QUATERNION" else "rotation_euler"
     scene = bpy.context.scene
     results = []
     for k in sizes:
         remove_actions(rig)
-        keys = 0
         t0 = time.perf_counter()
-        for pb, mode, values in rotations:
-            prop = "rotation_quaternion" if mode == "QUATERNION" else "rotation_euler"
-            for f in range(k):
-                setattr(pb, prop, values[f])
-                pb.keyframe_insert(prop, frame=scene.frame_start + f, group=pb.name)
-                keys += values.shape[1]
-        results.append((k, keys, time.perf_counter() - t0))
-    (k1, n1, t1), (k2, n2, t2) = results
-    # t(K) = a K + b K^2 through both points, then at the full length.
-    b = (t2 / k2 - t1 / k1) / (k2 - k1)
-    a = t1 / k1 - b * k1
+        for f in range(k):
+            setattr(pb, prop, values[f])
+            pb.keyframe_insert(prop, frame=scene.frame_start + f, group=pb.name)
+        results.append((k, k * values.shape[1], time.perf_counter() - t0))
+    (k1, _n1, t1), (k2, _n2, t2) = results[-2:]
+    power = math.log(t2 / t1) / math.log(k2 / k1)
     full = info["frames"]
-    t_full = a * full + b * full * full
+    t_full = t2 * (full / k2) ** power * len(rotations)
     return {
         "per_key_measured": [{"frames": k, "keys": n, "seconds": t, "keys_per_s": n / t} for k, n, t in results],
+        "per_key_growth_power": power,
         "per_key_extrapolated_s": t_full,
         "per_key_extrapolated_keys_per_s": info["keys"] / t_full if t_full > 0 else float("nan"),
     }
@@ -150,7 +153,7 @@ def bench_per_key(rig, info, sizes):
 def write_bvh(path, frames, fps, rig):
     """A BVH of the rig's spine and arm joints with `frames` frames (+1: the
     importer skips the first), rotations only on the arm joints."""
-    names = ["spine", "spine.003", "shoulder.L", "upper_arm.L", "forearm.L", "hand.L",
+    names = ["spine", "spine.001", "spine.002", "spine.003", "shoulder.L", "upper_arm.L", "forearm.L", "hand.L",
              "shoulder.R", "upper_arm.R", "forearm.R", "hand.R"]
     bones = rig.data.bones
     lines = ["HIERARCHY"]

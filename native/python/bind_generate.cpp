@@ -402,6 +402,7 @@ rests at its motion centre.)doc");
         opt.fps = fps;
         opt.wrist_exaggeration = wrist_exaggeration;
         opt.reach_margin = reach_margin;
+        opt.pose_matrices = matrices;
         if (euler_orders.size() == 1) euler_orders.resize(3, euler_orders[0]);
         if (euler_orders.size() != 3) bad("euler_orders", "expected 1 or 3 order names");
         for (int b = 0; b < 3; ++b) opt.euler[b] = generate::euler_order_from_name(euler_orders[b]);

@@ -51,13 +51,6 @@ core::Mat3 frame_of(const core::Vec3& a, const core::Vec3& b) {
   return m;
 }
 
-// Rotation R with R * a_local = a_world, R * b_local = b_world (both pairs
-// orthogonal to each other up to the Gram-Schmidt step).
-core::Mat3 map_frame(const core::Vec3& a_local, const core::Vec3& b_local,
-                     const core::Vec3& a_world, const core::Vec3& b_world) {
-  return frame_of(a_world, b_world) * frame_of(a_local, b_local).transpose();
-}
-
 core::Mat3 rot(const core::Mat4& m) { return m.topLeftCorner<3, 3>(); }
 core::Vec3 pos(const core::Mat4& m) { return m.topRightCorner<3, 1>(); }
 
@@ -80,6 +73,16 @@ core::Mat3 swing(const core::Vec3& a, const core::Vec3& b, const core::Vec3& fal
     return Eigen::AngleAxisd(kPi, fallback_axis.normalized()).toRotationMatrix();
   }
   return Eigen::AngleAxisd(std::atan2(sn, cs), axis / sn).toRotationMatrix();
+}
+
+// swing(a, b, fallback_axis) * v without building the matrix (Rodrigues
+// with k = a x b: R v = c v + k x v + (k . v) k / (1 + c)).
+core::Vec3 swing_apply(const core::Vec3& a, const core::Vec3& b, const core::Vec3& fallback_axis,
+                       const core::Vec3& v) {
+  const core::Vec3 k = a.cross(b);
+  const double c = a.dot(b);
+  if (k.norm() < 1e-12 || c < -1.0 + 1e-9) return swing(a, b, fallback_axis) * v;
+  return c * v + k.cross(v) + (k.dot(v) / (1.0 + c)) * k;
 }
 
 double wrap_near(double x, double ref) {
@@ -130,9 +133,10 @@ core::Vec3 matrix_to_euler(const core::Mat3& R, EulerOrder order, const core::Ve
     e1[o.i] = a;
     e1[o.j] = b;
     e1[o.k] = g;
-    const double a2 = std::atan2(-p * R(o.k, o.j), -R(o.k, o.k));
-    const double b2 = std::atan2(-p * R(o.k, o.i), -cb);
-    const double g2 = std::atan2(-p * R(o.j, o.i), -R(o.i, o.i));
+    // The other solution: (a + pi, pi - b, g + pi), wrapped into (-pi, pi].
+    const double a2 = a > 0.0 ? a - kPi : a + kPi;
+    const double b2 = b > 0.0 ? kPi - b : -kPi - b;
+    const double g2 = g > 0.0 ? g - kPi : g + kPi;
     e2[o.i] = a2;
     e2[o.j] = b2;
     e2[o.k] = g2;
@@ -259,13 +263,16 @@ ArmSolution solve_arm(const ArmRig& rig, const core::Positions& targets,
   for (int b = 0; b < 3; ++b) {
     out.quaternion[b].resize(n, 4);
     out.euler[b].resize(n, 3);
-    out.pose[b].resize(n, 16);
+    if (opt.pose_matrices) out.pose[b].resize(n, 16);
   }
   out.shoulder.resize(n, 3);
   out.elbow.resize(n, 3);
   out.wrist.resize(n, 3);
   out.roll.resize(n);
 
+  // Each bone's rest frame of (bone vector, hinge or palm), transposed once.
+  const core::Mat3 local_frame[3] = {frame_of(r1, hinge_u).transpose(), frame_of(r2, hinge_f).transpose(),
+                                     frame_of(fingers_l, palm_l).transpose()};
   Eigen::Quaterniond prev_q[3];
   core::Vec3 prev_e[3];
   double side = -1.0;
@@ -299,7 +306,7 @@ ArmSolution solve_arm(const ArmRig& rig, const core::Positions& targets,
                               : 0.0;
     const double phi_z = opt.wrist_exaggeration * vx;
     out.roll[i] = phi_z;
-    const core::Vec3 f0 = swing(fwd, wn, up) * up;
+    const core::Vec3 f0 = swing_apply(fwd, wn, up, up);
     const core::Vec3 fingers = (Eigen::AngleAxisd(phi_z, wn) * f0).normalized();
 
     // Arm plane containing the palm line; the lower elbow.
@@ -311,18 +318,20 @@ ArmSolution solve_arm(const ArmRig& rig, const core::Positions& targets,
     const core::Vec3 normal = side * fingers.cross(wn);
 
     core::Mat3 g[3];
-    g[kUpperArm] = map_frame(r1, hinge_u, elbow - s, normal);
-    g[kForearm] = map_frame(r2, hinge_f, wrist - elbow, normal);
-    g[kHand] = map_frame(fingers_l, palm_l, fingers, wn);
+    g[kUpperArm] = frame_of(elbow - s, normal) * local_frame[kUpperArm];
+    g[kForearm] = frame_of(wrist - elbow, normal) * local_frame[kForearm];
+    g[kHand] = frame_of(fingers, wn) * local_frame[kHand];
 
     core::Mat3 local[3];
     local[kUpperArm] = ru.transpose() * rp * pr.transpose() * g[kUpperArm];
     local[kForearm] = rf.transpose() * ru * g[kUpperArm].transpose() * g[kForearm];
     local[kHand] = rh.transpose() * rf * g[kForearm].transpose() * g[kHand];
 
-    store_pose(out.pose[kUpperArm], i, g[kUpperArm], s);
-    store_pose(out.pose[kForearm], i, g[kForearm], elbow);
-    store_pose(out.pose[kHand], i, g[kHand], wrist);
+    if (opt.pose_matrices) {
+      store_pose(out.pose[kUpperArm], i, g[kUpperArm], s);
+      store_pose(out.pose[kForearm], i, g[kForearm], elbow);
+      store_pose(out.pose[kHand], i, g[kHand], wrist);
+    }
     out.shoulder.row(i) = s.transpose();
     out.elbow.row(i) = elbow.transpose();
     out.wrist.row(i) = wrist.transpose();

@@ -99,6 +99,7 @@ struct ArmSolveOptions {
   double reach_margin = 1e-3;        // [0, 0.1]
   // Euler order of the upper arm, forearm and hand outputs.
   std::array<EulerOrder, 3> euler = {EulerOrder::kXYZ, EulerOrder::kXYZ, EulerOrder::kXYZ};
+  bool pose_matrices = true;  // fill ArmSolution::pose (frames x 16 per bone)
 };
 
 enum ArmBone : int { kUpperArm = 0, kForearm = 1, kHand = 2 };
@@ -107,7 +108,7 @@ struct ArmSolution {
   // Per bone (ArmBone): local rotations L per frame.
   std::array<core::RowMatrix, 3> quaternion;  // frames x 4 (w, x, y, z), sign-continuous
   std::array<core::RowMatrix, 3> euler;       // frames x 3 (x, y, z), continuous
-  std::array<core::RowMatrix, 3> pose;        // frames x 16: pose matrices, row-major
+  std::array<core::RowMatrix, 3> pose;        // frames x 16: pose matrices, row-major (if asked)
   core::Positions shoulder, elbow, wrist;     // solved joint positions, armature space
   core::Vector roll;                          // phi_z per frame, rad
   int unreachable = 0;                        // targets clamped to the reachable shell
