@@ -463,6 +463,8 @@ void bind_io_mocap(py::module_& m) {
       "out_fps: resample to this rate (0 = keep fps). Elbows (N x 3) give the arm length as upper + "
       "forearm; the rest matrices/positions (same space) fix the body axes as for skeletal clips, "
       "otherwise they are averaged over the take (see take_extract.h).");
+  // Alias: the same function under its other interface name.
+  m.attr("hand_positions_body_frame") = m.attr("take_from_world_positions");
 }
 
 }  // namespace midimotion::python
