@@ -253,6 +253,32 @@ void bind_learn(py::module_& m) {
      "Minimises f(w) -> (value, gradient) by scaled conjugate gradients from w0; returns "
      "(w, report dict).");
 
+  m.def("train_network", [](const Network& net, const py::object& x, const py::object& t,
+                            double weight_decay, int max_iterations, double error_threshold,
+                            double step_tolerance, double error_tolerance) {
+    const core::RowMatrix xm = matrix_arg(x, "x", net.inputs());
+    const core::RowMatrix tm = matrix_arg(t, "t", net.outputs());
+    learn::CrossEntropyObjective f(net.inputs(), net.hidden(), net.outputs(), xm, tm, weight_decay);
+    learn::ScgOptions opt;
+    opt.max_iterations = max_iterations;
+    opt.error_threshold = error_threshold;
+    opt.step_tolerance = step_tolerance;
+    opt.error_tolerance = error_tolerance;
+    Network out = net;
+    core::Vector w = net.pack();
+    learn::ScgReport rep;
+    {
+      py::gil_scoped_release release;
+      rep = learn::minimise_scg(f.as_function(), w, opt);
+    }
+    out.unpack(w);
+    return py::make_tuple(out, scg_report_dict(rep));
+  }, py::arg("network"), py::arg("x"), py::arg("t"), py::arg("weight_decay") = 0.0,
+     py::arg("max_iterations") = 300, py::arg("error_threshold") = 0.0,
+     py::arg("step_tolerance") = 1e-7, py::arg("error_tolerance") = 1e-9,
+     "Trains one network on (x, t) by SCG from its current weights (GIL released); returns "
+     "(trained network, report dict). x is used as given (standardise it first).");
+
   m.def("check_gradient", [](py::object f, const core::Vector& w, double step) {
     const learn::GradientCheck c = learn::check_gradient(python_objective(f), w, step);
     py::dict d;
