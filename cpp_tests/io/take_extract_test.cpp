@@ -7,7 +7,9 @@
 #include <cmath>
 
 #include "midimotion/core/error.h"
+#include "midimotion/io/asf_amc.h"
 #include "midimotion/io/bvh.h"
+#include "test_util.h"
 
 namespace mm = midimotion;
 using mm::core::Error;
@@ -244,4 +246,21 @@ TEST(Resample, KeepsPeaksInPlace) {
     EXPECT_DOUBLE_EQ(y(0, 2), x(0, 2));
     EXPECT_NEAR(y(static_cast<Eigen::Index>(fps), 2), std::sin(1.0), 1e-4);
   }
+}
+
+TEST(ExtractTake, CmuClipWithRootFixedGivesTheSameHandPaths) {
+  MIDIMOTION_REQUIRE_SHARED_DATA();
+  const auto dir = mm::testing::shared_data_dir() / "mocap";
+  const auto asf = mm::io::read_asf((dir / "cmu_05.asf").string());
+  const auto clip = mm::io::read_amc((dir / "cmu_05_02.amc").string(), asf);  // pirouettes: turns a lot
+  auto fixed = clip;
+  for (int k = 0; k < 6; ++k) fixed.values.col(k).setZero();  // root TX TY TZ RX RY RZ
+  const auto a = mm::io::extract_take(clip, {}, 60.0);
+  const auto b = mm::io::extract_take(fixed, {}, 60.0);
+  ASSERT_EQ(a.frames(), b.frames());
+  EXPECT_LT((a.left - b.left).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((a.right - b.right).cwiseAbs().maxCoeff(), 1e-9);
+  // The root really turns and travels in this clip.
+  const auto col = clip.column("root", mm::io::Channel::kYrot);
+  EXPECT_GT(clip.values.col(col).maxCoeff() - clip.values.col(col).minCoeff(), 90.0);
 }
