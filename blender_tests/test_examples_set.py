@@ -206,3 +206,62 @@ def test_list_operators_add_move_remove(mm, tmp_path):
     bpy.ops.wm.read_homefile(use_empty=True)
     assert not bpy.ops.midimotion.example_piece_add.poll()
     assert not bpy.ops.midimotion.example_take_remove.poll()
+
+
+def test_the_bundled_synthetic_set_loads(mm, repo_dir):
+    path = os.path.join(repo_dir, "examples", "synthetic", "examples.json")
+    if not os.path.isfile(path):
+        pytest.skip("the bundled synthetic example set is not built")
+    outside = mm.examples.ExampleSet.load(path)
+    assert bpy.ops.midimotion.examples_import(filepath=path) == {"FINISHED"}
+    inside = _bl().example_set_from_scene(bpy.context.scene)
+
+    def timing(s):
+        return [(p.name, p.track, [(t.offset_s, t.trim_start_s, t.trim_end_s, t.hands) for t in p.takes])
+                for p in s.pieces]
+
+    assert timing(inside) == timing(outside)
+    assert sum(len(p.takes) for p in inside.pieces) >= 3
+    _same_samples(outside, inside)
+
+
+class _Layout:
+    """Stands in for a UILayout: accepts every call, returns itself."""
+
+    def __init__(self):
+        self.calls = []
+
+    def __getattr__(self, name):
+        def call(*args, **kwargs):
+            self.calls.append((name, args, kwargs))
+            return self
+        return call
+
+    def __setattr__(self, name, value):
+        object.__setattr__(self, name, value)
+
+
+def test_panels_draw_without_errors(mm, tmp_path):
+    _build(mm, tmp_path)
+    ui = importlib.import_module("midi_motion.ui.examples_panel")
+    for panel in (ui.MIDIMOTION_PT_examples, ui.MIDIMOTION_PT_example_bones):
+        fake = type("P", (), {"layout": _Layout(), "_draw_takes": staticmethod(
+            ui.MIDIMOTION_PT_examples._draw_takes)})()
+        panel.draw(fake, bpy.context)
+        labels = [c[2].get("text", "") for c in fake.layout.calls if c[0] == "label"]
+        if panel is ui.MIDIMOTION_PT_examples:
+            assert "Music: 3.00 s" in labels  # the active piece: 12 eighths at 120 bpm
+            assert any(text.startswith("Overlaps music") for text in labels)
+    ex = bpy.context.scene.midimotion_examples
+    for ul, data, prop in ((ui.MIDIMOTION_UL_example_pieces, ex, "pieces"),
+                           (ui.MIDIMOTION_UL_example_takes, ex.pieces[0], "takes")):
+        item = getattr(data, prop)[0]
+        ul.draw_item(None, bpy.context, _Layout(), data, item, 0, data, "", 0)
+
+
+def test_offsets_typed_in_the_panel_keep_their_digits(mm, tmp_path):
+    _build(mm, tmp_path)
+    take = bpy.context.scene.midimotion_examples.pieces[0].takes[0]
+    take.offset_s, take.trim_start_s = 0.1, 2.3
+    ref = _bl().example_set_from_scene(bpy.context.scene).pieces[0].takes[0]
+    assert (ref.offset_s, ref.trim_start_s) == (0.1, 2.3)

@@ -145,6 +145,12 @@ def _piece_song(scene, i, piece):
     return song
 
 
+def _f32(value):
+    """A float property's value with the digits it really holds (float32:
+    7 significant), so 0.1 s typed in the panel stays 0.1 in a manifest."""
+    return float("%.7g" % value)
+
+
 def example_set_from_scene(scene):
     """The scene's example set as a ``midimotion.examples.ExampleSet`` in
     memory: each piece's MIDI as the song's bytes, each take as its stored
@@ -154,8 +160,9 @@ def example_set_from_scene(scene):
     pieces = []
     for i, p in enumerate(ex.pieces):
         song = _piece_song(scene, i, p)
-        takes = [mm_examples.TakeRef(take=take_from_pg(t), offset_s=t.offset_s, trim_start_s=t.trim_start_s,
-                                     trim_end_s=t.trim_end_s, hands=t.hands, name=t.name, extra=_extra(t))
+        takes = [mm_examples.TakeRef(take=take_from_pg(t), offset_s=_f32(t.offset_s),
+                                     trim_start_s=_f32(t.trim_start_s), trim_end_s=_f32(t.trim_end_s),
+                                     hands=t.hands, name=t.name, extra=_extra(t))
                  for t in p.takes]
         piece = mm_examples.Piece(name=p.name, midi=songs.song_bytes(song), track=p.track, takes=takes,
                                   extra=_extra(p), midi_name=song.name)
