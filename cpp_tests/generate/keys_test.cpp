@@ -1,0 +1,98 @@
+// Key reduction (generate/keys.h): the rebuilt curves stay within the
+// tolerance, measured independently here, and fewer keys are kept.
+#include "midimotion/generate/keys.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+
+#include "midimotion/core/error.h"
+#include "midimotion/generate/ik.h"
+
+namespace mg = midimotion::generate;
+namespace core = midimotion::core;
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+
+// Linear interpolation between kept keys, written independently of keys.cpp.
+double lerp_at(const core::RowMatrix& v, int col, const std::vector<Eigen::Index>& kept, Eigen::Index i) {
+  auto it = std::upper_bound(kept.begin(), kept.end(), i);
+  if (it == kept.end()) return v(kept.back(), col);
+  const Eigen::Index b = *it, a = *(it - 1);
+  const double f = static_cast<double>(i - a) / static_cast<double>(b - a);
+  return (1 - f) * v(a, col) + f * v(b, col);
+}
+}  // namespace
+
+TEST(KeyReduction, EulerCurvesStayWithinTheRotationTolerance) {
+  const int n = 1200;
+  core::RowMatrix v(n, 3);
+  for (int i = 0; i < n; ++i) {
+    const double t = i / 60.0;
+    v(i, 0) = 0.9 * std::sin(1.3 * t) + 0.05 * std::sin(9 * t);
+    v(i, 1) = 0.4 * std::cos(0.7 * t);
+    v(i, 2) = 0.2 * t;  // a straight ramp needs only its ends
+  }
+  for (double tol : {0.1, 0.5, 2.0}) {
+    const auto r = mg::reduce_keys(v, "ZXY", tol);
+    ASSERT_EQ(r.kept.size(), 3u);
+    EXPECT_EQ(r.kept[2].size(), 2u);
+    double worst = 0.0;
+    for (int i = 0; i < n; ++i) {
+      core::Vec3 e;
+      for (int c = 0; c < 3; ++c) {
+        e[c] = lerp_at(v, c, r.kept[static_cast<std::size_t>(c)], i);
+        EXPECT_LE(std::abs(e[c] - v(i, c)), tol * kPi / 180.0 / 3.0 + 1e-12);
+      }
+      const core::Mat3 a = mg::euler_to_matrix(v.row(i).transpose(), mg::EulerOrder::kZXY);
+      const core::Mat3 b = mg::euler_to_matrix(e, mg::EulerOrder::kZXY);
+      worst = std::max(worst, Eigen::AngleAxisd(a.transpose() * b).angle() * 180.0 / kPi);
+    }
+    EXPECT_LE(worst, tol);
+    EXPECT_NEAR(r.max_error_deg, worst, 1e-9);
+    EXPECT_LT(r.total_keys, 3 * n / 4);
+    for (const auto& k : r.kept) {
+      EXPECT_EQ(k.front(), 0);
+      EXPECT_EQ(k.back(), n - 1);
+    }
+  }
+  // A looser tolerance keeps fewer keys.
+  EXPECT_LT(mg::reduce_keys(v, "XYZ", 2.0).total_keys, mg::reduce_keys(v, "XYZ", 0.1).total_keys);
+}
+
+TEST(KeyReduction, QuaternionCurvesStayWithinTheAngle) {
+  const int n = 900;
+  core::RowMatrix q(n, 4);
+  for (int i = 0; i < n; ++i) {
+    const double t = i / 60.0;
+    const Eigen::Quaterniond r(Eigen::AngleAxisd(1.2 * std::sin(t), core::Vec3(0.3, 1, 0.2).normalized()) *
+                               Eigen::AngleAxisd(0.5 * t, core::Vec3::UnitX()));
+    q.row(i) << r.w(), r.x(), r.y(), r.z();
+    if (i > 0 && q.row(i).dot(q.row(i - 1)) < 0) q.row(i) *= -1.0;
+  }
+  const double tol = 0.5;
+  const auto r = mg::reduce_keys(q, "QUATERNION", tol);
+  double worst = 0.0;
+  for (int i = 0; i < n; ++i) {
+    Eigen::Vector4d e;
+    for (int c = 0; c < 4; ++c) e[c] = lerp_at(q, c, r.kept[static_cast<std::size_t>(c)], i);
+    const Eigen::Quaterniond a(q(i, 0), q(i, 1), q(i, 2), q(i, 3)), b(e[0], e[1], e[2], e[3]);
+    worst = std::max(worst, a.angularDistance(b.normalized()) * 180.0 / kPi);
+  }
+  EXPECT_LE(worst, tol);
+  EXPECT_NEAR(r.max_error_deg, worst, 1e-6);
+  EXPECT_LT(r.total_keys, 4 * n / 3);
+}
+
+TEST(KeyReduction, RejectsBadInput) {
+  core::RowMatrix v = core::RowMatrix::Zero(10, 3);
+  EXPECT_THROW(mg::reduce_keys(v, "QUATERNION", 1.0), core::Error);
+  EXPECT_THROW(mg::reduce_keys(v, "XYZ", 0.0), core::Error);
+  EXPECT_THROW(mg::reduce_keys(v, "AXIS_ANGLE", 1.0), core::Error);
+  const auto r = mg::reduce_keys(v, "SCALAR", 0.01);
+  EXPECT_EQ(r.total_keys, 6);  // first and last of each constant channel
+  const auto one = mg::reduce_keys(core::RowMatrix::Zero(1, 3), "XYZ", 1.0);
+  EXPECT_EQ(one.total_keys, 3);
+}
