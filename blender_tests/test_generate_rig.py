@@ -265,3 +265,23 @@ def test_poll_says_why_not(make_rigs, repo_dir, model_json):
     bpy.context.view_layer.objects.active = rig
     settings.model = ""
     assert not bpy.ops.midimotion.generate.poll()
+
+
+def test_bone_mapping_is_detected_and_correctable(make_rigs):
+    rig = make_rigs.build("mixamo")
+    bpy.context.view_layer.objects.active = rig
+    assert bpy.ops.midimotion.detect_bones() == {"FINISHED"}
+    bone_map = rig.data.midimotion_bone_map
+    assert (bone_map.chest, bone_map.left_upper_arm, bone_map.right_hand) == (
+        "mixamorig:Spine2", "mixamorig:LeftArm", "mixamorig:RightHand")
+    assert bone_map.convention
+    rig_mod = importlib.import_module(ADDON + ".blender.rig")
+    bone_map.left_hand = "mixamorig:Head"  # not the forearm's child
+    with pytest.raises(ValueError, match="child"):
+        rig_mod.mapping(rig)
+    bone_map.left_hand = "NoSuchBone"
+    with pytest.raises(ValueError, match="NoSuchBone"):
+        rig_mod.mapping(rig)
+    bone_map.left_hand = ""  # an empty role is detected again
+    assert rig_mod.mapping(rig)["left_hand"] == "mixamorig:LeftHand"
+    assert bone_map.left_hand == "mixamorig:LeftHand"

@@ -38,8 +38,10 @@ EULER_MODES = ("XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX")
 
 def has_slotted_actions(action=None):
     """True on Blender 4.4+, where F-curves live in per-slot channelbags."""
-    probe = action if action is not None else bpy.types.Action
-    return hasattr(probe, "slots") and hasattr(probe, "layers")
+    if action is not None:
+        return hasattr(action, "slots") and hasattr(action, "layers")
+    props = bpy.types.Action.bl_rna.properties
+    return "slots" in props and "layers" in props
 
 
 def rotation_property(rotation_mode):

@@ -70,6 +70,15 @@ def mapping(obj, detect_missing=True):
         raise MidiMotionError(
             "armature %r: bone mapping incomplete (%s); set it in the MIDI Motion > Generate > Bones panel"
             % (obj.name, ", ".join(["%s not set" % m for m in missing] + ["no bone %s" % u for u in unknown])))
+    # The IK solves the chain upper arm -> forearm -> hand: each must be the
+    # next one's parent (twist bones in between are not supported).
+    for upper, lower in ((1, 2), (2, 3), (4, 5), (5, 6)):
+        child = bones[result[ROLES[lower]]]
+        if child.parent is None or child.parent.name != result[ROLES[upper]]:
+            raise MidiMotionError(
+                "armature %r: the %s bone %r must be the child of the %s bone %r (it is a child of %r)"
+                % (obj.name, ROLES[lower], child.name, ROLES[upper], result[ROLES[upper]],
+                   child.parent.name if child.parent else None))
     return result
 
 
