@@ -248,18 +248,17 @@ def main(argv=None):
 
 
 def blas_name():
+    """The BLAS library numpy has actually loaded (from this process's maps)."""
+    a = np.ones((64, 64))
+    a @ a
     try:
-        from numpy.__config__ import show  # noqa: F401
-        import io
-        import contextlib
-
-        buf = io.StringIO()
-        with contextlib.redirect_stdout(buf):
-            np.show_config()
-        s = buf.getvalue().lower()
-        return "openblas" if "openblas" in s else "default (reference) BLAS as linked by numpy"
-    except Exception:
+        with open("/proc/self/maps") as f:
+            libs = sorted({line.split()[-1] for line in f if "blas" in line.lower()})
+    except OSError:
         return "unknown"
+    env = {k: os.environ[k] for k in ("OPENBLAS_CORETYPE", "OPENBLAS_L2_SIZE", "OPENBLAS_NUM_THREADS")
+           if k in os.environ}
+    return {"libraries": libs, "env": env}
 
 
 if __name__ == "__main__":
