@@ -210,7 +210,8 @@ def main():
     wav = add_sound(scene, scene.midimotion_songs[song_name])
     has_sound = wav is not None
     bpy.ops.wm.save_as_mainfile(filepath=blend, compress=True, relative_remap=True)
-    stills = render_stills(scene, out_dir, stem, [scene.frame_start + int(k * args.fps) for k in (2, 4, 6, 8)])
+    length = scene.frame_end - scene.frame_start
+    stills = render_stills(scene, out_dir, stem, [scene.frame_start + int(length * k) for k in (0.2, 0.4, 0.6, 0.8)])
     target = set_output(scene, out_dir, stem, has_sound)
     bpy.ops.render.render(animation=True)
     print("demo: saved %s" % blend)
