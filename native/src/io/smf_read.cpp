@@ -258,7 +258,8 @@ void Reader::read_track(const std::uint8_t* p, const std::uint8_t* e, const std:
   Track& tr = song_.tracks.back();
   const std::string label = "track " + std::to_string(index);
 
-  const std::size_t estimate = static_cast<std::size_t>(e - p) / 8 + 4;
+  // A note takes at least 6 bytes (two 3-byte events with running status).
+  const std::size_t estimate = static_cast<std::size_t>(e - p) / 6 + 4;
   tr.notes.pitch.reserve(estimate);
   tr.notes.velocity.reserve(estimate);
   tr.notes.channel.reserve(estimate);
@@ -506,32 +507,46 @@ void Reader::read_track(const std::uint8_t* p, const std::uint8_t* e, const std:
     warn(label + ": " + std::to_string(orphan_offs) + " note-off(s) without a sounding note; ignored", at(chunk));
 
   // Sort by onset, then pitch, then channel (stable: file order otherwise).
+  // Notes were appended in onset order, so only runs that share a tick may
+  // be out of order: each is sorted in place (short runs by insertion, long
+  // ones through a permutation), with no copy of the whole track.
   const std::size_t n = on_tick.size();
-  bool sorted = true;
-  for (std::size_t i = 1; i < n && sorted; ++i) {
-    if (on_tick[i] != on_tick[i - 1]) continue;
-    const unsigned a = (unsigned(pitch[i - 1]) << 4) | channel[i - 1];
-    const unsigned c = (unsigned(pitch[i]) << 4) | channel[i];
-    sorted = a <= c;
-  }
-  if (!sorted) {
-    std::vector<std::uint32_t> order(n);
-    std::iota(order.begin(), order.end(), 0u);
-    std::stable_sort(order.begin(), order.end(), [&](std::uint32_t x, std::uint32_t y) {
-      if (on_tick[x] != on_tick[y]) return on_tick[x] < on_tick[y];
-      if (pitch[x] != pitch[y]) return pitch[x] < pitch[y];
-      return channel[x] < channel[y];
-    });
-    auto permute = [&order, n](auto& v) {
-      std::remove_reference_t<decltype(v)> out(n);
-      for (std::size_t i = 0; i < n; ++i) out[i] = v[order[i]];
-      v.swap(out);
-    };
-    permute(pitch);
-    permute(velocity);
-    permute(channel);
-    permute(on_tick);
-    permute(off_tick);
+  auto key_of = [&](std::size_t i) { return (unsigned(pitch[i]) << 4) | channel[i]; };
+  auto swap_notes = [&](std::size_t a, std::size_t b) {
+    std::swap(pitch[a], pitch[b]);
+    std::swap(velocity[a], velocity[b]);
+    std::swap(channel[a], channel[b]);
+    std::swap(off_tick[a], off_tick[b]);  // on_tick is equal within a run
+  };
+  std::vector<std::uint32_t> order;
+  for (std::size_t i = 0; i < n;) {
+    std::size_t j = i + 1;
+    bool sorted = true;
+    while (j < n && on_tick[j] == on_tick[i]) {
+      if (key_of(j) < key_of(j - 1)) sorted = false;
+      ++j;
+    }
+    if (!sorted) {
+      if (j - i <= 32) {
+        for (std::size_t a = i + 1; a < j; ++a)
+          for (std::size_t b = a; b > i && key_of(b) < key_of(b - 1); --b) swap_notes(b, b - 1);
+      } else {
+        order.resize(j - i);
+        std::iota(order.begin(), order.end(), static_cast<std::uint32_t>(i));
+        std::stable_sort(order.begin(), order.end(),
+                         [&](std::uint32_t x, std::uint32_t y) { return key_of(x) < key_of(y); });
+        auto permute = [&](auto& v) {
+          std::vector<std::remove_reference_t<decltype(v[0])>> run(j - i);
+          for (std::size_t k = 0; k < run.size(); ++k) run[k] = v[order[k]];
+          std::copy(run.begin(), run.end(), v.begin() + static_cast<std::ptrdiff_t>(i));
+        };
+        permute(pitch);
+        permute(velocity);
+        permute(channel);
+        permute(off_tick);
+      }
+    }
+    i = j;
   }
   for (unsigned ch = 0; ch < 16; ++ch)
     if (channel_mask & (1u << ch)) tr.channels.push_back(static_cast<int>(ch));
