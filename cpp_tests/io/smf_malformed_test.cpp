@@ -56,6 +56,10 @@ TEST(SmfMalformed, RiffThatIsNotRmidIsNotMidi) {
   const auto f = failure_of({'R', 'I', 'F', 'F', 4, 0, 0, 0, 'W', 'A', 'V', 'E'});
   EXPECT_EQ(f.kind, ErrorKind::kNotFormat);
   EXPECT_EQ(f.offset, 8);
+  // Found by fuzzing: a RIFF header cut before its form type points inside the input.
+  const auto g = failure_of({'R', 'I', 'F', 'F', 4, 0});
+  EXPECT_EQ(g.kind, ErrorKind::kNotFormat);
+  EXPECT_EQ(g.offset, 6);
 }
 
 TEST(SmfMalformed, RmidWithoutDataChunk) {

@@ -122,7 +122,8 @@ Song Reader::run() {
   const std::uint8_t* end = base_ + size_;
   if (size_ >= 4 && std::memcmp(base_, "RIFF", 4) == 0) {
     if (size_ < 12 || std::memcmp(base_ + 8, "RMID", 4) != 0)
-      fail(ErrorKind::kNotFormat, "a RIFF file that is not RIFF MIDI: expected 'RMID' form type", 8);
+      fail(ErrorKind::kNotFormat, "a RIFF file that is not RIFF MIDI: expected 'RMID' form type",
+           static_cast<std::int64_t>(std::min<std::size_t>(size_, 8)));
     song_.rmid = true;
     const std::uint8_t* p = base_ + 12;
     const std::uint8_t* data = nullptr;
