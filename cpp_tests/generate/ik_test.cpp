@@ -362,3 +362,131 @@ TEST(ArmIk, ValidateNamesTheField) {
   EXPECT_EQ(field_of(bad, {}), "hand");
   EXPECT_EQ(field_of(r, core::RowMatrix::Zero(2, 16)), "parent_pose");
 }
+
+// The hand's Euler angles describe the same rotation as its quaternion (and
+// so do the arm bones') on every frame and in every order, also with a large
+// wrist roll (fast body-x motion, large C), and the local matrices are proper
+// rotations.
+TEST(ArmIk, EulersMatchQuaternionsWithLargeWristRoll) {
+  core::Rng rng(14);
+  for (int trial = 0; trial < 6; ++trial) {
+    const core::Mat3 g = trial == 0 ? core::Mat3::Identity() : random_rotation(rng);
+    TestRig tr = make_rig(g, core::Vec3(0.2 * trial, -0.1, 0.3), trial == 0 ? 1.0 : 0.5 + 0.3 * trial,
+                          trial % 2 == 0, rng);
+    // A hand with an explicit palm normal (hand-local, across the finger axis Y).
+    if (trial >= 3) tr.rig.palm_normal = core::Vec3(rng.normal(), 0.0, rng.normal());
+    const core::Vec3 sh = pos(tr.rig.upper_arm);
+    const core::Vec3 left = tr.rig.body.col(0), up = tr.rig.body.col(1), fwd = tr.rig.body.col(2);
+    const double reach = tr.l1 + tr.l2;
+    const int n = 400;
+    core::Positions t(n, 3);
+    for (int i = 0; i < n; ++i) {
+      const double s = i / 60.0;
+      // Fast side to side (up to ~4 reach/s along x), around, in front,
+      // above, below and behind the shoulder.
+      const core::Vec3 d = (0.6 * std::sin(7.0 * s) + 0.2 * std::sin(23.0 * s)) * left +
+                           0.5 * std::cos(1.3 * s) * up + (0.4 * std::cos(0.7 * s) + 0.1) * fwd;
+      t.row(i) = (sh + reach * 0.8 * d.normalized() * (0.5 + 0.4 * std::abs(std::sin(0.5 * s)))).transpose();
+    }
+    for (double c : {0.5, 2.0}) {
+      for (int o = 0; o < 6; ++o) {
+        mg::ArmSolveOptions opt;
+        const auto order = static_cast<mg::EulerOrder>(o);
+        opt.euler = {order, order, order};
+        opt.wrist_exaggeration = c;
+        const auto sol = mg::solve_arm(tr.rig, t, core::RowMatrix(), opt);
+        double max_roll = 0.0;
+        for (int i = 0; i < n; ++i) max_roll = std::max(max_roll, std::abs(sol.roll[i]));
+        EXPECT_GT(max_roll, 1.0);
+        for (int i = 0; i < n; ++i) {
+          core::Mat3 lq[3];
+          for (int b = 0; b < 3; ++b) {
+            const Eigen::Quaterniond q(sol.quaternion[b](i, 0), sol.quaternion[b](i, 1), sol.quaternion[b](i, 2),
+                                       sol.quaternion[b](i, 3));
+            EXPECT_NEAR(q.norm(), 1.0, 1e-12);
+            lq[b] = q.toRotationMatrix();
+            EXPECT_LT((lq[b].transpose() * lq[b] - core::Mat3::Identity()).cwiseAbs().maxCoeff(), 1e-12);
+            EXPECT_NEAR(lq[b].determinant(), 1.0, 1e-12);
+            const core::Mat3 le = mg::euler_to_matrix(sol.euler[b].row(i).transpose(), order);
+            EXPECT_LT((le - lq[b]).cwiseAbs().maxCoeff(), 1e-9)
+                << "trial " << trial << " C " << c << " order " << mg::euler_order_name(order) << " bone " << b
+                << " frame " << i;
+          }
+          // The local rotations are those of the pose matrices (Blender's
+          // formula), so they are orthonormal with det +1 wherever the pose
+          // matrices are.
+          const Fk f = forward(tr.rig, tr.rig.parent, lq);
+          core::Mat4 pose[3];
+          for (int b = 0; b < 3; ++b)
+            for (int a = 0; a < 4; ++a)
+              for (int k = 0; k < 4; ++k) pose[b](a, k) = sol.pose[b](i, a * 4 + k);
+          EXPECT_LT((pose[mg::kUpperArm] - f.upper).cwiseAbs().maxCoeff(), 1e-9 * reach);
+          EXPECT_LT((pose[mg::kForearm] - f.fore).cwiseAbs().maxCoeff(), 1e-9 * reach);
+          EXPECT_LT((pose[mg::kHand] - f.hand).cwiseAbs().maxCoeff(), 1e-9 * reach);
+          for (int b = 0; b < 3; ++b) {
+            const core::Mat3 r = rot(pose[b]);
+            EXPECT_LT((r.transpose() * r - core::Mat3::Identity()).cwiseAbs().maxCoeff(), 1e-12);
+            EXPECT_NEAR(r.determinant(), 1.0, 1e-12);
+          }
+        }
+      }
+    }
+  }
+}
+
+// Near gimbal lock the angles still reproduce the matrix (the third angle is
+// solved consistently with the first), and so does the hand of a rig whose
+// rest matrices are rigid only to single precision when its local rotation
+// is at (or next to) gimbal lock.
+TEST(ArmIk, EulersMatchQuaternionsAtGimbalLockWithSinglePrecisionRest) {
+  core::Rng rng(15);
+  for (int o = 0; o < 6; ++o) {
+    const auto order = static_cast<mg::EulerOrder>(o);
+    const int mid = (o == 0 || o == 5) ? 1 : (o == 1 || o == 3) ? 2 : 0;
+    for (double delta : {0.0, 1e-13, 1e-11, 1e-9, 1e-8, 1e-6}) {
+      for (double sign : {1.0, -1.0}) {
+        core::Vec3 e(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-3, 3));
+        e[mid] = sign * (kPi / 2 - delta);
+        const core::Mat3 r = mg::euler_to_matrix(e, order);
+        EXPECT_LT((mg::euler_to_matrix(mg::matrix_to_euler(r, order), order) - r).cwiseAbs().maxCoeff(), 1e-12)
+            << mg::euler_order_name(order) << " delta " << delta;
+        EXPECT_LT((mg::euler_to_matrix(mg::matrix_to_euler(r, order, &e), order) - r).cwiseAbs().maxCoeff(), 1e-12);
+      }
+    }
+  }
+  for (int o = 0; o < 6; ++o) {
+    const auto order = static_cast<mg::EulerOrder>(o);
+    const int mid = (o == 0 || o == 5) ? 1 : (o == 1 || o == 3) ? 2 : 0;
+    TestRig tr = make_rig(core::Mat3::Identity(), core::Vec3::Zero(), 1.0, true, rng);
+    tr.rig.palm_normal = core::Vec3(0, 0, 1);  // the hand's frame does not depend on its rest then
+    const core::Vec3 sh = pos(tr.rig.upper_arm);
+    const core::Vec3 left = tr.rig.body.col(0), up = tr.rig.body.col(1), fwd = tr.rig.body.col(2);
+    const int n = 40, at = 20;
+    core::Positions t(n, 3);
+    for (int i = 0; i < n; ++i)
+      t.row(i) = (sh + 0.3 * fwd - 0.3 * up + 0.3 * std::sin(0.4 * i) * left).transpose();
+    mg::ArmSolveOptions opt;
+    opt.euler = {order, order, order};
+    opt.wrist_exaggeration = 0.5;
+    const auto s0 = mg::solve_arm(tr.rig, t, core::RowMatrix(), opt);
+    // A hand rest that puts the hand's local rotation at frame `at` at
+    // gimbal lock: L = R_hand^T A with A independent of R_hand.
+    const core::Mat3 a = rot(tr.rig.hand) * quat_row(s0.quaternion[mg::kHand], at);
+    core::Vec3 e(0.4, -0.7, 1.1);
+    e[mid] = kPi / 2 - 1e-9;
+    core::Mat3 rh = a * mg::euler_to_matrix(e, order).transpose();
+    // Rounded to single precision as Blender stores it (rigid to ~1e-7).
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) rh(r, c) = static_cast<double>(static_cast<float>(rh(r, c))) + 2e-7 * (r == c);
+    tr.rig.hand.topLeftCorner<3, 3>() = rh;
+    const auto s = mg::solve_arm(tr.rig, t, core::RowMatrix(), opt);
+    for (int i = 0; i < n; ++i)
+      for (int b = 0; b < 3; ++b) {
+        const core::Mat3 lq = quat_row(s.quaternion[b], i);
+        const core::Mat3 le = mg::euler_to_matrix(s.euler[b].row(i).transpose(), order);
+        EXPECT_LT((le - lq).cwiseAbs().maxCoeff(), 1e-9)
+            << mg::euler_order_name(order) << " bone " << b << " frame " << i;
+      }
+    EXPECT_LT(std::abs(std::cos(s.euler[mg::kHand](at, mid))), 1e-5);  // at gimbal lock indeed
+  }
+}

@@ -52,6 +52,11 @@ core::Mat3 frame_of(const core::Vec3& a, const core::Vec3& b) {
 }
 
 core::Mat3 rot(const core::Mat4& m) { return m.topLeftCorner<3, 3>(); }
+// A rotation within rounding of an (almost) orthonormal matrix, exactly
+// orthonormal to rounding. Rest and pose matrices are accepted when rigid to
+// 1e-5 (Blender stores them in single precision); products of such matrices
+// are not rotations, and their quaternion and Euler angles would then differ.
+core::Mat3 rotation_of(const core::Mat3& m) { return Eigen::Quaterniond(m).normalized().toRotationMatrix(); }
 core::Vec3 pos(const core::Mat4& m) { return m.topRightCorner<3, 1>(); }
 
 bool is_rigid(const core::Mat4& m) {
@@ -121,37 +126,33 @@ core::Mat3 euler_to_matrix(const core::Vec3& e, EulerOrder order) {
 
 core::Vec3 matrix_to_euler(const core::Mat3& R, EulerOrder order, const core::Vec3* previous) {
   // R = R_k(g) R_j(b) R_i(a): R[k][i] = -p sin b, R[k][j] = p cos b sin a,
-  // R[k][k] = cos b cos a, R[j][i] = p cos b sin g, R[i][i] = cos b cos g.
+  // R[k][k] = cos b cos a. The third angle is not read from R[j][i], R[i][i]
+  // (= cos b times sin g, cos g): near gimbal lock those and the entries
+  // giving a are tiny, so rounding (or a rest matrix that is rigid only to
+  // float precision) makes a and g disagree and the angles describe another
+  // rotation. Instead g is solved from R R_i(-a) = R_k(g) R_j(b), whose j-th
+  // column is R_k(g) e_j = cos g e_j - p sin g e_i whatever a is; the result
+  // then reproduces R to rounding for any cos b.
   const OrderAxes o = axes_of(order);
   const double p = o.parity;
   const double cb = std::hypot(R(o.k, o.j), R(o.k, o.k));
+  // At gimbal lock only a combination of a and g is defined: a = 0, g takes it.
+  const double a = cb > 1e-12 ? std::atan2(p * R(o.k, o.j), R(o.k, o.k)) : 0.0;
+  const double b = std::atan2(-p * R(o.k, o.i), cb);
+  const double sa = std::sin(a), ca = std::cos(a);
+  const double g = std::atan2(sa * R(o.i, o.k) - p * ca * R(o.i, o.j), ca * R(o.j, o.j) - p * sa * R(o.j, o.k));
   core::Vec3 e1, e2;
-  if (cb > 1e-9) {
-    const double a = std::atan2(p * R(o.k, o.j), R(o.k, o.k));
-    const double b = std::atan2(-p * R(o.k, o.i), cb);
-    const double g = std::atan2(p * R(o.j, o.i), R(o.i, o.i));
-    e1[o.i] = a;
-    e1[o.j] = b;
-    e1[o.k] = g;
-    // The other solution: (a + pi, pi - b, g + pi), wrapped into (-pi, pi].
-    const double a2 = a > 0.0 ? a - kPi : a + kPi;
-    const double b2 = b > 0.0 ? kPi - b : -kPi - b;
-    const double g2 = g > 0.0 ? g - kPi : g + kPi;
-    e2[o.i] = a2;
-    e2[o.j] = b2;
-    e2[o.k] = g2;
-  } else {  // gimbal lock: the third angle is folded into the first
-    const double a = std::atan2(-p * R(o.j, o.k), R(o.j, o.j));
-    const double b = std::atan2(-p * R(o.k, o.i), cb);
-    e1[o.i] = a;
-    e1[o.j] = b;
-    e1[o.k] = 0.0;
-    e2 = e1;
-  }
+  e1[o.i] = a;
+  e1[o.j] = b;
+  e1[o.k] = g;
+  // The other solution: (a + pi, pi - b, g + pi), wrapped into (-pi, pi].
+  e2[o.i] = a > 0.0 ? a - kPi : a + kPi;
+  e2[o.j] = b > 0.0 ? kPi - b : -kPi - b;
+  e2[o.k] = g > 0.0 ? g - kPi : g + kPi;
   if (!previous) return e1.cwiseAbs().sum() <= e2.cwiseAbs().sum() ? e1 : e2;
-  for (int a = 0; a < 3; ++a) {
-    e1[a] = wrap_near(e1[a], (*previous)[a]);
-    e2[a] = wrap_near(e2[a], (*previous)[a]);
+  for (int c = 0; c < 3; ++c) {
+    e1[c] = wrap_near(e1[c], (*previous)[c]);
+    e2[c] = wrap_near(e2[c], (*previous)[c]);
   }
   return (e1 - *previous).cwiseAbs().sum() <= (e2 - *previous).cwiseAbs().sum() ? e1 : e2;
 }
@@ -223,9 +224,11 @@ ArmSolution solve_arm(const ArmRig& rig, const core::Positions& targets,
     fail("parent_pose", "must be empty or frames x 16 (one 4x4 matrix per frame)");
 
   const core::Vec3 head_u = pos(rig.upper_arm), head_f = pos(rig.forearm), head_h = pos(rig.hand);
-  const core::Mat3 ru = rot(rig.upper_arm), rf = rot(rig.forearm), rh = rot(rig.hand);
-  const core::Mat3 rp = rot(rig.parent);
-  const core::Vec3 left = rig.body.col(0), up = rig.body.col(1), fwd = rig.body.col(2);
+  const core::Mat3 ru = rotation_of(rot(rig.upper_arm)), rf = rotation_of(rot(rig.forearm)),
+                   rh = rotation_of(rot(rig.hand));
+  const core::Mat3 rp = rotation_of(rot(rig.parent));
+  const core::Mat3 body = rotation_of(rig.body);
+  const core::Vec3 left = body.col(0), up = body.col(1), fwd = body.col(2);
   const double l1 = (head_f - head_u).norm(), l2 = (head_h - head_f).norm();
 
   // Rest vectors in each bone's local frame.
@@ -285,7 +288,7 @@ ArmSolution solve_arm(const ArmRig& rig, const core::Positions& targets,
       for (int a = 0; a < 4; ++a)
         for (int b = 0; b < 4; ++b) m(a, b) = parent_pose(i, a * 4 + b);
       if (!is_rigid(m)) fail("parent_pose[" + std::to_string(i) + "]", "must be a rigid transform");
-      pr = rot(m);
+      pr = rotation_of(rot(m));
       pp = pos(m);
     }
     const core::Mat3 carry = pr * rp.transpose();  // rest -> pose rotation of the parent
@@ -345,7 +348,9 @@ ArmSolution solve_arm(const ArmRig& rig, const core::Positions& targets,
       out.quaternion[b](i, 1) = q.x();
       out.quaternion[b](i, 2) = q.y();
       out.quaternion[b](i, 3) = q.z();
-      const core::Vec3 e = matrix_to_euler(local[b], opt.euler[b], i == 0 ? nullptr : &prev_e[b]);
+      // The Euler angles of the quaternion's own matrix, so both describe
+      // one rotation.
+      const core::Vec3 e = matrix_to_euler(q.toRotationMatrix(), opt.euler[b], i == 0 ? nullptr : &prev_e[b]);
       prev_e[b] = e;
       out.euler[b].row(i) = e.transpose();
     }
