@@ -77,7 +77,7 @@ def test_write_read_round_trip(tmp_path):
     path = str(tmp_path / "out.mid")
     io.write_midi(song, path)
     again = io.read_midi(path)
-    assert not os.path.exists(path + ".part")
+    assert os.listdir(str(tmp_path)) == ["out.mid"]  # no temporary file left
     for a, b in zip(song.tracks, again.tracks):
         assert a.name == b.name and a.programs == b.programs
         np.testing.assert_array_equal(a.notes.onset_s, b.notes.onset_s)

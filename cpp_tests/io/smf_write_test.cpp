@@ -146,7 +146,8 @@ TEST(SmfWrite, WritesAtomicallyAndReportsIoErrors) {
   const std::string path = (dir / "out.mid").string();
   const io::Song a = parse(kRich);
   io::write_smf(a, path);
-  EXPECT_FALSE(std::filesystem::exists(path + ".part"));
+  // Nothing but the file is left in the folder (no temporary file).
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator()), 1);
   expect_same_song(a, io::read_smf(path));
   try {
     io::write_smf(a, (dir / "missing" / "out.mid").string());

@@ -191,7 +191,8 @@ TEST(ModelJson, SaveIsAtomicAndLoadReadsIt) {
   std::filesystem::create_directories(dir);
   const std::string path = (dir / "m.json").string();
   save_model(m, path);
-  EXPECT_FALSE(std::filesystem::exists(path + ".tmp-write"));
+  // Nothing but the model is left beside it (no temporary file).
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator()), 1);
   EXPECT_EQ(model_to_json(load_model(path)), model_to_json(m));
   EXPECT_THROW(save_model(m, (dir / "no_such_dir" / "m.json").string()), core::Error);
   EXPECT_THROW(load_model((dir / "missing.json").string()), core::Error);

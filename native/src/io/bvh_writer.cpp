@@ -9,6 +9,7 @@
 #include <random>
 
 #include "midimotion/core/error.h"
+#include "midimotion/core/file_io.h"
 
 namespace midimotion::io {
 
@@ -117,28 +118,7 @@ std::string format_bvh(const Clip& clip) {
 }
 
 void write_bvh(const Clip& clip, const std::string& path) {
-  const std::string text = format_bvh(clip);
-  std::random_device rd;
-  const std::string tmp = path + ".tmp" + std::to_string(rd() % 1000000);
-  core::Location where;
-  where.path = path;
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw core::Error(core::ErrorKind::kIo, std::string("cannot write: ") + std::strerror(errno), where);
-    f.write(text.data(), static_cast<std::streamsize>(text.size()));
-    f.close();
-    if (!f) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw core::Error(core::ErrorKind::kIo, "writing failed (disk full?)", where);
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw core::Error(core::ErrorKind::kIo, "cannot rename the temporary file: " + ec.message(), where);
-  }
+  core::write_file_atomically(path, format_bvh(clip));
 }
 
 }  // namespace midimotion::io

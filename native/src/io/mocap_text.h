@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "midimotion/core/error.h"
+#include "midimotion/core/file_io.h"
 
 namespace midimotion::io::detail {
 
@@ -35,24 +36,7 @@ inline std::string read_text_file(const std::string& path) {
 // Writes `text` to a temporary file beside `path`, then renames it over
 // `path`, so a reader never sees a half-written file.
 inline void write_text_file_atomic(const std::string& path, const std::string& text) {
-  core::Location where;
-  where.path = path;
-  const std::string tmp = path + ".tmp-midimotion";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw core::Error(core::ErrorKind::kIo, "cannot open the file for writing", where);
-    f.write(text.data(), static_cast<std::streamsize>(text.size()));
-    f.flush();
-    if (!f) {
-      f.close();
-      std::remove(tmp.c_str());
-      throw core::Error(core::ErrorKind::kIo, "writing the file failed", where);
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw core::Error(core::ErrorKind::kIo, "cannot replace the file", where);
-  }
+  core::write_file_atomically(path, text);
 }
 
 inline bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v'; }

@@ -1,4 +1,5 @@
 #include "midimotion/io/raw_recording.h"
+#include "midimotion/core/file_io.h"
 
 #include <cmath>
 #include <cstdio>
@@ -204,24 +205,7 @@ RawRecording parse_raw_recording(const std::uint8_t* data, std::size_t size, con
 }
 
 void write_raw_recording(const RawRecording& rec, const std::string& path) {
-  const auto bytes = serialise_raw_recording(rec);
-  std::random_device rd;
-  const std::string tmp = path + ".tmp-" + std::to_string(rd());
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw fail(core::ErrorKind::kIo, path, -1, "", "cannot create a file here");
-    f.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-    f.flush();
-    if (!f) {
-      f.close();
-      std::remove(tmp.c_str());
-      throw fail(core::ErrorKind::kIo, path, -1, "", "writing failed (disk full?)");
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw fail(core::ErrorKind::kIo, path, -1, "", "cannot replace the file");
-  }
+  core::write_file_atomically(path, serialise_raw_recording(rec));
 }
 
 RawRecording read_raw_recording(const std::string& path) {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "midimotion/io/smf.h"
+#include "midimotion/core/file_io.h"
 #include "smf_timing.h"
 
 namespace midimotion::io {
@@ -293,25 +294,7 @@ std::vector<std::uint8_t> encode_smf(const Song& song) {
 }
 
 void write_smf(const Song& song, const std::string& path) {
-  const std::vector<std::uint8_t> bytes = encode_smf(song);
-  core::Location where;
-  where.path = path;
-  const std::string tmp = path + ".part";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw Error(ErrorKind::kIo, "cannot open a temporary file beside it for writing", where);
-    f.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-    f.flush();
-    if (!f) {
-      f.close();
-      std::remove(tmp.c_str());
-      throw Error(ErrorKind::kIo, "cannot write the file", where);
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw Error(ErrorKind::kIo, "cannot move the written file into place", where);
-  }
+  core::write_file_atomically(path, encode_smf(song));
 }
 
 }  // namespace midimotion::io

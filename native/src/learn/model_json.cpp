@@ -10,6 +10,7 @@
 
 #include "midimotion/core/error.h"
 #include "midimotion/learn/model.h"
+#include "midimotion/core/file_io.h"
 
 namespace midimotion::learn {
 
@@ -388,25 +389,7 @@ Model model_from_json(const std::string& text, const std::string& source) {
 }
 
 void save_model(const Model& model, const std::string& path) {
-  const std::string text = model_to_json(model);
-  const std::string tmp = path + ".tmp-write";
-  core::Location where;
-  where.path = path;
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw core::Error(core::ErrorKind::kIo, "cannot open the file for writing", where);
-    f.write(text.data(), static_cast<std::streamsize>(text.size()));
-    f.flush();
-    if (!f) {
-      f.close();
-      std::remove(tmp.c_str());
-      throw core::Error(core::ErrorKind::kIo, "writing the model failed", where);
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw core::Error(core::ErrorKind::kIo, "cannot replace the file", where);
-  }
+  core::write_file_atomically(path, model_to_json(model));
 }
 
 Model load_model(const std::string& path) {
