@@ -16,7 +16,7 @@ mkdir -p "$build/corpus"
 flags=(-std=c++17 -O1 -g -fno-omit-frame-pointer -fsanitize=fuzzer,address,undefined
        -fno-sanitize-recover=undefined -I"$repo/native/include" -I/usr/include/eigen3)
 sources=("$repo/cpp_tests/fuzz/fuzz_smf.cpp" "$repo"/native/src/io/smf_*.cpp "$repo/native/src/core/error.cpp"
-         "$repo/native/src/core/types.cpp")
+         "$repo/native/src/core/types.cpp" "$repo/native/src/core/file_io.cpp")
 if [ ! -x "$build/fuzz_smf" ] || [ -n "$(find "${sources[@]}" "$repo/native/include/midimotion/io/smf.h" -newer "$build/fuzz_smf" 2>/dev/null)" ]; then
   echo "fuzz_midi: building $build/fuzz_smf"
   "$cxx" "${flags[@]}" "${sources[@]}" -o "$build/fuzz_smf"
