@@ -181,7 +181,9 @@ TEST(Generator, AxesAreHeldPerPhrase) {
   for (std::size_t q = 1; q < m.peak_times_s.size(); ++q) {
     const bool same_phrase = (m.peak_times_s[q] < 20) == (m.peak_times_s[q - 1] < 20) &&
                              (m.peak_times_s[q] < 41) == (m.peak_times_s[q - 1] < 41);
-    if (same_phrase) EXPECT_NEAR(angle_of(q), angle_of(q - 1), 1e-6);
+    if (same_phrase) {
+      EXPECT_NEAR(angle_of(q), angle_of(q - 1), 1e-6);
+    }
   }
   // Without phrases the axis is held for axis_hold_s.
   s.job.phrases.clear();
