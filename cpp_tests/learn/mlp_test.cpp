@@ -44,6 +44,31 @@ INSTANTIATE_TEST_SUITE_P(Shapes, GradientTest,
                          ::testing::Values(Shape{22, 1, 0.0}, Shape{41, 4, 0.0},
                                            Shape{22, 1, 0.01}, Shape{41, 4, 0.01}));
 
+// A large set is evaluated as two halves: one thread or two give the same
+// bits, and the halves' sum equals the portable path's single sum to rounding.
+TEST(CrossEntropyObjective, SplitEvaluationIsThreadIndependent) {
+  core::Rng rng(11);
+  const Eigen::Index rows = CrossEntropyObjective::kSplitRows + 1001;
+  const core::RowMatrix x = random_matrix(rng, rows, 41, -2.0, 2.0);
+  const core::RowMatrix t = random_matrix(rng, rows, 4, 0.0, 1.0);
+  Network net(41, 6, 4);
+  net.initialise(rng);
+  const core::Vector w = net.pack();
+  CrossEntropyObjective f(41, 6, 4, x, t, 0.01);
+  core::Vector g2, g1, gp;
+  f.use_two_threads(true);
+  const double e2 = f(w, &g2);
+  f.use_two_threads(false);
+  const double e1 = f(w, &g1);
+  EXPECT_EQ(e1, e2);
+  EXPECT_EQ(g1, g2);
+  f.use_portable_path(true);
+  const double ep = f(w, &gp);
+  EXPECT_NEAR(ep, e1, 1e-12 * std::max(1.0, std::abs(ep)));
+  EXPECT_LT((gp - g1).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_GT(g1.norm(), 1e-3);
+}
+
 // The error is the mean cross-entropy minus the targets' entropy, computed
 // directly here for a tiny net.
 TEST(CrossEntropyObjective, ValueEqualsDirectComputation) {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <system_error>
+#include <thread>
 
 #include "midimotion/core/error.h"
 #include "mlp_kernel.h"
@@ -129,6 +131,7 @@ CrossEntropyObjective::CrossEntropyObjective(int inputs, int hidden, int outputs
   for (Eigen::Index i = 0; i < t.size(); ++i) h += entropy(t.data()[i]);
   target_entropy_ = h / static_cast<double>(x.rows());
   kernel_ = reinterpret_cast<void*>(detail::select_kernel(inputs, hidden, outputs));
+  two_threads_ = std::thread::hardware_concurrency() > 1;
 }
 
 Objective CrossEntropyObjective::as_function() const {
@@ -151,7 +154,44 @@ double CrossEntropyObjective::operator()(const core::Vector& w, core::Vector* gr
   args.nout = static_cast<int>(nout);
   args.w = w.data();
   args.grad = grad ? grad->data() : nullptr;
-  const double loss = reinterpret_cast<detail::KernelFn>(kernel_)(args);
+  const auto kernel = reinterpret_cast<detail::KernelFn>(kernel_);
+  double loss = 0.0;
+  if (x_.rows() < kSplitRows) {
+    loss = kernel(args);
+  } else {
+    // Two fixed halves (split at a multiple of 32 rows), summed first half
+    // first: the same bits on one thread or two.
+    const Eigen::Index half = (x_.rows() / 2) & ~Eigen::Index{31};
+    detail::KernelArgs second = args;
+    args.rows = half;
+    second.rows = x_.rows() - half;
+    second.x = args.x + half * nin;
+    second.t = args.t + half * nout;
+    core::Vector grad_second;
+    if (grad) {
+      grad_second.setZero(shape_.weight_count());
+      second.grad = grad_second.data();
+    }
+    double loss_first = 0.0, loss_second = 0.0;
+    bool done = false;
+    if (two_threads_) {
+      try {
+        std::thread worker([&] { loss_second = kernel(second); });
+        loss_first = kernel(args);
+        worker.join();
+        done = true;
+      } catch (const std::system_error&) {  // no thread to be had: run in turn
+      }
+    }
+    if (!done) {
+      if (grad) grad->setZero(shape_.weight_count());
+      if (grad) grad_second.setZero(shape_.weight_count());
+      loss_first = kernel(args);
+      loss_second = kernel(second);
+    }
+    loss = loss_first + loss_second;
+    if (grad) *grad += grad_second;
+  }
   const double inv_n = 1.0 / static_cast<double>(x_.rows());
   double error = loss * inv_n - target_entropy_;
   if (grad) *grad *= inv_n;

@@ -78,6 +78,13 @@ class CrossEntropyObjective {
   void use_portable_path(bool portable) { portable_ = portable; }
   bool uses_vector_kernel() const { return kernel_ != nullptr && !portable_; }
 
+  // Large data sets (>= kSplitRows rows) are evaluated as two fixed halves
+  // whose sums are added in a fixed order, on two threads when this is on
+  // (the default where the machine has more than one) or one after the other
+  // when off: the result is the same bit for bit either way.
+  static constexpr Eigen::Index kSplitRows = 16384;
+  void use_two_threads(bool on) { two_threads_ = on; }
+
  private:
   double evaluate_portable(const core::Vector& w, core::Vector* grad) const;
 
@@ -89,6 +96,7 @@ class CrossEntropyObjective {
   double target_entropy_ = 0.0;
   void* kernel_ = nullptr;  // detail::KernelFn, or null
   bool portable_ = false;
+  bool two_threads_ = true;
 };
 
 // Compares an objective's analytic gradient with central differences
