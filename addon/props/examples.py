@@ -11,6 +11,8 @@ import bpy
 from bpy.props import (CollectionProperty, EnumProperty, FloatProperty, IntProperty,
                        PointerProperty, StringProperty)
 
+from .bone_roles import BONE_ROLES
+
 ORDER = 20
 
 HAND_ITEMS = (
@@ -19,16 +21,6 @@ HAND_ITEMS = (
     ("right", "Right", "Only the right hand is an example"),
 )
 
-# Roles of the bones a take is read from (keys of detect_arm_joints).
-BONE_ROLES = (
-    ("chest", "Chest", "The body-frame bone (chest, thorax or spine top)"),
-    ("left_upper_arm", "Left Upper Arm", "Bone whose head is at the left shoulder"),
-    ("left_forearm", "Left Forearm", "Bone whose head is at the left elbow"),
-    ("left_hand", "Left Hand", "Bone whose head is at the left wrist"),
-    ("right_upper_arm", "Right Upper Arm", "Bone whose head is at the right shoulder"),
-    ("right_forearm", "Right Forearm", "Bone whose head is at the right elbow"),
-    ("right_hand", "Right Hand", "Bone whose head is at the right wrist"),
-)
 
 
 def _take_duration(self):

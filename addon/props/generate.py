@@ -14,6 +14,8 @@ import bpy
 from bpy.props import (BoolProperty, CollectionProperty, EnumProperty, FloatProperty, IntProperty,
                        PointerProperty, StringProperty)
 
+from .bone_roles import BONE_ROLES
+
 ORDER = 40
 
 # Identifiers are the native speed names (core::speed_name).
@@ -24,16 +26,6 @@ SPEEDS = (
     ("very_slow", "Very Slow", "Peaks at least 4 times the shortest feasible spacing apart"),
 )
 
-# The bone roles of a mapping, as named by the native detect_arm_joints.
-BONE_ROLES = (
-    ("chest", "Chest", "The body-frame bone: generated positions are relative to it"),
-    ("left_upper_arm", "Left Upper Arm", "Head at the left shoulder joint"),
-    ("left_forearm", "Left Forearm", "Head at the left elbow"),
-    ("left_hand", "Left Hand", "Head at the left wrist"),
-    ("right_upper_arm", "Right Upper Arm", "Head at the right shoulder joint"),
-    ("right_forearm", "Right Forearm", "Head at the right elbow"),
-    ("right_hand", "Right Hand", "Head at the right wrist"),
-)
 
 
 def _is_armature(_self, obj):
