@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdlib>
 
 #include "midimotion/core/error.h"
 #include "midimotion/core/rng.h"
@@ -171,26 +172,67 @@ namespace midimotion::learn {
 namespace {
 
 // The vectorised kernel (when this CPU has one) and the portable path agree
-// to rounding, on both network shapes and a ragged row count.
-TEST(CrossEntropyObjective, VectorKernelMatchesPortablePath) {
-  for (auto [nin, nh, nout] : {std::array<int, 3>{22, 6, 1}, std::array<int, 3>{41, 6, 4},
-                                std::array<int, 3>{41, 13, 3}, std::array<int, 3>{3, 1, 1}}) {
+// to rounding, on both network shapes, other hidden and output counts, and
+// row counts that leave the last row-vector partial (or hold one row only).
+// Each kernel is tried in turn (MIDIMOTION_KERNEL caps the choice; on a CPU
+// without AVX-512 the two runs test the same kernel).
+class KernelTest : public ::testing::TestWithParam<const char*> {
+ protected:
+  void SetUp() override { setenv("MIDIMOTION_KERNEL", GetParam(), 1); }
+  void TearDown() override { unsetenv("MIDIMOTION_KERNEL"); }
+};
+
+TEST_P(KernelTest, VectorKernelMatchesPortablePath) {
+  struct Case {
+    int nin, nh, nout;
+    Eigen::Index rows;
+    double weight_scale;  // large scales reach the saturated ends of tanh and logistic
+  };
+  for (const Case c : {Case{22, 6, 1, 1003, 4.0}, Case{41, 6, 4, 1003, 4.0}, Case{41, 13, 3, 1003, 4.0},
+                       Case{3, 1, 1, 1003, 4.0}, Case{5, 16, 2, 77, 4.0}, Case{41, 9, 4, 1, 4.0},
+                       Case{7, 6, 4, 13, 1000.0}}) {
+    SCOPED_TRACE(::testing::Message() << c.nin << "-" << c.nh << "-" << c.nout << " x " << c.rows
+                                      << " rows, weights x" << c.weight_scale);
     core::Rng rng(21);
-    core::RowMatrix x(1003, nin), t(1003, nout);
+    core::RowMatrix x(c.rows, c.nin), t(c.rows, c.nout);
     for (Eigen::Index i = 0; i < x.size(); ++i) x.data()[i] = rng.normal() * 2.0;
     for (Eigen::Index i = 0; i < t.size(); ++i) t.data()[i] = rng.uniform();
-    Network net(nin, nh, nout);
+    Network net(c.nin, c.nh, c.nout);
     net.initialise(rng);
-    net.w1 *= 4.0;  // reach the saturated ends of tanh and logistic too
-    net.w2 *= 4.0;
-    CrossEntropyObjective fast(nin, nh, nout, x, t, 0.01), slow(nin, nh, nout, x, t, 0.01);
+    net.w1 *= c.weight_scale;
+    net.w2 *= c.weight_scale;
+    CrossEntropyObjective fast(c.nin, c.nh, c.nout, x, t, 0.01), slow(c.nin, c.nh, c.nout, x, t, 0.01);
+#if defined(__x86_64__)
+    if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
+      EXPECT_TRUE(fast.uses_vector_kernel());
+    }
+#endif
     slow.use_portable_path(true);
     core::Vector gf, gs;
     const double ef = fast(net.pack(), &gf), es = slow(net.pack(), &gs);
-    EXPECT_NEAR(ef, es, 1e-12 * std::max(1.0, std::abs(es))) << nin << "-" << nh << "-" << nout;
-    EXPECT_LT((gf - gs).cwiseAbs().maxCoeff(), 1e-12) << nin << "-" << nh << "-" << nout;
+    ASSERT_TRUE(std::isfinite(ef));
+    ASSERT_TRUE(gf.allFinite());
+    EXPECT_NEAR(ef, es, 1e-12 * std::max(1.0, std::abs(es)));
+    EXPECT_LT((gf - gs).cwiseAbs().maxCoeff(), 1e-12 * std::max(1.0, gs.cwiseAbs().maxCoeff()));
     EXPECT_EQ(fast(net.pack(), nullptr), ef);  // value alone = value with gradient
   }
+}
+
+INSTANTIATE_TEST_SUITE_P(Kernels, KernelTest, ::testing::Values("avx512", "avx2"));
+
+// More hidden units than the compiled kernels cover use the portable path.
+TEST(CrossEntropyObjective, WideHiddenLayerUsesPortablePath) {
+  core::Rng rng(5);
+  core::RowMatrix x(50, 4), t(50, 2);
+  for (Eigen::Index i = 0; i < x.size(); ++i) x.data()[i] = rng.normal();
+  for (Eigen::Index i = 0; i < t.size(); ++i) t.data()[i] = rng.uniform();
+  CrossEntropyObjective wide(4, 17, 2, x, t);
+  EXPECT_FALSE(wide.uses_vector_kernel());
+  Network net(4, 17, 2);
+  net.initialise(rng);
+  core::Vector g;
+  EXPECT_TRUE(std::isfinite(wide(net.pack(), &g)));
+  EXPECT_EQ(g.size(), net.weight_count());
 }
 
 }  // namespace

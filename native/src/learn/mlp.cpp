@@ -130,7 +130,13 @@ CrossEntropyObjective::CrossEntropyObjective(int inputs, int hidden, int outputs
   double h = 0.0;
   for (Eigen::Index i = 0; i < t.size(); ++i) h += entropy(t.data()[i]);
   target_entropy_ = h / static_cast<double>(x.rows());
-  kernel_ = reinterpret_cast<void*>(detail::select_kernel(inputs, hidden, outputs));
+  const detail::Kernel kernel = detail::select_kernel(inputs, hidden, outputs);
+  if (kernel.fn != nullptr) {
+    kernel_ = reinterpret_cast<void*>(kernel.fn);
+    lanes_ = kernel.lanes;
+    packed_x_ = detail::pack_rows(x.data(), x.rows(), inputs, lanes_);
+    packed_t_ = detail::pack_rows(t.data(), t.rows(), outputs, lanes_);
+  }
   two_threads_ = std::thread::hardware_concurrency() > 1;
 }
 
@@ -146,8 +152,8 @@ double CrossEntropyObjective::operator()(const core::Vector& w, core::Vector* gr
                            std::to_string(w.size()));
   if (grad) grad->setZero(shape_.weight_count());
   detail::KernelArgs args;
-  args.x = x_.data();
-  args.t = t_.data();
+  args.x = packed_x_.get();
+  args.t = packed_t_.get();
   args.rows = x_.rows();
   args.nin = static_cast<int>(nin);
   args.nh = static_cast<int>(nh);
@@ -159,13 +165,13 @@ double CrossEntropyObjective::operator()(const core::Vector& w, core::Vector* gr
   if (x_.rows() < kSplitRows) {
     loss = kernel(args);
   } else {
-    // Two fixed halves (split at a multiple of 32 rows), summed first half
-    // first: the same bits on one thread or two.
+    // Two fixed halves (split at a multiple of 32 rows, so at a whole
+    // row-vector), summed first half first: the same bits on one thread or two.
     const Eigen::Index half = (x_.rows() / 2) & ~Eigen::Index{31};
     detail::KernelArgs second = args;
     args.rows = half;
     second.rows = x_.rows() - half;
-    second.x = args.x + half * nin;
+    second.x = args.x + half * nin;  // half / lanes row-vectors of nin * lanes
     second.t = args.t + half * nout;
     core::Vector grad_second;
     if (grad) {

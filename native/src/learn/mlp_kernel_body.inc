@@ -1,64 +1,62 @@
 // The body of one vectorised kernel, included once per instruction set by
 // mlp_kernel.cpp inside its own namespace and `#pragma GCC target` region.
 // It expects the vector helpers V, kW (lanes), vset1, vzero, vload, vstore,
-// vadd, vsub, vmul, vdiv, vfma (a*b+c), vmax, vabs, vneg, vselect_ge
-// (a >= 0 ? x : y), vselect_gt (a > b ? x : y) and vexp2i (2^n for an
-// integral-valued double vector).
+// vadd, vsub, vmul, vdiv, vfma (a*b+c), vmax, vmin, vabs, vneg, vround,
+// vselect_ge (a >= 0 ? x : y), vselect_gt (a > b ? x : y), vexp_clamp and
+// vscale2 (see vexp).
 //
-// Layout per evaluation: hidden units padded to G*kW lanes (zero weights in
-// the pad, so their activations are tanh(0) = 0 and contribute nothing),
-// outputs padded to kW lanes (masked out of the error and the gradient).
-// Rows go in blocks of kBlock; within a block in groups of 4 so that 4*G
-// accumulators hide the FMA latency. The inputs of a block stay in cache
-// between the forward pass and the input-weight gradient.
+// Each vector holds kW rows (the layout of pack_rows), so every operation
+// below works on kW rows at once and the hidden and output counts are
+// compile-time constants: the accumulators live in registers. Rows go in
+// blocks of kBlockVectors row-vectors; a block's inputs stay in the L1 cache
+// between the forward pass and the input-weight gradient, so they are read
+// from memory once per evaluation.
 
 constexpr double kLn2Hi = 6.93147180369123816490e-01;
 constexpr double kLn2Lo = 1.90821492927058770002e-10;
 constexpr double kLog2e = 1.44269504088896338700e+00;
 
-// exp(x), |relative error| ~ 1 ulp, for x clamped to [-700, 700].
+// exp(x), |relative error| ~ 1 ulp: x = n ln2 + r with |r| <= ln2 / 2, and
+// 2^n p(r) with p the degree-11 polynomial interpolating exp at the
+// Chebyshev nodes of [-ln2/2, ln2/2] (|p / exp - 1| < 1.7e-17 there).
+// vscale2(p, n) computes p 2^n for integral n and saturates to 0 and
+// infinity (where an instruction set cannot, vexp_clamp clamps x first).
 inline V vexp(V x) {
-  x = vmax(vmin(x, vset1(700.0)), vset1(-700.0));
+  x = vexp_clamp(x);
   const V n = vround(vmul(x, vset1(kLog2e)));
   V r = vfma(n, vset1(-kLn2Hi), x);
   r = vfma(n, vset1(-kLn2Lo), r);
-  // Taylor polynomial of degree 13 on |r| <= ln2 / 2 (truncation < 1e-17).
-  V p = vset1(1.0 / 6227020800.0);
-  p = vfma(p, r, vset1(1.0 / 479001600.0));
-  p = vfma(p, r, vset1(1.0 / 39916800.0));
-  p = vfma(p, r, vset1(1.0 / 3628800.0));
-  p = vfma(p, r, vset1(1.0 / 362880.0));
-  p = vfma(p, r, vset1(1.0 / 40320.0));
-  p = vfma(p, r, vset1(1.0 / 5040.0));
-  p = vfma(p, r, vset1(1.0 / 720.0));
-  p = vfma(p, r, vset1(1.0 / 120.0));
-  p = vfma(p, r, vset1(1.0 / 24.0));
-  p = vfma(p, r, vset1(1.0 / 6.0));
-  p = vfma(p, r, vset1(0.5));
-  p = vfma(p, r, vset1(1.0));
-  p = vfma(p, r, vset1(1.0));
-  return vmul(p, vexp2i(n));
+  // Estrin's scheme: a dependency chain of 5 instead of Horner's 12, so
+  // that more of the work overlaps.
+  const V r2 = vmul(r, r), r4 = vmul(r2, r2), r8 = vmul(r4, r4);
+  const V p01 = vadd(r, vset1(1.0));
+  const V p23 = vfma(r, vset1(0.1666666666666668), vset1(0.5000000000000019));
+  const V p45 = vfma(r, vset1(0.008333333333319601), vset1(0.0416666666664881));
+  const V p67 = vfma(r, vset1(0.00019841269890047113), vset1(0.0013888888952314775));
+  const V p89 = vfma(r, vset1(2.755724091857897e-06), vset1(2.4801485482328494e-05));
+  const V pab = vfma(r, vset1(2.5110037605963777e-08), vset1(2.763263963904103e-07));
+  const V p03 = vfma(r2, p23, p01), p47 = vfma(r2, p67, p45), p8b = vfma(r2, pab, p89);
+  const V p = vfma(r8, p8b, vfma(r4, p47, p03));
+  return vscale2(p, n);
 }
 
 // log(1 + e) for e in [0, 1]: 2 atanh(s) with s = e / (2 + e), or, when
 // 1 + e > sqrt(2), ln 2 + 2 atanh((e - 1) / (e + 3)); |s| <= 0.172.
 inline V vlog1p_unit(V e) {
   const V big = vset1(0.41421356237309504880);
-  const V s = vselect_gt(e, big, vdiv(vsub(e, vset1(1.0)), vadd(e, vset1(3.0))),
-                         vdiv(e, vadd(e, vset1(2.0))));
+  const V s = vdiv(vselect_gt(e, big, vsub(e, vset1(1.0)), e),
+                   vadd(e, vselect_gt(e, big, vset1(3.0), vset1(2.0))));
   const V add = vselect_gt(e, big, vset1(0.69314718055994530942), vzero());
-  const V s2 = vmul(s, s);
-  V p = vset1(1.0 / 21.0);
-  p = vfma(p, s2, vset1(1.0 / 19.0));
-  p = vfma(p, s2, vset1(1.0 / 17.0));
-  p = vfma(p, s2, vset1(1.0 / 15.0));
-  p = vfma(p, s2, vset1(1.0 / 13.0));
-  p = vfma(p, s2, vset1(1.0 / 11.0));
-  p = vfma(p, s2, vset1(1.0 / 9.0));
-  p = vfma(p, s2, vset1(1.0 / 7.0));
-  p = vfma(p, s2, vset1(1.0 / 5.0));
-  p = vfma(p, s2, vset1(1.0 / 3.0));
-  p = vfma(p, s2, vset1(1.0));
+  // atanh(s) / s = sum of s^2k / (2k + 1), k = 0..10, by Estrin's scheme.
+  const V u = vmul(s, s), u2 = vmul(u, u), u4 = vmul(u2, u2), u8 = vmul(u4, u4);
+  const V q01 = vfma(u, vset1(1.0 / 3.0), vset1(1.0));
+  const V q23 = vfma(u, vset1(1.0 / 7.0), vset1(1.0 / 5.0));
+  const V q45 = vfma(u, vset1(1.0 / 11.0), vset1(1.0 / 9.0));
+  const V q67 = vfma(u, vset1(1.0 / 15.0), vset1(1.0 / 13.0));
+  const V q89 = vfma(u, vset1(1.0 / 19.0), vset1(1.0 / 17.0));
+  const V q03 = vfma(u2, q23, q01), q47 = vfma(u2, q67, q45), q8a = vfma(u2, vset1(1.0 / 21.0), q89);
+  const V q07 = vfma(u4, q47, q03);
+  const V p = vfma(u8, q8a, q07);
   return vfma(vmul(vset1(2.0), s), p, add);
 }
 
@@ -67,221 +65,198 @@ inline V vtanh(V a) {
   return vsub(vset1(1.0), vdiv(vset1(2.0), vadd(vexp(vadd(a, a)), vset1(1.0))));
 }
 
-constexpr int kBlock = 32;
+constexpr int kBlockVectors = 8;
+// Inputs are prefetched this many row-vectors (two blocks) ahead: the
+// hardware prefetcher alone leaves the kernel waiting on memory at sizes
+// past the caches (measured: 1.8x slower at 130k rows).
+constexpr int kPrefetchVectors = 16;
 
-template <int G>
-double run(const KernelArgs& k) {
-  constexpr int HP = G * kW;
-  const int nin = k.nin, nh = k.nh, nout = k.nout;
-  const double* w1 = k.w;
-  const double* b1 = w1 + nin * nh;
-  const double* w2 = b1 + nh;
-  const double* b2 = w2 + nh * nout;
-  const bool want_grad = k.grad != nullptr;
-
-  // Padded copies of the weights (small: a few KB).
-  std::vector<double> w1p(static_cast<std::size_t>(nin) * HP, 0.0), w2t(static_cast<std::size_t>(nout) * HP, 0.0),
-      w2p(static_cast<std::size_t>(nh) * kW, 0.0), g1(want_grad ? static_cast<std::size_t>(nin) * HP : 0, 0.0),
-      g2(want_grad ? static_cast<std::size_t>(nh) * kW : 0, 0.0);
-  alignas(64) double b1p[HP] = {}, b2p[kW] = {}, maskp[kW] = {};
-  for (int i = 0; i < nin; ++i)
-    for (int j = 0; j < nh; ++j) w1p[i * HP + j] = w1[i * nh + j];
-  for (int j = 0; j < nh; ++j) b1p[j] = b1[j];
-  for (int j = 0; j < nh; ++j)
-    for (int o = 0; o < nout; ++o) {
-      w2p[j * kW + o] = w2[j * nout + o];
-      w2t[o * HP + j] = w2[j * nout + o];
-    }
-  for (int o = 0; o < nout; ++o) {
-    b2p[o] = b2[o];
-    maskp[o] = 1.0;
+// Hidden activations (before tanh) of R row-vectors starting at x.
+template <int NH, int R>
+inline void forward_rows(const double* x, int nin, const double* w1, const double* b1, V* out,
+                         const double* next) {
+  V a[R][NH];
+#pragma GCC unroll 16
+  for (int j = 0; j < NH; ++j) {
+    const V b = vset1(b1[j]);
+#pragma GCC unroll 4
+    for (int r = 0; r < R; ++r) a[r][j] = b;
   }
-  const V mask = vload(maskp);
+  for (int i = 0; i < nin; ++i) {
+    V xv[R];
+#pragma GCC unroll 4
+    for (int r = 0; r < R; ++r) {
+      xv[r] = vload(x + (r * nin + i) * kW);
+      __builtin_prefetch(next + (r * nin + i) * kW, 0, 3);
+    }
+#pragma GCC unroll 16
+    for (int j = 0; j < NH; ++j) {
+      const V wv = vset1(w1[i * NH + j]);
+#pragma GCC unroll 4
+      for (int r = 0; r < R; ++r) a[r][j] = vfma(xv[r], wv, a[r][j]);
+    }
+  }
+#pragma GCC unroll 4
+  for (int r = 0; r < R; ++r)
+#pragma GCC unroll 16
+    for (int j = 0; j < NH; ++j) out[r * NH + j] = a[r][j];
+}
+
+// g1[i][j] += sum over the block's rows of x[i] d1[j], for inputs i0..i0+G-1.
+template <int NH, int G>
+inline void add_input_gradient(const double* xb, int nin, int i0, int mv, const V* d1b, V* g1) {
+  V acc[G][NH];
+#pragma GCC unroll 4
+  for (int a = 0; a < G; ++a)
+#pragma GCC unroll 16
+    for (int j = 0; j < NH; ++j) acc[a][j] = vzero();
+  for (int v = 0; v < mv; ++v) {
+    const double* xv = xb + (v * nin + i0) * kW;
+    const V* d = d1b + v * NH;
+#pragma GCC unroll 4
+    for (int a = 0; a < G; ++a) {
+      const V x = vload(xv + a * kW);
+#pragma GCC unroll 16
+      for (int j = 0; j < NH; ++j) acc[a][j] = vfma(x, d[j], acc[a][j]);
+    }
+  }
+#pragma GCC unroll 4
+  for (int a = 0; a < G; ++a)
+#pragma GCC unroll 16
+    for (int j = 0; j < NH; ++j) g1[(i0 + a) * NH + j] = vadd(g1[(i0 + a) * NH + j], acc[a][j]);
+}
+
+// Sum of the lanes of v, in lane order.
+inline double lane_sum(V v) {
+  alignas(64) double lanes[kW];
+  vstore(lanes, v);
+  double s = 0.0;
+  for (int l = 0; l < kW; ++l) s += lanes[l];
+  return s;
+}
+
+template <int NH, int NOUT>
+double run(const KernelArgs& k) {
+  // Inputs per step of the input-weight gradient, so that G * NH
+  // accumulators fit in the registers beside the deltas.
+  constexpr int G = NH <= 6 ? 4 : NH <= 8 ? 3 : NH <= 12 ? 2 : 1;
+  const int nin = k.nin;
+  const double* w1 = k.w;
+  const double* b1 = w1 + nin * NH;
+  const double* w2 = b1 + NH;
+  const double* b2 = w2 + NH * NOUT;
+  const bool want_grad = k.grad != nullptr;
+  const Eigen::Index nv = (k.rows + kW - 1) / kW;
+  const int tail = static_cast<int>(k.rows - (nv - 1) * kW);  // real rows of the last vector
+  alignas(64) double tail_lanes[kW];
+  for (int l = 0; l < kW; ++l) tail_lanes[l] = l < tail ? 1.0 : 0.0;
+  const V tail_mask = vload(tail_lanes);
   const V one = vset1(1.0);
 
-  alignas(64) double zb[kBlock * HP];
-  alignas(64) double d1b[kBlock * HP];
-  // Dense output buffers with room for the padded last vectors.
-  alignas(64) double ob[kBlock * kW + 3 * kW];
-  alignas(64) double tpad[kBlock * kW + 3 * kW];
-  // lane_mask + c * kW: the first c lanes 1, the rest 0 (c = 0..kW).
-  alignas(64) double lane_mask[(kW + 1) * kW];
-  for (int c = 0; c <= kW; ++c)
-    for (int l = 0; l < kW; ++l) lane_mask[c * kW + l] = l < c ? 1.0 : 0.0;
-  V loss = vzero();
-  V gb1[G];
-  for (int g = 0; g < G; ++g) gb1[g] = vzero();
-  V gb2 = vzero();
+  // Per-lane sums of the input-weight gradient, nin * NH vectors.
+  const AlignedDoubles g1_store = allocate_aligned(want_grad ? static_cast<std::size_t>(nin) * NH * kW : 0);
+  V* g1 = reinterpret_cast<V*>(g1_store.get());
+  V g2[NH * NOUT], gb1[NH], gb2[NOUT], loss[NOUT];
+  for (int p = 0; p < NH * NOUT; ++p) g2[p] = vzero();
+  for (int j = 0; j < NH; ++j) gb1[j] = vzero();
+  for (int o = 0; o < NOUT; ++o) gb2[o] = loss[o] = vzero();
+  V zb[kBlockVectors * NH], d1b[kBlockVectors * NH];
 
-  for (Eigen::Index r0 = 0; r0 < k.rows; r0 += kBlock) {
-    const int m = static_cast<int>(std::min<Eigen::Index>(kBlock, k.rows - r0));
-    const double* xb = k.x + r0 * nin;
-    const double* tb = k.t + r0 * nout;
-    // Hidden activations, 4 rows at a time.
-    int r = 0;
-    // (Named accumulators, not an array: GCC keeps arrays of vectors on the
-    // stack, which chains every FMA through a store and a load.)
-    // Eight rows at a time: eight independent FMA chains cover the FMA
-    // latency (4 cycles) at two FMAs per cycle.
-    for (; r + 8 <= m; r += 8) {
-      const double* x0 = xb + r * nin;
-      for (int g = 0; g < G; ++g) {
-        V a0 = vload(b1p + g * kW), a1 = a0, a2 = a0, a3 = a0, a4 = a0, a5 = a0, a6 = a0, a7 = a0;
-        const double* wp = &w1p[g * kW];
-        for (int i = 0; i < nin; ++i) {
-          const V wv = vload(wp + i * HP);
-          a0 = vfma(vset1(x0[i]), wv, a0);
-          a1 = vfma(vset1(x0[nin + i]), wv, a1);
-          a2 = vfma(vset1(x0[2 * nin + i]), wv, a2);
-          a3 = vfma(vset1(x0[3 * nin + i]), wv, a3);
-          a4 = vfma(vset1(x0[4 * nin + i]), wv, a4);
-          a5 = vfma(vset1(x0[5 * nin + i]), wv, a5);
-          a6 = vfma(vset1(x0[6 * nin + i]), wv, a6);
-          a7 = vfma(vset1(x0[7 * nin + i]), wv, a7);
+  for (Eigen::Index v0 = 0; v0 < nv; v0 += kBlockVectors) {
+    const int mv = static_cast<int>(std::min<Eigen::Index>(kBlockVectors, nv - v0));
+    const double* xb = k.x + v0 * nin * kW;
+    const double* tb = k.t + v0 * NOUT * kW;
+    // Hidden layer, two row-vectors at a time (2 * NH independent FMA chains).
+    int v = 0;
+    const double* ahead = xb + kPrefetchVectors * nin * kW;
+    for (; v + 2 <= mv; v += 2)
+      forward_rows<NH, 2>(xb + v * nin * kW, nin, w1, b1, zb + v * NH, ahead + v * nin * kW);
+    if (v < mv) forward_rows<NH, 1>(xb + v * nin * kW, nin, w1, b1, zb + v * NH, ahead + v * nin * kW);
+    for (int p = 0; p < mv * NH; ++p) zb[p] = vtanh(zb[p]);
+
+    // Outputs, error, output deltas, hidden deltas.
+    for (v = 0; v < mv; ++v) {
+      const V* z = zb + v * NH;
+      const double* tv = tb + v * NOUT * kW;
+      const bool partial = v0 + v == nv - 1 && tail < kW;
+      V d2[NOUT] = {};
+#pragma GCC unroll 4
+      for (int o = 0; o < NOUT; ++o) {
+        V b = vset1(b2[o]);
+#pragma GCC unroll 16
+        for (int j = 0; j < NH; ++j) b = vfma(z[j], vset1(w2[j * NOUT + o]), b);
+        const V t = vload(tv + o * kW);
+        const V e = vexp(vneg(vabs(b)));
+        // softplus(b) - t b = -t ln y - (1 - t) ln(1 - y)
+        V c = vsub(vadd(vmax(b, vzero()), vlog1p_unit(e)), vmul(t, b));
+        if (partial) c = vmul(c, tail_mask);
+        loss[o] = vadd(loss[o], c);
+        if (want_grad) {
+          // y = logistic(b) from e = exp(-|b|); dE/db = y - t.
+          const V inv = vdiv(one, vadd(one, e));
+          V d = vsub(vselect_ge(b, inv, vmul(e, inv)), t);
+          if (partial) d = vmul(d, tail_mask);
+          d2[o] = d;
         }
-        double* out = zb + r * HP + g * kW;
-        vstore(out, a0);
-        vstore(out + HP, a1);
-        vstore(out + 2 * HP, a2);
-        vstore(out + 3 * HP, a3);
-        vstore(out + 4 * HP, a4);
-        vstore(out + 5 * HP, a5);
-        vstore(out + 6 * HP, a6);
-        vstore(out + 7 * HP, a7);
       }
-    }
-    for (; r < m; ++r) {
-      V acc[G];
-      for (int g = 0; g < G; ++g) acc[g] = vload(b1p + g * kW);
-      const double* x0 = xb + r * nin;
-      for (int i = 0; i < nin; ++i) {
-        const V xv = vset1(x0[i]);
-        for (int g = 0; g < G; ++g) acc[g] = vfma(xv, vload(&w1p[i * HP + g * kW]), acc[g]);
-      }
-      for (int g = 0; g < G; ++g) vstore(zb + r * HP + g * kW, acc[g]);
-    }
-    {
-      int p = 0;
-      for (; p + 2 * kW <= m * HP; p += 2 * kW) {
-        const V a0 = vtanh(vload(zb + p)), a1 = vtanh(vload(zb + p + kW));
-        vstore(zb + p, a0);
-        vstore(zb + p + kW, a1);
-      }
-      for (; p < m * HP; p += kW) vstore(zb + p, vtanh(vload(zb + p)));
-    }
-
-    // Output activations b (m x nout, dense: rows follow each other so that
-    // the transcendental pass below fills whole vectors also for 1 output).
-    for (r = 0; r < m; ++r) {
-      const double* z = zb + r * HP;
-      V b = vload(b2p);
-      for (int j = 0; j < nh; ++j) b = vfma(vset1(z[j]), vload(&w2p[j * kW]), b);
-      vstore(ob + r * nout, b);  // lanes past nout are overwritten by the next row
-    }
-    // Error and output deltas over the dense block, two vectors per step
-    // for instruction-level parallelism; the last vector is padded.
-    const int count = m * nout;
-    for (int p = count; p < count + 2 * kW; ++p) ob[p] = 0.0;
-    // Targets straight from the input; only the last (padded) step is copied.
-    const int whole = count - count % (2 * kW);
-    for (int p = whole; p < count; ++p) tpad[p] = tb[p];
-    for (int p = count; p < count + 2 * kW; ++p) tpad[p] = 0.0;
-    for (int p = 0; p < count; p += 2 * kW) {
-      const V b0 = vload(ob + p), b1v = vload(ob + p + kW);
-      const double* tp = p < whole ? tb + p : tpad + p;
-      const V t0 = vload(tp), t1 = vload(tp + kW);
-      const V e0 = vexp(vneg(vabs(b0))), e1 = vexp(vneg(vabs(b1v)));
-      // softplus(b) - t b = -t ln y - (1 - t) ln(1 - y)
-      V c0 = vsub(vadd(vmax(b0, vzero()), vlog1p_unit(e0)), vmul(t0, b0));
-      V c1 = vsub(vadd(vmax(b1v, vzero()), vlog1p_unit(e1)), vmul(t1, b1v));
-      if (p + 2 * kW > count) {  // mask the padding
-        c0 = vmul(c0, vload(lane_mask + std::max(0, std::min(kW, count - p)) * kW));
-        c1 = vmul(c1, vload(lane_mask + std::max(0, std::min(kW, count - p - kW)) * kW));
-      }
-      loss = vadd(loss, vadd(c0, c1));
       if (!want_grad) continue;
-      const V i0 = vdiv(one, vadd(one, e0)), i1 = vdiv(one, vadd(one, e1));
-      vstore(ob + p, vsub(vselect_ge(b0, i0, vmul(e0, i0)), t0));
-      vstore(ob + p + kW, vsub(vselect_ge(b1v, i1, vmul(e1, i1)), t1));
+#pragma GCC unroll 4
+      for (int o = 0; o < NOUT; ++o) gb2[o] = vadd(gb2[o], d2[o]);
+#pragma GCC unroll 16
+      for (int j = 0; j < NH; ++j) {
+        V s = vzero();
+#pragma GCC unroll 4
+        for (int o = 0; o < NOUT; ++o) {
+          g2[j * NOUT + o] = vfma(z[j], d2[o], g2[j * NOUT + o]);
+          s = vfma(d2[o], vset1(w2[j * NOUT + o]), s);
+        }
+        const V d1 = vmul(s, vsub(one, vmul(z[j], z[j])));
+        gb1[j] = vadd(gb1[j], d1);
+        d1b[v * NH + j] = d1;
+      }
     }
     if (!want_grad) continue;
-    // Hidden deltas and the output-weight gradient, per row.
-    for (r = 0; r < m; ++r) {
-      const double* z = zb + r * HP;
-      const double* d2s = ob + r * nout;
-      const V d2 = vmul(vload(d2s), mask);
-      gb2 = vadd(gb2, d2);
-      for (int j = 0; j < nh; ++j) vstore(&g2[j * kW], vfma(vset1(z[j]), d2, vload(&g2[j * kW])));
-      for (int g = 0; g < G; ++g) {
-        V a = vzero();
-        for (int o = 0; o < nout; ++o) a = vfma(vset1(d2s[o]), vload(&w2t[o * HP + g * kW]), a);
-        const V zv = vload(z + g * kW);
-        const V d1 = vmul(a, vsub(one, vmul(zv, zv)));
-        vstore(d1b + r * HP + g * kW, d1);
-        gb1[g] = vadd(gb1[g], d1);
-      }
-    }
 
-    // Input-weight gradient: g1[i] += x[r][i] d1[r], 4 rows at a time.
-    for (r = 0; r + 4 <= m; r += 4) {
-      const double* x0 = xb + r * nin;
-      const double* x1 = x0 + nin;
-      const double* x2 = x1 + nin;
-      const double* x3 = x2 + nin;
-      for (int g = 0; g < G; ++g) {
-        const V d0 = vload(d1b + r * HP + g * kW), d1 = vload(d1b + (r + 1) * HP + g * kW),
-                d2 = vload(d1b + (r + 2) * HP + g * kW), d3 = vload(d1b + (r + 3) * HP + g * kW);
-        double* gp = &g1[g * kW];
-        for (int i = 0; i < nin; ++i) {
-          // Two short chains instead of one of four.
-          V a = vfma(vset1(x0[i]), d0, vload(gp + i * HP));
-          V b = vmul(vset1(x1[i]), d1);
-          a = vfma(vset1(x2[i]), d2, a);
-          b = vfma(vset1(x3[i]), d3, b);
-          vstore(gp + i * HP, vadd(a, b));
-        }
-      }
-    }
-    for (; r < m; ++r) {
-      const double* x0 = xb + r * nin;
-      for (int i = 0; i < nin; ++i) {
-        double* gi = &g1[i * HP];
-        const V xv = vset1(x0[i]);
-        for (int g = 0; g < G; ++g)
-          vstore(gi + g * kW, vfma(xv, vload(d1b + r * HP + g * kW), vload(gi + g * kW)));
-      }
-    }
+    // Input-weight gradient from the block's inputs, still in cache.
+    int i0 = 0;
+    for (; i0 + G <= nin; i0 += G) add_input_gradient<NH, G>(xb, nin, i0, mv, d1b, g1);
+    for (; i0 < nin; ++i0) add_input_gradient<NH, 1>(xb, nin, i0, mv, d1b, g1);
   }
 
-  alignas(64) double lanes[kW];
-  vstore(lanes, loss);
   double total = 0.0;
-  for (int l = 0; l < kW; ++l) total += lanes[l];
+  for (int o = 0; o < NOUT; ++o) total += lane_sum(loss[o]);
   if (want_grad) {
     double* gw1 = k.grad;
-    double* gb1o = gw1 + nin * nh;
-    double* gw2 = gb1o + nh;
-    double* gb2o = gw2 + nh * nout;
-    for (int i = 0; i < nin; ++i)
-      for (int j = 0; j < nh; ++j) gw1[i * nh + j] += g1[i * HP + j];
-    alignas(64) double hb[HP];
-    for (int g = 0; g < G; ++g) vstore(hb + g * kW, gb1[g]);
-    for (int j = 0; j < nh; ++j) gb1o[j] += hb[j];
-    for (int j = 0; j < nh; ++j)
-      for (int o = 0; o < nout; ++o) gw2[j * nout + o] += g2[j * kW + o];
-    vstore(lanes, gb2);
-    for (int o = 0; o < nout; ++o) gb2o[o] += lanes[o];
+    double* gb1o = gw1 + nin * NH;
+    double* gw2 = gb1o + NH;
+    double* gb2o = gw2 + NH * NOUT;
+    for (int p = 0; p < nin * NH; ++p) gw1[p] += lane_sum(g1[p]);
+    for (int j = 0; j < NH; ++j) gb1o[j] += lane_sum(gb1[j]);
+    for (int p = 0; p < NH * NOUT; ++p) gw2[p] += lane_sum(g2[p]);
+    for (int o = 0; o < NOUT; ++o) gb2o[o] += lane_sum(gb2[o]);
   }
   return total;
 }
 
-KernelFn pick(int nh, int nout) {
-  if (nout > kW) return nullptr;
-  switch ((nh + kW - 1) / kW) {
-    case 1: return &run<1>;
-    case 2: return &run<2>;
-    case 3: return &run<3>;
-    case 4: return &run<4>;
+template <int NH>
+KernelFn pick_outputs(int nout) {
+  switch (nout) {
+    case 1: return &run<NH, 1>;
+    case 2: return &run<NH, 2>;
+    case 3: return &run<NH, 3>;
+    case 4: return &run<NH, 4>;
     default: return nullptr;
   }
+}
+
+template <int... H>
+KernelFn pick_hidden(int nh, int nout, std::integer_sequence<int, H...>) {
+  KernelFn f = nullptr;
+  ((nh == H + 1 ? (f = pick_outputs<H + 1>(nout), 0) : 0), ...);
+  return f;
+}
+
+KernelFn pick(int nh, int nout) {
+  if (nh < 1 || nh > kMaxHidden) return nullptr;
+  return pick_hidden(nh, nout, std::make_integer_sequence<int, kMaxHidden>{});
 }

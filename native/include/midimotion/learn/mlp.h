@@ -11,6 +11,7 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 
 #include "midimotion/core/rng.h"
 #include "midimotion/core/types.h"
@@ -50,12 +51,22 @@ struct Network {
 // grad is not null, writes the gradient there (resized as needed).
 using Objective = std::function<double(const core::Vector& w, core::Vector* grad)>;
 
+namespace detail {
+// 64-byte aligned doubles (mlp_kernel.cpp).
+struct AlignedFree {
+  void operator()(double* p) const;
+};
+using AlignedDoubles = std::unique_ptr<double[], AlignedFree>;
+}  // namespace detail
+
 // The error of SPEC 4 of a network of the given shape over inputs x
 // (rows x inputs) and targets t (rows x outputs, in [0, 1]), as a function of
-// the packed weights. Holds references: x and t must outlive it. Evaluation
-// works through the rows in cache-sized blocks with matrix products per
-// block, allocation-free inside the loop and single-threaded, so the result
-// is the same bit for bit whatever else runs.
+// the packed weights. Holds references: x and t must outlive it. Where a
+// vector kernel runs (see uses_vector_kernel) it also holds a copy of x and
+// t in the kernel's row-vector layout, made once here. Evaluation works
+// through the rows in cache-sized blocks and sums in a fixed order, so the
+// result is the same bit for bit whatever else runs and whatever the thread
+// count (on one kind of CPU).
 class CrossEntropyObjective {
  public:
   // Throws kInvalidArgument on mismatched shapes, an empty data set, targets
@@ -94,7 +105,11 @@ class CrossEntropyObjective {
   const core::RowMatrix& t_;
   double weight_decay_;
   double target_entropy_ = 0.0;
-  void* kernel_ = nullptr;  // detail::KernelFn, or null
+  // The vector kernel (detail::KernelFn, or null), its rows per vector, and
+  // the inputs and targets packed for it at construction.
+  void* kernel_ = nullptr;
+  int lanes_ = 0;
+  detail::AlignedDoubles packed_x_, packed_t_;
   bool portable_ = false;
   bool two_threads_ = true;
 };
