@@ -66,3 +66,35 @@ def repo_dir():
 @pytest.fixture
 def build_dir():
     return BUILD
+
+
+@pytest.fixture
+def make_rigs(repo_dir):
+    """sample_rigs/make_rigs.py: ``make_rigs.build("metarig" | "mixamo")`` builds a rig in the scene."""
+    import importlib
+
+    path = os.path.join(repo_dir, "sample_rigs")
+    if path not in sys.path:
+        sys.path.insert(0, path)
+    return importlib.import_module("make_rigs")
+
+
+@pytest.fixture(scope="module")
+def model_json():
+    """A tiny model trained on the bundled synthetic example set, as JSON (kept
+    for the module): the learn pipeline with few iterations, for tests of the
+    plumbing around a model, not of its quality."""
+    import importlib
+
+    mm = importlib.import_module(ADDON + ".midimotion")
+    examples = importlib.import_module(ADDON + ".midimotion.examples")
+    training = importlib.import_module(ADDON + ".midimotion.training")
+    manifest = os.path.join(REPO, "examples", "synthetic", "examples.json")
+    if not os.path.exists(manifest):
+        pytest.fail("the bundled synthetic example set is missing: %s" % manifest)
+    example_set = examples.ExampleSet.load(manifest)
+    learn = mm._core.LearnParams()
+    learn.max_iterations = 15
+    learn.hidden_units = 4
+    model = training.train_example_set(example_set, learn=learn)
+    return model.to_json()

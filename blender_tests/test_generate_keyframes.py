@@ -1,20 +1,10 @@
 """Bulk keyframe writes and Action handling (addon/blender/keyframes.py) on the sample rigs."""
 
 import importlib
-import os
-import sys
 
 import bpy
 import numpy as np
 import pytest
-
-
-@pytest.fixture
-def make_rigs(repo_dir):
-    path = os.path.join(repo_dir, "sample_rigs")
-    if path not in sys.path:
-        sys.path.insert(0, path)
-    return importlib.import_module("make_rigs")
 
 
 @pytest.fixture

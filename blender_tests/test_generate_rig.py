@@ -10,7 +10,6 @@ model's quality) and the held-out synthetic piece is danced to.
 import importlib
 import math
 import os
-import sys
 
 import bpy
 import numpy as np
@@ -18,39 +17,8 @@ import pytest
 
 ADDON = "midi_motion"
 HELD_OUT = os.path.join("examples", "synthetic", "songs", "synthetic_heldout.mid")
-MANIFEST = os.path.join("examples", "synthetic", "examples.json")
 FPS = 30
 MM_TOL = 1e-3  # metres: evaluated hand positions against the native targets
-
-
-REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-
-
-@pytest.fixture(scope="module")
-def model_json():
-    """A tiny model trained on the bundled synthetic set, as JSON (kept for the module)."""
-    mm = importlib.import_module(ADDON + ".midimotion")
-    from importlib import import_module
-
-    examples = import_module(ADDON + ".midimotion.examples")
-    training = import_module(ADDON + ".midimotion.training")
-    manifest = os.path.join(REPO, MANIFEST)
-    if not os.path.exists(manifest):
-        pytest.fail("the bundled synthetic example set is missing: %s" % manifest)
-    example_set = examples.ExampleSet.load(manifest)
-    learn = mm._core.LearnParams()
-    learn.max_iterations = 15
-    learn.hidden_units = 4
-    model = training.train_example_set(example_set, learn=learn)
-    return model.to_json()
-
-
-@pytest.fixture
-def make_rigs(repo_dir):
-    path = os.path.join(repo_dir, "sample_rigs")
-    if path not in sys.path:
-        sys.path.insert(0, path)
-    return importlib.import_module("make_rigs")
 
 
 def _gen():
