@@ -127,10 +127,11 @@ def test_action_to_take_equals_native_extract_take(mm, shared_data):
         {"name": os.path.basename(asf)}, {"name": os.path.basename(amc)}]) == {"FINISHED"}
     obj = bpy.context.active_object
     armature_io = importlib.import_module("midi_motion.blender.armature_io")
-    mapping = bpy.context.scene.midimotion_examples.mapping
-    found = armature_io.detect_mapping(obj, mapping)
-    assert found["convention"] == "cmu_asf" and mapping.left_hand == "lwrist" and mapping.chest == "thorax"
-    take = armature_io.take_from_action(bpy.context.scene, obj, mapping)
+    rig = importlib.import_module("midi_motion.blender.rig")
+    mapping = rig.detect_and_store(obj)
+    assert mapping == obj.data.midimotion_bone_map
+    assert (mapping.convention, mapping.left_hand, mapping.chest) == ("cmu_asf", "lwrist", "thorax")
+    take = armature_io.take_from_action(bpy.context.scene, obj)
     io = mm._core.io
     clip = io.read_amc(amc, io.read_asf(asf))
     native = io.extract_take(clip, fps=120.0)

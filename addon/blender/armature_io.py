@@ -8,8 +8,9 @@
   bulk by ``blender/keyframes.py``.
 * ``take_from_action``: the hand trajectories of any armature's Action read
   from the evaluated poses (one ``frame_set`` and one ``foreach_get`` per
-  frame, only the bones needed kept) and turned into a ``core.Take`` by the
-  native ``take_from_world_positions``.
+  frame, only the bones of the armature's bone mapping kept, see
+  ``rig.py``) and turned into a ``core.Take`` by the native
+  ``take_from_world_positions``.
 
 No parsing and no kinematics here: the arrays come from and go to the core.
 """
@@ -19,44 +20,8 @@ import numpy as np
 import bpy
 
 from .core import midimotion
-from . import keyframes
+from . import keyframes, rig
 from ..midimotion import examples as mm_examples
-
-ROLES = ("left_upper_arm", "left_forearm", "left_hand", "right_upper_arm", "right_forearm", "right_hand",
-         "chest")
-
-
-# ---- bone mapping -------------------------------------------------------------
-
-def _given(mapping, names):
-    given = {}
-    for role in ROLES:
-        value = getattr(mapping, role, "") if mapping is not None else ""
-        if value:
-            if value not in names:
-                raise mm_examples.make_error("the %s bone '%s' is not in the armature" % (role, value),
-                                             kind="invalid_argument", field=role)
-            given[role] = value
-    return given
-
-
-def resolve_joints(obj, mapping=None):
-    """The arm bones of ``obj``: the mapping's non-empty fields as given, the
-    others detected from the bone names (native ``resolve_arm_joints``)."""
-    names = [b.name for b in obj.data.bones]
-    return dict(midimotion._core.io.resolve_arm_joints(names, _given(mapping, names) or None))
-
-
-def detect_mapping(obj, mapping):
-    """Fills ``mapping`` (a MIDIMOTION_PG_bone_mapping) with the bones detected
-    for ``obj``, replacing what it held; returns the detected dict."""
-    names = [b.name for b in obj.data.bones]
-    found = dict(midimotion._core.io.detect_arm_joints(names))
-    mapping.armature = obj
-    for role in ROLES:
-        setattr(mapping, role, found.get(role, ""))
-    mapping.convention = found.get("convention", "")
-    return found
 
 
 # ---- reading evaluated poses --------------------------------------------------
@@ -100,11 +65,14 @@ def action_frames(obj):
     return np.arange(start, max(start, end) + 1, dtype=np.float64)
 
 
-def take_from_action(scene, obj, mapping=None, frames=None, fps=None, metres_per_unit=None):
+def take_from_action(scene, obj, frames=None, fps=None, metres_per_unit=None):
     """The take of ``obj``'s current Action: hand positions in the body frame
     (SPEC 1.2), at the scene's frame rate unless ``fps`` resamples it. The
+    bones are the armature's bone mapping (``rig.resolve``: the roles set,
+    the others detected and stored), the length unit its metres per unit
+    times the scene's unit scale unless ``metres_per_unit`` is given. The
     armature's rest pose fixes the body axes (as for skeletal files)."""
-    joints = resolve_joints(obj, mapping)
+    joints = rig.resolve(obj)
     if frames is None:
         frames = action_frames(obj)
     scene_fps = scene.render.fps / scene.render.fps_base
@@ -118,8 +86,7 @@ def take_from_action(scene, obj, mapping=None, frames=None, fps=None, metres_per
     rest_ls = rest_world[:3, :3] @ np.array(bones[joints["left_upper_arm"]].head_local) + rest_world[:3, 3]
     rest_rs = rest_world[:3, :3] @ np.array(bones[joints["right_upper_arm"]].head_local) + rest_world[:3, 3]
     if metres_per_unit is None:
-        metres_per_unit = (mapping.metres_per_unit if mapping is not None else 1.0)
-        metres_per_unit *= scene.unit_settings.scale_length
+        metres_per_unit = rig.bone_map(obj).metres_per_unit * scene.unit_settings.scale_length
     action = obj.animation_data.action
     return midimotion._core.io.take_from_world_positions(
         scene_fps, heads[:, 0], heads[:, 1], heads[:, 2], heads[:, 3], np.ascontiguousarray(m[:, 6]),

@@ -292,11 +292,12 @@ def add_takes_from_files(scene, piece_index, paths, offset_s=0.0, hands="both"):
             for path, take in zip(paths, takes)]
 
 
-def mapping_armature(context):
-    """The armature of the bone mapping, else the active object if it is one."""
-    mapping = context.scene.midimotion_examples.mapping
-    if mapping.armature is not None and mapping.armature.type == "ARMATURE":
-        return mapping.armature
+def take_armature(context):
+    """The armature whose Action becomes a take: the Example Set's, else the
+    active object if it is one."""
+    chosen = context.scene.midimotion_examples.armature
+    if chosen is not None and chosen.type == "ARMATURE":
+        return chosen
     obj = context.active_object
     return obj if obj is not None and obj.type == "ARMATURE" else None
 

@@ -1,31 +1,57 @@
-"""The armature side of generation: which bones are the arms, and their rest pose as arrays.
+"""The armature side of takes and generation: which bones are the arms, and
+their rest pose as arrays.
 
-The bone mapping (chest, and each side's upper arm, forearm and hand) is
-found by the native ``_core.io.detect_arm_joints`` over the armature's bone
-names (Rigify, Mixamo, Auto-Rig Pro, CMU, MakeHuman...) and kept on the
-Armature data (``armature.midimotion_bone_map``) where the panel corrects
-it. The rest pose is read with ``foreach_get`` into numpy arrays and handed
-to the native IK as it is; nothing is computed here.
+The bone mapping (chest, and each side's upper arm, forearm and hand) is the
+armature's own (``armature.midimotion_bone_map``, see ``props/bone_map.py``):
+the Action -> take path (``armature_io.take_from_action``) and Generate both
+read it through :func:`resolve`. Roles left empty are found by the native
+``_core.io.resolve_arm_joints`` over the bone names (Rigify, Mixamo, Auto-Rig
+Pro, CMU, MakeHuman...) and stored, so detection runs once and the panel shows
+what was used; a role the user set is never replaced, except by
+:func:`detect_and_store` (the Detect Bones operator). A linked armature's
+mapping is read as its library saved it and never written.
 
-Spaces: "armature space" is Blender's bone ``matrix_local`` space (the
-armature object's local space, before ``matrix_world``); lengths are in
-armature units. Matrices are 4 x 4, row-major numpy (``foreach_get`` yields
-Blender matrices column by column, hence the transposes).
+The rest pose is read with ``foreach_get`` into numpy arrays and handed to
+the native IK as it is; nothing is computed here. Spaces: "armature space"
+is Blender's bone ``matrix_local`` space (the armature object's local space,
+before ``matrix_world``); lengths are in armature units. Matrices are 4 x 4,
+row-major numpy (``foreach_get`` yields Blender matrices column by column,
+hence the transposes).
 """
 
 import numpy as np
 
 from .core import midimotion
 from ..midimotion import MidiMotionError
+from ..props.bone_map import ROLES
 
-# Bone roles in the order the native IK takes them.
-ROLES = ("chest", "left_upper_arm", "left_forearm", "left_hand",
-         "right_upper_arm", "right_forearm", "right_hand")
+# ROLES is in the order the native IK takes the bones.
 ARM_ROLES = {"left": ROLES[1:4], "right": ROLES[4:7]}
 
 
 def bone_names(obj):
     return [b.name for b in obj.data.bones]
+
+
+def bone_map(obj):
+    """The armature object's mapping PropertyGroup (on its Armature data)."""
+    return obj.data.midimotion_bone_map
+
+
+def is_editable(obj):
+    """Whether the mapping can be written: not when the armature data is
+    linked from a library (an overridden one is local)."""
+    return obj.data.library is None
+
+
+def stored(obj):
+    """{role: bone name} as stored, empty strings for roles not set."""
+    bm = bone_map(obj)
+    return {role: getattr(bm, role) for role in ROLES}
+
+
+def _in_armature(obj, message):
+    return MidiMotionError("armature %r: %s; set it in a MIDI Motion Bone Mapping panel" % (obj.name, message))
 
 
 def detect(obj):
@@ -36,49 +62,66 @@ def detect(obj):
     return dict(midimotion._core.io.detect_arm_joints(bone_names(obj)))
 
 
-def store_mapping(obj, mapping):
-    bone_map = obj.data.midimotion_bone_map
-    bone_map.convention = str(mapping.get("convention", ""))
+def _require_editable(obj):
+    if not is_editable(obj):
+        raise MidiMotionError("armature %r is linked from %s: make a library override to edit its bone mapping"
+                              % (obj.name, obj.data.library.filepath))
+
+
+def store_mapping(obj, found):
+    """Replaces every role (and the convention) of the armature's mapping by
+    ``found``; the metres per unit stay."""
+    _require_editable(obj)
+    bm = bone_map(obj)
+    bm.convention = str(found.get("convention", ""))
     for role in ROLES:
-        setattr(bone_map, role, mapping.get(role, "") or "")
-    return bone_map
+        setattr(bm, role, found.get(role, "") or "")
+    return bm
 
 
 def detect_and_store(obj):
+    """Auto-detection replacing the whole mapping, the user's edits included."""
+    _require_editable(obj)
     return store_mapping(obj, detect(obj))
 
 
-def mapping(obj, detect_missing=True):
-    """The armature's bone mapping {role: bone name}: the stored one, with
-    empty roles filled in by auto-detection when ``detect_missing`` (which
-    also stores them). Raises MidiMotionError when a mapped bone does not
-    exist or a role stays empty."""
-    bone_map = obj.data.midimotion_bone_map
-    result = {role: getattr(bone_map, role) for role in ROLES}
-    if detect_missing and not all(result.values()):
-        found = detect(obj)
+def resolve(obj, store=True):
+    """The armature's bone mapping {role: bone name}: the stored roles as they
+    are, empty ones detected (native ``resolve_arm_joints``) and, with
+    ``store`` (and an editable armature), written back. Raises
+    MidiMotionError naming the armature
+    when a stored bone does not exist, or when roles are empty and no naming
+    convention finds them."""
+    given = stored(obj)
+    try:
+        found = dict(midimotion._core.io.resolve_arm_joints(
+            bone_names(obj), {role: bone for role, bone in given.items() if bone} or None))
+    except MidiMotionError as exc:
+        missing = [role for role in ROLES if not given[role]]
+        what = "bone mapping incomplete (%s not set)" % ", ".join(missing) if missing else "bone mapping"
+        raise _in_armature(obj, "%s: %s" % (what, exc)) from exc
+    if store and is_editable(obj) and not all(given.values()):
+        bm = bone_map(obj)
         for role in ROLES:
-            if not result[role]:
-                result[role] = found.get(role, "") or ""
-                setattr(bone_map, role, result[role])
-        if not bone_map.convention:
-            bone_map.convention = str(found.get("convention", ""))
+            if not given[role]:
+                setattr(bm, role, found[role])
+        if not bm.convention:
+            bm.convention = str(found.get("convention", ""))
+    return {role: found[role] for role in ROLES}
+
+
+def mapping(obj, store=True):
+    """:func:`resolve` for the arm IK, which also needs each chain upper arm
+    -> forearm -> hand to be parent and child (twist bones in between are not
+    supported); raises MidiMotionError naming the bones otherwise."""
+    result = resolve(obj, store=store)
     bones = obj.data.bones
-    missing = [role for role in ROLES if not result[role]]
-    unknown = ["%s=%r" % (role, result[role]) for role in ROLES if result[role] and result[role] not in bones]
-    if missing or unknown:
-        raise MidiMotionError(
-            "armature %r: bone mapping incomplete (%s); set it in the MIDI Motion > Generate > Bones panel"
-            % (obj.name, ", ".join(["%s not set" % m for m in missing] + ["no bone %s" % u for u in unknown])))
-    # The IK solves the chain upper arm -> forearm -> hand: each must be the
-    # next one's parent (twist bones in between are not supported).
     for upper, lower in ((1, 2), (2, 3), (4, 5), (5, 6)):
         child = bones[result[ROLES[lower]]]
         if child.parent is None or child.parent.name != result[ROLES[upper]]:
-            raise MidiMotionError(
-                "armature %r: the %s bone %r must be the child of the %s bone %r (it is a child of %r)"
-                % (obj.name, ROLES[lower], child.name, ROLES[upper], result[ROLES[upper]],
-                   child.parent.name if child.parent else None))
+            raise _in_armature(obj, "the %s bone %r must be the child of the %s bone %r (it is a child of %r)"
+                               % (ROLES[lower], child.name, ROLES[upper], result[ROLES[upper]],
+                                  child.parent.name if child.parent else None))
     return result
 
 

@@ -1,6 +1,7 @@
 """Operators that edit the scene's example set (``scene.midimotion_examples``):
 pieces and takes added, removed and moved; takes from CSV/BVH files or from
-an armature's Action; bone mapping detection; hand paths in the viewport;
+an armature's Action (its bones from the armature's bone mapping, detected
+by ``bone_map_ops.py``); hand paths in the viewport;
 JSON manifests exported and loaded. Each is thin: the work is in
 ``blender/examples.py`` and ``blender/armature_io.py``."""
 
@@ -133,7 +134,7 @@ class MIDIMOTION_OT_example_take_add_file(bpy.types.Operator, ImportHelper):
 
 
 class MIDIMOTION_OT_example_take_add_action(bpy.types.Operator):
-    """Add a take to the active piece from the active armature's Action (hands read from the evaluated poses, bones from the mapping below)"""
+    """Add a take to the active piece from the armature's Action (hands read from the evaluated poses, bones from the armature's bone mapping below)"""
     bl_idname = "midimotion.example_take_add_action"
     bl_label = "Add Take from Action"
     bl_options = {"REGISTER", "UNDO"}
@@ -146,9 +147,9 @@ class MIDIMOTION_OT_example_take_add_action(bpy.types.Operator):
     def poll(cls, context):
         if _active_piece(context) is None:
             return _why_not(cls, "Add a piece first")
-        obj = bl_examples.mapping_armature(context)
+        obj = bl_examples.take_armature(context)
         if obj is None:
-            return _why_not(cls, "Choose an armature in the bone mapping or make one active")
+            return _why_not(cls, "Choose the Example Set's armature (Bone Mapping) or make one active")
         if obj.animation_data is None or obj.animation_data.action is None:
             return _why_not(cls, "The armature has no Action")
         return True
@@ -157,37 +158,13 @@ class MIDIMOTION_OT_example_take_add_action(bpy.types.Operator):
     def execute(self, context):
         from ..blender import armature_io
 
-        obj = bl_examples.mapping_armature(context)
-        take = armature_io.take_from_action(context.scene, obj, _examples(context).mapping)
+        obj = bl_examples.take_armature(context)
+        take = armature_io.take_from_action(context.scene, obj)
         action = obj.animation_data.action
         pg = bl_examples.add_take(context.scene, _examples(context).piece_index, take,
                                   source="action:%s/%s" % (obj.name, action.name), offset_s=self.offset_s,
                                   hands=self.hands, name=action.name)
         self.report({"INFO"}, "Added take '%s': %d frames at %g fps" % (pg.name, pg.frames, pg.fps))
-        return {"FINISHED"}
-
-
-class MIDIMOTION_OT_example_detect_bones(bpy.types.Operator):
-    """Detect the chest, arm and hand bones of the armature from their names"""
-    bl_idname = "midimotion.example_detect_bones"
-    bl_label = "Detect Bones"
-    bl_options = {"REGISTER", "UNDO"}
-
-    @classmethod
-    def poll(cls, context):
-        return bl_examples.mapping_armature(context) is not None or _why_not(
-            cls, "Choose an armature in the bone mapping or make one active")
-
-    @report_errors
-    def execute(self, context):
-        from ..blender import armature_io
-
-        obj = bl_examples.mapping_armature(context)
-        mapping = _examples(context).mapping
-        found = armature_io.detect_mapping(obj, mapping)
-        self.report({"INFO"}, "Detected %s bones: %s" % (found.get("convention") or "arm",
-                                                          ", ".join("%s=%s" % kv for kv in found.items()
-                                                                    if kv[0] != "convention")))
         return {"FINISHED"}
 
 
@@ -289,6 +266,6 @@ class MIDIMOTION_OT_examples_import(bpy.types.Operator, ImportHelper):
 CLASSES = (
     MIDIMOTION_OT_example_piece_add, MIDIMOTION_OT_example_piece_remove, MIDIMOTION_OT_example_piece_move,
     MIDIMOTION_OT_example_take_add_file, MIDIMOTION_OT_example_take_add_action,
-    MIDIMOTION_OT_example_detect_bones, MIDIMOTION_OT_example_take_remove, MIDIMOTION_OT_example_take_move,
+    MIDIMOTION_OT_example_take_remove, MIDIMOTION_OT_example_take_move,
     MIDIMOTION_OT_example_take_show_paths, MIDIMOTION_OT_examples_export, MIDIMOTION_OT_examples_import,
 )

@@ -59,30 +59,6 @@ class MIDIMOTION_OT_generate(bpy.types.Operator):
         return {"FINISHED"}
 
 
-class MIDIMOTION_OT_detect_bones(bpy.types.Operator):
-    """Find the chest and arm bones of the active armature from their names
-    (Rigify, Mixamo, Auto-Rig Pro, CMU, MakeHuman...); replaces the current mapping"""
-
-    bl_idname = "midimotion.detect_bones"
-    bl_label = "Detect Bones"
-    bl_options = {"REGISTER", "UNDO"}
-
-    @classmethod
-    def poll(cls, context):
-        obj = context.active_object
-        if obj is None or obj.type != "ARMATURE":
-            return _set_poll_message(cls, "Select an armature")
-        return True
-
-    @report_errors
-    def execute(self, context):
-        from ..blender import rig
-
-        bone_map = rig.detect_and_store(context.active_object)
-        self.report({"INFO"}, "Bones found (%s convention)" % (bone_map.convention or "unknown"))
-        return {"FINISHED"}
-
-
 class MIDIMOTION_OT_performer_add(bpy.types.Operator):
     """Add a performer: a song track danced by an armature (the selected one)"""
 
@@ -122,5 +98,4 @@ class MIDIMOTION_OT_performer_remove(bpy.types.Operator):
         return {"FINISHED"}
 
 
-CLASSES = (MIDIMOTION_OT_generate, MIDIMOTION_OT_detect_bones, MIDIMOTION_OT_performer_add,
-           MIDIMOTION_OT_performer_remove)
+CLASSES = (MIDIMOTION_OT_generate, MIDIMOTION_OT_performer_add, MIDIMOTION_OT_performer_remove)

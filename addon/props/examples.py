@@ -4,14 +4,14 @@ Pieces pair a song of ``scene.midimotion_songs`` (by name) and a track index
 with the takes danced to it. Each take keeps its samples in the .blend (see
 ``MIDIMOTION_PG_example_take.samples``), so a saved file carries the whole set
 without the files it was made from. ``blender/examples.py`` moves data
-between these groups and ``midimotion.examples.ExampleSet``.
+between these groups and ``midimotion.examples.ExampleSet``. Which bones a
+take is read from is the armature's own bone mapping (``props/bone_map.py``),
+the one Generate uses.
 """
 
 import bpy
 from bpy.props import (CollectionProperty, EnumProperty, FloatProperty, IntProperty,
                        PointerProperty, StringProperty)
-
-from .bone_roles import BONE_ROLES
 
 ORDER = 20
 
@@ -71,36 +71,18 @@ def _is_armature(self, obj):
     return obj is not None and obj.type == "ARMATURE"
 
 
-class MIDIMOTION_PG_bone_mapping(bpy.types.PropertyGroup):
-    """Which bones of an armature a take is read from (auto-detected, then
-    corrected by the user in the panel)."""
-    armature: PointerProperty(name="Armature", type=bpy.types.Object, poll=_is_armature,
-                              description="Armature whose action becomes a take")
-    convention: StringProperty(name="Convention", description="Naming convention that was detected")
-    chest: StringProperty(name="Chest", description=BONE_ROLES[0][2])
-    left_upper_arm: StringProperty(name="Left Upper Arm", description=BONE_ROLES[1][2])
-    left_forearm: StringProperty(name="Left Forearm", description=BONE_ROLES[2][2])
-    left_hand: StringProperty(name="Left Hand", description=BONE_ROLES[3][2])
-    right_upper_arm: StringProperty(name="Right Upper Arm", description=BONE_ROLES[4][2])
-    right_forearm: StringProperty(name="Right Forearm", description=BONE_ROLES[5][2])
-    right_hand: StringProperty(name="Right Hand", description=BONE_ROLES[6][2])
-    metres_per_unit: FloatProperty(
-        name="Metres per Unit", default=1.0, min=1e-6, soft_max=100.0, precision=4,
-        description="Length in metres of one unit of the armature's world space (1 for armatures imported "
-                    "by MIDI Motion; e.g. 0.0254 for a clip in inches imported at scale 1)")
-
-
 class MIDIMOTION_PG_examples(bpy.types.PropertyGroup):
     pieces: CollectionProperty(type=MIDIMOTION_PG_example_piece)
     piece_index: IntProperty(name="Piece", default=0, min=0)
     fps: FloatProperty(name="Training Frame Rate", default=60.0, min=1.0, max=1000.0,
                        description="Frames per second the takes are sampled at for training")
-    mapping: PointerProperty(type=MIDIMOTION_PG_bone_mapping)
+    armature: PointerProperty(name="Armature", type=bpy.types.Object, poll=_is_armature,
+                              description="Armature whose Action becomes a take (empty: the active object); "
+                                          "its bones are read through the armature's bone mapping")
     extra_json: StringProperty(name="Extra", default="{}", options={"HIDDEN"})
 
 
-CLASSES = (MIDIMOTION_PG_example_take, MIDIMOTION_PG_example_piece, MIDIMOTION_PG_bone_mapping,
-           MIDIMOTION_PG_examples)
+CLASSES = (MIDIMOTION_PG_example_take, MIDIMOTION_PG_example_piece, MIDIMOTION_PG_examples)
 
 
 def register():

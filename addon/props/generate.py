@@ -1,20 +1,17 @@
-"""Scene and armature data of the Generate step.
+"""Scene data of the Generate step.
 
 ``scene.midimotion_generate`` (MIDIMOTION_PG_generate): which model, song
 and track, the speed, seed, variations, wrist exaggeration ``C``, key
 reduction and markers; and optionally a list of performers, each a (track,
 armature) pair, to dance several tracks at once (the thesis's jazz combo).
 
-``armature.midimotion_bone_map`` (MIDIMOTION_PG_bone_map, on the Armature
-data): which bones are the chest and each side's upper arm, forearm and
-hand. Filled by auto-detection on first use, corrected in the panel.
+Which bones of each armature are the arms is the armature's own bone
+mapping (``props/bone_map.py``), shared with the Example Set.
 """
 
 import bpy
 from bpy.props import (BoolProperty, CollectionProperty, EnumProperty, FloatProperty, IntProperty,
                        PointerProperty, StringProperty)
-
-from .bone_roles import BONE_ROLES
 
 ORDER = 40
 
@@ -30,17 +27,6 @@ SPEEDS = (
 
 def _is_armature(_self, obj):
     return obj.type == "ARMATURE"
-
-
-class MIDIMOTION_PG_bone_map(bpy.types.PropertyGroup):
-    convention: StringProperty(name="Convention", description="Naming convention found by auto-detection")
-    chest: StringProperty(name="Chest", description=BONE_ROLES[0][2])
-    left_upper_arm: StringProperty(name="Left Upper Arm", description=BONE_ROLES[1][2])
-    left_forearm: StringProperty(name="Left Forearm", description=BONE_ROLES[2][2])
-    left_hand: StringProperty(name="Left Hand", description=BONE_ROLES[3][2])
-    right_upper_arm: StringProperty(name="Right Upper Arm", description=BONE_ROLES[4][2])
-    right_forearm: StringProperty(name="Right Forearm", description=BONE_ROLES[5][2])
-    right_hand: StringProperty(name="Right Hand", description=BONE_ROLES[6][2])
 
 
 class MIDIMOTION_PG_performer(bpy.types.PropertyGroup):
@@ -84,14 +70,12 @@ class MIDIMOTION_PG_generate(bpy.types.PropertyGroup):
     last_report: StringProperty(name="Last Report", description="What the last Generate did")
 
 
-CLASSES = (MIDIMOTION_PG_bone_map, MIDIMOTION_PG_performer, MIDIMOTION_PG_generate)
+CLASSES = (MIDIMOTION_PG_performer, MIDIMOTION_PG_generate)
 
 
 def register():
     bpy.types.Scene.midimotion_generate = PointerProperty(type=MIDIMOTION_PG_generate)
-    bpy.types.Armature.midimotion_bone_map = PointerProperty(type=MIDIMOTION_PG_bone_map)
 
 
 def unregister():
-    del bpy.types.Armature.midimotion_bone_map
     del bpy.types.Scene.midimotion_generate

@@ -1,10 +1,11 @@
 """The example set panel: pieces and their takes in UI lists, per take its
-duration, frame count and overlap with its music, the bone mapping used to
-turn an armature's Action into a take, and manifest export/load."""
+duration, frame count and overlap with its music, the armature whose Action
+becomes a take with its bone mapping (the one Generate uses), and manifest
+export/load."""
 
 import bpy
 
-from ..props.examples import BONE_ROLES
+from .bone_map import draw_bone_map
 from .main_panel import CATEGORY
 
 ORDER = 20
@@ -132,21 +133,8 @@ class MIDIMOTION_PT_example_bones(bpy.types.Panel):
     def draw(self, context):
         from ..blender import examples as bl_examples
 
-        mapping = context.scene.midimotion_examples.mapping
-        layout = self.layout
-        layout.prop(mapping, "armature")
-        obj = bl_examples.mapping_armature(context)
-        row = layout.row()
-        row.operator("midimotion.example_detect_bones", icon="VIEWZOOM")
-        if mapping.convention:
-            row.label(text=mapping.convention)
-        col = layout.column(align=True)
-        for role, _label, _desc in BONE_ROLES:
-            if obj is not None:
-                col.prop_search(mapping, role, obj.data, "bones")
-            else:
-                col.prop(mapping, role)
-        layout.prop(mapping, "metres_per_unit")
+        self.layout.prop(context.scene.midimotion_examples, "armature")
+        draw_bone_map(self.layout, bl_examples.take_armature(context), units=True)
 
 
 CLASSES = (MIDIMOTION_UL_example_pieces, MIDIMOTION_UL_example_takes, MIDIMOTION_PT_examples,

@@ -2,6 +2,7 @@
 
 import bpy
 
+from .bone_map import draw_bone_map
 from .main_panel import CATEGORY
 
 ORDER = 60
@@ -82,9 +83,9 @@ class MIDIMOTION_PT_generate_performers(bpy.types.Panel):
 
 
 class MIDIMOTION_PT_generate_bones(bpy.types.Panel):
-    """The active armature's bone mapping, auto-detected and correctable."""
+    """The active armature's bone mapping (shared with the Example Set)."""
 
-    bl_label = "Bones"
+    bl_label = "Bone Mapping"
     bl_idname = "MIDIMOTION_PT_generate_bones"
     bl_space_type = "VIEW_3D"
     bl_region_type = "UI"
@@ -93,22 +94,7 @@ class MIDIMOTION_PT_generate_bones(bpy.types.Panel):
     bl_options = {"DEFAULT_CLOSED"}
 
     def draw(self, context):
-        from ..props.generate import BONE_ROLES
-
-        layout = self.layout
-        obj = context.active_object
-        if obj is None or obj.type != "ARMATURE":
-            layout.label(text="Select an armature", icon="INFO")
-            return
-        bone_map = obj.data.midimotion_bone_map
-        layout.operator("midimotion.detect_bones", icon="VIEWZOOM")
-        if bone_map.convention:
-            layout.label(text="Detected: %s" % bone_map.convention)
-        col = layout.column()
-        col.use_property_split = True
-        col.use_property_decorate = False
-        for role, _label, _desc in BONE_ROLES:
-            col.prop_search(bone_map, role, obj.data, "bones")
+        draw_bone_map(self.layout, context.active_object)
 
 
 CLASSES = (MIDIMOTION_UL_performers, MIDIMOTION_PT_generate, MIDIMOTION_PT_generate_performers,
