@@ -1,8 +1,9 @@
 """One bone mapping per armature (``armature.midimotion_bone_map``): the
 Action -> take path of the Example Set and Generate read and write the same
 one, both panels draw it, each armature keeps its own, it is saved and
-appended with the armature, and auto-detection replaces a user's edits only
-when Detect is pressed."""
+appended with the armature, files that kept the Example Set's mapping on the
+scene are migrated, and auto-detection replaces a user's edits only when
+Detect is pressed."""
 
 import importlib
 import math
@@ -29,6 +30,10 @@ MIXAMO = {"chest": "mixamorig:Spine2", "left_upper_arm": "mixamorig:LeftArm", "l
 
 def _rig():
     return importlib.import_module(ADDON + ".blender.rig")
+
+
+def _examples():
+    return importlib.import_module(ADDON + ".blender.examples")
 
 
 def _stored(obj):
@@ -59,6 +64,19 @@ def _key_arm_motion(rig, bone="Top.L", last_frame=20):
         pb.rotation_quaternion = (math.cos(angle / 2), math.sin(angle / 2), 0.0, 0.0)
         pb.keyframe_insert("rotation_quaternion", frame=frame)
     return rig.animation_data.action
+
+
+def _old_style_scene_mapping(scene, armature, values, metres_per_unit=1.0):
+    """What files saved before the mapping moved onto the armature hold: the
+    Example Set's mapping as the ID properties of its old PropertyGroup
+    (``scene.midimotion_examples.mapping``: an armature pointer, the detected
+    convention, one string per role and the metres per unit)."""
+    scene.midimotion_examples.fps = scene.midimotion_examples.fps  # the group's ID properties exist
+    old = {"convention": "custom", "metres_per_unit": float(metres_per_unit)}
+    if armature is not None:  # an unset pointer is no ID property at all
+        old["armature"] = armature
+    old.update(values)
+    scene["midimotion_examples"]["mapping"] = old
 
 
 def _reload(path):
@@ -188,6 +206,46 @@ def test_the_mapping_is_saved_appended_linked_and_overridden_with_the_armature(m
     assert _stored(obj) == dict(CUSTOM, chest="spine.002")
 
 
+def test_an_old_files_scene_mapping_is_moved_onto_the_armature_on_load(make_rigs, tmp_path):
+    scene = bpy.context.scene
+    rig = _custom_rig(make_rigs)
+    _old_style_scene_mapping(scene, rig, CUSTOM, metres_per_unit=0.0254)
+    # A second scene whose old mapping names an armature already mapped for
+    # Generate: the armature's own mapping is kept.
+    other = bpy.data.scenes.new("Other")
+    mixamo = make_rigs.build("mixamo")
+    _rig().detect_and_store(mixamo)
+    detected = _stored(mixamo)
+    _old_style_scene_mapping(other, mixamo, dict(MIXAMO, left_hand="mixamorig:LeftForeArm"))
+    _reload(tmp_path / "old.blend")
+
+    scene = bpy.data.scenes["Scene"]
+    rig = bpy.data.objects["MetarigDancer"]
+    assert _stored(rig) == CUSTOM
+    assert rig.data.midimotion_bone_map.metres_per_unit == pytest.approx(0.0254)
+    assert scene.midimotion_examples.armature == rig
+    assert "mapping" not in scene["midimotion_examples"]
+    assert _stored(bpy.data.objects["MixamoDancer"]) == detected
+    assert bpy.data.scenes["Other"].midimotion_examples.armature == bpy.data.objects["MixamoDancer"]
+
+
+def test_an_old_scene_mapping_is_moved_when_first_read(make_rigs):
+    """Old data reaching a session without a load (the add-on enabled after
+    opening the file, a scene appended): moved before the mapping is read."""
+    scene = bpy.context.scene
+    rig = _custom_rig(make_rigs)
+    _key_arm_motion(rig, last_frame=12)
+    _old_style_scene_mapping(scene, None, CUSTOM)
+    _examples().add_piece(scene, "Piece", "", 0)
+    assert _stored(rig) == dict.fromkeys(ROLES, "")
+    # No armature pointer in the old mapping: the scene's one armature with
+    # all the mapped bones is the one it was made for.
+    bpy.context.view_layer.objects.active = rig
+    assert bpy.ops.midimotion.example_take_add_action() == {"FINISHED"}
+    assert _stored(rig) == CUSTOM
+    assert scene.midimotion_examples.pieces[0].takes[0].frames == 12
+
+
 def test_detection_keeps_edits_until_detect_is_pressed(make_rigs):
     rig = make_rigs.build("mixamo")
     bpy.context.view_layer.objects.active = rig
@@ -212,3 +270,14 @@ def test_detection_keeps_edits_until_detect_is_pressed(make_rigs):
     assert bpy.ops.ed.undo() == {"FINISHED"}
     # Undo reloads the data: look it up again.
     assert bpy.data.objects["MixamoDancer"].data.midimotion_bone_map.chest == "mixamorig:Spine1"
+
+
+def test_the_load_handler_comes_and_goes_with_the_addon():
+    def ours():
+        return [h for h in bpy.app.handlers.load_post if h.__module__ == ADDON + ".blender.rig"]
+
+    assert len(ours()) == 1
+    bpy.ops.preferences.addon_disable(module=ADDON)
+    assert ours() == []
+    bpy.ops.preferences.addon_enable(module=ADDON)
+    assert len(ours()) == 1

@@ -11,6 +11,10 @@ what was used; a role the user set is never replaced, except by
 :func:`detect_and_store` (the Detect Bones operator). A linked armature's
 mapping is read as its library saved it and never written.
 
+Files saved before the mapping lived on the armature kept the Example Set's
+on the scene; :func:`migrate_scene_mappings` moves it (on load, when the
+add-on is enabled, and before a mapping is read).
+
 The rest pose is read with ``foreach_get`` into numpy arrays and handed to
 the native IK as it is; nothing is computed here. Spaces: "armature space"
 is Blender's bone ``matrix_local`` space (the armature object's local space,
@@ -19,6 +23,7 @@ row-major numpy (``foreach_get`` yields Blender matrices column by column,
 hence the transposes).
 """
 
+import bpy
 import numpy as np
 
 from .core import midimotion
@@ -88,10 +93,12 @@ def detect_and_store(obj):
 def resolve(obj, store=True):
     """The armature's bone mapping {role: bone name}: the stored roles as they
     are, empty ones detected (native ``resolve_arm_joints``) and, with
-    ``store`` (and an editable armature), written back. Raises
-    MidiMotionError naming the armature
+    ``store`` (and an editable armature), written back. Files of older
+    versions are migrated first. Raises MidiMotionError naming the armature
     when a stored bone does not exist, or when roles are empty and no naming
     convention finds them."""
+    if store:
+        migrate_scene_mappings()
     given = stored(obj)
     try:
         found = dict(midimotion._core.io.resolve_arm_joints(
@@ -123,6 +130,91 @@ def mapping(obj, store=True):
                                % (ROLES[lower], child.name, ROLES[upper], result[ROLES[upper]],
                                   child.parent.name if child.parent else None))
     return result
+
+
+# ---- files of older versions ----------------------------------------------------
+
+# Where older versions kept the Example Set's mapping: the ID properties of
+# ``scene.midimotion_examples.mapping`` (an ``armature`` object pointer, the
+# ``convention``, one string per role and ``metres_per_unit``). Unregistered
+# properties are kept as they are in the file, so they can be read raw.
+_OLD_GROUP, _OLD_MAPPING = "midimotion_examples", "mapping"
+
+
+def _old_mapping_armature(scene, old, bones):
+    obj = old.get("armature")
+    if isinstance(obj, bpy.types.Object) and obj.type == "ARMATURE":
+        return obj
+    # No pointer (the mapping was made for the active object): the scene's
+    # one armature that has every bone named.
+    fits = [o for o in scene.objects
+            if o.type == "ARMATURE" and bones and all(b in o.data.bones for b in bones)]
+    return fits[0] if len(fits) == 1 else None
+
+
+def migrate_scene_mapping(scene):
+    """Moves the old per-scene mapping of ``scene`` onto its armature: the
+    roles (and convention) when the armature's mapping has none, the metres
+    per unit when the armature's are the default 1, the armature as the
+    Example Set's; the old values are then dropped. When the armature
+    already has a mapping of its own (made for Generate), that one is kept
+    and so are the old values, unused. Returns the armature, or None when
+    nothing was moved (no old mapping, no armature it fits, linked data)."""
+    group = scene.get(_OLD_GROUP)
+    old = group.get(_OLD_MAPPING) if group is not None else None
+    if old is None:
+        return None
+    values = {role: str(old.get(role, "") or "") for role in ROLES}
+    obj = _old_mapping_armature(scene, old, [b for b in values.values() if b])
+    if obj is None:
+        return None
+    examples = scene.midimotion_examples
+    if examples.armature is None:
+        examples.armature = obj
+    if not is_editable(obj):
+        return None
+    bm = bone_map(obj)
+    moved = not any(getattr(bm, role) for role in ROLES)
+    if moved:
+        for role in ROLES:
+            setattr(bm, role, values[role])
+        bm.convention = str(old.get("convention", "") or "")
+    metres = float(old.get("metres_per_unit", 1.0) or 1.0)
+    if bm.metres_per_unit == 1.0 and metres != 1.0:
+        bm.metres_per_unit = metres
+    if moved or not any(values.values()):
+        del group[_OLD_MAPPING]
+    return obj
+
+
+def migrate_scene_mappings():
+    """:func:`migrate_scene_mapping` for every scene of the file."""
+    for scene in bpy.data.scenes:
+        migrate_scene_mapping(scene)
+
+
+@bpy.app.handlers.persistent
+def _migrate_on_load(_file):
+    migrate_scene_mappings()
+
+
+def _migrate_open_file():
+    # The add-on enabled with a file already open: no load follows, and
+    # bpy.data may not be touched while registering.
+    migrate_scene_mappings()
+    return None  # once
+
+
+def register():
+    bpy.app.handlers.load_post.append(_migrate_on_load)
+    bpy.app.timers.register(_migrate_open_file, first_interval=0.0)
+
+
+def unregister():
+    if bpy.app.timers.is_registered(_migrate_open_file):
+        bpy.app.timers.unregister(_migrate_open_file)
+    if _migrate_on_load in bpy.app.handlers.load_post:
+        bpy.app.handlers.load_post.remove(_migrate_on_load)
 
 
 def _matrices(collection, prop, count):

@@ -12,6 +12,9 @@ mapping, and the mapping travels with the armature when it is appended or
 linked into another file. A linked armature's mapping is the library's (read
 as it was saved there); every field is library-overridable, so an armature
 with a library override can have its own.
+
+Files saved before this kept the Example Set's mapping on the scene
+(``scene.midimotion_examples.mapping``); ``blender/rig.py`` moves it here.
 """
 
 import bpy
