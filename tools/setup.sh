@@ -15,11 +15,13 @@ packages=(
 # Optional extras a caller may ask for (tools/fuzz_midi.sh asks for clang).
 if [ "$#" -gt 0 ]; then packages+=("$@"); fi
 
+# One dpkg query for the whole list; a package dpkg has never heard of is missing too.
+installed=" $(dpkg-query -W -f='${Package}=${Status}\n' "${packages[@]}" 2>/dev/null |
+  sed -n 's/=install ok installed$//p' | tr '\n' ' ' || true)"
 missing=()
 for p in "${packages[@]}"; do
-  status=$(dpkg-query -W -f='${Status}' "$p" 2>/dev/null || true)
-  case "$status" in
-    *"install ok installed"*) ;;
+  case "$installed" in
+    *" $p "*) ;;
     *) missing+=("$p") ;;
   esac
 done
