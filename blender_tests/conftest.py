@@ -10,28 +10,17 @@ import sys
 import bpy
 import pytest
 
+from addon_install import ADDON, addon_zip, install_and_enable
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(HERE)
 BUILD = os.environ.get("MIDIMOTION_BUILD_DIR", os.path.join(REPO, "build"))
-ADDON = "midi_motion"
-
-
-def _addon_zip():
-    zips = sorted(f for f in os.listdir(BUILD) if f.startswith("midi_motion-") and f.endswith("-addon.zip"))
-    if not zips:
-        raise RuntimeError("no add-on zip in %s: build the 'addon' target first" % BUILD)
-    return os.path.join(BUILD, zips[-1])
 
 
 def pytest_sessionstart(session):
     if "--factory-startup" not in sys.argv:
         raise RuntimeError("run Blender with --factory-startup for the tests")
-    result = bpy.ops.preferences.addon_install(filepath=_addon_zip(), overwrite=True)
-    if "FINISHED" not in result:
-        raise RuntimeError("installing the add-on zip failed: %s" % result)
-    bpy.ops.preferences.addon_enable(module=ADDON)
-    if ADDON not in bpy.context.preferences.addons:
-        raise RuntimeError("the add-on did not enable")
+    install_and_enable(addon_zip(BUILD))
 
 
 @pytest.fixture(autouse=True)
@@ -63,6 +52,6 @@ def repo_dir():
     return REPO
 
 
-@pytest.fixture
+@pytest.fixture(scope="session")
 def build_dir():
     return BUILD
