@@ -14,6 +14,9 @@ from ..blender import models
 from ..blender.core import report_errors
 
 
+_CANCELLED = "Training cancelled"
+
+
 def _poll_message(cls, text):
     if hasattr(cls, "poll_message_set"):
         cls.poll_message_set(text)
@@ -24,8 +27,8 @@ def _finish(op, context, job):
     settings = scene.midimotion_train
     if job.failure is not None:
         if getattr(job.failure, "kind", "") == "cancelled":
-            settings.status = "Training cancelled"
-            op.report({"WARNING"}, "Training cancelled")
+            settings.status = _CANCELLED
+            op.report({"WARNING"}, _CANCELLED)
             return {"CANCELLED"}
         settings.status = "Training failed: %s" % job.failure
         raise job.failure
@@ -101,9 +104,14 @@ class MIDIMOTION_OT_train(bpy.types.Operator):
 
     def modal(self, context, event):
         job, settings = self._job, context.scene.midimotion_train
-        if event.type == "ESC" and event.value == "PRESS" and not job.cancelled:
-            job.cancel()
-            settings.status = "Cancelling..."
+        if event.type == "ESC" and event.value == "PRESS":
+            if not job.cancelled:
+                job.cancel()
+                settings.status = "Cancelling..."
+            # This Esc was the training's; Blender's own bake and render
+            # operators keep theirs too. Passed on, it would also reach
+            # Esc's other keys (screen.animation_cancel stops playback).
+            return {"RUNNING_MODAL"}
         if event.type != "TIMER":
             return {"PASS_THROUGH"}
         if not job.done:
@@ -121,10 +129,13 @@ class MIDIMOTION_OT_train(bpy.types.Operator):
             return {"CANCELLED"}
 
     def cancel(self, context):
+        # Blender ends the operator itself: its window closed, a file is
+        # loaded, or Blender quits. The result, if any, is dropped.
         if self._job is not None:
             self._job.cancel()
             self._job.join(10.0)
         self._cleanup(context)
+        context.scene.midimotion_train.status = _CANCELLED
 
 
 class MIDIMOTION_OT_show_learned(bpy.types.Operator):
