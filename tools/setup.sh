@@ -9,17 +9,20 @@ packages=(
   python3 python3-dev pybind11-dev libeigen3-dev nlohmann-json3-dev libhidapi-dev
   googletest libgtest-dev
   blender python3-numpy python3-pytest python3-mido python3-scipy
+  xvfb xauth  # a virtual X display (xvfb-run needs xauth) for blender_tests/test_train_modal.py
   fluidsynth fluid-soundfont-gm
   libsmf-dev libportsmf-dev
 )
 # Optional extras a caller may ask for (tools/fuzz_midi.sh asks for clang).
 if [ "$#" -gt 0 ]; then packages+=("$@"); fi
 
+# One dpkg query for the whole list; a package dpkg has never heard of is missing too.
+installed=" $(dpkg-query -W -f='${Package}=${Status}\n' "${packages[@]}" 2>/dev/null |
+  sed -n 's/=install ok installed$//p' | tr '\n' ' ' || true)"
 missing=()
 for p in "${packages[@]}"; do
-  status=$(dpkg-query -W -f='${Status}' "$p" 2>/dev/null || true)
-  case "$status" in
-    *"install ok installed"*) ;;
+  case "$installed" in
+    *" $p "*) ;;
     *) missing+=("$p") ;;
   esac
 done
