@@ -1,13 +1,14 @@
 // Times one error + gradient evaluation of the 41-6-4 network on N rows
-// against the memory-bandwidth bound (best of `repeats`, thread CPU time) (one streaming read of the same N x 41
-// doubles), and SCG iterations on the same data. Prints one JSON object.
+// against the memory-bandwidth bound (one streaming read of the same N x 41
+// input doubles), on one core and on both, and SCG iterations on the same
+// data. Times are wall seconds, best of `repeats`. Prints one JSON object.
 //
 // usage: bench_train_native [rows=130000] [iterations=200] [repeats=20]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <ctime>
+#include <thread>
 #include <vector>
 
 #include "midimotion/core/rng.h"
@@ -20,22 +21,28 @@ namespace {
 double now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
-// CPU time of this thread: on a shared, loaded machine wall time mostly
-// measures the other processes; CPU time measures this code.
-double cpu_now() {
-  timespec ts;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
 template <class F>
 double best_of(int repeats, F&& f) {
   double best = 1e30;
   for (int r = 0; r < repeats; ++r) {
-    const double t0 = cpu_now();
+    const double t0 = now();
     f();
-    best = std::min(best, cpu_now() - t0);
+    best = std::min(best, now() - t0);
   }
   return best;
+}
+// The least work any evaluation must do: one pass summing the inputs.
+double sum(const double* p, Eigen::Index n) {
+  double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+  Eigen::Index i = 0;
+  for (; i + 4 <= n; i += 4) {
+    s0 += p[i];
+    s1 += p[i + 1];
+    s2 += p[i + 2];
+    s3 += p[i + 3];
+  }
+  for (; i < n; ++i) s0 += p[i];
+  return s0 + s1 + s2 + s3;
 }
 }  // namespace
 
@@ -51,22 +58,18 @@ int main(int argc, char** argv) {
   teacher.initialise(rng);
   t = teacher.evaluate(x);
 
-  // Bandwidth bound: one pass summing every input (the least any evaluation
-  // must do). The result is printed so the compiler keeps the loop.
+  // Bandwidth bound on one core, and on two (each core reads one half, as
+  // the two-thread evaluation does). The sums are printed so that the
+  // compiler keeps the loops.
   double sink = 0.0;
-  const double t_read = best_of(repeats, [&] {
-    const double* p = x.data();
-    const Eigen::Index n = x.size();
-    double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
-    Eigen::Index i = 0;
-    for (; i + 4 <= n; i += 4) {
-      s0 += p[i];
-      s1 += p[i + 1];
-      s2 += p[i + 2];
-      s3 += p[i + 3];
-    }
-    for (; i < n; ++i) s0 += p[i];
-    sink += s0 + s1 + s2 + s3;
+  const double read_1 = best_of(repeats, [&] { sink += sum(x.data(), x.size()); });
+  const double read_2 = best_of(repeats, [&] {
+    const Eigen::Index half = x.size() / 2;
+    double other = 0.0;
+    std::thread worker([&] { other = sum(x.data() + half, x.size() - half); });
+    sink += sum(x.data(), half);
+    worker.join();
+    sink += other;
   });
 
   learn::CrossEntropyObjective f(41, 6, 4, x, t, 0.0);
@@ -74,25 +77,34 @@ int main(int argc, char** argv) {
   net.initialise(rng);
   const core::Vector w0 = net.pack();
   core::Vector g;
-  const double t_value = best_of(repeats, [&] { sink += f(w0, nullptr); });
-  const double t_grad = best_of(repeats, [&] { sink += f(w0, &g); });
+  f.use_two_threads(false);
+  const double value_1 = best_of(repeats, [&] { sink += f(w0, nullptr); });
+  const double grad_1 = best_of(repeats, [&] { sink += f(w0, &g); });
+  f.use_two_threads(true);
+  const double value_2 = best_of(repeats, [&] { sink += f(w0, nullptr); });
+  const double grad_2 = best_of(repeats, [&] { sink += f(w0, &g); });
 
   core::Vector w = w0;
   learn::ScgOptions opt;
   opt.max_iterations = iterations;
   opt.step_tolerance = 0.0;
   opt.error_tolerance = 0.0;
-  const double t0 = now(), c0 = cpu_now();
+  const double t0 = now();
   const learn::ScgReport rep = learn::minimise_scg(f.as_function(), w, opt);
-  const double t_scg = now() - t0, c_scg = cpu_now() - c0;
+  const double t_scg = now() - t0;
 
+  const double bound = std::min(read_1, read_2);
   std::printf(
-      "{\"rows\": %ld, \"bytes\": %ld, \"read_ms\": %.3f, \"read_gb_s\": %.2f, "
-      "\"value_ms\": %.3f, \"value_grad_ms\": %.3f, \"grad_over_read\": %.2f, "
-      "\"scg_iterations\": %d, \"scg_wall_s\": %.3f, \"scg_cpu_s\": %.3f, \"scg_evaluations\": %ld, "
+      "{\"rows\": %ld, \"bytes\": %ld, \"vector_kernel\": %s, "
+      "\"read_ms_1_core\": %.3f, \"read_ms_2_cores\": %.3f, \"bound_ms\": %.3f, \"bound_gb_s\": %.2f, "
+      "\"value_ms_1_core\": %.3f, \"value_grad_ms_1_core\": %.3f, "
+      "\"value_ms_2_cores\": %.3f, \"value_grad_ms_2_cores\": %.3f, "
+      "\"value_grad_over_bound\": %.2f, \"value_grad_1_core_over_read_1_core\": %.2f, "
+      "\"scg_iterations\": %d, \"scg_wall_s\": %.3f, \"scg_evaluations\": %ld, "
       "\"initial_error\": %.6g, \"final_error\": %.6g, \"sink\": %g}\n",
-      rows, static_cast<long>(x.size() * 8), t_read * 1e3, x.size() * 8 / t_read / 1e9,
-      t_value * 1e3, t_grad * 1e3, t_grad / t_read, rep.iterations, t_scg, c_scg,
-      rep.gradient_evaluations, rep.initial_error, rep.final_error, sink);
+      rows, static_cast<long>(x.size() * 8), f.uses_vector_kernel() ? "true" : "false", read_1 * 1e3,
+      read_2 * 1e3, bound * 1e3, x.size() * 8 / bound / 1e9, value_1 * 1e3, grad_1 * 1e3, value_2 * 1e3,
+      grad_2 * 1e3, grad_2 / bound, grad_1 / read_1, rep.iterations, t_scg, rep.gradient_evaluations,
+      rep.initial_error, rep.final_error, sink);
   return 0;
 }
