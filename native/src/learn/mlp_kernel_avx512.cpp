@@ -14,10 +14,12 @@ namespace midimotion::learn::detail {
 
 #pragma GCC push_options
 #pragma GCC target("avx512f,avx512dq,avx2,fma")
-// GCC 12 reports the "undefined" source operand inside its own AVX-512
-// intrinsic headers as maybe uninitialised; the warning is about the header.
+// GCC 12 reports the _mm512_undefined_pd() source operand inside its own
+// AVX-512 intrinsic headers (e.g. _mm512_roundscale_pd) as uninitialised;
+// the warning is about the header, not this code.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 namespace avx512 {
 using V = __m512d;
 inline V vset1(double x) { return _mm512_set1_pd(x); }

@@ -71,7 +71,9 @@ constexpr int kBlockVectors = 8;
 // past the caches (measured: 1.8x slower at 130k rows).
 constexpr int kPrefetchVectors = 16;
 
-// Hidden activations (before tanh) of R row-vectors starting at x.
+// Hidden activations tanh(x w1 + b1) of R row-vectors starting at x, while
+// the inputs `next` (the same place kPrefetchVectors row-vectors on) are
+// prefetched.
 template <int NH, int R>
 inline void forward_rows(const double* x, int nin, const double* w1, const double* b1, V* out,
                          const double* next) {
@@ -99,7 +101,7 @@ inline void forward_rows(const double* x, int nin, const double* w1, const doubl
 #pragma GCC unroll 4
   for (int r = 0; r < R; ++r)
 #pragma GCC unroll 16
-    for (int j = 0; j < NH; ++j) out[r * NH + j] = a[r][j];
+    for (int j = 0; j < NH; ++j) out[r * NH + j] = vtanh(a[r][j]);
 }
 
 // g1[i][j] += sum over the block's rows of x[i] d1[j], for inputs i0..i0+G-1.
@@ -166,13 +168,14 @@ double run(const KernelArgs& k) {
     const int mv = static_cast<int>(std::min<Eigen::Index>(kBlockVectors, nv - v0));
     const double* xb = k.x + v0 * nin * kW;
     const double* tb = k.t + v0 * NOUT * kW;
-    // Hidden layer, two row-vectors at a time (2 * NH independent FMA chains).
+    // Hidden layer, R row-vectors at a time: R * NH independent FMA chains
+    // (up to 24 accumulators), and each broadcast weight serves R vectors.
     int v = 0;
     const double* ahead = xb + kPrefetchVectors * nin * kW;
-    for (; v + 2 <= mv; v += 2)
-      forward_rows<NH, 2>(xb + v * nin * kW, nin, w1, b1, zb + v * NH, ahead + v * nin * kW);
-    if (v < mv) forward_rows<NH, 1>(xb + v * nin * kW, nin, w1, b1, zb + v * NH, ahead + v * nin * kW);
-    for (int p = 0; p < mv * NH; ++p) zb[p] = vtanh(zb[p]);
+    constexpr int R = NH <= 6 ? 4 : NH <= 12 ? 2 : 1;
+    for (; v + R <= mv; v += R)
+      forward_rows<NH, R>(xb + v * nin * kW, nin, w1, b1, zb + v * NH, ahead + v * nin * kW);
+    for (; v < mv; ++v) forward_rows<NH, 1>(xb + v * nin * kW, nin, w1, b1, zb + v * NH, ahead + v * nin * kW);
 
     // Outputs, error, output deltas, hidden deltas.
     for (v = 0; v < mv; ++v) {
