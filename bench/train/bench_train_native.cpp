@@ -11,6 +11,10 @@
 #include <thread>
 #include <vector>
 
+#if defined(__GNUC__) && defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
 #include "midimotion/core/rng.h"
 #include "midimotion/learn/mlp.h"
 #include "midimotion/learn/scg.h"
@@ -44,6 +48,57 @@ double sum(const double* p, Eigen::Index n) {
   for (; i < n; ++i) s0 += p[i];
   return s0 + s1 + s2 + s3;
 }
+#if defined(__GNUC__) && defined(__x86_64__)
+// The machine's multiply-add rate on one core, in vector instructions per
+// ns: twelve independent chains with distinct values (enough to cover the
+// latency at two per cycle), for the width of the kernel this CPU runs.
+#define MIDIMOTION_FMA12(V, FMA)                                                             \
+  for (long k = 0; k < n; ++k) {                                                            \
+    a0 = FMA(a0, m, c); a1 = FMA(a1, m, c); a2 = FMA(a2, m, c); a3 = FMA(a3, m, c);        \
+    a4 = FMA(a4, m, c); a5 = FMA(a5, m, c); a6 = FMA(a6, m, c); a7 = FMA(a7, m, c);        \
+    a8 = FMA(a8, m, c); a9 = FMA(a9, m, c); a10 = FMA(a10, m, c); a11 = FMA(a11, m, c);    \
+  }
+__attribute__((target("avx512f"), noinline)) double fma_chains_512(long n, double seed) {
+  __m512d a0 = _mm512_set1_pd(seed), a1 = _mm512_set1_pd(seed + 1e-9), a2 = _mm512_set1_pd(seed + 2e-9),
+          a3 = _mm512_set1_pd(seed + 3e-9), a4 = _mm512_set1_pd(seed + 4e-9), a5 = _mm512_set1_pd(seed + 5e-9),
+          a6 = _mm512_set1_pd(seed + 6e-9), a7 = _mm512_set1_pd(seed + 7e-9), a8 = _mm512_set1_pd(seed + 8e-9),
+          a9 = _mm512_set1_pd(seed + 9e-9), a10 = _mm512_set1_pd(seed + 1e-8), a11 = _mm512_set1_pd(seed + 1.1e-8);
+  const __m512d m = _mm512_set1_pd(0.9999999), c = _mm512_set1_pd(1e-7);
+  MIDIMOTION_FMA12(__m512d, _mm512_fmadd_pd)
+  const __m512d s = _mm512_add_pd(_mm512_add_pd(_mm512_add_pd(a0, a1), _mm512_add_pd(a2, a3)),
+                                  _mm512_add_pd(_mm512_add_pd(_mm512_add_pd(a4, a5), _mm512_add_pd(a6, a7)),
+                                                _mm512_add_pd(_mm512_add_pd(a8, a9), _mm512_add_pd(a10, a11))));
+  double lanes[8];
+  _mm512_storeu_pd(lanes, s);
+  double sum = 0.0;
+  for (double l : lanes) sum += l;
+  return sum;
+}
+__attribute__((target("avx2,fma"), noinline)) double fma_chains_256(long n, double seed) {
+  __m256d a0 = _mm256_set1_pd(seed), a1 = _mm256_set1_pd(seed + 1e-9), a2 = _mm256_set1_pd(seed + 2e-9),
+          a3 = _mm256_set1_pd(seed + 3e-9), a4 = _mm256_set1_pd(seed + 4e-9), a5 = _mm256_set1_pd(seed + 5e-9),
+          a6 = _mm256_set1_pd(seed + 6e-9), a7 = _mm256_set1_pd(seed + 7e-9), a8 = _mm256_set1_pd(seed + 8e-9),
+          a9 = _mm256_set1_pd(seed + 9e-9), a10 = _mm256_set1_pd(seed + 1e-8), a11 = _mm256_set1_pd(seed + 1.1e-8);
+  const __m256d m = _mm256_set1_pd(0.9999999), c = _mm256_set1_pd(1e-7);
+  MIDIMOTION_FMA12(__m256d, _mm256_fmadd_pd)
+  const __m256d s = _mm256_add_pd(_mm256_add_pd(_mm256_add_pd(a0, a1), _mm256_add_pd(a2, a3)),
+                                  _mm256_add_pd(_mm256_add_pd(_mm256_add_pd(a4, a5), _mm256_add_pd(a6, a7)),
+                                                _mm256_add_pd(_mm256_add_pd(a8, a9), _mm256_add_pd(a10, a11))));
+  double lanes[4];
+  _mm256_storeu_pd(lanes, s);
+  return lanes[0] + lanes[1] + lanes[2] + lanes[3];
+}
+double fma_per_ns(int repeats, double& sink) {
+  __builtin_cpu_init();
+  const bool wide = __builtin_cpu_supports("avx512f") && std::getenv("MIDIMOTION_KERNEL") == nullptr;
+  if (!wide && !(__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))) return 0.0;
+  const long n = 10000000;
+  const double t = best_of(repeats, [&] { sink += wide ? fma_chains_512(n, 1.0) : fma_chains_256(n, 1.0); });
+  return 12.0 * n / t * 1e-9;
+}
+#else
+double fma_per_ns(int, double&) { return 0.0; }
+#endif
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -93,6 +148,7 @@ int main(int argc, char** argv) {
   const learn::ScgReport rep = learn::minimise_scg(f.as_function(), w, opt);
   const double t_scg = now() - t0;
 
+  const double fma_rate = fma_per_ns(5, sink);
   const double bound = std::min(read_1, read_2);
   std::printf(
       "{\"rows\": %ld, \"bytes\": %ld, \"vector_kernel\": %s, "
@@ -100,11 +156,11 @@ int main(int argc, char** argv) {
       "\"value_ms_1_core\": %.3f, \"value_grad_ms_1_core\": %.3f, "
       "\"value_ms_2_cores\": %.3f, \"value_grad_ms_2_cores\": %.3f, "
       "\"value_grad_over_bound\": %.2f, \"value_grad_1_core_over_read_1_core\": %.2f, "
-      "\"scg_iterations\": %d, \"scg_wall_s\": %.3f, \"scg_evaluations\": %ld, "
+      "\"vector_fma_per_ns_1_core\": %.2f, \"scg_iterations\": %d, \"scg_wall_s\": %.3f, \"scg_evaluations\": %ld, "
       "\"initial_error\": %.6g, \"final_error\": %.6g, \"sink\": %g}\n",
       rows, static_cast<long>(x.size() * 8), f.uses_vector_kernel() ? "true" : "false", read_1 * 1e3,
       read_2 * 1e3, bound * 1e3, x.size() * 8 / bound / 1e9, value_1 * 1e3, grad_1 * 1e3, value_2 * 1e3,
-      grad_2 * 1e3, grad_2 / bound, grad_1 / read_1, rep.iterations, t_scg, rep.gradient_evaluations,
+      grad_2 * 1e3, grad_2 / bound, grad_1 / read_1, fma_rate, rep.iterations, t_scg, rep.gradient_evaluations,
       rep.initial_error, rep.final_error, sink);
   return 0;
 }
