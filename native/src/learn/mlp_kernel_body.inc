@@ -66,9 +66,9 @@ inline V vtanh(V a) {
 }
 
 constexpr int kBlockVectors = 8;
-// Inputs are prefetched this many row-vectors (two blocks) ahead: the
-// hardware prefetcher alone leaves the kernel waiting on memory at sizes
-// past the caches (measured: 1.8x slower at 130k rows).
+// Inputs are prefetched this many row-vectors (two blocks) ahead: with the
+// hardware prefetcher alone the kernel waits on memory at sizes past the
+// caches (measured: about 15% slower at 130k rows).
 constexpr int kPrefetchVectors = 16;
 
 // Hidden activations tanh(x w1 + b1) of R row-vectors starting at x, while
