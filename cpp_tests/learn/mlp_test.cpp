@@ -187,10 +187,12 @@ TEST_P(KernelTest, VectorKernelMatchesPortablePath) {
     int nin, nh, nout;
     Eigen::Index rows;
     double weight_scale;  // large scales reach the saturated ends of tanh and logistic
+    double weight_decay = 0.01;
   };
   for (const Case c : {Case{22, 6, 1, 1003, 4.0}, Case{41, 6, 4, 1003, 4.0}, Case{41, 13, 3, 1003, 4.0},
                        Case{3, 1, 1, 1003, 4.0}, Case{5, 16, 2, 77, 4.0}, Case{41, 9, 4, 1, 4.0},
-                       Case{7, 6, 4, 13, 1000.0}}) {
+                       Case{7, 6, 4, 13, 1000.0},
+                       Case{7, 6, 4, 13, 1e200, 0.0}}) {  // exp arguments far past overflow
     SCOPED_TRACE(::testing::Message() << c.nin << "-" << c.nh << "-" << c.nout << " x " << c.rows
                                       << " rows, weights x" << c.weight_scale);
     core::Rng rng(21);
@@ -201,7 +203,8 @@ TEST_P(KernelTest, VectorKernelMatchesPortablePath) {
     net.initialise(rng);
     net.w1 *= c.weight_scale;
     net.w2 *= c.weight_scale;
-    CrossEntropyObjective fast(c.nin, c.nh, c.nout, x, t, 0.01), slow(c.nin, c.nh, c.nout, x, t, 0.01);
+    CrossEntropyObjective fast(c.nin, c.nh, c.nout, x, t, c.weight_decay),
+        slow(c.nin, c.nh, c.nout, x, t, c.weight_decay);
 #if defined(__x86_64__)
     if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
       EXPECT_TRUE(fast.uses_vector_kernel());

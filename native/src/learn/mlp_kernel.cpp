@@ -41,8 +41,6 @@ AlignedDoubles pack_rows(const double* src, Eigen::Index rows, int cols, int lan
 
 #ifdef MIDIMOTION_X86_KERNELS
 
-
-
 Kernel select_kernel(int nin, int nh, int nout) {
   (void)nin;
   __builtin_cpu_init();

@@ -34,8 +34,6 @@ inline V vselect_ge(V a, V x, V y) {
   return _mm256_blendv_pd(y, x, _mm256_cmp_pd(a, _mm256_setzero_pd(), _CMP_GE_OQ));
 }
 inline V vselect_gt(V a, V b, V x, V y) { return _mm256_blendv_pd(y, x, _mm256_cmp_pd(a, b, _CMP_GT_OQ)); }
-// Keeps 2^n within the normal doubles for vscale2 (e^700 ~ 1e304).
-inline V vexp_clamp(V x) { return vmax(vmin(x, vset1(700.0)), vset1(-700.0)); }
 // p 2^n for integral n in [-1022, 1023]: 2^n is (n + 1023) << 52 as the bits of a double.
 inline V vscale2(V p, V n) {
   const __m128i ni = _mm256_cvtpd_epi32(n);

@@ -42,8 +42,6 @@ inline V vselect_ge(V a, V x, V y) {
 inline V vselect_gt(V a, V b, V x, V y) {
   return _mm512_mask_blend_pd(_mm512_cmp_pd_mask(a, b, _CMP_GT_OQ), y, x);
 }
-// vscalef saturates to 0 and infinity by itself: no clamp needed.
-inline V vexp_clamp(V x) { return x; }
 inline V vscale2(V p, V n) { return _mm512_scalef_pd(p, n); }
 #include "mlp_kernel_body.inc"
 }  // namespace avx512

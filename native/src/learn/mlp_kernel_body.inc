@@ -2,8 +2,8 @@
 // mlp_kernel.cpp inside its own namespace and `#pragma GCC target` region.
 // It expects the vector helpers V, kW (lanes), vset1, vzero, vload, vstore,
 // vadd, vsub, vmul, vdiv, vfma (a*b+c), vmax, vmin, vabs, vneg, vround,
-// vselect_ge (a >= 0 ? x : y), vselect_gt (a > b ? x : y), vexp_clamp and
-// vscale2 (see vexp).
+// vselect_ge (a >= 0 ? x : y), vselect_gt (a > b ? x : y) and vscale2
+// (p 2^n for an integral-valued n, see vexp).
 //
 // Each vector holds kW rows (the layout of pack_rows), so every operation
 // below works on kW rows at once and the hidden and output counts are
@@ -19,10 +19,10 @@ constexpr double kLog2e = 1.44269504088896338700e+00;
 // exp(x), |relative error| ~ 1 ulp: x = n ln2 + r with |r| <= ln2 / 2, and
 // 2^n p(r) with p the degree-11 polynomial interpolating exp at the
 // Chebyshev nodes of [-ln2/2, ln2/2] (|p / exp - 1| < 1.7e-17 there).
-// vscale2(p, n) computes p 2^n for integral n and saturates to 0 and
-// infinity (where an instruction set cannot, vexp_clamp clamps x first).
+// x is clamped to [-700, 700] first (e^700 ~ 1e304), which keeps 2^n a
+// normal double for vscale2(p, n) = p 2^n and huge arguments finite.
 inline V vexp(V x) {
-  x = vexp_clamp(x);
+  x = vmax(vmin(x, vset1(700.0)), vset1(-700.0));
   const V n = vround(vmul(x, vset1(kLog2e)));
   V r = vfma(n, vset1(-kLn2Hi), x);
   r = vfma(n, vset1(-kLn2Lo), r);
