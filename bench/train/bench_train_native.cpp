@@ -1,13 +1,16 @@
 // Times one error + gradient evaluation of the 41-6-4 network on N rows
 // against the memory-bandwidth bound (one streaming read of the same N x 41
-// input doubles), on one core and on both, and SCG iterations on the same
-// data. Times are wall seconds, best of `repeats`. Prints one JSON object.
+// input doubles; the 4 target columns, a tenth of the bytes, are left out),
+// on one core and on both, the core's multiply-add rate, and SCG iterations
+// on the same data. Times are wall seconds: the best of `repeats` for the
+// reads and evaluations, one run for SCG. Prints one JSON object.
 //
 // usage: bench_train_native [rows=130000] [iterations=200] [repeats=20]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -51,7 +54,8 @@ double sum(const double* p, Eigen::Index n) {
 #if defined(__GNUC__) && defined(__x86_64__)
 // The machine's multiply-add rate on one core, in vector instructions per
 // ns: twelve independent chains with distinct values (enough to cover the
-// latency at two per cycle), for the width of the kernel this CPU runs.
+// latency at two per cycle), at the vector width the kernel uses here
+// (256-bit under MIDIMOTION_KERNEL=avx2).
 #define MIDIMOTION_FMA12(V, FMA)                                                             \
   for (long k = 0; k < n; ++k) {                                                            \
     a0 = FMA(a0, m, c); a1 = FMA(a1, m, c); a2 = FMA(a2, m, c); a3 = FMA(a3, m, c);        \
@@ -90,7 +94,9 @@ __attribute__((target("avx2,fma"), noinline)) double fma_chains_256(long n, doub
 }
 double fma_per_ns(int repeats, double& sink) {
   __builtin_cpu_init();
-  const bool wide = __builtin_cpu_supports("avx512f") && std::getenv("MIDIMOTION_KERNEL") == nullptr;
+  const char* cap = std::getenv("MIDIMOTION_KERNEL");
+  const bool wide = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+                    !(cap != nullptr && std::string(cap) == "avx2");
   if (!wide && !(__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))) return 0.0;
   const long n = 10000000;
   const double t = best_of(repeats, [&] { sink += wide ? fma_chains_512(n, 1.0) : fma_chains_256(n, 1.0); });

@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <cstdlib>
+#include <string>
 
 #include "midimotion/core/error.h"
 #include "midimotion/core/rng.h"
@@ -178,8 +179,32 @@ namespace {
 // without AVX-512 the two runs test the same kernel).
 class KernelTest : public ::testing::TestWithParam<const char*> {
  protected:
-  void SetUp() override { setenv("MIDIMOTION_KERNEL", GetParam(), 1); }
-  void TearDown() override { unsetenv("MIDIMOTION_KERNEL"); }
+  void SetUp() override {
+    if (const char* old = std::getenv("MIDIMOTION_KERNEL")) saved_ = old;
+    setenv("MIDIMOTION_KERNEL", GetParam(), 1);
+  }
+  void TearDown() override {
+    if (saved_.empty()) {
+      unsetenv("MIDIMOTION_KERNEL");
+    } else {
+      setenv("MIDIMOTION_KERNEL", saved_.c_str(), 1);
+    }
+  }
+  // The lanes the kernel asked for should have on this CPU (0: portable path).
+  static int expected_lanes(const std::string& kernel, int nh) {
+#if defined(__x86_64__)
+    if (nh > 16) return 0;
+    const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+    const bool avx512 = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq");
+    if (kernel == "avx512" && avx512) return 8;
+    return avx2 ? 4 : 0;
+#else
+    (void)kernel;
+    (void)nh;
+    return 0;
+#endif
+  }
+  std::string saved_;
 };
 
 TEST_P(KernelTest, VectorKernelMatchesPortablePath) {
@@ -205,11 +230,7 @@ TEST_P(KernelTest, VectorKernelMatchesPortablePath) {
     net.w2 *= c.weight_scale;
     CrossEntropyObjective fast(c.nin, c.nh, c.nout, x, t, c.weight_decay),
         slow(c.nin, c.nh, c.nout, x, t, c.weight_decay);
-#if defined(__x86_64__)
-    if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
-      EXPECT_TRUE(fast.uses_vector_kernel());
-    }
-#endif
+    EXPECT_EQ(fast.vector_lanes(), expected_lanes(GetParam(), c.nh));
     slow.use_portable_path(true);
     core::Vector gf, gs;
     const double ef = fast(net.pack(), &gf), es = slow(net.pack(), &gs);
@@ -219,6 +240,43 @@ TEST_P(KernelTest, VectorKernelMatchesPortablePath) {
     EXPECT_LT((gf - gs).cwiseAbs().maxCoeff(), 1e-12 * std::max(1.0, gs.cwiseAbs().maxCoeff()));
     EXPECT_EQ(fast(net.pack(), nullptr), ef);  // value alone = value with gradient
   }
+}
+
+// A NaN weight gives a NaN error on every path (SCG rejects a step by it).
+TEST_P(KernelTest, NaNWeightGivesNaN) {
+  core::Rng rng(8);
+  core::RowMatrix x(40, 5), t(40, 2);
+  for (Eigen::Index i = 0; i < x.size(); ++i) x.data()[i] = rng.normal();
+  for (Eigen::Index i = 0; i < t.size(); ++i) t.data()[i] = rng.uniform();
+  Network net(5, 6, 2);
+  net.initialise(rng);
+  net.w1(2, 3) = std::nan("");
+  CrossEntropyObjective fast(5, 6, 2, x, t), slow(5, 6, 2, x, t);
+  slow.use_portable_path(true);
+  core::Vector g;
+  EXPECT_TRUE(std::isnan(fast(net.pack(), &g)));
+  EXPECT_TRUE(std::isnan(fast(net.pack(), nullptr)));
+  EXPECT_TRUE(std::isnan(slow(net.pack(), nullptr)));
+}
+
+// Large sets split into two halves: one thread or two give the same bits
+// with each kernel.
+TEST_P(KernelTest, SplitIsThreadIndependent) {
+  core::Rng rng(12);
+  const Eigen::Index rows = CrossEntropyObjective::kSplitRows + 77;
+  core::RowMatrix x(rows, 22), t(rows, 1);
+  for (Eigen::Index i = 0; i < x.size(); ++i) x.data()[i] = rng.normal();
+  for (Eigen::Index i = 0; i < t.size(); ++i) t.data()[i] = rng.uniform();
+  Network net(22, 6, 1);
+  net.initialise(rng);
+  CrossEntropyObjective f(22, 6, 1, x, t, 0.01);
+  core::Vector g1, g2;
+  f.use_two_threads(false);
+  const double e1 = f(net.pack(), &g1);
+  f.use_two_threads(true);
+  const double e2 = f(net.pack(), &g2);
+  EXPECT_EQ(e1, e2);
+  EXPECT_EQ(g1, g2);
 }
 
 INSTANTIATE_TEST_SUITE_P(Kernels, KernelTest, ::testing::Values("avx512", "avx2"));

@@ -45,7 +45,8 @@ Kernel select_kernel(int nin, int nh, int nout) {
   (void)nin;
   __builtin_cpu_init();
   // MIDIMOTION_KERNEL=avx2 or =portable caps the choice (to test and time
-  // the other kernels on a CPU that has AVX-512).
+  // the other kernels on a CPU that has AVX-512); =avx512 or any other value
+  // leaves it to the CPU.
   const char* cap = std::getenv("MIDIMOTION_KERNEL");
   const std::string ceiling = cap != nullptr ? cap : "";
   if (ceiling == "portable") return {};

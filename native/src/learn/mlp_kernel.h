@@ -28,7 +28,7 @@ struct KernelArgs {
 
 // Returns the summed cross-entropy over all rows and outputs (not divided by
 // rows) and adds the summed gradient into args.grad. Rows past args.rows in
-// the last row-vector are ignored whatever they hold.
+// the last row-vector (zero in pack_rows' layout) are masked out.
 using KernelFn = double (*)(const KernelArgs& args);
 
 struct Kernel {

@@ -1,5 +1,6 @@
-// The body of one vectorised kernel, included once per instruction set by
-// mlp_kernel.cpp inside its own namespace and `#pragma GCC target` region.
+// The body of one vectorised kernel, included once per instruction set (by
+// mlp_kernel_avx512.cpp and mlp_kernel_avx2.cpp) inside its own namespace
+// and `#pragma GCC target` region.
 // It expects the vector helpers V, kW (lanes), vset1, vzero, vload, vstore,
 // vadd, vsub, vmul, vdiv, vfma (a*b+c), vmax, vmin, vabs, vneg, vround,
 // vselect_ge (a >= 0 ? x : y), vselect_gt (a > b ? x : y) and vscale2
@@ -22,7 +23,9 @@ constexpr double kLog2e = 1.44269504088896338700e+00;
 // x is clamped to [-700, 700] first (e^700 ~ 1e304), which keeps 2^n a
 // normal double for vscale2(p, n) = p 2^n and huge arguments finite.
 inline V vexp(V x) {
-  x = vmax(vmin(x, vset1(700.0)), vset1(-700.0));
+  // (min and max return their second operand when either is NaN: x goes
+  // second so that a NaN stays NaN, as in the portable path.)
+  x = vmax(vset1(-700.0), vmin(vset1(700.0), x));
   const V n = vround(vmul(x, vset1(kLog2e)));
   V r = vfma(n, vset1(-kLn2Hi), x);
   r = vfma(n, vset1(-kLn2Lo), r);
@@ -137,11 +140,22 @@ inline double lane_sum(V v) {
   return s;
 }
 
+// Vector accumulators a loop may keep in registers, leaving room for its
+// operands: AVX-512 has 32 vector registers, AVX2 16.
+constexpr int kAccumulators = kW == 8 ? 24 : 12;
+
+// The first of a > b > c whose product with n fits the budget, else 1.
+constexpr int fit_accumulators(int n, int a, int b, int c) {
+  return a * n <= kAccumulators ? a : b * n <= kAccumulators ? b : c * n <= kAccumulators ? c : 1;
+}
+
 template <int NH, int NOUT>
 double run(const KernelArgs& k) {
-  // Inputs per step of the input-weight gradient, so that G * NH
-  // accumulators fit in the registers beside the deltas.
-  constexpr int G = NH <= 6 ? 4 : NH <= 8 ? 3 : NH <= 12 ? 2 : 1;
+  // Row-vectors per step of the hidden layer (R * NH independent FMA
+  // chains; each broadcast weight serves R vectors), and inputs per step of
+  // the input-weight gradient (G * NH accumulators).
+  constexpr int R = fit_accumulators(NH, 4, 2, 1);
+  constexpr int G = fit_accumulators(NH, 4, 3, 2);
   const int nin = k.nin;
   const double* w1 = k.w;
   const double* b1 = w1 + nin * NH;
@@ -168,11 +182,11 @@ double run(const KernelArgs& k) {
     const int mv = static_cast<int>(std::min<Eigen::Index>(kBlockVectors, nv - v0));
     const double* xb = k.x + v0 * nin * kW;
     const double* tb = k.t + v0 * NOUT * kW;
-    // Hidden layer, R row-vectors at a time: R * NH independent FMA chains
-    // (up to 24 accumulators), and each broadcast weight serves R vectors.
+    // Hidden layer, R row-vectors at a time. The prefetch points at the
+    // same rows kPrefetchVectors on while they are in the range, else at
+    // this block (already in cache): no pointer past the data is formed.
     int v = 0;
-    const double* ahead = xb + kPrefetchVectors * nin * kW;
-    constexpr int R = NH <= 6 ? 4 : NH <= 12 ? 2 : 1;
+    const double* ahead = v0 + kPrefetchVectors + mv <= nv ? xb + kPrefetchVectors * nin * kW : xb;
     for (; v + R <= mv; v += R)
       forward_rows<NH, R>(xb + v * nin * kW, nin, w1, b1, zb + v * NH, ahead + v * nin * kW);
     for (; v < mv; ++v) forward_rows<NH, 1>(xb + v * nin * kW, nin, w1, b1, zb + v * NH, ahead + v * nin * kW);

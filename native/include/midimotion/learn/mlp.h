@@ -88,6 +88,8 @@ class CrossEntropyObjective {
   // e.g. to compare the two. Both agree to rounding.
   void use_portable_path(bool portable) { portable_ = portable; }
   bool uses_vector_kernel() const { return kernel_ != nullptr && !portable_; }
+  // Rows per vector of the chosen kernel (8 for AVX-512, 4 for AVX2), 0 if none.
+  int vector_lanes() const { return uses_vector_kernel() ? lanes_ : 0; }
 
   // Large data sets (>= kSplitRows rows) are evaluated as two fixed halves
   // whose sums are added in a fixed order, on two threads when this is on
