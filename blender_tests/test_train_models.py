@@ -141,3 +141,17 @@ def test_cancel_stops_training_and_stores_nothing(mm, scene_with_examples):
 
 def test_train_needs_an_example_set():
     assert not bpy.ops.midimotion.train.poll()
+
+
+def test_a_file_saved_during_a_training_opens_with_the_training_stopped(tmp_path):
+    # The modal operator's state is saved with the file like every field; no
+    # training survives a load, so the panel must not stay locked.
+    scene = bpy.context.scene
+    settings = scene.midimotion_train
+    settings.running, settings.progress, settings.status = True, 0.4, "Training..."
+    blend = str(tmp_path / "mid_training.blend")
+    bpy.ops.wm.save_as_mainfile(filepath=blend)
+    bpy.ops.wm.open_mainfile(filepath=blend)
+    settings = bpy.context.scene.midimotion_train
+    assert settings.running is False
+    assert settings.status == "Training cancelled"

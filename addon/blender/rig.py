@@ -160,6 +160,8 @@ def migrate_scene_mapping(scene):
     already has a mapping of its own (made for Generate), that one is kept
     and so are the old values, unused. Returns the armature, or None when
     nothing was moved (no old mapping, no armature it fits, linked data)."""
+    if scene.library is not None:  # a linked scene is read-only
+        return None
     group = scene.get(_OLD_GROUP)
     old = group.get(_OLD_MAPPING) if group is not None else None
     if old is None:

@@ -22,8 +22,7 @@ def _poll_message(cls, text):
         cls.poll_message_set(text)
 
 
-def _finish(op, context, job):
-    scene = context.scene
+def _finish(op, scene, job):
     settings = scene.midimotion_train
     if job.failure is not None:
         if getattr(job.failure, "kind", "") == "cancelled":
@@ -53,6 +52,7 @@ class MIDIMOTION_OT_train(bpy.types.Operator):
 
     _job = None
     _timer = None
+    _scene_name = ""
 
     @classmethod
     def poll(cls, context):
@@ -69,7 +69,7 @@ class MIDIMOTION_OT_train(bpy.types.Operator):
     @report_errors
     def execute(self, context):
         job = models.TrainingJob(models.prepare_scene(context.scene)).run()
-        return _finish(self, context, job)
+        return _finish(self, context.scene, job)
 
     def invoke(self, context, event):  # (not decorated: Blender counts invoke's arguments)
         scene = context.scene
@@ -80,6 +80,7 @@ class MIDIMOTION_OT_train(bpy.types.Operator):
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}
         self._job = models.TrainingJob(prepared).start()
+        self._scene_name = scene.name  # the training's scene, whichever scene is shown later
         settings.running, settings.progress, settings.status = True, 0.0, "Training..."
         wm = context.window_manager
         self._timer = wm.event_timer_add(0.2, window=context.window)
@@ -93,6 +94,9 @@ class MIDIMOTION_OT_train(bpy.types.Operator):
         for area in context.screen.areas if context.screen else ():
             area.tag_redraw()
 
+    def _scene(self, context):
+        return bpy.data.scenes.get(self._scene_name) or context.scene
+
     def _cleanup(self, context):
         wm = context.window_manager
         if self._timer is not None:
@@ -100,10 +104,10 @@ class MIDIMOTION_OT_train(bpy.types.Operator):
             self._timer = None
         wm.progress_end()
         self._status(context, None)
-        context.scene.midimotion_train.running = False
+        self._scene(context).midimotion_train.running = False
 
     def modal(self, context, event):
-        job, settings = self._job, context.scene.midimotion_train
+        job, settings = self._job, self._scene(context).midimotion_train
         if event.type == "ESC" and event.value == "PRESS":
             if not job.cancelled:
                 job.cancel()
@@ -123,19 +127,31 @@ class MIDIMOTION_OT_train(bpy.types.Operator):
         self._cleanup(context)
         settings.progress = 1.0 if job.failure is None else settings.progress
         try:
-            return _finish(self, context, job)
+            return _finish(self, self._scene(context), job)
         except Exception as exc:  # noqa: BLE001 -- reported like report_errors does
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}
 
     def cancel(self, context):
         # Blender ends the operator itself: its window closed, a file is
-        # loaded, or Blender quits. The result, if any, is dropped.
-        if self._job is not None:
-            self._job.cancel()
-            self._job.join(10.0)
+        # loaded, or Blender quits. A training that had already finished
+        # (before the timer could tell) is stored; one still running stops.
+        job = self._job
+        finished = job is not None and job.done and job.failure is None
+        if job is not None and not finished:
+            job.cancel()
+            job.join(10.0)
         self._cleanup(context)
-        context.scene.midimotion_train.status = _CANCELLED
+        scene = self._scene(context)
+        if finished:
+            try:
+                scene.midimotion_train.progress = 1.0
+                _finish(self, scene, job)
+                return
+            except Exception as exc:  # noqa: BLE001 -- cancel() must not raise
+                scene.midimotion_train.status = "Training failed: %s" % exc
+                return
+        scene.midimotion_train.status = _CANCELLED
 
 
 class MIDIMOTION_OT_show_learned(bpy.types.Operator):
@@ -223,6 +239,26 @@ class MIDIMOTION_OT_model_remove(bpy.types.Operator):
         pg = scene.midimotion_models[min(scene.midimotion_model_index, len(scene.midimotion_models) - 1)]
         models.remove_model(scene, pg.name)
         return {"FINISHED"}
+
+
+@bpy.app.handlers.persistent
+def _reset_stale_training(_file):
+    # A file saved during a training keeps `running` (a PropertyGroup saves
+    # every field); no training survives the load, so the panel is freed.
+    for scene in bpy.data.scenes:
+        settings = getattr(scene, "midimotion_train", None)
+        if scene.library is None and settings is not None and settings.running:
+            settings.running = False
+            settings.status = _CANCELLED
+
+
+def register():
+    bpy.app.handlers.load_post.append(_reset_stale_training)
+
+
+def unregister():
+    if _reset_stale_training in bpy.app.handlers.load_post:
+        bpy.app.handlers.load_post.remove(_reset_stale_training)
 
 
 CLASSES = (MIDIMOTION_OT_train, MIDIMOTION_OT_show_learned, MIDIMOTION_OT_model_export,

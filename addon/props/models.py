@@ -30,11 +30,11 @@ class MIDIMOTION_PG_train(bpy.types.PropertyGroup):
                                 description="alpha of the weight decay term (0 = none)")
     threads: IntProperty(name="Threads", default=0, min=0, max=64,
                          description="Networks trained at once (0 = all cores)")
-    # State of a running training (written by the modal operator).
-    running: BoolProperty(name="Running", default=False, options={"SKIP_SAVE"})
-    progress: FloatProperty(name="Progress", default=0.0, min=0.0, max=1.0, subtype="FACTOR",
-                            options={"SKIP_SAVE"})
-    status: StringProperty(name="Status", default="", options={"SKIP_SAVE"})
+    # State of a running training (written by the modal operator; saved with
+    # the file like every field, and reset on load by ops/train_ops.py).
+    running: BoolProperty(name="Running", default=False)
+    progress: FloatProperty(name="Progress", default=0.0, min=0.0, max=1.0, subtype="FACTOR")
+    status: StringProperty(name="Status", default="")
     # What to show after training.
     show_piece: IntProperty(name="Piece", default=0, min=0,
                             description="Piece of the example set whose learned curves are shown")
