@@ -69,6 +69,14 @@ def store_model(scene, model, name):
     return pg
 
 
+def active_model(scene):
+    """The model entry the panel's list has selected (the index clamped), or None."""
+    stored = scene.midimotion_models
+    if not len(stored):
+        return None
+    return stored[max(0, min(scene.midimotion_model_index, len(stored) - 1))]
+
+
 def load_model(scene, name):
     """The stored model ``name`` as a ``_core.learn.Model`` (parsed once per text)."""
     pg = find_model(scene, name)

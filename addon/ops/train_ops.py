@@ -174,7 +174,7 @@ class MIDIMOTION_OT_show_learned(bpy.types.Operator):
     @report_errors
     def execute(self, context):
         scene = context.scene
-        pg = scene.midimotion_models[min(scene.midimotion_model_index, len(scene.midimotion_models) - 1)]
+        pg = models.active_model(scene)
         model = models.load_model(scene, pg.name)
         prepared = models.prepare_scene(scene)
         i = min(scene.midimotion_train.show_piece, len(prepared.pieces) - 1)
@@ -200,7 +200,7 @@ class MIDIMOTION_OT_model_export(bpy.types.Operator, ExportHelper):
     @report_errors
     def execute(self, context):
         scene = context.scene
-        pg = scene.midimotion_models[min(scene.midimotion_model_index, len(scene.midimotion_models) - 1)]
+        pg = models.active_model(scene)
         models.export_model(scene, pg.name, self.filepath)
         self.report({"INFO"}, "Wrote %s" % self.filepath)
         return {"FINISHED"}
@@ -236,7 +236,7 @@ class MIDIMOTION_OT_model_remove(bpy.types.Operator):
 
     def execute(self, context):
         scene = context.scene
-        pg = scene.midimotion_models[min(scene.midimotion_model_index, len(scene.midimotion_models) - 1)]
+        pg = models.active_model(scene)
         models.remove_model(scene, pg.name)
         return {"FINISHED"}
 

@@ -2,6 +2,8 @@
 
 import bpy
 
+from ..blender import models
+
 ORDER = 30
 
 
@@ -51,8 +53,8 @@ class MIDIMOTION_PT_train(bpy.types.Panel):
         layout.label(text="Models in this file:")
         layout.template_list("MIDIMOTION_UL_models", "", scene, "midimotion_models", scene,
                              "midimotion_model_index", rows=2)
-        if len(scene.midimotion_models):
-            pg = scene.midimotion_models[min(scene.midimotion_model_index, len(scene.midimotion_models) - 1)]
+        pg = models.active_model(scene)
+        if pg is not None:
             layout.label(text=pg.summary)
         row = layout.row(align=True)
         row.operator("midimotion.model_import", text="Load", icon="IMPORT")
