@@ -1,16 +1,35 @@
 """Fixtures for the tests that run inside headless Blender.
 
-The session installs the staged add-on zip through Blender's own operator
-(as a user would), enables it, and each test starts from an empty file.
+The same suite runs inside Debian's Blender 3.4 (``blender -b --python
+run.py``) and in plain Python with Blender as the ``bpy`` module (``python
+-m pytest blender_tests`` in a virtual environment; tools/test.sh runs 4.5
+LTS and 5.0 so). The session installs the add-on as a user of that Blender
+would (addon_install.py), enables it, and each test starts from an empty
+file. Every test id names the Blender, e.g. ``test_x[blender-5.0.1]``.
 """
 
+import atexit
 import os
+import shutil
 import sys
+import tempfile
 
-import bpy
-import pytest
+if "bpy" not in sys.modules:
+    # Plain Python: Blender as a module reads and writes the user's profile
+    # unless told otherwise, so it gets a throw-away one (unless the caller,
+    # as tools/test.sh, gave one). This must happen before bpy is imported.
+    _KINDS = ("CONFIG", "SCRIPTS", "DATAFILES", "EXTENSIONS")
+    if not all(os.environ.get("BLENDER_USER_" + k) for k in _KINDS):
+        _profile = tempfile.mkdtemp(prefix="midimotion-blender-profile-")
+        atexit.register(shutil.rmtree, _profile, True)
+        for _k in _KINDS:
+            os.environ["BLENDER_USER_" + _k] = os.path.join(_profile, _k.lower())
 
-from addon_install import ADDON, addon_zip, install_and_enable
+import bpy  # noqa: E402
+import pytest  # noqa: E402
+
+from addon_install import ADDON, install_and_enable, package_zip  # noqa: E402
+from blender_version import IS_MODULE, TEST_ID, VERSION_STRING  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(HERE)
@@ -18,9 +37,27 @@ BUILD = os.environ.get("MIDIMOTION_BUILD_DIR", os.path.join(REPO, "build"))
 
 
 def pytest_sessionstart(session):
-    if "--factory-startup" not in sys.argv:
+    if not IS_MODULE and "--factory-startup" not in sys.argv:
         raise RuntimeError("run Blender with --factory-startup for the tests")
-    install_and_enable(addon_zip(BUILD))
+    install_and_enable(package_zip(BUILD))
+
+
+def pytest_report_header(config):
+    return "Blender %s (%s), add-on module %s" % (
+        VERSION_STRING, "bpy module in %s" % sys.executable if IS_MODULE else bpy.app.binary_path, ADDON)
+
+
+def pytest_generate_tests(metafunc):
+    # The one-value parameter of the autouse fixture below puts the Blender
+    # version into every test id, so the runs on each version stay apart.
+    if "blender" in metafunc.fixturenames:
+        metafunc.parametrize("blender", [TEST_ID], indirect=True, ids=[TEST_ID])
+
+
+@pytest.fixture(autouse=True)
+def blender(request):
+    """The running Blender's test id, ``blender-<major>.<minor>.<patch>``."""
+    return request.param
 
 
 @pytest.fixture(autouse=True)

@@ -14,7 +14,7 @@ import pytest
 
 from test_generate_rig import _scene_with
 
-ADDON = "midi_motion"
+from blender_version import ADDON, action_fcurves
 ROLES = ("chest", "left_upper_arm", "left_forearm", "left_hand", "right_upper_arm", "right_forearm", "right_hand")
 
 # The metarig's mapped bones renamed to names no convention knows, so that
@@ -76,7 +76,7 @@ def _old_style_scene_mapping(scene, armature, values, metres_per_unit=1.0):
     if armature is not None:  # an unset pointer is no ID property at all
         old["armature"] = armature
     old.update(values)
-    scene["midimotion_examples"]["mapping"] = old
+    scene.midimotion_examples["mapping"] = old
 
 
 def _reload(path):
@@ -133,7 +133,7 @@ def test_a_mapping_set_for_takes_is_used_by_generate(make_rigs, repo_dir, model_
     bpy.context.view_layer.objects.active = rig
     assert bpy.ops.midimotion.generate() == {"FINISHED"}
     action = rig.animation_data.action
-    keyed = {fc.data_path.split('"')[1] for fc in action.fcurves if fc.data_path.startswith("pose.bones")}
+    keyed = {fc.data_path.split('"')[1] for fc in action_fcurves(action) if fc.data_path.startswith("pose.bones")}
     assert keyed == {CUSTOM[r] for r in ROLES[1:]}
     assert _stored(rig) == CUSTOM
 
@@ -224,7 +224,7 @@ def test_an_old_files_scene_mapping_is_moved_onto_the_armature_on_load(make_rigs
     assert _stored(rig) == CUSTOM
     assert rig.data.midimotion_bone_map.metres_per_unit == pytest.approx(0.0254)
     assert scene.midimotion_examples.armature == rig
-    assert "mapping" not in scene["midimotion_examples"]
+    assert "mapping" not in scene.midimotion_examples
     assert _stored(bpy.data.objects["MixamoDancer"]) == detected
     assert bpy.data.scenes["Other"].midimotion_examples.armature == bpy.data.objects["MixamoDancer"]
 

@@ -9,7 +9,7 @@ import time
 import bpy
 import pytest
 
-ADDON = "midi_motion"
+from blender_version import ADDON
 
 
 def _vlq(n):

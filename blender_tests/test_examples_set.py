@@ -11,6 +11,8 @@ import bpy
 import numpy as np
 import pytest
 
+from blender_version import ADDON
+
 
 def smf_bytes(pitches, bpm=120, division=480, beats=0.5):
     """A type 1 SMF: a conductor track and one track of equal notes."""
@@ -37,7 +39,7 @@ def smf_bytes(pitches, bpm=120, division=480, beats=0.5):
 
 
 def _bl():
-    return importlib.import_module("midi_motion.blender.examples")
+    return importlib.import_module(ADDON + ".blender.examples")
 
 
 def _take(mm, n=120, fps=60.0, phase=0.0):
@@ -243,7 +245,7 @@ class _Layout:
 
 def test_panels_draw_without_errors(mm, tmp_path):
     _build(mm, tmp_path)
-    ui = importlib.import_module("midi_motion.ui.examples_panel")
+    ui = importlib.import_module(ADDON + ".ui.examples_panel")
     for panel in (ui.MIDIMOTION_PT_examples, ui.MIDIMOTION_PT_example_bones):
         fake = type("P", (), {"layout": _Layout(), "_draw_takes": staticmethod(
             ui.MIDIMOTION_PT_examples._draw_takes)})()

@@ -8,9 +8,11 @@ import bpy
 import numpy as np
 import pytest
 
+from blender_version import ADDON
+
 
 def _examples():
-    return importlib.import_module("midi_motion.blender.examples")
+    return importlib.import_module(ADDON + ".blender.examples")
 
 
 def _take(mm, n=90, fps=30.0, phase=0.0, source="synthetic"):

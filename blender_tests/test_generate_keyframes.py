@@ -6,10 +6,12 @@ import bpy
 import numpy as np
 import pytest
 
+from blender_version import ADDON, action_fcurves
+
 
 @pytest.fixture
 def kf():
-    return importlib.import_module("midi_motion.blender.keyframes")
+    return importlib.import_module(ADDON + ".blender.keyframes")
 
 
 def _unit_quaternions(n, seed):
@@ -76,7 +78,7 @@ def test_users_action_is_stashed_not_changed(make_rigs, kf):
     bone.rotation_quaternion = (0.9, 0.1, 0.3, 0.0)
     bone.keyframe_insert("rotation_quaternion", frame=1)
     users_action = rig.animation_data.action
-    before = [(fc.data_path, fc.array_index, tuple(k.co)) for fc in users_action.fcurves for k in fc.keyframe_points]
+    before = [(fc.data_path, fc.array_index, tuple(k.co)) for fc in action_fcurves(users_action) for k in fc.keyframe_points]
 
     stashed = kf.stash_current_action(rig)
     assert stashed == users_action
@@ -90,7 +92,7 @@ def test_users_action_is_stashed_not_changed(make_rigs, kf):
     kf.push_to_nla(rig, second, start_frame=1)
     assert rig.animation_data.action == first.action
     assert [t.name for t in rig.animation_data.nla_tracks] == [kf.STASH_TRACK, second.action.name]
-    after = [(fc.data_path, fc.array_index, tuple(k.co)) for fc in users_action.fcurves for k in fc.keyframe_points]
+    after = [(fc.data_path, fc.array_index, tuple(k.co)) for fc in action_fcurves(users_action) for k in fc.keyframe_points]
     assert after == before
     assert users_action.name in bpy.data.actions and users_action.users >= 1
 

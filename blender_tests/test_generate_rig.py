@@ -15,7 +15,7 @@ import bpy
 import numpy as np
 import pytest
 
-ADDON = "midi_motion"
+from blender_version import ADDON, action_fcurves
 HELD_OUT = os.path.join("examples", "synthetic", "songs", "synthetic_heldout.mid")
 FPS = 30
 MM_TOL = 1e-3  # metres: evaluated hand positions against the native targets
@@ -119,7 +119,7 @@ def test_hands_reach_the_native_targets(make_rigs, repo_dir, model_json, kind):
     assert moved_somewhere > 0.05  # the hands really move (metres)
 
     # Each arm bone was keyed in its own rotation mode.
-    paths = {fc.data_path for fc in action.fcurves}
+    paths = {fc.data_path for fc in action_fcurves(action)}
     for role in ("left_upper_arm", "left_forearm", "left_hand", "right_upper_arm", "right_forearm", "right_hand"):
         pb = rig.pose.bones[arms["map"][role]]
         prop = "rotation_quaternion" if pb.rotation_mode == "QUATERNION" else "rotation_euler"
@@ -136,7 +136,7 @@ def test_new_actions_keep_the_users_and_undo_removes_them(make_rigs, repo_dir, m
     bone.keyframe_insert("rotation_quaternion", frame=5)
     users = rig.animation_data.action
     users.name = "MyOwnAction"
-    users_keys = [tuple(k.co) for fc in users.fcurves for k in fc.keyframe_points]
+    users_keys = [tuple(k.co) for fc in action_fcurves(users) for k in fc.keyframe_points]
     settings.variations = 3
     settings.add_markers = True
     names_before = {a.name for a in bpy.data.actions}
@@ -155,7 +155,7 @@ def test_new_actions_keep_the_users_and_undo_removes_them(make_rigs, repo_dir, m
     tracks = {t.name: t for t in anim.nla_tracks}
     assert "[Action Stash]" in tracks and tracks["[Action Stash]"].strips[0].action.name == "MyOwnAction"
     assert sum(1 for t in anim.nla_tracks if t.strips[0].action.name in new) == 2
-    assert [tuple(k.co) for fc in bpy.data.actions["MyOwnAction"].fcurves for k in fc.keyframe_points] == users_keys
+    assert [tuple(k.co) for fc in action_fcurves(bpy.data.actions["MyOwnAction"]) for k in fc.keyframe_points] == users_keys
     assert len(scene.timeline_markers) > markers_before
 
     assert bpy.ops.ed.undo() == {"FINISHED"}
@@ -199,7 +199,7 @@ def test_reduced_keys_stay_within_the_tolerance(make_rigs, repo_dir, model_json,
     for pb, mode, values in rotations:
         prop = "rotation_quaternion" if mode == "QUATERNION" else "rotation_euler"
         path = pb.path_from_id(prop)
-        curves = sorted((fc for fc in action.fcurves if fc.data_path == path), key=lambda fc: fc.array_index)
+        curves = sorted((fc for fc in action_fcurves(action) if fc.data_path == path), key=lambda fc: fc.array_index)
         assert len(curves) == values.shape[1]
         evaluated = np.array([[fc.evaluate(f) for fc in curves] for f in frames])
         err = _angle_errors_deg(mm._core.generate, mode, values, evaluated)

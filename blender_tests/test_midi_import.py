@@ -8,6 +8,8 @@ import struct
 import bpy
 import pytest
 
+from blender_version import ADDON, sequencer_strips
+
 EXTENSIONS = (".mid", ".midi", ".kar", ".rmi")
 
 
@@ -33,7 +35,7 @@ def write(tmp_path, name, data):
 def songs_module():
     import importlib
 
-    return importlib.import_module("midi_motion.blender.songs")
+    return importlib.import_module(ADDON + ".blender.songs")
 
 
 def import_midi(path, **kw):
@@ -165,8 +167,11 @@ def test_malformed_shared_files_report_errors(shared_data):
     assert len(bpy.context.scene.midimotion_songs) == 0
 
 
+@pytest.mark.filterwarnings("error")  # 4.5+ warns of a "//" path in a property not declared for one
 def test_sound_strip_when_fluidsynth_is_there(tmp_path):
-    from midi_motion.midimotion import midi as mmidi
+    import importlib
+
+    mmidi = importlib.import_module(ADDON + ".midimotion.midi")
 
     exe, sf2 = mmidi.find_fluidsynth()
     path = write(tmp_path, "tiny.mid", TINY)
@@ -185,4 +190,5 @@ def test_sound_strip_when_fluidsynth_is_there(tmp_path):
     assert os.path.getsize(wav) > 48000 * 2 * 2  # > 1 s of 16-bit stereo at 48 kHz
     strip = sm.sound_strip(scene, song)
     assert strip is not None and strip.frame_start == scene.frame_start
+    assert [s.name for s in sequencer_strips(scene)] == [strip.name] and strip.type == "SOUND"
     assert scene.sync_mode == "AUDIO_SYNC"

@@ -12,6 +12,8 @@ import bpy
 import numpy as np
 import pytest
 
+from blender_version import ADDON, action_fcurves
+
 # File (x, y, z) -> Blender (x, -z, y): Y-up to Z-up, the figure facing -Y.
 AXES = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
 
@@ -85,10 +87,9 @@ def test_bvh_import_equals_native_fk_and_is_fast(mm, shared_data):
     seconds = time.perf_counter() - t0
     obj = bpy.context.active_object
     clip = mm._core.io.read_bvh(path)
-    keys = sum(len(fc.keyframe_points) for fc in obj.animation_data.action.fcurves) \
-        if hasattr(obj.animation_data.action, "fcurves") else None
-    if keys is not None:
-        print("BVH import: %d keys in %.3f s (whole operator): %.2f M keys/s" % (keys, seconds, keys / seconds / 1e6))
+    keys = sum(len(fc.keyframe_points) for fc in action_fcurves(obj.animation_data.action))
+    assert keys > 0
+    print("BVH import: %d keys in %.3f s (whole operator): %.2f M keys/s" % (keys, seconds, keys / seconds / 1e6))
     _check_plays_as_fk(mm, obj, clip, [0, 1, 600, clip.frames - 1])
 
 
@@ -126,8 +127,8 @@ def test_action_to_take_equals_native_extract_take(mm, shared_data):
     assert bpy.ops.midimotion.import_asf_amc(directory=os.path.dirname(asf), files=[
         {"name": os.path.basename(asf)}, {"name": os.path.basename(amc)}]) == {"FINISHED"}
     obj = bpy.context.active_object
-    armature_io = importlib.import_module("midi_motion.blender.armature_io")
-    rig = importlib.import_module("midi_motion.blender.rig")
+    armature_io = importlib.import_module(ADDON + ".blender.armature_io")
+    rig = importlib.import_module(ADDON + ".blender.rig")
     mapping = rig.detect_and_store(obj)
     assert mapping == obj.data.midimotion_bone_map
     assert (mapping.convention, mapping.left_hand, mapping.chest) == ("cmu_asf", "lwrist", "thorax")
@@ -150,7 +151,7 @@ def test_action_to_take_through_the_operator(mm, shared_data):
     amc = _mocap(shared_data, "cmu_05_03.amc")
     bpy.ops.midimotion.import_asf_amc(directory=os.path.dirname(asf), files=[
         {"name": os.path.basename(asf)}, {"name": os.path.basename(amc)}])
-    bl = importlib.import_module("midi_motion.blender.examples")
+    bl = importlib.import_module(ADDON + ".blender.examples")
     bl.add_piece(bpy.context.scene, "P", "song", 0)
     assert bpy.ops.midimotion.example_take_add_action(offset_s=0.5, hands="right") == {"FINISHED"}
     pg = bpy.context.scene.midimotion_examples.pieces[0].takes[0]

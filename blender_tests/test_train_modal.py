@@ -33,6 +33,7 @@ import bpy
 import pytest
 
 from addon_install import addon_zip
+from blender_version import IS_MODULE, VERSION_STRING
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 DRIVER = os.path.join(HERE, "train_modal_driver.py")
@@ -56,6 +57,9 @@ def _tail(text, lines=60):
 @pytest.fixture(scope="module")
 def run(tmp_path_factory, build_dir):
     """Runs the driver once; returns (results, exit status, output, seconds)."""
+    if IS_MODULE:
+        pytest.skip("Blender %s runs here as the bpy module, which has no window: the windowed Train "
+                    "test runs in the Blender executable (Debian's 3.4)" % VERSION_STRING)
     xvfb_run = shutil.which("xvfb-run")
     if xvfb_run is None:
         pytest.skip("xvfb-run is missing (Debian package xvfb, installed by tools/setup.sh): "

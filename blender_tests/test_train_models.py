@@ -11,9 +11,11 @@ import bpy
 import numpy as np
 import pytest
 
+from blender_version import ADDON, action_fcurves
+
 
 def _models():
-    return importlib.import_module("midi_motion.blender.models")
+    return importlib.import_module(ADDON + ".blender.models")
 
 
 def _smf(pitches, velocities):
@@ -50,7 +52,7 @@ def _manifest(mm, folder, pieces=2, seconds=24.0):
 @pytest.fixture
 def scene_with_examples(mm, tmp_path):
     scene = bpy.context.scene
-    importlib.import_module("midi_motion.blender.examples").import_manifest(scene, _manifest(mm, str(tmp_path)))
+    importlib.import_module(ADDON + ".blender.examples").import_manifest(scene, _manifest(mm, str(tmp_path)))
     settings = scene.midimotion_train
     settings.max_iterations = 25
     settings.model_name = "Tiny"
@@ -72,7 +74,7 @@ def test_train_operator_stores_the_model_and_shows_curves(mm, scene_with_example
     # Learned curves: an Empty with target and predicted curves keyed on every frame.
     obj = bpy.data.objects[models.HELPER_NAME]
     action = obj.animation_data.action
-    fcurves = action.fcurves if hasattr(action, "fcurves") else action.layers[0].strips[0].channelbags[0].fcurves
+    fcurves = action_fcurves(action)
     paths = {fc.data_path for fc in fcurves}
     for q in ("peak", "mu_m", "sigma_m", "mu_v", "sigma_v"):
         assert '["left_%s_target"]' % q in paths and '["right_%s_predicted"]' % q in paths

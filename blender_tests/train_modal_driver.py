@@ -37,6 +37,7 @@ import bpy
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from addon_install import ADDON, install_and_enable  # noqa: E402
+from blender_version import action_fcurves  # noqa: E402
 
 RESULTS_PATH, ADDON_ZIP, MANIFEST = sys.argv[sys.argv.index("--") + 1:][:3]
 POLL_S = 0.1        # how often a scenario samples the training settings
@@ -190,7 +191,7 @@ def progress_values():
 
 
 def scene_after():
-    from midi_motion.blender import models
+    models = importlib.import_module(ADDON + ".blender.models")
 
     scene = bpy.context.scene
     s = scene.midimotion_train
@@ -200,8 +201,7 @@ def scene_after():
     out["helper"] = None
     if helper is not None and helper.animation_data and helper.animation_data.action:
         action = helper.animation_data.action
-        fcurves = action.fcurves if hasattr(action, "fcurves") else \
-            action.layers[0].strips[0].channelbags[0].fcurves
+        fcurves = action_fcurves(action)
         out["helper"] = {"fcurves": len(fcurves), "keys": sorted({len(fc.keyframe_points) for fc in fcurves})}
     return out
 
@@ -224,7 +224,7 @@ def cancel_scenario():
 
 
 def complete_scenario():
-    from midi_motion.blender import models
+    models = importlib.import_module(ADDON + ".blender.models")
 
     mm = importlib.import_module(ADDON + ".midimotion")
     # All four networks' steps count: 4 x iterations steps in all.
