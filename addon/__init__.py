@@ -25,6 +25,7 @@ bl_info = {
 }
 
 import importlib
+import os
 import pkgutil
 
 _FOLDERS = ("props", "blender", "ops", "ui")
@@ -47,6 +48,13 @@ def register():
     import bpy
 
     _loaded.clear()
+    from .blender import compat
+
+    # A Blender whose Python the bundled core was not built for: say so, in
+    # place of the ImportError the first import of the core would raise.
+    problem = compat.missing_core_message(os.path.join(os.path.dirname(__file__), "midimotion"))
+    if problem:
+        raise RuntimeError(problem)
     try:
         for module in _modules():
             for cls in getattr(module, "CLASSES", ()):

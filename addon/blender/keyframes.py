@@ -28,6 +28,8 @@ import numpy as np
 
 import bpy
 
+from . import compat
+
 # RNA enum values of Keyframe.interpolation, which foreach_set takes as ints.
 INTERPOLATION = {"CONSTANT": 0, "LINEAR": 1, "BEZIER": 2}
 
@@ -38,10 +40,7 @@ EULER_MODES = ("XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX")
 
 def has_slotted_actions(action=None):
     """True on Blender 4.4+, where F-curves live in per-slot channelbags."""
-    if action is not None:
-        return hasattr(action, "slots") and hasattr(action, "layers")
-    props = bpy.types.Action.bl_rna.properties
-    return "slots" in props and "layers" in props
+    return compat.is_slotted(action) if action is not None else compat.SLOTTED_ACTIONS
 
 
 def rotation_property(rotation_mode):
@@ -65,17 +64,9 @@ class ActionChannels:
 
     def __init__(self, action, slot_name="", id_type="OBJECT"):
         self.action = action
-        self.slot = None
-        if has_slotted_actions(action):
-            # 4.4+: one slot for the object, one layer, one keyframe strip,
-            # and the channelbag of that slot on that strip.
-            self.slot = action.slots[0] if len(action.slots) else action.slots.new(id_type, slot_name or action.name)
-            layer = action.layers[0] if len(action.layers) else action.layers.new("Layer")
-            strip = layer.strips[0] if len(layer.strips) else layer.strips.new(type="KEYFRAME")
-            self.bag = strip.channelbag(self.slot, ensure=True)
-        else:
-            action.id_root = id_type
-            self.bag = action
+        # 4.4+: one slot for the object, one layer, one keyframe strip, and
+        # the channelbag of that slot on that strip (see compat).
+        self.slot, self.bag = compat.action_channelbag(action, slot_name, id_type)
         self._groups = {}
 
     @property
@@ -88,12 +79,7 @@ class ActionChannels:
         return self._groups[name]
 
     def new_fcurve(self, data_path, index, group_name=""):
-        if self.slot is None:
-            return self.bag.fcurves.new(data_path, index=index, action_group=group_name)
-        fcurve = self.bag.fcurves.new(data_path, index=index)  # group_name= only exists from 4.5
-        if group_name:
-            fcurve.group = self.group(group_name)
-        return fcurve
+        return compat.new_fcurve(self.bag, data_path, index, self.group(group_name) if group_name else None)
 
 
 def new_action(name, slot_name="", id_type="OBJECT"):
@@ -161,8 +147,7 @@ STASH_TRACK = "[Action Stash]"
 
 
 def _set_slot(holder, slot):
-    if slot is not None and hasattr(holder, "action_slot"):
-        holder.action_slot = slot
+    compat.set_action_slot(holder, slot)
 
 
 def stash_current_action(obj):
@@ -182,8 +167,7 @@ def stash_current_action(obj):
     track = anim.nla_tracks.new()
     track.name = STASH_TRACK
     strip = track.strips.new(action.name, int(action.frame_range[0]), action)
-    if hasattr(anim, "action_slot") and hasattr(strip, "action_slot") and anim.action_slot is not None:
-        strip.action_slot = anim.action_slot
+    compat.set_action_slot(strip, compat.action_slot(anim))
     track.mute = True
     track.lock = True
     return action

@@ -26,6 +26,7 @@ hence the transposes).
 import bpy
 import numpy as np
 
+from . import compat
 from .core import midimotion
 from ..midimotion import MidiMotionError
 from ..props.bone_map import ROLES
@@ -137,7 +138,8 @@ def mapping(obj, store=True):
 # Where older versions kept the Example Set's mapping: the ID properties of
 # ``scene.midimotion_examples.mapping`` (an ``armature`` object pointer, the
 # ``convention``, one string per role and ``metres_per_unit``). Unregistered
-# properties are kept as they are in the file, so they can be read raw.
+# properties are kept as they are in the file, so they can be read raw
+# (through the registered group: see compat.stored_group).
 _OLD_GROUP, _OLD_MAPPING = "midimotion_examples", "mapping"
 
 
@@ -162,7 +164,7 @@ def migrate_scene_mapping(scene):
     nothing was moved (no old mapping, no armature it fits, linked data)."""
     if scene.library is not None:  # a linked scene is read-only
         return None
-    group = scene.get(_OLD_GROUP)
+    group = compat.stored_group(scene, _OLD_GROUP)
     old = group.get(_OLD_MAPPING) if group is not None else None
     if old is None:
         return None

@@ -15,6 +15,7 @@ import tempfile
 
 import bpy
 
+from . import compat
 from .core import midimotion
 from ..midimotion import midi as _midi
 
@@ -167,9 +168,8 @@ def add_markers(scene, song, mode="BARS", prefix=None):
 
 
 def _sequences(editor):
-    """The strip collection of a sequence editor (Blender 4.4+ calls it strips)."""
-    strips = getattr(editor, "strips", None)
-    return strips if strips is not None else editor.sequences
+    """The strip collection of a sequence editor (see compat)."""
+    return compat.sequencer_strips(editor)
 
 
 def render_sound(scene, song_pg):

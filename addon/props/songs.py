@@ -10,6 +10,8 @@ import bpy
 from bpy.props import (BoolProperty, CollectionProperty, FloatProperty, IntProperty, PointerProperty,
                        StringProperty)
 
+from ..blender import compat
+
 ORDER = 10
 
 
@@ -45,7 +47,7 @@ class MIDIMOTION_PG_song(bpy.types.PropertyGroup):
     tempo_count: IntProperty(name="Tempo changes", min=0)
     warnings: StringProperty(name="Warnings", description="What the reader recovered from, one per line")
     sound_path: StringProperty(name="Sound", description="WAV rendered from the song (empty when none)",
-                               subtype="FILE_PATH")
+                               subtype="FILE_PATH", options=compat.BLEND_RELATIVE_PATH_OPTIONS)
     tracks: CollectionProperty(type=MIDIMOTION_PG_song_track)
     track_index: IntProperty(name="Active track", default=0, min=0)
 

@@ -2,7 +2,7 @@
 
 import bpy
 
-from ..blender import models
+from ..blender import compat, models
 
 ORDER = 30
 
@@ -38,13 +38,8 @@ class MIDIMOTION_PT_train(bpy.types.Panel):
         col.prop(settings, "weight_decay")
         col.prop(settings, "threads")
         if settings.running:
-            if hasattr(layout, "progress"):  # Blender 4.0+
-                layout.progress(factor=settings.progress, type="BAR",
-                                text="Training %d%% (Esc cancels)" % (100 * settings.progress))
-            else:
-                row = layout.row()
-                row.enabled = False
-                row.prop(settings, "progress", text="Training (Esc cancels)", slider=True)
+            compat.progress_bar(layout, settings, "progress", settings.progress,
+                                "Training %d%% (Esc cancels)" % (100 * settings.progress))
         else:
             layout.operator("midimotion.train", icon="PLAY")
         if settings.status:
