@@ -108,3 +108,46 @@ def test_slotted_action_path_matches_the_running_blender(kf):
     fc = channels.new_fcurve('pose.bones["x"].rotation_euler', 2, "x")
     assert fc.array_index == 2 and fc.group.name == "x"
     assert kf.count_keys(channels) == 0
+
+
+def _pose_at(rig, bone_name, frame):
+    bpy.context.scene.frame_set(frame)
+    return np.array(rig.pose.bones[bone_name].rotation_quaternion)
+
+
+def test_actions_animate_the_rig_when_assigned_pushed_to_the_nla_or_stashed(make_rigs, kf):
+    """On 4.4+ an Action animates nothing without its slot: the pose, as
+    Blender evaluates it, follows the assigned Action, an NLA strip of its
+    own and the stashed Action of the user."""
+    rig = make_rigs.build("metarig")
+    bone = rig.pose.bones["forearm.R"]
+    bone.rotation_mode = "QUATERNION"
+    users_q = np.array([0.8, 0.6, 0.0, 0.0])
+    bone.rotation_quaternion = users_q
+    bone.keyframe_insert("rotation_quaternion", frame=1)
+    q1, q2 = _unit_quaternions(2, 7)
+
+    def held(name, q):
+        channels = kf.new_action(name)
+        kf.write_bone_rotation(channels, bone, [1.0, 20.0], np.array([q, q]))
+        return channels
+
+    first, second = held("Held 1", q1), held("Held 2", q2)
+    stashed = kf.stash_current_action(rig)
+    kf.assign_action(rig, first)
+    anim = rig.animation_data
+    if kf.has_slotted_actions():
+        assert anim.action_slot == first.slot
+        assert anim.nla_tracks[kf.STASH_TRACK].strips[0].action_slot.identifier == stashed.slots[0].identifier
+    bone.rotation_quaternion = (1.0, 0.0, 0.0, 0.0)
+    np.testing.assert_allclose(_pose_at(rig, bone.name, 5), q1, atol=1e-5)
+
+    track = kf.push_to_nla(rig, second, start_frame=1, mute=False)
+    anim.action = None
+    bone.rotation_quaternion = (1.0, 0.0, 0.0, 0.0)
+    np.testing.assert_allclose(_pose_at(rig, bone.name, 5), q2, atol=1e-5)
+
+    track.mute = True
+    anim.nla_tracks[kf.STASH_TRACK].mute = False
+    bone.rotation_quaternion = (1.0, 0.0, 0.0, 0.0)
+    np.testing.assert_allclose(_pose_at(rig, bone.name, 5), users_q, atol=1e-5)
