@@ -10,6 +10,8 @@ option(MIDIMOTION_CHECK_BLENDER "Check at configure time that Blender embeds the
 set(MIDIMOTION_PYTHON "/usr/bin/python3" CACHE FILEPATH
     "Python interpreter to build the module for (must match Blender's embedded Python)")
 set(MIDIMOTION_BLENDER "" CACHE FILEPATH "Blender executable (found on PATH when empty)")
+set(MIDIMOTION_BPY_PYTHONS "" CACHE STRING
+    "Pythons with Blender as the bpy module that must embed the Python we build for (tools/build.sh passes tools/setup.sh's environments)")
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

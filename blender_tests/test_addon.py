@@ -114,3 +114,18 @@ def test_a_blender_without_a_build_for_its_python_is_told_so(build_dir, tmp_path
     assert "ImportError" not in message and "ModuleNotFoundError" not in message
     assert name not in bpy.context.preferences.addons
     assert sorted(c.__name__ for c in _registered_classes()) == before
+
+
+@pytest.mark.skipif(not HAS_EXTENSIONS, reason="Blender before 4.2 has no extensions (the legacy zip is tested)")
+def test_manifest_names_the_cores_platform_and_this_blender(build_dir):
+    import tomllib
+
+    staged = os.path.join(build_dir, "addon", "midi_motion")
+    with open(os.path.join(staged, "blender_manifest.toml"), "rb") as f:
+        manifest = tomllib.load(f)
+    cores = [n for n in os.listdir(os.path.join(staged, "midimotion")) if n.startswith("_core.")]
+    # One build, for this Blender's Python, and for the manifest's one platform.
+    assert cores == ["_core.%s-x86_64-linux-gnu.so" % sys.implementation.cache_tag]
+    assert manifest["platforms"] == ["linux-x64"]
+    version = lambda s: tuple(int(x) for x in s.split("."))  # noqa: E731
+    assert version(manifest["blender_version_min"]) <= bpy.app.version < version(manifest["blender_version_max"])
