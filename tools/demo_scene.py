@@ -5,8 +5,12 @@
         [--track N] [--rig metarig|mixamo] [--seconds 12] [--seed 3] [--speed medium] \
         --out OUTDIR
 
+or, with Blender 4.2+ as the bpy module (tools/demo.sh does so with 5.0),
+``python tools/demo_scene.py -- --addon-zip BUILD/midi_motion-X-extension.zip ...``.
+
 Run it through tools/demo.sh, which gives Blender a throw-away user profile
-so installing the add-on touches nothing of the user's. Everything goes
+so installing the add-on touches nothing of the user's. An extension zip is
+installed as 4.2+ users do (Install from Disk), an add-on zip as on 3.4. Everything goes
 through the add-on as an animator would use it: install the zip, import the
 MIDI file (File > Import > MIDI, which also renders the sound), load the
 model into the scene, select the rig and press Generate. Then the scene is
@@ -25,7 +29,8 @@ from mathutils import Vector
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(HERE)
-ADDON = "midi_motion"
+ADDON = "midi_motion"  # as installed from an add-on zip; install_addon() sets it
+EXTENSION_REPO = "user_default"
 
 
 def parse_args():
@@ -46,10 +51,17 @@ def parse_args():
 
 
 def install_addon(zip_path):
-    result = bpy.ops.preferences.addon_install(filepath=os.path.abspath(zip_path), overwrite=True)
+    global ADDON
+    if zip_path.endswith("-extension.zip"):
+        result = bpy.ops.extensions.package_install_files(filepath=os.path.abspath(zip_path), repo=EXTENSION_REPO,
+                                                          enable_on_install=True)
+        ADDON = "bl_ext.%s.midi_motion" % EXTENSION_REPO
+    else:
+        result = bpy.ops.preferences.addon_install(filepath=os.path.abspath(zip_path), overwrite=True)
+        if "FINISHED" in result:
+            result = bpy.ops.preferences.addon_enable(module=ADDON)
     if "FINISHED" not in result:
         raise SystemExit("demo: installing the add-on failed: %s" % result)
-    bpy.ops.preferences.addon_enable(module=ADDON)
     if ADDON not in bpy.context.preferences.addons:
         raise SystemExit("demo: the add-on did not enable")
 
@@ -131,11 +143,18 @@ def stage(scene, rig, kind, resolution):
     rig.hide_render = True  # the mesh reads better without the bones
 
 
+def set_file_format(fmt, name):
+    """Blender 5.0+ picks the media type (image or video) before the format."""
+    if hasattr(fmt, "media_type"):
+        fmt.media_type = "VIDEO" if name == "FFMPEG" else "IMAGE"
+    fmt.file_format = name
+
+
 def set_output(scene, out_dir, stem, has_sound):
     """FFMPEG H.264 in an MP4 with AAC audio when available, else PNG frames."""
     fmt = scene.render.image_settings
     try:
-        fmt.file_format = "FFMPEG"
+        set_file_format(fmt, "FFMPEG")
         ff = scene.render.ffmpeg
         ff.format = "MPEG4"
         ff.codec = "H264"
@@ -149,7 +168,7 @@ def set_output(scene, out_dir, stem, has_sound):
         scene.render.filepath = os.path.join(out_dir, stem + ".mp4")
         return scene.render.filepath
     except TypeError:  # FFMPEG not compiled in
-        fmt.file_format = "PNG"
+        set_file_format(fmt, "PNG")
         frames = os.path.join(out_dir, stem + "_frames")
         os.makedirs(frames, exist_ok=True)
         scene.render.filepath = os.path.join(frames, "frame_")
@@ -160,14 +179,15 @@ def render_stills(scene, out_dir, stem, frames):
     """A few PNG stills (to look at without a video player)."""
     fmt = scene.render.image_settings
     saved = (fmt.file_format, scene.render.filepath, scene.frame_current)
-    fmt.file_format = "PNG"
+    set_file_format(fmt, "PNG")
     paths = []
     for f in frames:
         scene.frame_set(f)
         scene.render.filepath = os.path.join(out_dir, "%s_frame%04d.png" % (stem, f))
         bpy.ops.render.render(write_still=True)
         paths.append(scene.render.filepath)
-    fmt.file_format, scene.render.filepath, _ = saved
+    set_file_format(fmt, saved[0])
+    scene.render.filepath = saved[1]
     scene.frame_set(saved[2])
     return paths
 
