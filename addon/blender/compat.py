@@ -79,14 +79,6 @@ def new_fcurve(bag, data_path, index, group=None):
     return fcurve
 
 
-def action_fcurves(action):
-    """Every F-curve of ``action`` (on 4.4+ those of all its channelbags)."""
-    if not is_slotted(action):
-        return list(action.fcurves)
-    return [fc for layer in action.layers for strip in layer.strips
-            for bag in strip.channelbags for fc in bag.fcurves]
-
-
 def set_action_slot(holder, slot):
     """Assigns ``slot`` where its Action is assigned (an AnimData or an
     NlaStrip) on 4.4+; nothing before, where ``slot`` is None."""
