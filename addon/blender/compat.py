@@ -29,6 +29,7 @@ difference names the versions and the test of blender_tests/ that guards it
   assignment); the option does not exist before.
   Guard: test_midi_import.py::test_sound_strip_when_fluidsynth_is_there (warnings are errors there).
 * The progress bar, 4.0+: ``UILayout.progress``; before, a disabled slider.
+  Guard: test_compat.py::test_train_progress_is_a_bar_from_4_0_and_a_disabled_slider_before.
 * The compiled core: built for one CPython ABI (the one Blender embeds; 3.4
   to 5.0 all embed 3.11, 5.1+ embeds 3.13). A Blender whose Python has no
   build gets a message saying so instead of an ImportError.
