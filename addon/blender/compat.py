@@ -12,7 +12,8 @@ difference names the versions and the test of blender_tests/ that guards it
   ``NlaStrip.action_slot``). Before 4.4 the Action owns its F-curves and
   groups and ``id_root`` says what it animates.
   Guards: test_generate_keyframes.py (test_actions_animate_the_rig_when_assigned_pushed_to_the_nla_or_stashed:
-  the evaluated pose follows each), test_generate_rig.py, test_train_models.py.
+  the evaluated pose follows each), test_generate_rig.py, test_train_models.py, and
+  test_old_files.py (a file made in 3.4 moves the same in 4.5 / 5.0 and Generate works on it).
 * F-curve groups, 4.4+: ``channelbag.fcurves.new`` takes no ``action_group``
   (``group_name`` only from 4.5), so the group is set on the new curve.
   Guard: test_generate_keyframes.py::test_slotted_action_path_matches_the_running_blender.
