@@ -6,6 +6,13 @@ The add-on zip is taken from MIDIMOTION_BUILD_DIR (default: <repo>/build).
 Run it through tools/test.sh, which also gives Blender a throw-away user
 profile (BLENDER_USER_CONFIG / BLENDER_USER_SCRIPTS) so nothing of the
 user's is touched.
+
+With Blender as a Python module (PyPI's bpy, the environments of
+tools/setup.sh) the same suite runs without this file:
+
+    cd blender_tests && ENV/bin/python -m pytest -p no:cacheprovider -c pytest.ini --rootdir . -q .
+
+(conftest.py then makes the throw-away profile itself unless one is given).
 """
 
 import os
