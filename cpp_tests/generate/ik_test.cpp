@@ -490,3 +490,104 @@ TEST(ArmIk, EulersMatchQuaternionsAtGimbalLockWithSinglePrecisionRest) {
     EXPECT_LT(std::abs(std::cos(s.euler[mg::kHand](at, mid))), 1e-5);  // at gimbal lock indeed
   }
 }
+
+// Bones in between (Rigify's MCH helper under the hand control, a twist bone
+// between upper arm and forearm), each with its own rest orientation and held
+// in a pose of its own: forward kinematics through the real chain, with the
+// in-between bones as they were when the chain transforms were taken,
+// reaches the targets.
+TEST(ArmIk, ChainsWithBonesInBetweenReachTheTargets) {
+  core::Rng rng(21);
+  const TestRig tr = make_rig(random_rotation(rng), core::Vec3(0.3, -0.2, 0.5), 1.3, true, rng);
+  const mg::ArmRig& r = tr.rig;
+  // Twist bone T: child of the upper arm, head halfway along it, its own roll;
+  // the forearm is T's child. Helper H: child of the forearm at the wrist;
+  // the hand is H's child.
+  const core::Vec3 mid = 0.5 * (pos(r.upper_arm) + pos(r.forearm));
+  const core::Mat4 twist_rest = bone(mid, pos(r.forearm), 0.7);
+  const core::Mat4 helper_rest = bone(pos(r.hand), pos(r.hand) + rot(r.forearm).col(0) * 0.1, -1.1);
+  // Their local poses when the rig is read (a held twist, a held offset).
+  const core::Mat4 twist_local = make(Eigen::AngleAxisd(0.4, core::Vec3::UnitY()).toRotationMatrix(), core::Vec3::Zero());
+  const core::Mat4 helper_local = make(Eigen::AngleAxisd(-0.3, core::Vec3(1, 2, 0.5).normalized()).toRotationMatrix(),
+                                       core::Vec3::Zero());
+  // Pose when read, everything else at rest.
+  const core::Mat4 upper_pose = r.upper_arm;
+  const core::Mat4 twist_pose = upper_pose * rigid_inverse(r.upper_arm) * twist_rest * twist_local;
+  const core::Mat4 fore_pose = twist_pose * rigid_inverse(twist_rest) * r.forearm;
+  const core::Mat4 helper_pose = fore_pose * rigid_inverse(r.forearm) * helper_rest * helper_local;
+  mg::ArmRig chained = r;
+  chained.forearm_chain = mg::chain_offset(upper_pose, twist_rest, twist_pose, r.forearm);
+  chained.hand_chain = mg::chain_offset(fore_pose, helper_rest, helper_pose, r.hand);
+
+  const core::Vec3 shoulder = pos(r.upper_arm);
+  const core::Positions targets = reachable_targets(shoulder, tr.l1, tr.l2, 200, rng);
+  const auto s = mg::solve_arm(chained, targets, core::RowMatrix(), {});
+  EXPECT_EQ(s.unreachable, 0);
+  for (Eigen::Index i = 0; i < targets.rows(); ++i) {
+    core::Mat3 lq[3];
+    for (int b = 0; b < 3; ++b) lq[b] = quat_row(s.quaternion[b], i);
+    // Blender's formula bone by bone through the real chain.
+    const core::Mat4 up = r.parent * rigid_inverse(r.parent) * r.upper_arm * make(lq[0], core::Vec3::Zero());
+    const core::Mat4 tw = up * rigid_inverse(r.upper_arm) * twist_rest * twist_local;
+    const core::Mat4 fo = tw * rigid_inverse(twist_rest) * r.forearm * make(lq[1], core::Vec3::Zero());
+    const core::Mat4 he = fo * rigid_inverse(r.forearm) * helper_rest * helper_local;
+    const core::Mat4 ha = he * rigid_inverse(helper_rest) * r.hand * make(lq[2], core::Vec3::Zero());
+    EXPECT_LT((pos(ha) - targets.row(i).transpose()).norm(), 1e-6) << i;
+    // And the solved elbow and wrist are where the chain puts them.
+    EXPECT_LT((pos(fo) - s.elbow.row(i).transpose()).norm(), 1e-6) << i;
+    EXPECT_LT((pos(ha) - s.wrist.row(i).transpose()).norm(), 1e-6) << i;
+  }
+  // Direct children at rest: the chain transform is R_A^-1 R_B and the
+  // solution equals the one without chains.
+  mg::ArmRig direct = r;
+  direct.forearm_chain = mg::chain_offset(r.upper_arm, r.upper_arm, r.upper_arm, r.forearm);
+  direct.hand_chain = mg::chain_offset(r.forearm, r.forearm, r.forearm, r.hand);
+  const auto a = mg::solve_arm(direct, targets, core::RowMatrix(), {});
+  const auto b = mg::solve_arm(r, targets, core::RowMatrix(), {});
+  for (int k = 0; k < 3; ++k)
+    for (Eigen::Index i = 0; i < targets.rows(); ++i)
+      EXPECT_LT((quat_row(a.quaternion[k], i) - quat_row(b.quaternion[k], i)).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+TEST(ArmIk, ChainOffsetNamesANonRigidMatrix) {
+  core::Mat4 scaled = core::Mat4::Identity();
+  scaled(0, 0) = 2.0;
+  try {
+    mg::chain_offset(core::Mat4::Identity(), core::Mat4::Identity(), scaled, core::Mat4::Identity());
+    FAIL() << "expected an error";
+  } catch (const core::Error& e) {
+    EXPECT_EQ(e.where().field, "parent_pose");
+  }
+}
+
+// Distances measured in armature space, whatever the object's world
+// transform (moved, turned, scaled); the count beyond the tolerance and the
+// median, against a direct computation.
+TEST(FollowCheck, MeasuresInArmatureSpaceUnderAnyWorldTransform) {
+  core::Rng rng(5);
+  const int n = 9;
+  core::Positions expected(n, 3), evaluated(n, 3);
+  core::Mat4 world = core::Mat4::Identity();
+  world.topLeftCorner<3, 3>() = 2.5 * random_rotation(rng);
+  world.topRightCorner<3, 1>() = core::Vec3(1, -2, 3);
+  std::vector<double> errors;
+  for (int i = 0; i < n; ++i) {
+    const core::Vec3 p(rng.normal(), rng.normal(), rng.normal());
+    const core::Vec3 d = core::Vec3(rng.normal(), rng.normal(), rng.normal()).normalized() * (0.001 * i);
+    expected.row(i) = p.transpose();
+    evaluated.row(i) = (world * (p + d).homogeneous()).hnormalized().transpose();
+    errors.push_back(0.001 * i);
+  }
+  const auto c = mg::check_follow(expected, evaluated, world, 0.0045);
+  EXPECT_EQ(c.frames, n);
+  EXPECT_EQ(c.frames_off, 4);  // 5, 6, 7, 8 mm
+  EXPECT_NEAR(c.max_error, 0.008, 1e-12);
+  EXPECT_NEAR(c.median_error, 0.004, 1e-12);
+  core::Mat4 singular = core::Mat4::Zero();
+  try {
+    mg::check_follow(expected, evaluated, singular, 0.001);
+    FAIL() << "expected an error";
+  } catch (const core::Error& e) {
+    EXPECT_EQ(e.where().field, "matrix_world");
+  }
+}

@@ -147,6 +147,27 @@ TEST(DetectArmJoints, EveryConvention) {
                    "J_Bip_R_Hand", "J_Bip_C_Chest"));
 }
 
+// A generated Rigify rig holds the meta-rig's ORG and DEF bones too: its FK
+// controls win, and each arm's IK/FK switch is found.
+TEST(DetectArmJoints, GeneratedRigifyRigMapsTheFkControlsAndTheirSwitch) {
+  const std::vector<std::string> names = {
+      "root", "torso", "chest", "ORG-spine.003", "DEF-spine.003", "ORG-upper_arm.L", "ORG-forearm.L", "ORG-hand.L",
+      "DEF-upper_arm.L", "DEF-upper_arm.L.001", "DEF-forearm.L", "DEF-hand.L", "upper_arm_parent.L",
+      "MCH-upper_arm_parent.L", "upper_arm_fk.L", "forearm_fk.L", "MCH-hand_fk.L", "hand_fk.L", "ORG-upper_arm.R",
+      "ORG-forearm.R", "ORG-hand.R", "upper_arm_parent.R", "upper_arm_fk.R", "forearm_fk.R", "hand_fk.R"};
+  expect_joints(names, "rigify_fk",
+                aj("upper_arm_fk.L", "forearm_fk.L", "hand_fk.L", "upper_arm_fk.R", "forearm_fk.R", "hand_fk.R",
+                   "ORG-spine.003"));
+  const auto left = midimotion::io::arm_fk_switch(names, "upper_arm_fk.L");
+  EXPECT_EQ(left.bone, "upper_arm_parent.L");
+  EXPECT_EQ(left.property, "IK_FK");
+  EXPECT_EQ(left.fk_value, 1.0);
+  EXPECT_EQ(midimotion::io::arm_fk_switch(names, "upper_arm_fk.R").bone, "upper_arm_parent.R");
+  // No switch for other rigs, nor when the switch bone is absent.
+  EXPECT_TRUE(midimotion::io::arm_fk_switch(names, "ORG-upper_arm.L").bone.empty());
+  EXPECT_TRUE(midimotion::io::arm_fk_switch({"upper_arm_fk.L"}, "upper_arm_fk.L").bone.empty());
+}
+
 TEST(DetectArmJoints, FailureListsTheJoints) {
   try {
     mm::io::detect_arm_joints({"Bone", "Bone.001", "LeftArm"});

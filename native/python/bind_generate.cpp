@@ -385,8 +385,9 @@ rests at its motion centre.)doc");
       "solve_arm",
       [](py::object upper_arm, py::object forearm, py::object hand, Array targets,
          py::object parent, py::object parent_pose, py::object body, py::object finger_axis,
-         py::object palm_normal, py::object hinge, double fps, double wrist_exaggeration,
-         double reach_margin, std::vector<std::string> euler_orders, bool matrices) {
+         py::object palm_normal, py::object hinge, py::object forearm_chain, py::object hand_chain,
+         double fps, double wrist_exaggeration, double reach_margin, std::vector<std::string> euler_orders,
+         bool matrices) {
         generate::ArmRig rig;
         rig.upper_arm = mat4_of(upper_arm, "upper_arm", core::Mat4::Identity());
         rig.forearm = mat4_of(forearm, "forearm", core::Mat4::Identity());
@@ -396,6 +397,8 @@ rests at its motion centre.)doc");
         rig.finger_axis = vec3_of(finger_axis, "finger_axis", core::Vec3(0, 1, 0));
         rig.palm_normal = vec3_of(palm_normal, "palm_normal", core::Vec3::Zero());
         rig.hinge = vec3_of(hinge, "hinge", core::Vec3::Zero());
+        rig.forearm_chain = mat4_of(forearm_chain, "forearm_chain", core::Mat4::Zero());
+        rig.hand_chain = mat4_of(hand_chain, "hand_chain", core::Mat4::Zero());
         core::Positions tgt = positions_of(targets, "targets");
         core::RowMatrix pp = matrices_of(parent_pose, "parent_pose");
         generate::ArmSolveOptions opt;
@@ -430,15 +433,17 @@ rests at its motion centre.)doc");
       py::arg("upper_arm"), py::arg("forearm"), py::arg("hand"), py::arg("targets"), py::kw_only(),
       py::arg("parent") = py::none(), py::arg("parent_pose") = py::none(),
       py::arg("body") = py::none(), py::arg("finger_axis") = py::none(),
-      py::arg("palm_normal") = py::none(), py::arg("hinge") = py::none(), py::arg("fps") = 60.0,
+      py::arg("palm_normal") = py::none(), py::arg("hinge") = py::none(),
+      py::arg("forearm_chain") = py::none(), py::arg("hand_chain") = py::none(), py::arg("fps") = 60.0,
       py::arg("wrist_exaggeration") = 0.05, py::arg("reach_margin") = 1e-3,
       py::arg("euler_orders") = std::vector<std::string>{"XYZ", "XYZ", "XYZ"},
       py::arg("matrices") = false,
       R"doc(Two-link arm IK with the thesis's hand and arm-plane heuristics (SPEC 5 step 9).
 
 upper_arm, forearm, hand: 4x4 rest matrices in armature space (Blender bone.matrix_local:
-translation = head, local Y along head->tail). The forearm's parent must be the upper arm
-and the hand's parent the forearm. targets: frames x 3 wrist positions in armature space
+translation = head, local Y along head->tail). forearm_chain, hand_chain: 4x4 chain
+transforms (chain_offset) when the forearm is not the upper arm's child or the hand not the
+forearm's (bones in between); None: direct children at rest. targets: frames x 3 wrist positions in armature space
 (see body_to_armature). parent: 4x4 rest matrix of the upper arm's parent (None: no parent);
 parent_pose: frames x 4 x 4 armature-space pose matrices of that parent (None: at rest).
 body: 3x3 (or 4x4) whose columns are the body x (performer's left), y (up), z (forward)
@@ -454,6 +459,39 @@ x y z angles in radians, continuous: pose_bone.rotation_euler in that order) and
 matrices=True <bone>_matrix (frames x 4 x 4 pose matrices, armature space); shoulder,
 elbow, wrist (frames x 3 solved positions), roll (phi_z per frame), unreachable (targets
 clamped to the reachable shell), upper_length, lower_length.)doc");
+
+  m.def(
+      "check_follow",
+      [](Array expected, Array evaluated, py::object matrix_world, double tolerance) {
+        const core::Positions e = positions_of(expected, "expected");
+        const core::Positions v = positions_of(evaluated, "evaluated");
+        const generate::FollowCheck c =
+            generate::check_follow(e, v, mat4_of(matrix_world, "matrix_world", core::Mat4::Identity()), tolerance);
+        py::dict d;
+        d["max_error"] = c.max_error;
+        d["median_error"] = c.median_error;
+        d["frames_off"] = c.frames_off;
+        d["frames"] = c.frames;
+        return d;
+      },
+      py::arg("expected"), py::arg("evaluated"), py::arg("matrix_world"), py::arg("tolerance"),
+      R"doc(How well an evaluated rig follows its IK solution (ik.h, check_follow): expected N x 3 in
+armature space, evaluated N x 3 in world space, matrix_world the armature object's 4x4.
+Returns dict max_error, median_error (armature units), frames_off (beyond tolerance), frames.)doc");
+
+  m.def(
+      "chain_offset",
+      [](py::object ancestor_pose, py::object parent_rest, py::object parent_pose, py::object bone_rest) {
+        return to_array(core::RowMatrix(generate::chain_offset(
+            mat4_of(ancestor_pose, "ancestor_pose", core::Mat4::Identity()),
+            mat4_of(parent_rest, "parent_rest", core::Mat4::Identity()),
+            mat4_of(parent_pose, "parent_pose", core::Mat4::Identity()),
+            mat4_of(bone_rest, "bone_rest", core::Mat4::Identity()))));
+      },
+      py::arg("ancestor_pose"), py::arg("parent_rest"), py::arg("parent_pose"), py::arg("bone_rest"),
+      R"doc(Chain transform C = ancestor_pose^-1 parent_pose parent_rest^-1 bone_rest (4x4, armature
+space): where a bone sits in its mapped ancestor's pose frame, through its real parent, when
+its own local transform is the identity (ik.h, "Bones in between").)doc");
 
   m.def(
       "reduce_keys",

@@ -320,6 +320,17 @@ void bind_io_mocap(py::module_& m) {
   m.def("parse_amc", [](const std::string& text, const io::Asf& asf, const std::string& name, double fps) {
     return io::parse_amc(text, name, asf, fps);
   }, py::arg("text"), py::arg("asf"), py::arg("name") = "<memory>", py::arg("fps") = 120.0);
+  m.def("arm_fk_switch", [](const std::vector<std::string>& names, const std::string& upper_arm) -> py::object {
+    const io::FkSwitch s = io::arm_fk_switch(names, upper_arm);
+    if (s.bone.empty()) return py::none();
+    py::dict d;
+    d["bone"] = s.bone;
+    d["property"] = s.property;
+    d["fk_value"] = s.fk_value;
+    return d;
+  }, py::arg("names"), py::arg("upper_arm"),
+     "The IK/FK switch of the arm whose upper arm is upper_arm, when the rig's naming convention has one "
+     "among names: dict bone (pose bone with the custom property), property, fk_value; None otherwise.");
   m.def("extract_take", [](const io::Clip& clip, py::object joints, double fps) {
     io::ArmJoints j = joints_from(joints);
     py::gil_scoped_release nogil;

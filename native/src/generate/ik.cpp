@@ -4,6 +4,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "midimotion/core/error.h"
 
@@ -192,16 +193,50 @@ core::Positions armature_to_body(const core::Positions& arm, const BodyFrame& f)
   return out;
 }
 
+namespace {
+
+core::Mat4 rigid_inverse(const core::Mat4& m) {
+  core::Mat4 out = core::Mat4::Identity();
+  out.topLeftCorner<3, 3>() = rot(m).transpose();
+  out.topRightCorner<3, 1>() = -(rot(m).transpose() * pos(m));
+  return out;
+}
+
+core::Mat4 orthonormalised(const core::Mat4& m) {
+  core::Mat4 out = m;
+  out.topLeftCorner<3, 3>() = rotation_of(rot(m));
+  return out;
+}
+
+bool chain_given(const core::Mat4& c) { return c.cwiseAbs().maxCoeff() > 0.0; }
+
+}  // namespace
+
+core::Mat4 chain_offset(const core::Mat4& ancestor_pose, const core::Mat4& parent_rest,
+                        const core::Mat4& parent_pose, const core::Mat4& bone_rest) {
+  const std::pair<const char*, const core::Mat4*> mats[] = {{"ancestor_pose", &ancestor_pose},
+                                                            {"parent_rest", &parent_rest},
+                                                            {"parent_pose", &parent_pose},
+                                                            {"bone_rest", &bone_rest}};
+  for (const auto& [name, m] : mats)
+    if (!is_rigid(*m)) fail(name, "must be a rigid 4x4 transform (rotation and translation, no scale)");
+  return orthonormalised(rigid_inverse(ancestor_pose) * parent_pose * rigid_inverse(parent_rest) * bone_rest);
+}
+
 void ArmRig::validate() const {
   const std::pair<const char*, const core::Mat4*> mats[] = {
       {"upper_arm", &upper_arm}, {"forearm", &forearm}, {"hand", &hand}, {"parent", &parent}};
   for (const auto& [name, m] : mats)
     if (!is_rigid(*m)) fail(name, "must be a rigid 4x4 transform (rotation and translation, no scale)");
+  if (chain_given(forearm_chain) && !is_rigid(forearm_chain))
+    fail("forearm_chain", "must be all zero or a rigid 4x4 transform");
+  if (chain_given(hand_chain) && !is_rigid(hand_chain))
+    fail("hand_chain", "must be all zero or a rigid 4x4 transform");
   if ((body.transpose() * body - core::Mat3::Identity()).cwiseAbs().maxCoeff() > 1e-5 ||
       body.determinant() < 0.0)
     fail("body", "must be a rotation (columns: body x, y, z in armature space)");
-  const double l1 = (pos(forearm) - pos(upper_arm)).norm();
-  const double l2 = (pos(hand) - pos(forearm)).norm();
+  const double l1 = chain_given(forearm_chain) ? pos(forearm_chain).norm() : (pos(forearm) - pos(upper_arm)).norm();
+  const double l2 = chain_given(hand_chain) ? pos(hand_chain).norm() : (pos(hand) - pos(forearm)).norm();
   if (!(l1 > 1e-9)) fail("forearm", "the elbow (forearm head) must be away from the shoulder");
   if (!(l2 > 1e-9)) fail("hand", "the wrist (hand head) must be away from the elbow");
   if (!(finger_axis.norm() > 1e-9) || !finger_axis.allFinite())
@@ -223,9 +258,14 @@ ArmSolution solve_arm(const ArmRig& rig, const core::Positions& targets,
   if (parent_pose.size() != 0 && (parent_pose.rows() != n || parent_pose.cols() != 16))
     fail("parent_pose", "must be empty or frames x 16 (one 4x4 matrix per frame)");
 
-  const core::Vec3 head_u = pos(rig.upper_arm), head_f = pos(rig.forearm), head_h = pos(rig.hand);
-  const core::Mat3 ru = rotation_of(rot(rig.upper_arm)), rf = rotation_of(rot(rig.forearm)),
-                   rh = rotation_of(rot(rig.hand));
+  // The forearm and hand as their chains place them under an upper arm at
+  // rest: the mapped bones themselves for direct children at rest.
+  const core::Mat4 forearm_rest = chain_given(rig.forearm_chain) ? core::Mat4(rig.upper_arm * rig.forearm_chain)
+                                                                 : rig.forearm;
+  const core::Mat4 hand_rest = chain_given(rig.hand_chain) ? core::Mat4(forearm_rest * rig.hand_chain) : rig.hand;
+  const core::Vec3 head_u = pos(rig.upper_arm), head_f = pos(forearm_rest), head_h = pos(hand_rest);
+  const core::Mat3 ru = rotation_of(rot(rig.upper_arm)), rf = rotation_of(rot(forearm_rest)),
+                   rh = rotation_of(rot(hand_rest));
   const core::Mat3 rp = rotation_of(rot(rig.parent));
   const core::Mat3 body = rotation_of(rig.body);
   const core::Vec3 left = body.col(0), up = body.col(1), fwd = body.col(2);
@@ -354,6 +394,33 @@ ArmSolution solve_arm(const ArmRig& rig, const core::Positions& targets,
       prev_e[b] = e;
       out.euler[b].row(i) = e.transpose();
     }
+  }
+  return out;
+}
+
+FollowCheck check_follow(const core::Positions& expected, const core::Positions& evaluated,
+                         const core::Mat4& matrix_world, double tolerance) {
+  if (expected.rows() != evaluated.rows()) fail("evaluated", "must have as many rows as expected");
+  if (!expected.allFinite()) fail("expected", "must be finite");
+  if (!evaluated.allFinite()) fail("evaluated", "must be finite");
+  if (!(tolerance >= 0.0) || !std::isfinite(tolerance)) fail("tolerance", "must be >= 0");
+  Eigen::FullPivLU<core::Mat4> lu(matrix_world);
+  if (!matrix_world.allFinite() || !lu.isInvertible()) fail("matrix_world", "must be an invertible 4x4 matrix");
+  const core::Mat4 inverse = lu.inverse();
+  FollowCheck out;
+  out.frames = static_cast<int>(expected.rows());
+  std::vector<double> errors(static_cast<std::size_t>(expected.rows()));
+  for (Eigen::Index i = 0; i < expected.rows(); ++i) {
+    const core::Vec3 local = (inverse * evaluated.row(i).transpose().homogeneous()).hnormalized();
+    const double e = (local - expected.row(i).transpose()).norm();
+    errors[static_cast<std::size_t>(i)] = e;
+    out.max_error = std::max(out.max_error, e);
+    if (e > tolerance) ++out.frames_off;
+  }
+  if (!errors.empty()) {
+    const auto mid = errors.begin() + static_cast<std::ptrdiff_t>(errors.size() / 2);
+    std::nth_element(errors.begin(), mid, errors.end());
+    out.median_error = *mid;
   }
   return out;
 }

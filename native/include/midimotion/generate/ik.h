@@ -7,12 +7,21 @@
 //   along head -> tail.
 // - A pose bone's matrix is M = M_parent * (R_parent^-1 * R_bone) * L, where
 //   R are rest matrices and L the pose bone's local transform (rotation only
-//   here). The chain is upper arm -> forearm -> hand: the forearm's parent is
-//   the upper arm and the hand's parent the forearm (Blender's
-//   "Connected" is not required; offsets between a bone's tail and its
-//   child's head are kept rigid). The upper arm's parent (clavicle,
-//   shoulder, chest) is given by its rest matrix and, when it is animated,
-//   its pose matrix per frame.
+//   here). The chain is upper arm -> forearm -> hand (Blender's "Connected"
+//   is not required; offsets between a bone's tail and its child's head are
+//   kept rigid). The upper arm's parent (clavicle, shoulder, chest) is given
+//   by its rest matrix and, when it is animated, its pose matrix per frame.
+// - Bones in between [D]: the forearm need not be the upper arm's child, nor
+//   the hand the forearm's (Rigify puts MCH helpers between its FK
+//   controls, twist bones between its DEF bones). The IK solves in armature
+//   space; each mapped bone B under its mapped ancestor A is then placed by
+//   its chain transform C_B, M_B = M_A * C_B * L_B, where
+//   C_B = M_A^-1 * M_P * R_P^-1 * R_B with P the bone's real parent and M
+//   the pose of A and P when the rig was read (chain_offset). The bones in
+//   between are held as they were then (at rest, for a rig at rest); with
+//   P = A at rest C_B = R_A^-1 * R_B, the direct child. Bones in between
+//   that are moved by constraints depending on other bones are not followed;
+//   the add-on checks the evaluated result.
 // - Quaternions are (w, x, y, z). Euler angles are stored by axis (x, y, z)
 //   like Blender's rotation_euler; the order names the axis applied first:
 //   "XYZ" means R = Rz * Ry * Rx.
@@ -89,9 +98,21 @@ struct ArmRig {
   core::Vec3 palm_normal = core::Vec3::Zero();
   // Elbow hinge axis in armature space at rest; zero = derived (see above).
   core::Vec3 hinge = core::Vec3::Zero();
+  // Chain transforms C of the forearm under the upper arm and of the hand
+  // under the forearm (see "Bones in between"); all zero = the direct child
+  // at rest (R_upper^-1 * R_forearm, R_forearm^-1 * R_hand). Rigid.
+  core::Mat4 forearm_chain = core::Mat4::Zero();
+  core::Mat4 hand_chain = core::Mat4::Zero();
 
   void validate() const;  // throws InvalidArgument naming the field
 };
+
+// C_B = ancestor_pose^-1 * parent_pose * parent_rest^-1 * bone_rest: where
+// bone B sits in its mapped ancestor's pose frame when its own local
+// transform is the identity, through its real parent P (armature-space 4x4
+// matrices, rigid). Throws InvalidArgument naming a non-rigid matrix.
+core::Mat4 chain_offset(const core::Mat4& ancestor_pose, const core::Mat4& parent_rest,
+                        const core::Mat4& parent_pose, const core::Mat4& bone_rest);
 
 struct ArmSolveOptions {
   double fps = 60.0;                 // frame rate of the targets (for v_x); > 0
@@ -119,5 +140,20 @@ struct ArmSolution {
 // or empty for the parent at rest. Throws InvalidArgument naming the field.
 ArmSolution solve_arm(const ArmRig& rig, const core::Positions& targets,
                       const core::RowMatrix& parent_pose, const ArmSolveOptions& options);
+
+// How well an evaluated rig follows its solution: `expected` (N x 3, armature
+// space, e.g. ArmSolution::wrist at the checked frames) against `evaluated`
+// (N x 3, world space: the rig's bones after constraints) brought into
+// armature space by `matrix_world`^-1 (any invertible affine 4x4). Distances
+// in armature units. Throws InvalidArgument naming the field on a shape
+// mismatch, non-finite values or a singular matrix_world.
+struct FollowCheck {
+  double max_error = 0.0;     // armature units
+  double median_error = 0.0;  // armature units
+  int frames_off = 0;         // frames farther than the tolerance
+  int frames = 0;             // frames checked
+};
+FollowCheck check_follow(const core::Positions& expected, const core::Positions& evaluated,
+                         const core::Mat4& matrix_world, double tolerance);
 
 }  // namespace midimotion::generate

@@ -55,8 +55,10 @@ std::vector<std::string> arm_conventions();
 // with lShldr/lForeArm/lHand; LeftShoulder/LeftElbow/LeftWrist with
 // Chest2; LeftArm/LeftForeArm/LeftHand with Spine1), Biovision
 // (LeftUpArm/LeftLowArm/LeftHand), Mixamo (mixamorig:LeftArm...; any
-// "namespace:" prefix is ignored), Rigify/metarig (upper_arm.L, forearm.L,
-// hand.L, spine.003, with ORG-/DEF- variants), Auto-Rig Pro (arm_stretch.l,
+// "namespace:" prefix is ignored), a generated Rigify rig (its FK controls
+// upper_arm_fk.L, forearm_fk.L, hand_fk.L; ORG-spine.003; convention
+// "rigify_fk", tried before the meta-rig's), Rigify's meta-rig (upper_arm.L,
+// forearm.L, hand.L, spine.003, with ORG-/DEF- variants: "rigify"), Auto-Rig Pro (arm_stretch.l,
 // forearm_stretch.l, hand.l, or c_arm_fk.l...), MakeHuman (upperarm01.L,
 // lowerarm01.L, wrist.L, spine01) and its game skeleton (upperarm_l,
 // lowerarm_l, hand_l, spine_03), VRM humanoid (leftUpperArm, leftLowerArm,
@@ -64,6 +66,17 @@ std::vector<std::string> arm_conventions();
 // case-insensitively; the result holds them as given.
 // Throws InvalidData listing the names found when no convention matches.
 ArmJoints detect_arm_joints(const std::vector<std::string>& names);
+
+// The IK/FK switch of an arm whose upper arm is `upper_arm`, when the rig's
+// convention has one among `names`: the pose bone holding the custom
+// property, the property's name and its value for FK. A generated Rigify
+// rig: upper_arm_fk.L -> upper_arm_parent.L ["IK_FK"], 1 = FK. `bone` is
+// empty when there is none.
+struct FkSwitch {
+  std::string bone, property;
+  double fk_value = 1.0;
+};
+FkSwitch arm_fk_switch(const std::vector<std::string>& names, const std::string& upper_arm);
 
 // Detection with overrides: every non-empty field of `given` is used as is
 // (and must be among `names`); the others are detected. All seven given:
