@@ -129,16 +129,45 @@ def test_hands_reach_the_native_targets(make_rigs, repo_dir, model_json, kind):
                 rig.pose.bones[arms["map"]["left_upper_arm"]].rotation_mode} == {"YZX", "XYZ"}
 
 
-def test_new_actions_keep_the_users_and_undo_removes_them(make_rigs, repo_dir, model_json):
-    scene, settings, (rig,) = _scene_with(make_rigs, repo_dir, model_json, ("metarig",))
+def _users_action_with_a_nod(rig):
+    """The user's own Action: a head nod (spine.006, keyed at 1 and 20) and an
+    arm key (forearm.L at 5)."""
+    head = rig.pose.bones["spine.006"]
+    head.rotation_quaternion = (1.0, 0.0, 0.0, 0.0)
+    head.keyframe_insert("rotation_quaternion", frame=1)
+    head.rotation_quaternion = (0.9, 0.43589, 0.0, 0.0)
+    head.keyframe_insert("rotation_quaternion", frame=20)
     bone = rig.pose.bones["forearm.L"]
     bone.rotation_quaternion = (0.8, 0.6, 0.0, 0.0)
     bone.keyframe_insert("rotation_quaternion", frame=5)
     users = rig.animation_data.action
     users.name = "MyOwnAction"
-    users_keys = [tuple(k.co) for fc in users.fcurves for k in fc.keyframe_points]
+    head.rotation_quaternion = bone.rotation_quaternion = (1.0, 0.0, 0.0, 0.0)
+    return users
+
+
+def _keys(action):
+    return [tuple(k.co) for fc in action.fcurves for k in fc.keyframe_points]
+
+
+def _head_turn(rig, frames):
+    """World matrices of the head bone at the frames (the nod)."""
+    scene = bpy.context.scene
+    out = []
+    for f in frames:
+        scene.frame_set(int(f))
+        out.append(np.array(rig.matrix_world @ rig.pose.bones["spine.006"].matrix))
+    return out
+
+
+def test_generated_arms_layer_over_the_users_animation_and_undo_restores_it(make_rigs, repo_dir, model_json):
+    scene, settings, (rig,) = _scene_with(make_rigs, repo_dir, model_json, ("metarig",))
+    users = _users_action_with_a_nod(rig)
+    users_keys = _keys(users)
+    nod_before = _head_turn(rig, (1, 20))
     settings.variations = 3
     settings.add_markers = True
+    assert settings.layering == "LAYER"  # the default
     names_before = {a.name for a in bpy.data.actions}
     markers_before = len(scene.timeline_markers)
 
@@ -152,12 +181,31 @@ def test_new_actions_keep_the_users_and_undo_removes_them(make_rigs, repo_dir, m
     assert sorted("seed %d" % s in " ".join(new) for s in (3, 4, 5)) == [True] * 3
     anim = rig.animation_data
     assert anim.action.name in new and "seed 3" in anim.action.name
-    tracks = {t.name: t for t in anim.nla_tracks}
-    assert "[Action Stash]" in tracks and tracks["[Action Stash]"].strips[0].action.name == "MyOwnAction"
+    # The user's Action plays on an unmuted NLA track under ours, unchanged.
+    user_tracks = [t for t in anim.nla_tracks if t.strips[0].action == users]
+    assert len(user_tracks) == 1 and not user_tracks[0].mute
+    assert not any(t.name == "[Action Stash]" for t in anim.nla_tracks)
     assert sum(1 for t in anim.nla_tracks if t.strips[0].action.name in new) == 2
-    assert [tuple(k.co) for fc in bpy.data.actions["MyOwnAction"].fcurves for k in fc.keyframe_points] == users_keys
+    assert _keys(bpy.data.actions["MyOwnAction"]) == users_keys
     assert len(scene.timeline_markers) > markers_before
+    # The generated Action holds the arm bones' channels only, so the head keeps nodding.
+    arm_bones = {"upper_arm.L", "forearm.L", "hand.L", "upper_arm.R", "forearm.R", "hand.R"}
+    assert {fc.data_path.split('"')[1] for fc in anim.action.fcurves} == arm_bones
+    nod_after = _head_turn(rig, (1, 20))
+    np.testing.assert_allclose(nod_after[0], nod_before[0], atol=1e-6)
+    np.testing.assert_allclose(nod_after[1], nod_before[1], atol=1e-6)
+    assert np.abs(nod_after[1] - nod_after[0]).max() > 0.1  # it really nods
 
+    # Regenerating replaces our layer: still one user track, our variations replaced.
+    settings.seed = 11
+    assert bpy.ops.midimotion.generate("EXEC_DEFAULT", True) == {"FINISHED"}
+    anim = rig.animation_data
+    assert "seed 11" in anim.action.name
+    assert len(anim.nla_tracks) == 3  # the user's and two variations
+    assert sum(1 for t in anim.nla_tracks if t.strips[0].action == users) == 1
+    assert all("seed 1" in t.strips[0].action.name for t in anim.nla_tracks if t.strips[0].action != users)
+
+    assert bpy.ops.ed.undo() == {"FINISHED"}
     assert bpy.ops.ed.undo() == {"FINISHED"}
     # Undo reloads the data: look everything up again.
     rig = bpy.data.objects["MetarigDancer"]
@@ -165,6 +213,21 @@ def test_new_actions_keep_the_users_and_undo_removes_them(make_rigs, repo_dir, m
     assert rig.animation_data.action.name == "MyOwnAction"
     assert len(rig.animation_data.nla_tracks) == 0
     assert len(bpy.context.scene.timeline_markers) == markers_before
+    assert _keys(bpy.data.actions["MyOwnAction"]) == users_keys
+
+
+def test_replace_everything_keeps_the_users_action_on_a_muted_track_once(make_rigs, repo_dir, model_json):
+    scene, settings, (rig,) = _scene_with(make_rigs, repo_dir, model_json, ("metarig",))
+    users = _users_action_with_a_nod(rig)
+    settings.layering = "REPLACE"
+    for seed in (3, 4):  # regenerating stashes nothing more
+        settings.seed = seed
+        assert bpy.ops.midimotion.generate() == {"FINISHED"}
+    anim = rig.animation_data
+    assert "seed 4" in anim.action.name
+    assert [(t.name, t.mute, t.strips[0].action) for t in anim.nla_tracks] == [("[Action Stash]", True, users)]
+    nod = _head_turn(rig, (1, 20))
+    np.testing.assert_allclose(nod[0], nod[1], atol=1e-6)  # only the arms play
 
 
 def _angle_errors_deg(gen_mod, mode, full, reduced):
@@ -245,7 +308,7 @@ def test_bone_mapping_is_detected_and_correctable(make_rigs):
     assert bone_map.convention
     rig_mod = importlib.import_module(ADDON + ".blender.rig")
     bone_map.left_hand = "mixamorig:Head"  # not the forearm's child
-    with pytest.raises(ValueError, match="child"):
+    with pytest.raises(ValueError, match="must be below"):
         rig_mod.mapping(rig)
     bone_map.left_hand = "NoSuchBone"
     with pytest.raises(ValueError, match="NoSuchBone"):

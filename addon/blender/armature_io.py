@@ -30,10 +30,11 @@ def _matrix_rows(m):
     return np.array([list(row) for row in m], dtype=np.float64)
 
 
-def sample_bone_matrices(scene, obj, bone_names, frames):
+def sample_bone_matrices(scene, obj, bone_names, frames, armature_space=False):
     """World matrices (len(frames), len(bone_names), 4, 4) of the named pose
-    bones at each scene frame, read from the evaluated pose. The scene's
-    current frame is restored afterwards."""
+    bones at each scene frame, read from the evaluated pose (constraints
+    applied); with ``armature_space`` the pose matrices themselves (armature
+    space). The scene's current frame is restored afterwards."""
     bones = obj.pose.bones
     index = np.array([bones.find(n) for n in bone_names], dtype=np.int64)
     if (index < 0).any():
@@ -55,6 +56,8 @@ def sample_bone_matrices(scene, obj, bone_names, frames):
             world[k] = _matrix_rows(obj.matrix_world)
     finally:
         scene.frame_set(current[0], subframe=current[1])
+    if armature_space:
+        return local
     return np.einsum("fij,fbjk->fbik", world, local)
 
 

@@ -14,10 +14,18 @@ variation (seed, seed + 1, ...):
 5. optionally key reduction within a tolerance in degrees
    (``_core.generate.reduce_keys``);
 6. the keys, in bulk, into a new Action (keyframes.py), named after the
-   song, track, speed and seed; the first variation becomes the active
-   Action (the user's own Action is stashed on a muted NLA track, never
-   changed), the others go onto NLA tracks of their own;
-7. optionally timeline markers at the generated peaks.
+   song, track, speed and seed, holding only the arms' channels (and, on a
+   generated Rigify rig, its IK/FK switches keyed to FK); the first
+   variation becomes the active Action, layered over the user's animation
+   (the user's Action moves, unchanged, onto an unmuted NLA track below, so
+   the rest of the body keeps moving) or, with Replace Everything, alone
+   (the user's Action stashed on a muted track); the others go onto muted
+   NLA tracks of their own. Regenerating replaces our own Actions and
+   tracks, never the user's;
+8. a check that the evaluated hands (constraints applied) follow the
+   solution, with a loud warning naming the bone and the likely cause when
+   they do not (check_hands_follow);
+9. optionally timeline markers at the generated peaks.
 
 All numbers come from the native core; this module moves arrays between it
 and Blender. It is also what the tests and the benchmark call, with the same
@@ -78,6 +86,8 @@ def rig_arms(obj):
     arm_length = {"left": float(lengths[1] + lengths[2]), "right": float(lengths[4] + lengths[5])}
     shoulders_body = gen.armature_to_body(np.stack([left_shoulder, right_shoulder]), origin, rotation)
     return {
+        "chains": _chains(rest),
+        "switches": rig.fk_switches(obj, bone_map),
         "object": obj,
         "map": bone_map,
         "rest": rest,
@@ -86,6 +96,26 @@ def rig_arms(obj):
         "arm_length": arm_length,
         "shoulder_body": {"left": shoulders_body[0], "right": shoulders_body[1]},
     }
+
+
+def _chains(rest):
+    """Per side (forearm chain, hand chain): the native chain transform of a
+    bone whose real parent is not the mapped bone above it (bones in
+    between), else None (a direct child at rest)."""
+    gen = midimotion._core.generate
+    names = rest["names"]
+    out = {}
+    for s, side in enumerate(SIDES):
+        i0 = 1 + 3 * s
+        chain = []
+        for i in (i0 + 1, i0 + 2):
+            if rest["parent_names"][i] == names[i - 1]:
+                chain.append(None)
+            else:
+                chain.append(np.asarray(gen.chain_offset(rest["pose"][i - 1], rest["parent_rest"][i],
+                                                         rest["parent_pose"][i], rest["rest"][i])))
+        out[side] = tuple(chain)
+    return out
 
 
 def solve_arms(arms, motion, fps, wrist_exaggeration, reach_margin):
@@ -106,6 +136,7 @@ def solve_arms(arms, motion, fps, wrist_exaggeration, reach_margin):
         orders = [m if m in keyframes.EULER_MODES else "XYZ" for m in modes]
         sol = gen.solve_arm(rest["rest"][i0], rest["rest"][i0 + 1], rest["rest"][i0 + 2], targets,
                             parent=rest["parent_rest"][i0], parent_pose=parent_pose,
+                            forearm_chain=arms["chains"][side][0], hand_chain=arms["chains"][side][1],
                             body=arms["rotation"], fps=fps, wrist_exaggeration=wrist_exaggeration,
                             reach_margin=reach_margin, euler_orders=orders)
         sol = dict(sol)
@@ -193,7 +224,7 @@ def generate_variation(scene, arms, model, notes, program, duration_s, settings,
     frames = start_frame + np.arange(n, dtype=np.float64)
 
     name = settings["action_name"](seed)
-    channels = keyframes.new_action(name, slot_name=arms["object"].name)
+    channels = keyframes.new_action(name, slot_name=arms["object"].name, generated=True)
     reduce_info = None
     if settings["reduce_keys"]:
         if not hasattr(midimotion._core.generate, "reduce_keys"):
@@ -211,8 +242,10 @@ def generate_variation(scene, arms, model, notes, program, duration_s, settings,
     else:
         for pb, mode, values in rotations:
             keyframes.write_bone_rotation(channels, pb, frames, values, interpolation=settings["interpolation"])
+    switched = _key_fk_switches(channels, arms, frames[0], frames[-1])
     t3 = time.perf_counter()
     info = {
+        "switched": switched,
         "action": channels.action.name,
         "frames": n,
         "keys": keyframes.count_keys(channels),
@@ -224,6 +257,92 @@ def generate_variation(scene, arms, model, notes, program, duration_s, settings,
         "seconds": dict(seconds, keys=t3 - t2),
     }
     return channels, info
+
+
+def _key_fk_switches(channels, arms, first_frame, last_frame):
+    """Keys each arm's IK/FK switch (a generated Rigify rig's IK_FK on
+    upper_arm_parent.L/.R) to FK, constant from the first to the last
+    generated frame, so the keyed FK controls drive the arm. Returns
+    ['bone["property"]'] keyed."""
+    keyed = []
+    for side in SIDES:
+        switch = arms["switches"].get(side)
+        if switch is None:
+            continue
+        path = 'pose.bones["%s"]["%s"]' % (bpy.utils.escape_identifier(switch["bone"]),
+                                            bpy.utils.escape_identifier(switch["property"]))
+        keyframes.write_fcurve(channels, path, 0, [first_frame, last_frame], [switch["fk_value"]] * 2,
+                               group_name=switch["bone"], interpolation="CONSTANT")
+        keyed.append('%s["%s"]' % (switch["bone"], switch["property"]))
+    return keyed
+
+
+# A hand counts as following when its evaluated head (constraints applied)
+# is within this of where the IK put the wrist; checked at FOLLOW_SAMPLES
+# frames spread over the generated range.
+FOLLOW_TOLERANCE_M = 1e-3
+FOLLOW_SAMPLES = 24
+
+
+def check_hands_follow(scene, arms, solution, start_frame):
+    """Evaluates the rig (constraints applied) at frames spread over the
+    generated range and compares the mapped hand bones' heads with the IK's
+    wrists (native ``check_follow``). Returns {side: dict of the check plus
+    'bone', 'frames' and 'constraints' (what drives the bone, when it is
+    not followed)}."""
+    from . import armature_io
+
+    obj = arms["object"]
+    names = arms["rest"]["names"]
+    hands = [names[3], names[6]]
+    n = solution["left"]["wrist"].shape[0]
+    index = np.unique(np.linspace(0, n - 1, min(FOLLOW_SAMPLES, n)).round().astype(np.int64))
+    matrices = armature_io.sample_bone_matrices(scene, obj, hands, start_frame + index, armature_space=True)
+    tolerance = FOLLOW_TOLERANCE_M / rig.bone_map(obj).metres_per_unit
+    out = {}
+    for s, side in enumerate(SIDES):
+        check = dict(midimotion._core.generate.check_follow(
+            np.ascontiguousarray(solution[side]["wrist"][index]), np.ascontiguousarray(matrices[:, s, :3, 3]),
+            np.eye(4), tolerance))
+        check["bone"] = hands[s]
+        check["metres_per_unit"] = rig.bone_map(obj).metres_per_unit
+        check["constraints"] = rig.driving_constraints(obj, hands[s]) if check["frames_off"] else []
+        out[side] = check
+    return out
+
+
+def _follow_warnings(obj, checks):
+    """Loud warnings for hands that do not follow the generated motion."""
+    warnings = []
+    for side, c in checks.items():
+        if not c["frames_off"]:
+            continue
+        mm = 1000.0 * c["metres_per_unit"]
+        cause = ("it is driven by constraints (%s), so its keys do not move it: map the bones an animator "
+                 "animates (for a Rigify rig its FK controls; Detect Bones finds them)" % ", ".join(c["constraints"])
+                 if c["constraints"] else "something else moves it (drivers, a parent's constraints or an "
+                 "IK/FK switch not set to FK)")
+        warnings.append("%s: the %s hand %r does NOT follow the generated motion: at %d of %d checked frames it is "
+                        "more than %.0f mm off (up to %.0f mm); %s"
+                        % (obj.name, side, c["bone"], c["frames_off"], c["frames"], FOLLOW_TOLERANCE_M * 1000.0,
+                           c["max_error"] * mm, cause))
+    return warnings
+
+
+def _keyed_line(obj, arms, info):
+    """What was keyed on the armature, for the report."""
+    names = arms["rest"]["names"]
+    convention = rig.bone_map(obj).convention
+    what = "Rigify rig %r: keyed the FK controls" % obj.name if convention == "rigify_fk" else "%r: keyed" % obj.name
+    line = "%s %s" % (what, ", ".join(names[1:]))
+    if info["switched"]:
+        line += "; %s = FK over frames %d-%d" % (", ".join(info["switched"]), info["first_frame"], info["last_frame"])
+    return line
+
+
+# Lines of last_report that are warnings start with this (the panel shows
+# them with a warning icon until the next Generate).
+WARNING_PREFIX = "Warning: "
 
 
 def _add_markers(scene, peak_times_s, start_frame, fps, prefix):
@@ -239,6 +358,19 @@ def _add_markers(scene, peak_times_s, start_frame, fps, prefix):
             scene.timeline_markers.new(label, frame=int(round(start_frame + t * fps)))
             count += 1
     return count
+
+
+def _make_room(obj, layering):
+    """Before the new Action is assigned: our own earlier layer goes (the
+    NLA tracks of earlier variations; the active Action when it is ours is
+    replaced by the assignment), and the user's Action is kept playing under
+    ours ('LAYER': an unmuted NLA track below the generated arms) or kept
+    safe on a muted stash track ('REPLACE': only the generated arms play)."""
+    keyframes.remove_generated_tracks(obj)
+    if layering == "LAYER":
+        keyframes.layer_user_action(obj)
+    else:
+        keyframes.stash_current_action(obj)
 
 
 def jobs(context, settings):
@@ -277,19 +409,23 @@ def generate(context):
         "tolerance_deg": settings.tolerance_deg,
         "interpolation": settings.interpolation,
     }
-    actions, warnings, markers = [], [], 0
+    actions, warnings, markers, keyed = [], [], 0, []
     t_start = time.perf_counter()
     for track_index, obj in jobs(context, settings):
         track_index, track = _song_track(song, track_index)
         arms = rig_arms(obj)
-        keyframes.stash_current_action(obj)
+        _make_room(obj, settings.layering)
         for k in range(settings.variations):
             seed = settings.seed + k
             opts["action_name"] = lambda s, ti=track_index: _action_name(song_pg.name, ti, settings.speed, s)
             channels, info = generate_variation(scene, arms, model, track.notes, int(track.program),
                                                 float(song.duration_s), opts, seed, start_frame)
+            info["first_frame"], info["last_frame"] = start_frame, start_frame + info["frames"] - 1
             if k == 0:
                 keyframes.assign_action(obj, channels)
+                info["follow"] = check_hands_follow(scene, arms, info["solution"], start_frame)
+                warnings += _follow_warnings(obj, info["follow"])
+                keyed.append(_keyed_line(obj, arms, info))
             else:
                 keyframes.push_to_nla(obj, channels, start_frame)
             if settings.add_markers and k == 0:
@@ -310,6 +446,6 @@ def generate(context):
             kept, total, 100.0 * kept / max(total, 1), max(r["max_error_deg"] for r in reduced))
     if markers:
         summary += "; %d markers" % markers
-    lines = [summary] + ["%s on %s" % (a["action"], a["armature"]) for a in actions[:6]]
-    settings.last_report = "\n".join(lines)
+    lines = [summary] + keyed + ["%s on %s" % (a["action"], a["armature"]) for a in actions[:6]]
+    settings.last_report = "\n".join(lines + [WARNING_PREFIX + w for w in warnings])
     return {"summary": summary, "warnings": warnings, "actions": actions, "seconds": elapsed, "keys": keys}

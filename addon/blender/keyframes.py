@@ -96,10 +96,23 @@ class ActionChannels:
         return fcurve
 
 
-def new_action(name, slot_name="", id_type="OBJECT"):
-    """A new, empty Action (Blender makes the name unique) and its channels."""
+# ID property marking the Actions MIDI Motion made, so regenerating replaces
+# them and never the user's.
+GENERATED = "midimotion_generated"
+
+
+def new_action(name, slot_name="", id_type="OBJECT", generated=False):
+    """A new, empty Action (Blender makes the name unique) and its channels;
+    ``generated`` marks it as made by Generate (see :func:`is_generated`)."""
     action = bpy.data.actions.new(name)
+    if generated:
+        action[GENERATED] = True
     return ActionChannels(action, slot_name=slot_name, id_type=id_type)
+
+
+def is_generated(action):
+    """Whether MIDI Motion made ``action`` (see :func:`new_action`)."""
+    return action is not None and bool(action.get(GENERATED, False))
 
 
 def write_fcurve(channels, data_path, index, frames, values, group_name="", interpolation="LINEAR"):
@@ -166,19 +179,18 @@ def _set_slot(holder, slot):
 
 
 def stash_current_action(obj):
-    """Keeps the object's current Action safe before another is assigned: if
+    """Keeps the object's current Action safe before another replaces all of
+    its animation (Generate's Replace Everything): if it is the user's and
     no NLA strip uses it yet, it goes onto a muted "[Action Stash]" track (as
     Blender's Action Editor does when you switch actions), so it keeps a user
     and is not lost on save. The Action itself is not changed. Returns the
     stashed Action or None."""
     anim = obj.animation_data
-    if anim is None or anim.action is None:
+    if anim is None or anim.action is None or is_generated(anim.action):
         return None
     action = anim.action
-    for track in anim.nla_tracks:
-        for strip in track.strips:
-            if strip.action == action:
-                return action
+    if _uses(anim, action):
+        return action
     track = anim.nla_tracks.new()
     track.name = STASH_TRACK
     strip = track.strips.new(action.name, int(action.frame_range[0]), action)
@@ -187,6 +199,42 @@ def stash_current_action(obj):
     track.mute = True
     track.lock = True
     return action
+
+
+def _uses(anim, action):
+    return any(strip.action == action for track in anim.nla_tracks for strip in track.strips)
+
+
+def remove_generated_tracks(obj):
+    """Removes the NLA tracks that hold only Actions MIDI Motion made (the
+    variations of an earlier Generate): regenerating replaces our layer
+    instead of stacking. Returns how many were removed."""
+    anim = obj.animation_data
+    if anim is None:
+        return 0
+    ours = [t for t in anim.nla_tracks if len(t.strips) and all(is_generated(st.action) for st in t.strips)]
+    for track in ours:
+        anim.nla_tracks.remove(track)
+    return len(ours)
+
+
+def layer_user_action(obj, track_name=None):
+    """Keeps the user's animation playing under ours: when the object's
+    active Action is the user's (not one MIDI Motion made) and no NLA strip
+    uses it, it goes onto a new, unmuted NLA track at the top of the stack,
+    from its first frame (the Action itself is not changed). The Action
+    assigned next then plays on top of it and replaces only the channels it
+    has (the arms). Returns the track, or None when nothing moved."""
+    anim = obj.animation_data
+    if anim is None or anim.action is None or is_generated(anim.action) or _uses(anim, anim.action):
+        return None
+    action = anim.action
+    track = anim.nla_tracks.new()
+    track.name = track_name or action.name
+    strip = track.strips.new(action.name, int(action.frame_range[0]), action)
+    _set_slot(strip, getattr(anim, "action_slot", None))
+    strip.blend_type = "REPLACE"
+    return track
 
 
 def assign_action(obj, channels):

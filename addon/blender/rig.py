@@ -117,19 +117,61 @@ def resolve(obj, store=True):
     return {role: found[role] for role in ROLES}
 
 
+def _descends_from(bone, ancestor_name):
+    parent = bone.parent
+    while parent is not None:
+        if parent.name == ancestor_name:
+            return True
+        parent = parent.parent
+    return False
+
+
 def mapping(obj, store=True):
     """:func:`resolve` for the arm IK, which also needs each chain upper arm
-    -> forearm -> hand to be parent and child (twist bones in between are not
-    supported); raises MidiMotionError naming the bones otherwise."""
+    -> forearm -> hand to descend one from the other (bones in between, such
+    as Rigify's MCH helpers or twist bones, are allowed: the native IK
+    places each bone through its real parent); raises MidiMotionError naming
+    the bones otherwise."""
     result = resolve(obj, store=store)
     bones = obj.data.bones
     for upper, lower in ((1, 2), (2, 3), (4, 5), (5, 6)):
         child = bones[result[ROLES[lower]]]
-        if child.parent is None or child.parent.name != result[ROLES[upper]]:
-            raise _in_armature(obj, "the %s bone %r must be the child of the %s bone %r (it is a child of %r)"
+        if not _descends_from(child, result[ROLES[upper]]):
+            raise _in_armature(obj, "the %s bone %r must be below the %s bone %r in the hierarchy (its parent is %r)"
                                % (ROLES[lower], child.name, ROLES[upper], result[ROLES[upper]],
                                   child.parent.name if child.parent else None))
     return result
+
+
+# Constraint types that do not move a bone's rotation or location.
+_PASSIVE_CONSTRAINTS = {"COPY_SCALE", "LIMIT_SCALE", "MAINTAIN_VOLUME"}
+
+
+def driving_constraints(obj, bone_name):
+    """['TYPE from target'] of the enabled constraints with influence on the
+    pose bone that override what keys on it do (why keys on a bone such as
+    Rigify's ORG- or DEF- bones do not move it)."""
+    out = []
+    for c in obj.pose.bones[bone_name].constraints:
+        if c.mute or c.influence <= 0.0 or c.type in _PASSIVE_CONSTRAINTS:
+            continue
+        target = getattr(c, "subtarget", "") or getattr(getattr(c, "target", None), "name", "")
+        out.append("%s from %s" % (c.type, target) if target else c.type)
+    return out
+
+
+def fk_switches(obj, bone_map):
+    """{side: {'bone', 'property', 'fk_value'}} for the arms whose rig has an
+    IK/FK switch (native ``arm_fk_switch``: a generated Rigify rig keeps it
+    on upper_arm_parent.L/.R as IK_FK) and whose pose bone holds that
+    property."""
+    names = bone_names(obj)
+    out = {}
+    for side, roles in ARM_ROLES.items():
+        found = midimotion._core.io.arm_fk_switch(names, bone_map[roles[0]])
+        if found is not None and found["property"] in obj.pose.bones[found["bone"]].keys():
+            out[side] = dict(found)
+    return out
 
 
 # ---- files of older versions ----------------------------------------------------
@@ -239,7 +281,8 @@ def rest_pose(obj, bone_map):
         parent (identity for a root bone);
       ``head`` / ``tail`` (7, 3), ``length`` (7,): rest heads, tails, lengths;
       ``rotation_modes``: list of 7 pose bone rotation modes;
-      ``names``: list of the 7 bone names.
+      ``names``: list of the 7 bone names; ``parent_names``: their parents'
+        names (None for a root bone).
     """
     data_bones = obj.data.bones
     pose_bones = obj.pose.bones
@@ -270,4 +313,5 @@ def rest_pose(obj, bone_map):
         "length": lengths[idx].astype(np.float64),
         "rotation_modes": [pose_bones[name].rotation_mode for name in names],
         "names": names,
+        "parent_names": [data_bones[name].parent.name if data_bones[name].parent else None for name in names],
     }

@@ -63,6 +63,15 @@ class MIDIMOTION_PG_generate(bpy.types.PropertyGroup):
                                           "lines between keys)")
     tolerance_deg: FloatProperty(name="Tolerance", default=0.5, min=0.001, soft_max=5.0,
                                  description="Largest rotation error of the reduced curves, in degrees")
+    layering: EnumProperty(
+        name="Your Animation", default="LAYER",
+        items=(("LAYER", "Layer Over It", "The generated arms play on top of your animation: your Action moves, "
+                                          "unchanged, onto an unmuted NLA track below, and only the arm channels "
+                                          "are replaced"),
+               ("REPLACE", "Replace Everything", "Only the generated arms play: your Action is kept on a muted "
+                                                 "NLA track (unmute it to bring it back)")),
+        description="What happens to the armature's own animation; regenerating always replaces what Generate "
+                    "made before, never yours")
     add_markers: BoolProperty(name="Markers at Peaks", default=False,
                               description="Add timeline markers at the generated motion peaks")
     performers: CollectionProperty(type=MIDIMOTION_PG_performer, name="Performers")

@@ -53,11 +53,12 @@ class MIDIMOTION_PT_generate(bpy.types.Panel):
         sub.enabled = settings.reduce_keys
         sub.prop(settings, "tolerance_deg")
         col.prop(settings, "add_markers")
+        col.prop(settings, "layering")
         layout.operator("midimotion.generate", icon="PLAY_SOUND")
-        if settings.last_report:
-            box = layout.box()
-            for line in settings.last_report.split("\n"):
-                box.label(text=line)
+        from ..blender.generate import WARNING_PREFIX
+        from .main_panel import draw_report
+
+        draw_report(layout, context, settings.last_report, WARNING_PREFIX)
 
 
 class MIDIMOTION_PT_generate_performers(bpy.types.Panel):

@@ -24,3 +24,28 @@ class MIDIMOTION_PT_main(bpy.types.Panel):
 
 
 CLASSES = (MIDIMOTION_PT_main,)
+
+
+# Sidebar text is clipped, not wrapped: report lines are wrapped at about
+# this many pixels per character of the region's width.
+_PIXELS_PER_CHAR = 7.0
+
+
+def draw_report(layout, context, text, warning_prefix=None):
+    """A report kept until the next run: each line wrapped to the sidebar's
+    width; lines starting with ``warning_prefix`` shown with a warning icon."""
+    import textwrap
+
+    if not text:
+        return
+    width = getattr(context.region, "width", 300) or 300
+    chars = max(20, int(width / _PIXELS_PER_CHAR) - 4)
+    box = layout.box()
+    col = box.column(align=True)
+    for line in text.split("\n"):
+        warn = bool(warning_prefix) and line.startswith(warning_prefix)
+        if warn:
+            line = line[len(warning_prefix):]
+        for k, part in enumerate(textwrap.wrap(line, chars) or [""]):
+            icon = ("ERROR" if k == 0 else "BLANK1") if warn else "NONE"
+            col.label(text=part, icon=icon)
