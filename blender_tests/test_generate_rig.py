@@ -230,6 +230,71 @@ def test_replace_everything_keeps_the_users_action_on_a_muted_track_once(make_ri
     np.testing.assert_allclose(nod[0], nod[1], atol=1e-6)  # only the arms play
 
 
+def _with_arm_length(model_json, metres):
+    """The model as if its performer's arms were ``metres`` long (examples
+    read in the wrong units): retargeting then scales the motion far past
+    the rig's reach."""
+    import json
+
+    data = json.loads(model_json)
+
+    def visit(node):
+        if isinstance(node, dict):
+            if "arm_length" in node and "v_max" in node:
+                node["arm_length"] = metres
+            for value in node.values():
+                visit(value)
+        elif isinstance(node, list):
+            for value in node:
+                visit(value)
+
+    visit(data)
+    return json.dumps(data)
+
+
+def test_generate_refuses_when_most_targets_are_out_of_reach(make_rigs, repo_dir, model_json):
+    mm = importlib.import_module(ADDON + ".midimotion")
+    models = importlib.import_module(ADDON + ".blender.models")
+    scene, settings, (rig,) = _scene_with(make_rigs, repo_dir, model_json, ("metarig",))
+    users = _users_action_with_a_nod(rig)
+    models.store_model(scene, mm._core.learn.Model.from_json(_with_arm_length(model_json, 0.02), "test"), "wild")
+    settings.model = "wild"
+    actions_before = {a.name for a in bpy.data.actions}
+    gen = _gen()
+    with pytest.raises(ValueError, match=r"refusing to generate: .*\d+% of the left hand's wrist targets are out "
+                                         r"of reach \(up to [\d.]+ m from the shoulder.*likely cause: the generated "
+                                         r"motion is far larger"):
+        gen.generate(bpy.context)
+    # Nothing was written: the user's Action is still the active one, alone.
+    assert {a.name for a in bpy.data.actions} == actions_before
+    assert rig.animation_data.action == users and len(rig.animation_data.nla_tracks) == 0
+    # Through the operator the refusal is an error report (an exception when called from Python).
+    with pytest.raises(RuntimeError, match="refusing to generate"):
+        bpy.ops.midimotion.generate()
+
+
+def test_the_panel_keeps_the_last_report_and_its_warnings(make_rigs, repo_dir, model_json):
+    scene, settings, (rig,) = _scene_with(make_rigs, repo_dir, model_json, ("metarig",))
+    gen = _gen()
+    assert bpy.ops.midimotion.generate() == {"FINISHED"}
+    first = settings.last_report
+    assert first.startswith("Generated 1 Action")
+    # A warning of the run stays in the report (with the prefix the panel
+    # draws with a warning icon) until the next run replaces it.
+    gen_core = importlib.import_module(ADDON + ".blender.core")
+    rig.data.midimotion_bone_map.left_hand = "spine.006"  # below nothing of the arm: refused
+    with pytest.raises(RuntimeError, match="must be below"):
+        bpy.ops.midimotion.generate()
+    assert settings.last_report == first  # a refused run leaves the last report
+    rig.data.midimotion_bone_map.left_hand = "hand.L"
+    rig.pose.bones["hand.L"].constraints.new("COPY_TRANSFORMS").target = rig  # keys cannot move it now
+    rig.pose.bones["hand.L"].constraints[0].subtarget = "spine.006"
+    assert bpy.ops.midimotion.generate() == {"FINISHED"}
+    lines = settings.last_report.split("\n")
+    warned = [line for line in lines if line.startswith(gen_core.WARNING_PREFIX) and "follow" in line]
+    assert len(warned) == 1 and "'hand.L' does NOT follow" in warned[0] and "COPY_TRANSFORMS from spine.006" in warned[0]
+
+
 def _angle_errors_deg(gen_mod, mode, full, reduced):
     """Angles (degrees) between full-rate and reduced-curve rotations per frame."""
     if mode == "QUATERNION":

@@ -149,3 +149,45 @@ def test_train_command(cli, tmp_path):
     assert m.learn.fps == es.fps
     bad = cli("train", manifest, "-o", out, "--hidden", "0", check=False)
     assert bad.returncode == 2 and "hidden_units" in bad.stderr
+
+
+def test_report_says_rows_used_and_music_covered_and_warns_below_the_minimum(model):
+    from midimotion import training
+
+    c = training.coverage(model)
+    r = model.report
+    for hand in ("left", "right"):
+        # The rows are the frames the networks trained on, not the pieces' frames.
+        assert c[hand]["rows"] == r[hand]["temporal"]["rows"] == r[hand]["spatial"]["rows"]
+        assert 0 < c[hand]["rows"] < r["frames"]  # the trims excluded some
+        assert c[hand]["seconds"] == pytest.approx(c[hand]["rows"] / 30.0)
+    assert c["seconds"] == pytest.approx(r["frames"] / 30.0)
+    lines = training.report_lines(model)
+    assert any(line.startswith("rows used: left %d (" % c["left"]["rows"]) for line in lines)
+    # This set covers more than the minimum: no warning.
+    assert min(c["left"]["seconds"], c["right"]["seconds"]) > training.MIN_COVERED_S
+    assert training.coverage_warnings(model) == []
+    assert not any(line.startswith("warning: ") for line in lines)
+    # Below a minimum: warned, naming the hand, the rows and the seconds.
+    warnings = training.coverage_warnings(model, minimum_s=1000.0)
+    assert len(warnings) == 2 and all("below the 1000 s minimum" in w for w in warnings)
+    assert "the left hand trained on %d rows, %.1f s" % (c["left"]["rows"], c["left"]["seconds"]) in warnings[0]
+
+
+def test_takes_covering_a_few_seconds_of_their_songs_train_with_a_warning():
+    from midimotion import training
+
+    # Trims that leave about 5 s of each 60 s take (the issue's 5 s of a
+    # 166 s song, and its report that said "frames" of the whole song).
+    example = small_set()
+    for piece in example.pieces:
+        for take in piece.takes:
+            take.trim_start_s = 53.0
+            take.trim_end_s = 2.0
+    model = train_example_set(example, learn=quick())
+    c = training.coverage(model)
+    assert c["seconds"] == pytest.approx(120.0)
+    assert 0.0 < c["left"]["seconds"] < training.MIN_COVERED_S
+    warnings = training.coverage_warnings(model)
+    assert len(warnings) == 2 and "of the 120.0 s of music" in warnings[0]
+    assert any(line.startswith("warning: the left hand trained on") for line in training.report_lines(model))

@@ -5,6 +5,11 @@ import functools
 from .. import midimotion  # noqa: F401  (the bundled package with its compiled core)
 from ..midimotion import MidiMotionError
 
+# Lines of a kept report (Generate's last_report, Train's status) that are
+# warnings start with this; the panels show them with a warning icon until
+# the next run.
+WARNING_PREFIX = "Warning: "
+
 
 def report_errors(method):
     """Decorates an operator's execute/invoke/modal so that a MidiMotionError

@@ -38,7 +38,7 @@ import numpy as np
 
 import bpy
 
-from .core import midimotion
+from .core import WARNING_PREFIX, midimotion
 from . import keyframes, rig
 SIDES = ("left", "right")
 
@@ -138,7 +138,7 @@ def solve_arms(arms, motion, fps, wrist_exaggeration, reach_margin):
                             parent=rest["parent_rest"][i0], parent_pose=parent_pose,
                             forearm_chain=arms["chains"][side][0], hand_chain=arms["chains"][side][1],
                             body=arms["rotation"], fps=fps, wrist_exaggeration=wrist_exaggeration,
-                            reach_margin=reach_margin, euler_orders=orders)
+                            reach_margin=reach_margin, euler_orders=orders, matrices=True)
         sol = dict(sol)
         sol["targets"] = targets
         out[side] = sol
@@ -213,11 +213,13 @@ def solve_variation(scene, arms, model, notes, program, duration_s, settings, se
     return motion, peaks, report, solution, {"generate": t1 - t0, "ik": t2 - t1}
 
 
-def generate_variation(scene, arms, model, notes, program, duration_s, settings, seed, start_frame):
-    """One variation on one armature, written into a new Action. Returns
-    (channels, info dict)."""
-    _motion, peaks, report, solution, seconds = solve_variation(scene, arms, model, notes, program, duration_s,
-                                                                settings, seed)
+def generate_variation(scene, arms, model, notes, program, duration_s, settings, seed, start_frame, solved=None):
+    """One variation on one armature, written into a new Action (``solved``:
+    what :func:`solve_variation` returned for it, else it is solved here).
+    Returns (channels, info dict)."""
+    if solved is None:
+        solved = solve_variation(scene, arms, model, notes, program, duration_s, settings, seed)
+    _motion, peaks, report, solution, seconds = solved
     t2 = time.perf_counter()
     rotations = bone_rotations(arms, solution)
     n = solution["left"]["targets"].shape[0]
@@ -259,6 +261,40 @@ def generate_variation(scene, arms, model, notes, program, duration_s, settings,
     return channels, info
 
 
+# Generate refuses when more than this fraction of a hand's wrist targets
+# are out of the rig's reach (the motion would be mostly clamped: a model
+# that learned amplitudes from too little data, or arm lengths and units
+# that disagree), and warns loudly above REACH_WARN_FRACTION.
+REACH_REFUSE_FRACTION = 0.5
+REACH_WARN_FRACTION = 0.05
+
+
+def _reach_guard(obj, seed, solution):
+    """Raises when most targets of a hand are out of reach, with the fraction
+    and the likely cause; returns warnings for a smaller share."""
+    metres = rig.bone_map(obj).metres_per_unit
+    warnings = []
+    for side in SIDES:
+        sol = solution[side]
+        fraction, ratio = float(sol["unreachable_fraction"]), float(sol["max_reach_ratio"])
+        if fraction <= REACH_WARN_FRACTION:
+            continue
+        if ratio > 1.5:
+            cause = ("the generated motion is far larger than this rig's arms: check the model's training report "
+                     "(too little music covered gives wild amplitudes), and that the examples' and the rig's "
+                     "metres per unit are right")
+        else:
+            cause = "the performer reached further than this rig's proportions allow"
+        what = ("%s (seed %d): %.0f%% of the %s hand's wrist targets are out of reach (up to %.2f m from the "
+                "shoulder, %.1f times the arm's length %.2f m); likely cause: %s"
+                % (obj.name, seed, 100.0 * fraction, side, sol["max_target_distance"] * metres, ratio,
+                   (sol["upper_length"] + sol["lower_length"]) * metres, cause))
+        if fraction > REACH_REFUSE_FRACTION:
+            raise _error("refusing to generate: " + what)
+        warnings.append(what + "; those targets were clamped to full reach")
+    return warnings
+
+
 def _key_fk_switches(channels, arms, first_frame, last_frame):
     """Keys each arm's IK/FK switch (a generated Rigify rig's IK_FK on
     upper_arm_parent.L/.R) to FK, constant from the first to the last
@@ -277,19 +313,20 @@ def _key_fk_switches(channels, arms, first_frame, last_frame):
     return keyed
 
 
-# A hand counts as following when its evaluated head (constraints applied)
-# is within this of where the IK put the wrist; checked at FOLLOW_SAMPLES
-# frames spread over the generated range.
+# A hand counts as following when its evaluated pose (constraints applied)
+# is within these of the IK's hand pose (head distance and rotation);
+# checked at FOLLOW_SAMPLES frames spread over the generated range.
 FOLLOW_TOLERANCE_M = 1e-3
+FOLLOW_TOLERANCE_DEG = 0.5
 FOLLOW_SAMPLES = 24
 
 
 def check_hands_follow(scene, arms, solution, start_frame):
     """Evaluates the rig (constraints applied) at frames spread over the
-    generated range and compares the mapped hand bones' heads with the IK's
-    wrists (native ``check_follow``). Returns {side: dict of the check plus
-    'bone', 'frames' and 'constraints' (what drives the bone, when it is
-    not followed)}."""
+    generated range and compares the mapped hand bones' pose matrices with
+    the IK's (native ``check_follow``). Returns {side: dict of the check plus
+    'bone', 'metres_per_unit' and 'constraints' (what drives the bone, when
+    it is not followed)}."""
     from . import armature_io
 
     obj = arms["object"]
@@ -298,14 +335,14 @@ def check_hands_follow(scene, arms, solution, start_frame):
     n = solution["left"]["wrist"].shape[0]
     index = np.unique(np.linspace(0, n - 1, min(FOLLOW_SAMPLES, n)).round().astype(np.int64))
     matrices = armature_io.sample_bone_matrices(scene, obj, hands, start_frame + index, armature_space=True)
-    tolerance = FOLLOW_TOLERANCE_M / rig.bone_map(obj).metres_per_unit
+    metres = rig.bone_map(obj).metres_per_unit
     out = {}
     for s, side in enumerate(SIDES):
         check = dict(midimotion._core.generate.check_follow(
-            np.ascontiguousarray(solution[side]["wrist"][index]), np.ascontiguousarray(matrices[:, s, :3, 3]),
-            np.eye(4), tolerance))
+            np.ascontiguousarray(solution[side]["hand_matrix"][index]), np.ascontiguousarray(matrices[:, s]),
+            FOLLOW_TOLERANCE_M / metres, FOLLOW_TOLERANCE_DEG))
         check["bone"] = hands[s]
-        check["metres_per_unit"] = rig.bone_map(obj).metres_per_unit
+        check["metres_per_unit"] = metres
         check["constraints"] = rig.driving_constraints(obj, hands[s]) if check["frames_off"] else []
         out[side] = check
     return out
@@ -323,9 +360,9 @@ def _follow_warnings(obj, checks):
                  if c["constraints"] else "something else moves it (drivers, a parent's constraints or an "
                  "IK/FK switch not set to FK)")
         warnings.append("%s: the %s hand %r does NOT follow the generated motion: at %d of %d checked frames it is "
-                        "more than %.0f mm off (up to %.0f mm); %s"
+                        "more than %.0f mm or %.1f degrees off (up to %.0f mm, %.0f degrees); %s"
                         % (obj.name, side, c["bone"], c["frames_off"], c["frames"], FOLLOW_TOLERANCE_M * 1000.0,
-                           c["max_error"] * mm, cause))
+                           FOLLOW_TOLERANCE_DEG, c["max_error"] * mm, c["max_angle_deg"], cause))
     return warnings
 
 
@@ -338,11 +375,6 @@ def _keyed_line(obj, arms, info):
     if info["switched"]:
         line += "; %s = FK over frames %d-%d" % (", ".join(info["switched"]), info["first_frame"], info["last_frame"])
     return line
-
-
-# Lines of last_report that are warnings start with this (the panel shows
-# them with a warning icon until the next Generate).
-WARNING_PREFIX = "Warning: "
 
 
 def _add_markers(scene, peak_times_s, start_frame, fps, prefix):
@@ -411,30 +443,37 @@ def generate(context):
     }
     actions, warnings, markers, keyed = [], [], 0, []
     t_start = time.perf_counter()
+    # Everything is solved and checked before anything is written, so a
+    # refusal leaves the file as it was.
+    planned = []
     for track_index, obj in jobs(context, settings):
         track_index, track = _song_track(song, track_index)
         arms = rig_arms(obj)
-        _make_room(obj, settings.layering)
         for k in range(settings.variations):
-            seed = settings.seed + k
-            opts["action_name"] = lambda s, ti=track_index: _action_name(song_pg.name, ti, settings.speed, s)
-            channels, info = generate_variation(scene, arms, model, track.notes, int(track.program),
-                                                float(song.duration_s), opts, seed, start_frame)
-            info["first_frame"], info["last_frame"] = start_frame, start_frame + info["frames"] - 1
-            if k == 0:
-                keyframes.assign_action(obj, channels)
-                info["follow"] = check_hands_follow(scene, arms, info["solution"], start_frame)
-                warnings += _follow_warnings(obj, info["follow"])
-                keyed.append(_keyed_line(obj, arms, info))
-            else:
-                keyframes.push_to_nla(obj, channels, start_frame)
-            if settings.add_markers and k == 0:
-                markers += _add_markers(scene, info["peak_times_s"], start_frame, fps, obj.name)
-            if info["unreachable"]:
-                warnings.append("%s: %d wrist targets out of reach were clamped" % (info["action"], info["unreachable"]))
-            info["armature"] = obj.name
-            info["track"] = track_index
-            actions.append(info)
+            solved = solve_variation(scene, arms, model, track.notes, int(track.program), float(song.duration_s),
+                                     opts, settings.seed + k)
+            warnings += _reach_guard(obj, settings.seed + k, solved[3])
+            planned.append((track_index, track, obj, arms, k, solved))
+    for track_index, track, obj, arms, k, solved in planned:
+        if k == 0:
+            _make_room(obj, settings.layering)
+        seed = settings.seed + k
+        opts["action_name"] = lambda s, ti=track_index: _action_name(song_pg.name, ti, settings.speed, s)
+        channels, info = generate_variation(scene, arms, model, track.notes, int(track.program),
+                                            float(song.duration_s), opts, seed, start_frame, solved=solved)
+        info["first_frame"], info["last_frame"] = start_frame, start_frame + info["frames"] - 1
+        if k == 0:
+            keyframes.assign_action(obj, channels)
+            info["follow"] = check_hands_follow(scene, arms, info["solution"], start_frame)
+            warnings += _follow_warnings(obj, info["follow"])
+            keyed.append(_keyed_line(obj, arms, info))
+        else:
+            keyframes.push_to_nla(obj, channels, start_frame)
+        if settings.add_markers and k == 0:
+            markers += _add_markers(scene, info["peak_times_s"], start_frame, fps, obj.name)
+        info["armature"] = obj.name
+        info["track"] = track_index
+        actions.append(info)
     elapsed = time.perf_counter() - t_start
     keys = sum(a["keys"] for a in actions)
     summary = "Generated %d Action%s, %d keys in %.2f s" % (len(actions), "" if len(actions) == 1 else "s", keys, elapsed)
@@ -444,6 +483,9 @@ def generate(context):
         total = sum(r["total"] for r in reduced)
         summary += "; key reduction kept %d of %d keys (%.1f%%), largest error %.3f deg" % (
             kept, total, 100.0 * kept / max(total, 1), max(r["max_error_deg"] for r in reduced))
+    clamped = sum(a["unreachable"] for a in actions)
+    if clamped:
+        summary += "; %d wrist targets clamped to the arms' reach" % clamped
     if markers:
         summary += "; %d markers" % markers
     lines = [summary] + keyed + ["%s on %s" % (a["action"], a["armature"]) for a in actions[:6]]

@@ -52,7 +52,9 @@ def _summary(model):
             continue
         parts.append("%s: peak %.3g, spatial %.3g" % (hand, r[hand]["temporal"]["final_error"],
                                                        r[hand]["spatial"]["final_error"]))
-    return "%d frames; %s" % (r["frames"], "; ".join(parts))
+    from ..midimotion import training
+
+    return "%s; %s" % (training.coverage_line(model), "; ".join(parts))
 
 
 def store_model(scene, model, name):

@@ -11,7 +11,7 @@ from bpy.props import StringProperty
 from bpy_extras.io_utils import ExportHelper, ImportHelper
 
 from ..blender import models
-from ..blender.core import report_errors
+from ..blender.core import WARNING_PREFIX, report_errors
 
 
 _CANCELLED = "Training cancelled"
@@ -35,12 +35,18 @@ def _finish(op, scene, job):
     name = settings.model_name.strip() or "Model"
     models.store_model(scene, model, name)
     r = model.report
-    settings.status = "Trained '%s' in %.1f s (%s)" % (name, r["seconds"], models._summary(model))
+    from ..midimotion import training
+
+    warnings = training.coverage_warnings(model)
+    settings.status = "\n".join(["Trained '%s' in %.1f s (%s)" % (name, r["seconds"], models._summary(model))]
+                                 + [WARNING_PREFIX + w for w in warnings])
+    for warning in warnings:
+        op.report({"WARNING"}, warning)
     pieces = job.prepared.pieces
     if pieces:
         i = min(settings.show_piece, len(pieces) - 1)
         models.show_learned_curves(scene, model, pieces[i])
-    op.report({"INFO"}, settings.status)
+    op.report({"INFO"}, settings.status.split("\n")[0])
     return {"FINISHED"}
 
 

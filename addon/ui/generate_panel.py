@@ -55,7 +55,7 @@ class MIDIMOTION_PT_generate(bpy.types.Panel):
         col.prop(settings, "add_markers")
         col.prop(settings, "layering")
         layout.operator("midimotion.generate", icon="PLAY_SOUND")
-        from ..blender.generate import WARNING_PREFIX
+        from ..blender.core import WARNING_PREFIX
         from .main_panel import draw_report
 
         draw_report(layout, context, settings.last_report, WARNING_PREFIX)

@@ -47,8 +47,10 @@ class MIDIMOTION_PT_train(bpy.types.Panel):
                 row.prop(settings, "progress", text="Training (Esc cancels)", slider=True)
         else:
             layout.operator("midimotion.train", icon="PLAY")
-        if settings.status:
-            layout.label(text=settings.status)
+        from ..blender.core import WARNING_PREFIX
+        from .main_panel import draw_report
+
+        draw_report(layout, context, settings.status, WARNING_PREFIX)
 
         layout.label(text="Models in this file:")
         layout.template_list("MIDIMOTION_UL_models", "", scene, "midimotion_models", scene,

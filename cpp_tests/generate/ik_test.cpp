@@ -252,6 +252,10 @@ TEST(ArmIk, UnreachableTargetsAreClampedAndCounted) {
   EXPECT_LT((s.wrist.row(1) - t.row(1)).norm(), 1e-9);
   EXPECT_NEAR((s.wrist.row(2).transpose() - sh).norm(), lo, 1e-9);
   EXPECT_NEAR((s.wrist.row(3).transpose() - sh).norm(), hi, 1e-9);
+  // The fraction clamped and how far the farthest target was, for the guard.
+  EXPECT_DOUBLE_EQ(s.unreachable_fraction, 0.75);
+  EXPECT_NEAR(s.max_target_distance, 3.0 * (tr.l1 + tr.l2), 1e-9);
+  EXPECT_NEAR(s.max_reach_ratio, 3.0, 1e-9);
 }
 
 TEST(ArmIk, QuaternionsAndEulersAreContinuous) {
@@ -560,34 +564,37 @@ TEST(ArmIk, ChainOffsetNamesANonRigidMatrix) {
   }
 }
 
-// Distances measured in armature space, whatever the object's world
-// transform (moved, turned, scaled); the count beyond the tolerance and the
-// median, against a direct computation.
-TEST(FollowCheck, MeasuresInArmatureSpaceUnderAnyWorldTransform) {
+// Head distances and rotation differences against a direct computation; a
+// rotation alone (a connected bone turned by a constraint) puts a frame off;
+// a scaled bone compares by its rotation.
+TEST(FollowCheck, CountsFramesOffByPositionOrRotation) {
   core::Rng rng(5);
   const int n = 9;
-  core::Positions expected(n, 3), evaluated(n, 3);
-  core::Mat4 world = core::Mat4::Identity();
-  world.topLeftCorner<3, 3>() = 2.5 * random_rotation(rng);
-  world.topRightCorner<3, 1>() = core::Vec3(1, -2, 3);
-  std::vector<double> errors;
+  core::RowMatrix expected(n, 16), evaluated(n, 16);
+  auto put = [](core::RowMatrix& m, int i, const core::Mat4& x) {
+    for (int a = 0; a < 4; ++a)
+      for (int b = 0; b < 4; ++b) m(i, a * 4 + b) = x(a, b);
+  };
   for (int i = 0; i < n; ++i) {
-    const core::Vec3 p(rng.normal(), rng.normal(), rng.normal());
+    const core::Mat4 e = make(random_rotation(rng), core::Vec3(rng.normal(), rng.normal(), rng.normal()));
     const core::Vec3 d = core::Vec3(rng.normal(), rng.normal(), rng.normal()).normalized() * (0.001 * i);
-    expected.row(i) = p.transpose();
-    evaluated.row(i) = (world * (p + d).homogeneous()).hnormalized().transpose();
-    errors.push_back(0.001 * i);
+    core::Mat4 v = e;
+    v.topRightCorner<3, 1>() += d;
+    if (i == 0) v.topLeftCorner<3, 3>() = rot(e) * Eigen::AngleAxisd(kPi / 18.0, core::Vec3::UnitX()).toRotationMatrix();
+    if (i == 1) v.topLeftCorner<3, 3>() *= 1.7;  // scaled, same rotation
+    put(expected, i, e);
+    put(evaluated, i, v);
   }
-  const auto c = mg::check_follow(expected, evaluated, world, 0.0045);
+  const auto c = mg::check_follow(expected, evaluated, 0.0045, 1.0);
   EXPECT_EQ(c.frames, n);
-  EXPECT_EQ(c.frames_off, 4);  // 5, 6, 7, 8 mm
+  EXPECT_EQ(c.frames_off, 5);  // frame 0 (10 degrees), 5, 6, 7, 8 mm
   EXPECT_NEAR(c.max_error, 0.008, 1e-12);
   EXPECT_NEAR(c.median_error, 0.004, 1e-12);
-  core::Mat4 singular = core::Mat4::Zero();
+  EXPECT_NEAR(c.max_angle_deg, 10.0, 1e-9);
   try {
-    mg::check_follow(expected, evaluated, singular, 0.001);
+    mg::check_follow(expected, core::RowMatrix(n - 1, 16), 0.001, 1.0);
     FAIL() << "expected an error";
   } catch (const core::Error& e) {
-    EXPECT_EQ(e.where().field, "matrix_world");
+    EXPECT_EQ(e.where().field, "evaluated");
   }
 }

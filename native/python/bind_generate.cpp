@@ -426,6 +426,9 @@ rests at its motion centre.)doc");
         d["wrist"] = to_array(s.wrist);
         d["roll"] = py::array_t<double>(s.roll.size(), s.roll.data());
         d["unreachable"] = s.unreachable;
+        d["unreachable_fraction"] = s.unreachable_fraction;
+        d["max_target_distance"] = s.max_target_distance;
+        d["max_reach_ratio"] = s.max_reach_ratio;
         d["upper_length"] = s.upper_length;
         d["lower_length"] = s.lower_length;
         return d;
@@ -458,26 +461,34 @@ w x y z, sign-continuous: pose_bone.rotation_quaternion), <bone>_euler (frames x
 x y z angles in radians, continuous: pose_bone.rotation_euler in that order) and with
 matrices=True <bone>_matrix (frames x 4 x 4 pose matrices, armature space); shoulder,
 elbow, wrist (frames x 3 solved positions), roll (phi_z per frame), unreachable (targets
-clamped to the reachable shell), upper_length, lower_length.)doc");
+clamped to the reachable shell) and unreachable_fraction (of the frames), max_target_distance
+(largest shoulder-to-target distance, armature units) and max_reach_ratio (that over
+upper_length + lower_length), upper_length, lower_length.)doc");
 
   m.def(
       "check_follow",
-      [](Array expected, Array evaluated, py::object matrix_world, double tolerance) {
-        const core::Positions e = positions_of(expected, "expected");
-        const core::Positions v = positions_of(evaluated, "evaluated");
-        const generate::FollowCheck c =
-            generate::check_follow(e, v, mat4_of(matrix_world, "matrix_world", core::Mat4::Identity()), tolerance);
+      [](py::object expected, py::object evaluated, double tolerance, double tolerance_deg) {
+        const core::RowMatrix e = matrices_of(expected, "expected");
+        const core::RowMatrix v = matrices_of(evaluated, "evaluated");
+        generate::FollowCheck c;
+        {
+          py::gil_scoped_release release;
+          c = generate::check_follow(e, v, tolerance, tolerance_deg);
+        }
         py::dict d;
         d["max_error"] = c.max_error;
         d["median_error"] = c.median_error;
+        d["max_angle_deg"] = c.max_angle_deg;
         d["frames_off"] = c.frames_off;
         d["frames"] = c.frames;
         return d;
       },
-      py::arg("expected"), py::arg("evaluated"), py::arg("matrix_world"), py::arg("tolerance"),
-      R"doc(How well an evaluated rig follows its IK solution (ik.h, check_follow): expected N x 3 in
-armature space, evaluated N x 3 in world space, matrix_world the armature object's 4x4.
-Returns dict max_error, median_error (armature units), frames_off (beyond tolerance), frames.)doc");
+      py::arg("expected"), py::arg("evaluated"), py::arg("tolerance"), py::arg("tolerance_deg"),
+      R"doc(How well an evaluated rig follows its IK solution (ik.h, check_follow): expected and
+evaluated are N x 4 x 4 armature-space pose matrices (the solution's <bone>_matrix at the
+checked frames; the rig's PoseBone.matrix after constraints). Returns dict max_error,
+median_error (head distances, armature units), max_angle_deg, frames_off (beyond either
+tolerance), frames.)doc");
 
   m.def(
       "chain_offset",

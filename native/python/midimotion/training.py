@@ -157,8 +157,52 @@ def learned_curves(model, prepared_piece, hands=HAND_NAMES):
     return out
 
 
+# A model learns a performer's oscillations from the frames it trains on;
+# with less than this much music covered by usable motion (per hand, after
+# the take trims) it has seen too few of them to generalise: a take covering
+# 5 s of a 166 s song trains, but learns little. Training still runs and the
+# report warns [D].
+MIN_COVERED_S = 30.0
+
+
+def coverage(model):
+    """{hand: {'rows', 'seconds'}}: the frames each hand's networks trained on
+    (after trims and invalid frames) and the seconds of music they cover at
+    the model's fps; plus 'frames' and 'seconds' of all the pieces."""
+    r = model.report
+    fps = float(model.learn.fps)
+    out = {"frames": int(r["frames"]), "seconds": float(r["frames"]) / fps}
+    for hand in HAND_NAMES:
+        rows = int(r[hand]["temporal"]["rows"]) if r[hand]["temporal"]["trained"] else 0
+        out[hand] = {"rows": rows, "seconds": rows / fps}
+    return out
+
+
+def coverage_warnings(model, minimum_s=MIN_COVERED_S):
+    """Warnings for hands trained on less than ``minimum_s`` of music."""
+    c = coverage(model)
+    out = []
+    for hand in HAND_NAMES:
+        if c[hand]["seconds"] < minimum_s:
+            out.append("the %s hand trained on %d rows, %.1f s of the %.1f s of music (below the %.0f s minimum): "
+                       "the model has seen too few oscillations to learn from; add takes that cover more of the "
+                       "songs, or check the takes' sync and trims"
+                       % (hand, c[hand]["rows"], c[hand]["seconds"], c["seconds"], minimum_s))
+    return out
+
+
+def coverage_line(model):
+    """'rows used: left N (x s), right M (y s) of F frames (z s of music)'."""
+    c = coverage(model)
+    return "rows used: left %d (%.1f s), right %d (%.1f s) of %d frames (%.1f s of music)" % (
+        c["left"]["rows"], c["left"]["seconds"], c["right"]["rows"], c["right"]["seconds"], c["frames"],
+        c["seconds"])
+
+
 def report_lines(model, seconds=None):
-    """A short human-readable training report (one line per network)."""
+    """A short human-readable training report (one line per network), the
+    rows used and the music they cover, and warnings (lines starting
+    'warning: ') when that is below MIN_COVERED_S."""
     r = model.report
     lines = []
     for hand in HAND_NAMES:
@@ -175,4 +219,6 @@ def report_lines(model, seconds=None):
     if seconds is not None:
         total += ", total %.2f s" % seconds
     lines.append(total)
+    lines.append(coverage_line(model))
+    lines += ["warning: " + w for w in coverage_warnings(model)]
     return lines

@@ -337,6 +337,7 @@ ArmSolution solve_arm(const ArmRig& rig, const core::Positions& targets,
     const core::Vec3 target = targets.row(i).transpose();
     core::Vec3 w = target - s;
     double d = w.norm();
+    out.max_target_distance = std::max(out.max_target_distance, d);
     core::Vec3 wn = d > 1e-12 ? core::Vec3(w / d) : core::Vec3(carry * (head_h - head_u).normalized());
     if (d < lo - 1e-12 || d > hi + 1e-12) ++out.unreachable;
     d = std::clamp(d, lo, hi);
@@ -395,27 +396,45 @@ ArmSolution solve_arm(const ArmRig& rig, const core::Positions& targets,
       out.euler[b].row(i) = e.transpose();
     }
   }
+  if (n > 0) out.unreachable_fraction = static_cast<double>(out.unreachable) / static_cast<double>(n);
+  out.max_reach_ratio = out.max_target_distance / (l1 + l2);
   return out;
 }
 
-FollowCheck check_follow(const core::Positions& expected, const core::Positions& evaluated,
-                         const core::Mat4& matrix_world, double tolerance) {
-  if (expected.rows() != evaluated.rows()) fail("evaluated", "must have as many rows as expected");
+namespace {
+
+core::Mat4 matrix_row(const core::RowMatrix& m, Eigen::Index i) {
+  core::Mat4 out;
+  for (int a = 0; a < 4; ++a)
+    for (int b = 0; b < 4; ++b) out(a, b) = m(i, a * 4 + b);
+  return out;
+}
+
+}  // namespace
+
+FollowCheck check_follow(const core::RowMatrix& expected, const core::RowMatrix& evaluated, double tolerance,
+                         double tolerance_deg) {
+  if (expected.cols() != 16) fail("expected", "must be N x 16 (one row-major 4x4 matrix per frame)");
+  if (evaluated.cols() != 16 || evaluated.rows() != expected.rows())
+    fail("evaluated", "must be N x 16 with as many rows as expected");
   if (!expected.allFinite()) fail("expected", "must be finite");
   if (!evaluated.allFinite()) fail("evaluated", "must be finite");
   if (!(tolerance >= 0.0) || !std::isfinite(tolerance)) fail("tolerance", "must be >= 0");
-  Eigen::FullPivLU<core::Mat4> lu(matrix_world);
-  if (!matrix_world.allFinite() || !lu.isInvertible()) fail("matrix_world", "must be an invertible 4x4 matrix");
-  const core::Mat4 inverse = lu.inverse();
+  if (!(tolerance_deg >= 0.0) || !std::isfinite(tolerance_deg)) fail("tolerance_deg", "must be >= 0");
   FollowCheck out;
   out.frames = static_cast<int>(expected.rows());
   std::vector<double> errors(static_cast<std::size_t>(expected.rows()));
   for (Eigen::Index i = 0; i < expected.rows(); ++i) {
-    const core::Vec3 local = (inverse * evaluated.row(i).transpose().homogeneous()).hnormalized();
-    const double e = (local - expected.row(i).transpose()).norm();
-    errors[static_cast<std::size_t>(i)] = e;
-    out.max_error = std::max(out.max_error, e);
-    if (e > tolerance) ++out.frames_off;
+    const core::Mat4 e = matrix_row(expected, i), v = matrix_row(evaluated, i);
+    const double d = (pos(e) - pos(v)).norm();
+    // Columns normalised first: a bone's pose matrix may carry its scale.
+    const Eigen::Quaterniond qe(core::Mat3(rot(e).colwise().normalized())), qv(core::Mat3(rot(v).colwise().normalized()));
+    const double angle =
+        Eigen::AngleAxisd(qe.normalized().conjugate() * qv.normalized()).angle() * 180.0 / kPi;
+    errors[static_cast<std::size_t>(i)] = d;
+    out.max_error = std::max(out.max_error, d);
+    out.max_angle_deg = std::max(out.max_angle_deg, angle);
+    if (d > tolerance || angle > tolerance_deg) ++out.frames_off;
   }
   if (!errors.empty()) {
     const auto mid = errors.begin() + static_cast<std::ptrdiff_t>(errors.size() / 2);

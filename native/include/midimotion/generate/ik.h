@@ -133,6 +133,9 @@ struct ArmSolution {
   core::Positions shoulder, elbow, wrist;     // solved joint positions, armature space
   core::Vector roll;                          // phi_z per frame, rad
   int unreachable = 0;                        // targets clamped to the reachable shell
+  double unreachable_fraction = 0.0;          // unreachable / frames, [0, 1]
+  double max_target_distance = 0.0;           // largest |T - S| before clamping, armature units
+  double max_reach_ratio = 0.0;               // max_target_distance / (L1 + L2)
   double upper_length = 0.0, lower_length = 0.0;  // L1, L2
 };
 
@@ -141,19 +144,24 @@ struct ArmSolution {
 ArmSolution solve_arm(const ArmRig& rig, const core::Positions& targets,
                       const core::RowMatrix& parent_pose, const ArmSolveOptions& options);
 
-// How well an evaluated rig follows its solution: `expected` (N x 3, armature
-// space, e.g. ArmSolution::wrist at the checked frames) against `evaluated`
-// (N x 3, world space: the rig's bones after constraints) brought into
-// armature space by `matrix_world`^-1 (any invertible affine 4x4). Distances
-// in armature units. Throws InvalidArgument naming the field on a shape
-// mismatch, non-finite values or a singular matrix_world.
+// How well an evaluated rig follows its solution: `expected` (N x 16,
+// row-major 4x4 armature-space pose matrices, e.g. ArmSolution::pose[kHand]
+// at the checked frames) against `evaluated` (N x 16: the rig's pose
+// matrices after constraints, armature space). A frame is off when the
+// bone's head is farther than `tolerance` (armature units) or its rotation
+// more than `tolerance_deg` away (the rotation parts are orthonormalised
+// first, so a scaled bone compares by its rotation). Checking the rotation
+// matters: a connected bone's head stays on its parent's tail whatever a
+// constraint does to it. Throws InvalidArgument naming the field on a shape
+// mismatch, non-finite values or a negative tolerance.
 struct FollowCheck {
-  double max_error = 0.0;     // armature units
-  double median_error = 0.0;  // armature units
-  int frames_off = 0;         // frames farther than the tolerance
-  int frames = 0;             // frames checked
+  double max_error = 0.0;      // head distance, armature units
+  double median_error = 0.0;   // head distance, armature units
+  double max_angle_deg = 0.0;  // rotation difference, degrees
+  int frames_off = 0;          // frames beyond either tolerance
+  int frames = 0;              // frames checked
 };
-FollowCheck check_follow(const core::Positions& expected, const core::Positions& evaluated,
-                         const core::Mat4& matrix_world, double tolerance);
+FollowCheck check_follow(const core::RowMatrix& expected, const core::RowMatrix& evaluated, double tolerance,
+                         double tolerance_deg);
 
 }  // namespace midimotion::generate
