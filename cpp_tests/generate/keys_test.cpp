@@ -96,3 +96,77 @@ TEST(KeyReduction, RejectsBadInput) {
   const auto one = mg::reduce_keys(core::RowMatrix::Zero(1, 3), "XYZ", 1.0);
   EXPECT_EQ(one.total_keys, 3);
 }
+
+namespace {
+
+// Blender's Bezier segment evaluated independently: solve x(t) = frame by
+// bisection on the cubic in x, then y(t). Handles as bezier_handles gives them.
+double blender_bezier_at(const mg::BezierHandles& h, double frame) {
+  Eigen::Index k = 0;
+  while (k + 2 < h.co.rows() && frame > h.co(k + 1, 0)) ++k;
+  const double x0 = h.co(k, 0), x1 = h.right(k, 0), x2 = h.left(k + 1, 0), x3 = h.co(k + 1, 0);
+  const double y0 = h.co(k, 1), y1 = h.right(k, 1), y2 = h.left(k + 1, 1), y3 = h.co(k + 1, 1);
+  auto bez = [](double a, double b, double c, double d, double t) {
+    const double s = 1 - t;
+    return s * s * s * a + 3 * s * s * t * b + 3 * s * t * t * c + t * t * t * d;
+  };
+  double lo = 0, hi = 1;
+  for (int it = 0; it < 80; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (bez(x0, x1, x2, x3, mid) < frame ? lo : hi) = mid;
+  }
+  return bez(y0, y1, y2, y3, 0.5 * (lo + hi));
+}
+
+}  // namespace
+
+// Keys at the structure and where needed: every frame of the Bezier curves,
+// evaluated as Blender does from the written handles, stays within the
+// rotation tolerance; far fewer keys than linear reduction at the same
+// tolerance; the structure frames are keys of every channel.
+TEST(SparseKeys, BezierCurvesStayWithinTheToleranceWithFewerKeysThanLinearReduction) {
+  const int n = 1800;
+  const double fps = 60.0;
+  core::RowMatrix v(n, 3);
+  std::vector<double> control_s;
+  for (int q = 0; q <= 20; ++q) control_s.push_back(q * 1.5);  // extrema of the motion below
+  for (int i = 0; i < n; ++i) {
+    const double t = i / fps;
+    const double phase = kPi * t / 1.5;  // turns at multiples of 1.5 s
+    v(i, 0) = 0.8 * std::cos(phase) + 0.1 * std::cos(3 * phase);
+    v(i, 1) = 0.3 * std::sin(0.5 * phase) + 0.2;
+    v(i, 2) = -0.5 * std::cos(phase) * std::cos(0.1 * t);
+  }
+  for (double tol : {0.1, 0.5}) {
+    const auto structure = mg::structure_frames(control_s, fps, n);
+    const auto r = mg::fit_sparse_keys(v, "XZY", tol, structure);
+    ASSERT_EQ(r.curves.size(), 3u);
+    double worst = 0.0;
+    for (int c = 0; c < 3; ++c) {
+      const auto& curve = r.curves[static_cast<std::size_t>(c)];
+      for (Eigen::Index f : structure)
+        EXPECT_TRUE(std::binary_search(curve.frames.begin(), curve.frames.end(), f)) << f;
+      const auto h = mg::bezier_handles(curve, 1.0);
+      for (int i = 0; i < n; ++i) {
+        const double e = std::abs(blender_bezier_at(h, 1.0 + i) - v(i, c));
+        EXPECT_LE(e, tol * kPi / 180.0 / 3.0 + 1e-9) << "channel " << c << " frame " << i;
+        worst = std::max(worst, e);
+      }
+    }
+    EXPECT_GT(worst, 0.0);
+    EXPECT_LE(r.max_error_deg, tol + 1e-9);
+    const auto linear = mg::reduce_keys(v, "XZY", tol);
+    EXPECT_LT(3 * r.total_keys, linear.total_keys) << "tol " << tol;
+  }
+}
+
+TEST(SparseKeys, StructureFramesAreRoundedClippedAndUnique) {
+  const auto f = mg::structure_frames({-1.0, 0.01, 0.5, 0.5049, 2.0, 99.0}, 30.0, 61);
+  EXPECT_EQ(f, (std::vector<Eigen::Index>{0, 15, 60}));
+  try {
+    mg::fit_sparse_keys(core::RowMatrix::Zero(10, 3), "XYZ", 0.5, {0, 5, 5});
+    FAIL() << "expected an error";
+  } catch (const core::Error& e) {
+    EXPECT_EQ(e.where().field, "structure");
+  }
+}

@@ -540,6 +540,51 @@ frame indices per channel, first and last always kept), max_error_deg (largest r
 error of the rebuilt curves), max_channel_error, total_keys.)doc");
 
   m.def(
+      "fit_sparse_keys",
+      [](Array values, const std::string& mode, double tolerance_deg, std::vector<double> control_times_s,
+         double fps, double first_frame) {
+        if (values.ndim() != 2) bad("values", "expected a frames x channels array");
+        core::RowMatrix v(values.shape(0), values.shape(1));
+        if (values.size())
+          std::memcpy(v.data(), values.data(), sizeof(double) * static_cast<std::size_t>(values.size()));
+        generate::SparseKeys r;
+        std::vector<generate::BezierHandles> handles;
+        {
+          py::gil_scoped_release release;
+          const auto structure = generate::structure_frames(control_times_s, fps, v.rows());
+          r = generate::fit_sparse_keys(v, mode, tolerance_deg, structure);
+          for (const auto& c : r.curves) handles.push_back(generate::bezier_handles(c, first_frame));
+        }
+        py::list curves;
+        for (std::size_t j = 0; j < r.curves.size(); ++j) {
+          py::dict c;
+          c["co"] = to_array(handles[j].co);
+          c["handle_left"] = to_array(handles[j].left);
+          c["handle_right"] = to_array(handles[j].right);
+          c["frames"] = to_numpy(std::vector<long long>(r.curves[j].frames.begin(), r.curves[j].frames.end()));
+          curves.append(c);
+        }
+        py::dict d;
+        d["curves"] = curves;
+        d["max_error_deg"] = r.max_error_deg;
+        d["max_channel_error"] = r.max_channel_error;
+        d["total_keys"] = r.total_keys;
+        d["structural_keys"] = r.structural_keys;
+        return d;
+      },
+      py::arg("values"), py::arg("mode"), py::arg("tolerance_deg"), py::arg("control_times_s"),
+      py::arg("fps"), py::kw_only(), py::arg("first_frame") = 0.0,
+      R"doc(Sparse Bezier keys from the generator's structure (see generate/keys.h).
+
+values: frames x channels sampled every frame at fps (quaternion w x y z, or Euler x y z
+radians); mode as reduce_keys; control_times_s: the hand's control times (generate_hand's
+control_times_s), which become keys on every channel, with keys added where needed to stay
+within tolerance_deg. Returns dict: curves (per channel: co, handle_left, handle_right as
+keys x 2 arrays of (scene frame, value) with keys at first_frame + index, for 'FREE'
+handles and 'BEZIER' interpolation; frames, the key indices), max_error_deg (largest
+rotation error of the rebuilt curves), max_channel_error, total_keys, structural_keys.)doc");
+
+  m.def(
       "write_bvh",
       [](const std::string& path, const core::Take& take, double wrist_exaggeration, double reach_margin) {
         take.validate();

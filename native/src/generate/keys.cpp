@@ -60,49 +60,217 @@ core::Vector rebuild_linear(const double* v, Eigen::Index n, Eigen::Index stride
   return out;
 }
 
-KeyReduction reduce_keys(const core::RowMatrix& values, const std::string& mode, double tolerance_deg) {
+namespace {
+
+struct ModeInfo {
+  bool quat = false, scalar = false;
+  EulerOrder order = EulerOrder::kXYZ;
+  double channel_tol = 0.0;  // per-channel bound giving the rotation tolerance
+};
+
+ModeInfo mode_info(const core::RowMatrix& values, const std::string& mode, double tolerance_deg) {
   if (!(tolerance_deg > 0.0) || !std::isfinite(tolerance_deg)) fail("tolerance_deg", "must be > 0");
   if (!values.allFinite()) fail("values", "must be finite");
-  const Eigen::Index n = values.rows(), c = values.cols();
-  const bool quat = mode == "QUATERNION", scalar = mode == "SCALAR";
-  EulerOrder order = EulerOrder::kXYZ;
-  if (!quat && !scalar) order = euler_order_from_name(mode);
-  if (quat && c != 4) fail("values", "QUATERNION needs frames x 4 (w, x, y, z)");
-  if (!quat && !scalar && c != 3) fail("values", "an Euler mode needs frames x 3 (x, y, z)");
+  ModeInfo m;
+  m.quat = mode == "QUATERNION";
+  m.scalar = mode == "SCALAR";
+  if (!m.quat && !m.scalar) m.order = euler_order_from_name(mode);
+  const Eigen::Index c = values.cols();
+  if (m.quat && c != 4) fail("values", "QUATERNION needs frames x 4 (w, x, y, z)");
+  if (!m.quat && !m.scalar && c != 3) fail("values", "an Euler mode needs frames x 3 (x, y, z)");
   const double tol = tolerance_deg * kPi / 180.0;
-  const double channel_tol = quat ? std::sin(0.5 * tol) / 2.0 : scalar ? tolerance_deg : tol / 3.0;
+  m.channel_tol = m.quat ? std::sin(0.5 * tol) / 2.0 : m.scalar ? tolerance_deg : tol / 3.0;
+  return m;
+}
 
+// Largest rotation error (degrees; SCALAR: channel units) between sampled
+// and rebuilt rows.
+double largest_error(const core::RowMatrix& values, const core::RowMatrix& rebuilt, const ModeInfo& m) {
+  if (values.rows() == 0) return 0.0;
+  if (m.scalar) return (rebuilt - values).cwiseAbs().maxCoeff();
+  double worst = 0.0;
+  for (Eigen::Index i = 0; i < values.rows(); ++i) {
+    double angle;
+    if (m.quat) {
+      const Eigen::Vector4d a = values.row(i).transpose().normalized();
+      const Eigen::Vector4d b = rebuilt.row(i).transpose().normalized();
+      angle = 2.0 * std::acos(std::min(1.0, std::abs(a.dot(b))));
+    } else {
+      const core::Mat3 ra = euler_to_matrix(values.row(i).transpose(), m.order);
+      const core::Mat3 rb = euler_to_matrix(rebuilt.row(i).transpose(), m.order);
+      angle = Eigen::AngleAxisd(ra.transpose() * rb).angle();
+    }
+    worst = std::max(worst, angle);
+  }
+  return worst * 180.0 / kPi;
+}
+
+}  // namespace
+
+KeyReduction reduce_keys(const core::RowMatrix& values, const std::string& mode, double tolerance_deg) {
+  const ModeInfo m = mode_info(values, mode, tolerance_deg);
+  const Eigen::Index n = values.rows(), c = values.cols();
   KeyReduction r;
   r.kept.resize(static_cast<std::size_t>(c));
   core::RowMatrix rebuilt(n, c);
   for (Eigen::Index j = 0; j < c; ++j) {
     // A little below the bound so rounding in the check cannot exceed it.
-    r.kept[j] = reduce_linear(values.data() + j, n, c, channel_tol * (1.0 - 1e-9));
+    r.kept[j] = reduce_linear(values.data() + j, n, c, m.channel_tol * (1.0 - 1e-9));
     r.total_keys += static_cast<Eigen::Index>(r.kept[j].size());
     if (n > 0) rebuilt.col(j) = rebuild_linear(values.data() + j, n, c, r.kept[j]);
   }
   if (n == 0) return r;
   r.max_channel_error = (rebuilt - values).cwiseAbs().maxCoeff();
-  if (scalar) {
-    r.max_error_deg = r.max_channel_error;
-    return r;
-  }
-  double worst = 0.0;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    double angle;
-    if (quat) {
-      const Eigen::Vector4d a = values.row(i).transpose().normalized();
-      const Eigen::Vector4d b = rebuilt.row(i).transpose().normalized();
-      angle = 2.0 * std::acos(std::min(1.0, std::abs(a.dot(b))));
-    } else {
-      const core::Mat3 ra = euler_to_matrix(values.row(i).transpose(), order);
-      const core::Mat3 rb = euler_to_matrix(rebuilt.row(i).transpose(), order);
-      angle = Eigen::AngleAxisd(ra.transpose() * rb).angle();
-    }
-    worst = std::max(worst, angle);
-  }
-  r.max_error_deg = worst * 180.0 / kPi;
+  r.max_error_deg = largest_error(values, rebuilt, m);
   return r;
+}
+
+// ---- sparse Bezier keys ----------------------------------------------------
+
+std::vector<Eigen::Index> structure_frames(const std::vector<double>& times_s, double fps, Eigen::Index n) {
+  if (!(fps > 0.0) || !std::isfinite(fps)) fail("fps", "must be > 0");
+  std::vector<Eigen::Index> out;
+  if (n <= 0) return out;
+  out.push_back(0);
+  out.push_back(n - 1);
+  for (double t : times_s) {
+    if (!std::isfinite(t)) continue;
+    const double f = std::round(t * fps);
+    if (f > 0.0 && f < static_cast<double>(n - 1)) out.push_back(static_cast<Eigen::Index>(f));
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+namespace {
+
+// Slope (per frame) of the dense curve at frame i: central difference,
+// one-sided at the ends.
+double dense_slope(const double* v, Eigen::Index n, Eigen::Index stride, Eigen::Index i) {
+  if (n < 2) return 0.0;
+  if (i == 0) return v[stride] - v[0];
+  if (i == n - 1) return v[(n - 1) * stride] - v[(n - 2) * stride];
+  return 0.5 * (v[(i + 1) * stride] - v[(i - 1) * stride]);
+}
+
+// The cubic Hermite segment between keys (a, ya, ma) and (b, yb, mb) at frame f.
+double hermite(Eigen::Index a, double ya, double ma, Eigen::Index b, double yb, double mb, double f) {
+  const double h = static_cast<double>(b - a), u = (f - static_cast<double>(a)) / h;
+  const double u2 = u * u, u3 = u2 * u;
+  return (2 * u3 - 3 * u2 + 1) * ya + (u3 - 2 * u2 + u) * h * ma + (-2 * u3 + 3 * u2) * yb + (u3 - u2) * h * mb;
+}
+
+bool hermite_ok(const double* v, Eigen::Index n, Eigen::Index stride, Eigen::Index a, Eigen::Index b,
+                double tol) {
+  const double ya = v[a * stride], yb = v[b * stride];
+  const double ma = dense_slope(v, n, stride, a), mb = dense_slope(v, n, stride, b);
+  for (Eigen::Index j = a + 1; j < b; ++j)
+    if (std::abs(hermite(a, ya, ma, b, yb, mb, static_cast<double>(j)) - v[j * stride]) > tol) return false;
+  return true;
+}
+
+// Keys of one channel: every structure frame, and between two of them,
+// greedily from each key the farthest next key whose segment stays within
+// `tol` (found by doubling the step, then bisecting; every segment taken
+// is checked at every frame).
+std::vector<Eigen::Index> fit_channel(const double* v, Eigen::Index n, Eigen::Index stride, double tol,
+                                      const std::vector<Eigen::Index>& structure) {
+  std::vector<Eigen::Index> keys{structure.front()};
+  for (std::size_t k = 0; k + 1 < structure.size(); ++k) {
+    const Eigen::Index end = structure[k + 1];
+    Eigen::Index a = structure[k];
+    while (a < end) {
+      Eigen::Index good = a + 1, step = 1;
+      while (good < end) {
+        const Eigen::Index probe = std::min(end, a + 2 * step);
+        if (!hermite_ok(v, n, stride, a, probe, tol)) break;
+        good = probe;
+        step *= 2;
+      }
+      Eigen::Index lo = good, hi = std::min(end, a + 2 * step);  // lo fits; hi did not (unless lo == end)
+      while (lo < end && hi - lo > 1) {
+        const Eigen::Index mid = lo + (hi - lo) / 2;
+        (hermite_ok(v, n, stride, a, mid, tol) ? lo : hi) = mid;
+      }
+      keys.push_back(lo);
+      a = lo;
+    }
+  }
+  return keys;
+}
+
+}  // namespace
+
+core::Vector evaluate_bezier(const BezierCurve& c, Eigen::Index n) {
+  core::Vector out(std::max<Eigen::Index>(n, 0));
+  if (n <= 0 || c.frames.empty()) return out.setZero();
+  std::size_t k = 0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    while (k + 2 < c.frames.size() && i > c.frames[k + 1]) ++k;
+    if (c.frames.size() == 1 || i <= c.frames.front()) {
+      out[i] = c.values.front();
+    } else if (i >= c.frames.back()) {
+      out[i] = c.values.back();
+    } else {
+      out[i] = hermite(c.frames[k], c.values[k], c.slopes[k], c.frames[k + 1], c.values[k + 1], c.slopes[k + 1],
+                       static_cast<double>(i));
+    }
+  }
+  return out;
+}
+
+SparseKeys fit_sparse_keys(const core::RowMatrix& values, const std::string& mode, double tolerance_deg,
+                           const std::vector<Eigen::Index>& structure) {
+  const ModeInfo m = mode_info(values, mode, tolerance_deg);
+  const Eigen::Index n = values.rows(), c = values.cols();
+  for (std::size_t k = 0; k < structure.size(); ++k)
+    if (structure[k] < 0 || structure[k] >= n || (k > 0 && structure[k] <= structure[k - 1]))
+      fail("structure", "must be increasing frame indices in [0, frames)");
+  std::vector<Eigen::Index> base = structure;
+  if (n > 0 && (base.empty() || base.front() != 0)) base.insert(base.begin(), 0);
+  if (n > 1 && base.back() != n - 1) base.push_back(n - 1);
+  SparseKeys r;
+  r.curves.resize(static_cast<std::size_t>(c));
+  if (n == 0) return r;
+  core::RowMatrix rebuilt(n, c);
+  for (Eigen::Index j = 0; j < c; ++j) {
+    const double* v = values.data() + j;
+    BezierCurve& curve = r.curves[static_cast<std::size_t>(j)];
+    curve.frames = n == 1 ? std::vector<Eigen::Index>{0} : fit_channel(v, n, c, m.channel_tol * (1.0 - 1e-9), base);
+    for (Eigen::Index f : curve.frames) {
+      curve.values.push_back(v[f * c]);
+      curve.slopes.push_back(dense_slope(v, n, c, f));
+    }
+    r.total_keys += static_cast<Eigen::Index>(curve.frames.size());
+    r.structural_keys += static_cast<Eigen::Index>(base.size());
+    rebuilt.col(j) = evaluate_bezier(curve, n);
+  }
+  r.max_channel_error = (rebuilt - values).cwiseAbs().maxCoeff();
+  r.max_error_deg = largest_error(values, rebuilt, m);
+  return r;
+}
+
+BezierHandles bezier_handles(const BezierCurve& c, double first_frame) {
+  const auto k = static_cast<Eigen::Index>(c.frames.size());
+  BezierHandles h;
+  h.co.resize(k, 2);
+  h.left.resize(k, 2);
+  h.right.resize(k, 2);
+  for (Eigen::Index i = 0; i < k; ++i) {
+    const double f = static_cast<double>(c.frames[i]), y = c.values[i], s = c.slopes[i];
+    // A third of the way to each neighbour; the ends mirror their one gap.
+    const double gap_l = i > 0 ? f - static_cast<double>(c.frames[i - 1])
+                               : (k > 1 ? static_cast<double>(c.frames[1]) - f : 1.0);
+    const double gap_r = i + 1 < k ? static_cast<double>(c.frames[i + 1]) - f : gap_l;
+    h.co(i, 0) = first_frame + f;
+    h.co(i, 1) = y;
+    h.left(i, 0) = first_frame + f - gap_l / 3.0;
+    h.left(i, 1) = y - s * gap_l / 3.0;
+    h.right(i, 0) = first_frame + f + gap_r / 3.0;
+    h.right(i, 1) = y + s * gap_r / 3.0;
+  }
+  return h;
 }
 
 }  // namespace midimotion::generate

@@ -49,4 +49,59 @@ KeyReduction reduce_keys(const core::RowMatrix& values, const std::string& mode,
 core::Vector rebuild_linear(const double* values, Eigen::Index n, Eigen::Index stride,
                             const std::vector<Eigen::Index>& kept);
 
+// ---- Sparse Bezier keys from the generator's structure -------------------
+//
+// The generator knows where its motion turns: the control points (peaks,
+// minima, the lead in and out) of each hand. Keys go there, on every
+// channel of that hand's bones, and "where needed" between them: a channel
+// is rebuilt by cubic Bezier segments between its keys, and while some frame
+// of a segment is farther from the dense solution than the channel's
+// tolerance (the same per-channel bounds as reduce_keys, so the ROTATION
+// error stays within tolerance_deg), a key is added at that segment's worst
+// frame [D].
+//
+// Handles [D]: each key's two handles lie on one line through the key (its
+// slope = the dense curve's central difference there, units per frame) at a
+// third of the way to the neighbouring key (frames). With handles at
+// thirds a Bezier segment's frame is linear in its parameter, so Blender's
+// evaluation (solve x(t) = frame, then y(t)) is exactly the cubic Hermite
+// segment between the keys with those slopes, which is what is measured
+// here: the bound holds for the F-curves in the Graph Editor (written with
+// 'FREE' handles, which Blender does not recompute). The curves are smooth
+// through every key (one slope both sides).
+struct BezierCurve {
+  std::vector<Eigen::Index> frames;  // key frame indices, increasing, first and last included
+  std::vector<double> values;        // value at each key (channel units)
+  std::vector<double> slopes;        // dvalue/dframe at each key
+};
+
+struct SparseKeys {
+  std::vector<BezierCurve> curves;  // per channel
+  double max_error_deg = 0.0;       // largest rotation error of the rebuilt curves (SCALAR: channel units)
+  double max_channel_error = 0.0;   // largest per-channel error
+  Eigen::Index total_keys = 0;
+  Eigen::Index structural_keys = 0; // keys at the given structure frames (summed over channels)
+};
+
+// The generator's control times (seconds) as key frames of an n-frame
+// curve at `fps`: rounded, clipped to [0, n), with 0 and n - 1, increasing
+// and unique. Throws InvalidArgument naming the field on fps <= 0.
+std::vector<Eigen::Index> structure_frames(const std::vector<double>& times_s, double fps, Eigen::Index n);
+
+// Fits every channel of `values` (frames x channels, mode as reduce_keys)
+// with keys at `structure` (frame indices, e.g. structure_frames) and
+// where needed. Throws InvalidArgument naming the field.
+SparseKeys fit_sparse_keys(const core::RowMatrix& values, const std::string& mode, double tolerance_deg,
+                           const std::vector<Eigen::Index>& structure);
+
+// A fitted curve evaluated at every frame 0..n-1 (the Hermite segments).
+core::Vector evaluate_bezier(const BezierCurve& curve, Eigen::Index n);
+
+// Blender keyframe coordinates of a curve, keys at `first_frame` + index:
+// rows (frame, value) of the keys, their left and right handles.
+struct BezierHandles {
+  core::RowMatrix co, left, right;  // keys x 2 each
+};
+BezierHandles bezier_handles(const BezierCurve& curve, double first_frame);
+
 }  // namespace midimotion::generate
