@@ -340,6 +340,42 @@ def test_reduced_keys_stay_within_the_tolerance(make_rigs, repo_dir, model_json,
         assert {"QUATERNION", "XYZ", "YZX"} <= modes
 
 
+@pytest.mark.parametrize("kind", ["metarig", "mixamo"])
+def test_sparse_bezier_keys_stay_within_the_tolerance_with_far_fewer_keys(make_rigs, repo_dir, model_json, kind):
+    mm = importlib.import_module(ADDON + ".midimotion")
+    scene, settings, (rig,) = _scene_with(make_rigs, repo_dir, model_json, (kind,))
+    settings.sparse_keys = True
+    settings.tolerance_deg = 0.5
+    assert bpy.ops.midimotion.generate() == {"FINISHED"}
+    report = settings.last_report
+    assert "sparse Bezier keys" in report and "keys per curve: median" in report and "at the hand at most" in report
+    action = rig.animation_data.action
+
+    gen = _gen()
+    arms, solution = _native_targets(scene, settings, rig, settings.seed)
+    rotations = gen.bone_rotations(arms, solution)
+    n = solution["left"]["targets"].shape[0]
+    frames = scene.frame_start + np.arange(n, dtype=np.float64)
+    sparse = linear = 0
+    for pb, mode, values in rotations:
+        prop = "rotation_quaternion" if mode == "QUATERNION" else "rotation_euler"
+        path = pb.path_from_id(prop)
+        curves = sorted((fc for fc in action.fcurves if fc.data_path == path), key=lambda fc: fc.array_index)
+        assert len(curves) == values.shape[1]
+        for fc in curves:  # Bezier, with the fitted handles kept as written
+            assert {k.interpolation for k in fc.keyframe_points} == {"BEZIER"}
+            assert {k.handle_left_type for k in fc.keyframe_points} == {"FREE"}
+        evaluated = np.array([[fc.evaluate(f) for fc in curves] for f in frames])
+        err = _angle_errors_deg(mm._core.generate, mode, values, evaluated)
+        # float32 key storage in Blender adds a little to the native bound.
+        assert err.max() <= settings.tolerance_deg * 1.02 + 1e-3, "%s: %.4f deg" % (pb.name, err.max())
+        sparse += sum(len(fc.keyframe_points) for fc in curves)
+        linear += int(mm._core.generate.reduce_keys(np.ascontiguousarray(values), mode,
+                                                    tolerance_deg=settings.tolerance_deg)["total_keys"])
+    print("sparse %d keys, linear reduction %d keys, every frame %d" % (sparse, linear, n * 4 * 6))
+    assert 3 * sparse <= linear
+
+
 def test_several_tracks_each_on_its_own_armature(make_rigs, repo_dir, model_json):
     scene, settings, rigs = _scene_with(make_rigs, repo_dir, model_json, ("metarig", "mixamo"))
     for rig, track in zip(rigs, (1, 1)):

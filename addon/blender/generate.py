@@ -186,6 +186,7 @@ def _hands_motion(model, notes, program, params, duration_s, arms):
     for side in SIDES:
         if not report.get("trained", {}).get(side, True):
             raise _error("the model has no trained %s hand" % side, "model")
+    report["control_times_s"] = {side: np.asarray(result.hands[side]["control_times_s"]) for side in SIDES}
     return ({"left": np.asarray(result.take.left), "right": np.asarray(result.take.right)},
             dict(result.peak_times_s), report)
 
@@ -228,7 +229,10 @@ def generate_variation(scene, arms, model, notes, program, duration_s, settings,
     name = settings["action_name"](seed)
     channels = keyframes.new_action(name, slot_name=arms["object"].name, generated=True)
     reduce_info = None
-    if settings["reduce_keys"]:
+    if settings.get("sparse_keys"):
+        reduce_info = _write_sparse(channels, rotations, report["control_times_s"], settings, start_frame, arms,
+                                    solution)
+    elif settings["reduce_keys"]:
         if not hasattr(midimotion._core.generate, "reduce_keys"):
             raise _error("key reduction is not available in this build of the core (no _core.generate.reduce_keys)")
         reduce_info = {"kept": 0, "total": 0, "max_error_deg": 0.0}
@@ -293,6 +297,40 @@ def _reach_guard(obj, seed, solution):
             raise _error("refusing to generate: " + what)
         warnings.append(what + "; those targets were clamped to full reach")
     return warnings
+
+
+def _write_sparse(channels, rotations, control_times_s, settings, start_frame, arms, solution):
+    """Sparse Bezier keys (native ``fit_sparse_keys``): each bone keyed at its
+    hand's control points (peaks, minima) and where needed within the
+    tolerance. Returns the numbers for the report: kept, total (every-frame
+    keys), max_error_deg, keys per curve, and 'hand_mm' (native bound on the
+    wrist's displacement from the upper arm's and forearm's errors)."""
+    gen = midimotion._core.generate
+    info = {"kept": 0, "total": 0, "max_error_deg": 0.0, "per_curve": [], "bone_error_deg": {}, "sparse": True}
+    fps = float(settings["fps"])
+    for pb, mode, values in rotations:
+        side = "left" if pb.name in arms["rest"]["names"][1:4] else "right"
+        fit = gen.fit_sparse_keys(np.ascontiguousarray(values), mode, settings["tolerance_deg"],
+                                  np.asarray(control_times_s[side], dtype=np.float64), fps, first_frame=start_frame)
+        prop, _k = keyframes.rotation_property(mode)
+        path = pb.path_from_id(prop)
+        for j, curve in enumerate(fit["curves"]):
+            keyframes.write_bezier_fcurve(channels, path, j, curve["co"], curve["handle_left"], curve["handle_right"],
+                                          group_name=pb.name)
+            info["per_curve"].append(len(curve["frames"]))
+        info["kept"] += int(fit["total_keys"])
+        info["total"] += int(values.size)
+        info["max_error_deg"] = max(info["max_error_deg"], float(fit["max_error_deg"]))
+        info["bone_error_deg"][pb.name] = float(fit["max_error_deg"])
+    names = arms["rest"]["names"]
+    metres = rig.bone_map(arms["object"]).metres_per_unit
+    info["hand_mm"] = max(
+        1000.0 * metres * gen.wrist_error_bound(info["bone_error_deg"][names[i0]],
+                                                info["bone_error_deg"][names[i0 + 1]],
+                                                float(solution[side]["upper_length"]),
+                                                float(solution[side]["lower_length"]))
+        for side, i0 in (("left", 1), ("right", 4)))
+    return info
 
 
 def _key_fk_switches(channels, arms, first_frame, last_frame):
@@ -440,6 +478,8 @@ def generate(context):
         "reduce_keys": settings.reduce_keys,
         "tolerance_deg": settings.tolerance_deg,
         "interpolation": settings.interpolation,
+        "sparse_keys": settings.sparse_keys,
+        "fps": fps,
     }
     actions, warnings, markers, keyed = [], [], 0, []
     t_start = time.perf_counter()
@@ -478,7 +518,14 @@ def generate(context):
     keys = sum(a["keys"] for a in actions)
     summary = "Generated %d Action%s, %d keys in %.2f s" % (len(actions), "" if len(actions) == 1 else "s", keys, elapsed)
     reduced = [a["reduce"] for a in actions if a["reduce"]]
-    if reduced:
+    if reduced and reduced[0].get("sparse"):
+        per_curve = np.concatenate([np.asarray(r["per_curve"]) for r in reduced])
+        summary += ("; sparse Bezier keys: %d of %d (keys per curve: median %d, %d to %d), largest error %.3f deg, "
+                    "at the hand at most %.2f mm" % (
+                        sum(r["kept"] for r in reduced), sum(r["total"] for r in reduced), int(np.median(per_curve)),
+                        int(per_curve.min()), int(per_curve.max()), max(r["max_error_deg"] for r in reduced),
+                        max(r["hand_mm"] for r in reduced)))
+    elif reduced:
         kept = sum(r["kept"] for r in reduced)
         total = sum(r["total"] for r in reduced)
         summary += "; key reduction kept %d of %d keys (%.1f%%), largest error %.3f deg" % (

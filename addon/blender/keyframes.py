@@ -136,6 +136,29 @@ def write_fcurve(channels, data_path, index, frames, values, group_name="", inte
     return fcurve
 
 
+def write_bezier_fcurve(channels, data_path, index, co, handle_left, handle_right, group_name=""):
+    """Writes one Bezier F-curve with the given handles, kept as they are
+    ('FREE': Blender does not recompute them). ``co``, ``handle_left``,
+    ``handle_right``: (k, 2) arrays of (scene frame, value). Coordinates go
+    in bulk; the handle types are set key by key, because ``foreach_set``
+    does not reach them (Blender 3.4 ignores it for the handle types), which
+    sparse curves with their few keys can afford. Returns the F-curve."""
+    co = np.asarray(co, dtype=np.float64)
+    k = co.shape[0]
+    fcurve = channels.new_fcurve(data_path, index, group_name)
+    points = fcurve.keyframe_points
+    points.add(k)
+    points.foreach_set("co", co.astype(np.float32).ravel())
+    points.foreach_set("interpolation", np.full(k, INTERPOLATION["BEZIER"], dtype=np.int32))
+    for point in points:
+        point.handle_left_type = "FREE"
+        point.handle_right_type = "FREE"
+    points.foreach_set("handle_left", np.asarray(handle_left, dtype=np.float32).ravel())
+    points.foreach_set("handle_right", np.asarray(handle_right, dtype=np.float32).ravel())
+    fcurve.update()
+    return fcurve
+
+
 def write_bone_rotation(channels, pose_bone, frames, values, interpolation="LINEAR", rotation_mode=None):
     """Writes the rotation curves of one pose bone, grouped under the bone's
     name, in ``rotation_mode`` (default: the bone's own).

@@ -61,8 +61,12 @@ class MIDIMOTION_PG_generate(bpy.types.PropertyGroup):
                               description="Keep only the keys needed to stay within the tolerance, for easier "
                                           "editing (reduced curves are always Linear: the bound is for straight "
                                           "lines between keys)")
+    sparse_keys: BoolProperty(name="Sparse Keys", default=False,
+                              description="Key each arm bone at the generated peaks and minima, and where needed "
+                                          "between them, with Bezier handles fitted so the curves stay within the "
+                                          "tolerance of the full solution (editable in the Graph Editor)")
     tolerance_deg: FloatProperty(name="Tolerance", default=0.5, min=0.001, soft_max=5.0,
-                                 description="Largest rotation error of the reduced curves, in degrees")
+                                 description="Largest rotation error of the reduced or sparse curves, in degrees")
     layering: EnumProperty(
         name="Your Animation", default="LAYER",
         items=(("LAYER", "Layer Over It", "The generated arms play on top of your animation: your Action moves, "

@@ -48,9 +48,12 @@ class MIDIMOTION_PT_generate(bpy.types.Panel):
         col.prop(settings, "variations")
         col.prop(settings, "wrist_exaggeration")
         col.prop(settings, "interpolation")
-        col.prop(settings, "reduce_keys")
+        col.prop(settings, "sparse_keys")
         sub = col.column()
-        sub.enabled = settings.reduce_keys
+        sub.enabled = not settings.sparse_keys
+        sub.prop(settings, "reduce_keys")
+        sub = col.column()
+        sub.enabled = settings.reduce_keys or settings.sparse_keys
         sub.prop(settings, "tolerance_deg")
         col.prop(settings, "add_markers")
         col.prop(settings, "layering")

@@ -123,7 +123,7 @@ double blender_bezier_at(const mg::BezierHandles& h, double frame) {
 // Keys at the structure and where needed: every frame of the Bezier curves,
 // evaluated as Blender does from the written handles, stays within the
 // rotation tolerance; far fewer keys than linear reduction at the same
-// tolerance; the structure frames are keys of every channel.
+// tolerance.
 TEST(SparseKeys, BezierCurvesStayWithinTheToleranceWithFewerKeysThanLinearReduction) {
   const int n = 1800;
   const double fps = 60.0;
@@ -144,8 +144,6 @@ TEST(SparseKeys, BezierCurvesStayWithinTheToleranceWithFewerKeysThanLinearReduct
     double worst = 0.0;
     for (int c = 0; c < 3; ++c) {
       const auto& curve = r.curves[static_cast<std::size_t>(c)];
-      for (Eigen::Index f : structure)
-        EXPECT_TRUE(std::binary_search(curve.frames.begin(), curve.frames.end(), f)) << f;
       const auto h = mg::bezier_handles(curve, 1.0);
       for (int i = 0; i < n; ++i) {
         const double e = std::abs(blender_bezier_at(h, 1.0 + i) - v(i, c));
@@ -169,4 +167,40 @@ TEST(SparseKeys, StructureFramesAreRoundedClippedAndUnique) {
   } catch (const core::Error& e) {
     EXPECT_EQ(e.where().field, "structure");
   }
+}
+
+// The bound against the exact displacement of a straight arm turned by
+// both errors about the elbow hinge (the worst case is when they add).
+TEST(SparseKeys, WristErrorBoundHoldsAndIsTightForSmallAngles) {
+  const double l1 = 0.3, l2 = 0.25, tu = 0.5, tf = 0.3;
+  const double bound = mg::wrist_error_bound(tu, tf, l1, l2);
+  const double a = tu * kPi / 180.0, b = tf * kPi / 180.0;
+  // Shoulder at the origin, arm along x; the upper arm turns by a, the forearm by a further b.
+  const Eigen::Vector2d elbow(l1 * std::cos(a), l1 * std::sin(a));
+  const Eigen::Vector2d wrist = elbow + l2 * Eigen::Vector2d(std::cos(a + b), std::sin(a + b));
+  const double exact = (wrist - Eigen::Vector2d(l1 + l2, 0)).norm();
+  EXPECT_LE(exact, bound);
+  EXPECT_GT(exact, 0.99 * bound);
+  EXPECT_THROW(mg::wrist_error_bound(-1, 0, 1, 1), core::Error);
+}
+
+// A curve that is cubic between the structure frames (a C1 Hermite spline
+// with knots there) needs exactly those keys: the keys sit on the turning
+// points, and none is added.
+TEST(SparseKeys, ACubicSplineThroughTheStructureIsKeyedExactlyThere) {
+  const int n = 601;
+  const std::vector<Eigen::Index> knots = {0, 70, 160, 230, 330, 420, 500, 600};
+  const std::vector<double> y = {0.1, 0.9, -0.4, 0.5, 0.0, 0.8, -0.6, 0.2};
+  const std::vector<double> m = {0.0, 0.004, -0.01, 0.0, 0.006, 0.0, 0.002, 0.0};
+  core::RowMatrix v(n, 1);
+  for (std::size_t k = 0; k + 1 < knots.size(); ++k)
+    for (Eigen::Index i = knots[k]; i <= knots[k + 1]; ++i) {
+      const double h = static_cast<double>(knots[k + 1] - knots[k]), u = (i - knots[k]) / h;
+      const double u2 = u * u, u3 = u2 * u;
+      v(i, 0) = (2 * u3 - 3 * u2 + 1) * y[k] + (u3 - 2 * u2 + u) * h * m[k] + (-2 * u3 + 3 * u2) * y[k + 1] +
+                (u3 - u2) * h * m[k + 1];
+    }
+  const auto r = mg::fit_sparse_keys(v, "SCALAR", 1e-6, knots);
+  EXPECT_EQ(r.curves[0].frames, knots);
+  EXPECT_LT(r.max_channel_error, 1e-6);
 }

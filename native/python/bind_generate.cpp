@@ -539,6 +539,11 @@ interpolation (what the bound is computed for). Returns dict: kept (one int64 ar
 frame indices per channel, first and last always kept), max_error_deg (largest rotation
 error of the rebuilt curves), max_channel_error, total_keys.)doc");
 
+  m.def("wrist_error_bound", &generate::wrist_error_bound, py::arg("upper_deg"), py::arg("forearm_deg"),
+        py::arg("upper_length"), py::arg("forearm_length"),
+        "Largest wrist displacement (length units) for upper arm and forearm rotation errors in degrees "
+        "(generate/keys.h).");
+
   m.def(
       "fit_sparse_keys",
       [](Array values, const std::string& mode, double tolerance_deg, std::vector<double> control_times_s,

@@ -1,5 +1,6 @@
 #include "midimotion/generate/keys.h"
 
+#include <Eigen/QR>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -161,41 +162,86 @@ double hermite(Eigen::Index a, double ya, double ma, Eigen::Index b, double yb, 
   return (2 * u3 - 3 * u2 + 1) * ya + (u3 - 2 * u2 + u) * h * ma + (-2 * u3 + 3 * u2) * yb + (u3 - u2) * h * mb;
 }
 
-bool hermite_ok(const double* v, Eigen::Index n, Eigen::Index stride, Eigen::Index a, Eigen::Index b,
-                double tol) {
+// The end slopes (per frame) of the cubic Hermite segment a -> b through
+// the dense values at a and b that fits the frames between best (least
+// squares; both slopes enter the segment linearly; with one frame between,
+// the least-norm pair that passes through it). With no frame between, the
+// dense central differences.
+Eigen::Vector2d fitted_slopes(const double* v, Eigen::Index n, Eigen::Index stride, Eigen::Index a,
+                              Eigen::Index b) {
+  if (b - a < 2) return {dense_slope(v, n, stride, a), dense_slope(v, n, stride, b)};
+  const double ya = v[a * stride], yb = v[b * stride], h = static_cast<double>(b - a);
+  Eigen::Matrix2d normal = Eigen::Matrix2d::Zero();
+  Eigen::Vector2d rhs = Eigen::Vector2d::Zero();
+  for (Eigen::Index j = a + 1; j < b; ++j) {
+    const double u = static_cast<double>(j - a) / h, u2 = u * u, u3 = u2 * u;
+    const Eigen::Vector2d basis((u3 - 2 * u2 + u) * h, (u3 - u2) * h);
+    const double rest = (2 * u3 - 3 * u2 + 1) * ya + (-2 * u3 + 3 * u2) * yb;
+    normal += basis * basis.transpose();
+    rhs += basis * (v[j * stride] - rest);
+  }
+  return normal.completeOrthogonalDecomposition().solve(rhs);
+}
+
+// Whether the fitted segment a -> b is within `tol` at every frame; its
+// slopes in `slopes`.
+bool hermite_ok(const double* v, Eigen::Index n, Eigen::Index stride, Eigen::Index a, Eigen::Index b, double tol,
+                Eigen::Vector2d* slopes = nullptr) {
+  const Eigen::Vector2d m = fitted_slopes(v, n, stride, a, b);
+  if (slopes) *slopes = m;
+  if (!m.allFinite()) return false;
   const double ya = v[a * stride], yb = v[b * stride];
-  const double ma = dense_slope(v, n, stride, a), mb = dense_slope(v, n, stride, b);
   for (Eigen::Index j = a + 1; j < b; ++j)
-    if (std::abs(hermite(a, ya, ma, b, yb, mb, static_cast<double>(j)) - v[j * stride]) > tol) return false;
+    if (std::abs(hermite(a, ya, m[0], b, yb, m[1], static_cast<double>(j)) - v[j * stride]) > tol) return false;
   return true;
 }
 
-// Keys of one channel: every structure frame, and between two of them,
-// greedily from each key the farthest next key whose segment stays within
-// `tol` (found by doubling the step, then bisecting; every segment taken
-// is checked at every frame).
+// The farthest frame in (a, end] whose segment from a stays within `tol`:
+// the step doubled while it fits, then bisected (every segment taken is
+// checked at every frame). a + 1 always fits.
+Eigen::Index farthest_fit(const double* v, Eigen::Index n, Eigen::Index stride, Eigen::Index a, Eigen::Index end,
+                          double tol) {
+  Eigen::Index good = a + 1, step = 1;
+  while (good < end) {
+    const Eigen::Index probe = std::min(end, a + 2 * step);
+    if (!hermite_ok(v, n, stride, a, probe, tol)) break;
+    good = probe;
+    step *= 2;
+  }
+  Eigen::Index lo = good, hi = std::min(end, a + 2 * step);  // lo fits; hi did not (unless lo == end)
+  while (lo < end && hi - lo > 1) {
+    const Eigen::Index mid = lo + (hi - lo) / 2;
+    (hermite_ok(v, n, stride, a, mid, tol) ? lo : hi) = mid;
+  }
+  return lo;
+}
+
+// A structure frame is taken as the next key instead of the farthest
+// frame a segment reaches when it gets at least this fraction of the way.
+constexpr double kStructureReach = 0.75;
+
+// Keys of one channel [D]: from each key a, the farthest frame f that one
+// fitted segment reaches within `tol`; the next key is the farthest
+// structure frame (a peak or minimum of the hand) in (a, f] when it lies at
+// least kStructureReach of the way to f, else f itself. So keys sit on the
+// motion's turning points where that costs little, a turning point the
+// channel passes smoothly gets none, and other keys go only where needed.
+// The last frame is always a key.
 std::vector<Eigen::Index> fit_channel(const double* v, Eigen::Index n, Eigen::Index stride, double tol,
                                       const std::vector<Eigen::Index>& structure) {
   std::vector<Eigen::Index> keys{structure.front()};
-  for (std::size_t k = 0; k + 1 < structure.size(); ++k) {
-    const Eigen::Index end = structure[k + 1];
-    Eigen::Index a = structure[k];
-    while (a < end) {
-      Eigen::Index good = a + 1, step = 1;
-      while (good < end) {
-        const Eigen::Index probe = std::min(end, a + 2 * step);
-        if (!hermite_ok(v, n, stride, a, probe, tol)) break;
-        good = probe;
-        step *= 2;
-      }
-      Eigen::Index lo = good, hi = std::min(end, a + 2 * step);  // lo fits; hi did not (unless lo == end)
-      while (lo < end && hi - lo > 1) {
-        const Eigen::Index mid = lo + (hi - lo) / 2;
-        (hermite_ok(v, n, stride, a, mid, tol) ? lo : hi) = mid;
-      }
-      keys.push_back(lo);
-      a = lo;
+  const Eigen::Index last = structure.back();
+  Eigen::Index a = structure.front();
+  while (a < last) {
+    const Eigen::Index far = farthest_fit(v, n, stride, a, last, tol);
+    auto it = std::upper_bound(structure.begin(), structure.end(), far);
+    Eigen::Index next = far;
+    if (it != structure.begin()) {
+      const Eigen::Index s = *(it - 1);
+      if (s > a && static_cast<double>(s - a) >= kStructureReach * static_cast<double>(far - a)) next = s;
     }
+    keys.push_back(next);
+    a = next;
   }
   return keys;
 }
@@ -213,8 +259,8 @@ core::Vector evaluate_bezier(const BezierCurve& c, Eigen::Index n) {
     } else if (i >= c.frames.back()) {
       out[i] = c.values.back();
     } else {
-      out[i] = hermite(c.frames[k], c.values[k], c.slopes[k], c.frames[k + 1], c.values[k + 1], c.slopes[k + 1],
-                       static_cast<double>(i));
+      out[i] = hermite(c.frames[k], c.values[k], c.slope_out[k], c.frames[k + 1], c.values[k + 1],
+                       c.slope_in[k + 1], static_cast<double>(i));
     }
   }
   return out;
@@ -238,9 +284,18 @@ SparseKeys fit_sparse_keys(const core::RowMatrix& values, const std::string& mod
     const double* v = values.data() + j;
     BezierCurve& curve = r.curves[static_cast<std::size_t>(j)];
     curve.frames = n == 1 ? std::vector<Eigen::Index>{0} : fit_channel(v, n, c, m.channel_tol * (1.0 - 1e-9), base);
-    for (Eigen::Index f : curve.frames) {
-      curve.values.push_back(v[f * c]);
-      curve.slopes.push_back(dense_slope(v, n, c, f));
+    const std::size_t k = curve.frames.size();
+    curve.slope_in.assign(k, 0.0);
+    curve.slope_out.assign(k, 0.0);
+    for (std::size_t i = 0; i < k; ++i) curve.values.push_back(v[curve.frames[i] * c]);
+    for (std::size_t i = 0; i + 1 < k; ++i) {
+      const Eigen::Vector2d m = fitted_slopes(v, n, c, curve.frames[i], curve.frames[i + 1]);
+      curve.slope_out[i] = m[0];
+      curve.slope_in[i + 1] = m[1];
+    }
+    if (k > 0) {
+      curve.slope_in.front() = curve.slope_out.front();
+      curve.slope_out.back() = curve.slope_in.back();
     }
     r.total_keys += static_cast<Eigen::Index>(curve.frames.size());
     r.structural_keys += static_cast<Eigen::Index>(base.size());
@@ -251,6 +306,15 @@ SparseKeys fit_sparse_keys(const core::RowMatrix& values, const std::string& mod
   return r;
 }
 
+double wrist_error_bound(double upper_deg, double forearm_deg, double upper_length, double forearm_length) {
+  const double in[4] = {upper_deg, forearm_deg, upper_length, forearm_length};
+  const char* names[4] = {"upper_deg", "forearm_deg", "upper_length", "forearm_length"};
+  for (int k = 0; k < 4; ++k)
+    if (!(in[k] >= 0.0) || !std::isfinite(in[k])) fail(names[k], "must be >= 0");
+  const double rad = kPi / 180.0;
+  return upper_deg * rad * (upper_length + forearm_length) + forearm_deg * rad * forearm_length;
+}
+
 BezierHandles bezier_handles(const BezierCurve& c, double first_frame) {
   const auto k = static_cast<Eigen::Index>(c.frames.size());
   BezierHandles h;
@@ -258,7 +322,7 @@ BezierHandles bezier_handles(const BezierCurve& c, double first_frame) {
   h.left.resize(k, 2);
   h.right.resize(k, 2);
   for (Eigen::Index i = 0; i < k; ++i) {
-    const double f = static_cast<double>(c.frames[i]), y = c.values[i], s = c.slopes[i];
+    const double f = static_cast<double>(c.frames[i]), y = c.values[i];
     // A third of the way to each neighbour; the ends mirror their one gap.
     const double gap_l = i > 0 ? f - static_cast<double>(c.frames[i - 1])
                                : (k > 1 ? static_cast<double>(c.frames[1]) - f : 1.0);
@@ -266,9 +330,9 @@ BezierHandles bezier_handles(const BezierCurve& c, double first_frame) {
     h.co(i, 0) = first_frame + f;
     h.co(i, 1) = y;
     h.left(i, 0) = first_frame + f - gap_l / 3.0;
-    h.left(i, 1) = y - s * gap_l / 3.0;
+    h.left(i, 1) = y - c.slope_in[i] * gap_l / 3.0;
     h.right(i, 0) = first_frame + f + gap_r / 3.0;
-    h.right(i, 1) = y + s * gap_r / 3.0;
+    h.right(i, 1) = y + c.slope_out[i] * gap_r / 3.0;
   }
   return h;
 }
