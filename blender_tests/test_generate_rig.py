@@ -417,3 +417,59 @@ def test_bone_mapping_is_detected_and_correctable(make_rigs):
     bone_map.left_hand = ""  # an empty role is detected again
     assert rig_mod.mapping(rig)["left_hand"] == "mixamorig:LeftHand"
     assert bone_map.left_hand == "mixamorig:LeftHand"
+
+
+def test_one_choice_of_track_the_songs_tick_when_generate_says_auto(make_rigs, repo_dir, model_json):
+    scene, settings, (rig,) = _scene_with(make_rigs, repo_dir, model_json, ("metarig",))
+    gen = _gen()
+    song = scene.midimotion_songs[settings.song]
+    with_notes = [t for t in song.tracks if t.note_count]
+    assert with_notes
+    settings.track = -1
+    for t in song.tracks:  # the import ticks one; untick all
+        t.use = False
+    # Nothing ticked: the first track with notes, and the panel says so.
+    assert gen.chosen_track(song, -1)[0] == with_notes[0].index
+    assert "first track with notes" in gen.chosen_track(song, -1)[2]
+    # A tick in Songs is what Generate dances to.
+    ticked = with_notes[-1]
+    ticked.use = True
+    assert gen.chosen_track(song, -1) == (ticked.index, ticked.name, "ticked in Songs")
+    assert bpy.ops.midimotion.generate() == {"FINISHED"}
+    assert "track %d" % ticked.index in rig.animation_data.action.name
+    # A Track set in Generate wins over the tick.
+    assert gen.chosen_track(song, with_notes[0].index)[2] == "set in Generate"
+
+
+class _Layout:
+    """Enough of a UILayout to run a panel's draw() headless, recording labels."""
+
+    def __init__(self, labels):
+        self.labels = labels
+        self.use_property_split = self.use_property_decorate = self.enabled = False
+
+    def label(self, text="", icon="NONE"):
+        self.labels.append((text, icon))
+
+    def __getattr__(self, name):  # column, row, box, prop, operator, ...
+        return lambda *args, **kwargs: self
+
+
+def test_generate_panel_wraps_the_kept_report_and_marks_warnings(make_rigs, repo_dir, model_json):
+    import types
+
+    scene, settings, (rig,) = _scene_with(make_rigs, repo_dir, model_json, ("metarig",))
+    ui = importlib.import_module(ADDON + ".ui.generate_panel")
+    core = importlib.import_module(ADDON + ".blender.core")
+    long_warning = "rig: the left hand 'hand.L' does NOT follow the generated motion " * 3
+    settings.last_report = "Generated 1 Action, 100 keys\n" + core.WARNING_PREFIX + long_warning
+    labels = []
+    panel = types.SimpleNamespace(layout=_Layout(labels))
+    context = types.SimpleNamespace(scene=scene, region=types.SimpleNamespace(width=300))
+    ui.MIDIMOTION_PT_generate.draw(panel, context)
+    texts = [t for t, _i in labels]
+    assert "Generated 1 Action, 100 keys" in texts
+    first = [i for t, i in labels].index("ERROR")
+    assert labels[first][0].startswith("rig: the left hand") and labels[first + 1][1] == "BLANK1"  # wrapped
+    assert all(len(t) <= 300 // 7 for t, _i in labels if t)
+    assert any(t.startswith("Dances to track") for t in texts)  # the track choice explained

@@ -69,6 +69,24 @@ def _song_track(song, track_index):
     return track_index, tr
 
 
+def chosen_track(song_pg, track_index):
+    """The one choice of track for Generate, and why: (index, name, reason).
+    A Track of -1 (Auto) takes the first track ticked in the Songs list,
+    else the first track with notes; 0 and above is that track. (None, '',
+    reason) when the song has no track with notes."""
+    tracks = list(song_pg.tracks) if song_pg is not None else []
+    if track_index >= 0:
+        named = [t.name for t in tracks if t.index == track_index]
+        return track_index, (named[0] if named else ""), "set in Generate"
+    for t in tracks:
+        if t.use:
+            return t.index, t.name, "ticked in Songs"
+    for t in tracks:
+        if t.note_count:
+            return t.index, t.name, "the first track with notes (tick one in Songs to choose)"
+    return None, "", "the song has no track with notes"
+
+
 def rig_arms(obj):
     """The armature's arm description for generation and IK: mapping, rest
     and pose arrays, body frame, shoulders and arm lengths (armature space)."""
@@ -487,6 +505,9 @@ def generate(context):
     # refusal leaves the file as it was.
     planned = []
     for track_index, obj in jobs(context, settings):
+        if track_index < 0:
+            track_index = chosen_track(song_pg, track_index)[0]
+            track_index = -1 if track_index is None else track_index
         track_index, track = _song_track(song, track_index)
         arms = rig_arms(obj)
         for k in range(settings.variations):

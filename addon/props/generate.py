@@ -43,7 +43,8 @@ class MIDIMOTION_PG_generate(bpy.types.PropertyGroup):
     model: StringProperty(name="Model", description="Trained model (of this scene's models) to generate with")
     song: StringProperty(name="Song", description="Song (of this scene's songs) to dance to")
     track: IntProperty(name="Track", default=-1, min=-1,
-                       description="Track index in the song; -1 for the first track with notes")
+                       description="Track index in the song; -1 (Auto): the track ticked in the Songs list, "
+                                   "else the first track with notes")
     speed: EnumProperty(name="Speed", items=SPEEDS, default="medium",
                         description="How many of the predicted peaks are kept")
     seed: IntProperty(name="Seed", default=1, min=0, description="Seed of the first variation; variation k uses seed + k")

@@ -25,7 +25,9 @@ class MIDIMOTION_PG_song_track(bpy.types.PropertyGroup):
     note_count: IntProperty(name="Notes", min=0)
     pitch_min: IntProperty(name="Lowest pitch", min=0, max=127)
     pitch_max: IntProperty(name="Highest pitch", min=0, max=127)
-    use: BoolProperty(name="Use", description="Dance to this track", default=False)
+    use: BoolProperty(name="Use", default=False,
+                      description="Dance to this track: Generate takes the first ticked track when its Track is "
+                                  "-1 (Auto)")
 
 
 class MIDIMOTION_PG_song(bpy.types.PropertyGroup):

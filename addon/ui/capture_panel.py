@@ -17,6 +17,9 @@ class MIDIMOTION_PT_capture(bpy.types.Panel):
     bl_category = CATEGORY
     bl_parent_id = "MIDIMOTION_PT_main"
     bl_options = {"DEFAULT_CLOSED"}
+    # In the order the work flows: Songs (10), Capture (takes to a song, 15),
+    # Example Set (20), Train (30), Generate (60).
+    bl_order = 15
 
     def draw(self, context):
         from ..ops import capture_ops

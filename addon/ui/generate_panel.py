@@ -43,6 +43,17 @@ class MIDIMOTION_PT_generate(bpy.types.Panel):
         sub = col.column()
         sub.enabled = not any(p.use for p in settings.performers)
         sub.prop(settings, "track")
+        if sub.enabled:
+            from ..blender.generate import chosen_track
+            from ..blender.songs import find_song
+
+            index, name, why = chosen_track(find_song(scene, settings.song) if settings.song else None,
+                                            settings.track)
+            if settings.song:
+                from .main_panel import draw_wrapped
+
+                text = ("Dances to track %d %s (%s)" % (index, name, why)) if index is not None else why
+                draw_wrapped(sub, context, text, "INFO")
         col.prop(settings, "speed")
         col.prop(settings, "seed")
         col.prop(settings, "variations")

@@ -31,21 +31,28 @@ CLASSES = (MIDIMOTION_PT_main,)
 _PIXELS_PER_CHAR = 7.0
 
 
+def wrapped(context, text):
+    """``text`` cut into lines that fit the region's width."""
+    import textwrap
+
+    width = getattr(context.region, "width", 300) or 300
+    chars = max(20, int(width / _PIXELS_PER_CHAR) - 4)
+    return textwrap.wrap(text, chars) or [""]
+
+
+def draw_wrapped(layout, context, text, icon="NONE"):
+    """A label wrapped to the sidebar's width (the icon on its first line)."""
+    col = layout.column(align=True)
+    for k, part in enumerate(wrapped(context, text)):
+        col.label(text=part, icon=icon if k == 0 else ("BLANK1" if icon != "NONE" else "NONE"))
+
+
 def draw_report(layout, context, text, warning_prefix=None):
     """A report kept until the next run: each line wrapped to the sidebar's
     width; lines starting with ``warning_prefix`` shown with a warning icon."""
-    import textwrap
-
     if not text:
         return
-    width = getattr(context.region, "width", 300) or 300
-    chars = max(20, int(width / _PIXELS_PER_CHAR) - 4)
-    box = layout.box()
-    col = box.column(align=True)
+    col = layout.box().column(align=True)
     for line in text.split("\n"):
         warn = bool(warning_prefix) and line.startswith(warning_prefix)
-        if warn:
-            line = line[len(warning_prefix):]
-        for k, part in enumerate(textwrap.wrap(line, chars) or [""]):
-            icon = ("ERROR" if k == 0 else "BLANK1") if warn else "NONE"
-            col.label(text=part, icon=icon)
+        draw_wrapped(col, context, line[len(warning_prefix):] if warn else line, "ERROR" if warn else "NONE")
