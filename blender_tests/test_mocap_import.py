@@ -78,6 +78,16 @@ def test_amc_alone_finds_its_asf(mm, shared_data, tmp_path):
     assert bpy.context.active_object.animation_data.action.name == "cmu_05_03"
 
 
+def test_a_lone_amc_finds_its_asf_by_the_cmu_convention_among_several(mm, shared_data, tmp_path):
+    # subject_trial.amc -> subject.asf with a common prefix, another subject's ASF beside it.
+    for name in ("cmu_05.asf", "cmu_60.asf", "cmu_60_10.amc"):
+        shutil.copy(_mocap(shared_data, name), str(tmp_path / name))
+    result = bpy.ops.midimotion.import_asf_amc(filepath=str(tmp_path / "cmu_60_10.amc"))
+    assert result == {"FINISHED"}
+    assert bpy.context.active_object.name.startswith("cmu_60")
+    assert bpy.context.active_object.animation_data.action.name == "cmu_60_10"
+
+
 def test_bvh_import_equals_native_fk_and_is_fast(mm, shared_data):
     path = _mocap(shared_data, "cmu_60_10_scaled.bvh")
     t0 = time.perf_counter()

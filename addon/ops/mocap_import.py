@@ -19,10 +19,12 @@ from ..midimotion.examples import make_error
 
 def find_asf(amc_path):
     """The ASF skeleton of an AMC clip in the same folder: CMU's naming
-    ('05_02.amc' -> '05.asf'), the clip's own name, or the folder's only ASF."""
+    subject_trial.amc -> subject.asf, with any common prefix ('05_02.amc' ->
+    '05.asf', 'cmu_60_10.amc' -> 'cmu_60.asf'), the clip's own name, or the
+    folder's only ASF."""
     folder, base = os.path.split(os.path.abspath(amc_path))
     stem = os.path.splitext(base)[0]
-    candidates = [stem.split("_")[0] + ".asf", stem + ".asf"]
+    candidates = [stem.rsplit("_", 1)[0] + ".asf", stem.split("_")[0] + ".asf", stem + ".asf"]
     for name in candidates:
         for found in (name, name.upper()):
             path = os.path.join(folder, found)
