@@ -88,6 +88,18 @@ def test_a_lone_amc_finds_its_asf_by_the_cmu_convention_among_several(mm, shared
     assert bpy.context.active_object.animation_data.action.name == "cmu_60_10"
 
 
+def test_the_report_says_what_the_import_did_to_the_scene_frame_rate(mm, shared_data, tmp_path):
+    mod = importlib.import_module("midi_motion.ops.mocap_import")
+    scene = bpy.context.scene
+    scene.render.fps, scene.render.fps_base = 30, 1.0
+    bpy.ops.midimotion.import_bvh(filepath=_mocap(shared_data, "cmu_60_10_scaled.bvh"))
+    after = scene.render.fps / scene.render.fps_base
+    assert mod._rate_note(scene, 30.0, after).startswith("the scene's frame rate was changed from 30 to")
+    scene.render.fps, scene.render.fps_base = 30, 1.0
+    assert mod._rate_note(scene, 30.0, 120.0) == (
+        "the scene stays at 30 fps; the 120 fps clip is spaced to play in real time")
+
+
 def test_bvh_import_equals_native_fk_and_is_fast(mm, shared_data):
     path = _mocap(shared_data, "cmu_60_10_scaled.bvh")
     t0 = time.perf_counter()

@@ -38,6 +38,21 @@ def find_asf(amc_path):
                      % base, kind="invalid_argument", path=amc_path)
 
 
+def _scene_rate(scene):
+    return scene.render.fps / scene.render.fps_base
+
+
+def _rate_note(scene, before, clip_fps):
+    """What the import did to the scene's frame rate, for the report."""
+    after = _scene_rate(scene)
+    if abs(after - before) > 1e-9:
+        return ("the scene's frame rate was changed from %g to %g fps to match the clip (untick Set Scene Frame "
+                "Rate to keep it)" % (before, after))
+    if abs(after - clip_fps) > 1e-9:
+        return "the scene stays at %g fps; the %g fps clip is spaced to play in real time" % (after, clip_fps)
+    return "the scene and the clip both run at %g fps" % after
+
+
 def _chosen(operator):
     names = [f.name for f in operator.files if f.name]
     if names:
@@ -82,10 +97,12 @@ class MIDIMOTION_OT_import_asf_amc(bpy.types.Operator, ImportHelper):
             self.report({"INFO"}, "Imported skeleton '%s' (%d bones)" % (name, len(rest.names)))
             return {"FINISHED"}
         actions = [os.path.splitext(os.path.basename(p))[0] for p in amcs]
+        before = _scene_rate(context.scene)
         obj, _channels, keys, seconds = armature_io.import_clip(context, clips[0], name, actions, clips,
                                                                  set_scene_fps=self.set_scene_fps)
-        self.report({"INFO"}, "Imported '%s': %d bones, %d clip(s), %d keys (%.2f M keys/s)" % (
-            obj.name, len(obj.data.bones), len(clips), keys, keys / max(seconds, 1e-9) / 1e6))
+        self.report({"INFO"}, "Imported '%s': %d bones, %d clip(s), %d keys (%.2f M keys/s); %s" % (
+            obj.name, len(obj.data.bones), len(clips), keys, keys / max(seconds, 1e-9) / 1e6,
+            _rate_note(context.scene, before, clips[0].fps)))
         return {"FINISHED"}
 
 
@@ -106,10 +123,12 @@ class MIDIMOTION_OT_import_bvh(bpy.types.Operator, ImportHelper):
     def execute(self, context):
         clip = midimotion._core.io.read_bvh(self.filepath, metres_per_unit=self.metres_per_unit)
         name = os.path.splitext(os.path.basename(self.filepath))[0]
+        before = _scene_rate(context.scene)
         obj, _channels, keys, seconds = armature_io.import_clip(context, clip, name, [name],
                                                                  set_scene_fps=self.set_scene_fps)
-        self.report({"INFO"}, "Imported '%s': %d bones, %d frames, %d keys (%.2f M keys/s)" % (
-            obj.name, len(obj.data.bones), clip.frames, keys, keys / max(seconds, 1e-9) / 1e6))
+        self.report({"INFO"}, "Imported '%s': %d bones, %d frames, %d keys (%.2f M keys/s); %s" % (
+            obj.name, len(obj.data.bones), clip.frames, keys, keys / max(seconds, 1e-9) / 1e6,
+            _rate_note(context.scene, before, clip.fps)))
         return {"FINISHED"}
 
 
