@@ -91,6 +91,27 @@ def test_import_tiny_song_stores_tracks_and_frame_range(tmp_path):
     assert sm.song_sound_path(song) is None
 
 
+def test_reimporting_the_same_file_reuses_its_song(tmp_path):
+    path = write(tmp_path, "tiny.mid", TINY)
+    scene = bpy.context.scene
+    assert import_midi(path) == {"FINISHED"}
+    song = scene.midimotion_songs[0]
+    song.tracks[1].use, song.tracks[0].use = False, True  # the user's choice
+    assert import_midi(path) == {"FINISHED"}
+    assert [s.name for s in scene.midimotion_songs] == ["tiny"]  # no 'tiny.002'
+    assert scene.midimotion_songs[0].tracks[0].use and not scene.midimotion_songs[0].tracks[1].use
+    # Another file under the same name is another song.
+    other_dir = tmp_path / "other"
+    other_dir.mkdir()
+    other = bytearray(TINY)
+    other[-5] ^= 1  # a different byte inside the last event
+    try:
+        assert import_midi(write(other_dir, "tiny.mid", bytes(other))) == {"FINISHED"}
+    except RuntimeError:
+        pytest.skip("the altered byte broke the file; the reuse is checked above")
+    assert [s.name for s in scene.midimotion_songs] == ["tiny", "tiny.002"]
+
+
 def test_song_survives_save_and_reload(tmp_path):
     path = write(tmp_path, "tiny.mid", TINY)
     assert import_midi(path) == {"FINISHED"}

@@ -86,16 +86,33 @@ def _unique_name(scene, base):
     return "%s.%03d" % (base, i)
 
 
+def find_song_by_data(scene, key):
+    """The scene's song holding the MIDI bytes with SHA-1 ``key``, or None."""
+    for pg in scene.midimotion_songs:
+        if pg.data_sha1 == key:
+            return pg
+    return None
+
+
 def store_song(scene, data, filepath="", name=None):
     """Parses MIDI bytes and stores them as a new song of the scene (the
-    active one). Nothing is added when parsing fails (MidiMotionError).
-    Returns (song_pg, native Song)."""
+    active one). The same bytes imported again reuse the song already there
+    (its name, track ticks and sound kept) instead of adding 'name.002'; a
+    different file of the same name is added under a new name. Nothing is
+    added when parsing fails (MidiMotionError). Returns (song_pg, native
+    Song)."""
     data = bytes(data)
     song = midimotion._core.io.parse_midi(data, name=filepath or name or "<memory>")
     key = hashlib.sha1(data).hexdigest()
     if len(_CACHE) >= _CACHE_LIMIT:
         _CACHE.pop(next(iter(_CACHE)))
     _CACHE[key] = song
+    existing = find_song_by_data(scene, key)
+    if existing is not None:
+        scene.midimotion_song_index = list(scene.midimotion_songs).index(existing)
+        if filepath:
+            existing.filepath = filepath
+        return existing, song
 
     base = name or os.path.splitext(os.path.basename(filepath))[0] or "Song"
     pg = scene.midimotion_songs.add()
