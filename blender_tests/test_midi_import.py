@@ -206,4 +206,5 @@ def test_sound_strip_when_fluidsynth_is_there(tmp_path):
     assert os.path.getsize(wav) > 48000 * 2 * 2  # > 1 s of 16-bit stereo at 48 kHz
     strip = sm.sound_strip(scene, song)
     assert strip is not None and strip.frame_start == scene.frame_start
+    assert strip.frame_final_end <= scene.frame_end  # not past the song's (the scene's) end
     assert scene.sync_mode == "AUDIO_SYNC"

@@ -222,6 +222,11 @@ def add_sound_strip(scene, song_pg, wav):
     used = {s.channel for s in strips}
     channel = next(c for c in range(1, 129) if c not in used)
     strip = strips.new_sound(name, wav, channel, scene.frame_start)
+    # The synthesiser's release tail runs past the music: the strip ends
+    # with the song (and so with the frame range set from it).
+    end = scene.frame_start + max(1, int(round(song_pg.duration_s * scene_fps(scene))))
+    if strip.frame_final_end > end:
+        strip.frame_final_end = end
     scene.sync_mode = "AUDIO_SYNC"
     return strip
 
