@@ -230,6 +230,21 @@ def test_replace_everything_keeps_the_users_action_on_a_muted_track_once(make_ri
     np.testing.assert_allclose(nod[0], nod[1], atol=1e-6)  # only the arms play
 
 
+def test_switching_between_layering_and_replace_mutes_and_unmutes_the_users_layer(make_rigs, repo_dir, model_json):
+    scene, settings, (rig,) = _scene_with(make_rigs, repo_dir, model_json, ("metarig",))
+    users = _users_action_with_a_nod(rig)
+    assert bpy.ops.midimotion.generate() == {"FINISHED"}  # layered
+    settings.layering = "REPLACE"
+    assert bpy.ops.midimotion.generate() == {"FINISHED"}
+    tracks = rig.animation_data.nla_tracks
+    assert [(t.strips[0].action, t.mute) for t in tracks] == [(users, True)]
+    nod = _head_turn(rig, (1, 20))
+    np.testing.assert_allclose(nod[0], nod[1], atol=1e-6)  # replaced: the head is still
+    settings.layering = "LAYER"
+    assert bpy.ops.midimotion.generate() == {"FINISHED"}
+    assert [(t.strips[0].action, t.mute) for t in rig.animation_data.nla_tracks] == [(users, False)]
+
+
 def _with_arm_length(model_json, metres):
     """The model as if its performer's arms were ``metres`` long (examples
     read in the wrong units): retargeting then scales the motion far past

@@ -457,8 +457,10 @@ def _make_room(obj, layering):
     keyframes.remove_generated_tracks(obj)
     if layering == "LAYER":
         keyframes.layer_user_action(obj)
+        keyframes.set_user_tracks_muted(obj, False)
     else:
         keyframes.stash_current_action(obj)
+        keyframes.set_user_tracks_muted(obj, True)
 
 
 def jobs(context, settings):

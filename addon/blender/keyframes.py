@@ -241,6 +241,20 @@ def remove_generated_tracks(obj):
     return len(ours)
 
 
+# Name prefix of the NLA track that holds the user's Action under ours.
+USER_TRACK_PREFIX = "[Under MIDI Motion] "
+
+
+def set_user_tracks_muted(obj, mute):
+    """Mutes (Replace Everything) or unmutes (layering) the tracks that
+    :func:`layer_user_action` made for the user's Actions. Returns how many."""
+    anim = obj.animation_data
+    tracks = [t for t in anim.nla_tracks if t.name.startswith(USER_TRACK_PREFIX)] if anim else []
+    for track in tracks:
+        track.mute = mute
+    return len(tracks)
+
+
 def layer_user_action(obj, track_name=None):
     """Keeps the user's animation playing under ours: when the object's
     active Action is the user's (not one MIDI Motion made) and no NLA strip
@@ -253,7 +267,7 @@ def layer_user_action(obj, track_name=None):
         return None
     action = anim.action
     track = anim.nla_tracks.new()
-    track.name = track_name or action.name
+    track.name = track_name or USER_TRACK_PREFIX + action.name
     strip = track.strips.new(action.name, int(action.frame_range[0]), action)
     _set_slot(strip, getattr(anim, "action_slot", None))
     strip.blend_type = "REPLACE"
