@@ -330,6 +330,7 @@ def test_reduced_keys_stay_within_the_tolerance(make_rigs, repo_dir, model_json,
     settings.tolerance_deg = 0.5
     assert bpy.ops.midimotion.generate() == {"FINISHED"}
     assert "kept" in settings.last_report and "largest error" in settings.last_report
+    assert "does NOT follow" not in settings.last_report, settings.last_report
     action = rig.animation_data.action
 
     gen = _gen()
@@ -364,6 +365,7 @@ def test_sparse_bezier_keys_stay_within_the_tolerance_with_far_fewer_keys(make_r
     assert bpy.ops.midimotion.generate() == {"FINISHED"}
     report = settings.last_report
     assert "sparse Bezier keys" in report and "keys per curve: median" in report and "at the hand at most" in report
+    assert "does NOT follow" not in report, report  # the check allows for the fit's stated error
     action = rig.animation_data.action
 
     gen = _gen()

@@ -377,12 +377,28 @@ FOLLOW_TOLERANCE_DEG = 0.5
 FOLLOW_SAMPLES = 24
 
 
-def check_hands_follow(scene, arms, solution, start_frame):
+def _fit_allowance(arms, solution, reduce_info):
+    """How far reduced or sparse keys may put each hand from the every-frame
+    solution: (metres, degrees). The hand's orientation is the product of
+    three bones' rotations, each within the fit's largest error; its head
+    moves by at most the native wrist bound."""
+    if not reduce_info:
+        return 0.0, 0.0
+    err = float(reduce_info["max_error_deg"])
+    metres = rig.bone_map(arms["object"]).metres_per_unit
+    bound = max(midimotion._core.generate.wrist_error_bound(err, err, float(solution[side]["upper_length"]),
+                                                            float(solution[side]["lower_length"]))
+                for side in SIDES)
+    return bound * metres, 3.0 * err
+
+
+def check_hands_follow(scene, arms, solution, start_frame, reduce_info=None):
     """Evaluates the rig (constraints applied) at frames spread over the
     generated range and compares the mapped hand bones' pose matrices with
-    the IK's (native ``check_follow``). Returns {side: dict of the check plus
-    'bone', 'metres_per_unit' and 'constraints' (what drives the bone, when
-    it is not followed)}."""
+    the IK's (native ``check_follow``), allowing for what key reduction or
+    sparse keys may change (``reduce_info``). Returns {side: dict of the
+    check plus 'bone', 'metres_per_unit', 'tolerance_m', 'tolerance_deg' and
+    'constraints' (what drives the bone, when it is not followed)}."""
     from . import armature_io
 
     obj = arms["object"]
@@ -392,13 +408,16 @@ def check_hands_follow(scene, arms, solution, start_frame):
     index = np.unique(np.linspace(0, n - 1, min(FOLLOW_SAMPLES, n)).round().astype(np.int64))
     matrices = armature_io.sample_bone_matrices(scene, obj, hands, start_frame + index, armature_space=True)
     metres = rig.bone_map(obj).metres_per_unit
+    extra_m, extra_deg = _fit_allowance(arms, solution, reduce_info)
+    tol_m, tol_deg = FOLLOW_TOLERANCE_M + extra_m, FOLLOW_TOLERANCE_DEG + extra_deg
     out = {}
     for s, side in enumerate(SIDES):
         check = dict(midimotion._core.generate.check_follow(
             np.ascontiguousarray(solution[side]["hand_matrix"][index]), np.ascontiguousarray(matrices[:, s]),
-            FOLLOW_TOLERANCE_M / metres, FOLLOW_TOLERANCE_DEG))
+            tol_m / metres, tol_deg))
         check["bone"] = hands[s]
         check["metres_per_unit"] = metres
+        check["tolerance_m"], check["tolerance_deg"] = tol_m, tol_deg
         check["constraints"] = rig.driving_constraints(obj, hands[s]) if check["frames_off"] else []
         out[side] = check
     return out
@@ -417,8 +436,8 @@ def _follow_warnings(obj, checks):
                  "IK/FK switch not set to FK)")
         warnings.append("%s: the %s hand %r does NOT follow the generated motion: at %d of %d checked frames it is "
                         "more than %.0f mm or %.1f degrees off (up to %.0f mm, %.0f degrees); %s"
-                        % (obj.name, side, c["bone"], c["frames_off"], c["frames"], FOLLOW_TOLERANCE_M * 1000.0,
-                           FOLLOW_TOLERANCE_DEG, c["max_error"] * mm, c["max_angle_deg"], cause))
+                        % (obj.name, side, c["bone"], c["frames_off"], c["frames"], c["tolerance_m"] * 1000.0,
+                           c["tolerance_deg"], c["max_error"] * mm, c["max_angle_deg"], cause))
     return warnings
 
 
@@ -527,7 +546,7 @@ def generate(context):
         info["first_frame"], info["last_frame"] = start_frame, start_frame + info["frames"] - 1
         if k == 0:
             keyframes.assign_action(obj, channels)
-            info["follow"] = check_hands_follow(scene, arms, info["solution"], start_frame)
+            info["follow"] = check_hands_follow(scene, arms, info["solution"], start_frame, info["reduce"])
             warnings += _follow_warnings(obj, info["follow"])
             keyed.append(_keyed_line(obj, arms, info))
         else:
