@@ -494,23 +494,17 @@ def jobs(context, settings):
     return [(settings.track, obj)]
 
 
-def generate(context):
-    """Runs Generate with the scene's settings (scene.midimotion_generate).
-    Returns a report dict: 'summary' (one line), 'warnings', 'actions' and
-    per action the numbers."""
+def _inputs(scene, settings):
+    """The model, the song (its PropertyGroup and native Song) and the
+    options Generate runs with."""
     from . import models, songs
 
-    scene = context.scene
-    settings = scene.midimotion_generate
     if not settings.model:
         raise _error("choose a trained model", "model")
     model = models.load_model(scene, settings.model)
     song_pg = songs.find_song(scene, settings.song)
     if song_pg is None:
         raise _error("no song named %r in this scene" % settings.song, "song")
-    song = songs.load_song(song_pg)
-    fps = scene_fps(scene)
-    start_frame = scene.frame_start
     opts = {
         "speed": settings.speed,
         "wrist_exaggeration": settings.wrist_exaggeration,
@@ -518,12 +512,16 @@ def generate(context):
         "tolerance_deg": settings.tolerance_deg,
         "interpolation": settings.interpolation,
         "sparse_keys": settings.sparse_keys,
-        "fps": fps,
+        "fps": scene_fps(scene),
     }
-    actions, warnings, markers, keyed = [], [], 0, []
-    t_start = time.perf_counter()
-    # Everything is solved and checked before anything is written, so a
-    # refusal leaves the file as it was.
+    return model, song_pg, songs.load_song(song_pg), opts
+
+
+def _plan(context, settings, model, song_pg, song, opts, warnings):
+    """Every (track, armature, variation) solved and checked before anything
+    is written, so a refusal leaves the file as it was. Returns
+    [(track index, track, object, arms, k, solved)]."""
+    scene = context.scene
     planned = []
     for track_index, obj in jobs(context, settings):
         if track_index < 0:
@@ -536,42 +534,62 @@ def generate(context):
                                      opts, settings.seed + k)
             warnings += _reach_guard(obj, settings.seed + k, solved[3])
             planned.append((track_index, track, obj, arms, k, solved))
-    for track_index, track, obj, arms, k, solved in planned:
+    return planned
+
+
+def _keys_summary(actions):
+    """The report's words on the keys: sparse, reduced, or nothing."""
+    reduced = [a["reduce"] for a in actions if a["reduce"]]
+    if reduced and reduced[0].get("sparse"):
+        per_curve = np.concatenate([np.asarray(r["per_curve"]) for r in reduced])
+        return ("; sparse Bezier keys: %d of %d (keys per curve: median %d, %d to %d), largest error %.3f deg, "
+                "at the hand at most %.2f mm" % (
+                    sum(r["kept"] for r in reduced), sum(r["total"] for r in reduced), int(np.median(per_curve)),
+                    int(per_curve.min()), int(per_curve.max()), max(r["max_error_deg"] for r in reduced),
+                    max(r["hand_mm"] for r in reduced)))
+    if reduced:
+        kept = sum(r["kept"] for r in reduced)
+        total = sum(r["total"] for r in reduced)
+        return "; key reduction kept %d of %d keys (%.1f%%), largest error %.3f deg" % (
+            kept, total, 100.0 * kept / max(total, 1), max(r["max_error_deg"] for r in reduced))
+    return ""
+
+
+def generate(context):
+    """Runs Generate with the scene's settings (scene.midimotion_generate).
+    Returns a report dict: 'summary' (one line), 'warnings', 'actions' and
+    per action the numbers; the report (and its warnings) is also kept in
+    settings.last_report for the panel."""
+    scene = context.scene
+    settings = scene.midimotion_generate
+    model, song_pg, song, opts = _inputs(scene, settings)
+    fps, start_frame = opts["fps"], scene.frame_start
+    actions, warnings, markers, keyed = [], [], 0, []
+    t_start = time.perf_counter()
+    for track_index, track, obj, arms, k, solved in _plan(context, settings, model, song_pg, song, opts, warnings):
         if k == 0:
             _make_room(obj, settings.layering)
-        seed = settings.seed + k
         opts["action_name"] = lambda s, ti=track_index: _action_name(song_pg.name, ti, settings.speed, s)
         channels, info = generate_variation(scene, arms, model, track.notes, int(track.program),
-                                            float(song.duration_s), opts, seed, start_frame, solved=solved)
+                                            float(song.duration_s), opts, settings.seed + k, start_frame,
+                                            solved=solved)
         info["first_frame"], info["last_frame"] = start_frame, start_frame + info["frames"] - 1
         if k == 0:
             keyframes.assign_action(obj, channels)
             info["follow"] = check_hands_follow(scene, arms, info["solution"], start_frame, info["reduce"])
             warnings += _follow_warnings(obj, info["follow"])
             keyed.append(_keyed_line(obj, arms, info))
+            if settings.add_markers:
+                markers += _add_markers(scene, info["peak_times_s"], start_frame, fps, obj.name)
         else:
             keyframes.push_to_nla(obj, channels, start_frame)
-        if settings.add_markers and k == 0:
-            markers += _add_markers(scene, info["peak_times_s"], start_frame, fps, obj.name)
         info["armature"] = obj.name
         info["track"] = track_index
         actions.append(info)
     elapsed = time.perf_counter() - t_start
     keys = sum(a["keys"] for a in actions)
     summary = "Generated %d Action%s, %d keys in %.2f s" % (len(actions), "" if len(actions) == 1 else "s", keys, elapsed)
-    reduced = [a["reduce"] for a in actions if a["reduce"]]
-    if reduced and reduced[0].get("sparse"):
-        per_curve = np.concatenate([np.asarray(r["per_curve"]) for r in reduced])
-        summary += ("; sparse Bezier keys: %d of %d (keys per curve: median %d, %d to %d), largest error %.3f deg, "
-                    "at the hand at most %.2f mm" % (
-                        sum(r["kept"] for r in reduced), sum(r["total"] for r in reduced), int(np.median(per_curve)),
-                        int(per_curve.min()), int(per_curve.max()), max(r["max_error_deg"] for r in reduced),
-                        max(r["hand_mm"] for r in reduced)))
-    elif reduced:
-        kept = sum(r["kept"] for r in reduced)
-        total = sum(r["total"] for r in reduced)
-        summary += "; key reduction kept %d of %d keys (%.1f%%), largest error %.3f deg" % (
-            kept, total, 100.0 * kept / max(total, 1), max(r["max_error_deg"] for r in reduced))
+    summary += _keys_summary(actions)
     clamped = sum(a["unreachable"] for a in actions)
     if clamped:
         summary += "; %d wrist targets clamped to the arms' reach" % clamped
