@@ -154,3 +154,20 @@ def test_the_def_chain_with_twist_bones_is_accepted_and_checked(rigify_blend, re
     assert rig_mod.mapping(rig)["left_forearm"] == "DEF-forearm.L"
     assert bpy.ops.midimotion.generate() == {"FINISHED"}
     assert "'DEF-hand.L' does NOT follow" in settings.last_report, settings.last_report
+
+
+def test_a_take_read_from_the_rig_follows_an_arm_animated_in_ik(rigify_blend, repo_dir, model_json):
+    scene, settings, rig = _scene(rigify_blend, repo_dir, model_json)
+    armature_io = importlib.import_module(ADDON + ".blender.armature_io")
+    assert bpy.ops.midimotion.detect_bones() == {"FINISHED"}  # the FK controls, for keying
+    # The animator's way: IK on, the IK hand control keyed moving 30 cm.
+    rig.pose.bones["upper_arm_parent.L"]["IK_FK"] = 0.0
+    hand_ik = rig.pose.bones["hand_ik.L"]
+    hand_ik.location = (0.0, 0.0, 0.0)
+    hand_ik.keyframe_insert("location", frame=1)
+    hand_ik.location = (0.0, 0.3, 0.0)
+    hand_ik.keyframe_insert("location", frame=30)
+    take = armature_io.take_from_action(scene, rig)
+    left = np.asarray(take.left)
+    # Read through ORG-hand.L (which follows IK), not hand_fk.L (which stays put in IK).
+    assert np.ptp(left, axis=0).max() > 0.1, np.ptp(left, axis=0)

@@ -74,8 +74,10 @@ def take_from_action(scene, obj, frames=None, fps=None, metres_per_unit=None):
     bones are the armature's bone mapping (``rig.resolve``: the roles set,
     the others detected and stored), the length unit its metres per unit
     times the scene's unit scale unless ``metres_per_unit`` is given. The
-    armature's rest pose fixes the body axes (as for skeletal files)."""
-    joints = rig.resolve(obj)
+    armature's rest pose fixes the body axes (as for skeletal files). A
+    generated Rigify rig's FK controls are read through their ORG bones
+    (native ``arm_followers``), which follow the arm in IK and FK alike."""
+    joints = dict(midimotion._core.io.arm_followers(rig.bone_names(obj), rig.resolve(obj)))
     if frames is None:
         frames = action_frames(obj)
     scene_fps = scene.render.fps / scene.render.fps_base

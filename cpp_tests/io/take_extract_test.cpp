@@ -168,6 +168,20 @@ TEST(DetectArmJoints, GeneratedRigifyRigMapsTheFkControlsAndTheirSwitch) {
   EXPECT_TRUE(midimotion::io::arm_fk_switch({"upper_arm_fk.L"}, "upper_arm_fk.L").bone.empty());
 }
 
+TEST(DetectArmJoints, TakesAreReadFromTheOrgBonesOfRigifyFkControls) {
+  const std::vector<std::string> names = {"ORG-upper_arm.L", "upper_arm_fk.L", "forearm_fk.L", "ORG-forearm.L",
+                                          "hand_fk.L", "ORG-hand.L", "upper_arm_fk.R", "forearm_fk.R", "hand_fk.R",
+                                          "ORG-spine.003"};
+  const auto j = aj("upper_arm_fk.L", "forearm_fk.L", "hand_fk.L", "upper_arm_fk.R", "forearm_fk.R", "hand_fk.R",
+                    "ORG-spine.003");
+  const auto f = midimotion::io::arm_followers(names, j);
+  EXPECT_EQ(f.left_upper_arm, "ORG-upper_arm.L");
+  EXPECT_EQ(f.left_forearm, "ORG-forearm.L");
+  EXPECT_EQ(f.left_hand, "ORG-hand.L");
+  EXPECT_EQ(f.right_hand, "hand_fk.R");  // no ORG-hand.R here: kept
+  EXPECT_EQ(f.chest, "ORG-spine.003");
+}
+
 TEST(DetectArmJoints, FailureListsTheJoints) {
   try {
     mm::io::detect_arm_joints({"Bone", "Bone.001", "LeftArm"});

@@ -331,6 +331,11 @@ void bind_io_mocap(py::module_& m) {
   }, py::arg("names"), py::arg("upper_arm"),
      "The IK/FK switch of the arm whose upper arm is upper_arm, when the rig's naming convention has one "
      "among names: dict bone (pose bone with the custom property), property, fk_value; None otherwise.");
+  m.def("arm_followers", [](const std::vector<std::string>& names, py::object joints) {
+    return joints_to_dict(io::arm_followers(names, joints_from(joints)));
+  }, py::arg("names"), py::arg("joints"),
+     "The bones a take is read from for a mapping made to be keyed (dict of roles, as detect_arm_joints "
+     "returns): a generated Rigify rig's FK controls become their ORG bones, which follow IK and FK alike.");
   m.def("extract_take", [](const io::Clip& clip, py::object joints, double fps) {
     io::ArmJoints j = joints_from(joints);
     py::gil_scoped_release nogil;

@@ -163,6 +163,19 @@ FkSwitch arm_fk_switch(const std::vector<std::string>& names, const std::string&
   return out;
 }
 
+ArmJoints arm_followers(const std::vector<std::string>& names, const ArmJoints& joints) {
+  ArmJoints out = joints;
+  std::string* fields[6] = {&out.left_upper_arm, &out.left_forearm, &out.left_hand,
+                            &out.right_upper_arm, &out.right_forearm, &out.right_hand};
+  for (std::string* f : fields) {
+    const std::size_t at = f->find("_fk");
+    if (at == std::string::npos) continue;
+    const std::string org = "ORG-" + f->substr(0, at) + f->substr(at + 3);
+    if (std::find(names.begin(), names.end(), org) != names.end()) *f = org;
+  }
+  return out;
+}
+
 ArmJoints resolve_arm_joints(const std::vector<std::string>& names, const ArmJoints& given) {
   std::string* gf[7];
   const std::string* fields[7] = {&given.left_upper_arm, &given.left_forearm, &given.left_hand,

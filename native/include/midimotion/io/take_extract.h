@@ -78,6 +78,13 @@ struct FkSwitch {
 };
 FkSwitch arm_fk_switch(const std::vector<std::string>& names, const std::string& upper_arm);
 
+// The bones whose evaluated motion a take is read from, for a mapping made
+// to be keyed: a generated Rigify rig's FK controls (upper_arm_fk.L, ...)
+// move only in FK, while its ORG bones (ORG-upper_arm.L, ...) follow the arm
+// in IK and FK alike, so each FK control is replaced by its ORG bone when
+// that is among `names`; every other joint is kept.
+ArmJoints arm_followers(const std::vector<std::string>& names, const ArmJoints& joints);
+
 // Detection with overrides: every non-empty field of `given` is used as is
 // (and must be among `names`); the others are detected. All seven given:
 // convention "custom", no detection.
