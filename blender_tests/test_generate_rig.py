@@ -331,6 +331,7 @@ def test_reduced_keys_stay_within_the_tolerance(make_rigs, repo_dir, model_json,
     assert bpy.ops.midimotion.generate() == {"FINISHED"}
     assert "kept" in settings.last_report and "largest error" in settings.last_report
     assert "does NOT follow" not in settings.last_report, settings.last_report
+    assert "written Linear" not in settings.last_report  # Linear was asked for
     action = rig.animation_data.action
 
     gen = _gen()
@@ -391,6 +392,15 @@ def test_sparse_bezier_keys_stay_within_the_tolerance_with_far_fewer_keys(make_r
                                                     tolerance_deg=settings.tolerance_deg)["total_keys"])
     print("sparse %d keys, linear reduction %d keys, every frame %d" % (sparse, linear, n * 4 * 6))
     assert 3 * sparse <= linear
+
+
+def test_reduction_asked_for_bezier_says_it_writes_linear(make_rigs, repo_dir, model_json):
+    _scene, settings, (rig,) = _scene_with(make_rigs, repo_dir, model_json, ("metarig",))
+    settings.reduce_keys = True
+    settings.interpolation = "BEZIER"
+    assert bpy.ops.midimotion.generate() == {"FINISHED"}
+    assert "Warning: reduced keys are written Linear, not Bezier" in settings.last_report
+    assert {k.interpolation for fc in rig.animation_data.action.fcurves for k in fc.keyframe_points} == {"LINEAR"}
 
 
 def test_several_tracks_each_on_its_own_armature(make_rigs, repo_dir, model_json):

@@ -565,6 +565,9 @@ def generate(context):
     model, song_pg, song, opts = _inputs(scene, settings)
     fps, start_frame = opts["fps"], scene.frame_start
     actions, warnings, markers, keyed = [], [], 0, []
+    if settings.reduce_keys and not settings.sparse_keys and settings.interpolation == "BEZIER":
+        warnings.append("reduced keys are written Linear, not Bezier: the tolerance holds for straight lines "
+                        "between them; for Bezier keys within the tolerance use Sparse Keys")
     t_start = time.perf_counter()
     for track_index, track, obj, arms, k, solved in _plan(context, settings, model, song_pg, song, opts, warnings):
         if k == 0:
