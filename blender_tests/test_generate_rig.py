@@ -500,3 +500,9 @@ def test_generate_panel_wraps_the_kept_report_and_marks_warnings(make_rigs, repo
     assert labels[first][0].startswith("rig: the left hand") and labels[first + 1][1] == "BLANK1"  # wrapped
     assert all(len(t) <= 300 // 7 for t, _i in labels if t)
     assert any(t.startswith("Dances to track") for t in texts)  # the track choice explained
+    # The Songs panel explains the tick and fits the sidebar too.
+    songs_ui = importlib.import_module(ADDON + ".ui.songs_panel")
+    labels.clear()
+    songs_ui.MIDIMOTION_PT_songs.draw(panel, context)
+    texts = [t for t, _i in labels]
+    assert any("Generate dances to" in t for t in texts) and all(len(t) <= 300 // 7 for t in texts)

@@ -22,12 +22,10 @@ class MIDIMOTION_UL_song_tracks(bpy.types.UIList):
     def draw_item(self, context, layout, data, item, icon, active_data, active_propname, index):
         row = layout.row(align=True)
         row.prop(item, "use", text="")
+        # Two short labels fit the default sidebar; the active track's
+        # instrument and range are shown below the list.
         row.label(text="%d %s" % (item.index, item.name))
-        if item.note_count:
-            row.label(text=item.instrument)
-            row.label(text="%d notes, %d-%d" % (item.note_count, item.pitch_min, item.pitch_max))
-        else:
-            row.label(text="no notes")
+        row.label(text="%d notes" % item.note_count if item.note_count else "no notes")
 
 
 class MIDIMOTION_PT_songs(bpy.types.Panel):
@@ -54,10 +52,17 @@ class MIDIMOTION_PT_songs(bpy.types.Panel):
             layout.label(text="File > Import > MIDI to add a song")
             return
         song = songs[i]
-        box = layout.column(align=True)
-        box.label(text="%d tracks, %d notes, %.1f s, %d tempo changes" % (
-            len(song.tracks), song.note_count, song.duration_s, song.tempo_count))
+        from .main_panel import draw_wrapped
+
+        draw_wrapped(layout, context, "%s: %d tracks, %d notes, %.1f s, %d tempo changes" % (
+            song.name, len(song.tracks), song.note_count, song.duration_s, song.tempo_count))
         layout.template_list("MIDIMOTION_UL_song_tracks", "", song, "tracks", song, "track_index", rows=4)
+        if 0 <= song.track_index < len(song.tracks):
+            t = song.tracks[song.track_index]
+            if t.note_count:
+                draw_wrapped(layout, context, "Track %d %s: %s, pitches %d-%d, channels %s" % (
+                    t.index, t.name, t.instrument, t.pitch_min, t.pitch_max, t.channels))
+        draw_wrapped(layout, context, "Ticked: the track Generate dances to when its Track is Auto (-1)", "INFO")
         row = layout.row(align=True)
         row.operator("midimotion.song_setup_scene", text="Fit Frames", icon="TIME")
         row.operator("midimotion.song_render_sound", text="Render Sound", icon="SPEAKER")
@@ -67,7 +72,7 @@ class MIDIMOTION_PT_songs(bpy.types.Panel):
             col = layout.column(align=True)
             lines = song.warnings.split("\n")
             for line in lines[:3]:
-                col.label(text=line, icon="ERROR")
+                draw_wrapped(col, context, line, "ERROR")
             if len(lines) > 3:
                 col.label(text="... %d more" % (len(lines) - 3))
 
