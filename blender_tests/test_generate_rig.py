@@ -365,7 +365,7 @@ def test_sparse_bezier_keys_stay_within_the_tolerance_with_far_fewer_keys(make_r
     settings.tolerance_deg = 0.5
     assert bpy.ops.midimotion.generate() == {"FINISHED"}
     report = settings.last_report
-    assert "sparse Bezier keys" in report and "keys per curve: median" in report and "at the hand at most" in report
+    assert "sparse Bezier keys" in report and "keys per curve: median" in report and "at the hand" in report
     assert "does NOT follow" not in report, report  # the check allows for the fit's stated error
     action = rig.animation_data.action
 
@@ -392,6 +392,13 @@ def test_sparse_bezier_keys_stay_within_the_tolerance_with_far_fewer_keys(make_r
                                                     tolerance_deg=settings.tolerance_deg)["total_keys"])
     print("sparse %d keys, linear reduction %d keys, every frame %d" % (sparse, linear, n * 4 * 6))
     assert 3 * sparse <= linear
+    # The error at the hand the report states bounds where the evaluated rig puts the wrists.
+    hand_mm = float(report.split("at the hand ")[1].split(" mm")[0])
+    sample = np.linspace(0, n - 1, 40).astype(int)
+    got = _world_hands(rig, [arms["map"]["left_hand"], arms["map"]["right_hand"]], scene.frame_start + sample)
+    worst = max(float(np.linalg.norm(got[:, j] - _to_world(rig, solution[side]["wrist"][sample]), axis=1).max())
+                for j, side in enumerate(("left", "right")))
+    assert 0.0 < worst <= hand_mm / 1000.0 + 1e-4, (worst, hand_mm)
 
 
 def test_reduction_asked_for_bezier_says_it_writes_linear(make_rigs, repo_dir, model_json):

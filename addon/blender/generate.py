@@ -159,6 +159,7 @@ def solve_arms(arms, motion, fps, wrist_exaggeration, reach_margin):
                             reach_margin=reach_margin, euler_orders=orders, matrices=True)
         sol = dict(sol)
         sol["targets"] = targets
+        sol["parent_pose"] = parent_pose
         out[side] = sol
     return out
 
@@ -321,15 +322,18 @@ def _write_sparse(channels, rotations, control_times_s, settings, start_frame, a
     """Sparse Bezier keys (native ``fit_sparse_keys``): each bone keyed at its
     hand's control points (peaks, minima) and where needed within the
     tolerance. Returns the numbers for the report: kept, total (every-frame
-    keys), max_error_deg, keys per curve, and 'hand_mm' (native bound on the
-    wrist's displacement from the upper arm's and forearm's errors)."""
+    keys), max_error_deg, keys per curve, and 'hand_mm': the largest
+    distance between the wrist the keyed curves put (native
+    ``wrist_positions`` of the rebuilt upper arm and forearm) and the
+    solution's."""
     gen = midimotion._core.generate
-    info = {"kept": 0, "total": 0, "max_error_deg": 0.0, "per_curve": [], "bone_error_deg": {}, "sparse": True}
-    fps = float(settings["fps"])
+    info = {"kept": 0, "total": 0, "max_error_deg": 0.0, "per_curve": [], "sparse": True}
+    rebuilt = {}
     for pb, mode, values in rotations:
         side = "left" if pb.name in arms["rest"]["names"][1:4] else "right"
         fit = gen.fit_sparse_keys(np.ascontiguousarray(values), mode, settings["tolerance_deg"],
-                                  np.asarray(control_times_s[side], dtype=np.float64), fps, first_frame=start_frame)
+                                  np.asarray(control_times_s[side], dtype=np.float64), float(settings["fps"]),
+                                  first_frame=start_frame)
         prop, _k = keyframes.rotation_property(mode)
         path = pb.path_from_id(prop)
         for j, curve in enumerate(fit["curves"]):
@@ -339,16 +343,23 @@ def _write_sparse(channels, rotations, control_times_s, settings, start_frame, a
         info["kept"] += int(fit["total_keys"])
         info["total"] += int(values.size)
         info["max_error_deg"] = max(info["max_error_deg"], float(fit["max_error_deg"]))
-        info["bone_error_deg"][pb.name] = float(fit["max_error_deg"])
-    names = arms["rest"]["names"]
-    metres = rig.bone_map(arms["object"]).metres_per_unit
-    info["hand_mm"] = max(
-        1000.0 * metres * gen.wrist_error_bound(info["bone_error_deg"][names[i0]],
-                                                info["bone_error_deg"][names[i0 + 1]],
-                                                float(solution[side]["upper_length"]),
-                                                float(solution[side]["lower_length"]))
-        for side, i0 in (("left", 1), ("right", 4)))
+        rebuilt[pb.name] = (np.ascontiguousarray(fit["rebuilt"]), mode)
+    info["hand_mm"] = max(_hand_error_m(arms, solution, side, rebuilt) for side in SIDES) * 1000.0
     return info
+
+
+def _hand_error_m(arms, solution, side, rebuilt):
+    """Largest distance (metres) between the wrist of the rebuilt upper arm
+    and forearm curves and the solution's wrist."""
+    rest = arms["rest"]
+    i0 = 1 + 3 * SIDES.index(side)
+    (upper, upper_mode), (fore, fore_mode) = rebuilt[rest["names"][i0]], rebuilt[rest["names"][i0 + 1]]
+    _w, largest = midimotion._core.generate.wrist_positions(
+        rest["rest"][i0], rest["rest"][i0 + 1], rest["rest"][i0 + 2], upper, upper_mode, fore, fore_mode,
+        parent=rest["parent_rest"][i0], parent_pose=solution[side]["parent_pose"],
+        forearm_chain=arms["chains"][side][0], hand_chain=arms["chains"][side][1],
+        reference=np.ascontiguousarray(solution[side]["wrist"]))
+    return float(largest) * rig.bone_map(arms["object"]).metres_per_unit
 
 
 def _key_fk_switches(channels, arms, first_frame, last_frame):
@@ -543,7 +554,7 @@ def _keys_summary(actions):
     if reduced and reduced[0].get("sparse"):
         per_curve = np.concatenate([np.asarray(r["per_curve"]) for r in reduced])
         return ("; sparse Bezier keys: %d of %d (keys per curve: median %d, %d to %d), largest error %.3f deg, "
-                "at the hand at most %.2f mm" % (
+                "at the hand %.2f mm" % (
                     sum(r["kept"] for r in reduced), sum(r["total"] for r in reduced), int(np.median(per_curve)),
                     int(per_curve.min()), int(per_curve.max()), max(r["max_error_deg"] for r in reduced),
                     max(r["hand_mm"] for r in reduced)))

@@ -35,7 +35,7 @@ def parse_args():
     p.add_argument("--addon-zip", required=True)
     p.add_argument("--model", required=True)
     p.add_argument("--song", required=True)
-    p.add_argument("--track", type=int, default=-1)
+    p.add_argument("--track", type=int, default=1)
     p.add_argument("--fps", type=float, default=30.0)
     p.add_argument("--tolerance", type=float, default=0.5)
     p.add_argument("--speed", default="medium")
@@ -135,7 +135,7 @@ def main():
                      "max_error_deg_blender": evaluated_error_deg(mm, action, rotations, frames),
                      "summary": summary}
         if sparse:
-            out[name]["hand_error_bound_mm"] = float(info["reduce"]["hand_mm"])
+            out[name]["hand_error_mm"] = float(info["reduce"]["hand_mm"])
         out["frames"] = int(info["frames"])
         out["peaks"] = {k: int(len(v)) for k, v in info["peak_times_s"].items()}
     out["ratio_keys_linear_over_sparse"] = out["linear_reduction"]["keys"] / max(out["sparse_bezier"]["keys"], 1)

@@ -598,3 +598,31 @@ TEST(FollowCheck, CountsFramesOffByPositionOrRotation) {
     EXPECT_EQ(e.where().field, "evaluated");
   }
 }
+
+// The wrist where Blender's pose formula puts it for the solved local
+// rotations, through chains with bones in between, quaternions or Eulers:
+// the solution's own wrist.
+TEST(ArmIk, WristPositionsOfTheSolvedRotationsAreTheSolvedWrist) {
+  core::Rng rng(33);
+  const TestRig tr = make_rig(random_rotation(rng), core::Vec3(0.1, 0.2, -0.3), 0.9, true, rng);
+  mg::ArmRig r = tr.rig;
+  const core::Mat4 twist_rest = bone(0.5 * (pos(r.upper_arm) + pos(r.forearm)), pos(r.forearm), 0.3);
+  const core::Mat4 twist_pose = twist_rest * make(Eigen::AngleAxisd(0.2, core::Vec3::UnitY()).toRotationMatrix(),
+                                                  core::Vec3::Zero());
+  r.forearm_chain = mg::chain_offset(r.upper_arm, twist_rest, twist_pose, r.forearm);
+  const core::Positions targets = reachable_targets(pos(r.upper_arm), tr.l1, tr.l2, 50, rng);
+  mg::ArmSolveOptions opt;
+  opt.euler = {mg::EulerOrder::kYZX, mg::EulerOrder::kXZY, mg::EulerOrder::kXYZ};
+  const auto s = mg::solve_arm(r, targets, core::RowMatrix(), opt);
+  const core::Positions wq = mg::wrist_positions(r, core::RowMatrix(), s.quaternion[0], "QUATERNION",
+                                                 s.quaternion[1], "QUATERNION");
+  const core::Positions we = mg::wrist_positions(r, core::RowMatrix(), s.euler[0], "YZX", s.euler[1], "XZY");
+  EXPECT_LT((wq - s.wrist).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((we - s.wrist).cwiseAbs().maxCoeff(), 1e-9);
+  try {
+    mg::wrist_positions(r, core::RowMatrix(), s.euler[0], "QUATERNION", s.euler[1], "XZY");
+    FAIL() << "expected an error";
+  } catch (const core::Error& e) {
+    EXPECT_EQ(e.where().field, "upper");
+  }
+}

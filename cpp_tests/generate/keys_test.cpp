@@ -153,6 +153,11 @@ TEST(SparseKeys, BezierCurvesStayWithinTheToleranceWithFewerKeysThanLinearReduct
     }
     EXPECT_GT(worst, 0.0);
     EXPECT_LE(r.max_error_deg, tol + 1e-9);
+    // The rebuilt curves are the keyed curves at every frame.
+    ASSERT_EQ(r.rebuilt.rows(), n);
+    for (int c = 0; c < 3; ++c)
+      EXPECT_LT((r.rebuilt.col(c) - mg::evaluate_bezier(r.curves[static_cast<std::size_t>(c)], n)).cwiseAbs().maxCoeff(),
+                1e-15);
     const auto linear = mg::reduce_keys(v, "XZY", tol);
     EXPECT_LT(3 * r.total_keys, linear.total_keys) << "tol " << tol;
   }

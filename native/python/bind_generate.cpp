@@ -466,6 +466,46 @@ clamped to the reachable shell) and unreachable_fraction (of the frames), max_ta
 upper_length + lower_length), upper_length, lower_length.)doc");
 
   m.def(
+      "wrist_positions",
+      [](py::object upper_arm, py::object forearm, py::object hand, Array upper, const std::string& upper_mode,
+         Array forearm_rot, const std::string& forearm_mode, py::object parent, py::object parent_pose,
+         py::object forearm_chain, py::object hand_chain, py::object reference) -> py::object {
+        generate::ArmRig rig;
+        rig.upper_arm = mat4_of(upper_arm, "upper_arm", core::Mat4::Identity());
+        rig.forearm = mat4_of(forearm, "forearm", core::Mat4::Identity());
+        rig.hand = mat4_of(hand, "hand", core::Mat4::Identity());
+        rig.parent = mat4_of(parent, "parent", core::Mat4::Identity());
+        rig.forearm_chain = mat4_of(forearm_chain, "forearm_chain", core::Mat4::Zero());
+        rig.hand_chain = mat4_of(hand_chain, "hand_chain", core::Mat4::Zero());
+        auto rows = [](const Array& a, const char* field) {
+          if (a.ndim() != 2) bad(field, "expected a frames x channels array");
+          core::RowMatrix v(a.shape(0), a.shape(1));
+          if (a.size()) std::memcpy(v.data(), a.data(), sizeof(double) * static_cast<std::size_t>(a.size()));
+          return v;
+        };
+        const core::RowMatrix u = rows(upper, "upper"), f = rows(forearm_rot, "forearm");
+        const core::RowMatrix pp = matrices_of(parent_pose, "parent_pose");
+        core::Positions w;
+        {
+          py::gil_scoped_release release;
+          w = generate::wrist_positions(rig, pp, u, upper_mode, f, forearm_mode);
+        }
+        if (reference.is_none()) return to_array(w);
+        const core::Positions ref = positions_of(py::cast<Array>(reference), "reference");
+        if (ref.rows() != w.rows()) bad("reference", "must have as many rows as the rotations");
+        const double largest = w.rows() ? (w - ref).rowwise().norm().maxCoeff() : 0.0;
+        return py::make_tuple(to_array(w), largest);
+      },
+      py::arg("upper_arm"), py::arg("forearm"), py::arg("hand"), py::arg("upper"), py::arg("upper_mode"),
+      py::arg("forearm_rotations"), py::arg("forearm_mode"), py::kw_only(), py::arg("parent") = py::none(),
+      py::arg("parent_pose") = py::none(), py::arg("forearm_chain") = py::none(),
+      py::arg("hand_chain") = py::none(), py::arg("reference") = py::none(),
+      R"doc(Wrist (hand head) positions, frames x 3 armature space, for local rotations of the upper arm
+and forearm (frames x 4 quaternions for mode "QUATERNION", frames x 3 Euler angles for an
+order) through Blender's pose formula and the arm's chain; the rig arguments as solve_arm.
+With reference (frames x 3): (positions, largest distance to it).)doc");
+
+  m.def(
       "check_follow",
       [](py::object expected, py::object evaluated, double tolerance, double tolerance_deg) {
         const core::RowMatrix e = matrices_of(expected, "expected");
@@ -571,6 +611,7 @@ error of the rebuilt curves), max_channel_error, total_keys.)doc");
         }
         py::dict d;
         d["curves"] = curves;
+        d["rebuilt"] = to_array(r.rebuilt);
         d["max_error_deg"] = r.max_error_deg;
         d["max_channel_error"] = r.max_channel_error;
         d["total_keys"] = r.total_keys;
@@ -587,7 +628,8 @@ control_times_s), which become keys on every channel, with keys added where need
 within tolerance_deg. Returns dict: curves (per channel: co, handle_left, handle_right as
 keys x 2 arrays of (scene frame, value) with keys at first_frame + index, for 'FREE'
 handles and 'BEZIER' interpolation; frames, the key indices), max_error_deg (largest
-rotation error of the rebuilt curves), max_channel_error, total_keys, structural_keys.)doc");
+rotation error of the rebuilt curves), max_channel_error, total_keys, structural_keys, rebuilt
+(frames x channels: the curves evaluated at every frame).)doc");
 
   m.def(
       "write_bvh",

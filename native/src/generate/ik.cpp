@@ -262,7 +262,12 @@ ArmSolution solve_arm(const ArmRig& rig, const core::Positions& targets,
   // rest: the mapped bones themselves for direct children at rest.
   const core::Mat4 forearm_rest = chain_given(rig.forearm_chain) ? core::Mat4(rig.upper_arm * rig.forearm_chain)
                                                                  : rig.forearm;
-  const core::Mat4 hand_rest = chain_given(rig.hand_chain) ? core::Mat4(forearm_rest * rig.hand_chain) : rig.hand;
+  // A direct hand sits under the forearm's own rest (Blender's formula uses
+  // the real parent's rest), wherever the forearm's chain puts it.
+  const core::Mat4 hand_rest =
+      chain_given(rig.hand_chain)      ? core::Mat4(forearm_rest * rig.hand_chain)
+      : chain_given(rig.forearm_chain) ? core::Mat4(forearm_rest * rigid_inverse(rig.forearm) * rig.hand)
+                                       : rig.hand;
   const core::Vec3 head_u = pos(rig.upper_arm), head_f = pos(forearm_rest), head_h = pos(hand_rest);
   const core::Mat3 ru = rotation_of(rot(rig.upper_arm)), rf = rotation_of(rot(forearm_rest)),
                    rh = rotation_of(rot(hand_rest));
@@ -398,6 +403,56 @@ ArmSolution solve_arm(const ArmRig& rig, const core::Positions& targets,
   }
   if (n > 0) out.unreachable_fraction = static_cast<double>(out.unreachable) / static_cast<double>(n);
   out.max_reach_ratio = out.max_target_distance / (l1 + l2);
+  return out;
+}
+
+namespace {
+
+core::Mat4 matrix_row(const core::RowMatrix& m, Eigen::Index i);
+
+// The local rotation of row i of `values` in `mode` (see wrist_positions).
+core::Mat4 local_rotation(const core::RowMatrix& values, const std::string& mode, Eigen::Index i) {
+  core::Mat4 m = core::Mat4::Identity();
+  if (mode == "QUATERNION") {
+    m.topLeftCorner<3, 3>() =
+        Eigen::Quaterniond(values(i, 0), values(i, 1), values(i, 2), values(i, 3)).normalized().toRotationMatrix();
+  } else {
+    m.topLeftCorner<3, 3>() = euler_to_matrix(values.row(i).transpose(), euler_order_from_name(mode));
+  }
+  return m;
+}
+
+void check_rotations(const core::RowMatrix& v, const std::string& mode, Eigen::Index n, const char* field) {
+  const Eigen::Index want = mode == "QUATERNION" ? 4 : 3;
+  if (mode != "QUATERNION") euler_order_from_name(mode);
+  if (v.rows() != n || v.cols() != want)
+    fail(field, "must be frames x " + std::to_string(want) + " for mode " + mode);
+  if (!v.allFinite()) fail(field, "must be finite");
+}
+
+}  // namespace
+
+core::Positions wrist_positions(const ArmRig& rig, const core::RowMatrix& parent_pose,
+                                const core::RowMatrix& upper, const std::string& upper_mode,
+                                const core::RowMatrix& forearm, const std::string& forearm_mode) {
+  rig.validate();
+  const Eigen::Index n = upper.rows();
+  check_rotations(upper, upper_mode, n, "upper");
+  check_rotations(forearm, forearm_mode, n, "forearm");
+  if (parent_pose.size() != 0 && (parent_pose.rows() != n || parent_pose.cols() != 16))
+    fail("parent_pose", "must be empty or frames x 16 (one 4x4 matrix per frame)");
+  const core::Mat4 fc = chain_given(rig.forearm_chain) ? rig.forearm_chain
+                                                       : core::Mat4(rigid_inverse(rig.upper_arm) * rig.forearm);
+  const core::Mat4 hc = chain_given(rig.hand_chain) ? rig.hand_chain
+                                                    : core::Mat4(rigid_inverse(rig.forearm) * rig.hand);
+  const core::Mat4 to_upper = rigid_inverse(rig.parent) * rig.upper_arm;
+  core::Positions out(n, 3);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const core::Mat4 p = parent_pose.size() != 0 ? matrix_row(parent_pose, i) : rig.parent;
+    const core::Mat4 mu = p * to_upper * local_rotation(upper, upper_mode, i);
+    const core::Mat4 mf = mu * fc * local_rotation(forearm, forearm_mode, i);
+    out.row(i) = pos(core::Mat4(mf * hc)).transpose();
+  }
   return out;
 }
 

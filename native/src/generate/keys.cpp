@@ -298,11 +298,13 @@ SparseKeys fit_sparse_keys(const core::RowMatrix& values, const std::string& mod
       curve.slope_out.back() = curve.slope_in.back();
     }
     r.total_keys += static_cast<Eigen::Index>(curve.frames.size());
-    r.structural_keys += static_cast<Eigen::Index>(base.size());
+    for (Eigen::Index f : curve.frames)
+      r.structural_keys += std::binary_search(base.begin(), base.end(), f) ? 1 : 0;
     rebuilt.col(j) = evaluate_bezier(curve, n);
   }
   r.max_channel_error = (rebuilt - values).cwiseAbs().maxCoeff();
   r.max_error_deg = largest_error(values, rebuilt, m);
+  r.rebuilt = std::move(rebuilt);
   return r;
 }
 

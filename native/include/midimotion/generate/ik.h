@@ -144,6 +144,17 @@ struct ArmSolution {
 ArmSolution solve_arm(const ArmRig& rig, const core::Positions& targets,
                       const core::RowMatrix& parent_pose, const ArmSolveOptions& options);
 
+// Where the wrist (the hand bone's head) goes, armature space, when the
+// upper arm and forearm take local rotations `upper`, `forearm` (frames x 4
+// quaternions w x y z, normalised here, for mode "QUATERNION"; frames x 3
+// Euler angles for an order "XYZ" ... "ZYX") through Blender's pose formula
+// and the arm's chain (ArmRig, parent_pose as solve_arm). Used to measure
+// what key reduction does at the hand. Throws InvalidArgument naming the
+// field.
+core::Positions wrist_positions(const ArmRig& rig, const core::RowMatrix& parent_pose,
+                                const core::RowMatrix& upper, const std::string& upper_mode,
+                                const core::RowMatrix& forearm, const std::string& forearm_mode);
+
 // How well an evaluated rig follows its solution: `expected` (N x 16,
 // row-major 4x4 armature-space pose matrices, e.g. ArmSolution::pose[kHand]
 // at the checked frames) against `evaluated` (N x 16: the rig's pose

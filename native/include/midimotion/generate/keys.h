@@ -84,7 +84,8 @@ struct SparseKeys {
   double max_error_deg = 0.0;       // largest rotation error of the rebuilt curves (SCALAR: channel units)
   double max_channel_error = 0.0;   // largest per-channel error
   Eigen::Index total_keys = 0;
-  Eigen::Index structural_keys = 0; // keys at the given structure frames (summed over channels)
+  Eigen::Index structural_keys = 0; // keys on structure frames (first and last included), summed over channels
+  core::RowMatrix rebuilt;          // frames x channels: the curves evaluated at every frame
 };
 
 // The generator's control times (seconds) as key frames of an n-frame
