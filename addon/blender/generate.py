@@ -11,9 +11,13 @@ variation (seed, seed + 1, ...):
 4. the wrist targets in armature space (``_core.generate.body_to_armature``)
    and the arm IK (``_core.generate.solve_arm``) giving each pose bone's
    local rotation in its own rotation mode;
-5. optionally key reduction within a tolerance in degrees
-   (``_core.generate.reduce_keys``);
-6. the keys, in bulk, into a new Action (keyframes.py), named after the
+5. a guard: everything is solved before anything is written, and Generate
+   refuses when most of a hand's targets are out of reach (_reach_guard);
+6. optionally sparse Bezier keys at the generator's turning points and
+   where needed (``_core.generate.fit_sparse_keys``), or linear key
+   reduction (``_core.generate.reduce_keys``), within a tolerance in
+   degrees;
+7. the keys, in bulk, into a new Action (keyframes.py), named after the
    song, track, speed and seed, holding only the arms' channels (and, on a
    generated Rigify rig, its IK/FK switches keyed to FK); the first
    variation becomes the active Action, layered over the user's animation
