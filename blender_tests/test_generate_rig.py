@@ -513,3 +513,20 @@ def test_generate_panel_wraps_the_kept_report_and_marks_warnings(make_rigs, repo
     songs_ui.MIDIMOTION_PT_songs.draw(panel, context)
     texts = [t for t, _i in labels]
     assert any("Generate dances to" in t for t in texts) and all(len(t) <= 300 // 7 for t in texts)
+
+
+def test_a_body_the_user_animates_under_the_arms_is_not_a_hand_that_does_not_follow(make_rigs, repo_dir, model_json):
+    _scene, settings, (rig,) = _scene_with(make_rigs, repo_dir, model_json, ("metarig",))
+    chest = rig.pose.bones["spine.003"]  # carries the shoulders, so the upper arms' parents
+    chest.rotation_quaternion = (1.0, 0.0, 0.0, 0.0)
+    chest.keyframe_insert("rotation_quaternion", frame=1)
+    chest.rotation_quaternion = (0.966, 0.0, 0.259, 0.0)  # 30 degrees of twist
+    chest.keyframe_insert("rotation_quaternion", frame=300)
+    chest.rotation_quaternion = (1.0, 0.0, 0.0, 0.0)
+    assert bpy.ops.midimotion.generate() == {"FINISHED"}
+    assert "does NOT follow" not in settings.last_report, settings.last_report
+    # Keys on a constraint-driven hand are still caught with the body moving.
+    con = rig.pose.bones["hand.L"].constraints.new("COPY_TRANSFORMS")
+    con.target, con.subtarget = rig, "spine.006"
+    assert bpy.ops.midimotion.generate() == {"FINISHED"}
+    assert "'hand.L' does NOT follow" in settings.last_report

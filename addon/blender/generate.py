@@ -417,19 +417,31 @@ def check_hands_follow(scene, arms, solution, start_frame, reduce_info=None):
     from . import armature_io
 
     obj = arms["object"]
-    names = arms["rest"]["names"]
+    rest = arms["rest"]
+    names = rest["names"]
     hands = [names[3], names[6]]
+    # The upper arms' real parents: the hands are compared in their frames,
+    # so a body the user animates under the arms does not count.
+    parents = [rest["parent_names"][1], rest["parent_names"][4]]
     n = solution["left"]["wrist"].shape[0]
     index = np.unique(np.linspace(0, n - 1, min(FOLLOW_SAMPLES, n)).round().astype(np.int64))
-    matrices = armature_io.sample_bone_matrices(scene, obj, hands, start_frame + index, armature_space=True)
+    sampled = hands + [p for p in parents if p]
+    matrices = armature_io.sample_bone_matrices(scene, obj, sampled, start_frame + index, armature_space=True)
     metres = rig.bone_map(obj).metres_per_unit
     extra_m, extra_deg = _fit_allowance(arms, solution, reduce_info)
     tol_m, tol_deg = FOLLOW_TOLERANCE_M + extra_m, FOLLOW_TOLERANCE_DEG + extra_deg
     out = {}
     for s, side in enumerate(SIDES):
+        frames_parent = {}
+        if parents[s]:
+            assumed = solution[side]["parent_pose"]
+            assumed = (np.asarray(assumed)[index] if assumed is not None
+                       else np.repeat(rest["parent_pose"][1 + 3 * s][None], index.size, axis=0))
+            frames_parent = {"expected_parent": np.ascontiguousarray(assumed),
+                             "evaluated_parent": np.ascontiguousarray(matrices[:, sampled.index(parents[s])])}
         check = dict(midimotion._core.generate.check_follow(
             np.ascontiguousarray(solution[side]["hand_matrix"][index]), np.ascontiguousarray(matrices[:, s]),
-            tol_m / metres, tol_deg))
+            tol_m / metres, tol_deg, **frames_parent))
         check["bone"] = hands[s]
         check["metres_per_unit"] = metres
         check["tolerance_m"], check["tolerance_deg"] = tol_m, tol_deg

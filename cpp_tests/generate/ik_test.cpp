@@ -564,6 +564,13 @@ TEST(ArmIk, ChainOffsetNamesANonRigidMatrix) {
   }
 }
 
+core::Mat4 matrix_of_row(const core::RowMatrix& m, int i) {
+  core::Mat4 out;
+  for (int a = 0; a < 4; ++a)
+    for (int b = 0; b < 4; ++b) out(a, b) = m(i, a * 4 + b);
+  return out;
+}
+
 // Head distances and rotation differences against a direct computation; a
 // rotation alone (a connected bone turned by a constraint) puts a frame off;
 // a scaled bone compares by its rotation.
@@ -591,6 +598,19 @@ TEST(FollowCheck, CountsFramesOffByPositionOrRotation) {
   EXPECT_NEAR(c.max_error, 0.008, 1e-12);
   EXPECT_NEAR(c.median_error, 0.004, 1e-12);
   EXPECT_NEAR(c.max_angle_deg, 10.0, 1e-9);
+  // A parent that moves both alike (the body under the arms) changes nothing
+  // in its frame, while in armature space every frame is off.
+  core::RowMatrix still(n, 16), moved_parent(n, 16), moved(n, 16);
+  for (int i = 0; i < n; ++i) {
+    const core::Mat4 p = make(random_rotation(rng), core::Vec3(rng.normal(), 0, 0));
+    put(still, i, core::Mat4::Identity());
+    put(moved_parent, i, p);
+    put(moved, i, p * matrix_of_row(evaluated, i));
+  }
+  const auto in_parent = mg::check_follow(expected, moved, 0.0045, 1.0, still, moved_parent);
+  EXPECT_EQ(in_parent.frames_off, 5);
+  EXPECT_NEAR(in_parent.max_error, 0.008, 1e-9);
+  EXPECT_EQ(mg::check_follow(expected, moved, 0.0045, 1.0).frames_off, n);
   try {
     mg::check_follow(expected, core::RowMatrix(n - 1, 16), 0.001, 1.0);
     FAIL() << "expected an error";

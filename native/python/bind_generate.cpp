@@ -507,13 +507,16 @@ With reference (frames x 3): (positions, largest distance to it).)doc");
 
   m.def(
       "check_follow",
-      [](py::object expected, py::object evaluated, double tolerance, double tolerance_deg) {
+      [](py::object expected, py::object evaluated, double tolerance, double tolerance_deg,
+         py::object expected_parent, py::object evaluated_parent) {
         const core::RowMatrix e = matrices_of(expected, "expected");
         const core::RowMatrix v = matrices_of(evaluated, "evaluated");
+        const core::RowMatrix ep = matrices_of(expected_parent, "expected_parent");
+        const core::RowMatrix vp = matrices_of(evaluated_parent, "evaluated_parent");
         generate::FollowCheck c;
         {
           py::gil_scoped_release release;
-          c = generate::check_follow(e, v, tolerance, tolerance_deg);
+          c = generate::check_follow(e, v, tolerance, tolerance_deg, ep, vp);
         }
         py::dict d;
         d["max_error"] = c.max_error;
@@ -523,10 +526,13 @@ With reference (frames x 3): (positions, largest distance to it).)doc");
         d["frames"] = c.frames;
         return d;
       },
-      py::arg("expected"), py::arg("evaluated"), py::arg("tolerance"), py::arg("tolerance_deg"),
+      py::arg("expected"), py::arg("evaluated"), py::arg("tolerance"), py::arg("tolerance_deg"), py::kw_only(),
+      py::arg("expected_parent") = py::none(), py::arg("evaluated_parent") = py::none(),
       R"doc(How well an evaluated rig follows its IK solution (ik.h, check_follow): expected and
 evaluated are N x 4 x 4 armature-space pose matrices (the solution's <bone>_matrix at the
-checked frames; the rig's PoseBone.matrix after constraints). Returns dict max_error,
+checked frames; the rig's PoseBone.matrix after constraints); with expected_parent and
+evaluated_parent (N x 4 x 4, the upper arm's parent as assumed and as evaluated) both are
+compared in that parent's frame. Returns dict max_error,
 median_error (head distances, armature units), max_angle_deg, frames_off (beyond either
 tolerance), frames.)doc");
 

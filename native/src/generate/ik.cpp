@@ -468,7 +468,8 @@ core::Mat4 matrix_row(const core::RowMatrix& m, Eigen::Index i) {
 }  // namespace
 
 FollowCheck check_follow(const core::RowMatrix& expected, const core::RowMatrix& evaluated, double tolerance,
-                         double tolerance_deg) {
+                         double tolerance_deg, const core::RowMatrix& expected_parent,
+                         const core::RowMatrix& evaluated_parent) {
   if (expected.cols() != 16) fail("expected", "must be N x 16 (one row-major 4x4 matrix per frame)");
   if (evaluated.cols() != 16 || evaluated.rows() != expected.rows())
     fail("evaluated", "must be N x 16 with as many rows as expected");
@@ -476,11 +477,22 @@ FollowCheck check_follow(const core::RowMatrix& expected, const core::RowMatrix&
   if (!evaluated.allFinite()) fail("evaluated", "must be finite");
   if (!(tolerance >= 0.0) || !std::isfinite(tolerance)) fail("tolerance", "must be >= 0");
   if (!(tolerance_deg >= 0.0) || !std::isfinite(tolerance_deg)) fail("tolerance_deg", "must be >= 0");
+  const bool in_parent = expected_parent.size() != 0 || evaluated_parent.size() != 0;
+  if (in_parent) {
+    if (expected_parent.rows() != expected.rows() || expected_parent.cols() != 16 || !expected_parent.allFinite())
+      fail("expected_parent", "must be N x 16 finite matrices, as many as expected");
+    if (evaluated_parent.rows() != expected.rows() || evaluated_parent.cols() != 16 || !evaluated_parent.allFinite())
+      fail("evaluated_parent", "must be N x 16 finite matrices, as many as expected");
+  }
   FollowCheck out;
   out.frames = static_cast<int>(expected.rows());
   std::vector<double> errors(static_cast<std::size_t>(expected.rows()));
   for (Eigen::Index i = 0; i < expected.rows(); ++i) {
-    const core::Mat4 e = matrix_row(expected, i), v = matrix_row(evaluated, i);
+    core::Mat4 e = matrix_row(expected, i), v = matrix_row(evaluated, i);
+    if (in_parent) {
+      e = matrix_row(expected_parent, i).inverse() * e;
+      v = matrix_row(evaluated_parent, i).inverse() * v;
+    }
     const double d = (pos(e) - pos(v)).norm();
     // Columns normalised first: a bone's pose matrix may carry its scale.
     const Eigen::Quaterniond qe(core::Mat3(rot(e).colwise().normalized())), qv(core::Mat3(rot(v).colwise().normalized()));

@@ -172,7 +172,13 @@ struct FollowCheck {
   int frames_off = 0;          // frames beyond either tolerance
   int frames = 0;              // frames checked
 };
+// With `expected_parent` and `evaluated_parent` (N x 16 each, the upper
+// arm's parent as the solution assumed it and as the rig has it) both are
+// compared in that parent's frame, P^-1 M, so a body the user animates
+// under the generated arms (moving the shoulders) does not count as the
+// hands not following; empty: armature space.
 FollowCheck check_follow(const core::RowMatrix& expected, const core::RowMatrix& evaluated, double tolerance,
-                         double tolerance_deg);
+                         double tolerance_deg, const core::RowMatrix& expected_parent = {},
+                         const core::RowMatrix& evaluated_parent = {});
 
 }  // namespace midimotion::generate
