@@ -129,16 +129,45 @@ def test_hands_reach_the_native_targets(make_rigs, repo_dir, model_json, kind):
                 rig.pose.bones[arms["map"]["left_upper_arm"]].rotation_mode} == {"YZX", "XYZ"}
 
 
-def test_new_actions_keep_the_users_and_undo_removes_them(make_rigs, repo_dir, model_json):
-    scene, settings, (rig,) = _scene_with(make_rigs, repo_dir, model_json, ("metarig",))
+def _users_action_with_a_nod(rig):
+    """The user's own Action: a head nod (spine.006, keyed at 1 and 20) and an
+    arm key (forearm.L at 5)."""
+    head = rig.pose.bones["spine.006"]
+    head.rotation_quaternion = (1.0, 0.0, 0.0, 0.0)
+    head.keyframe_insert("rotation_quaternion", frame=1)
+    head.rotation_quaternion = (0.9, 0.43589, 0.0, 0.0)
+    head.keyframe_insert("rotation_quaternion", frame=20)
     bone = rig.pose.bones["forearm.L"]
     bone.rotation_quaternion = (0.8, 0.6, 0.0, 0.0)
     bone.keyframe_insert("rotation_quaternion", frame=5)
     users = rig.animation_data.action
     users.name = "MyOwnAction"
-    users_keys = [tuple(k.co) for fc in action_fcurves(users) for k in fc.keyframe_points]
+    head.rotation_quaternion = bone.rotation_quaternion = (1.0, 0.0, 0.0, 0.0)
+    return users
+
+
+def _keys(action):
+    return [tuple(k.co) for fc in action_fcurves(action) for k in fc.keyframe_points]
+
+
+def _head_turn(rig, frames):
+    """World matrices of the head bone at the frames (the nod)."""
+    scene = bpy.context.scene
+    out = []
+    for f in frames:
+        scene.frame_set(int(f))
+        out.append(np.array(rig.matrix_world @ rig.pose.bones["spine.006"].matrix))
+    return out
+
+
+def test_generated_arms_layer_over_the_users_animation_and_undo_restores_it(make_rigs, repo_dir, model_json):
+    scene, settings, (rig,) = _scene_with(make_rigs, repo_dir, model_json, ("metarig",))
+    users = _users_action_with_a_nod(rig)
+    users_keys = _keys(users)
+    nod_before = _head_turn(rig, (1, 20))
     settings.variations = 3
     settings.add_markers = True
+    assert settings.layering == "LAYER"  # the default
     names_before = {a.name for a in bpy.data.actions}
     markers_before = len(scene.timeline_markers)
 
@@ -152,12 +181,31 @@ def test_new_actions_keep_the_users_and_undo_removes_them(make_rigs, repo_dir, m
     assert sorted("seed %d" % s in " ".join(new) for s in (3, 4, 5)) == [True] * 3
     anim = rig.animation_data
     assert anim.action.name in new and "seed 3" in anim.action.name
-    tracks = {t.name: t for t in anim.nla_tracks}
-    assert "[Action Stash]" in tracks and tracks["[Action Stash]"].strips[0].action.name == "MyOwnAction"
+    # The user's Action plays on an unmuted NLA track under ours, unchanged.
+    user_tracks = [t for t in anim.nla_tracks if t.strips[0].action == users]
+    assert len(user_tracks) == 1 and not user_tracks[0].mute
+    assert not any(t.name == "[Action Stash]" for t in anim.nla_tracks)
     assert sum(1 for t in anim.nla_tracks if t.strips[0].action.name in new) == 2
-    assert [tuple(k.co) for fc in action_fcurves(bpy.data.actions["MyOwnAction"]) for k in fc.keyframe_points] == users_keys
+    assert _keys(bpy.data.actions["MyOwnAction"]) == users_keys
     assert len(scene.timeline_markers) > markers_before
+    # The generated Action holds the arm bones' channels only, so the head keeps nodding.
+    arm_bones = {"upper_arm.L", "forearm.L", "hand.L", "upper_arm.R", "forearm.R", "hand.R"}
+    assert {fc.data_path.split('"')[1] for fc in action_fcurves(anim.action)} == arm_bones
+    nod_after = _head_turn(rig, (1, 20))
+    np.testing.assert_allclose(nod_after[0], nod_before[0], atol=1e-6)
+    np.testing.assert_allclose(nod_after[1], nod_before[1], atol=1e-6)
+    assert np.abs(nod_after[1] - nod_after[0]).max() > 0.1  # it really nods
 
+    # Regenerating replaces our layer: still one user track, our variations replaced.
+    settings.seed = 11
+    assert bpy.ops.midimotion.generate("EXEC_DEFAULT", True) == {"FINISHED"}
+    anim = rig.animation_data
+    assert "seed 11" in anim.action.name
+    assert len(anim.nla_tracks) == 3  # the user's and two variations
+    assert sum(1 for t in anim.nla_tracks if t.strips[0].action == users) == 1
+    assert all("seed 1" in t.strips[0].action.name for t in anim.nla_tracks if t.strips[0].action != users)
+
+    assert bpy.ops.ed.undo() == {"FINISHED"}
     assert bpy.ops.ed.undo() == {"FINISHED"}
     # Undo reloads the data: look everything up again.
     rig = bpy.data.objects["MetarigDancer"]
@@ -165,6 +213,101 @@ def test_new_actions_keep_the_users_and_undo_removes_them(make_rigs, repo_dir, m
     assert rig.animation_data.action.name == "MyOwnAction"
     assert len(rig.animation_data.nla_tracks) == 0
     assert len(bpy.context.scene.timeline_markers) == markers_before
+    assert _keys(bpy.data.actions["MyOwnAction"]) == users_keys
+
+
+def test_replace_everything_keeps_the_users_action_on_a_muted_track_once(make_rigs, repo_dir, model_json):
+    scene, settings, (rig,) = _scene_with(make_rigs, repo_dir, model_json, ("metarig",))
+    users = _users_action_with_a_nod(rig)
+    settings.layering = "REPLACE"
+    for seed in (3, 4):  # regenerating stashes nothing more
+        settings.seed = seed
+        assert bpy.ops.midimotion.generate() == {"FINISHED"}
+    anim = rig.animation_data
+    assert "seed 4" in anim.action.name
+    assert [(t.name, t.mute, t.strips[0].action) for t in anim.nla_tracks] == [("[Action Stash]", True, users)]
+    nod = _head_turn(rig, (1, 20))
+    np.testing.assert_allclose(nod[0], nod[1], atol=1e-6)  # only the arms play
+
+
+def test_switching_between_layering_and_replace_mutes_and_unmutes_the_users_layer(make_rigs, repo_dir, model_json):
+    scene, settings, (rig,) = _scene_with(make_rigs, repo_dir, model_json, ("metarig",))
+    users = _users_action_with_a_nod(rig)
+    assert bpy.ops.midimotion.generate() == {"FINISHED"}  # layered
+    settings.layering = "REPLACE"
+    assert bpy.ops.midimotion.generate() == {"FINISHED"}
+    tracks = rig.animation_data.nla_tracks
+    assert [(t.strips[0].action, t.mute) for t in tracks] == [(users, True)]
+    nod = _head_turn(rig, (1, 20))
+    np.testing.assert_allclose(nod[0], nod[1], atol=1e-6)  # replaced: the head is still
+    settings.layering = "LAYER"
+    assert bpy.ops.midimotion.generate() == {"FINISHED"}
+    assert [(t.strips[0].action, t.mute) for t in rig.animation_data.nla_tracks] == [(users, False)]
+
+
+def _with_arm_length(model_json, metres):
+    """The model as if its performer's arms were ``metres`` long (examples
+    read in the wrong units): retargeting then scales the motion far past
+    the rig's reach."""
+    import json
+
+    data = json.loads(model_json)
+
+    def visit(node):
+        if isinstance(node, dict):
+            if "arm_length" in node and "v_max" in node:
+                node["arm_length"] = metres
+            for value in node.values():
+                visit(value)
+        elif isinstance(node, list):
+            for value in node:
+                visit(value)
+
+    visit(data)
+    return json.dumps(data)
+
+
+def test_generate_refuses_when_most_targets_are_out_of_reach(make_rigs, repo_dir, model_json):
+    mm = importlib.import_module(ADDON + ".midimotion")
+    models = importlib.import_module(ADDON + ".blender.models")
+    scene, settings, (rig,) = _scene_with(make_rigs, repo_dir, model_json, ("metarig",))
+    users = _users_action_with_a_nod(rig)
+    models.store_model(scene, mm._core.learn.Model.from_json(_with_arm_length(model_json, 0.02), "test"), "wild")
+    settings.model = "wild"
+    actions_before = {a.name for a in bpy.data.actions}
+    gen = _gen()
+    with pytest.raises(ValueError, match=r"refusing to generate: .*\d+% of the left hand's wrist targets are out "
+                                         r"of reach \(up to [\d.]+ m from the shoulder.*likely cause: the generated "
+                                         r"motion is far larger"):
+        gen.generate(bpy.context)
+    # Nothing was written: the user's Action is still the active one, alone.
+    assert {a.name for a in bpy.data.actions} == actions_before
+    assert rig.animation_data.action == users and len(rig.animation_data.nla_tracks) == 0
+    # Through the operator the refusal is an error report (an exception when called from Python).
+    with pytest.raises(RuntimeError, match="refusing to generate"):
+        bpy.ops.midimotion.generate()
+
+
+def test_the_panel_keeps_the_last_report_and_its_warnings(make_rigs, repo_dir, model_json):
+    scene, settings, (rig,) = _scene_with(make_rigs, repo_dir, model_json, ("metarig",))
+    gen = _gen()
+    assert bpy.ops.midimotion.generate() == {"FINISHED"}
+    first = settings.last_report
+    assert first.startswith("Generated 1 Action")
+    # A warning of the run stays in the report (with the prefix the panel
+    # draws with a warning icon) until the next run replaces it.
+    gen_core = importlib.import_module(ADDON + ".blender.core")
+    rig.data.midimotion_bone_map.left_hand = "spine.006"  # below nothing of the arm: refused
+    with pytest.raises(RuntimeError, match="must be below"):
+        bpy.ops.midimotion.generate()
+    assert settings.last_report == first  # a refused run leaves the last report
+    rig.data.midimotion_bone_map.left_hand = "hand.L"
+    rig.pose.bones["hand.L"].constraints.new("COPY_TRANSFORMS").target = rig  # keys cannot move it now
+    rig.pose.bones["hand.L"].constraints[0].subtarget = "spine.006"
+    assert bpy.ops.midimotion.generate() == {"FINISHED"}
+    lines = settings.last_report.split("\n")
+    warned = [line for line in lines if line.startswith(gen_core.WARNING_PREFIX) and "follow" in line]
+    assert len(warned) == 1 and "'hand.L' does NOT follow" in warned[0] and "COPY_TRANSFORMS from spine.006" in warned[0]
 
 
 def _angle_errors_deg(gen_mod, mode, full, reduced):
@@ -187,6 +330,8 @@ def test_reduced_keys_stay_within_the_tolerance(make_rigs, repo_dir, model_json,
     settings.tolerance_deg = 0.5
     assert bpy.ops.midimotion.generate() == {"FINISHED"}
     assert "kept" in settings.last_report and "largest error" in settings.last_report
+    assert "does NOT follow" not in settings.last_report, settings.last_report
+    assert "written Linear" not in settings.last_report  # Linear was asked for
     action = rig.animation_data.action
 
     gen = _gen()
@@ -210,6 +355,59 @@ def test_reduced_keys_stay_within_the_tolerance(make_rigs, repo_dir, model_json,
     assert kept < 0.5 * total  # reduction reduces
     if kind == "mixamo":
         assert {"QUATERNION", "XYZ", "YZX"} <= modes
+
+
+@pytest.mark.parametrize("kind", ["metarig", "mixamo"])
+def test_sparse_bezier_keys_stay_within_the_tolerance_with_far_fewer_keys(make_rigs, repo_dir, model_json, kind):
+    mm = importlib.import_module(ADDON + ".midimotion")
+    scene, settings, (rig,) = _scene_with(make_rigs, repo_dir, model_json, (kind,))
+    settings.sparse_keys = True
+    settings.tolerance_deg = 0.5
+    assert bpy.ops.midimotion.generate() == {"FINISHED"}
+    report = settings.last_report
+    assert "sparse Bezier keys" in report and "keys per curve: median" in report and "at the hand" in report
+    assert "does NOT follow" not in report, report  # the check allows for the fit's stated error
+    action = rig.animation_data.action
+
+    gen = _gen()
+    arms, solution = _native_targets(scene, settings, rig, settings.seed)
+    rotations = gen.bone_rotations(arms, solution)
+    n = solution["left"]["targets"].shape[0]
+    frames = scene.frame_start + np.arange(n, dtype=np.float64)
+    sparse = linear = 0
+    for pb, mode, values in rotations:
+        prop = "rotation_quaternion" if mode == "QUATERNION" else "rotation_euler"
+        path = pb.path_from_id(prop)
+        curves = sorted((fc for fc in action_fcurves(action) if fc.data_path == path), key=lambda fc: fc.array_index)
+        assert len(curves) == values.shape[1]
+        for fc in curves:  # Bezier, with the fitted handles kept as written
+            assert {k.interpolation for k in fc.keyframe_points} == {"BEZIER"}
+            assert {k.handle_left_type for k in fc.keyframe_points} == {"FREE"}
+        evaluated = np.array([[fc.evaluate(f) for fc in curves] for f in frames])
+        err = _angle_errors_deg(mm._core.generate, mode, values, evaluated)
+        # float32 key storage in Blender adds a little to the native bound.
+        assert err.max() <= settings.tolerance_deg * 1.02 + 1e-3, "%s: %.4f deg" % (pb.name, err.max())
+        sparse += sum(len(fc.keyframe_points) for fc in curves)
+        linear += int(mm._core.generate.reduce_keys(np.ascontiguousarray(values), mode,
+                                                    tolerance_deg=settings.tolerance_deg)["total_keys"])
+    print("sparse %d keys, linear reduction %d keys, every frame %d" % (sparse, linear, n * 4 * 6))
+    assert 3 * sparse <= linear
+    # The error at the hand the report states bounds where the evaluated rig puts the wrists.
+    hand_mm = float(report.split("at the hand ")[1].split(" mm")[0])
+    sample = np.linspace(0, n - 1, 40).astype(int)
+    got = _world_hands(rig, [arms["map"]["left_hand"], arms["map"]["right_hand"]], scene.frame_start + sample)
+    worst = max(float(np.linalg.norm(got[:, j] - _to_world(rig, solution[side]["wrist"][sample]), axis=1).max())
+                for j, side in enumerate(("left", "right")))
+    assert 0.0 < worst <= hand_mm / 1000.0 + 1e-4, (worst, hand_mm)
+
+
+def test_reduction_asked_for_bezier_says_it_writes_linear(make_rigs, repo_dir, model_json):
+    _scene, settings, (rig,) = _scene_with(make_rigs, repo_dir, model_json, ("metarig",))
+    settings.reduce_keys = True
+    settings.interpolation = "BEZIER"
+    assert bpy.ops.midimotion.generate() == {"FINISHED"}
+    assert "Warning: reduced keys are written Linear, not Bezier" in settings.last_report
+    assert {k.interpolation for fc in action_fcurves(rig.animation_data.action) for k in fc.keyframe_points} == {"LINEAR"}
 
 
 def test_several_tracks_each_on_its_own_armature(make_rigs, repo_dir, model_json):
@@ -245,7 +443,7 @@ def test_bone_mapping_is_detected_and_correctable(make_rigs):
     assert bone_map.convention
     rig_mod = importlib.import_module(ADDON + ".blender.rig")
     bone_map.left_hand = "mixamorig:Head"  # not the forearm's child
-    with pytest.raises(ValueError, match="child"):
+    with pytest.raises(ValueError, match="must be below"):
         rig_mod.mapping(rig)
     bone_map.left_hand = "NoSuchBone"
     with pytest.raises(ValueError, match="NoSuchBone"):
@@ -253,3 +451,82 @@ def test_bone_mapping_is_detected_and_correctable(make_rigs):
     bone_map.left_hand = ""  # an empty role is detected again
     assert rig_mod.mapping(rig)["left_hand"] == "mixamorig:LeftHand"
     assert bone_map.left_hand == "mixamorig:LeftHand"
+
+
+def test_one_choice_of_track_the_songs_tick_when_generate_says_auto(make_rigs, repo_dir, model_json):
+    scene, settings, (rig,) = _scene_with(make_rigs, repo_dir, model_json, ("metarig",))
+    gen = _gen()
+    song = scene.midimotion_songs[settings.song]
+    with_notes = [t for t in song.tracks if t.note_count]
+    assert with_notes
+    settings.track = -1
+    for t in song.tracks:  # the import ticks one; untick all
+        t.use = False
+    # Nothing ticked: the first track with notes, and the panel says so.
+    assert gen.chosen_track(song, -1)[0] == with_notes[0].index
+    assert "first track with notes" in gen.chosen_track(song, -1)[2]
+    # A tick in Songs is what Generate dances to.
+    ticked = with_notes[-1]
+    ticked.use = True
+    assert gen.chosen_track(song, -1) == (ticked.index, ticked.name, "ticked in Songs")
+    assert bpy.ops.midimotion.generate() == {"FINISHED"}
+    assert "track %d" % ticked.index in rig.animation_data.action.name
+    # A Track set in Generate wins over the tick.
+    assert gen.chosen_track(song, with_notes[0].index)[2] == "set in Generate"
+
+
+class _Layout:
+    """Enough of a UILayout to run a panel's draw() headless, recording labels."""
+
+    def __init__(self, labels):
+        self.labels = labels
+        self.use_property_split = self.use_property_decorate = self.enabled = False
+
+    def label(self, text="", icon="NONE"):
+        self.labels.append((text, icon))
+
+    def __getattr__(self, name):  # column, row, box, prop, operator, ...
+        return lambda *args, **kwargs: self
+
+
+def test_generate_panel_wraps_the_kept_report_and_marks_warnings(make_rigs, repo_dir, model_json):
+    import types
+
+    scene, settings, (rig,) = _scene_with(make_rigs, repo_dir, model_json, ("metarig",))
+    ui = importlib.import_module(ADDON + ".ui.generate_panel")
+    core = importlib.import_module(ADDON + ".blender.core")
+    long_warning = "rig: the left hand 'hand.L' does NOT follow the generated motion " * 3
+    settings.last_report = "Generated 1 Action, 100 keys\n" + core.WARNING_PREFIX + long_warning
+    labels = []
+    panel = types.SimpleNamespace(layout=_Layout(labels))
+    context = types.SimpleNamespace(scene=scene, region=types.SimpleNamespace(width=300))
+    ui.MIDIMOTION_PT_generate.draw(panel, context)
+    texts = [t for t, _i in labels]
+    assert "Generated 1 Action, 100 keys" in texts
+    first = [i for t, i in labels].index("ERROR")
+    assert labels[first][0].startswith("rig: the left hand") and labels[first + 1][1] == "BLANK1"  # wrapped
+    assert all(len(t) <= 300 // 7 for t, _i in labels if t)
+    assert any(t.startswith("Dances to track") for t in texts)  # the track choice explained
+    # The Songs panel explains the tick and fits the sidebar too.
+    songs_ui = importlib.import_module(ADDON + ".ui.songs_panel")
+    labels.clear()
+    songs_ui.MIDIMOTION_PT_songs.draw(panel, context)
+    texts = [t for t, _i in labels]
+    assert any("Generate dances to" in t for t in texts) and all(len(t) <= 300 // 7 for t in texts)
+
+
+def test_a_body_the_user_animates_under_the_arms_is_not_a_hand_that_does_not_follow(make_rigs, repo_dir, model_json):
+    _scene, settings, (rig,) = _scene_with(make_rigs, repo_dir, model_json, ("metarig",))
+    chest = rig.pose.bones["spine.003"]  # carries the shoulders, so the upper arms' parents
+    chest.rotation_quaternion = (1.0, 0.0, 0.0, 0.0)
+    chest.keyframe_insert("rotation_quaternion", frame=1)
+    chest.rotation_quaternion = (0.966, 0.0, 0.259, 0.0)  # 30 degrees of twist
+    chest.keyframe_insert("rotation_quaternion", frame=300)
+    chest.rotation_quaternion = (1.0, 0.0, 0.0, 0.0)
+    assert bpy.ops.midimotion.generate() == {"FINISHED"}
+    assert "does NOT follow" not in settings.last_report, settings.last_report
+    # Keys on a constraint-driven hand are still caught with the body moving.
+    con = rig.pose.bones["hand.L"].constraints.new("COPY_TRANSFORMS")
+    con.target, con.subtarget = rig, "spine.006"
+    assert bpy.ops.midimotion.generate() == {"FINISHED"}
+    assert "'hand.L' does NOT follow" in settings.last_report

@@ -30,10 +30,11 @@ def _matrix_rows(m):
     return np.array([list(row) for row in m], dtype=np.float64)
 
 
-def sample_bone_matrices(scene, obj, bone_names, frames):
+def sample_bone_matrices(scene, obj, bone_names, frames, armature_space=False):
     """World matrices (len(frames), len(bone_names), 4, 4) of the named pose
-    bones at each scene frame, read from the evaluated pose. The scene's
-    current frame is restored afterwards."""
+    bones at each scene frame, read from the evaluated pose (constraints
+    applied); with ``armature_space`` the pose matrices themselves (armature
+    space). The scene's current frame is restored afterwards."""
     bones = obj.pose.bones
     index = np.array([bones.find(n) for n in bone_names], dtype=np.int64)
     if (index < 0).any():
@@ -55,6 +56,8 @@ def sample_bone_matrices(scene, obj, bone_names, frames):
             world[k] = _matrix_rows(obj.matrix_world)
     finally:
         scene.frame_set(current[0], subframe=current[1])
+    if armature_space:
+        return local
     return np.einsum("fij,fbjk->fbik", world, local)
 
 
@@ -71,8 +74,10 @@ def take_from_action(scene, obj, frames=None, fps=None, metres_per_unit=None):
     bones are the armature's bone mapping (``rig.resolve``: the roles set,
     the others detected and stored), the length unit its metres per unit
     times the scene's unit scale unless ``metres_per_unit`` is given. The
-    armature's rest pose fixes the body axes (as for skeletal files)."""
-    joints = rig.resolve(obj)
+    armature's rest pose fixes the body axes (as for skeletal files). A
+    generated Rigify rig's FK controls are read through their ORG bones
+    (native ``arm_followers``), which follow the arm in IK and FK alike."""
+    joints = dict(midimotion._core.io.arm_followers(rig.bone_names(obj), rig.resolve(obj)))
     if frames is None:
         frames = action_frames(obj)
     scene_fps = scene.render.fps / scene.render.fps_base

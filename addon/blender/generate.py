@@ -11,13 +11,25 @@ variation (seed, seed + 1, ...):
 4. the wrist targets in armature space (``_core.generate.body_to_armature``)
    and the arm IK (``_core.generate.solve_arm``) giving each pose bone's
    local rotation in its own rotation mode;
-5. optionally key reduction within a tolerance in degrees
-   (``_core.generate.reduce_keys``);
-6. the keys, in bulk, into a new Action (keyframes.py), named after the
-   song, track, speed and seed; the first variation becomes the active
-   Action (the user's own Action is stashed on a muted NLA track, never
-   changed), the others go onto NLA tracks of their own;
-7. optionally timeline markers at the generated peaks.
+5. a guard: everything is solved before anything is written, and Generate
+   refuses when most of a hand's targets are out of reach (_reach_guard);
+6. optionally sparse Bezier keys at the generator's turning points and
+   where needed (``_core.generate.fit_sparse_keys``), or linear key
+   reduction (``_core.generate.reduce_keys``), within a tolerance in
+   degrees;
+7. the keys, in bulk, into a new Action (keyframes.py), named after the
+   song, track, speed and seed, holding only the arms' channels (and, on a
+   generated Rigify rig, its IK/FK switches keyed to FK); the first
+   variation becomes the active Action, layered over the user's animation
+   (the user's Action moves, unchanged, onto an unmuted NLA track below, so
+   the rest of the body keeps moving) or, with Replace Everything, alone
+   (the user's Action stashed on a muted track); the others go onto muted
+   NLA tracks of their own. Regenerating replaces our own Actions and
+   tracks, never the user's;
+8. a check that the evaluated hands (constraints applied) follow the
+   solution, with a loud warning naming the bone and the likely cause when
+   they do not (check_hands_follow);
+9. optionally timeline markers at the generated peaks.
 
 All numbers come from the native core; this module moves arrays between it
 and Blender. It is also what the tests and the benchmark call, with the same
@@ -30,7 +42,7 @@ import numpy as np
 
 import bpy
 
-from .core import midimotion
+from .core import WARNING_PREFIX, midimotion
 from . import keyframes, rig
 SIDES = ("left", "right")
 
@@ -61,6 +73,24 @@ def _song_track(song, track_index):
     return track_index, tr
 
 
+def chosen_track(song_pg, track_index):
+    """The one choice of track for Generate, and why: (index, name, reason).
+    A Track of -1 (Auto) takes the first track ticked in the Songs list,
+    else the first track with notes; 0 and above is that track. (None, '',
+    reason) when the song has no track with notes."""
+    tracks = list(song_pg.tracks) if song_pg is not None else []
+    if track_index >= 0:
+        named = [t.name for t in tracks if t.index == track_index]
+        return track_index, (named[0] if named else ""), "set in Generate"
+    for t in tracks:
+        if t.use:
+            return t.index, t.name, "ticked in Songs"
+    for t in tracks:
+        if t.note_count:
+            return t.index, t.name, "the first track with notes (tick one in Songs to choose)"
+    return None, "", "the song has no track with notes"
+
+
 def rig_arms(obj):
     """The armature's arm description for generation and IK: mapping, rest
     and pose arrays, body frame, shoulders and arm lengths (armature space)."""
@@ -78,6 +108,8 @@ def rig_arms(obj):
     arm_length = {"left": float(lengths[1] + lengths[2]), "right": float(lengths[4] + lengths[5])}
     shoulders_body = gen.armature_to_body(np.stack([left_shoulder, right_shoulder]), origin, rotation)
     return {
+        "chains": _chains(rest),
+        "switches": rig.fk_switches(obj, bone_map),
         "object": obj,
         "map": bone_map,
         "rest": rest,
@@ -86,6 +118,26 @@ def rig_arms(obj):
         "arm_length": arm_length,
         "shoulder_body": {"left": shoulders_body[0], "right": shoulders_body[1]},
     }
+
+
+def _chains(rest):
+    """Per side (forearm chain, hand chain): the native chain transform of a
+    bone whose real parent is not the mapped bone above it (bones in
+    between), else None (a direct child at rest)."""
+    gen = midimotion._core.generate
+    names = rest["names"]
+    out = {}
+    for s, side in enumerate(SIDES):
+        i0 = 1 + 3 * s
+        chain = []
+        for i in (i0 + 1, i0 + 2):
+            if rest["parent_names"][i] == names[i - 1]:
+                chain.append(None)
+            else:
+                chain.append(np.asarray(gen.chain_offset(rest["pose"][i - 1], rest["parent_rest"][i],
+                                                         rest["parent_pose"][i], rest["rest"][i])))
+        out[side] = tuple(chain)
+    return out
 
 
 def solve_arms(arms, motion, fps, wrist_exaggeration, reach_margin):
@@ -106,10 +158,12 @@ def solve_arms(arms, motion, fps, wrist_exaggeration, reach_margin):
         orders = [m if m in keyframes.EULER_MODES else "XYZ" for m in modes]
         sol = gen.solve_arm(rest["rest"][i0], rest["rest"][i0 + 1], rest["rest"][i0 + 2], targets,
                             parent=rest["parent_rest"][i0], parent_pose=parent_pose,
+                            forearm_chain=arms["chains"][side][0], hand_chain=arms["chains"][side][1],
                             body=arms["rotation"], fps=fps, wrist_exaggeration=wrist_exaggeration,
-                            reach_margin=reach_margin, euler_orders=orders)
+                            reach_margin=reach_margin, euler_orders=orders, matrices=True)
         sol = dict(sol)
         sol["targets"] = targets
+        sol["parent_pose"] = parent_pose
         out[side] = sol
     return out
 
@@ -155,6 +209,7 @@ def _hands_motion(model, notes, program, params, duration_s, arms):
     for side in SIDES:
         if not report.get("trained", {}).get(side, True):
             raise _error("the model has no trained %s hand" % side, "model")
+    report["control_times_s"] = {side: np.asarray(result.hands[side]["control_times_s"]) for side in SIDES}
     return ({"left": np.asarray(result.take.left), "right": np.asarray(result.take.right)},
             dict(result.peak_times_s), report)
 
@@ -182,20 +237,25 @@ def solve_variation(scene, arms, model, notes, program, duration_s, settings, se
     return motion, peaks, report, solution, {"generate": t1 - t0, "ik": t2 - t1}
 
 
-def generate_variation(scene, arms, model, notes, program, duration_s, settings, seed, start_frame):
-    """One variation on one armature, written into a new Action. Returns
-    (channels, info dict)."""
-    _motion, peaks, report, solution, seconds = solve_variation(scene, arms, model, notes, program, duration_s,
-                                                                settings, seed)
+def generate_variation(scene, arms, model, notes, program, duration_s, settings, seed, start_frame, solved=None):
+    """One variation on one armature, written into a new Action (``solved``:
+    what :func:`solve_variation` returned for it, else it is solved here).
+    Returns (channels, info dict)."""
+    if solved is None:
+        solved = solve_variation(scene, arms, model, notes, program, duration_s, settings, seed)
+    _motion, peaks, report, solution, seconds = solved
     t2 = time.perf_counter()
     rotations = bone_rotations(arms, solution)
     n = solution["left"]["targets"].shape[0]
     frames = start_frame + np.arange(n, dtype=np.float64)
 
     name = settings["action_name"](seed)
-    channels = keyframes.new_action(name, slot_name=arms["object"].name)
+    channels = keyframes.new_action(name, slot_name=arms["object"].name, generated=True)
     reduce_info = None
-    if settings["reduce_keys"]:
+    if settings.get("sparse_keys"):
+        reduce_info = _write_sparse(channels, rotations, report["control_times_s"], settings, start_frame, arms,
+                                    solution)
+    elif settings["reduce_keys"]:
         if not hasattr(midimotion._core.generate, "reduce_keys"):
             raise _error("key reduction is not available in this build of the core (no _core.generate.reduce_keys)")
         reduce_info = {"kept": 0, "total": 0, "max_error_deg": 0.0}
@@ -211,8 +271,10 @@ def generate_variation(scene, arms, model, notes, program, duration_s, settings,
     else:
         for pb, mode, values in rotations:
             keyframes.write_bone_rotation(channels, pb, frames, values, interpolation=settings["interpolation"])
+    switched = _key_fk_switches(channels, arms, frames[0], frames[-1])
     t3 = time.perf_counter()
     info = {
+        "switched": switched,
         "action": channels.action.name,
         "frames": n,
         "keys": keyframes.count_keys(channels),
@@ -224,6 +286,197 @@ def generate_variation(scene, arms, model, notes, program, duration_s, settings,
         "seconds": dict(seconds, keys=t3 - t2),
     }
     return channels, info
+
+
+# Generate refuses when more than this fraction of a hand's wrist targets
+# are out of the rig's reach (the motion would be mostly clamped: a model
+# that learned amplitudes from too little data, or arm lengths and units
+# that disagree), and warns loudly above REACH_WARN_FRACTION.
+REACH_REFUSE_FRACTION = 0.5
+REACH_WARN_FRACTION = 0.05
+
+
+def _reach_guard(obj, seed, solution):
+    """Raises when most targets of a hand are out of reach, with the fraction
+    and the likely cause; returns warnings for a smaller share."""
+    metres = rig.bone_map(obj).metres_per_unit
+    warnings = []
+    for side in SIDES:
+        sol = solution[side]
+        fraction, ratio = float(sol["unreachable_fraction"]), float(sol["max_reach_ratio"])
+        if fraction <= REACH_WARN_FRACTION:
+            continue
+        if ratio > 1.5:
+            cause = ("the generated motion is far larger than this rig's arms: check the model's training report "
+                     "(too little music covered gives wild amplitudes), and that the examples' and the rig's "
+                     "metres per unit are right")
+        else:
+            cause = "the performer reached further than this rig's proportions allow"
+        what = ("%s (seed %d): %.0f%% of the %s hand's wrist targets are out of reach (up to %.2f m from the "
+                "shoulder, %.1f times the arm's length %.2f m); likely cause: %s"
+                % (obj.name, seed, 100.0 * fraction, side, sol["max_target_distance"] * metres, ratio,
+                   (sol["upper_length"] + sol["lower_length"]) * metres, cause))
+        if fraction > REACH_REFUSE_FRACTION:
+            raise _error("refusing to generate: " + what)
+        warnings.append(what + "; those targets were clamped to full reach")
+    return warnings
+
+
+def _write_sparse(channels, rotations, control_times_s, settings, start_frame, arms, solution):
+    """Sparse Bezier keys (native ``fit_sparse_keys``): each bone keyed at its
+    hand's control points (peaks, minima) and where needed within the
+    tolerance. Returns the numbers for the report: kept, total (every-frame
+    keys), max_error_deg, keys per curve, and 'hand_mm': the largest
+    distance between the wrist the keyed curves put (native
+    ``wrist_positions`` of the rebuilt upper arm and forearm) and the
+    solution's."""
+    gen = midimotion._core.generate
+    info = {"kept": 0, "total": 0, "max_error_deg": 0.0, "per_curve": [], "sparse": True}
+    rebuilt = {}
+    for pb, mode, values in rotations:
+        side = "left" if pb.name in arms["rest"]["names"][1:4] else "right"
+        fit = gen.fit_sparse_keys(np.ascontiguousarray(values), mode, settings["tolerance_deg"],
+                                  np.asarray(control_times_s[side], dtype=np.float64), float(settings["fps"]),
+                                  first_frame=start_frame)
+        prop, _k = keyframes.rotation_property(mode)
+        path = pb.path_from_id(prop)
+        for j, curve in enumerate(fit["curves"]):
+            keyframes.write_bezier_fcurve(channels, path, j, curve["co"], curve["handle_left"], curve["handle_right"],
+                                          group_name=pb.name)
+            info["per_curve"].append(len(curve["frames"]))
+        info["kept"] += int(fit["total_keys"])
+        info["total"] += int(values.size)
+        info["max_error_deg"] = max(info["max_error_deg"], float(fit["max_error_deg"]))
+        rebuilt[pb.name] = (np.ascontiguousarray(fit["rebuilt"]), mode)
+    info["hand_mm"] = max(_hand_error_m(arms, solution, side, rebuilt) for side in SIDES) * 1000.0
+    return info
+
+
+def _hand_error_m(arms, solution, side, rebuilt):
+    """Largest distance (metres) between the wrist of the rebuilt upper arm
+    and forearm curves and the solution's wrist."""
+    rest = arms["rest"]
+    i0 = 1 + 3 * SIDES.index(side)
+    (upper, upper_mode), (fore, fore_mode) = rebuilt[rest["names"][i0]], rebuilt[rest["names"][i0 + 1]]
+    _w, largest = midimotion._core.generate.wrist_positions(
+        rest["rest"][i0], rest["rest"][i0 + 1], rest["rest"][i0 + 2], upper, upper_mode, fore, fore_mode,
+        parent=rest["parent_rest"][i0], parent_pose=solution[side]["parent_pose"],
+        forearm_chain=arms["chains"][side][0], hand_chain=arms["chains"][side][1],
+        reference=np.ascontiguousarray(solution[side]["wrist"]))
+    return float(largest) * rig.bone_map(arms["object"]).metres_per_unit
+
+
+def _key_fk_switches(channels, arms, first_frame, last_frame):
+    """Keys each arm's IK/FK switch (a generated Rigify rig's IK_FK on
+    upper_arm_parent.L/.R) to FK, constant from the first to the last
+    generated frame, so the keyed FK controls drive the arm. Returns
+    ['bone["property"]'] keyed."""
+    keyed = []
+    for side in SIDES:
+        switch = arms["switches"].get(side)
+        if switch is None:
+            continue
+        path = 'pose.bones["%s"]["%s"]' % (bpy.utils.escape_identifier(switch["bone"]),
+                                            bpy.utils.escape_identifier(switch["property"]))
+        keyframes.write_fcurve(channels, path, 0, [first_frame, last_frame], [switch["fk_value"]] * 2,
+                               group_name=switch["bone"], interpolation="CONSTANT")
+        keyed.append('%s["%s"]' % (switch["bone"], switch["property"]))
+    return keyed
+
+
+# A hand counts as following when its evaluated pose (constraints applied)
+# is within these of the IK's hand pose (head distance and rotation);
+# checked at FOLLOW_SAMPLES frames spread over the generated range.
+FOLLOW_TOLERANCE_M = 1e-3
+FOLLOW_TOLERANCE_DEG = 0.5
+FOLLOW_SAMPLES = 24
+
+
+def _fit_allowance(arms, solution, reduce_info):
+    """How far reduced or sparse keys may put each hand from the every-frame
+    solution: (metres, degrees). The hand's orientation is the product of
+    three bones' rotations, each within the fit's largest error; its head
+    moves by at most the native wrist bound."""
+    if not reduce_info:
+        return 0.0, 0.0
+    err = float(reduce_info["max_error_deg"])
+    metres = rig.bone_map(arms["object"]).metres_per_unit
+    bound = max(midimotion._core.generate.wrist_error_bound(err, err, float(solution[side]["upper_length"]),
+                                                            float(solution[side]["lower_length"]))
+                for side in SIDES)
+    return bound * metres, 3.0 * err
+
+
+def check_hands_follow(scene, arms, solution, start_frame, reduce_info=None):
+    """Evaluates the rig (constraints applied) at frames spread over the
+    generated range and compares the mapped hand bones' pose matrices with
+    the IK's (native ``check_follow``), allowing for what key reduction or
+    sparse keys may change (``reduce_info``). Returns {side: dict of the
+    check plus 'bone', 'metres_per_unit', 'tolerance_m', 'tolerance_deg' and
+    'constraints' (what drives the bone, when it is not followed)}."""
+    from . import armature_io
+
+    obj = arms["object"]
+    rest = arms["rest"]
+    names = rest["names"]
+    hands = [names[3], names[6]]
+    # The upper arms' real parents: the hands are compared in their frames,
+    # so a body the user animates under the arms does not count.
+    parents = [rest["parent_names"][1], rest["parent_names"][4]]
+    n = solution["left"]["wrist"].shape[0]
+    index = np.unique(np.linspace(0, n - 1, min(FOLLOW_SAMPLES, n)).round().astype(np.int64))
+    sampled = hands + [p for p in parents if p]
+    matrices = armature_io.sample_bone_matrices(scene, obj, sampled, start_frame + index, armature_space=True)
+    metres = rig.bone_map(obj).metres_per_unit
+    extra_m, extra_deg = _fit_allowance(arms, solution, reduce_info)
+    tol_m, tol_deg = FOLLOW_TOLERANCE_M + extra_m, FOLLOW_TOLERANCE_DEG + extra_deg
+    out = {}
+    for s, side in enumerate(SIDES):
+        frames_parent = {}
+        if parents[s]:
+            assumed = solution[side]["parent_pose"]
+            assumed = (np.asarray(assumed)[index] if assumed is not None
+                       else np.repeat(rest["parent_pose"][1 + 3 * s][None], index.size, axis=0))
+            frames_parent = {"expected_parent": np.ascontiguousarray(assumed),
+                             "evaluated_parent": np.ascontiguousarray(matrices[:, sampled.index(parents[s])])}
+        check = dict(midimotion._core.generate.check_follow(
+            np.ascontiguousarray(solution[side]["hand_matrix"][index]), np.ascontiguousarray(matrices[:, s]),
+            tol_m / metres, tol_deg, **frames_parent))
+        check["bone"] = hands[s]
+        check["metres_per_unit"] = metres
+        check["tolerance_m"], check["tolerance_deg"] = tol_m, tol_deg
+        check["constraints"] = rig.driving_constraints(obj, hands[s]) if check["frames_off"] else []
+        out[side] = check
+    return out
+
+
+def _follow_warnings(obj, checks):
+    """Loud warnings for hands that do not follow the generated motion."""
+    warnings = []
+    for side, c in checks.items():
+        if not c["frames_off"]:
+            continue
+        mm = 1000.0 * c["metres_per_unit"]
+        cause = ("it is driven by constraints (%s), so its keys do not move it: map the bones an animator "
+                 "animates (for a Rigify rig its FK controls; Detect Bones finds them)" % ", ".join(c["constraints"])
+                 if c["constraints"] else "something else moves it (drivers, a parent's constraints or an "
+                 "IK/FK switch not set to FK)")
+        warnings.append("%s: the %s hand %r does NOT follow the generated motion: at %d of %d checked frames it is "
+                        "more than %.0f mm or %.1f degrees off (up to %.0f mm, %.0f degrees); %s"
+                        % (obj.name, side, c["bone"], c["frames_off"], c["frames"], c["tolerance_m"] * 1000.0,
+                           c["tolerance_deg"], c["max_error"] * mm, c["max_angle_deg"], cause))
+    return warnings
+
+
+def _keyed_line(obj, arms, info):
+    """What was keyed on the armature, for the report."""
+    names = arms["rest"]["names"]
+    convention = rig.bone_map(obj).convention
+    what = "Rigify rig %r: keyed the FK controls" % obj.name if convention == "rigify_fk" else "%r: keyed" % obj.name
+    line = "%s %s" % (what, ", ".join(names[1:]))
+    if info["switched"]:
+        line += "; %s = FK over frames %d-%d" % (", ".join(info["switched"]), info["first_frame"], info["last_frame"])
+    return line
 
 
 def _add_markers(scene, peak_times_s, start_frame, fps, prefix):
@@ -241,6 +494,21 @@ def _add_markers(scene, peak_times_s, start_frame, fps, prefix):
     return count
 
 
+def _make_room(obj, layering):
+    """Before the new Action is assigned: our own earlier layer goes (the
+    NLA tracks of earlier variations; the active Action when it is ours is
+    replaced by the assignment), and the user's Action is kept playing under
+    ours ('LAYER': an unmuted NLA track below the generated arms) or kept
+    safe on a muted stash track ('REPLACE': only the generated arms play)."""
+    keyframes.remove_generated_tracks(obj)
+    if layering == "LAYER":
+        keyframes.layer_user_action(obj)
+        keyframes.set_user_tracks_muted(obj, False)
+    else:
+        keyframes.stash_current_action(obj)
+        keyframes.set_user_tracks_muted(obj, True)
+
+
 def jobs(context, settings):
     """[(track index, armature object)] to generate: the performers list when
     it has any in use, else the chosen track on the active armature."""
@@ -253,63 +521,110 @@ def jobs(context, settings):
     return [(settings.track, obj)]
 
 
-def generate(context):
-    """Runs Generate with the scene's settings (scene.midimotion_generate).
-    Returns a report dict: 'summary' (one line), 'warnings', 'actions' and
-    per action the numbers."""
+def _inputs(scene, settings):
+    """The model, the song (its PropertyGroup and native Song) and the
+    options Generate runs with."""
     from . import models, songs
 
-    scene = context.scene
-    settings = scene.midimotion_generate
     if not settings.model:
         raise _error("choose a trained model", "model")
     model = models.load_model(scene, settings.model)
     song_pg = songs.find_song(scene, settings.song)
     if song_pg is None:
         raise _error("no song named %r in this scene" % settings.song, "song")
-    song = songs.load_song(song_pg)
-    fps = scene_fps(scene)
-    start_frame = scene.frame_start
     opts = {
         "speed": settings.speed,
         "wrist_exaggeration": settings.wrist_exaggeration,
         "reduce_keys": settings.reduce_keys,
         "tolerance_deg": settings.tolerance_deg,
         "interpolation": settings.interpolation,
+        "sparse_keys": settings.sparse_keys,
+        "fps": scene_fps(scene),
     }
-    actions, warnings, markers = [], [], 0
-    t_start = time.perf_counter()
+    return model, song_pg, songs.load_song(song_pg), opts
+
+
+def _plan(context, settings, model, song_pg, song, opts, warnings):
+    """Every (track, armature, variation) solved and checked before anything
+    is written, so a refusal leaves the file as it was. Returns
+    [(track index, track, object, arms, k, solved)]."""
+    scene = context.scene
+    planned = []
     for track_index, obj in jobs(context, settings):
+        if track_index < 0:
+            track_index = chosen_track(song_pg, track_index)[0]
+            track_index = -1 if track_index is None else track_index
         track_index, track = _song_track(song, track_index)
         arms = rig_arms(obj)
-        keyframes.stash_current_action(obj)
         for k in range(settings.variations):
-            seed = settings.seed + k
-            opts["action_name"] = lambda s, ti=track_index: _action_name(song_pg.name, ti, settings.speed, s)
-            channels, info = generate_variation(scene, arms, model, track.notes, int(track.program),
-                                                float(song.duration_s), opts, seed, start_frame)
-            if k == 0:
-                keyframes.assign_action(obj, channels)
-            else:
-                keyframes.push_to_nla(obj, channels, start_frame)
-            if settings.add_markers and k == 0:
-                markers += _add_markers(scene, info["peak_times_s"], start_frame, fps, obj.name)
-            if info["unreachable"]:
-                warnings.append("%s: %d wrist targets out of reach were clamped" % (info["action"], info["unreachable"]))
-            info["armature"] = obj.name
-            info["track"] = track_index
-            actions.append(info)
-    elapsed = time.perf_counter() - t_start
-    keys = sum(a["keys"] for a in actions)
-    summary = "Generated %d Action%s, %d keys in %.2f s" % (len(actions), "" if len(actions) == 1 else "s", keys, elapsed)
+            solved = solve_variation(scene, arms, model, track.notes, int(track.program), float(song.duration_s),
+                                     opts, settings.seed + k)
+            warnings += _reach_guard(obj, settings.seed + k, solved[3])
+            planned.append((track_index, track, obj, arms, k, solved))
+    return planned
+
+
+def _keys_summary(actions):
+    """The report's words on the keys: sparse, reduced, or nothing."""
     reduced = [a["reduce"] for a in actions if a["reduce"]]
+    if reduced and reduced[0].get("sparse"):
+        per_curve = np.concatenate([np.asarray(r["per_curve"]) for r in reduced])
+        return ("; sparse Bezier keys: %d of %d (keys per curve: median %d, %d to %d), largest error %.3f deg, "
+                "at the hand %.2f mm" % (
+                    sum(r["kept"] for r in reduced), sum(r["total"] for r in reduced), int(np.median(per_curve)),
+                    int(per_curve.min()), int(per_curve.max()), max(r["max_error_deg"] for r in reduced),
+                    max(r["hand_mm"] for r in reduced)))
     if reduced:
         kept = sum(r["kept"] for r in reduced)
         total = sum(r["total"] for r in reduced)
-        summary += "; key reduction kept %d of %d keys (%.1f%%), largest error %.3f deg" % (
+        return "; key reduction kept %d of %d keys (%.1f%%), largest error %.3f deg" % (
             kept, total, 100.0 * kept / max(total, 1), max(r["max_error_deg"] for r in reduced))
+    return ""
+
+
+def generate(context):
+    """Runs Generate with the scene's settings (scene.midimotion_generate).
+    Returns a report dict: 'summary' (one line), 'warnings', 'actions' and
+    per action the numbers; the report (and its warnings) is also kept in
+    settings.last_report for the panel."""
+    scene = context.scene
+    settings = scene.midimotion_generate
+    model, song_pg, song, opts = _inputs(scene, settings)
+    fps, start_frame = opts["fps"], scene.frame_start
+    actions, warnings, markers, keyed = [], [], 0, []
+    if settings.reduce_keys and not settings.sparse_keys and settings.interpolation == "BEZIER":
+        warnings.append("reduced keys are written Linear, not Bezier: the tolerance holds for straight lines "
+                        "between them; for Bezier keys within the tolerance use Sparse Keys")
+    t_start = time.perf_counter()
+    for track_index, track, obj, arms, k, solved in _plan(context, settings, model, song_pg, song, opts, warnings):
+        if k == 0:
+            _make_room(obj, settings.layering)
+        opts["action_name"] = lambda s, ti=track_index: _action_name(song_pg.name, ti, settings.speed, s)
+        channels, info = generate_variation(scene, arms, model, track.notes, int(track.program),
+                                            float(song.duration_s), opts, settings.seed + k, start_frame,
+                                            solved=solved)
+        info["first_frame"], info["last_frame"] = start_frame, start_frame + info["frames"] - 1
+        if k == 0:
+            keyframes.assign_action(obj, channels)
+            info["follow"] = check_hands_follow(scene, arms, info["solution"], start_frame, info["reduce"])
+            warnings += _follow_warnings(obj, info["follow"])
+            keyed.append(_keyed_line(obj, arms, info))
+            if settings.add_markers:
+                markers += _add_markers(scene, info["peak_times_s"], start_frame, fps, obj.name)
+        else:
+            keyframes.push_to_nla(obj, channels, start_frame)
+        info["armature"] = obj.name
+        info["track"] = track_index
+        actions.append(info)
+    elapsed = time.perf_counter() - t_start
+    keys = sum(a["keys"] for a in actions)
+    summary = "Generated %d Action%s, %d keys in %.2f s" % (len(actions), "" if len(actions) == 1 else "s", keys, elapsed)
+    summary += _keys_summary(actions)
+    clamped = sum(a["unreachable"] for a in actions)
+    if clamped:
+        summary += "; %d wrist targets clamped to the arms' reach" % clamped
     if markers:
         summary += "; %d markers" % markers
-    lines = [summary] + ["%s on %s" % (a["action"], a["armature"]) for a in actions[:6]]
-    settings.last_report = "\n".join(lines)
+    lines = [summary] + keyed + ["%s on %s" % (a["action"], a["armature"]) for a in actions[:6]]
+    settings.last_report = "\n".join(lines + [WARNING_PREFIX + w for w in warnings])
     return {"summary": summary, "warnings": warnings, "actions": actions, "seconds": elapsed, "keys": keys}

@@ -82,10 +82,23 @@ class ActionChannels:
         return compat.new_fcurve(self.bag, data_path, index, self.group(group_name) if group_name else None)
 
 
-def new_action(name, slot_name="", id_type="OBJECT"):
-    """A new, empty Action (Blender makes the name unique) and its channels."""
+# ID property marking the Actions MIDI Motion made, so regenerating replaces
+# them and never the user's.
+GENERATED = "midimotion_generated"
+
+
+def new_action(name, slot_name="", id_type="OBJECT", generated=False):
+    """A new, empty Action (Blender makes the name unique) and its channels;
+    ``generated`` marks it as made by Generate (see :func:`is_generated`)."""
     action = bpy.data.actions.new(name)
+    if generated:
+        action[GENERATED] = True
     return ActionChannels(action, slot_name=slot_name, id_type=id_type)
+
+
+def is_generated(action):
+    """Whether MIDI Motion made ``action`` (see :func:`new_action`)."""
+    return action is not None and bool(action.get(GENERATED, False))
 
 
 def write_fcurve(channels, data_path, index, frames, values, group_name="", interpolation="LINEAR"):
@@ -105,6 +118,29 @@ def write_fcurve(channels, data_path, index, frames, values, group_name="", inte
     points.add(n)
     points.foreach_set("co", co)
     points.foreach_set("interpolation", np.full(n, INTERPOLATION[interpolation], dtype=np.int32))
+    fcurve.update()
+    return fcurve
+
+
+def write_bezier_fcurve(channels, data_path, index, co, handle_left, handle_right, group_name=""):
+    """Writes one Bezier F-curve with the given handles, kept as they are
+    ('FREE': Blender does not recompute them). ``co``, ``handle_left``,
+    ``handle_right``: (k, 2) arrays of (scene frame, value). Coordinates go
+    in bulk; the handle types are set key by key, because ``foreach_set``
+    does not reach them (Blender 3.4 ignores it for the handle types), which
+    sparse curves with their few keys can afford. Returns the F-curve."""
+    co = np.asarray(co, dtype=np.float64)
+    k = co.shape[0]
+    fcurve = channels.new_fcurve(data_path, index, group_name)
+    points = fcurve.keyframe_points
+    points.add(k)
+    points.foreach_set("co", co.astype(np.float32).ravel())
+    points.foreach_set("interpolation", np.full(k, INTERPOLATION["BEZIER"], dtype=np.int32))
+    for point in points:
+        point.handle_left_type = "FREE"
+        point.handle_right_type = "FREE"
+    points.foreach_set("handle_left", np.asarray(handle_left, dtype=np.float32).ravel())
+    points.foreach_set("handle_right", np.asarray(handle_right, dtype=np.float32).ravel())
     fcurve.update()
     return fcurve
 
@@ -151,19 +187,18 @@ def _set_slot(holder, slot):
 
 
 def stash_current_action(obj):
-    """Keeps the object's current Action safe before another is assigned: if
+    """Keeps the object's current Action safe before another replaces all of
+    its animation (Generate's Replace Everything): if it is the user's and
     no NLA strip uses it yet, it goes onto a muted "[Action Stash]" track (as
     Blender's Action Editor does when you switch actions), so it keeps a user
     and is not lost on save. The Action itself is not changed. Returns the
     stashed Action or None."""
     anim = obj.animation_data
-    if anim is None or anim.action is None:
+    if anim is None or anim.action is None or is_generated(anim.action):
         return None
     action = anim.action
-    for track in anim.nla_tracks:
-        for strip in track.strips:
-            if strip.action == action:
-                return action
+    if _uses(anim, action):
+        return action
     track = anim.nla_tracks.new()
     track.name = STASH_TRACK
     strip = track.strips.new(action.name, int(action.frame_range[0]), action)
@@ -171,6 +206,56 @@ def stash_current_action(obj):
     track.mute = True
     track.lock = True
     return action
+
+
+def _uses(anim, action):
+    return any(strip.action == action for track in anim.nla_tracks for strip in track.strips)
+
+
+def remove_generated_tracks(obj):
+    """Removes the NLA tracks that hold only Actions MIDI Motion made (the
+    variations of an earlier Generate): regenerating replaces our layer
+    instead of stacking. Returns how many were removed."""
+    anim = obj.animation_data
+    if anim is None:
+        return 0
+    ours = [t for t in anim.nla_tracks if len(t.strips) and all(is_generated(st.action) for st in t.strips)]
+    for track in ours:
+        anim.nla_tracks.remove(track)
+    return len(ours)
+
+
+# Name prefix of the NLA track that holds the user's Action under ours.
+USER_TRACK_PREFIX = "[Under MIDI Motion] "
+
+
+def set_user_tracks_muted(obj, mute):
+    """Mutes (Replace Everything) or unmutes (layering) the tracks that
+    :func:`layer_user_action` made for the user's Actions. Returns how many."""
+    anim = obj.animation_data
+    tracks = [t for t in anim.nla_tracks if t.name.startswith(USER_TRACK_PREFIX)] if anim else []
+    for track in tracks:
+        track.mute = mute
+    return len(tracks)
+
+
+def layer_user_action(obj, track_name=None):
+    """Keeps the user's animation playing under ours: when the object's
+    active Action is the user's (not one MIDI Motion made) and no NLA strip
+    uses it, it goes onto a new, unmuted NLA track at the top of the stack,
+    from its first frame (the Action itself is not changed). The Action
+    assigned next then plays on top of it and replaces only the channels it
+    has (the arms). Returns the track, or None when nothing moved."""
+    anim = obj.animation_data
+    if anim is None or anim.action is None or is_generated(anim.action) or _uses(anim, anim.action):
+        return None
+    action = anim.action
+    track = anim.nla_tracks.new()
+    track.name = track_name or USER_TRACK_PREFIX + action.name
+    strip = track.strips.new(action.name, int(action.frame_range[0]), action)
+    _set_slot(strip, getattr(anim, "action_slot", None))
+    strip.blend_type = "REPLACE"
+    return track
 
 
 def assign_action(obj, channels):

@@ -13,16 +13,19 @@ from bpy.props import BoolProperty, CollectionProperty, FloatProperty, StringPro
 from bpy_extras.io_utils import ImportHelper
 
 from ..blender import armature_io
+from ..blender import songs as _songs
 from ..blender.core import midimotion, report_errors
 from ..midimotion.examples import make_error
 
 
 def find_asf(amc_path):
     """The ASF skeleton of an AMC clip in the same folder: CMU's naming
-    ('05_02.amc' -> '05.asf'), the clip's own name, or the folder's only ASF."""
+    subject_trial.amc -> subject.asf, with any common prefix ('05_02.amc' ->
+    '05.asf', 'cmu_60_10.amc' -> 'cmu_60.asf'), the clip's own name, or the
+    folder's only ASF."""
     folder, base = os.path.split(os.path.abspath(amc_path))
     stem = os.path.splitext(base)[0]
-    candidates = [stem.split("_")[0] + ".asf", stem + ".asf"]
+    candidates = [stem.rsplit("_", 1)[0] + ".asf", stem.split("_")[0] + ".asf", stem + ".asf"]
     for name in candidates:
         for found in (name, name.upper()):
             path = os.path.join(folder, found)
@@ -34,6 +37,17 @@ def find_asf(amc_path):
         return every[0]
     raise make_error("no ASF skeleton found for '%s': select the .asf together with the .amc files"
                      % base, kind="invalid_argument", path=amc_path)
+
+
+def _rate_note(scene, before, clip_fps):
+    """What the import did to the scene's frame rate, for the report."""
+    after = _songs.scene_fps(scene)
+    if abs(after - before) > 1e-9:
+        return ("the scene's frame rate was changed from %g to %g fps to match the clip (untick Set Scene Frame "
+                "Rate to keep it)" % (before, after))
+    if abs(after - clip_fps) > 1e-9:
+        return "the scene stays at %g fps; the %g fps clip is spaced to play in real time" % (after, clip_fps)
+    return "the scene and the clip both run at %g fps" % after
 
 
 def _chosen(operator):
@@ -80,10 +94,12 @@ class MIDIMOTION_OT_import_asf_amc(bpy.types.Operator, ImportHelper):
             self.report({"INFO"}, "Imported skeleton '%s' (%d bones)" % (name, len(rest.names)))
             return {"FINISHED"}
         actions = [os.path.splitext(os.path.basename(p))[0] for p in amcs]
+        before = _songs.scene_fps(context.scene)
         obj, _channels, keys, seconds = armature_io.import_clip(context, clips[0], name, actions, clips,
                                                                  set_scene_fps=self.set_scene_fps)
-        self.report({"INFO"}, "Imported '%s': %d bones, %d clip(s), %d keys (%.2f M keys/s)" % (
-            obj.name, len(obj.data.bones), len(clips), keys, keys / max(seconds, 1e-9) / 1e6))
+        self.report({"INFO"}, "Imported '%s': %d bones, %d clip(s), %d keys (%.2f M keys/s); %s" % (
+            obj.name, len(obj.data.bones), len(clips), keys, keys / max(seconds, 1e-9) / 1e6,
+            _rate_note(context.scene, before, clips[0].fps)))
         return {"FINISHED"}
 
 
@@ -104,10 +120,12 @@ class MIDIMOTION_OT_import_bvh(bpy.types.Operator, ImportHelper):
     def execute(self, context):
         clip = midimotion._core.io.read_bvh(self.filepath, metres_per_unit=self.metres_per_unit)
         name = os.path.splitext(os.path.basename(self.filepath))[0]
+        before = _songs.scene_fps(context.scene)
         obj, _channels, keys, seconds = armature_io.import_clip(context, clip, name, [name],
                                                                  set_scene_fps=self.set_scene_fps)
-        self.report({"INFO"}, "Imported '%s': %d bones, %d frames, %d keys (%.2f M keys/s)" % (
-            obj.name, len(obj.data.bones), clip.frames, keys, keys / max(seconds, 1e-9) / 1e6))
+        self.report({"INFO"}, "Imported '%s': %d bones, %d frames, %d keys (%.2f M keys/s); %s" % (
+            obj.name, len(obj.data.bones), clip.frames, keys, keys / max(seconds, 1e-9) / 1e6,
+            _rate_note(context.scene, before, clip.fps)))
         return {"FINISHED"}
 
 

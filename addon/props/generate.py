@@ -43,7 +43,8 @@ class MIDIMOTION_PG_generate(bpy.types.PropertyGroup):
     model: StringProperty(name="Model", description="Trained model (of this scene's models) to generate with")
     song: StringProperty(name="Song", description="Song (of this scene's songs) to dance to")
     track: IntProperty(name="Track", default=-1, min=-1,
-                       description="Track index in the song; -1 for the first track with notes")
+                       description="Track index in the song; -1 (Auto): the track ticked in the Songs list, "
+                                   "else the first track with notes")
     speed: EnumProperty(name="Speed", items=SPEEDS, default="medium",
                         description="How many of the predicted peaks are kept")
     seed: IntProperty(name="Seed", default=1, min=0, description="Seed of the first variation; variation k uses seed + k")
@@ -61,8 +62,21 @@ class MIDIMOTION_PG_generate(bpy.types.PropertyGroup):
                               description="Keep only the keys needed to stay within the tolerance, for easier "
                                           "editing (reduced curves are always Linear: the bound is for straight "
                                           "lines between keys)")
+    sparse_keys: BoolProperty(name="Sparse Keys", default=False,
+                              description="Key each arm bone at the generated peaks and minima, and where needed "
+                                          "between them, with Bezier handles fitted so the curves stay within the "
+                                          "tolerance of the full solution (editable in the Graph Editor)")
     tolerance_deg: FloatProperty(name="Tolerance", default=0.5, min=0.001, soft_max=5.0,
-                                 description="Largest rotation error of the reduced curves, in degrees")
+                                 description="Largest rotation error of the reduced or sparse curves, in degrees")
+    layering: EnumProperty(
+        name="Your Animation", default="LAYER",
+        items=(("LAYER", "Layer Over It", "The generated arms play on top of your animation: your Action moves, "
+                                          "unchanged, onto an unmuted NLA track below, and only the arm channels "
+                                          "are replaced"),
+               ("REPLACE", "Replace Everything", "Only the generated arms play: your Action is kept on a muted "
+                                                 "NLA track (unmute it to bring it back)")),
+        description="What happens to the armature's own animation; regenerating always replaces what Generate "
+                    "made before, never yours")
     add_markers: BoolProperty(name="Markers at Peaks", default=False,
                               description="Add timeline markers at the generated motion peaks")
     performers: CollectionProperty(type=MIDIMOTION_PG_performer, name="Performers")

@@ -43,21 +43,36 @@ class MIDIMOTION_PT_generate(bpy.types.Panel):
         sub = col.column()
         sub.enabled = not any(p.use for p in settings.performers)
         sub.prop(settings, "track")
+        if sub.enabled:
+            from ..blender.generate import chosen_track
+            from ..blender.songs import find_song
+
+            index, name, why = chosen_track(find_song(scene, settings.song) if settings.song else None,
+                                            settings.track)
+            if settings.song:
+                from .main_panel import draw_wrapped
+
+                text = ("Dances to track %d %s (%s)" % (index, name, why)) if index is not None else why
+                draw_wrapped(sub, context, text, "INFO")
         col.prop(settings, "speed")
         col.prop(settings, "seed")
         col.prop(settings, "variations")
         col.prop(settings, "wrist_exaggeration")
         col.prop(settings, "interpolation")
-        col.prop(settings, "reduce_keys")
+        col.prop(settings, "sparse_keys")
         sub = col.column()
-        sub.enabled = settings.reduce_keys
+        sub.enabled = not settings.sparse_keys
+        sub.prop(settings, "reduce_keys")
+        sub = col.column()
+        sub.enabled = settings.reduce_keys or settings.sparse_keys
         sub.prop(settings, "tolerance_deg")
         col.prop(settings, "add_markers")
+        col.prop(settings, "layering")
         layout.operator("midimotion.generate", icon="PLAY_SOUND")
-        if settings.last_report:
-            box = layout.box()
-            for line in settings.last_report.split("\n"):
-                box.label(text=line)
+        from ..blender.core import WARNING_PREFIX
+        from .main_panel import draw_report
+
+        draw_report(layout, context, settings.last_report, WARNING_PREFIX)
 
 
 class MIDIMOTION_PT_generate_performers(bpy.types.Panel):

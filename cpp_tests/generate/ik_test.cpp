@@ -252,6 +252,10 @@ TEST(ArmIk, UnreachableTargetsAreClampedAndCounted) {
   EXPECT_LT((s.wrist.row(1) - t.row(1)).norm(), 1e-9);
   EXPECT_NEAR((s.wrist.row(2).transpose() - sh).norm(), lo, 1e-9);
   EXPECT_NEAR((s.wrist.row(3).transpose() - sh).norm(), hi, 1e-9);
+  // The fraction clamped and how far the farthest target was, for the guard.
+  EXPECT_DOUBLE_EQ(s.unreachable_fraction, 0.75);
+  EXPECT_NEAR(s.max_target_distance, 3.0 * (tr.l1 + tr.l2), 1e-9);
+  EXPECT_NEAR(s.max_reach_ratio, 3.0, 1e-9);
 }
 
 TEST(ArmIk, QuaternionsAndEulersAreContinuous) {
@@ -488,5 +492,157 @@ TEST(ArmIk, EulersMatchQuaternionsAtGimbalLockWithSinglePrecisionRest) {
             << mg::euler_order_name(order) << " bone " << b << " frame " << i;
       }
     EXPECT_LT(std::abs(std::cos(s.euler[mg::kHand](at, mid))), 1e-5);  // at gimbal lock indeed
+  }
+}
+
+// Bones in between (Rigify's MCH helper under the hand control, a twist bone
+// between upper arm and forearm), each with its own rest orientation and held
+// in a pose of its own: forward kinematics through the real chain, with the
+// in-between bones as they were when the chain transforms were taken,
+// reaches the targets.
+TEST(ArmIk, ChainsWithBonesInBetweenReachTheTargets) {
+  core::Rng rng(21);
+  const TestRig tr = make_rig(random_rotation(rng), core::Vec3(0.3, -0.2, 0.5), 1.3, true, rng);
+  const mg::ArmRig& r = tr.rig;
+  // Twist bone T: child of the upper arm, head halfway along it, its own roll;
+  // the forearm is T's child. Helper H: child of the forearm at the wrist;
+  // the hand is H's child.
+  const core::Vec3 mid = 0.5 * (pos(r.upper_arm) + pos(r.forearm));
+  const core::Mat4 twist_rest = bone(mid, pos(r.forearm), 0.7);
+  const core::Mat4 helper_rest = bone(pos(r.hand), pos(r.hand) + rot(r.forearm).col(0) * 0.1, -1.1);
+  // Their local poses when the rig is read (a held twist, a held offset).
+  const core::Mat4 twist_local = make(Eigen::AngleAxisd(0.4, core::Vec3::UnitY()).toRotationMatrix(), core::Vec3::Zero());
+  const core::Mat4 helper_local = make(Eigen::AngleAxisd(-0.3, core::Vec3(1, 2, 0.5).normalized()).toRotationMatrix(),
+                                       core::Vec3::Zero());
+  // Pose when read, everything else at rest.
+  const core::Mat4 upper_pose = r.upper_arm;
+  const core::Mat4 twist_pose = upper_pose * rigid_inverse(r.upper_arm) * twist_rest * twist_local;
+  const core::Mat4 fore_pose = twist_pose * rigid_inverse(twist_rest) * r.forearm;
+  const core::Mat4 helper_pose = fore_pose * rigid_inverse(r.forearm) * helper_rest * helper_local;
+  mg::ArmRig chained = r;
+  chained.forearm_chain = mg::chain_offset(upper_pose, twist_rest, twist_pose, r.forearm);
+  chained.hand_chain = mg::chain_offset(fore_pose, helper_rest, helper_pose, r.hand);
+
+  const core::Vec3 shoulder = pos(r.upper_arm);
+  const core::Positions targets = reachable_targets(shoulder, tr.l1, tr.l2, 200, rng);
+  const auto s = mg::solve_arm(chained, targets, core::RowMatrix(), {});
+  EXPECT_EQ(s.unreachable, 0);
+  for (Eigen::Index i = 0; i < targets.rows(); ++i) {
+    core::Mat3 lq[3];
+    for (int b = 0; b < 3; ++b) lq[b] = quat_row(s.quaternion[b], i);
+    // Blender's formula bone by bone through the real chain.
+    const core::Mat4 up = r.parent * rigid_inverse(r.parent) * r.upper_arm * make(lq[0], core::Vec3::Zero());
+    const core::Mat4 tw = up * rigid_inverse(r.upper_arm) * twist_rest * twist_local;
+    const core::Mat4 fo = tw * rigid_inverse(twist_rest) * r.forearm * make(lq[1], core::Vec3::Zero());
+    const core::Mat4 he = fo * rigid_inverse(r.forearm) * helper_rest * helper_local;
+    const core::Mat4 ha = he * rigid_inverse(helper_rest) * r.hand * make(lq[2], core::Vec3::Zero());
+    EXPECT_LT((pos(ha) - targets.row(i).transpose()).norm(), 1e-6) << i;
+    // And the solved elbow and wrist are where the chain puts them.
+    EXPECT_LT((pos(fo) - s.elbow.row(i).transpose()).norm(), 1e-6) << i;
+    EXPECT_LT((pos(ha) - s.wrist.row(i).transpose()).norm(), 1e-6) << i;
+  }
+  // Direct children at rest: the chain transform is R_A^-1 R_B and the
+  // solution equals the one without chains.
+  mg::ArmRig direct = r;
+  direct.forearm_chain = mg::chain_offset(r.upper_arm, r.upper_arm, r.upper_arm, r.forearm);
+  direct.hand_chain = mg::chain_offset(r.forearm, r.forearm, r.forearm, r.hand);
+  const auto a = mg::solve_arm(direct, targets, core::RowMatrix(), {});
+  const auto b = mg::solve_arm(r, targets, core::RowMatrix(), {});
+  for (int k = 0; k < 3; ++k)
+    for (Eigen::Index i = 0; i < targets.rows(); ++i)
+      EXPECT_LT((quat_row(a.quaternion[k], i) - quat_row(b.quaternion[k], i)).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+TEST(ArmIk, ChainOffsetNamesANonRigidMatrix) {
+  core::Mat4 scaled = core::Mat4::Identity();
+  scaled(0, 0) = 2.0;
+  try {
+    mg::chain_offset(core::Mat4::Identity(), core::Mat4::Identity(), scaled, core::Mat4::Identity());
+    FAIL() << "expected an error";
+  } catch (const core::Error& e) {
+    EXPECT_EQ(e.where().field, "parent_pose");
+  }
+}
+
+core::Mat4 matrix_of_row(const core::RowMatrix& m, int i) {
+  core::Mat4 out;
+  for (int a = 0; a < 4; ++a)
+    for (int b = 0; b < 4; ++b) out(a, b) = m(i, a * 4 + b);
+  return out;
+}
+
+// Head distances and rotation differences against a direct computation; a
+// rotation alone (a connected bone turned by a constraint) puts a frame off;
+// a scaled bone compares by its rotation.
+TEST(FollowCheck, CountsFramesOffByPositionOrRotation) {
+  core::Rng rng(5);
+  const int n = 9;
+  core::RowMatrix expected(n, 16), evaluated(n, 16);
+  auto put = [](core::RowMatrix& m, int i, const core::Mat4& x) {
+    for (int a = 0; a < 4; ++a)
+      for (int b = 0; b < 4; ++b) m(i, a * 4 + b) = x(a, b);
+  };
+  for (int i = 0; i < n; ++i) {
+    const core::Mat4 e = make(random_rotation(rng), core::Vec3(rng.normal(), rng.normal(), rng.normal()));
+    const core::Vec3 d = core::Vec3(rng.normal(), rng.normal(), rng.normal()).normalized() * (0.001 * i);
+    core::Mat4 v = e;
+    v.topRightCorner<3, 1>() += d;
+    if (i == 0) v.topLeftCorner<3, 3>() = rot(e) * Eigen::AngleAxisd(kPi / 18.0, core::Vec3::UnitX()).toRotationMatrix();
+    if (i == 1) v.topLeftCorner<3, 3>() *= 1.7;  // scaled, same rotation
+    put(expected, i, e);
+    put(evaluated, i, v);
+  }
+  const auto c = mg::check_follow(expected, evaluated, 0.0045, 1.0);
+  EXPECT_EQ(c.frames, n);
+  EXPECT_EQ(c.frames_off, 5);  // frame 0 (10 degrees), 5, 6, 7, 8 mm
+  EXPECT_NEAR(c.max_error, 0.008, 1e-12);
+  EXPECT_NEAR(c.median_error, 0.004, 1e-12);
+  EXPECT_NEAR(c.max_angle_deg, 10.0, 1e-9);
+  // A parent that moves both alike (the body under the arms) changes nothing
+  // in its frame, while in armature space every frame is off.
+  core::RowMatrix still(n, 16), moved_parent(n, 16), moved(n, 16);
+  for (int i = 0; i < n; ++i) {
+    const core::Mat4 p = make(random_rotation(rng), core::Vec3(rng.normal(), 0, 0));
+    put(still, i, core::Mat4::Identity());
+    put(moved_parent, i, p);
+    put(moved, i, p * matrix_of_row(evaluated, i));
+  }
+  const auto in_parent = mg::check_follow(expected, moved, 0.0045, 1.0, still, moved_parent);
+  EXPECT_EQ(in_parent.frames_off, 5);
+  EXPECT_NEAR(in_parent.max_error, 0.008, 1e-9);
+  EXPECT_EQ(mg::check_follow(expected, moved, 0.0045, 1.0).frames_off, n);
+  try {
+    mg::check_follow(expected, core::RowMatrix(n - 1, 16), 0.001, 1.0);
+    FAIL() << "expected an error";
+  } catch (const core::Error& e) {
+    EXPECT_EQ(e.where().field, "evaluated");
+  }
+}
+
+// The wrist where Blender's pose formula puts it for the solved local
+// rotations, through chains with bones in between, quaternions or Eulers:
+// the solution's own wrist.
+TEST(ArmIk, WristPositionsOfTheSolvedRotationsAreTheSolvedWrist) {
+  core::Rng rng(33);
+  const TestRig tr = make_rig(random_rotation(rng), core::Vec3(0.1, 0.2, -0.3), 0.9, true, rng);
+  mg::ArmRig r = tr.rig;
+  const core::Mat4 twist_rest = bone(0.5 * (pos(r.upper_arm) + pos(r.forearm)), pos(r.forearm), 0.3);
+  const core::Mat4 twist_pose = twist_rest * make(Eigen::AngleAxisd(0.2, core::Vec3::UnitY()).toRotationMatrix(),
+                                                  core::Vec3::Zero());
+  r.forearm_chain = mg::chain_offset(r.upper_arm, twist_rest, twist_pose, r.forearm);
+  const core::Positions targets = reachable_targets(pos(r.upper_arm), tr.l1, tr.l2, 50, rng);
+  mg::ArmSolveOptions opt;
+  opt.euler = {mg::EulerOrder::kYZX, mg::EulerOrder::kXZY, mg::EulerOrder::kXYZ};
+  const auto s = mg::solve_arm(r, targets, core::RowMatrix(), opt);
+  const core::Positions wq = mg::wrist_positions(r, core::RowMatrix(), s.quaternion[0], "QUATERNION",
+                                                 s.quaternion[1], "QUATERNION");
+  const core::Positions we = mg::wrist_positions(r, core::RowMatrix(), s.euler[0], "YZX", s.euler[1], "XZY");
+  EXPECT_LT((wq - s.wrist).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((we - s.wrist).cwiseAbs().maxCoeff(), 1e-9);
+  try {
+    mg::wrist_positions(r, core::RowMatrix(), s.euler[0], "QUATERNION", s.euler[1], "XZY");
+    FAIL() << "expected an error";
+  } catch (const core::Error& e) {
+    EXPECT_EQ(e.where().field, "upper");
   }
 }

@@ -96,3 +96,116 @@ TEST(KeyReduction, RejectsBadInput) {
   const auto one = mg::reduce_keys(core::RowMatrix::Zero(1, 3), "XYZ", 1.0);
   EXPECT_EQ(one.total_keys, 3);
 }
+
+namespace {
+
+// Blender's Bezier segment evaluated independently: solve x(t) = frame by
+// bisection on the cubic in x, then y(t). Handles as bezier_handles gives them.
+double blender_bezier_at(const mg::BezierHandles& h, double frame) {
+  Eigen::Index k = 0;
+  while (k + 2 < h.co.rows() && frame > h.co(k + 1, 0)) ++k;
+  const double x0 = h.co(k, 0), x1 = h.right(k, 0), x2 = h.left(k + 1, 0), x3 = h.co(k + 1, 0);
+  const double y0 = h.co(k, 1), y1 = h.right(k, 1), y2 = h.left(k + 1, 1), y3 = h.co(k + 1, 1);
+  auto bez = [](double a, double b, double c, double d, double t) {
+    const double s = 1 - t;
+    return s * s * s * a + 3 * s * s * t * b + 3 * s * t * t * c + t * t * t * d;
+  };
+  double lo = 0, hi = 1;
+  for (int it = 0; it < 80; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (bez(x0, x1, x2, x3, mid) < frame ? lo : hi) = mid;
+  }
+  return bez(y0, y1, y2, y3, 0.5 * (lo + hi));
+}
+
+}  // namespace
+
+// Keys at the structure and where needed: every frame of the Bezier curves,
+// evaluated as Blender does from the written handles, stays within the
+// rotation tolerance; far fewer keys than linear reduction at the same
+// tolerance.
+TEST(SparseKeys, BezierCurvesStayWithinTheToleranceWithFewerKeysThanLinearReduction) {
+  const int n = 1800;
+  const double fps = 60.0;
+  core::RowMatrix v(n, 3);
+  std::vector<double> control_s;
+  for (int q = 0; q <= 20; ++q) control_s.push_back(q * 1.5);  // extrema of the motion below
+  for (int i = 0; i < n; ++i) {
+    const double t = i / fps;
+    const double phase = kPi * t / 1.5;  // turns at multiples of 1.5 s
+    v(i, 0) = 0.8 * std::cos(phase) + 0.1 * std::cos(3 * phase);
+    v(i, 1) = 0.3 * std::sin(0.5 * phase) + 0.2;
+    v(i, 2) = -0.5 * std::cos(phase) * std::cos(0.1 * t);
+  }
+  for (double tol : {0.1, 0.5}) {
+    const auto structure = mg::structure_frames(control_s, fps, n);
+    const auto r = mg::fit_sparse_keys(v, "XZY", tol, structure);
+    ASSERT_EQ(r.curves.size(), 3u);
+    double worst = 0.0;
+    for (int c = 0; c < 3; ++c) {
+      const auto& curve = r.curves[static_cast<std::size_t>(c)];
+      const auto h = mg::bezier_handles(curve, 1.0);
+      for (int i = 0; i < n; ++i) {
+        const double e = std::abs(blender_bezier_at(h, 1.0 + i) - v(i, c));
+        EXPECT_LE(e, tol * kPi / 180.0 / 3.0 + 1e-9) << "channel " << c << " frame " << i;
+        worst = std::max(worst, e);
+      }
+    }
+    EXPECT_GT(worst, 0.0);
+    EXPECT_LE(r.max_error_deg, tol + 1e-9);
+    // The rebuilt curves are the keyed curves at every frame.
+    ASSERT_EQ(r.rebuilt.rows(), n);
+    for (int c = 0; c < 3; ++c)
+      EXPECT_LT((r.rebuilt.col(c) - mg::evaluate_bezier(r.curves[static_cast<std::size_t>(c)], n)).cwiseAbs().maxCoeff(),
+                1e-15);
+    const auto linear = mg::reduce_keys(v, "XZY", tol);
+    EXPECT_LT(3 * r.total_keys, linear.total_keys) << "tol " << tol;
+  }
+}
+
+TEST(SparseKeys, StructureFramesAreRoundedClippedAndUnique) {
+  const auto f = mg::structure_frames({-1.0, 0.01, 0.5, 0.5049, 2.0, 99.0}, 30.0, 61);
+  EXPECT_EQ(f, (std::vector<Eigen::Index>{0, 15, 60}));
+  try {
+    mg::fit_sparse_keys(core::RowMatrix::Zero(10, 3), "XYZ", 0.5, {0, 5, 5});
+    FAIL() << "expected an error";
+  } catch (const core::Error& e) {
+    EXPECT_EQ(e.where().field, "structure");
+  }
+}
+
+// The bound against the exact displacement of a straight arm turned by
+// both errors about the elbow hinge (the worst case is when they add).
+TEST(SparseKeys, WristErrorBoundHoldsAndIsTightForSmallAngles) {
+  const double l1 = 0.3, l2 = 0.25, tu = 0.5, tf = 0.3;
+  const double bound = mg::wrist_error_bound(tu, tf, l1, l2);
+  const double a = tu * kPi / 180.0, b = tf * kPi / 180.0;
+  // Shoulder at the origin, arm along x; the upper arm turns by a, the forearm by a further b.
+  const Eigen::Vector2d elbow(l1 * std::cos(a), l1 * std::sin(a));
+  const Eigen::Vector2d wrist = elbow + l2 * Eigen::Vector2d(std::cos(a + b), std::sin(a + b));
+  const double exact = (wrist - Eigen::Vector2d(l1 + l2, 0)).norm();
+  EXPECT_LE(exact, bound);
+  EXPECT_GT(exact, 0.99 * bound);
+  EXPECT_THROW(mg::wrist_error_bound(-1, 0, 1, 1), core::Error);
+}
+
+// A curve that is cubic between the structure frames (a C1 Hermite spline
+// with knots there) needs exactly those keys: the keys sit on the turning
+// points, and none is added.
+TEST(SparseKeys, ACubicSplineThroughTheStructureIsKeyedExactlyThere) {
+  const int n = 601;
+  const std::vector<Eigen::Index> knots = {0, 70, 160, 230, 330, 420, 500, 600};
+  const std::vector<double> y = {0.1, 0.9, -0.4, 0.5, 0.0, 0.8, -0.6, 0.2};
+  const std::vector<double> m = {0.0, 0.004, -0.01, 0.0, 0.006, 0.0, 0.002, 0.0};
+  core::RowMatrix v(n, 1);
+  for (std::size_t k = 0; k + 1 < knots.size(); ++k)
+    for (Eigen::Index i = knots[k]; i <= knots[k + 1]; ++i) {
+      const double h = static_cast<double>(knots[k + 1] - knots[k]), u = (i - knots[k]) / h;
+      const double u2 = u * u, u3 = u2 * u;
+      v(i, 0) = (2 * u3 - 3 * u2 + 1) * y[k] + (u3 - 2 * u2 + u) * h * m[k] + (-2 * u3 + 3 * u2) * y[k + 1] +
+                (u3 - u2) * h * m[k + 1];
+    }
+  const auto r = mg::fit_sparse_keys(v, "SCALAR", 1e-6, knots);
+  EXPECT_EQ(r.curves[0].frames, knots);
+  EXPECT_LT(r.max_channel_error, 1e-6);
+}

@@ -385,8 +385,9 @@ rests at its motion centre.)doc");
       "solve_arm",
       [](py::object upper_arm, py::object forearm, py::object hand, Array targets,
          py::object parent, py::object parent_pose, py::object body, py::object finger_axis,
-         py::object palm_normal, py::object hinge, double fps, double wrist_exaggeration,
-         double reach_margin, std::vector<std::string> euler_orders, bool matrices) {
+         py::object palm_normal, py::object hinge, py::object forearm_chain, py::object hand_chain,
+         double fps, double wrist_exaggeration, double reach_margin, std::vector<std::string> euler_orders,
+         bool matrices) {
         generate::ArmRig rig;
         rig.upper_arm = mat4_of(upper_arm, "upper_arm", core::Mat4::Identity());
         rig.forearm = mat4_of(forearm, "forearm", core::Mat4::Identity());
@@ -396,6 +397,8 @@ rests at its motion centre.)doc");
         rig.finger_axis = vec3_of(finger_axis, "finger_axis", core::Vec3(0, 1, 0));
         rig.palm_normal = vec3_of(palm_normal, "palm_normal", core::Vec3::Zero());
         rig.hinge = vec3_of(hinge, "hinge", core::Vec3::Zero());
+        rig.forearm_chain = mat4_of(forearm_chain, "forearm_chain", core::Mat4::Zero());
+        rig.hand_chain = mat4_of(hand_chain, "hand_chain", core::Mat4::Zero());
         core::Positions tgt = positions_of(targets, "targets");
         core::RowMatrix pp = matrices_of(parent_pose, "parent_pose");
         generate::ArmSolveOptions opt;
@@ -423,6 +426,9 @@ rests at its motion centre.)doc");
         d["wrist"] = to_array(s.wrist);
         d["roll"] = py::array_t<double>(s.roll.size(), s.roll.data());
         d["unreachable"] = s.unreachable;
+        d["unreachable_fraction"] = s.unreachable_fraction;
+        d["max_target_distance"] = s.max_target_distance;
+        d["max_reach_ratio"] = s.max_reach_ratio;
         d["upper_length"] = s.upper_length;
         d["lower_length"] = s.lower_length;
         return d;
@@ -430,15 +436,17 @@ rests at its motion centre.)doc");
       py::arg("upper_arm"), py::arg("forearm"), py::arg("hand"), py::arg("targets"), py::kw_only(),
       py::arg("parent") = py::none(), py::arg("parent_pose") = py::none(),
       py::arg("body") = py::none(), py::arg("finger_axis") = py::none(),
-      py::arg("palm_normal") = py::none(), py::arg("hinge") = py::none(), py::arg("fps") = 60.0,
+      py::arg("palm_normal") = py::none(), py::arg("hinge") = py::none(),
+      py::arg("forearm_chain") = py::none(), py::arg("hand_chain") = py::none(), py::arg("fps") = 60.0,
       py::arg("wrist_exaggeration") = 0.05, py::arg("reach_margin") = 1e-3,
       py::arg("euler_orders") = std::vector<std::string>{"XYZ", "XYZ", "XYZ"},
       py::arg("matrices") = false,
       R"doc(Two-link arm IK with the thesis's hand and arm-plane heuristics (SPEC 5 step 9).
 
 upper_arm, forearm, hand: 4x4 rest matrices in armature space (Blender bone.matrix_local:
-translation = head, local Y along head->tail). The forearm's parent must be the upper arm
-and the hand's parent the forearm. targets: frames x 3 wrist positions in armature space
+translation = head, local Y along head->tail). forearm_chain, hand_chain: 4x4 chain
+transforms (chain_offset) when the forearm is not the upper arm's child or the hand not the
+forearm's (bones in between); None: direct children at rest. targets: frames x 3 wrist positions in armature space
 (see body_to_armature). parent: 4x4 rest matrix of the upper arm's parent (None: no parent);
 parent_pose: frames x 4 x 4 armature-space pose matrices of that parent (None: at rest).
 body: 3x3 (or 4x4) whose columns are the body x (performer's left), y (up), z (forward)
@@ -453,7 +461,94 @@ w x y z, sign-continuous: pose_bone.rotation_quaternion), <bone>_euler (frames x
 x y z angles in radians, continuous: pose_bone.rotation_euler in that order) and with
 matrices=True <bone>_matrix (frames x 4 x 4 pose matrices, armature space); shoulder,
 elbow, wrist (frames x 3 solved positions), roll (phi_z per frame), unreachable (targets
-clamped to the reachable shell), upper_length, lower_length.)doc");
+clamped to the reachable shell) and unreachable_fraction (of the frames), max_target_distance
+(largest shoulder-to-target distance, armature units) and max_reach_ratio (that over
+upper_length + lower_length), upper_length, lower_length.)doc");
+
+  m.def(
+      "wrist_positions",
+      [](py::object upper_arm, py::object forearm, py::object hand, Array upper, const std::string& upper_mode,
+         Array forearm_rot, const std::string& forearm_mode, py::object parent, py::object parent_pose,
+         py::object forearm_chain, py::object hand_chain, py::object reference) -> py::object {
+        generate::ArmRig rig;
+        rig.upper_arm = mat4_of(upper_arm, "upper_arm", core::Mat4::Identity());
+        rig.forearm = mat4_of(forearm, "forearm", core::Mat4::Identity());
+        rig.hand = mat4_of(hand, "hand", core::Mat4::Identity());
+        rig.parent = mat4_of(parent, "parent", core::Mat4::Identity());
+        rig.forearm_chain = mat4_of(forearm_chain, "forearm_chain", core::Mat4::Zero());
+        rig.hand_chain = mat4_of(hand_chain, "hand_chain", core::Mat4::Zero());
+        auto rows = [](const Array& a, const char* field) {
+          if (a.ndim() != 2) bad(field, "expected a frames x channels array");
+          core::RowMatrix v(a.shape(0), a.shape(1));
+          if (a.size()) std::memcpy(v.data(), a.data(), sizeof(double) * static_cast<std::size_t>(a.size()));
+          return v;
+        };
+        const core::RowMatrix u = rows(upper, "upper"), f = rows(forearm_rot, "forearm");
+        const core::RowMatrix pp = matrices_of(parent_pose, "parent_pose");
+        core::Positions w;
+        {
+          py::gil_scoped_release release;
+          w = generate::wrist_positions(rig, pp, u, upper_mode, f, forearm_mode);
+        }
+        if (reference.is_none()) return to_array(w);
+        const core::Positions ref = positions_of(py::cast<Array>(reference), "reference");
+        if (ref.rows() != w.rows()) bad("reference", "must have as many rows as the rotations");
+        const double largest = w.rows() ? (w - ref).rowwise().norm().maxCoeff() : 0.0;
+        return py::make_tuple(to_array(w), largest);
+      },
+      py::arg("upper_arm"), py::arg("forearm"), py::arg("hand"), py::arg("upper"), py::arg("upper_mode"),
+      py::arg("forearm_rotations"), py::arg("forearm_mode"), py::kw_only(), py::arg("parent") = py::none(),
+      py::arg("parent_pose") = py::none(), py::arg("forearm_chain") = py::none(),
+      py::arg("hand_chain") = py::none(), py::arg("reference") = py::none(),
+      R"doc(Wrist (hand head) positions, frames x 3 armature space, for local rotations of the upper arm
+and forearm (frames x 4 quaternions for mode "QUATERNION", frames x 3 Euler angles for an
+order) through Blender's pose formula and the arm's chain; the rig arguments as solve_arm.
+With reference (frames x 3): (positions, largest distance to it).)doc");
+
+  m.def(
+      "check_follow",
+      [](py::object expected, py::object evaluated, double tolerance, double tolerance_deg,
+         py::object expected_parent, py::object evaluated_parent) {
+        const core::RowMatrix e = matrices_of(expected, "expected");
+        const core::RowMatrix v = matrices_of(evaluated, "evaluated");
+        const core::RowMatrix ep = matrices_of(expected_parent, "expected_parent");
+        const core::RowMatrix vp = matrices_of(evaluated_parent, "evaluated_parent");
+        generate::FollowCheck c;
+        {
+          py::gil_scoped_release release;
+          c = generate::check_follow(e, v, tolerance, tolerance_deg, ep, vp);
+        }
+        py::dict d;
+        d["max_error"] = c.max_error;
+        d["median_error"] = c.median_error;
+        d["max_angle_deg"] = c.max_angle_deg;
+        d["frames_off"] = c.frames_off;
+        d["frames"] = c.frames;
+        return d;
+      },
+      py::arg("expected"), py::arg("evaluated"), py::arg("tolerance"), py::arg("tolerance_deg"), py::kw_only(),
+      py::arg("expected_parent") = py::none(), py::arg("evaluated_parent") = py::none(),
+      R"doc(How well an evaluated rig follows its IK solution (ik.h, check_follow): expected and
+evaluated are N x 4 x 4 armature-space pose matrices (the solution's <bone>_matrix at the
+checked frames; the rig's PoseBone.matrix after constraints); with expected_parent and
+evaluated_parent (N x 4 x 4, the upper arm's parent as assumed and as evaluated) both are
+compared in that parent's frame. Returns dict max_error,
+median_error (head distances, armature units), max_angle_deg, frames_off (beyond either
+tolerance), frames.)doc");
+
+  m.def(
+      "chain_offset",
+      [](py::object ancestor_pose, py::object parent_rest, py::object parent_pose, py::object bone_rest) {
+        return to_array(core::RowMatrix(generate::chain_offset(
+            mat4_of(ancestor_pose, "ancestor_pose", core::Mat4::Identity()),
+            mat4_of(parent_rest, "parent_rest", core::Mat4::Identity()),
+            mat4_of(parent_pose, "parent_pose", core::Mat4::Identity()),
+            mat4_of(bone_rest, "bone_rest", core::Mat4::Identity()))));
+      },
+      py::arg("ancestor_pose"), py::arg("parent_rest"), py::arg("parent_pose"), py::arg("bone_rest"),
+      R"doc(Chain transform C = ancestor_pose^-1 parent_pose parent_rest^-1 bone_rest (4x4, armature
+space): where a bone sits in its mapped ancestor's pose frame, through its real parent, when
+its own local transform is the identity (ik.h, "Bones in between").)doc");
 
   m.def(
       "reduce_keys",
@@ -489,6 +584,58 @@ rotation error (SCALAR: channel units). Keys are meant to be written with LINEAR
 interpolation (what the bound is computed for). Returns dict: kept (one int64 array of
 frame indices per channel, first and last always kept), max_error_deg (largest rotation
 error of the rebuilt curves), max_channel_error, total_keys.)doc");
+
+  m.def("wrist_error_bound", &generate::wrist_error_bound, py::arg("upper_deg"), py::arg("forearm_deg"),
+        py::arg("upper_length"), py::arg("forearm_length"),
+        "Largest wrist displacement (length units) for upper arm and forearm rotation errors in degrees "
+        "(generate/keys.h).");
+
+  m.def(
+      "fit_sparse_keys",
+      [](Array values, const std::string& mode, double tolerance_deg, std::vector<double> control_times_s,
+         double fps, double first_frame) {
+        if (values.ndim() != 2) bad("values", "expected a frames x channels array");
+        core::RowMatrix v(values.shape(0), values.shape(1));
+        if (values.size())
+          std::memcpy(v.data(), values.data(), sizeof(double) * static_cast<std::size_t>(values.size()));
+        generate::SparseKeys r;
+        std::vector<generate::BezierHandles> handles;
+        {
+          py::gil_scoped_release release;
+          const auto structure = generate::structure_frames(control_times_s, fps, v.rows());
+          r = generate::fit_sparse_keys(v, mode, tolerance_deg, structure);
+          for (const auto& c : r.curves) handles.push_back(generate::bezier_handles(c, first_frame));
+        }
+        py::list curves;
+        for (std::size_t j = 0; j < r.curves.size(); ++j) {
+          py::dict c;
+          c["co"] = to_array(handles[j].co);
+          c["handle_left"] = to_array(handles[j].left);
+          c["handle_right"] = to_array(handles[j].right);
+          c["frames"] = to_numpy(std::vector<long long>(r.curves[j].frames.begin(), r.curves[j].frames.end()));
+          curves.append(c);
+        }
+        py::dict d;
+        d["curves"] = curves;
+        d["rebuilt"] = to_array(r.rebuilt);
+        d["max_error_deg"] = r.max_error_deg;
+        d["max_channel_error"] = r.max_channel_error;
+        d["total_keys"] = r.total_keys;
+        d["structural_keys"] = r.structural_keys;
+        return d;
+      },
+      py::arg("values"), py::arg("mode"), py::arg("tolerance_deg"), py::arg("control_times_s"),
+      py::arg("fps"), py::kw_only(), py::arg("first_frame") = 0.0,
+      R"doc(Sparse Bezier keys from the generator's structure (see generate/keys.h).
+
+values: frames x channels sampled every frame at fps (quaternion w x y z, or Euler x y z
+radians); mode as reduce_keys; control_times_s: the hand's control times (generate_hand's
+control_times_s), which become keys on every channel, with keys added where needed to stay
+within tolerance_deg. Returns dict: curves (per channel: co, handle_left, handle_right as
+keys x 2 arrays of (scene frame, value) with keys at first_frame + index, for 'FREE'
+handles and 'BEZIER' interpolation; frames, the key indices), max_error_deg (largest
+rotation error of the rebuilt curves), max_channel_error, total_keys, structural_keys, rebuilt
+(frames x channels: the curves evaluated at every frame).)doc");
 
   m.def(
       "write_bvh",

@@ -320,6 +320,22 @@ void bind_io_mocap(py::module_& m) {
   m.def("parse_amc", [](const std::string& text, const io::Asf& asf, const std::string& name, double fps) {
     return io::parse_amc(text, name, asf, fps);
   }, py::arg("text"), py::arg("asf"), py::arg("name") = "<memory>", py::arg("fps") = 120.0);
+  m.def("arm_fk_switch", [](const std::vector<std::string>& names, const std::string& upper_arm) -> py::object {
+    const io::FkSwitch s = io::arm_fk_switch(names, upper_arm);
+    if (s.bone.empty()) return py::none();
+    py::dict d;
+    d["bone"] = s.bone;
+    d["property"] = s.property;
+    d["fk_value"] = s.fk_value;
+    return d;
+  }, py::arg("names"), py::arg("upper_arm"),
+     "The IK/FK switch of the arm whose upper arm is upper_arm, when the rig's naming convention has one "
+     "among names: dict bone (pose bone with the custom property), property, fk_value; None otherwise.");
+  m.def("arm_followers", [](const std::vector<std::string>& names, py::object joints) {
+    return joints_to_dict(io::arm_followers(names, joints_from(joints)));
+  }, py::arg("names"), py::arg("joints"),
+     "The bones a take is read from for a mapping made to be keyed (dict of roles, as detect_arm_joints "
+     "returns): a generated Rigify rig's FK controls become their ORG bones, which follow IK and FK alike.");
   m.def("extract_take", [](const io::Clip& clip, py::object joints, double fps) {
     io::ArmJoints j = joints_from(joints);
     py::gil_scoped_release nogil;

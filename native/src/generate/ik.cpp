@@ -4,6 +4,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "midimotion/core/error.h"
 
@@ -192,16 +193,50 @@ core::Positions armature_to_body(const core::Positions& arm, const BodyFrame& f)
   return out;
 }
 
+namespace {
+
+core::Mat4 rigid_inverse(const core::Mat4& m) {
+  core::Mat4 out = core::Mat4::Identity();
+  out.topLeftCorner<3, 3>() = rot(m).transpose();
+  out.topRightCorner<3, 1>() = -(rot(m).transpose() * pos(m));
+  return out;
+}
+
+core::Mat4 orthonormalised(const core::Mat4& m) {
+  core::Mat4 out = m;
+  out.topLeftCorner<3, 3>() = rotation_of(rot(m));
+  return out;
+}
+
+bool chain_given(const core::Mat4& c) { return c.cwiseAbs().maxCoeff() > 0.0; }
+
+}  // namespace
+
+core::Mat4 chain_offset(const core::Mat4& ancestor_pose, const core::Mat4& parent_rest,
+                        const core::Mat4& parent_pose, const core::Mat4& bone_rest) {
+  const std::pair<const char*, const core::Mat4*> mats[] = {{"ancestor_pose", &ancestor_pose},
+                                                            {"parent_rest", &parent_rest},
+                                                            {"parent_pose", &parent_pose},
+                                                            {"bone_rest", &bone_rest}};
+  for (const auto& [name, m] : mats)
+    if (!is_rigid(*m)) fail(name, "must be a rigid 4x4 transform (rotation and translation, no scale)");
+  return orthonormalised(rigid_inverse(ancestor_pose) * parent_pose * rigid_inverse(parent_rest) * bone_rest);
+}
+
 void ArmRig::validate() const {
   const std::pair<const char*, const core::Mat4*> mats[] = {
       {"upper_arm", &upper_arm}, {"forearm", &forearm}, {"hand", &hand}, {"parent", &parent}};
   for (const auto& [name, m] : mats)
     if (!is_rigid(*m)) fail(name, "must be a rigid 4x4 transform (rotation and translation, no scale)");
+  if (chain_given(forearm_chain) && !is_rigid(forearm_chain))
+    fail("forearm_chain", "must be all zero or a rigid 4x4 transform");
+  if (chain_given(hand_chain) && !is_rigid(hand_chain))
+    fail("hand_chain", "must be all zero or a rigid 4x4 transform");
   if ((body.transpose() * body - core::Mat3::Identity()).cwiseAbs().maxCoeff() > 1e-5 ||
       body.determinant() < 0.0)
     fail("body", "must be a rotation (columns: body x, y, z in armature space)");
-  const double l1 = (pos(forearm) - pos(upper_arm)).norm();
-  const double l2 = (pos(hand) - pos(forearm)).norm();
+  const double l1 = chain_given(forearm_chain) ? pos(forearm_chain).norm() : (pos(forearm) - pos(upper_arm)).norm();
+  const double l2 = chain_given(hand_chain) ? pos(hand_chain).norm() : (pos(hand) - pos(forearm)).norm();
   if (!(l1 > 1e-9)) fail("forearm", "the elbow (forearm head) must be away from the shoulder");
   if (!(l2 > 1e-9)) fail("hand", "the wrist (hand head) must be away from the elbow");
   if (!(finger_axis.norm() > 1e-9) || !finger_axis.allFinite())
@@ -223,9 +258,19 @@ ArmSolution solve_arm(const ArmRig& rig, const core::Positions& targets,
   if (parent_pose.size() != 0 && (parent_pose.rows() != n || parent_pose.cols() != 16))
     fail("parent_pose", "must be empty or frames x 16 (one 4x4 matrix per frame)");
 
-  const core::Vec3 head_u = pos(rig.upper_arm), head_f = pos(rig.forearm), head_h = pos(rig.hand);
-  const core::Mat3 ru = rotation_of(rot(rig.upper_arm)), rf = rotation_of(rot(rig.forearm)),
-                   rh = rotation_of(rot(rig.hand));
+  // The forearm and hand as their chains place them under an upper arm at
+  // rest: the mapped bones themselves for direct children at rest.
+  const core::Mat4 forearm_rest = chain_given(rig.forearm_chain) ? core::Mat4(rig.upper_arm * rig.forearm_chain)
+                                                                 : rig.forearm;
+  // A direct hand sits under the forearm's own rest (Blender's formula uses
+  // the real parent's rest), wherever the forearm's chain puts it.
+  const core::Mat4 hand_rest =
+      chain_given(rig.hand_chain)      ? core::Mat4(forearm_rest * rig.hand_chain)
+      : chain_given(rig.forearm_chain) ? core::Mat4(forearm_rest * rigid_inverse(rig.forearm) * rig.hand)
+                                       : rig.hand;
+  const core::Vec3 head_u = pos(rig.upper_arm), head_f = pos(forearm_rest), head_h = pos(hand_rest);
+  const core::Mat3 ru = rotation_of(rot(rig.upper_arm)), rf = rotation_of(rot(forearm_rest)),
+                   rh = rotation_of(rot(hand_rest));
   const core::Mat3 rp = rotation_of(rot(rig.parent));
   const core::Mat3 body = rotation_of(rig.body);
   const core::Vec3 left = body.col(0), up = body.col(1), fwd = body.col(2);
@@ -297,6 +342,7 @@ ArmSolution solve_arm(const ArmRig& rig, const core::Positions& targets,
     const core::Vec3 target = targets.row(i).transpose();
     core::Vec3 w = target - s;
     double d = w.norm();
+    out.max_target_distance = std::max(out.max_target_distance, d);
     core::Vec3 wn = d > 1e-12 ? core::Vec3(w / d) : core::Vec3(carry * (head_h - head_u).normalized());
     if (d < lo - 1e-12 || d > hi + 1e-12) ++out.unreachable;
     d = std::clamp(d, lo, hi);
@@ -354,6 +400,113 @@ ArmSolution solve_arm(const ArmRig& rig, const core::Positions& targets,
       prev_e[b] = e;
       out.euler[b].row(i) = e.transpose();
     }
+  }
+  if (n > 0) out.unreachable_fraction = static_cast<double>(out.unreachable) / static_cast<double>(n);
+  out.max_reach_ratio = out.max_target_distance / (l1 + l2);
+  return out;
+}
+
+namespace {
+
+core::Mat4 matrix_row(const core::RowMatrix& m, Eigen::Index i);
+
+// The local rotation of row i of `values` in `mode` (see wrist_positions).
+core::Mat4 local_rotation(const core::RowMatrix& values, const std::string& mode, Eigen::Index i) {
+  core::Mat4 m = core::Mat4::Identity();
+  if (mode == "QUATERNION") {
+    m.topLeftCorner<3, 3>() =
+        Eigen::Quaterniond(values(i, 0), values(i, 1), values(i, 2), values(i, 3)).normalized().toRotationMatrix();
+  } else {
+    m.topLeftCorner<3, 3>() = euler_to_matrix(values.row(i).transpose(), euler_order_from_name(mode));
+  }
+  return m;
+}
+
+void check_rotations(const core::RowMatrix& v, const std::string& mode, Eigen::Index n, const char* field) {
+  const Eigen::Index want = mode == "QUATERNION" ? 4 : 3;
+  if (mode != "QUATERNION") euler_order_from_name(mode);
+  if (v.rows() != n || v.cols() != want)
+    fail(field, "must be frames x " + std::to_string(want) + " for mode " + mode);
+  if (!v.allFinite()) fail(field, "must be finite");
+}
+
+}  // namespace
+
+core::Positions wrist_positions(const ArmRig& rig, const core::RowMatrix& parent_pose,
+                                const core::RowMatrix& upper, const std::string& upper_mode,
+                                const core::RowMatrix& forearm, const std::string& forearm_mode) {
+  rig.validate();
+  const Eigen::Index n = upper.rows();
+  check_rotations(upper, upper_mode, n, "upper");
+  check_rotations(forearm, forearm_mode, n, "forearm");
+  if (parent_pose.size() != 0 && (parent_pose.rows() != n || parent_pose.cols() != 16))
+    fail("parent_pose", "must be empty or frames x 16 (one 4x4 matrix per frame)");
+  const core::Mat4 fc = chain_given(rig.forearm_chain) ? rig.forearm_chain
+                                                       : core::Mat4(rigid_inverse(rig.upper_arm) * rig.forearm);
+  const core::Mat4 hc = chain_given(rig.hand_chain) ? rig.hand_chain
+                                                    : core::Mat4(rigid_inverse(rig.forearm) * rig.hand);
+  const core::Mat4 to_upper = rigid_inverse(rig.parent) * rig.upper_arm;
+  core::Positions out(n, 3);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const core::Mat4 p = parent_pose.size() != 0 ? matrix_row(parent_pose, i) : rig.parent;
+    const core::Mat4 mu = p * to_upper * local_rotation(upper, upper_mode, i);
+    const core::Mat4 mf = mu * fc * local_rotation(forearm, forearm_mode, i);
+    out.row(i) = pos(core::Mat4(mf * hc)).transpose();
+  }
+  return out;
+}
+
+namespace {
+
+core::Mat4 matrix_row(const core::RowMatrix& m, Eigen::Index i) {
+  core::Mat4 out;
+  for (int a = 0; a < 4; ++a)
+    for (int b = 0; b < 4; ++b) out(a, b) = m(i, a * 4 + b);
+  return out;
+}
+
+}  // namespace
+
+FollowCheck check_follow(const core::RowMatrix& expected, const core::RowMatrix& evaluated, double tolerance,
+                         double tolerance_deg, const core::RowMatrix& expected_parent,
+                         const core::RowMatrix& evaluated_parent) {
+  if (expected.cols() != 16) fail("expected", "must be N x 16 (one row-major 4x4 matrix per frame)");
+  if (evaluated.cols() != 16 || evaluated.rows() != expected.rows())
+    fail("evaluated", "must be N x 16 with as many rows as expected");
+  if (!expected.allFinite()) fail("expected", "must be finite");
+  if (!evaluated.allFinite()) fail("evaluated", "must be finite");
+  if (!(tolerance >= 0.0) || !std::isfinite(tolerance)) fail("tolerance", "must be >= 0");
+  if (!(tolerance_deg >= 0.0) || !std::isfinite(tolerance_deg)) fail("tolerance_deg", "must be >= 0");
+  const bool in_parent = expected_parent.size() != 0 || evaluated_parent.size() != 0;
+  if (in_parent) {
+    if (expected_parent.rows() != expected.rows() || expected_parent.cols() != 16 || !expected_parent.allFinite())
+      fail("expected_parent", "must be N x 16 finite matrices, as many as expected");
+    if (evaluated_parent.rows() != expected.rows() || evaluated_parent.cols() != 16 || !evaluated_parent.allFinite())
+      fail("evaluated_parent", "must be N x 16 finite matrices, as many as expected");
+  }
+  FollowCheck out;
+  out.frames = static_cast<int>(expected.rows());
+  std::vector<double> errors(static_cast<std::size_t>(expected.rows()));
+  for (Eigen::Index i = 0; i < expected.rows(); ++i) {
+    core::Mat4 e = matrix_row(expected, i), v = matrix_row(evaluated, i);
+    if (in_parent) {
+      e = matrix_row(expected_parent, i).inverse() * e;
+      v = matrix_row(evaluated_parent, i).inverse() * v;
+    }
+    const double d = (pos(e) - pos(v)).norm();
+    // Columns normalised first: a bone's pose matrix may carry its scale.
+    const Eigen::Quaterniond qe(core::Mat3(rot(e).colwise().normalized())), qv(core::Mat3(rot(v).colwise().normalized()));
+    const double angle =
+        Eigen::AngleAxisd(qe.normalized().conjugate() * qv.normalized()).angle() * 180.0 / kPi;
+    errors[static_cast<std::size_t>(i)] = d;
+    out.max_error = std::max(out.max_error, d);
+    out.max_angle_deg = std::max(out.max_angle_deg, angle);
+    if (d > tolerance || angle > tolerance_deg) ++out.frames_off;
+  }
+  if (!errors.empty()) {
+    const auto mid = errors.begin() + static_cast<std::ptrdiff_t>(errors.size() / 2);
+    std::nth_element(errors.begin(), mid, errors.end());
+    out.median_error = *mid;
   }
   return out;
 }
