@@ -12,7 +12,7 @@ repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 
 packages=(
   cmake g++ make pkg-config git
-  python3 python3-dev python3-venv pybind11-dev libeigen3-dev nlohmann-json3-dev libhidapi-dev
+  python3 python3-dev python3-venv pybind11-dev libeigen3-dev nlohmann-json3-dev libhidapi-dev libasound2-dev
   googletest libgtest-dev
   blender python3-numpy python3-pytest python3-mido python3-scipy
   xvfb xauth  # a virtual X display (xvfb-run needs xauth) for blender_tests/test_train_modal.py
