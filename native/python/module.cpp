@@ -12,6 +12,7 @@ void bind_motion(py::module_& m);
 void bind_learn(py::module_& m);
 void bind_generate(py::module_& m);
 void bind_capture(py::module_& m);
+void bind_midi_input(py::module_& m);
 }  // namespace midimotion::python
 
 PYBIND11_MODULE(_core, m) {
@@ -31,4 +32,5 @@ PYBIND11_MODULE(_core, m) {
   bind_generate(generate);
   auto capture = m.def_submodule("capture", "Tracker devices and recording (SPEC 6)");
   bind_capture(capture);
+  bind_midi_input(capture);  // MIDI input: after bind_capture, whose Clock it uses
 }

@@ -1,0 +1,295 @@
+// Python bindings of MIDI input (capture/midi_input.h, capture/midi_recorder.h),
+// added to midimotion._core.capture: MIDI devices (fake, replay, ALSA), the
+// MidiRecorder thread and takes as io.Song. Conversion only; calls that wait
+// release the GIL.
+#include <chrono>
+#include <thread>
+
+#include "bind_util.h"
+#include "midimotion/capture/midi_recorder.h"
+
+namespace py = pybind11;
+
+namespace midimotion::python {
+
+namespace {
+
+using namespace midimotion::capture;
+
+// A MIDI device not yet handed to a MidiRecorder, with the clock it stamps on.
+struct MidiDeviceHandle {
+  std::unique_ptr<Device> device;
+  std::shared_ptr<Clock> clock;
+  DeviceInfo info;
+};
+
+MidiDeviceHandle make_handle(std::unique_ptr<Device> d, std::shared_ptr<Clock> clock) {
+  MidiDeviceHandle h;
+  h.info = d->info();
+  h.device = std::move(d);
+  h.clock = std::move(clock);
+  return h;
+}
+
+py::dict info_dict(const DeviceInfo& i) {
+  py::dict d;
+  d["kind"] = i.kind;
+  d["backend"] = i.backend;
+  d["path"] = i.path;
+  d["name"] = i.name;
+  return d;
+}
+
+// Messages as a dict of numpy arrays: time_s, status, data1, data2.
+py::dict messages_dict(const std::vector<MidiMessage>& m) {
+  std::vector<double> t(m.size());
+  std::vector<std::uint8_t> s(m.size()), a(m.size()), b(m.size());
+  for (std::size_t i = 0; i < m.size(); ++i) {
+    t[i] = m[i].time_s;
+    s[i] = m[i].status;
+    a[i] = m[i].data1;
+    b[i] = m[i].data2;
+  }
+  py::dict d;
+  d["time_s"] = to_numpy(t);
+  d["status"] = to_numpy(s);
+  d["data1"] = to_numpy(a);
+  d["data2"] = to_numpy(b);
+  return d;
+}
+
+std::vector<MidiMessage> messages_from(const py::dict& d) {
+  for (const char* key : {"time_s", "status", "data1", "data2"})
+    if (!d.contains(key)) {
+      core::Location where;
+      where.field = key;
+      throw core::Error(core::ErrorKind::kInvalidArgument, "the messages dict has no '" + std::string(key) + "'",
+                        where);
+    }
+  using Doubles = py::array_t<double, py::array::c_style | py::array::forcecast>;
+  using Ints = py::array_t<int, py::array::c_style | py::array::forcecast>;
+  const auto t = from_numpy<double>(d["time_s"].cast<Doubles>(), "time_s");
+  const auto s = from_numpy<int>(d["status"].cast<Ints>(), "status");
+  const auto a = from_numpy<int>(d["data1"].cast<Ints>(), "data1");
+  const auto b = from_numpy<int>(d["data2"].cast<Ints>(), "data2");
+  if (s.size() != t.size() || a.size() != t.size() || b.size() != t.size()) {
+    core::Location where;
+    where.field = "messages";
+    throw core::Error(core::ErrorKind::kInvalidArgument, "arrays of different lengths", where);
+  }
+  std::vector<MidiMessage> out(t.size());
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (s[i] < 0x80 || s[i] > 0xEF || a[i] < 0 || a[i] > 127 || b[i] < 0 || b[i] > 127) {
+      core::Location where;
+      where.field = "messages[" + std::to_string(i) + "]";
+      throw core::Error(core::ErrorKind::kInvalidArgument,
+                        "status must be 0x80..0xEF and data bytes 0..127", where);
+    }
+    out[i] = {t[i], static_cast<std::uint8_t>(s[i]), static_cast<std::uint8_t>(a[i]), static_cast<std::uint8_t>(b[i])};
+  }
+  return out;
+}
+
+MidiTakeOptions take_options(double begin_s, py::object end_s, double bpm, int tpq, int numerator, int denominator,
+                             const std::string& name) {
+  MidiTakeOptions o;
+  o.begin_s = begin_s;
+  o.end_s = end_s.is_none() ? 1e300 : end_s.cast<double>();
+  o.bpm = bpm;
+  o.ticks_per_quarter = tpq;
+  o.numerator = numerator;
+  o.denominator = denominator;
+  o.name = name;
+  return o;
+}
+
+py::dict status_dict(const MidiRecorderStatus& s) {
+  py::dict d;
+  d["state"] = s.state;
+  d["messages"] = s.messages;
+  d["raw_bytes"] = s.raw_bytes;
+  d["realtime_bytes"] = s.realtime_bytes;
+  d["sysex_messages"] = s.sysex_messages;
+  d["system_common"] = s.system_common;
+  d["stray_bytes"] = s.stray_bytes;
+  d["last_time_s"] = s.last_time_s;
+  d["message"] = s.message;
+  d["warnings"] = warnings_to_python(s.warnings);
+  return d;
+}
+
+void bind_midi_devices(py::module_& m) {
+  py::class_<MidiDeviceHandle>(m, "MidiDevice", "A MIDI input not yet started (give it to a MidiRecorder).")
+      .def_property_readonly("info", [](const MidiDeviceHandle& h) { return info_dict(h.info); })
+      .def_property_readonly("clock", [](const MidiDeviceHandle& h) { return h.clock; })
+      .def("__repr__", [](const MidiDeviceHandle& h) { return "<MidiDevice " + h.info.name + ">"; });
+
+  m.def("decode_midi", [](py::bytes data, double time_s) {
+    const std::string bytes = data;
+    MidiParserState s;
+    std::vector<MidiMessage> out;
+    decode_midi_bytes(s, reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size(), time_s, out);
+    return messages_dict(out);
+  }, py::arg("data"), py::arg("time_s") = 0.0, "Channel messages of raw MIDI bytes (one stream, from scratch).");
+  m.def("fake_midi_script", [](int notes, double step_s, double start_s, int channel) {
+    return messages_dict(fake_midi_script(notes, step_s, start_s, channel));
+  }, py::arg("notes") = 16, py::arg("step_s") = 0.25, py::arg("start_s") = 0.5, py::arg("channel") = 0,
+     "A short scripted performance (messages dict, times in seconds from the fake's start).");
+
+  auto fake_options = [](py::object script, double jitter_s, std::uint64_t seed, bool running_status,
+                         bool interleave_realtime, bool send_sysex, double disconnect_at_s, double duration_s,
+                         bool realtime) {
+    FakeMidiOptions o;
+    o.script = script.is_none() ? fake_midi_script() : messages_from(script.cast<py::dict>());
+    o.jitter_s = jitter_s;
+    o.seed = seed;
+    o.running_status = running_status;
+    o.interleave_realtime = interleave_realtime;
+    o.send_sysex = send_sysex;
+    o.disconnect_at_s = disconnect_at_s;
+    o.duration_s = duration_s;
+    o.realtime = realtime;
+    return o;
+  };
+  m.def("midi_fake_device",
+        [fake_options](py::object script, double jitter_s, std::uint64_t seed, bool running_status,
+                       bool interleave_realtime, bool send_sysex, double disconnect_at_s, double duration_s,
+                       bool realtime, std::shared_ptr<Clock> clock) {
+          if (!clock) clock = steady_clock();
+          const FakeMidiOptions o = fake_options(script, jitter_s, seed, running_status, interleave_realtime,
+                                                 send_sysex, disconnect_at_s, duration_s, realtime);
+          return make_handle(make_fake_midi_device(o, clock), clock);
+        },
+        py::arg("script") = py::none(), py::arg("jitter_s") = 0.0, py::arg("seed") = 1,
+        py::arg("running_status") = true, py::arg("interleave_realtime") = true, py::arg("send_sysex") = true,
+        py::arg("disconnect_at_s") = -1.0, py::arg("duration_s") = 0.0, py::arg("realtime") = true,
+        py::arg("clock") = nullptr,
+        "A fake keyboard playing `script` (a messages dict; None: fake_midi_script()) with jitter, running "
+        "status, interleaved realtime bytes, a sysex and an optional disconnection.");
+  m.def("fake_midi_arrivals",
+        [fake_options](py::object script, double jitter_s, std::uint64_t seed) {
+          const auto o = fake_options(script, jitter_s, seed, true, true, true, -1.0, 0.0, true);
+          return to_numpy(fake_midi_arrivals(o));
+        },
+        py::arg("script") = py::none(), py::arg("jitter_s") = 0.0, py::arg("seed") = 1,
+        "When each scripted message arrives (seconds after the fake's start).");
+  m.def("midi_replay_device",
+        [](py::object source, double speed, bool keep_times, std::shared_ptr<Clock> clock) {
+          if (!clock) clock = steady_clock();
+          io::RawRecording rec;
+          std::string path;
+          if (py::isinstance<py::str>(source)) {
+            path = source.cast<std::string>();
+            py::gil_scoped_release nogil;
+            rec = io::read_raw_recording(path);
+          } else {
+            rec = source.cast<io::RawRecording>();
+          }
+          ReplayOptions o;
+          o.speed = speed;
+          o.keep_times = keep_times;
+          return make_handle(make_midi_replay_device(std::move(rec), o, clock, path), clock);
+        },
+        py::arg("recording"), py::arg("speed") = 1.0, py::arg("keep_times") = false, py::arg("clock") = nullptr,
+        "Plays a raw MIDI recording (an io.RawRecording or a path) back as if live.");
+  m.def("open_midi", [](const std::string& port) {
+    auto clock = steady_clock();
+    std::unique_ptr<Device> d;
+    {
+      py::gil_scoped_release nogil;
+      d = open_alsa_midi(port, clock);
+    }
+    return make_handle(std::move(d), clock);
+  }, py::arg("port") = "", "Opens an ALSA sequencer input port ('client:port' or a name; empty: the first). "
+                           "MidiMotionError (kind 'device') says what to check.");
+  m.def("enumerate_midi", [] {
+    Enumeration e;
+    {
+      py::gil_scoped_release nogil;
+      e = enumerate_midi_inputs();
+    }
+    py::dict d;
+    py::list devs;
+    for (const auto& i : e.devices) devs.append(info_dict(i));
+    d["devices"] = devs;
+    d["message"] = e.message;
+    return d;
+  }, "MIDI inputs of the ALSA sequencer: {'devices': [info dicts], 'message': str}. Never raises.");
+  m.def("alsa_midi_available", &alsa_midi_available);
+  m.def("midi_song",
+        [](const py::dict& messages, double begin_s, py::object end_s, double bpm, int tpq, int numerator,
+           int denominator, const std::string& name) {
+          const auto msgs = messages_from(messages);
+          const auto o = take_options(begin_s, end_s, bpm, tpq, numerator, denominator, name);
+          py::gil_scoped_release nogil;
+          return song_from_midi(msgs, o);
+        },
+        py::arg("messages"), py::arg("begin_s") = 0.0, py::arg("end_s") = py::none(), py::arg("bpm") = 120.0,
+        py::arg("ticks_per_quarter") = 960, py::arg("numerator") = 4, py::arg("denominator") = 4,
+        py::arg("name") = "Recorded MIDI",
+        "An io.Song of timeline messages between begin_s (music time 0) and end_s, at the tempo `bpm`.");
+}
+
+void bind_midi_recorder(py::module_& m) {
+  py::class_<MidiRecorder>(m, "MidiRecorder",
+                           "Reads a MIDI device on its own thread; poll() hands over new messages without blocking.")
+      .def(py::init([](MidiDeviceHandle& h, double read_timeout_s) {
+             if (!h.device) {
+               core::Location where;
+               where.field = "device";
+               throw core::Error(core::ErrorKind::kInvalidArgument, "this device is already used by a recorder",
+                                 where);
+             }
+             return std::make_unique<MidiRecorder>(std::move(h.device), h.clock, read_timeout_s);
+           }),
+           py::arg("device"), py::arg("read_timeout_s") = 0.02)
+      .def_property_readonly("device_info", [](const MidiRecorder& r) { return info_dict(r.device_info()); })
+      .def("start", &MidiRecorder::start, py::call_guard<py::gil_scoped_release>())
+      .def("stop", &MidiRecorder::stop, py::call_guard<py::gil_scoped_release>())
+      .def_property_readonly("running", &MidiRecorder::running)
+      .def("now", &MidiRecorder::now, "Seconds on the capture clock.")
+      .def("anchor", [](MidiRecorder& r, double timeline_s, py::object clock_s) {
+        if (clock_s.is_none()) r.anchor(timeline_s);
+        else r.anchor_at(clock_s.cast<double>(), timeline_s);
+      }, py::arg("timeline_s"), py::arg("clock_s") = py::none(),
+         "Ties timeline time (the scene's playback seconds) to the clock now (or at clock_s).")
+      .def("timeline_time", &MidiRecorder::timeline_time, py::arg("clock_s"))
+      .def("poll", [](MidiRecorder& r) {
+        std::vector<MidiMessage> m;
+        r.poll(m);
+        return messages_dict(m);
+      }, "Messages that arrived since the last poll (clock times).")
+      .def("clear", &MidiRecorder::clear, "Forget everything recorded (a new take); keeps reading.")
+      .def("wait", [](MidiRecorder& r, double timeout_s) {
+        py::gil_scoped_release nogil;
+        const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+        while (r.running() && std::chrono::steady_clock::now() < deadline)
+          std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        return !r.running();
+      }, py::arg("timeout_s") = 10.0, "Waits until the source ends or disconnects; True if it did.")
+      .def("status", [](const MidiRecorder& r) { return status_dict(r.status()); })
+      .def("messages", [](const MidiRecorder& r, bool timeline) {
+        return messages_dict(timeline ? r.timeline_messages() : r.messages());
+      }, py::arg("timeline") = false, "Every message kept, with clock times (or timeline times).")
+      .def("raw_recording", &MidiRecorder::raw_recording, py::call_guard<py::gil_scoped_release>())
+      .def("take",
+           [](const MidiRecorder& r, double begin_s, py::object end_s, double bpm, int tpq, int numerator,
+              int denominator, const std::string& name) {
+             const auto o = take_options(begin_s, end_s, bpm, tpq, numerator, denominator, name);
+             py::gil_scoped_release nogil;
+             return r.take(o);
+           },
+           py::arg("begin_s") = 0.0, py::arg("end_s") = py::none(), py::arg("bpm") = 120.0,
+           py::arg("ticks_per_quarter") = 960, py::arg("numerator") = 4, py::arg("denominator") = 4,
+           py::arg("name") = "Recorded MIDI",
+           "The take between timeline times begin_s (music time 0) and end_s as an io.Song at `bpm`.");
+}
+
+}  // namespace
+
+void bind_midi_input(py::module_& m) {
+  bind_midi_devices(m);
+  bind_midi_recorder(m);
+}
+
+}  // namespace midimotion::python
