@@ -93,6 +93,16 @@ def action_slot(holder):
     return getattr(holder, "action_slot", None)
 
 
+def object_slot(action):
+    """The first slot of ``action`` that animates an Object on 4.4+ (None
+    when it has none, and always before 4.4). Guard:
+    test_midi_record.py::test_fake_take_becomes_a_song_and_a_piece_with_the_action_as_its_take."""
+    for slot in getattr(action, "slots", ()):
+        if getattr(slot, "target_id_type", "OBJECT") == "OBJECT":
+            return slot
+    return None
+
+
 # ---- The sequencer -----------------------------------------------------------
 
 def sequencer_strips(editor):

@@ -1,0 +1,56 @@
+"""The Record MIDI panel (3D View > Sidebar > MIDI Motion > Record MIDI):
+pick the MIDI input and the Action to play against, and record; the result
+is a song in the .blend and a new piece of the example set with the Action
+as its take."""
+
+import bpy
+
+from .main_panel import CATEGORY
+
+ORDER = 65
+
+
+class MIDIMOTION_PT_midi_record(bpy.types.Panel):
+    bl_label = "Record MIDI"
+    bl_idname = "MIDIMOTION_PT_midi_record"
+    bl_space_type = "VIEW_3D"
+    bl_region_type = "UI"
+    bl_category = CATEGORY
+    bl_parent_id = "MIDIMOTION_PT_main"
+    bl_options = {"DEFAULT_CLOSED"}
+
+    def draw(self, context):
+        from ..ops import midi_record_ops as ops
+
+        layout = self.layout
+        p = context.scene.midimotion_midi_record
+        s = ops.session()
+        col = layout.column()
+        col.enabled = s is None
+        col.prop(p, "source")
+        if p.source == "alsa":
+            row = col.row(align=True)
+            row.prop(p, "port", text="")
+            row.operator("midimotion.midi_inputs_refresh", text="", icon="FILE_REFRESH")
+        elif p.source == "replay":
+            col.prop(p, "raw_path")
+        col.prop(p, "action")
+        obj = ops.target(context)[0]
+        col.label(text="Armature: %s" % (obj.name if obj is not None else "none"), icon="ARMATURE_DATA")
+        col.prop(p, "count_in_s")
+        col.prop(p, "bpm")
+        row = col.row(align=True)
+        row.prop(p, "render_sound")
+        row.prop(p, "save_raw")
+        if s is None:
+            layout.operator("midimotion.midi_record", icon="REC")
+        elif s.phase == "count_in":
+            layout.label(text="Count-in: %.1f s" % s.count_in_left(), icon="TIME")
+        else:
+            st = s.status()
+            layout.label(text="Recording: %d messages (Esc stops)" % st["messages"], icon="REC")
+        if p.status:
+            layout.label(text=p.status, icon="INFO")
+
+
+CLASSES = (MIDIMOTION_PT_midi_record,)
