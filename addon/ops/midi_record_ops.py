@@ -112,16 +112,23 @@ def record_step(context):
     phase = s.tick()
     if before == "count_in" and phase == "recording":
         _start_playback(context)
+        s.recorder.anchor(s.start_s)  # again, now that playback has started
     if before in ("count_in", "recording") and phase not in ("count_in", "recording"):
         _stop_playback(context)
     return phase
 
 
 def _start_playback(context):
+    """Plays from the first frame in real time: the recorder's timeline runs
+    on the clock, so "Play Every Frame" (which slows down when drawing is
+    slow) becomes "Frame Dropping" for the take (restored afterwards)."""
     scene = context.scene
     scene.frame_current = scene.frame_start
     screen = getattr(context, "screen", None)
     if not bpy.app.background and screen is not None and not screen.is_animation_playing:
+        if scene.sync_mode == "NONE":
+            _state["sync_mode"] = scene.sync_mode
+            scene.sync_mode = "FRAME_DROP"
         bpy.ops.screen.animation_play()
         _state["playing"] = True
 
@@ -131,6 +138,8 @@ def _stop_playback(context):
     if _state["playing"] and screen is not None and screen.is_animation_playing:
         bpy.ops.screen.animation_cancel(restore_frame=False)
     _state["playing"] = False
+    if _state.get("sync_mode"):
+        context.scene.sync_mode = _state.pop("sync_mode")
 
 
 def _free_path(folder, base, ext):
