@@ -9,6 +9,7 @@ import importlib
 import os
 import shutil
 import time
+import types
 
 import bpy
 import pytest
@@ -88,6 +89,8 @@ def test_fake_take_becomes_a_song_and_a_piece_with_the_action_as_its_take(mm, ma
     p = scene.midimotion_midi_record
     p.source, p.action, p.count_in_s, p.bpm = "fake", action, 0.25, 96.0
     p.render_sound = shutil.which("fluidsynth") is not None
+    other = bpy.data.actions.new("Other")  # the armature's own Action, back after the take
+    rig.animation_data.action = other
     script = _script(mm, 14)
     jitter = 0.004
     t0 = mm._core.capture.steady_clock().now()
@@ -136,6 +139,7 @@ def test_fake_take_becomes_a_song_and_a_piece_with_the_action_as_its_take(mm, ma
     assert take.source == "action:%s/Swing" % rig.name
     assert take.frames == 31 and take.offset_s == 0.0 and take.fps == FPS
     assert "notes" in p.status and "lost" not in p.status
+    assert rig.animation_data.action == other
     os.remove(result["path"])
 
 
@@ -175,8 +179,24 @@ def test_the_real_alsa_input_says_what_is_missing(mm, make_rigs):
         bpy.ops.midimotion.midi_record()
     assert _ops().session() is None
     assert len(bpy.context.scene.midimotion_songs) == 0
+    # Refresh lists no port and says why (a warning, not an error).
+    assert bpy.ops.midimotion.midi_inputs_refresh() == {"FINISHED"}
+    props = importlib.import_module(ADDON + ".props.midi_record")
+    assert [item[0] for item in props.PORT_ITEMS] == [""]
 
 
 def test_record_needs_an_action(make_rigs):
     _rig_with_action(make_rigs)
     assert not bpy.ops.midimotion.midi_record.poll()
+
+
+def test_the_panel_draws_with_this_blenders_layout(make_rigs):
+    from test_compat import _Layout
+
+    _rig, action = _rig_with_action(make_rigs)
+    bpy.context.scene.midimotion_midi_record.action = action
+    calls = []
+    bpy.types.MIDIMOTION_PT_midi_record.draw(types.SimpleNamespace(layout=_Layout(calls)), bpy.context)
+    props = [a[1] for name, a, _kw in calls if name == "prop"]
+    assert {"source", "port", "action", "count_in_s", "bpm"} <= set(props)
+    assert ("operator", ("midimotion.midi_record",)) in [(n, a[:1]) for n, a, _kw in calls]

@@ -78,24 +78,29 @@ def _action_frames(action):
     return int(round(start)), max(int(round(start)) + 1, int(round(end)))
 
 
-def start_take(context, clock_start=None):
+def start_take(context):
     """Plays the Action on the armature from its first frame after the
-    count-in; the take ends at its last frame. Returns the session's phase."""
+    count-in (the armature gets its own Action back when the take ends); the
+    take ends at the Action's last frame. Returns the session's phase."""
     s = _require_session()
     obj, action, why = target(context)
     if why:
         raise mm_capture._error(why, field="action")
     scene = context.scene
     anim = obj.animation_data or obj.animation_data_create()
+    previous, slot = anim.action, compat.action_slot(anim)
+    _state["take"] = {"object": obj.name, "action": action.name,
+                      "previous": previous.name if previous is not None and previous != action else None,
+                      "previous_slot": getattr(slot, "identifier", "")}
     if anim.action != action:
         anim.action = action
     if compat.action_slot(anim) is None:
         compat.set_action_slot(anim, compat.object_slot(action))
     first, last = _action_frames(action)
+    _state["take"].update(first=first, last=last)
     scene.frame_start, scene.frame_end = first, last
     scene.frame_current = first
     p = scene.midimotion_midi_record
-    _state["take"] = {"object": obj.name, "action": action.name, "first": first, "last": last}
     phase = s.begin_take(0.0, (last - first) / _fps(scene), count_in_s=p.count_in_s)
     if phase == "recording":
         _start_playback(context)
@@ -142,6 +147,23 @@ def _stop_playback(context):
         context.scene.sync_mode = _state.pop("sync_mode")
 
 
+def restore_action(info=None):
+    """Gives the armature back the Action it had before the take (the take's
+    Action played only while recording)."""
+    info = info or _state["take"]
+    obj = bpy.data.objects.get(info["object"]) if info else None
+    if obj is None or obj.animation_data is None:
+        return
+    previous = bpy.data.actions.get(info["previous"]) if info["previous"] else None
+    if previous is None:
+        return
+    anim = obj.animation_data
+    anim.action = previous
+    if compat.action_slot(anim) is None:
+        slots = [sl for sl in getattr(previous, "slots", ()) if sl.identifier == info["previous_slot"]]
+        compat.set_action_slot(anim, slots[0] if slots else compat.object_slot(previous))
+
+
 def _free_path(folder, base, ext):
     """A file name in `folder` that is not taken yet (nothing is overwritten)."""
     os.makedirs(folder, exist_ok=True)
@@ -177,7 +199,6 @@ def finish_take(context):
         raise mm_capture._error("the armature or Action of the take was removed while recording", field="action")
     base = bpy.path.clean_name(action.name) or "take"
     out = s.end_take(bpm=p.bpm, name="%s (recorded)" % action.name)
-    _state["take"] = None
     warnings = list(out["warnings"])
     path = _free_path(_folder(), base, ".mid")
     midimotion._core.io.write_midi(out["song"], path)
@@ -198,6 +219,8 @@ def finish_take(context):
     fps = _fps(scene)
     # Music time 0 is the Action's first frame; the take starts at its first whole frame.
     offset_s = (info["first"] - armature_io.action_frames(obj)[0]) / fps
+    restore_action(info)
+    _state["take"] = None
     index = len(scene.midimotion_examples.pieces) - 1
     examples.add_take(scene, index, take, "action:%s/%s" % (obj.name, action.name), offset_s, name=action.name)
     p.status = "%s: %d notes, %.2f s%s" % (song_pg.name, song.note_count, song.duration_s,
@@ -253,6 +276,8 @@ class MIDIMOTION_OT_midi_record(bpy.types.Operator):
             open_input(context.scene)
             start_take(context)
         except (midimotion.MidiMotionError, OSError, ValueError) as exc:
+            if _state["take"] is not None:
+                restore_action()
             close_input()
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}
@@ -300,6 +325,8 @@ class MIDIMOTION_OT_midi_record(bpy.types.Operator):
             context.window_manager.event_timer_remove(self._timer)
             self._timer = None
         _stop_playback(context)
+        if _state["take"] is not None:  # the take was not kept: the armature gets its Action back
+            restore_action()
         close_input()
         _state["modal"] = False
         return result
