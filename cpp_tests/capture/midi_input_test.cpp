@@ -113,8 +113,8 @@ TEST(FakeMidi, RecordedMessagesAreTheScriptArrivingWithinTheJitter) {
   o.jitter_s = 0.004;
   o.seed = 7;
   MidiRecorder rec(make_fake_midi_device(o, clock), clock);
+  rec.anchor(0.0);  // timeline 0 at the fake's start (before the thread moves the simulated clock)
   rec.start();
-  rec.anchor(0.0);  // timeline 0 at the fake's start
   wait_until_stopped(rec);
   const auto st = rec.status();
   EXPECT_EQ(st.state, "ended");
@@ -140,8 +140,8 @@ TEST(FakeMidi, ADisconnectionKeepsWhatWasRecordedAndSaysSo) {
   o.script = fake_midi_script(32, 0.25);
   o.disconnect_at_s = 4.0;
   MidiRecorder rec(make_fake_midi_device(o, clock), clock);
-  rec.start();
   rec.anchor(0.0);
+  rec.start();
   wait_until_stopped(rec);
   const auto st = rec.status();
   EXPECT_EQ(st.state, "disconnected");
