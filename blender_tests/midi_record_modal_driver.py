@@ -17,8 +17,10 @@ observes and records (RESULTS.json); the test asserts on the record:
 - ``ticks``: when a separate app timer fired (gaps show a blocked UI thread).
 
 Scenarios: ``complete`` (the fake keyboard's default script against a
-2 s Action, to its end frame) and ``esc`` (Esc 0.8 s into the take). Exit status: 0 when both ran (the driver quits), 1 when it raised,
-2 when the watchdog stopped a stuck run.
+2 s Action, to its end frame), ``esc`` (Esc 0.8 s into the take) and
+``stop`` (playback stopped, as Space does, 0.8 s into the take). Exit
+status: 0 when all ran (the driver quits), 1 when it raised, 2 when the
+watchdog stopped a stuck run.
 """
 
 import importlib
@@ -142,7 +144,15 @@ def sample():
                                 s.phase if s is not None else None, timeline])
 
 
-def run_until_closed(esc_after_s=None, timeout_s=15.0):
+def stop_playback():
+    """What Space does during playback."""
+    win = window()
+    area = next(a for a in win.screen.areas if a.type == "VIEW_3D")
+    with bpy.context.temp_override(window=win, screen=win.screen, area=area):
+        bpy.ops.screen.animation_cancel(restore_frame=False)
+
+
+def run_until_closed(esc_after_s=None, stop_after_s=None, timeout_s=15.0):
     end = time.monotonic() + timeout_s
     rec = record()
     while ops().session() is not None or not rec.get("modal_returned"):
@@ -155,6 +165,10 @@ def run_until_closed(esc_after_s=None, timeout_s=15.0):
             rec["t_esc"], rec["timeline_at_esc"] = now(), s.timeline_now()
             window().event_simulate("ESC", "PRESS", x=x, y=y)
             window().event_simulate("ESC", "RELEASE", x=x, y=y)
+        if (stop_after_s is not None and "t_stop" not in rec and s is not None and s.phase == "recording"
+                and s.timeline_now() >= stop_after_s):
+            rec["t_stop"], rec["timeline_at_stop"] = now(), s.timeline_now()
+            stop_playback()
         if time.monotonic() > end:
             raise TimeoutError("the take did not end within %.0f s" % timeout_s)
         yield POLL_S
@@ -168,12 +182,12 @@ def run_until_closed(esc_after_s=None, timeout_s=15.0):
     rec["playing_after"] = bool(window().screen.is_animation_playing)
 
 
-def scenario(name, esc_after_s=None):
+def scenario(name, esc_after_s=None, stop_after_s=None):
     STATE["scenario"] = name
     RESULTS["ran"].append(name)
     RESULTS["scenarios"][name] = {"samples": [], "frames": []}
     invoke_record()
-    yield from run_until_closed(esc_after_s)
+    yield from run_until_closed(esc_after_s, stop_after_s)
 
 
 def flow():
@@ -182,6 +196,8 @@ def flow():
     yield from scenario("complete")
     yield 0.3
     yield from scenario("esc", esc_after_s=0.8)
+    yield 0.3
+    yield from scenario("stop", stop_after_s=0.8)
     write()
     bpy.context.preferences.view.use_save_prompt = False
     bpy.ops.wm.quit_blender()

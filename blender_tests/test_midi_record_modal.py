@@ -3,8 +3,8 @@
 ``midi_record_modal_driver.py`` runs in Debian's Blender under Xvfb (as
 test_train_modal.py does, with its own throw-away profile and the add-on zip
 installed): it clicks Record MIDI with the fake keyboard against a 2 s
-Action, lets one take run to the end frame and stops another with a
-simulated Esc, and records what it saw. The tests assert that playback ran
+Action, lets one take run to the end frame, stops another with a
+simulated Esc and a third by stopping playback, and records what it saw. The tests assert that playback ran
 during the take, that the recorder's timeline stayed within one frame of
 the frame Blender played, that the UI never stalled, and what was stored.
 Skipped, with the reason, where there is no windowed Blender or xvfb-run.
@@ -103,7 +103,7 @@ def _assert_responsive(run, rec):
 
 def test_the_windowed_run_ends_cleanly(run):
     data, rc, output, seconds = run
-    assert data["ran"] == ["complete", "esc"]
+    assert data["ran"] == ["complete", "esc", "stop"]
     assert rc == 0, "the windowed Blender exited with %d:\n%s" % (rc, _tail(output))
     assert seconds < 60.0
 
@@ -136,3 +136,11 @@ def test_esc_ends_the_take_early_and_keeps_it(run):
     assert rec["timeline_at_esc"] <= song["duration_s"] + 1e-3 < rec["timeline_at_esc"] + MAX_GAP_S, song
     assert song["duration_s"] < 60 / FPS - 0.3
     assert len(rec["pieces"]) == 2 and rec["pieces"][-1]["song"] == song["name"]
+
+
+def test_stopping_playback_ends_the_take_and_keeps_it(run):
+    rec = run[0]["scenarios"]["stop"]
+    assert rec["modal_returned"] == ["FINISHED"] and rec["timer_removed"] and not rec["playing_after"]
+    song = rec["songs"][-1]
+    assert rec["timeline_at_stop"] <= song["duration_s"] + 1e-3 < rec["timeline_at_stop"] + MAX_GAP_S, song
+    assert len(rec["pieces"]) == 3 and rec["pieces"][-1]["song"] == song["name"]

@@ -109,7 +109,8 @@ def start_take(context):
 
 def record_step(context):
     """One timer tick: advances the take (count-in -> recording -> done or
-    disconnected) and starts or stops playback at the transitions."""
+    disconnected, or 'stopped' when the user stopped playback) and starts or
+    stops playback at the transitions."""
     s = _state["session"]
     if s is None:
         return "idle"
@@ -118,9 +119,17 @@ def record_step(context):
     if before == "count_in" and phase == "recording":
         _start_playback(context)
         s.recorder.anchor(s.start_s)  # again, now that playback has started
+    elif phase == "recording" and _state["playing"] and not _screen_playing(context):
+        _state["playing"] = False
+        return "stopped"  # the user stopped playback (Space): the take ends as on Esc
     if before in ("count_in", "recording") and phase not in ("count_in", "recording"):
         _stop_playback(context)
     return phase
+
+
+def _screen_playing(context):
+    screen = getattr(context, "screen", None)
+    return screen is not None and screen.is_animation_playing
 
 
 def _start_playback(context):

@@ -50,9 +50,15 @@ struct MidiTakeOptions {
   int ticks_per_quarter = 960;   // 24..32767
   int numerator = 4, denominator = 4;  // time signature written at tick 0
   std::string name = "Recorded MIDI";  // the track's name
-  template <class V> void visit(V& v) {
-    v("begin_s", begin_s); v("end_s", end_s); v("bpm", bpm); v("ticks_per_quarter", ticks_per_quarter);
-    v("numerator", numerator); v("denominator", denominator); v("name", name);
+  template <class V>
+  void visit(V&& v) {
+    v("begin_s", begin_s);
+    v("end_s", end_s);
+    v("bpm", bpm);
+    v("ticks_per_quarter", ticks_per_quarter);
+    v("numerator", numerator);
+    v("denominator", denominator);
+    v("name", name);
   }
   void validate() const;
 };
