@@ -1,7 +1,8 @@
 """Record MIDI against an Action, with the fake keyboard: the notes land in a
 song of the .blend (saved as a MIDI file that reads back through our reader
 and mido) and in a new piece of the example set whose take is the Action,
-with the timestamps of the fake's stream within one frame. Driven through
+with the timestamps of the fake's stream within one frame; its raw
+recording replayed as the input gives the same take. Driven through
 the step functions the Record MIDI panel's modal timer calls (background
 mode has no event loop, so the test plays the timer and the timeline)."""
 
@@ -87,7 +88,7 @@ def test_fake_take_becomes_a_song_and_a_piece_with_the_action_as_its_take(mm, ma
     scene = bpy.context.scene
     rig, action = _rig_with_action(make_rigs)
     p = scene.midimotion_midi_record
-    p.source, p.action, p.count_in_s, p.bpm = "fake", action, 0.25, 96.0
+    p.source, p.action, p.count_in_s, p.bpm, p.save_raw = "fake", action, 0.25, 96.0, True
     p.render_sound = shutil.which("fluidsynth") is not None
     other = bpy.data.actions.new("Other")  # the armature's own Action, back after the take
     rig.animation_data.action = other
@@ -141,6 +142,24 @@ def test_fake_take_becomes_a_song_and_a_piece_with_the_action_as_its_take(mm, ma
     assert "notes" in p.status and "lost" not in p.status
     assert rig.animation_data.action == other
     os.remove(result["path"])
+
+    # The raw recording replayed as the input gives the same take again.
+    assert result["raw_path"] and os.path.isfile(result["raw_path"])
+    p.source, p.raw_path = "replay", result["raw_path"]
+    ops.open_input(scene)
+    try:
+        ops.start_take(bpy.context)
+        _play(ops, bpy.context)
+        again = ops.finish_take(bpy.context)
+    finally:
+        ops.close_input()
+    replayed = mm._core.io.read_midi(again["path"]).tracks[0].notes
+    assert [int(x) for x in replayed.pitch] == [g[1] for g in got]
+    for a, (g, _) in zip(replayed.onset_s, got):
+        assert abs(a - g) < 1.0 / FPS
+    for path in (again["path"], again["raw_path"], result["raw_path"]):
+        if path:
+            os.remove(path)
 
 
 def test_a_keyboard_that_vanishes_mid_take_keeps_what_was_recorded(mm, make_rigs):

@@ -193,7 +193,8 @@ def finish_take(context):
     the notes so far are saved as a MIDI file at the panel's tempo, stored
     in the .blend as a song (as Import MIDI does, its sound rendered), and
     a new piece of the example set gets that song with the Action as its
-    take. Returns {'piece', 'song', 'path', 'warnings'}."""
+    take. Returns {'piece', 'song', 'path' (the MIDI file), 'raw_path' (the
+    raw recording, when kept), 'warnings'}."""
     from ..blender import armature_io, examples, songs
 
     s = _require_session()
@@ -221,8 +222,10 @@ def finish_take(context):
             songs.render_sound(scene, song_pg)
         except RuntimeError as exc:
             warnings.append("no sound: %s" % exc)
+    raw_path = None
     if p.save_raw:
-        midimotion._core.io.write_raw_recording(out["raw"], _free_path(_folder(), base, ".mmraw"))
+        raw_path = _free_path(_folder(), base, ".mmraw")
+        midimotion._core.io.write_raw_recording(out["raw"], raw_path)
     piece = examples.add_piece(scene, action.name, song_pg.name, 0)
     take = armature_io.take_from_action(scene, obj)
     fps = _fps(scene)
@@ -235,7 +238,7 @@ def finish_take(context):
     p.status = "%s: %d notes, %.2f s%s" % (song_pg.name, song.note_count, song.duration_s,
                                           " (input lost: kept what was recorded)"
                                           if out["status"]["state"] in ("disconnected", "failed") else "")
-    return {"piece": piece, "song": song_pg, "path": path, "warnings": warnings}
+    return {"piece": piece, "song": song_pg, "path": path, "raw_path": raw_path, "warnings": warnings}
 
 
 def _require_session():
