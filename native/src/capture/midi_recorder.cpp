@@ -92,15 +92,14 @@ void MidiTakeOptions::validate() const {
     throw invalid("denominator", "must be a power of two, 1..128");
 }
 
-io::Song song_from_midi(const std::vector<MidiMessage>& timeline_messages, const MidiTakeOptions& o) {
-  o.validate();
-  std::vector<MidiMessage> msgs = timeline_messages;
-  std::stable_sort(msgs.begin(), msgs.end(), [](const MidiMessage& a, const MidiMessage& b) { return a.time_s < b.time_s; });
-  const bool open_end = !std::isfinite(o.end_s) || o.end_s >= 1e299;
-  double last = 0.0;
-  io::Track tr;
-  tr.name = o.name;
+namespace {
+
+// Pairs the notes of messages sorted by time (take seconds = time_s - begin_s)
+// and sends the other channel messages to the track's arrays.
+Pairing pair_notes(const std::vector<MidiMessage>& msgs, const MidiTakeOptions& o, bool open_end, io::Track& tr,
+                   double& duration) {
   Pairing p;
+  double last = 0.0;
   std::map<int, std::deque<Held>> held;  // channel * 128 + pitch
   for (const MidiMessage& m : msgs) {
     if (!open_end && m.time_s > o.end_s) break;
@@ -117,31 +116,30 @@ io::Song song_from_midi(const std::vector<MidiMessage>& timeline_messages, const
       }
       const Held h = q.front();
       q.pop_front();
-      if (before) continue;
-      if (h.before) {
-        ++p.before;
-        continue;
-      }
-      p.notes.push_back(h.onset, t, m.data1, h.velocity, m.channel());
+      if (before) continue;  // began and ended before the take
+      if (h.before) ++p.before;
+      else p.notes.push_back(h.onset, t, m.data1, h.velocity, m.channel());
     } else if (!before) {
       add_other(tr, m, t);
     }
     if (!before) last = std::max(last, t);
   }
-  const double duration = open_end ? last : o.end_s - o.begin_s;
+  duration = open_end ? last : o.end_s - o.begin_s;
   for (auto& [key, q] : held)
     for (const Held& h : q) {
-      if (h.before) continue;
+      if (h.before) {
+        ++p.before;
+        continue;
+      }
       ++p.held;
       p.notes.push_back(h.onset, duration, key % 128, h.velocity, key / 128);
     }
   sort_notes(p.notes);
-  tr.notes = std::move(p.notes);
-  for (std::uint8_t c : tr.notes.channel) tr.channels.push_back(c);
-  for (std::uint8_t c : tr.controllers.channel) tr.channels.push_back(c);
-  std::sort(tr.channels.begin(), tr.channels.end());
-  tr.channels.erase(std::unique(tr.channels.begin(), tr.channels.end()), tr.channels.end());
+  return p;
+}
 
+// A type 1 song of one tempo and time signature at tick 0, and no track yet.
+io::Song song_header(const MidiTakeOptions& o) {
   io::Song song;
   song.path = "<recorded>";
   song.format = 1;
@@ -154,15 +152,39 @@ io::Song song_from_midi(const std::vector<MidiMessage>& timeline_messages, const
   sig.numerator = o.numerator;
   sig.denominator = o.denominator;
   song.time_signatures.push_back(sig);
+  return song;
+}
+
+void warn_pairing(const Pairing& p, core::Warnings& out) {
   if (p.held)
-    song.warnings.push_back(warning("notes", std::to_string(p.held) + " note(s) still held at the end of the take "
-                                             "end there"));
+    out.push_back(warning("notes", std::to_string(p.held) + " note(s) still held when the take ended end there"));
   if (p.before)
-    song.warnings.push_back(warning("notes", std::to_string(p.before) + " note(s) that started before the take "
-                                             "(during the count-in) are left out"));
+    out.push_back(warning("notes", std::to_string(p.before) + " note(s) begun before the take (during the "
+                                                              "count-in) are left out"));
   if (p.orphans)
-    song.warnings.push_back(warning("notes", std::to_string(p.orphans) + " note-off(s) without a note-on are left out"));
+    out.push_back(warning("notes", std::to_string(p.orphans) + " note-off(s) without a note-on are left out"));
+}
+
+}  // namespace
+
+io::Song song_from_midi(const std::vector<MidiMessage>& timeline_messages, const MidiTakeOptions& o) {
+  o.validate();
+  std::vector<MidiMessage> msgs = timeline_messages;
+  std::stable_sort(msgs.begin(), msgs.end(), [](const MidiMessage& a, const MidiMessage& b) { return a.time_s < b.time_s; });
+  const bool open_end = !std::isfinite(o.end_s) || o.end_s >= 1e299;
+  io::Track tr;
+  tr.name = o.name;
+  double duration = 0.0;
+  Pairing p = pair_notes(msgs, o, open_end, tr, duration);
+  tr.notes = std::move(p.notes);
+  for (std::uint8_t c : tr.notes.channel) tr.channels.push_back(c);
+  for (std::uint8_t c : tr.controllers.channel) tr.channels.push_back(c);
+  std::sort(tr.channels.begin(), tr.channels.end());
+  tr.channels.erase(std::unique(tr.channels.begin(), tr.channels.end()), tr.channels.end());
   tr.end_s = duration;
+
+  io::Song song = song_header(o);
+  warn_pairing(p, song.warnings);
   song.duration_s = duration;
   song.tracks.push_back(std::move(tr));
   song.tracks[0].end_tick = song.tick_at(duration);
