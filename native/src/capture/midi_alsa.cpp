@@ -141,7 +141,11 @@ class AlsaMidiDevice : public Device {
       return ReadStatus::kDisconnected;
     }
     const int n = snd_seq_poll_descriptors_count(seq_, POLLIN);
-    std::vector<pollfd> fds(static_cast<std::size_t>(std::max(n, 1)));
+    if (n <= 0) {
+      message_ = "the ALSA sequencer gave no descriptor to wait on";
+      return ReadStatus::kDisconnected;
+    }
+    std::vector<pollfd> fds(static_cast<std::size_t>(n));
     snd_seq_poll_descriptors(seq_, fds.data(), static_cast<unsigned>(fds.size()), POLLIN);
     const int ms = static_cast<int>(std::ceil(std::max(0.0, timeout_s) * 1000.0));
     if (poll(fds.data(), fds.size(), ms) < 0 && errno != EINTR) {
