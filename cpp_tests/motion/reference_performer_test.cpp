@@ -46,6 +46,34 @@ TEST(ReferencePerformer, CallsFollowHabits) {
   EXPECT_EQ(ReferencePerformer(pulse).calls(n).size(), 14u);
 }
 
+TEST(ReferencePerformer, FurtherHabitsCallTheirOwnEvents) {
+  // Quarter notes at 0.5 s: soft (50) with a mezzo-forte run, a leap down
+  // to a low point at 3.0 s and a gap after the note at 5.0 s.
+  mm::core::NoteArrays n;
+  const int pitch[] = {64, 65, 64, 65, 64, 65, 55, 57, 59, 60, 62};
+  const int vel[] = {50, 50, 50, 50, 80, 50, 50, 50, 50, 50, 50};
+  for (int k = 0; k < 11; ++k) {
+    const double t = k < 10 ? 0.5 * k : 6.5;
+    n.push_back(t, t + 0.45, pitch[k], vel[k], 0);
+  }
+  PerformerHabits none;
+  none.loudness_accent_weight = 0.0;
+  none.pitch_leap_weight = 0.0;
+  PerformerHabits context = none, down = none, phrase = none;
+  context.context_accent_weight = 1.0;
+  context.accent_threshold = 0.15;  // 80/127 - 50/127 = 0.236 over the context; 0.39 from silence
+  down.leap_down_weight = 1.0;
+  phrase.phrase_end_weight = 1.0;
+  EXPECT_EQ(ReferencePerformer(context).calls(n), (std::vector<double>{0.0, 2.0}));
+  EXPECT_EQ(ReferencePerformer(down).calls(n), (std::vector<double>{3.0}));
+  // The note at 4.5 s is followed by 2.0 s (4 x the 0.5 s IOI); the last note ends the music.
+  EXPECT_EQ(ReferencePerformer(phrase).calls(n), (std::vector<double>{4.5, 6.5}));
+  EXPECT_TRUE(ReferencePerformer(none).calls(n).empty());
+  PerformerHabits bad_gap;
+  bad_gap.gap_factor = 1.0;
+  EXPECT_THROW(bad_gap.validate(), mm::core::Error);
+}
+
 TEST(ReferencePerformer, SeededSmoothAndWithinReach) {
   PerformerHabits h;
   h.onset_weight = 0.5;  // every onset: plenty of peaks

@@ -14,6 +14,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kGroupTolerance_s = 0.02;
+constexpr std::size_t kContextGroups = 8;
 
 [[noreturn]] void bad(const char* field, const std::string& rule) {
   core::Location where;
@@ -57,7 +58,25 @@ struct Call {
   double score;
   double pitch;
   double loudness;
+  double density;  // onset groups per second within +- 1 s
 };
+
+// Mean of g[k - n .. k - 1] of `f` (n = min(k, kContextGroups)); `fallback` when k = 0.
+template <class F>
+double recent_mean(const std::vector<Group>& g, std::size_t k, F f, double fallback) {
+  const std::size_t n = std::min(k, kContextGroups);
+  if (n == 0) return fallback;
+  double sum = 0.0;
+  for (std::size_t j = k - n; j < k; ++j) sum += f(j);
+  return sum / static_cast<double>(n);
+}
+
+double density_around(const std::vector<Group>& g, std::size_t k) {
+  std::size_t count = 0;
+  for (std::size_t j = k; j-- > 0 && g[k].on - g[j].on <= 1.0;) ++count;
+  for (std::size_t j = k; j < g.size() && g[j].on - g[k].on <= 1.0; ++j) ++count;
+  return static_cast<double>(count) / 2.0;
+}
 
 std::vector<Call> scored_calls(const std::vector<Group>& g, const PerformerHabits& h) {
   std::vector<Call> calls;
@@ -69,9 +88,23 @@ std::vector<Call> scored_calls(const std::vector<Group>& g, const PerformerHabit
                         (!has_next || g[k].loudness >= g[k + 1].loudness);
     const bool leap = has_prev && g[k].top - prev_p >= h.leap_semitones &&
                       (!has_next || g[k].top >= g[k + 1].top);
+    const double context_l = recent_mean(g, k, [&](std::size_t j) { return g[j].loudness; }, 0.0);
+    const bool context_accent = g[k].loudness - context_l >= h.accent_threshold &&
+                                (!has_next || g[k].loudness >= g[k + 1].loudness);
+    const bool leap_down = has_prev && prev_p - g[k].top >= h.leap_semitones &&
+                           (!has_next || g[k].top <= g[k + 1].top);
+    bool phrase_end = !has_next;
+    if (has_next && k > 0) {
+      const double ioi = recent_mean(g, k, [&](std::size_t j) { return g[j + 1].on - g[j].on; }, 0.0);
+      phrase_end = g[k + 1].on - g[k].on >= h.gap_factor * ioi;
+    }
     const double score = h.loudness_accent_weight * (accent ? 1.0 : 0.0) +
-                         h.pitch_leap_weight * (leap ? 1.0 : 0.0) + h.onset_weight;
-    if (score >= h.peak_threshold) calls.push_back({g[k].on, score, g[k].top, g[k].loudness});
+                         h.pitch_leap_weight * (leap ? 1.0 : 0.0) + h.onset_weight +
+                         h.context_accent_weight * (context_accent ? 1.0 : 0.0) +
+                         h.leap_down_weight * (leap_down ? 1.0 : 0.0) +
+                         h.phrase_end_weight * (phrase_end ? 1.0 : 0.0);
+    if (score >= h.peak_threshold)
+      calls.push_back({g[k].on, score, g[k].top, g[k].loudness, density_around(g, k)});
   }
   // Thin: of two calls closer than min_interval_s the higher score stays.
   std::vector<Call> kept;
@@ -126,6 +159,11 @@ void PerformerHabits::validate() const {
   if (!finite(register_direction_deg)) bad("register_direction_deg", "must be finite");
   if (!finite(forward_m)) bad("forward_m", "must be finite");
   if (!(arm_length_m > 0.3) || !finite(arm_length_m)) bad("arm_length_m", "must be > 0.3");
+  if (!(context_accent_weight >= 0) || !finite(context_accent_weight)) bad("context_accent_weight", "must be >= 0");
+  if (!(leap_down_weight >= 0) || !finite(leap_down_weight)) bad("leap_down_weight", "must be >= 0");
+  if (!(phrase_end_weight >= 0) || !finite(phrase_end_weight)) bad("phrase_end_weight", "must be >= 0");
+  if (!(gap_factor > 1) || !finite(gap_factor)) bad("gap_factor", "must be > 1");
+  if (!finite(density_reach_m)) bad("density_reach_m", "must be finite");
 }
 
 ReferencePerformer::ReferencePerformer(PerformerHabits habits) : habits_(habits) { habits_.validate(); }
@@ -175,7 +213,8 @@ Performance ReferencePerformer::perform(const core::NoteArrays& notes, int progr
       if (u < h.skip_probability) continue;
       const double oct = (c.pitch - 60.0) / 12.0;
       const double d = std::max(0.05, h.reach_m + h.register_reach_m * oct +
-                                          h.loudness_reach_m * std::min(c.loudness, 1.5) + reach_noise);
+                                          h.loudness_reach_m * std::min(c.loudness, 1.5) +
+                                          h.density_reach_m * std::min(c.density, 16.0) + reach_noise);
       const double theta = (h.direction_deg + h.register_direction_deg * oct) * kPi / 180.0;
       peaks.push_back({c.time + jitter, d, theta});
     }

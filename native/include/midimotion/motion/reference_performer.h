@@ -8,12 +8,22 @@
 //    and its loudness lambda = sum of velocity / 127 of its notes.
 // 2. Each group gets a score
 //      loudness_accent_weight * [accent] + pitch_leap_weight * [leap]
-//      + onset_weight,
+//      + onset_weight + context_accent_weight * [context accent]
+//      + leap_down_weight * [leap down] + phrase_end_weight * [phrase end],
 //    where [accent] = 1 when lambda rose by at least accent_threshold over
 //    the previous group and is not below the next group's (a loudness
 //    accent), and [leap] = 1 when the top pitch rose by at least
 //    leap_semitones over the previous group's and is not below the next
-//    group's (a melodic high point reached by a leap). A group with score >=
+//    group's (a melodic high point reached by a leap). [context accent] = 1
+//    when lambda exceeds the mean lambda of the (up to) kContextGroups = 8
+//    groups before it by at least accent_threshold and is not below the next
+//    group's (an accent against its context, not only its neighbour);
+//    [leap down] = 1 when the top pitch fell by at least leap_semitones from
+//    the previous group's and is not above the next group's (a low point
+//    reached by a leap); [phrase end] = 1 when the interval to the next
+//    onset group is at least gap_factor times the mean inter-onset interval
+//    of the (up to) 8 intervals before the group (the last note before a
+//    breath; the last group of the music counts too). A group with score >=
 //    peak_threshold calls for a motion peak at its onset. Of two calls closer
 //    than min_interval_s the higher score stays (the earlier on a tie).
 // 3. Per hand, each call is skipped with skip_probability; the others move
@@ -24,7 +34,9 @@
 //    C = (s 0.25, -0.20, 0.30) m. A peak lies at
 //      C + sigma d (s sin(theta), cos(theta), 0) + (0, 0, forward_m)
 //    with reach d = reach_m + register_reach_m (pitch - 60) / 12
-//                   + loudness_reach_m min(lambda, 1.5) + N(0, spatial_jitter_m)
+//                   + loudness_reach_m min(lambda, 1.5)
+//                   + density_reach_m min(rho, 16) + N(0, spatial_jitter_m)
+//    (rho: onset groups per second within +- 1 s of the peak's group)
 //    (at least 0.05 m) and axis theta = direction_deg
 //    + register_direction_deg (pitch - 60) / 12 from straight up towards the
 //    hand's side, with sigma = +1, -1, +1, ... alternating over the hand's
@@ -66,6 +78,13 @@ struct PerformerHabits {
   double register_direction_deg = 10.0; // axis tilt per octave
   double forward_m = 0.05;              // z of a peak over the rest point
   double arm_length_m = 0.6;            // shoulder to wrist; > 0.3
+  // Further habits (0 = not followed; the defaults reproduce the takes made
+  // before they existed, random draws included).
+  double context_accent_weight = 0.0;   // >= 0: score of an accent against the last 8 groups
+  double leap_down_weight = 0.0;        // >= 0: score of a low point reached by a leap down
+  double phrase_end_weight = 0.0;       // >= 0: score of the last group before a gap
+  double gap_factor = 2.0;              // a gap is this times the recent mean IOI; > 1
+  double density_reach_m = 0.0;         // m per onset group per second around the peak
 
   template <class V>
   void visit(V&& v) {
@@ -86,6 +105,11 @@ struct PerformerHabits {
     v("register_direction_deg", register_direction_deg);
     v("forward_m", forward_m);
     v("arm_length_m", arm_length_m);
+    v("context_accent_weight", context_accent_weight);
+    v("leap_down_weight", leap_down_weight);
+    v("phrase_end_weight", phrase_end_weight);
+    v("gap_factor", gap_factor);
+    v("density_reach_m", density_reach_m);
   }
   // Throws core::Error(kInvalidArgument) naming the field.
   void validate() const;

@@ -1,0 +1,193 @@
+#!/usr/bin/python3
+"""Fidelity benchmark (issue 10): end-to-end generated motion against a
+family of reference performers on real MIDI pieces the model has not seen.
+
+    MIDIMOTION_BUILD_DIR=build /usr/bin/python3 bench/fidelity/bench_fidelity.py [--quick] [--stages]
+
+Every method of one run sees the same takes and pieces. ``--stages`` adds
+the rows that locate each stage's loss (target curves instead of the
+networks' predictions, with and without trimming). Prints a Markdown table;
+see fidelity.py for what is scored and how it is normalised.
+"""
+
+import argparse
+import os
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPO = os.path.dirname(os.path.dirname(HERE))
+sys.path.insert(0, os.path.join(os.environ.get("MIDIMOTION_BUILD_DIR", os.path.join(REPO, "build")), "python"))
+sys.path.insert(0, HERE)
+
+import numpy as np  # noqa: E402
+
+import fidelity as fb  # noqa: E402
+from midimotion import _core  # noqa: E402
+from midimotion.generation import generate  # noqa: E402
+from midimotion.training import prepare, train_prepared  # noqa: E402
+
+HANDS = ("left", "right")
+
+
+def onset_times(notes, min_gap=0.22):
+    on = np.sort(np.asarray(notes.onset_s))
+    out = []
+    for t in on:
+        if not out or t - out[-1] >= min_gap:
+            out.append(t)
+    return np.asarray(out)
+
+
+def curve_motion(model, hand, peak, mu_m, mu_v, seed, params=None, no_trim=False, sigma_m=None, sigma_v=None):
+    """One hand's motion from given curves through the native generator."""
+    hm = model.hand(hand)
+    p = _core.GenerateParams() if params is None else params
+    p = _core.GenerateParams.from_dict(p.to_dict())
+    p.seed = seed
+    z = np.zeros_like(peak)
+    big = 1e6 if no_trim else None
+    out = _core.generate.generate_hand(
+        peak, mu_m, z if sigma_m is None else sigma_m, mu_v, z if sigma_v is None else sigma_v,
+        curve_fps=fb.FPS, hand=HANDS.index(hand), params=p,
+        v_max=big or hm.v_max, a_max=big or hm.a_max, arm_length=hm.arm_length, centre=hm.centre)
+    return out
+
+
+def humps_at(times, frames):
+    """A peak(t) of height 1 within +-0.1 s of each time (as the targets are)."""
+    t = np.arange(frames) / fb.FPS
+    c = np.zeros(frames)
+    for x in times:
+        c[np.abs(t - x) <= fb.TOL_S] = 1.0
+    return c
+
+
+def score_motion(truth, hands_positions, rng):
+    """Score a generated two-hand motion end to end (peaks found by motion analysis)."""
+    n = min(truth.frames, len(hands_positions["left"]))
+    take = _core.Take(fb.FPS, np.ascontiguousarray(hands_positions["left"][:n]),
+                      np.ascontiguousarray(hands_positions["right"][:n]))
+    peaks = fb.motion_peaks([take], n)[0]
+    total = fb.Tally()
+    for hand in HANDS:
+        total.add(truth.score(peaks[hand], hands_positions[hand][:truth.frames], rng, hand))
+    return total
+
+
+def train(es, preset):
+    learn = _core.LearnParams(fps=fb.FPS, seed=1, threads=0)
+    prepared = prepare(es, learn=learn)
+    return train_prepared(prepared), prepared
+
+
+def run(folder, performers=None, seeds=3, stages=False, names=fb.PIECES, folds=fb.FOLDS,
+        excerpt_s=fb.EXCERPT_S):
+    """Every method on every performer; returns (results, nets, performers, seconds):
+    results[method][performer] is a fidelity.Tally, nets[performer] a list of
+    network_scores per fold."""
+    pieces = fb.load_pieces(folder, names, excerpt_s)
+    performers = list(fb.PERFORMERS) if not performers else list(performers)
+    seeds = list(range(1, seeds + 1))
+    methods = ["thesis", "onset-sync", "random"]
+    if stages:
+        methods += ["thesis curves, no trimming", "target curves", "target curves, no trimming"]
+    results = {m: {p: fb.Tally() for p in performers} for m in methods}
+    nets = {p: [] for p in performers}
+    rng = np.random.default_rng(7)
+    t0 = time.perf_counter()
+    for pi, pname in enumerate(performers):
+        habits = fb.PERFORMERS[pname]
+        takes = [fb.perform_takes(pc, habits, fb.TAKES, 100 * pi + i + 1) for i, pc in enumerate(pieces)]
+        for fold in range(len(folds)):
+            train_idx = folds[fold]
+            test_idx = folds[(fold + 1) % len(folds)]
+            es = fb.example_set([pieces[i] for i in train_idx], [takes[i] for i in train_idx])
+            model, prepared = train(es, "thesis")
+            rate = sum(len(p) for i in train_idx
+                       for t in fb.motion_peaks(takes[i], takes[i][0].frames) for p in t.values())
+            rate /= sum(2 * fb.TAKES * pieces[i].load_notes()[2] for i in train_idx)
+            test_es = fb.example_set([pieces[i] for i in test_idx], [takes[i] for i in test_idx])
+            test_prep = prepare(test_es, learn=_core.LearnParams(fps=fb.FPS))
+            nets[pname].append(fb.network_scores(model, test_prep))
+            for j, i in enumerate(test_idx):
+                notes, program, duration = pieces[i].load_notes()
+                truth = fb.PieceTruth(takes[i], duration)
+                frames = truth.frames
+                pp = test_prep.pieces[j]
+                feats = pp.features
+                pred = {h: model.predict(h, feats.spatial, feats.temporal) for h in HANDS}
+                tgt = {h: pp.hand_targets(h) for h in HANDS}
+                mean_m = {h: float(np.mean(prepared.pieces[0].hand_targets(h)["mu_m"])) for h in HANDS}
+                mean_v = {h: float(np.mean(prepared.pieces[0].hand_targets(h)["mu_v"])) for h in HANDS}
+                for seed in seeds:
+                    params = _core.GenerateParams(fps=fb.FPS, seed=seed)
+                    r = generate(model, notes, program, params, duration_s=frames / fb.FPS)
+                    pos = {"left": np.asarray(r.take.left), "right": np.asarray(r.take.right)}
+                    results["thesis"][pname].add(score_motion(truth, pos, rng))
+                    # Baselines: peak times given directly; motion from the same generator with
+                    # constant amplitudes at the training mean.
+                    for name, times in (("onset-sync", onset_times(notes)),
+                                        ("random", np.sort(rng.uniform(0, duration, int(rate * duration))))):
+                        tally = fb.Tally()
+                        for h in HANDS:
+                            const = np.ones(frames)
+                            mo = curve_motion(model, h, humps_at(times, frames), const * mean_m[h],
+                                              const * mean_v[h], seed, params)
+                            tally.add(truth.score(times, np.asarray(mo["positions"]), rng, h))
+                        results[name][pname].add(tally)
+                    if stages:
+                        rows = (("thesis curves, no trimming", pred, True),
+                                ("target curves", tgt, False), ("target curves, no trimming", tgt, True))
+                        for name, curves, no_trim in rows:
+                            pos = {}
+                            for h in HANDS:
+                                c = curves[h]
+                                n = min(frames, len(c["peak"]))
+                                mo = curve_motion(model, h, np.asarray(c["peak"])[:n], np.asarray(c["mu_m"])[:n],
+                                                  np.asarray(c["mu_v"])[:n], seed, params, no_trim,
+                                                  np.asarray(c["sigma_m"])[:n], np.asarray(c["sigma_v"])[:n])
+                                pos[h] = np.asarray(mo["positions"])
+                            results[name][pname].add(score_motion(truth, pos, rng))
+        print("  %s done (%.1f s)" % (pname, time.perf_counter() - t0), file=sys.stderr, flush=True)
+    return results, nets, performers, time.perf_counter() - t0
+
+
+def table(results, nets, performers):
+    lines = ["| method | performer | peak F1, normalised | raw F1 (ceiling) | peaks / performer's | reach, fraction of ceiling |",
+             "|---|---|---:|---:|---:|---:|"]
+    for m, per in results.items():
+        for p in performers:
+            t = per[p]
+            lines.append("| %s | %s | %.2f | %.2f (%.2f) | %.2f | %.2f |" % (
+                m, p, t.normalised_f1(), t.raw_f1(), t.ceil / t.n, t.rate_ratio(), t.reach_fraction()))
+        allt = fb.Tally()
+        for p in performers:
+            allt.add(per[p])
+        lines.append("| **%s** | **all** | **%.2f** | %.2f (%.2f) | %.2f | **%.2f** |" % (
+            m, allt.normalised_f1(), allt.raw_f1(), allt.ceil / allt.n, allt.rate_ratio(), allt.reach_fraction()))
+    lines += ["", "| networks on unseen pieces | performer | peak(t) AUC | peak(t) r | sqrt(mu_v) r |", "|---|---|---:|---:|---:|"]
+    for p in performers:
+        s = nets[p]
+        lines.append("| thesis | %s | %.2f | %.2f | %.2f |" % (
+            p, np.mean([x["auc"] for x in s]), np.mean([x["peak_r"] for x in s]), np.mean([x["reach_r"] for x in s])))
+    return "\n".join(lines)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--seeds", type=int, default=3, help="generation seeds per piece (default 3)")
+    ap.add_argument("--performer", action="append", help="only this performer (repeatable)")
+    ap.add_argument("--stages", action="store_true", help="add the stage-loss rows")
+    args = ap.parse_args()
+    folder = fb.data_dir()
+    if folder is None:
+        sys.exit("the shared MIDI folder (../shared/data/midi beside the checkout) is not there")
+    results, nets, performers, seconds = run(folder, args.performer, args.seeds, args.stages)
+    print(table(results, nets, performers))
+    print("\n%d performers, %d pieces in %d folds, %d takes each, %d seeds; %.1f s"
+          % (len(performers), len(fb.PIECES), len(fb.FOLDS), fb.TAKES, args.seeds, seconds))
+
+
+if __name__ == "__main__":
+    main()

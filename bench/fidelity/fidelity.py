@@ -1,0 +1,334 @@
+"""Fidelity of generated motion to a performer, on real music the model has
+not seen (issue 10). The library of the benchmark (``bench_fidelity.py``) and
+of its pytest slice (``python_tests/test_fidelity_bench.py``).
+
+A *performer* is the native reference performer with a set of habits
+(``_core.motion.perform``); it dances several takes to excerpts of real MIDI
+pieces. A method is trained on the takes of some pieces and generates motion
+for other pieces (leave-pieces-out); the generated motion is scored against
+the performer's takes of those pieces.
+
+Scores (60 fps; the first ``TRIM_START_S`` and last ``TRIM_END_S`` seconds
+of every excerpt are left out):
+
+- **Peak F1**: peaks are the motion peaks of SPEC 2 (prominent maxima of each
+  hand's distance from its mean position, found by ``_core.motion.analyse``,
+  the same analysis that makes the training targets). The consensus of a set
+  of takes is every local maximum of the fraction of those takes with a peak
+  within +-0.1 s that reaches one half. F1 matches peaks one to one within
+  +-0.1 s. For each take k, the method's peaks are scored against the
+  consensus of the other takes, and so is take k itself (the *ceiling*);
+  *random* is peaks at uniform random times at the same count as the scored
+  peaks. Normalised F1 = (F1 - random at the method's count) / (ceiling -
+  random at the take's count), pooled over pieces, seeds and hands: 0 is
+  chance at the same rate, 1 is as consistent as the performer.
+- **Reach**: the 1-s windowed standard deviation of the hand's distance from
+  its mean position (the local oscillation amplitude); correlation of the
+  method's with the mean of the other takes, as a fraction of the ceiling
+  (take k against the mean of the others).
+- **Networks**: on the unseen pieces, AUC of the predicted peak(t) for frames
+  whose target peak(t) is at least one half, the correlation of predicted and
+  target peak(t), and of predicted and target sqrt(mu_v).
+"""
+
+import math
+import os
+
+import numpy as np
+
+from midimotion import _core
+from midimotion.examples import ExampleSet, Piece, TakeRef
+from midimotion.generation import generate
+from midimotion.training import prepare, train_prepared
+
+FPS = 60.0
+EXCERPT_S = 60.0
+TAKES = 4
+TRIM_START_S = 3.0
+TRIM_END_S = 2.0
+TOL_S = 0.1
+SPREAD_WINDOW_S = 1.0
+RANDOM_DRAWS = 20
+
+# (file, track or None = the track with most notes in the excerpt). Two folds
+# of four pieces of different styles and timing; each fold is trained on and
+# scored on the other.
+PIECES = (
+    ("tonejs_bach_846.mid", None),                 # Bach prelude, expressive tempo
+    ("pianomidi_chpn_op33_2_mazurka.mid", None),   # Chopin mazurka, rubato
+    ("mfaw_347-Was-Gott-Bach-Choral-BWV250.midi", None),  # chorale with fermatas
+    ("pfa_Joplin_Maple_Leaf_Rag.mid", None),       # ragtime, quantised
+    ("pfa_Mozart_Sonata_Facile_1.mid", None),      # classical sonata, trills
+    ("tonejs_debussy_claire_de_lune.mid", None),   # impressionist, rubato, 9/8
+    ("miditok_Maestro_1.mid", None),               # human performance, no quantisation
+    ("drywetmidi_satsara1.mid", None),             # Satie sarabande, chords
+)
+FOLDS = ((0, 1, 2, 3), (4, 5, 6, 7))
+
+# The family of performers: habits from reference_performer.h, each with its
+# own cues, weights, thresholds and take-to-take variation.
+PERFORMERS = {
+    "accents": dict(loudness_accent_weight=0.0, pitch_leap_weight=0.0, context_accent_weight=1.0,
+                    accent_threshold=0.12, loudness_reach_m=0.15, timing_jitter_s=0.03,
+                    skip_probability=0.1, min_interval_s=0.3),
+    "melody": dict(loudness_accent_weight=0.0, pitch_leap_weight=1.0, leap_down_weight=0.7,
+                   leap_semitones=4.0, peak_threshold=0.6, register_reach_m=0.06,
+                   loudness_reach_m=0.04, timing_jitter_s=0.04, skip_probability=0.15,
+                   min_interval_s=0.35),
+    "phrasing": dict(loudness_accent_weight=0.5, pitch_leap_weight=0.0, phrase_end_weight=1.0,
+                     gap_factor=1.8, peak_threshold=0.5, density_reach_m=-0.01,
+                     loudness_reach_m=0.10, timing_jitter_s=0.05, skip_probability=0.2,
+                     min_interval_s=0.4),
+    "pulse": dict(loudness_accent_weight=0.3, pitch_leap_weight=0.3, onset_weight=0.4,
+                  peak_threshold=0.6, min_interval_s=0.25, density_reach_m=0.01,
+                  timing_jitter_s=0.02, skip_probability=0.05),
+}
+
+
+def data_dir():
+    """The shared MIDI folder beside the checkout, or None."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    repo = os.path.dirname(os.path.dirname(here))
+    path = os.environ.get("MIDIMOTION_SHARED_MIDI", os.path.join(os.path.dirname(repo), "shared", "data", "midi"))
+    return path if os.path.isdir(path) else None
+
+
+class ExcerptPiece(Piece):
+    """A piece whose notes are one track's first EXCERPT_S seconds from its first onset."""
+
+    def __init__(self, name, midi_path, track, excerpt_s):
+        super().__init__(name, midi_path, track=0)
+        self.excerpt_s = excerpt_s
+        song = _core.io.read_midi(midi_path)
+        if track is None:
+            track = max(range(len(song.tracks)), key=lambda k: len(song.tracks[k].notes))
+        self.track = track
+        t = song.tracks[track]
+        n = t.notes
+        on, off = np.asarray(n.onset_s), np.asarray(n.offset_s)
+        start = float(on.min())
+        keep = (on - start) < excerpt_s
+        self._notes = _core.NoteArrays(on[keep] - start, np.minimum(off[keep] - start, excerpt_s + 2.0),
+                                       np.asarray(n.pitch)[keep], np.asarray(n.velocity)[keep],
+                                       np.asarray(n.channel)[keep])
+        self._program = int(t.program)
+        self._duration = float(np.max(np.asarray(self._notes.offset_s)))
+
+    def load_notes(self):
+        return self._notes, self._program, self._duration
+
+
+def load_pieces(folder, names=PIECES, excerpt_s=EXCERPT_S):
+    return [ExcerptPiece(os.path.splitext(f)[0], os.path.join(folder, f), track, excerpt_s) for f, track in names]
+
+
+def perform_takes(piece, habits, takes, seed):
+    """Takes (each with its peak times per hand from the analysis) of one performer on one piece."""
+    notes, program, duration = piece.load_notes()
+    frames = int(math.ceil(duration * FPS - 1e-9))
+    out = [_core.motion.perform(notes, program, habits, seed * 1000 + k, FPS, frames, 0.0) for k in range(takes)]
+    return out
+
+
+def example_set(pieces, takes_per_piece):
+    """An ExampleSet of the pieces with their takes (synced, trims as the score's)."""
+    es = ExampleSet(fps=FPS)
+    for piece, takes in zip(pieces, takes_per_piece):
+        p = ExcerptPiece.__new__(ExcerptPiece)
+        p.__dict__.update(piece.__dict__)
+        p.takes = [TakeRef(take=t, offset_s=0.0, trim_start_s=TRIM_START_S, trim_end_s=TRIM_END_S) for t in takes]
+        es.pieces.append(p)
+    return es
+
+
+# ---- scoring ---------------------------------------------------------------
+
+def motion_peaks(takes, frames):
+    """Per take, per hand ('left', 'right'): its motion peak times (SPEC 2), seconds."""
+    a = _core.motion.analyse([{"takes": list(takes), "frames": int(frames)}], None, FPS)
+    t = a.pieces[0]
+    return [{"left": np.asarray(t.left.peak_times_s[k]), "right": np.asarray(t.right.peak_times_s[k])}
+            for k in range(len(takes))]
+
+
+def window(times, duration):
+    times = np.asarray(times, dtype=np.float64)
+    return times[(times >= TRIM_START_S) & (times <= duration - TRIM_END_S)]
+
+
+def consensus(peak_lists, duration):
+    """Local maxima reaching 1/2 of the fraction of lists with a peak within +-TOL_S."""
+    n = int(round(duration * FPS)) + 1
+    t = np.arange(n) / FPS
+    frac = np.zeros(n)
+    for p in peak_lists:
+        hit = np.zeros(n, dtype=bool)
+        for x in p:
+            lo, hi = np.searchsorted(t, x - TOL_S - 1e-9), np.searchsorted(t, x + TOL_S + 1e-9)
+            hit[lo:hi] = True
+        frac += hit
+    frac /= max(1, len(peak_lists))
+    out = []
+    i = 0
+    while i < n:
+        if frac[i] >= 0.5 and (i == 0 or frac[i - 1] < frac[i]):
+            j = i
+            while j + 1 < n and frac[j + 1] == frac[i]:
+                j += 1
+            if j + 1 >= n or frac[j + 1] < frac[i]:
+                out.append(0.5 * (t[i] + t[j]))
+            i = j + 1
+        else:
+            i += 1
+    return window(out, duration)
+
+
+def f1(est, ref, tol=TOL_S):
+    """F1 of one-to-one matches within tol (greedy by distance)."""
+    est, ref = np.asarray(est), np.asarray(ref)
+    if len(est) == 0 and len(ref) == 0:
+        return 1.0
+    if len(est) == 0 or len(ref) == 0:
+        return 0.0
+    d = np.abs(est[:, None] - ref[None, :])
+    pairs = np.argwhere(d <= tol)
+    order = np.argsort(d[pairs[:, 0], pairs[:, 1]], kind="stable")
+    used_e, used_r, hits = set(), set(), 0
+    for i, j in pairs[order]:
+        if i not in used_e and j not in used_r:
+            used_e.add(i)
+            used_r.add(j)
+            hits += 1
+    return 2.0 * hits / (len(est) + len(ref))
+
+
+def random_f1(count, ref, duration, rng):
+    lo, hi = TRIM_START_S, duration - TRIM_END_S
+    return float(np.mean([f1(np.sort(rng.uniform(lo, hi, count)), ref) for _ in range(RANDOM_DRAWS)]))
+
+
+def spread(positions):
+    """1-s centred windowed standard deviation of |h - mean(h)|, per frame."""
+    p = np.asarray(positions)
+    d = np.linalg.norm(p - p.mean(axis=0), axis=1)
+    w = int(round(SPREAD_WINDOW_S * FPS))
+    c1 = np.concatenate([[0.0], np.cumsum(d)])
+    c2 = np.concatenate([[0.0], np.cumsum(d * d)])
+    n = len(d)
+    lo = np.clip(np.arange(n) - w // 2, 0, n)
+    hi = np.clip(np.arange(n) + w // 2 + 1, 0, n)
+    cnt = hi - lo
+    mean = (c1[hi] - c1[lo]) / cnt
+    var = np.maximum((c2[hi] - c2[lo]) / cnt - mean * mean, 0.0)
+    return np.sqrt(var)
+
+
+def corr(a, b):
+    a, b = np.asarray(a), np.asarray(b)
+    if a.std() < 1e-12 or b.std() < 1e-12:
+        return 0.0
+    return float(np.corrcoef(a, b)[0, 1])
+
+
+class Tally:
+    """Pooled sums of one method on one performer."""
+
+    def __init__(self):
+        self.f1 = self.rand = self.ceil = self.rand_ceil = self.reach = self.reach_ceil = 0.0
+        self.n = 0
+        self.peaks = self.ref_peaks = 0
+        self.seconds = 0.0
+
+    def add(self, other):
+        for k, v in other.__dict__.items():
+            setattr(self, k, getattr(self, k) + v)
+
+    def normalised_f1(self):
+        den = self.ceil - self.rand_ceil
+        return (self.f1 - self.rand) / den if den > 1e-12 else float("nan")
+
+    def reach_fraction(self):
+        return self.reach / self.reach_ceil if abs(self.reach_ceil) > 1e-12 else float("nan")
+
+    def raw_f1(self):
+        return self.f1 / self.n if self.n else float("nan")
+
+    def rate_ratio(self):
+        return self.peaks / self.ref_peaks if self.ref_peaks else float("nan")
+
+
+class PieceTruth:
+    """The performer's takes of one unseen piece, ready to score against."""
+
+    def __init__(self, takes, duration):
+        self.duration = duration
+        self.frames = takes[0].frames
+        peaks = motion_peaks(takes, self.frames)
+        self.hands = {}
+        lo, hi = int(round(TRIM_START_S * FPS)), int(round((duration - TRIM_END_S) * FPS))
+        self.lo, self.hi = lo, hi
+        for hand in ("left", "right"):
+            own = [window(p[hand], duration) for p in peaks]
+            cons = [consensus([own[j] for j in range(len(own)) if j != k], duration) for k in range(len(own))]
+            spreads = [spread(getattr(t, hand))[lo:hi] for t in takes]
+            others = [np.mean([spreads[j] for j in range(len(spreads)) if j != k], axis=0)
+                      for k in range(len(spreads))]
+            self.hands[hand] = dict(own=own, cons=cons, spreads=spreads, others=others)
+
+    def score(self, peak_times, positions, rng, hand):
+        """A Tally of one hand's generated peaks (times) and positions (frames x 3 or None)."""
+        h = self.hands[hand]
+        out = Tally()
+        est = window(peak_times, self.duration)
+        sp = spread(positions)[self.lo:self.hi] if positions is not None else None
+        for k in range(len(h["own"])):
+            out.f1 += f1(est, h["cons"][k])
+            out.rand += random_f1(len(est), h["cons"][k], self.duration, rng)
+            out.ceil += f1(h["own"][k], h["cons"][k])
+            out.rand_ceil += random_f1(len(h["own"][k]), h["cons"][k], self.duration, rng)
+            out.reach_ceil += corr(h["spreads"][k], h["others"][k])
+            if sp is not None:
+                out.reach += corr(sp[:len(h["others"][k])], h["others"][k])
+            out.peaks += len(est)
+            out.ref_peaks += len(h["own"][k])
+            out.n += 1
+        return out
+
+
+def auc(score, label):
+    """Area under the ROC curve (ties count one half)."""
+    score, label = np.asarray(score), np.asarray(label, dtype=bool)
+    pos, neg = int(label.sum()), int((~label).sum())
+    if pos == 0 or neg == 0:
+        return float("nan")
+    order = np.argsort(score, kind="mergesort")
+    ranks = np.empty(len(score))
+    s = score[order]
+    i = 0
+    while i < len(s):
+        j = i
+        while j + 1 < len(s) and s[j + 1] == s[i]:
+            j += 1
+        ranks[order[i:j + 1]] = 0.5 * (i + j) + 1.0
+        i = j + 1
+    return float((ranks[label].sum() - pos * (pos + 1) / 2.0) / (pos * neg))
+
+
+def network_scores(model, prepared):
+    """AUC and correlation of peak(t), correlation of sqrt(mu_v), over the
+    valid frames of the prepared (unseen) pieces and both hands."""
+    pp, tp, pv, tv = [], [], [], []
+    for piece in prepared.pieces:
+        f = piece.features
+        for hand in ("left", "right"):
+            t = piece.hand_targets(hand)
+            if t is None or not model.hand(hand).trained:
+                continue
+            m = t["valid"].astype(bool)
+            pr = model.predict(hand, f.spatial, f.temporal)
+            pp.append(np.asarray(pr["peak"])[m])
+            tp.append(t["peak"][m])
+            pv.append(np.sqrt(np.maximum(np.asarray(pr["mu_v"])[m], 0)))
+            tv.append(np.sqrt(np.maximum(t["mu_v"][m], 0)))
+    pp, tp, pv, tv = (np.concatenate(x) for x in (pp, tp, pv, tv))
+    return {"auc": auc(pp, tp >= 0.5), "peak_r": corr(pp, tp), "reach_r": corr(pv, tv)}

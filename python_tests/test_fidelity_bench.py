@@ -1,0 +1,65 @@
+"""A small slice of the fidelity benchmark (bench/fidelity, issue 10): two
+performers of the reference family, four real pieces (45-s excerpts) in two
+folds (trained on two, scored on the two others), one seed. Reads the real
+MIDI of ../shared/data/midi and skips without it.
+
+The thresholds sit well below what the slice measures (printed with -s) and
+well above what a broken stage gives, so they catch a regression in
+training, generation or scoring without flaking on seeds."""
+
+import os
+import sys
+
+import pytest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(os.path.dirname(HERE), "bench", "fidelity"))
+
+SLICE = (("tonejs_bach_846.mid", None), ("pianomidi_chpn_op33_2_mazurka.mid", None),
+         ("pfa_Mozart_Sonata_Facile_1.mid", None), ("drywetmidi_satsara1.mid", None))
+PERFORMERS = ("melody", "pulse")
+
+
+@pytest.fixture(scope="module")
+def bench(request):
+    import fidelity as fb  # noqa: E402
+    folder = fb.data_dir()
+    if folder is None:
+        pytest.skip("../shared/data/midi is not beside this checkout (set MIDIMOTION_SHARED_MIDI); "
+                    "skipping the fidelity benchmark slice")
+    missing = [f for f, _ in SLICE if not os.path.exists(os.path.join(folder, f))]
+    if missing:
+        pytest.skip("the shared MIDI folder lacks %s" % ", ".join(missing))
+    import bench_fidelity as bf  # noqa: E402
+    results, nets, performers, seconds = bf.run(folder, PERFORMERS, seeds=1, stages=True, names=SLICE,
+                                                folds=((0, 1), (2, 3)), excerpt_s=45.0)
+    print("\n" + bf.table(results, nets, performers))
+    return results, nets
+
+
+def pooled(results, method):
+    import fidelity as fb
+    t = fb.Tally()
+    for p in PERFORMERS:
+        t.add(results[method][p])
+    return t
+
+
+def test_scores_are_normalised_between_chance_and_the_performer(bench):
+    results, _ = bench
+    rand = pooled(results, "random")
+    assert abs(rand.normalised_f1()) < 0.1, rand.normalised_f1()
+    assert rand.ceil / rand.n > 0.6, "the performer's own takes should agree (ceiling %.2f)" % (rand.ceil / rand.n)
+    assert abs(rand.reach_fraction()) < 0.3
+
+
+def test_onset_sync_beats_chance(bench):
+    results, _ = bench
+    assert pooled(results, "onset-sync").normalised_f1() > 0.1
+
+
+def test_generation_from_the_true_curves_keeps_most_of_the_timing_and_reach(bench):
+    results, _ = bench
+    t = pooled(results, "target curves")
+    assert t.normalised_f1() > 0.4, t.normalised_f1()
+    assert t.reach_fraction() > 0.4, t.reach_fraction()
