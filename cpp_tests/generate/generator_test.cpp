@@ -229,6 +229,54 @@ TEST(Generator, FlatPredictionRestsAtTheCentre) {
     EXPECT_EQ(m.positions.row(i), s.job.limits.centre.transpose());
 }
 
+TEST(Generator, RateSamplingFollowsTheMassOfEachHump) {
+  // Plateaus of height 1 that are 2 dt wide (one target peak each) or 4 dt
+  // plus a frame wide (two peaks next to each other), and a low hump of half
+  // a peak's mass; the rate rule gives 1, 2 and on average 0.5 candidates.
+  const double fps = 60.0;
+  const Eigen::Index n = 60 * 60;
+  mg::HandGenerationJob job = make_synthetic(60.0).job;
+  auto& c = job.curves;
+  c.peak.setZero(n);
+  for (auto* v : {&c.mu_m, &c.sigma_m, &c.mu_v, &c.sigma_v}) v->conservativeResize(n);
+  c.mu_m.setConstant(0.2);
+  c.sigma_m.setConstant(0.02);
+  c.mu_v.setConstant(0.0004);
+  c.sigma_v.setZero();
+  std::vector<double> single, dbl, low;
+  for (double t = 2.0; t < 56.0; t += 6.0) {
+    const auto i = static_cast<Eigen::Index>(std::lround(t * fps));
+    c.peak.segment(i - 6, 13).setConstant(1.0);        // 13 frames = one peak (2 dt fps + 1)
+    c.peak.segment(i + 114, 26).setConstant(1.0);      // two peaks' mass, 2 s later
+    c.peak.segment(i + 234, 13).setConstant(0.5);      // half a peak, 4 s later
+    single.push_back(t);
+    dbl.push_back(t + 126.5 / fps);
+    low.push_back(t + 4.0);
+  }
+  job.params.peak_sampling = 1;
+  job.params.speed = 0;
+  job.limits.v_max = job.limits.a_max = 1e6;  // no trimming
+  double lows = 0.0;
+  const int seeds = 200;
+  for (int k = 0; k < seeds; ++k) {
+    job.params.seed = 500 + static_cast<std::uint64_t>(k);
+    const auto out = mg::generate_hand(job);
+    int near_single = 0, near_double = 0, near_low = 0;
+    for (double t : out.peak_times_s) {
+      for (double s : single) near_single += std::abs(t - s) <= 1.0 / fps;
+      for (double d : dbl) near_double += std::abs(t - d) <= 0.25;
+      for (double l : low) near_low += std::abs(t - l) <= 1.0 / fps;
+    }
+    ASSERT_EQ(near_single, static_cast<int>(single.size())) << "seed " << job.params.seed;
+    ASSERT_EQ(near_double, 2 * static_cast<int>(dbl.size())) << "seed " << job.params.seed;
+    lows += near_low;
+  }
+  EXPECT_NEAR(lows / seeds / static_cast<double>(low.size()), 0.5, 0.05);
+  // The thesis's rule on the same curve: one candidate per hump, none double.
+  job.params.peak_sampling = 0;
+  EXPECT_LE(mg::generate_hand(job).report.candidates, static_cast<int>(3 * single.size()));
+}
+
 TEST(Generator, ValidateNamesTheField) {
   Synthetic s = make_synthetic(5.0);
   auto expect_field = [](mg::HandGenerationJob j, const std::string& field) {

@@ -242,6 +242,48 @@ TEST(ModelJson, RefusesMissingOrUnknownFields) {
   expect_refused([](json& d) { d["surprise"] = true; }, "surprise");
 }
 
+TEST(ModelJson, FileWithoutTheLaterFieldsIsAThesisModel) {
+  const Model m = trained_model();
+  json doc = json::parse(model_to_json(m));
+  doc["music"].erase("note_cues");
+  doc["music"].erase("piece_normalise");
+  doc["learn"].erase("preset");
+  const Model back = model_from_json(doc.dump(), "old.json");
+  EXPECT_EQ(back.music.note_cues, 0);
+  EXPECT_EQ(back.music.piece_normalise, 0);
+  EXPECT_EQ(back.learn.preset, 0);
+  EXPECT_EQ(back.left.spatial.w1, m.left.spatial.w1);
+  expect_refused([](json& d) { d["music"]["note_cues"] = 2; }, "music.note_cues");
+}
+
+TEST(Train, NoteCuesWidenBothNetworksAndTheModelChecksTheWidth) {
+  core::MusicParams cues;
+  cues.note_cues = 1;
+  std::vector<PieceData> pieces = made_up_pieces();
+  // Thesis-width inputs are refused under note_cues, naming the piece.
+  try {
+    train(pieces, made_up_stats(), cues, core::MotionParams{}, quick());
+    ADD_FAILURE() << "accepted 41 columns with note_cues";
+  } catch (const core::Error& e) {
+    EXPECT_EQ(e.where().field, "pieces[0].spatial");
+  }
+  for (PieceData& pd : pieces) {
+    for (core::RowMatrix* x : {&pd.spatial, &pd.temporal}) {
+      core::RowMatrix wide(x->rows(), x->cols() + core::kNoteCueInputs);
+      wide << *x, core::RowMatrix::Constant(x->rows(), core::kNoteCueInputs, 0.5);
+      *x = wide;
+    }
+  }
+  const Model m = train(pieces, made_up_stats(), cues, core::MotionParams{}, quick());
+  EXPECT_EQ(m.left.temporal.inputs(), kTemporalInputs + core::kNoteCueInputs);
+  EXPECT_EQ(m.left.spatial.inputs(), kSpatialInputs + core::kNoteCueInputs);
+  const Model back = model_from_json(model_to_json(m), "cues.json");
+  EXPECT_EQ(back.left.spatial.w1, m.left.spatial.w1);
+  EXPECT_NO_THROW(back.predict(0, pieces[0].spatial, pieces[0].temporal));
+  EXPECT_THROW(back.predict(0, pieces[0].spatial.leftCols(kSpatialInputs),
+                            pieces[0].temporal.leftCols(kTemporalInputs)), core::Error);
+}
+
 TEST(ModelJson, RefusesWrongShapes) {
   expect_refused([](json& d) { d["hands"]["left"]["spatial"]["w1"].erase(3); }, "hands.left.spatial.w1");
   expect_refused([](json& d) { d["hands"]["left"]["spatial"]["w1"][3].erase(2); },

@@ -337,3 +337,65 @@ TEST(MusicFeatures, NoNotesAndBadArguments) {
     EXPECT_EQ(e.where().field, "notes[0]");
   }
 }
+
+TEST(MusicFeatures, NoteCuesDescribeTheNearestOnsetGroupByHand) {
+  // Groups at 0 (C4 v64), 0.5 (E4 v64 + C4 v64: a chord), 1.0 (G4 v127),
+  // 3.0 (D4 v32): a gap of 2 s after 1.0.
+  const NoteArrays n = notes({{0.0, 0.4, 60, 64}, {0.5, 0.9, 64, 64}, {0.5, 0.9, 60, 64},
+                              {1.0, 1.4, 67, 127}, {3.0, 3.4, 62, 32}});
+  MusicParams p = decaying();
+  const auto thesis = mm::music::extract_features(n, 0, p, 100.0, 400);
+  p.note_cues = 1;
+  const auto f = mm::music::extract_features(n, 0, p, 100.0, 400);
+  const int w = mm::core::kNoteCueInputs;
+  ASSERT_EQ(f.spatial.cols(), 41 + w);
+  ASSERT_EQ(f.temporal.cols(), 22 + w);
+  // The thesis's columns are untouched; the same cues follow both.
+  EXPECT_EQ(f.spatial.leftCols(41), thesis.spatial);
+  EXPECT_EQ(f.temporal.leftCols(22), thesis.temporal);
+  EXPECT_EQ(f.spatial.rightCols(w), f.temporal.rightCols(w));
+  namespace cu = mm::music::cues;
+  auto cue = [&](double t, int c) { return f.spatial(at(t, 100.0), 41 + c); };
+  const double v = 64.0 / 127.0;
+  // At 1.05 s the nearest group is G4 at 1.0.
+  EXPECT_NEAR(cue(1.05, cu::kOffset), 0.05, 1e-12);
+  EXPECT_NEAR(cue(1.05, cu::kProximity), 1.0 - 0.05 / 0.25, 1e-12);
+  EXPECT_NEAR(cue(1.05, cu::kLoudnessRise), 1.0 - 2 * v, 1e-12);
+  EXPECT_NEAR(cue(1.05, cu::kLoudnessContext), 1.0 - (v + 2 * v) / 2, 1e-12);
+  EXPECT_NEAR(cue(1.05, cu::kLoudnessOverNext), 1.0 - 32.0 / 127.0, 1e-12);
+  EXPECT_EQ(cue(1.05, cu::kIntervalFromPrev), 3.0);   // E4 -> G4
+  EXPECT_EQ(cue(1.05, cu::kIntervalToNext), -5.0);    // G4 -> D4
+  EXPECT_NEAR(cue(1.05, cu::kIoiBefore), 0.5, 1e-12);
+  EXPECT_NEAR(cue(1.05, cu::kGapAfter), 2.0, 1e-12);
+  EXPECT_NEAR(cue(1.05, cu::kGapRatio), std::log2(2.0 / 0.5), 1e-12);
+  EXPECT_EQ(cue(1.05, cu::kChordSize), 1.0);
+  EXPECT_NEAR(cue(1.05, cu::kRegister), (67.0 - (60 + 64 + 67 + 62) / 4.0) / 12.0, 1e-12);
+  EXPECT_NEAR(cue(1.05, cu::kDensity), 3.0 / 2.0, 1e-12);  // groups at 0, 0.5, 1.0 within +-1 s
+  // At 0.45 s the chord at 0.5 is nearer; at 2.9 s the last group, with the
+  // caps of a missing next group.
+  EXPECT_NEAR(cue(0.45, cu::kOffset), -0.05, 1e-12);
+  EXPECT_EQ(cue(0.45, cu::kChordSize), 2.0);
+  EXPECT_EQ(cue(0.45, cu::kIntervalFromPrev), 4.0);
+  EXPECT_NEAR(cue(2.9, cu::kProximity), 1.0 - 0.1 / 0.25, 1e-12);
+  EXPECT_EQ(cue(2.9, cu::kGapAfter), cu::kIoiCap_s);
+  EXPECT_EQ(cue(2.9, cu::kIntervalToNext), 0.0);
+  EXPECT_EQ(cue(2.0, cu::kOffset), 0.5);  // 1 s from both: the earlier group, the offset clamped
+}
+
+TEST(MusicFeatures, PieceNormaliseStandardisesTheThesisColumnsOnly) {
+  const NoteArrays n = random_track(5);
+  MusicParams p;
+  p.piece_normalise = 1;
+  p.note_cues = 1;
+  const auto f = mm::music::extract_features(n, 0, p, 30.0, -1);
+  p.piece_normalise = 0;
+  const auto raw = mm::music::extract_features(n, 0, p, 30.0, -1);
+  for (int c = 0; c < 41; ++c) {
+    const auto col = f.spatial.col(c);
+    EXPECT_NEAR(col.mean(), 0.0, 1e-9) << c;
+    const double sd = std::sqrt(col.array().square().mean());
+    EXPECT_TRUE(std::abs(sd - 1.0) < 1e-9 || sd == 0.0) << c;
+  }
+  EXPECT_EQ(f.spatial.rightCols(mm::core::kNoteCueInputs), raw.spatial.rightCols(mm::core::kNoteCueInputs));
+  EXPECT_EQ(f.contour, raw.contour);  // the displayed curves keep their units
+}

@@ -330,8 +330,8 @@ void bind_learn(py::module_& m) {
       .def("predict", [](const Model& mo, const py::object& hand, const py::object& spatial,
                          const py::object& temporal) {
         const int h = hand_index(hand);
-        const core::RowMatrix s = matrix_arg(spatial, "spatial", learn::kSpatialInputs);
-        const core::RowMatrix t = matrix_arg(temporal, "temporal", learn::kTemporalInputs);
+        const core::RowMatrix s = matrix_arg(spatial, "spatial", learn::spatial_inputs(mo.music));
+        const core::RowMatrix t = matrix_arg(temporal, "temporal", learn::temporal_inputs(mo.music));
         learn::Prediction p;
         {
           py::gil_scoped_release release;
@@ -346,7 +346,7 @@ void bind_learn(py::module_& m) {
         return d;
       }, py::arg("hand"), py::arg("spatial"), py::arg("temporal"),
          "Per-frame predictions {peak, mu_m, sigma_m, mu_v, sigma_v} (metres, metres^2) for "
-         "hand 'left'/'right' (or 0/1) from frames x 41 spatial and frames x 22 temporal inputs.")
+         "hand 'left'/'right' (or 0/1) from frames x 41 spatial and frames x 22 temporal inputs (each + 13 note cues when model.music.note_cues).")
       .def("__repr__", [](const Model& mo) {
         return "<Model v" + std::to_string(mo.version) + ", " + std::to_string(mo.learn.hidden_units) +
                " hidden units, left " + (mo.left.trained ? "trained" : "untrained") + ", right " +
@@ -368,8 +368,8 @@ void bind_learn(py::module_& m) {
       learn::PieceData pd;
       if (!d.contains("spatial")) bad_argument(at + ".spatial", "is missing");
       if (!d.contains("temporal")) bad_argument(at + ".temporal", "is missing");
-      pd.spatial = matrix_arg(d["spatial"], at + ".spatial", learn::kSpatialInputs);
-      pd.temporal = matrix_arg(d["temporal"], at + ".temporal", learn::kTemporalInputs);
+      pd.spatial = matrix_arg(d["spatial"], at + ".spatial", -1);  // widths checked by train()
+      pd.temporal = matrix_arg(d["temporal"], at + ".temporal", -1);
       pd.left = hand_targets(item(d, "left"), at + ".left");
       pd.right = hand_targets(item(d, "right"), at + ".right");
       data.push_back(std::move(pd));
@@ -390,7 +390,7 @@ void bind_learn(py::module_& m) {
      py::arg("motion") = py::none(), py::arg("learn") = py::none(),
      py::arg("progress") = py::none(),
      "Trains all networks of a model with the GIL released.\n\n"
-     "pieces: list of dicts {spatial: frames x 41, temporal: frames x 22, left/right: None or "
+     "pieces: list of dicts {spatial: frames x 41, temporal: frames x 22 (each + 13 with music.note_cues), left/right: None or "
      "{valid: frames, targets: frames x 5 (mu_m, sigma_m, mu_v, sigma_v, peak) or those five "
      "arrays by name}}. stats: {window_frames, left/right: {arm_length, v_max, a_max, centre}}. "
      "progress(step, total, error) -> bool, called from worker threads; False cancels "

@@ -94,6 +94,7 @@ void bind_music(py::module_& m) {
         "Whether Sustain.auto treats this General MIDI program (0-based) as non-decaying.");
   m.attr("SPATIAL_NAMES") = names_tuple(music::spatial_names().data(), music::kSpatialInputs);
   m.attr("TEMPORAL_NAMES") = names_tuple(music::temporal_names().data(), music::kTemporalInputs);
+  m.attr("CUE_NAMES") = names_tuple(music::cue_names().data(), core::kNoteCueInputs);
 }
 
 }  // namespace midimotion::python

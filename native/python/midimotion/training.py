@@ -8,6 +8,13 @@ motion centre and arm length per hand); then train the four networks
 (``_core.learn.train``, native threads, the GIL released) on the frames the
 analysis marks usable. ``prepare`` and ``learned_curves`` expose the
 intermediate arrays, for plots of what was learned.
+
+Presets (``PRESETS``): ``thesis`` is the method of the thesis exactly;
+``fidelity`` (the default, ``DEFAULT_PRESET``) adds the note-level cues and
+per-piece normalisation of music/features.h, weight decay and rate-following
+candidate peaks, which won on the fidelity benchmark (bench/fidelity).
+``held_out`` retrains with each piece left out (or, with one piece, each half
+of it) and says how well the model predicts music it did not train on.
 """
 
 import math
@@ -19,6 +26,34 @@ from . import _core
 
 TARGET_NAMES = ("mu_m", "sigma_m", "mu_v", "sigma_v", "peak")
 HAND_NAMES = ("left", "right")
+
+# Per stage, the fields a preset sets (an option given explicitly wins).
+# Measured gains: bench/fidelity/README.md.
+PRESETS = {
+    "thesis": {"music": {"note_cues": 0, "piece_normalise": 0}, "learn": {"weight_decay": 0.0, "preset": 0}},
+    "fidelity": {"music": {"note_cues": 1, "piece_normalise": 1}, "learn": {"weight_decay": 0.01, "preset": 1}},
+}
+DEFAULT_PRESET = "fidelity"
+
+
+def preset_params(name, music=None, motion=None, learn=None):
+    """(music, motion, learn) parameters with the preset ``name`` applied on
+    top of the given ones (None: SPEC defaults); apply explicit user choices
+    after this."""
+    if name not in PRESETS:
+        raise _core.MidiMotionError("unknown preset %r (choose %s)" % (name, ", ".join(sorted(PRESETS))))
+    music = _params(_core.MusicParams, music)
+    motion = _params(_core.MotionParams, motion)
+    learn = _params(_core.LearnParams, learn)
+    for stage, obj in (("music", music), ("learn", learn)):
+        for field, value in PRESETS[name].get(stage, {}).items():
+            setattr(obj, field, value)
+    return music, motion, learn
+
+
+def preset_of(model):
+    """The preset name a model was trained with."""
+    return "fidelity" if int(model.learn.preset) == 1 else "thesis"
 
 
 def _params(cls, value):
@@ -176,3 +211,140 @@ def report_lines(model, seconds=None):
         total += ", total %.2f s" % seconds
     lines.append(total)
     return lines
+
+
+# ---- held-out fidelity ---------------------------------------------------------
+
+class _BlockPiece(PreparedPiece):
+    """A prepared piece whose usable frames are limited to a mask."""
+
+    def __init__(self, piece, mask):
+        super().__init__(piece.name, piece.notes, piece.program, piece.duration_s, piece.features, piece.targets)
+        self._mask = mask
+
+    def hand_targets(self, hand):
+        t = PreparedPiece.hand_targets(self, hand)
+        if t is not None:
+            t["valid"] = (t["valid"].astype(bool) & self._mask).astype(np.uint8)
+            if not t["valid"].any():
+                return None
+        return t
+
+
+def _folds(prepared):
+    """(label, training pieces, held-out pieces) per fold: each piece left out
+    once; with one piece its first and second halves in turn."""
+    pieces = prepared.pieces
+    if len(pieces) >= 2:
+        return [(p.name, [q for q in pieces if q is not p], [p]) for p in pieces]
+    p = pieces[0]
+    first = np.arange(p.frames) < p.frames // 2
+    return [("first half of %s" % p.name, [_BlockPiece(p, ~first)], [_BlockPiece(p, first)]),
+            ("second half of %s" % p.name, [_BlockPiece(p, first)], [_BlockPiece(p, ~first)])]
+
+
+def _auc(score, label):
+    score, label = np.asarray(score, dtype=np.float64), np.asarray(label, dtype=bool)
+    pos, neg = int(label.sum()), int((~label).sum())
+    if pos == 0 or neg == 0:
+        return float("nan")
+    order = np.argsort(score, kind="mergesort")
+    s = score[order]
+    ranks = np.empty(len(s))
+    _, first, counts = np.unique(s, return_index=True, return_counts=True)
+    for f, c in zip(first, counts):  # ties share their mean rank
+        ranks[order[f:f + c]] = f + (c + 1) / 2.0
+    return float((ranks[label].sum() - pos * (pos + 1) / 2.0) / (pos * neg))
+
+
+def _corr(a, b):
+    a, b = np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64)
+    if len(a) < 3 or a.std() < 1e-12 or b.std() < 1e-12:
+        return float("nan")
+    return float(np.corrcoef(a, b)[0, 1])
+
+
+def _words(value, levels):
+    for threshold, text in levels:
+        if value >= threshold:
+            return text
+    return levels[-1][1]
+
+
+PEAK_WORDS = ((0.85, "closely"), (0.75, "fairly well"), (0.65, "loosely"), (-1.0, "hardly better than chance"))
+REACH_WORDS = ((0.6, "closely"), (0.4, "fairly well"), (0.2, "loosely"), (-2.0, "hardly at all"))
+
+
+def held_out(prepared, progress=None):
+    """How well a model trained like ``prepared`` predicts music it has not
+    seen: the model is retrained once per fold (each piece left out; with
+    one piece, each half), with the same parameters, and its predictions on
+    the left-out frames are compared with the performer's targets there.
+
+    Returns a dict: folds, peak_auc (predicted peak(t) ranks the frames near
+    the performer's peaks above the others: 0.5 chance, 1 perfect),
+    peak_r and reach_r (correlations of peak(t) and of sqrt(mu_v), the
+    oscillation size, with the targets), rate (predicted over actual peak
+    mass), ``peaks_text``/``reach_text`` in words and ``warnings``.
+    progress(step, total, error) -> bool as for training (steps of all folds)."""
+    folds = _folds(prepared)
+    per = 4 * int(prepared.learn.max_iterations)
+    pp, tp, pv, tv = [], [], [], []
+    for k, (_label, train, test) in enumerate(folds):
+        sub = Prepared(train, prepared.analysis, prepared.music, prepared.motion, prepared.learn, 0.0)
+
+        def fold_progress(step, total, error, k=k):
+            return progress is None or progress(k * per + step, len(folds) * per, error)
+
+        try:
+            model = train_prepared(sub, fold_progress)
+        except _core.MidiMotionError as exc:
+            if getattr(exc, "kind", "") == "cancelled":
+                raise
+            continue  # a fold without usable frames of a hand
+        for piece in test:
+            f = piece.features
+            for hand in HAND_NAMES:
+                t = piece.hand_targets(hand)
+                if t is None or not model.hand(hand).trained:
+                    continue
+                m = t["valid"].astype(bool)
+                pr = model.predict(hand, f.spatial, f.temporal)
+                pp.append(np.asarray(pr["peak"])[m])
+                tp.append(t["peak"][m])
+                pv.append(np.sqrt(np.maximum(np.asarray(pr["mu_v"])[m], 0.0)))
+                tv.append(np.sqrt(np.maximum(t["mu_v"][m], 0.0)))
+    out = {"folds": len(folds), "pieces": len(prepared.pieces), "warnings": []}
+    if not pp:
+        out.update(peak_auc=float("nan"), peak_r=float("nan"), reach_r=float("nan"), rate=float("nan"),
+                   peaks_text="not measured", reach_text="not measured")
+        out["warnings"].append("No held-out frames could be scored (check takes and trims).")
+        return out
+    pp, tp, pv, tv = (np.concatenate(x) for x in (pp, tp, pv, tv))
+    out.update(peak_auc=_auc(pp, tp >= 0.5), peak_r=_corr(pp, tp), reach_r=_corr(pv, tv),
+               rate=float(pp.sum() / tp.sum()) if tp.sum() > 0 else float("nan"))
+    auc, rr = out["peak_auc"], out["reach_r"]
+    out["peaks_text"] = _words(auc if auc == auc else 0.5, PEAK_WORDS)
+    out["reach_text"] = _words(rr if rr == rr else -1.0, REACH_WORDS)
+    takes = min((len(p.targets.left.peak_times_s) for p in prepared.pieces), default=0)
+    if len(prepared.pieces) < 3:
+        out["warnings"].append("Too few pieces (%d): timing learned from so little music may not carry over; "
+                               "4 or more pieces of different music help most." % len(prepared.pieces))
+    if takes < 2:
+        out["warnings"].append("Only one take of a piece: the variation between takes cannot be learned.")
+    if not auc >= 0.65:
+        out["warnings"].append("The model learned little about when this performer peaks on new music.")
+    if not rr >= 0.2:
+        out["warnings"].append("The model learned little about how far this performer reaches on new music.")
+    return out
+
+
+def held_out_lines(h):
+    """The held-out fidelity in words (a list of lines for reports and panels)."""
+    if h is None:
+        return []
+    unit = "piece" if h["pieces"] > 1 else "half of the piece"
+    lines = ["On music it did not train on (each %s left out in turn):" % unit,
+             "  peaks follow the performer %s (AUC %.2f; 0.5 is chance)" % (h["peaks_text"], h["peak_auc"]),
+             "  reach follows the performer %s (r %.2f)" % (h["reach_text"], h["reach_r"])]
+    return lines + ["warning: " + w for w in h["warnings"]]

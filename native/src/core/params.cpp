@@ -36,6 +36,8 @@ void MusicParams::validate() const {
   positive(s, "flag_dt_s", flag_dt_s);
   if (!(phrase_factor > 1.0) || !std::isfinite(phrase_factor)) bad(s, "phrase_factor", "must be > 1");
   positive(s, "missing_peak_cap_s", missing_peak_cap_s);
+  if (note_cues != 0 && note_cues != 1) bad(s, "note_cues", "must be 0 (thesis inputs) or 1 (with note-level cues)");
+  if (piece_normalise != 0 && piece_normalise != 1) bad(s, "piece_normalise", "must be 0 or 1");
 }
 
 void MotionParams::validate() const {
@@ -61,6 +63,7 @@ void LearnParams::validate() const {
   non_negative(s, "trim_start_s", trim_start_s);
   non_negative(s, "trim_end_s", trim_end_s);
   if (threads < 0) bad(s, "threads", "must be >= 0 (0 = all hardware threads)");
+  if (preset != 0 && preset != 1) bad(s, "preset", "must be 0 (thesis) or 1 (fidelity)");
 }
 
 double speed_factor(Speed sp) {
@@ -104,6 +107,8 @@ void GenerateParams::validate() const {
   positive(s, "axis_sigma_max_deg", axis_sigma_max_deg);
   if (!std::isfinite(wrist_exaggeration)) bad(s, "wrist_exaggeration", "must be finite");
   if (!(reach_margin >= 0.0 && reach_margin <= 0.1)) bad(s, "reach_margin", "must be in [0, 0.1]");
+  if (peak_sampling < -1 || peak_sampling > 1)
+    bad(s, "peak_sampling", "must be -1 (as the model), 0 (thesis) or 1 (rate)");
 }
 
 }  // namespace midimotion::core

@@ -103,6 +103,31 @@ double draw_time(const core::Vector& p, double fps, const Hump& h, core::Rng& rn
   return std::clamp(t, static_cast<double>(h.lo) / fps, static_cast<double>(h.hi) / fps);
 }
 
+double hump_mass(const core::Vector& p, const Hump& h) {
+  double total = 0.0;
+  for (Eigen::Index i = h.lo; i <= h.hi; ++i) total += std::max(0.0, p[i]);
+  return total;
+}
+
+// Times at the (j + 1/2) / k quantiles of the hump's mass, j = 0..k-1; each
+// frame's mass spread evenly over [i - 1/2, i + 1/2] frames.
+std::vector<double> mass_quantiles(const core::Vector& p, double fps, const Hump& h, int k) {
+  std::vector<double> out;
+  if (k <= 0) return out;
+  const double total = hump_mass(p, h);
+  double acc = 0.0;
+  Eigen::Index i = h.lo;
+  for (int j = 0; j < k; ++j) {
+    const double target = total * (j + 0.5) / k;
+    while (i < h.hi && acc + std::max(0.0, p[i]) < target) acc += std::max(0.0, p[i++]);
+    const double w = std::max(0.0, p[i]);
+    const double frac = w > 0.0 ? std::clamp((target - acc) / w, 0.0, 1.0) : 0.5;
+    const double t = (static_cast<double>(i) - 0.5 + frac) / fps;
+    out.push_back(std::clamp(t, static_cast<double>(h.lo) / fps, static_cast<double>(h.hi) / fps));
+  }
+  return out;
+}
+
 // A truncated normal draw (> 0) by resampling; the mean floored at 0 when
 // 64 draws fail (a prediction whose mass is far below zero).
 double positive_normal(double mean, double sd, core::Rng& rng, int* rejected) {
@@ -160,6 +185,7 @@ void HandGenerationJob::validate() const {
   if (!(min_hump_prominence >= 0.0 && min_hump_prominence < 1.0))
     fail("min_hump_prominence", "must be in [0, 1)");
   if (!(lead_min_s > 0.0) || !std::isfinite(lead_min_s)) fail("lead_min_s", "must be > 0");
+  if (!(peak_dt_s > 0.0) || !std::isfinite(peak_dt_s)) fail("peak_dt_s", "must be > 0");
 }
 
 HandMotion generate_hand(const HandGenerationJob& job) {
@@ -184,8 +210,17 @@ HandMotion generate_hand(const HandGenerationJob& job) {
     double t, prob;
   };
   std::vector<Candidate> cand;
-  for (const Hump& h : humps) {
-    if (rng.uniform() < h.height) cand.push_back({draw_time(c.peak, fps, h, rng), h.height});
+  if (P.peak_sampling == 1) {
+    const double per_peak = 2.0 * job.peak_dt_s * fps + 1.0;
+    for (const Hump& h : humps) {
+      const double e = hump_mass(c.peak, h) / per_peak;
+      const int k = static_cast<int>(std::floor(e)) + (rng.uniform() < e - std::floor(e) ? 1 : 0);
+      for (double t : mass_quantiles(c.peak, fps, h, k)) cand.push_back({t, std::min(1.0, e)});
+    }
+  } else {
+    for (const Hump& h : humps) {
+      if (rng.uniform() < h.height) cand.push_back({draw_time(c.peak, fps, h, rng), h.height});
+    }
   }
   rep.candidates = static_cast<int>(cand.size());
 

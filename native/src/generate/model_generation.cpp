@@ -50,6 +50,8 @@ MotionResult generate_motion(const learn::Model& model, const music::Features& f
     job.retarget.performer_shoulder = rig.shoulder[h] / k;
     job.phrases = features.phrases;
     job.params = params;
+    if (job.params.peak_sampling < 0) job.params.peak_sampling = model.learn.preset == 1 ? 1 : 0;
+    job.peak_dt_s = model.motion.peak_dt_s;
     job.frames = frames;
     motion = generate_hand(job);
   }

@@ -53,11 +53,11 @@ const HandModel& Model::hand(int index) const {
 Prediction Model::predict(int index, const core::RowMatrix& spatial,
                           const core::RowMatrix& temporal) const {
   const HandModel& h = hand(index);
-  if (spatial.cols() != kSpatialInputs)
-    invalid("spatial", "expected " + std::to_string(kSpatialInputs) + " columns, got " +
+  if (spatial.cols() != spatial_inputs(music))
+    invalid("spatial", "expected " + std::to_string(spatial_inputs(music)) + " columns, got " +
                            std::to_string(spatial.cols()));
-  if (temporal.cols() != kTemporalInputs)
-    invalid("temporal", "expected " + std::to_string(kTemporalInputs) + " columns, got " +
+  if (temporal.cols() != temporal_inputs(music))
+    invalid("temporal", "expected " + std::to_string(temporal_inputs(music)) + " columns, got " +
                             std::to_string(temporal.cols()));
   if (spatial.rows() != temporal.rows())
     invalid("temporal", "spatial has " + std::to_string(spatial.rows()) +

@@ -199,6 +199,11 @@ class Reader {
     P p;
     p.visit([&](const char* field, auto& value) {
       using T = std::decay_t<decltype(value)>;
+      // [D] Fields added after version 1 keep their struct default (the
+      // thesis's behaviour) when a file written before them lacks them.
+      const std::string name(field);
+      if ((name == "note_cues" || name == "piece_normalise" || name == "preset" ||
+           name == "peak_sampling") && !v.contains(field)) return;
       const json& f = member(v, path, field);
       const std::string at = path + "." + field;
       if constexpr (std::is_same_v<T, bool>) {
@@ -278,7 +283,8 @@ class Reader {
     return r;
   }
 
-  void hand(const json& v, const std::string& path, int hidden, HandModel& h) const {
+  void hand(const json& v, const std::string& path, int hidden, const core::MusicParams& music,
+            HandModel& h) const {
     if (!v.is_object()) fail(path, "must be an object");
     only_keys(v, path, {"trained", "arm_length", "v_max", "a_max", "centre", "target_scale",
                         "temporal", "spatial"});
@@ -295,9 +301,9 @@ class Reader {
       if (!(h.target_scale[k] > 0.0))
         fail(path + ".target_scale[" + std::to_string(k) + "]", "must be > 0");
     if (h.trained) {
-      network(member(v, path, "temporal"), path + ".temporal", kTemporalInputs, hidden, 1,
+      network(member(v, path, "temporal"), path + ".temporal", temporal_inputs(music), hidden, 1,
               h.temporal, h.temporal_norm);
-      network(member(v, path, "spatial"), path + ".spatial", kSpatialInputs, hidden,
+      network(member(v, path, "spatial"), path + ".spatial", spatial_inputs(music), hidden,
               kSpatialOutputs, h.spatial, h.spatial_norm);
     } else if (v.contains("temporal") || v.contains("spatial")) {
       fail(path + ".trained", "is false but networks are present");
@@ -368,8 +374,8 @@ Model model_from_json(const std::string& text, const std::string& source) {
       rd.integer(rd.member(doc, "", "window_frames"), "window_frames", 0, 1 << 30));
   const json& hands = rd.member(doc, "", "hands");
   rd.only_keys(hands, "hands", {"left", "right"});
-  rd.hand(rd.member(hands, "hands", "left"), "hands.left", m.learn.hidden_units, m.left);
-  rd.hand(rd.member(hands, "hands", "right"), "hands.right", m.learn.hidden_units, m.right);
+  rd.hand(rd.member(hands, "hands", "left"), "hands.left", m.learn.hidden_units, m.music, m.left);
+  rd.hand(rd.member(hands, "hands", "right"), "hands.right", m.learn.hidden_units, m.music, m.right);
   const json& r = rd.member(doc, "", "report");
   rd.only_keys(r, "report", {"pieces", "frames", "threads", "seconds", "left", "right"});
   m.report.pieces = static_cast<int>(rd.integer(rd.member(r, "report", "pieces"), "report.pieces", 0, 1 << 30));

@@ -66,10 +66,10 @@ Model train(const std::vector<PieceData>& pieces, const MotionStats& stats,
     const PieceData& pd = pieces[p];
     const std::string at = "pieces[" + std::to_string(p) + "]";
     const Eigen::Index frames = pd.spatial.rows();
-    if (pd.spatial.cols() != kSpatialInputs)
-      invalid(at + ".spatial", "expected " + std::to_string(kSpatialInputs) + " columns");
-    if (pd.temporal.cols() != kTemporalInputs)
-      invalid(at + ".temporal", "expected " + std::to_string(kTemporalInputs) + " columns");
+    if (pd.spatial.cols() != spatial_inputs(music))
+      invalid(at + ".spatial", "expected " + std::to_string(spatial_inputs(music)) + " columns");
+    if (pd.temporal.cols() != temporal_inputs(music))
+      invalid(at + ".temporal", "expected " + std::to_string(temporal_inputs(music)) + " columns");
     if (pd.temporal.rows() != frames)
       invalid(at + ".temporal", "must have as many frames as spatial");
     model.report.frames += static_cast<long>(frames);
@@ -106,7 +106,7 @@ Model train(const std::vector<PieceData>& pieces, const MotionStats& stats,
     hm.centre = hs.centre;
     HandReport& hr = h == 0 ? model.report.left : model.report.right;
     if (rows[h] == 0) continue;
-    core::RowMatrix xs(rows[h], kSpatialInputs), xt(rows[h], kTemporalInputs), y(rows[h], 5);
+    core::RowMatrix xs(rows[h], spatial_inputs(music)), xt(rows[h], temporal_inputs(music)), y(rows[h], 5);
     Eigen::Index r = 0;
     for (const PieceData& pd : pieces) {
       const HandTargetData& ht = h == 0 ? pd.left : pd.right;
@@ -168,7 +168,7 @@ Model train(const std::vector<PieceData>& pieces, const MotionStats& stats,
   auto run_job = [&](std::size_t j) {
     Job& job = jobs[j];
     const auto t0 = std::chrono::steady_clock::now();
-    *job.net = Network(job.spatial ? kSpatialInputs : kTemporalInputs, learn.hidden_units,
+    *job.net = Network(job.spatial ? spatial_inputs(music) : temporal_inputs(music), learn.hidden_units,
                        job.spatial ? kSpatialOutputs : 1);
     core::Rng rng(job.seed);
     job.net->initialise(rng);

@@ -106,6 +106,92 @@ Phrasing phrases_of(const Track& tr, double factor) {
   return ph;
 }
 
+// ---- note-level cues (MusicParams::note_cues; see features.h) ----
+
+struct GroupCues {
+  std::array<double, cues::kGroupColumns> c;  // columns kLoudnessRise .. kDensity
+};
+
+std::vector<GroupCues> group_cues(const Track& tr) {
+  const std::size_t g = tr.group_on.size();
+  std::vector<double> lambda(g, 0.0), size(g, 0.0);
+  for (std::size_t i = 0, k = 0; i < tr.on.size(); ++i) {
+    while (k + 1 < g && tr.on[i] >= tr.group_on[k + 1]) ++k;
+    lambda[k] += tr.amp[i];
+    size[k] += 1.0;
+  }
+  double mean_top = 0.0;
+  for (double p : tr.group_pitch) mean_top += p;
+  mean_top /= static_cast<double>(g);
+  auto recent = [&](std::size_t k, auto f) {  // mean of f(j), j in [k - n, k), n = min(k, context)
+    const std::size_t n = std::min<std::size_t>(k, cues::kContextGroups);
+    double sum = 0.0;
+    for (std::size_t j = k - n; j < k; ++j) sum += f(j);
+    return n ? sum / static_cast<double>(n) : 0.0;
+  };
+  std::vector<GroupCues> out(g);
+  for (std::size_t k = 0; k < g; ++k) {
+    const bool prev = k > 0, next = k + 1 < g;
+    auto& c = out[k].c;
+    const double on = tr.group_on[k], top = tr.group_pitch[k];
+    c[0] = lambda[k] - (prev ? lambda[k - 1] : 0.0);
+    c[1] = lambda[k] - recent(k, [&](std::size_t j) { return lambda[j]; });
+    c[2] = lambda[k] - (next ? lambda[k + 1] : 0.0);
+    c[3] = prev ? std::clamp(top - tr.group_pitch[k - 1], -cues::kIntervalCap, cues::kIntervalCap) : 0.0;
+    c[4] = next ? std::clamp(tr.group_pitch[k + 1] - top, -cues::kIntervalCap, cues::kIntervalCap) : 0.0;
+    c[5] = prev ? std::min(cues::kIoiCap_s, on - tr.group_on[k - 1]) : cues::kIoiCap_s;
+    c[6] = next ? std::min(cues::kIoiCap_s, tr.group_on[k + 1] - on) : cues::kIoiCap_s;
+    const double local = recent(k, [&](std::size_t j) { return tr.group_on[j + 1] - tr.group_on[j]; });
+    c[7] = local > 0.0 ? std::clamp(std::log2(std::max(c[6], 1e-3) / local), -cues::kRatioCap, cues::kRatioCap)
+                       : 0.0;
+    c[8] = std::min(size[k], cues::kChordCap);
+    c[9] = (top - mean_top) / 12.0;
+    const auto lo = std::lower_bound(tr.group_on.begin(), tr.group_on.end(), on - cues::kDensityHalf_s);
+    const auto hi = std::upper_bound(tr.group_on.begin(), tr.group_on.end(), on + cues::kDensityHalf_s);
+    c[10] = static_cast<double>(hi - lo) / (2.0 * cues::kDensityHalf_s);
+  }
+  return out;
+}
+
+// MusicParams::piece_normalise: every column standardised over the frames.
+void standardise_columns(core::RowMatrix& m) {
+  const Eigen::Index n = m.rows();
+  if (n == 0) return;
+  for (Eigen::Index c = 0; c < m.cols(); ++c) {
+    auto col = m.col(c);
+    const double mean = col.mean();
+    const double sd = std::sqrt((col.array() - mean).square().mean());
+    col.array() -= mean;
+    if (sd > 1e-9 * std::max(1.0, std::abs(mean))) col /= sd;
+  }
+}
+
+// Appends the kNoteCueInputs columns to both input matrices.
+void append_note_cues(const Track& tr, const std::vector<double>& times, Features& f) {
+  const Eigen::Index n = f.spatial.rows();
+  core::RowMatrix cue(n, core::kNoteCueInputs);
+  const std::vector<GroupCues> gc = group_cues(tr);
+  const auto& gon = tr.group_on;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double t = times[static_cast<std::size_t>(i)];
+    long k = last_at_or_before(gon, t);
+    if (k < 0 || (k + 1 < static_cast<long>(gon.size()) && gon[static_cast<std::size_t>(k + 1)] - t < t - gon[static_cast<std::size_t>(k)]))
+      ++k;  // the next group is nearer (or there is none before t)
+    const auto g = static_cast<std::size_t>(k);
+    const double d = t - gon[g];
+    cue(i, cues::kOffset) = std::clamp(d, -cues::kOffsetCap_s, cues::kOffsetCap_s);
+    cue(i, cues::kProximity) = std::max(0.0, 1.0 - std::abs(d) / cues::kProximityWidth_s);
+    for (int c = 0; c < cues::kGroupColumns; ++c) cue(i, cues::kLoudnessRise + c) = gc[g].c[static_cast<std::size_t>(c)];
+  }
+  auto append = [&](core::RowMatrix& m) {
+    const Eigen::Index w = m.cols();
+    m.conservativeResize(Eigen::NoChange, w + core::kNoteCueInputs);
+    m.rightCols(core::kNoteCueInputs) = cue;
+  };
+  append(f.spatial);
+  append(f.temporal);
+}
+
 }  // namespace
 
 std::vector<double> pitch_contour_at(const core::NoteArrays& notes, const core::MusicParams& params,
@@ -155,6 +241,12 @@ Features extract_features(const core::NoteArrays& notes, int program,
     if (n > 0) f.spatial.col(spatial::kPhraseDuration).setZero();
     for (int c = spatial::kPitchMaxToMin; c <= spatial::kLoudnessMaxToMin; ++c)
       f.spatial.col(c).setConstant(cap);
+    if (params.note_cues) {
+      for (core::RowMatrix* m : {&f.spatial, &f.temporal}) {
+        m->conservativeResize(Eigen::NoChange, m->cols() + core::kNoteCueInputs);
+        m->rightCols(core::kNoteCueInputs).setZero();
+      }
+    }
     return f;
   }
 
@@ -194,7 +286,10 @@ Features extract_features(const core::NoteArrays& notes, int program,
   const Phrasing ph = phrases_of(tr, params.phrase_factor);
   f.phrase_end_s = ph.end;
   for (std::size_t k = 0; k < ph.start.size(); ++k) f.phrases.emplace_back(ph.start[k], ph.end[k]);
-  if (n == 0) return f;
+  if (n == 0) {
+    if (params.note_cues) append_note_cues(tr, times, f);
+    return f;
+  }
 
   // 1-20: p and L at 10 evenly spaced times across W, oldest first.
   std::vector<double> shifted(times.size()), p(times.size()), l(times.size());
@@ -277,6 +372,11 @@ Features extract_features(const core::NoteArrays& notes, int program,
                         : cap;
     }
   }
+  if (params.piece_normalise) {
+    standardise_columns(f.spatial);
+    standardise_columns(f.temporal);
+  }
+  if (params.note_cues) append_note_cues(tr, times, f);
   return f;
 }
 
@@ -294,6 +394,14 @@ const std::array<const char*, kSpatialInputs>& spatial_names() {
       "pitch_peak_flag", "loudness_peak_flag",
       "pitch_max_to_min_s", "loudness_max_to_min_s",
       "phrase_end_flag", "phrase_duration_s"};
+  return names;
+}
+
+const std::array<const char*, core::kNoteCueInputs>& cue_names() {
+  static const std::array<const char*, core::kNoteCueInputs> names = {
+      "cue_onset_offset_s", "cue_onset_proximity", "cue_loudness_rise", "cue_loudness_over_context",
+      "cue_loudness_over_next", "cue_interval_from_prev", "cue_interval_to_next", "cue_ioi_before_s",
+      "cue_gap_after_s", "cue_gap_ratio_log2", "cue_chord_size", "cue_register_oct", "cue_density"};
   return names;
 }
 

@@ -20,6 +20,10 @@ enum class Sustain : int {
   kNonDecaying = 2,  // l_j(t) = vel/127 while held
 };
 
+// Number of note-level cue inputs appended to both networks' inputs when
+// MusicParams::note_cues is 1 (music/features.h lists them).
+inline constexpr int kNoteCueInputs = 13;
+
 // Music analysis, SPEC 3. Times in seconds, pitches in semitones.
 struct MusicParams {
   double window_s = 4.0;         // T_W: the whole window W = [t - T_W, t]; > 0
@@ -33,6 +37,18 @@ struct MusicParams {
   double flag_dt_s = 0.1;        // dt: a flag is set within t +- dt; > 0
   double phrase_factor = 2.0;    // IOI above this times the mean IOI ends a phrase; > 1
   double missing_peak_cap_s = 8.0;   // value for a peak time that does not exist; > 0
+  // 0: the thesis's inputs only (41 spatial, 22 temporal); 1: the note-level
+  // cues of music/features.h appended to both. A model file without the
+  // field is a thesis model (0).
+  int note_cues = 0;
+  // 1: each of the thesis's 41 + 22 inputs is standardised over the piece's
+  // own frames (mean 0, sd 1; a constant column becomes 0), so a file's
+  // tempo, register and velocity range do not read as style; 0: as the
+  // thesis. A model file without the field: 0.
+  int piece_normalise = 0;
+
+  // Columns the cues add to each network's inputs.
+  int cue_inputs() const { return note_cues ? kNoteCueInputs : 0; }
 
   template <class V>
   void visit(V&& v) {
@@ -47,6 +63,8 @@ struct MusicParams {
     v("flag_dt_s", flag_dt_s);
     v("phrase_factor", phrase_factor);
     v("missing_peak_cap_s", missing_peak_cap_s);
+    v("note_cues", note_cues);
+    v("piece_normalise", piece_normalise);
   }
   void validate() const;
 };
@@ -82,6 +100,10 @@ struct LearnParams {
   double trim_end_s = 2.0;        // default end trim of a take; >= 0
   std::uint64_t seed = 1;         // initial weights
   int threads = 0;                // networks trained at once; 0 = hardware threads
+  // The preset the model was trained with (0 thesis, 1 fidelity; see
+  // midimotion/presets.py); generation follows it where GenerateParams says
+  // "as the model" (-1). A model file without the field is a thesis model.
+  int preset = 0;
 
   template <class V>
   void visit(V&& v) {
@@ -97,6 +119,7 @@ struct LearnParams {
     v("trim_end_s", trim_end_s);
     v("seed", seed);
     v("threads", threads);
+    v("preset", preset);
   }
   void validate() const;
 };
@@ -118,6 +141,11 @@ struct GenerateParams {
   double axis_sigma_max_deg = 5.0; // sigma_theta drawn in (0, this); > 0
   double wrist_exaggeration = 0.05;  // C in phi_z = C v_x, radians per (m/s); any finite
   double reach_margin = 1e-3;      // fraction of the reach kept off the shell's ends; [0, 0.1]
+  // Candidate peaks (generate/generator.h step 1): 0 thesis (one per hump
+  // with probability its height, at a time drawn by peak(t)); 1 rate (as
+  // many per hump as its mass of peak(t) predicts, at its mass quantiles);
+  // -1 as the model's preset (thesis when generating from plain curves).
+  int peak_sampling = -1;
 
   template <class V>
   void visit(V&& v) {
@@ -130,6 +158,7 @@ struct GenerateParams {
     v("axis_sigma_max_deg", axis_sigma_max_deg);
     v("wrist_exaggeration", wrist_exaggeration);
     v("reach_margin", reach_margin);
+    v("peak_sampling", peak_sampling);
   }
   void validate() const;
 };

@@ -12,7 +12,17 @@
 //     (a valley must lie at least min_hump_prominence below both
 //     neighbouring maxima, so flat noise does not split a hump [D]); each
 //     hump is a candidate with probability equal to its height, at a time
-//     drawn within the hump with density proportional to peak(t).
+//     drawn within the hump with density proportional to peak(t)
+//     (peak_sampling 0, the thesis's rule). With peak_sampling 1 (rate)
+//     [D, issue 10]: a target peak(t) is 1 within +-peak_dt_s of each of a
+//     take's peaks, so one peak carries a mass of about
+//     w = 2 peak_dt_s fps + 1 frames of peak(t); a hump of mass M holds
+//     e = M / w peaks on average, and gets floor(e) candidates plus one more
+//     with probability e - floor(e), at the (j + 1/2) / k quantiles of its
+//     mass (k candidates; one candidate sits at the hump's median). The
+//     expected count then follows the predicted rate, and the times follow
+//     where the mass is rather than a random draw across the hump. The
+//     candidate's probability (for trimming) is min(1, e).
 //  2. Trimming: a pair of candidates is too close when they are less than
 //     2 T_seg apart, T_seg = max(16/9 A / v_max, sqrt(12 A / a_max)) * s with
 //     A = 2 sqrt(max mu_v at the two times) [D: SPEC's T_min bounds ONE
@@ -90,6 +100,7 @@ struct HandGenerationJob {
   core::GenerateParams params;
   Eigen::Index frames = -1;          // output frames at params.fps; -1 = cover the curves
   double min_hump_prominence = 0.02; // peak(t) units; [0, 1)
+  double peak_dt_s = 0.1;            // dt of the peak(t) targets (MotionParams), s; > 0
   double lead_min_s = 0.5;           // shortest lead-in / lead-out, s; > 0
 
   void validate() const;

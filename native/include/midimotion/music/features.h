@@ -62,6 +62,49 @@
 //   (the gap belongs to it); times before the first onset belong to the
 //   first phrase, times after the last onset to the last. With fewer than
 //   two onset groups the whole track is one phrase.
+//
+// Note-level cues (MusicParams::note_cues = 1; beyond the thesis, issue 10).
+// The thesis's inputs describe the music through smoothed curves and their
+// extrema, so the onset a performer moves on, and whether it is an accent,
+// a leap or the last note before a breath, is only implicit; and their
+// absolute values (tempo, register, velocity range) differ from file to
+// file. The cues describe the onset group nearest to t, in terms that carry
+// over from one piece to another. The same 13 columns are appended to the
+// spatial (after its 41) and the temporal (after its 22) inputs, in the
+// order of namespace cues below. Decisions [D]:
+// - The onset group (see above) nearest to t; at an exact midpoint the
+//   earlier. Its signed offset t - onset (clamped to +-0.5 s) and a
+//   proximity max(0, 1 - |t - onset| / 0.25 s), a triangle that lets a
+//   small network say "on an onset" without computing |x|.
+// - Loudness of a group: lambda = sum of velocity / 127 of its notes (as the
+//   loudness L(t) counts them). Cues: lambda minus the previous group's
+//   (silence before the first: 0), minus the mean of the up to 8 previous
+//   groups (the context; 0 without any), and minus the next group's (0
+//   after the last). Velocity differences, not velocities, so a file's
+//   overall level does not read as style.
+// - Intervals: the top pitch minus the previous group's and the next
+//   group's top pitch minus this one, semitones, signed (up positive),
+//   clamped to +-24; 0 at the ends.
+// - Timing: the inter-onset interval before the group and the gap to the
+//   next onset (the whole file is known in advance), seconds, clamped to 4 s
+//   (the value at the ends); and log2 of the gap over the mean of the up to
+//   8 previous inter-onset intervals, clamped to +-3 (0 without any): a
+//   phrase boundary in the piece's own tempo.
+// - Chord size: notes in the group, at most 8. Register: the top pitch
+//   minus the mean top pitch of the track's groups, in octaves (per-piece
+//   normalised). Density: onset groups within +-1 s of the group's onset,
+//   per second.
+// - Not (yet) included: metric position and strength (the notes carry no
+//   tempo map or time signature here) and the sustain pedal (controllers are
+//   not part of core::NoteArrays).
+// Cost: O(groups + frames log groups).
+//
+// Per-piece normalisation (MusicParams::piece_normalise = 1) [D]: each of
+// the thesis's 41 spatial and 22 temporal columns is standardised over the
+// piece's frames (population sd; a column constant to 1e-9 of its size is
+// only centred, so it becomes 0); the cues, already relative, are not. The
+// whole file is known in advance, in training and in generation alike.
+// Contour and loudness (Features::contour, ::loudness) stay in their units.
 #pragma once
 
 #include <array>
@@ -106,9 +149,31 @@ inline constexpr int kSinceLoudnessMax = 11;  // 10 columns
 inline constexpr int kUntilLoudnessMax = 21;
 }  // namespace temporal
 
+// Column indices of the note-level cues, counted from the first cue column
+// (spatial column 41, temporal column 22, 0-based).
+namespace cues {
+inline constexpr int kOffset = 0;          // t - onset of the nearest group, s, [-0.5, 0.5]
+inline constexpr int kProximity = 1;       // [0, 1]
+inline constexpr int kLoudnessRise = 2;    // lambda - previous lambda
+inline constexpr int kLoudnessContext = 3; // lambda - mean of up to 8 previous
+inline constexpr int kLoudnessOverNext = 4;  // lambda - next lambda
+inline constexpr int kIntervalFromPrev = 5;  // semitones, [-24, 24]
+inline constexpr int kIntervalToNext = 6;    // semitones, [-24, 24]
+inline constexpr int kIoiBefore = 7;       // s, [0, 4]
+inline constexpr int kGapAfter = 8;        // s, [0, 4]
+inline constexpr int kGapRatio = 9;        // log2, [-3, 3]
+inline constexpr int kChordSize = 10;      // notes, [1, 8]
+inline constexpr int kRegister = 11;       // octaves from the track's mean top pitch
+inline constexpr int kDensity = 12;        // onset groups per second within +- 1 s
+inline constexpr int kGroupColumns = 11;   // kLoudnessRise .. kDensity: per group
+inline constexpr std::size_t kContextGroups = 8;
+inline constexpr double kOffsetCap_s = 0.5, kProximityWidth_s = 0.25, kIntervalCap = 24.0;
+inline constexpr double kIoiCap_s = 4.0, kRatioCap = 3.0, kChordCap = 8.0, kDensityHalf_s = 1.0;
+}  // namespace cues
+
 struct Features {
-  core::RowMatrix spatial;   // frames x 41, SPEC 3 order
-  core::RowMatrix temporal;  // frames x 22, SPEC 3 order
+  core::RowMatrix spatial;   // frames x 41, SPEC 3 order (+ 13 cues with note_cues)
+  core::RowMatrix temporal;  // frames x 22, SPEC 3 order (+ 13 cues with note_cues)
   double fps = 60.0;
   core::Vector contour;      // p(t_i), semitones (smoothed)
   core::Vector loudness;     // L(t_i)
@@ -143,5 +208,6 @@ std::vector<double> loudness_at(const core::NoteArrays& notes, int program,
 
 const std::array<const char*, kSpatialInputs>& spatial_names();
 const std::array<const char*, kTemporalInputs>& temporal_names();
+const std::array<const char*, core::kNoteCueInputs>& cue_names();
 
 }  // namespace midimotion::music

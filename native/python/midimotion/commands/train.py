@@ -6,6 +6,12 @@ network (rows, iterations, error, why it stopped, time). Every parameter of
 the music analysis, motion analysis and learning is an option named after
 its field (``--window-s``, ``--peak-prominence``, ``--hidden-units`` ...),
 generated from the parameter structs, so a new field needs no edit here.
+
+``--preset`` picks the method (``fidelity``, the default, or ``thesis``,
+the thesis's method exactly; see ``midimotion.training.PRESETS``); options
+given explicitly override the preset. After training, each piece is left
+out in turn (``--no-held-out`` skips it) and the report says how well the
+model predicts music it did not train on.
 """
 
 import sys
@@ -15,6 +21,7 @@ GROUPS = (("music", "MusicParams", "music analysis (SPEC 3)"),
           ("motion", "MotionParams", "motion analysis (SPEC 2)"),
           ("learn", "LearnParams", "learning (SPEC 4)"))
 ALIASES = {"hidden_units": ["--hidden"], "max_iterations": ["--iterations"]}
+SET_BY_PRESET = {"preset"}  # LearnParams.preset records --preset; not an option of its own
 
 
 def _option(field):
@@ -29,11 +36,19 @@ def register(subparsers):
     parser.add_argument("manifest", metavar="EXAMPLES.json")
     parser.add_argument("-o", "--output", required=True, metavar="MODEL.json", help="the model file to write")
     parser.add_argument("-q", "--quiet", action="store_true", help="no progress lines")
+    from ..training import DEFAULT_PRESET, PRESETS
+    parser.add_argument("--preset", choices=sorted(PRESETS), default=DEFAULT_PRESET,
+                        help="method: fidelity (note-level cues, per-piece normalisation, weight decay; "
+                             "the default) or thesis (the thesis's method exactly)")
+    parser.add_argument("--no-held-out", dest="held_out", action="store_false",
+                        help="skip the held-out check (retraining with each piece left out)")
     for group, cls_name, title in GROUPS:
         cls = getattr(_core, cls_name)
         defaults = cls().to_dict()
         g = parser.add_argument_group(title)
         for field in cls.fields():
+            if field in SET_BY_PRESET:
+                continue
             value = defaults[field]
             kind = type(value)
             names = [_option(field)] + ALIASES.get(field, [])
@@ -46,9 +61,11 @@ def register(subparsers):
     parser.set_defaults(func=run)
 
 
-def _collect(args, group, cls):
-    p = cls()
+def _collect(args, group, cls, p=None):
+    p = cls() if p is None else p
     for field in cls.fields():
+        if field in SET_BY_PRESET:
+            continue
         value = getattr(args, "%s.%s" % (group, field))
         if value is not None:
             setattr(p, field, value)
@@ -58,10 +75,11 @@ def _collect(args, group, cls):
 def run(args):
     from .. import _core
     from ..examples import ExampleSet
-    from ..training import prepare, report_lines, train_prepared
+    from ..training import held_out, held_out_lines, prepare, preset_params, report_lines, train_prepared
 
     t0 = time.perf_counter()
-    params = {group: _collect(args, group, getattr(_core, cls_name)) for group, cls_name, _ in GROUPS}
+    base = dict(zip(("music", "motion", "learn"), preset_params(args.preset)))
+    params = {group: _collect(args, group, getattr(_core, cls_name), base[group]) for group, cls_name, _ in GROUPS}
     example_set = ExampleSet.load(args.manifest)
     learn = params["learn"]
     if getattr(args, "learn.fps") is None:
@@ -87,5 +105,11 @@ def run(args):
     model.save(args.output)
     for line in report_lines(model, time.perf_counter() - t0):
         print(line)
-    print("wrote %s" % args.output)
+    print("wrote %s (preset %s)" % (args.output, args.preset))
+    if args.held_out:
+        t1 = time.perf_counter()
+        h = held_out(prepared)
+        for line in held_out_lines(h):
+            print(line)
+        print("held-out check: %d trainings, %.2f s" % (h["folds"], time.perf_counter() - t1))
     return 0
