@@ -1,0 +1,104 @@
+"""Training presets (issue 10): ``thesis`` is the thesis's method exactly,
+``fidelity`` (the default) adds note-level cues, per-piece normalisation,
+weight decay and rate-following candidate peaks; the held-out check says
+how well a model predicts music it did not train on."""
+
+import json
+
+import numpy as np
+import pytest
+
+from midimotion import _core
+from midimotion.generation import generate
+from midimotion.training import (DEFAULT_PRESET, PRESETS, held_out, held_out_lines, prepare, preset_of,
+                                 preset_params, train_prepared)
+
+from test_learning_fidelity import PITCH_FOLLOWER, example_set
+
+
+def small_set(pieces=(1, 2, 3)):
+    return example_set(PITCH_FOLLOWER, list(pieces), 7)
+
+
+def learn(**kw):
+    d = dict(fps=30.0, max_iterations=40, seed=5, threads=1)
+    d.update(kw)
+    return _core.LearnParams(**d)
+
+
+def with_preset(name, **kw):
+    music, motion, lp = preset_params(name, learn=learn(**kw))
+    return prepare(small_set(), music, motion, lp)
+
+
+def test_thesis_preset_trains_and_generates_as_the_spec_defaults_bit_for_bit():
+    # The SPEC defaults of every parameter struct are the thesis's method; the
+    # thesis preset must leave every one of them as it is.
+    music, motion, lp = preset_params("thesis", learn=learn())
+    for got, cls in ((music, _core.MusicParams), (motion, _core.MotionParams)):
+        assert got.to_dict() == cls().to_dict()
+    assert lp.to_dict() == learn().to_dict()
+    a = train_prepared(prepare(small_set(), music, motion, lp))
+    b = train_prepared(prepare(small_set(), learn=learn()))
+    ja, jb = json.loads(a.to_json()), json.loads(b.to_json())
+    for key in ("music", "motion", "learn", "window_frames", "hands"):  # all but the timings
+        assert ja[key] == jb[key], key
+    assert preset_of(a) == "thesis"
+    notes, program, _ = small_set().pieces[0].load_notes()
+    g0 = generate(a, notes, program, _core.GenerateParams(fps=30.0, seed=3))
+    g1 = generate(a, notes, program, _core.GenerateParams(fps=30.0, seed=3, peak_sampling=0))
+    assert np.array_equal(np.asarray(g0.take.left), np.asarray(g1.take.left))
+    # A model file written before the presets existed (no note_cues,
+    # piece_normalise, preset) is a thesis model and generates the same motion.
+    doc = json.loads(a.to_json())
+    for stage, field in (("music", "note_cues"), ("music", "piece_normalise"), ("learn", "preset")):
+        del doc[stage][field]
+    old = _core.learn.Model.from_json(json.dumps(doc), "old.json")
+    g2 = generate(old, notes, program, _core.GenerateParams(fps=30.0, seed=3))
+    assert np.array_equal(np.asarray(g0.take.right), np.asarray(g2.take.right))
+
+
+def test_fidelity_preset_is_the_default_and_generation_follows_the_models_preset():
+    assert DEFAULT_PRESET == "fidelity" and set(PRESETS) == {"thesis", "fidelity"}
+    m = train_prepared(with_preset("fidelity"))
+    assert preset_of(m) == "fidelity"
+    assert m.music.note_cues == 1 and m.music.piece_normalise == 1 and m.learn.weight_decay == 0.01
+    assert m.hand("left").temporal.inputs == 22 + 13 and m.hand("left").spatial.inputs == 41 + 13
+    notes, program, _ = small_set().pieces[0].load_notes()
+    auto = generate(m, notes, program, _core.GenerateParams(fps=30.0, seed=3))
+    rate = generate(m, notes, program, _core.GenerateParams(fps=30.0, seed=3, peak_sampling=1))
+    thesis = generate(m, notes, program, _core.GenerateParams(fps=30.0, seed=3, peak_sampling=0))
+    assert np.array_equal(np.asarray(auto.take.left), np.asarray(rate.take.left))
+    assert not np.array_equal(np.asarray(auto.take.left), np.asarray(thesis.take.left))
+    with pytest.raises(_core.MidiMotionError):
+        preset_params("nonsense")
+
+
+def test_held_out_check_scores_left_out_pieces_and_warns_in_words():
+    h = held_out(with_preset("fidelity"))
+    assert h["folds"] == 3 and h["pieces"] == 3
+    # The pitch follower's leaps are learnable: well above chance on left-out pieces.
+    assert h["peak_auc"] > 0.7, h
+    lines = held_out_lines(h)
+    assert "peaks follow the performer" in lines[1] and "AUC" in lines[1]
+    assert not any("Too few pieces" in w for w in h["warnings"])
+    one = held_out(prepare(small_set([1]), *preset_params("fidelity", learn=learn())))
+    assert one["folds"] == 2 and "half" in held_out_lines(one)[0]
+    assert any("Too few pieces (1)" in w for w in one["warnings"])
+
+
+def test_train_command_presets_and_explicit_options(cli, tmp_path):
+    manifest = str(tmp_path / "examples.json")
+    small_set([1, 2]).save(manifest)
+    out = str(tmp_path / "model.json")
+    proc = cli("train", manifest, "-o", out, "--iterations", "20", "--threads", "1")
+    m = _core.learn.load_model(out)
+    assert preset_of(m) == "fidelity" and m.music.note_cues == 1
+    assert "On music it did not train on" in proc.stdout and "Too few pieces (2)" in proc.stdout
+    proc = cli("train", manifest, "-o", out, "--iterations", "20", "--preset", "thesis", "--weight-decay", "0.5",
+               "--no-held-out")
+    m = _core.learn.load_model(out)
+    assert preset_of(m) == "thesis" and m.music.note_cues == 0 and m.learn.weight_decay == 0.5
+    assert "did not train on" not in proc.stdout
+    bad = cli("train", manifest, "-o", out, "--preset", "nonsense", check=False)
+    assert bad.returncode == 2 and "preset" in bad.stderr
