@@ -66,6 +66,12 @@ def test_train_operator_stores_the_model_and_shows_curves(mm, scene_with_example
     assert model.left.trained and model.right.trained
     assert model.learn.max_iterations == 25 and model.learn.fps == 30.0
     assert model.report["left"]["temporal"]["iterations"] == 25
+    # The default method, and its held-out fidelity in words, with the warning
+    # that two pieces are few.
+    assert mm.training.preset_of(model) == "fidelity"
+    held = scene.midimotion_models["Tiny"].held_out
+    assert "peaks follow the performer" in held and "reach follows the performer" in held
+    assert "Too few pieces (2)" in held
     # The same training through the package gives the same networks.
     direct = mm.training.train_prepared(models.prepare_scene(scene))
     assert json.loads(direct.to_json())["hands"] == json.loads(model.to_json())["hands"]
@@ -89,6 +95,17 @@ def test_train_operator_stores_the_model_and_shows_curves(mm, scene_with_example
     assert abs(co[1] - pred[45]) < 1e-6
     assert any(m.name.startswith(models.MARKER_PREFIX) for m in scene.timeline_markers) or \
         len(models.prepare_scene(scene).pieces[0].features.phrase_end_s) == 0
+
+
+def test_thesis_method_is_selectable_and_the_check_can_be_skipped(mm, scene_with_examples):
+    scene = scene_with_examples
+    scene.midimotion_train.preset = "thesis"
+    scene.midimotion_train.held_out_check = False
+    assert bpy.ops.midimotion.train() == {"FINISHED"}
+    model = _models().load_model(scene, "Tiny")
+    assert mm.training.preset_of(model) == "thesis" and model.music.note_cues == 0
+    assert model.hand("left").temporal.inputs == 22
+    assert scene.midimotion_models["Tiny"].held_out == ""
 
 
 def test_model_survives_save_and_reload_and_json_round_trips(mm, scene_with_examples, tmp_path):

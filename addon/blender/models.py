@@ -52,11 +52,12 @@ def _summary(model):
             continue
         parts.append("%s: peak %.3g, spatial %.3g" % (hand, r[hand]["temporal"]["final_error"],
                                                        r[hand]["spatial"]["final_error"]))
-    return "%d frames; %s" % (r["frames"], "; ".join(parts))
+    return "%s; %d frames; %s" % (mm_training.preset_of(model), r["frames"], "; ".join(parts))
 
 
-def store_model(scene, model, name):
-    """Stores ``model`` (its JSON) under ``name``, replacing a model of that name."""
+def store_model(scene, model, name, held_out=None):
+    """Stores ``model`` (its JSON) under ``name``, replacing a model of that
+    name; ``held_out`` (a held-out check) is kept beside it in words."""
     pg = find_model(scene, name)
     if pg is None:
         pg = scene.midimotion_models.add()
@@ -64,6 +65,7 @@ def store_model(scene, model, name):
     text = model.to_json()
     pg.json = text
     pg.summary = _summary(model)
+    pg.held_out = "\n".join(mm_training.held_out_lines(held_out))
     _cache[pg.name] = (text, model)
     scene.midimotion_model_index = list(scene.midimotion_models).index(pg)
     return pg
@@ -112,17 +114,24 @@ def import_model(scene, path, name=None):
     return store_model(scene, model, name)
 
 
-def learn_params(scene):
-    """LearnParams from the scene's training settings and the example set's fps."""
+def preset_params(scene):
+    """(music, motion, learn) parameters of the scene's training settings:
+    the chosen preset, then the panel's values and the example set's fps."""
     settings = scene.midimotion_train
-    p = midimotion._core.LearnParams()
+    music, motion, p = mm_training.preset_params(settings.preset)
     p.fps = float(scene.midimotion_examples.fps)
     p.hidden_units = settings.hidden_units
     p.max_iterations = settings.max_iterations
     p.seed = settings.seed
-    p.weight_decay = settings.weight_decay
+    if settings.weight_decay > 0.0:  # 0: the preset's
+        p.weight_decay = settings.weight_decay
     p.threads = settings.threads
-    return p
+    return music, motion, p
+
+
+def learn_params(scene):
+    """LearnParams from the scene's training settings (see preset_params)."""
+    return preset_params(scene)[2]
 
 
 def prepare_scene(scene):
@@ -132,28 +141,37 @@ def prepare_scene(scene):
     example_set = examples.example_set_from_scene(scene)
     if not example_set.pieces:
         raise _error("the example set has no pieces", "pieces")
-    return mm_training.prepare(example_set, learn=learn_params(scene))
+    return mm_training.prepare(example_set, *preset_params(scene))
 
 
 class TrainingJob:
     """One training in a background thread; poll ``step``/``total``/``error``
-    and ``done``; ``result`` is the Model, ``failure`` the exception."""
+    and ``done``; ``result`` is the Model, ``held_out`` the held-out check
+    (``midimotion.training.held_out``, None when not asked for), ``failure``
+    the exception. Steps count the training first, then the check's."""
 
-    def __init__(self, prepared):
+    def __init__(self, prepared, check=False):
         self.prepared = prepared
-        self.step, self.total, self.error = 0, max(1, 4 * prepared.learn.max_iterations), float("nan")
+        per = max(1, 4 * prepared.learn.max_iterations)
+        folds = (len(prepared.pieces) if len(prepared.pieces) > 1 else 2) if check else 0
+        self.step, self.total, self.error = 0, per * (1 + folds), float("nan")
+        self._check, self._offset = check, 0
         self.result = None
+        self.held_out = None
         self.failure = None
         self._cancel = threading.Event()
         self._thread = None
 
     def _progress(self, step, total, error):
-        self.step, self.total, self.error = step, max(total, 1), error
+        self.step, self.error = self._offset + step, error
         return not self._cancel.is_set()
 
     def _run(self):
         try:
             self.result = mm_training.train_prepared(self.prepared, self._progress)
+            if self._check:
+                self._offset = self.step
+                self.held_out = mm_training.held_out(self.prepared, self._progress)
         except Exception as exc:  # handed to the UI thread, which reports it
             self.failure = exc
 

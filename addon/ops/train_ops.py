@@ -33,7 +33,7 @@ def _finish(op, scene, job):
         raise job.failure
     model = job.result
     name = settings.model_name.strip() or "Model"
-    models.store_model(scene, model, name)
+    models.store_model(scene, model, name, job.held_out)
     r = model.report
     settings.status = "Trained '%s' in %.1f s (%s)" % (name, r["seconds"], models._summary(model))
     pieces = job.prepared.pieces
@@ -68,7 +68,8 @@ class MIDIMOTION_OT_train(bpy.types.Operator):
 
     @report_errors
     def execute(self, context):
-        job = models.TrainingJob(models.prepare_scene(context.scene)).run()
+        job = models.TrainingJob(models.prepare_scene(context.scene),
+                                 context.scene.midimotion_train.held_out_check).run()
         return _finish(self, context.scene, job)
 
     def invoke(self, context, event):  # (not decorated: Blender counts invoke's arguments)
@@ -79,7 +80,7 @@ class MIDIMOTION_OT_train(bpy.types.Operator):
         except (models.midimotion.MidiMotionError, OSError, ValueError) as exc:
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}
-        self._job = models.TrainingJob(prepared).start()
+        self._job = models.TrainingJob(prepared, settings.held_out_check).start()
         self._scene_name = scene.name  # the training's scene, whichever scene is shown later
         settings.running, settings.progress, settings.status = True, 0.0, "Training..."
         wm = context.window_manager

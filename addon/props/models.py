@@ -6,8 +6,8 @@ and the state of a running training live in ``scene.midimotion_train``.
 """
 
 import bpy
-from bpy.props import (BoolProperty, CollectionProperty, FloatProperty, IntProperty, PointerProperty,
-                       StringProperty)
+from bpy.props import (BoolProperty, CollectionProperty, EnumProperty, FloatProperty, IntProperty,
+                       PointerProperty, StringProperty)
 
 ORDER = 30
 
@@ -16,18 +16,31 @@ class MIDIMOTION_PG_model(bpy.types.PropertyGroup):
     # name (StringProperty) comes with PropertyGroup.
     json: StringProperty(name="JSON", description="The model file's text (format midimotion-model)")
     summary: StringProperty(name="Summary", description="Networks, rows and final errors")
+    held_out: StringProperty(name="Held-out Fidelity",
+                             description="How well the model predicts music it did not train on (lines)")
 
 
 class MIDIMOTION_PG_train(bpy.types.PropertyGroup):
     model_name: StringProperty(name="Model Name", default="Model",
                                description="Name to store the trained model under (replaced if it exists)")
+    preset: EnumProperty(
+        name="Method",
+        items=(("fidelity", "Fidelity", "Note-level cues, per-piece normalisation and weight decay: follows the "
+                "performer best on music it has not seen (the default)"),
+               ("thesis", "Thesis", "The method of the thesis exactly, for comparison")),
+        default="fidelity", description="How the networks learn (a training preset)")
+    held_out_check: BoolProperty(
+        name="Check on Unseen Music", default=True,
+        description="After training, retrain with each piece left out in turn and say how well the model "
+                    "predicts music it did not train on (a few more trainings)")
     hidden_units: IntProperty(name="Hidden Units", default=6, min=1, max=64,
                               description="Tanh units of each network's hidden layer")
     max_iterations: IntProperty(name="Iterations", default=300, min=1, max=100000,
                                 description="Scaled conjugate gradient iterations per network")
     seed: IntProperty(name="Seed", default=1, min=0, description="Seed of the initial weights")
     weight_decay: FloatProperty(name="Weight Decay", default=0.0, min=0.0, precision=4,
-                                description="alpha of the weight decay term (0 = none)")
+                                description="alpha of the weight decay term (0 = the method's: none for "
+                                            "Thesis, 0.01 for Fidelity)")
     threads: IntProperty(name="Threads", default=0, min=0, max=64,
                          description="Networks trained at once (0 = all cores)")
     # State of a running training (written by the modal operator; saved with

@@ -13,6 +13,18 @@ class MIDIMOTION_UL_models(bpy.types.UIList):
         row.prop(item, "name", text="", emboss=False, icon="NETWORK_DRIVE")
 
 
+def draw_held_out(layout, text):
+    """The held-out fidelity of a model, one line each, warnings marked."""
+    if not text:
+        return
+    box = layout.box()
+    for line in text.split("\n"):
+        if line.startswith("warning: "):
+            box.label(text=line[len("warning: "):], icon="ERROR")
+        else:
+            box.label(text=line.strip())
+
+
 class MIDIMOTION_PT_train(bpy.types.Panel):
     bl_label = "Train"
     bl_idname = "MIDIMOTION_PT_train"
@@ -32,6 +44,8 @@ class MIDIMOTION_PT_train(bpy.types.Panel):
         layout = self.layout
         col = layout.column(align=True)
         col.prop(settings, "model_name")
+        col.prop(settings, "preset")
+        col.prop(settings, "held_out_check")
         col.prop(settings, "hidden_units")
         col.prop(settings, "max_iterations")
         col.prop(settings, "seed")
@@ -56,6 +70,7 @@ class MIDIMOTION_PT_train(bpy.types.Panel):
         pg = models.active_model(scene)
         if pg is not None:
             layout.label(text=pg.summary)
+            draw_held_out(layout, pg.held_out)
         row = layout.row(align=True)
         row.operator("midimotion.model_import", text="Load", icon="IMPORT")
         row.operator("midimotion.model_export", text="Export", icon="EXPORT")
