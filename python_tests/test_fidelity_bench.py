@@ -32,6 +32,7 @@ def bench(request):
         pytest.skip("the shared MIDI folder lacks %s" % ", ".join(missing))
     import bench_fidelity as bf  # noqa: E402
     results, nets, performers, seconds = bf.run(folder, PERFORMERS, seeds=1, stages=True, names=SLICE,
+                                                methods=("thesis", "fidelity"),
                                                 folds=((0, 1), (2, 3)), excerpt_s=45.0)
     print("\n" + bf.table(results, nets, performers))
     return results, nets
@@ -63,3 +64,18 @@ def test_generation_from_the_true_curves_keeps_most_of_the_timing_and_reach(benc
     t = pooled(results, "target curves")
     assert t.normalised_f1() > 0.4, t.normalised_f1()
     assert t.reach_fraction() > 0.4, t.reach_fraction()
+
+
+def test_rate_following_peaks_keep_more_of_the_true_timing_than_the_thesis_rule(bench):
+    results, _ = bench
+    rate, thesis = pooled(results, "target curves, rate"), pooled(results, "target curves")
+    assert rate.normalised_f1() > thesis.normalised_f1() + 0.05, (rate.normalised_f1(), thesis.normalised_f1())
+
+
+def test_fidelity_preset_beats_the_thesis_on_unseen_pieces(bench):
+    results, nets = bench
+    fid, thesis = pooled(results, "fidelity"), pooled(results, "thesis")
+    assert fid.normalised_f1() > thesis.normalised_f1() + 0.04, (fid.normalised_f1(), thesis.normalised_f1())
+    auc = {m: sum(x["auc"] for p in PERFORMERS for x in nets[m][p]) / sum(len(nets[m][p]) for p in PERFORMERS)
+           for m in ("fidelity", "thesis")}
+    assert auc["fidelity"] > 0.6 and auc["fidelity"] > auc["thesis"] + 0.05, auc

@@ -25,7 +25,7 @@ import numpy as np  # noqa: E402
 import fidelity as fb  # noqa: E402
 from midimotion import _core  # noqa: E402
 from midimotion.generation import generate  # noqa: E402
-from midimotion.training import prepare, train_prepared  # noqa: E402
+from midimotion.training import prepare, preset_params, train_prepared  # noqa: E402
 
 HANDS = ("left", "right")
 
@@ -45,6 +45,10 @@ def curve_motion(model, hand, peak, mu_m, mu_v, seed, params=None, no_trim=False
     p = _core.GenerateParams() if params is None else params
     p = _core.GenerateParams.from_dict(p.to_dict())
     p.seed = seed
+    if p.peak_sampling < 0:  # as the model's preset, as generation from a model does
+        p.peak_sampling = int(model.learn.preset)
+    if p.amplitude_sampling < 0:
+        p.amplitude_sampling = int(model.learn.preset)
     z = np.zeros_like(peak)
     big = 1e6 if no_trim else None
     out = _core.generate.generate_hand(
@@ -75,56 +79,103 @@ def score_motion(truth, hands_positions, rng):
     return total
 
 
-def train(es, preset):
-    learn = _core.LearnParams(fps=fb.FPS, seed=1, threads=0)
-    prepared = prepare(es, learn=learn)
+# The trained methods: a preset of midimotion.training plus parameter
+# overrides per stage (music, learn, generate). "thesis" and "fidelity" are
+# the presets exactly as the CLI and the add-on train them.
+METHODS = {
+    "thesis": {"preset": "thesis"},
+    "fidelity": {"preset": "fidelity"},
+}
+# The steps from one to the other (--variants), to measure each change's gain.
+VARIANTS = {
+    "thesis + rate peaks": {"preset": "thesis", "generate": {"peak_sampling": 1}},
+    "thesis + cues": {"preset": "thesis", "music": {"note_cues": 1}},
+    "thesis + cues + decay 0.01": {"preset": "thesis", "music": {"note_cues": 1}, "learn": {"weight_decay": 0.01}},
+    "thesis + cues + decay + rate peaks": {"preset": "thesis", "music": {"note_cues": 1},
+                                           "learn": {"weight_decay": 0.01}, "generate": {"peak_sampling": 1}},
+    "fidelity, decay 0.003": {"preset": "fidelity", "learn": {"weight_decay": 0.003}},
+    "fidelity, decay 0.03": {"preset": "fidelity", "learn": {"weight_decay": 0.03}},
+    "fidelity, 10 hidden": {"preset": "fidelity", "learn": {"hidden_units": 10}},
+    "fidelity, speed fast": {"preset": "fidelity", "generate": {"speed": 0}},
+    "fidelity, amplitudes drawn": {"preset": "fidelity", "generate": {"amplitude_sampling": 0}},
+    "fidelity, 1000 it.": {"preset": "fidelity", "learn": {"max_iterations": 1000}},
+    "fidelity, 10 hidden, 1000 it.": {"preset": "fidelity", "learn": {"max_iterations": 1000, "hidden_units": 10}},
+}
+
+
+def params_of(method, stage, obj):
+    for k, v in METHODS[method].get(stage, {}).items():
+        setattr(obj, k, v)
+    return obj
+
+
+def train(es, method):
+    music, motion, learn = preset_params(METHODS[method]["preset"])
+    learn.fps, learn.seed, learn.threads = fb.FPS, 1, 0
+    prepared = prepare(es, music=params_of(method, "music", music), motion=motion,
+                       learn=params_of(method, "learn", learn))
     return train_prepared(prepared), prepared
 
 
 def run(folder, performers=None, seeds=3, stages=False, names=fb.PIECES, folds=fb.FOLDS,
-        excerpt_s=fb.EXCERPT_S):
+        excerpt_s=fb.EXCERPT_S, methods=None, train_pieces=None, train_takes=None):
     """Every method on every performer; returns (results, nets, performers, seconds):
-    results[method][performer] is a fidelity.Tally, nets[performer] a list of
+    results[method][performer] is a fidelity.Tally, nets[method][performer] a list of
     network_scores per fold."""
     pieces = fb.load_pieces(folder, names, excerpt_s)
     performers = list(fb.PERFORMERS) if not performers else list(performers)
+    trained = list(METHODS) if not methods else list(methods)
     seeds = list(range(1, seeds + 1))
-    methods = ["thesis", "onset-sync", "random"]
+    rows = trained + ["onset-sync", "random"]
     if stages:
-        methods += ["thesis curves, no trimming", "target curves", "target curves, no trimming"]
-    results = {m: {p: fb.Tally() for p in performers} for m in methods}
-    nets = {p: [] for p in performers}
+        rows += ["%s curves, no trimming" % m for m in trained] + ["%s curves, means only" % m for m in trained] + [
+            "target curves", "target curves, no trimming", "target curves, rate", "target curves, rate, no trimming"]
+    results = {m: {p: fb.Tally() for p in performers} for m in rows}
+    nets = {m: {p: [] for p in performers} for m in trained}
     rng = np.random.default_rng(7)
     t0 = time.perf_counter()
     for pi, pname in enumerate(performers):
         habits = fb.PERFORMERS[pname]
         takes = [fb.perform_takes(pc, habits, fb.TAKES, 100 * pi + i + 1) for i, pc in enumerate(pieces)]
         for fold in range(len(folds)):
-            train_idx = folds[fold]
+            train_idx = folds[fold][:train_pieces]
             test_idx = folds[(fold + 1) % len(folds)]
-            es = fb.example_set([pieces[i] for i in train_idx], [takes[i] for i in train_idx])
-            model, prepared = train(es, "thesis")
+            es = fb.example_set([pieces[i] for i in train_idx], [takes[i][:train_takes] for i in train_idx])
+            test_es = fb.example_set([pieces[i] for i in test_idx], [takes[i] for i in test_idx])
+            models = {}
+            for m in trained:
+                model, prepared = train(es, m)
+                test_prep = prepare(test_es, music=model.music, learn=_core.LearnParams(fps=fb.FPS))
+                nets[m][pname].append(fb.network_scores(model, test_prep))
+                models[m] = (model, prepared, test_prep)
+            model0, prepared0, test_prep0 = models[trained[0]]
             rate = sum(len(p) for i in train_idx
                        for t in fb.motion_peaks(takes[i], takes[i][0].frames) for p in t.values())
             rate /= sum(2 * fb.TAKES * pieces[i].load_notes()[2] for i in train_idx)
-            test_es = fb.example_set([pieces[i] for i in test_idx], [takes[i] for i in test_idx])
-            test_prep = prepare(test_es, learn=_core.LearnParams(fps=fb.FPS))
-            nets[pname].append(fb.network_scores(model, test_prep))
             for j, i in enumerate(test_idx):
                 notes, program, duration = pieces[i].load_notes()
                 truth = fb.PieceTruth(takes[i], duration)
                 frames = truth.frames
-                pp = test_prep.pieces[j]
-                feats = pp.features
-                pred = {h: model.predict(h, feats.spatial, feats.temporal) for h in HANDS}
-                tgt = {h: pp.hand_targets(h) for h in HANDS}
-                mean_m = {h: float(np.mean(prepared.pieces[0].hand_targets(h)["mu_m"])) for h in HANDS}
-                mean_v = {h: float(np.mean(prepared.pieces[0].hand_targets(h)["mu_v"])) for h in HANDS}
+                tgt = {h: test_prep0.pieces[j].hand_targets(h) for h in HANDS}
+                mean_m = {h: float(np.mean(prepared0.pieces[0].hand_targets(h)["mu_m"])) for h in HANDS}
+                mean_v = {h: float(np.mean(prepared0.pieces[0].hand_targets(h)["mu_v"])) for h in HANDS}
                 for seed in seeds:
+                    for m in trained:
+                        model = models[m][0]
+                        params = params_of(m, "generate", _core.GenerateParams(fps=fb.FPS, seed=seed))
+                        r = generate(model, notes, program, params, duration_s=frames / fb.FPS)
+                        pos = {"left": np.asarray(r.take.left), "right": np.asarray(r.take.right)}
+                        results[m][pname].add(score_motion(truth, pos, rng))
+                        if stages:
+                            feats = models[m][2].pieces[j].features
+                            pred = {h: model.predict(h, feats.spatial, feats.temporal) for h in HANDS}
+                            results["%s curves, no trimming" % m][pname].add(
+                                curves_score(model, truth, pred, frames, seed, params, True, rng))
+                            means = {h: dict(pred[h], sigma_m=np.zeros(frames), sigma_v=np.zeros(frames))
+                                     for h in HANDS}
+                            results["%s curves, means only" % m][pname].add(
+                                curves_score(model, truth, means, frames, seed, params, False, rng))
                     params = _core.GenerateParams(fps=fb.FPS, seed=seed)
-                    r = generate(model, notes, program, params, duration_s=frames / fb.FPS)
-                    pos = {"left": np.asarray(r.take.left), "right": np.asarray(r.take.right)}
-                    results["thesis"][pname].add(score_motion(truth, pos, rng))
                     # Baselines: peak times given directly; motion from the same generator with
                     # constant amplitudes at the training mean.
                     for name, times in (("onset-sync", onset_times(notes)),
@@ -132,25 +183,32 @@ def run(folder, performers=None, seeds=3, stages=False, names=fb.PIECES, folds=f
                         tally = fb.Tally()
                         for h in HANDS:
                             const = np.ones(frames)
-                            mo = curve_motion(model, h, humps_at(times, frames), const * mean_m[h],
+                            mo = curve_motion(model0, h, humps_at(times, frames), const * mean_m[h],
                                               const * mean_v[h], seed, params)
                             tally.add(truth.score(times, np.asarray(mo["positions"]), rng, h))
                         results[name][pname].add(tally)
                     if stages:
-                        rows = (("thesis curves, no trimming", pred, True),
-                                ("target curves", tgt, False), ("target curves, no trimming", tgt, True))
-                        for name, curves, no_trim in rows:
-                            pos = {}
-                            for h in HANDS:
-                                c = curves[h]
-                                n = min(frames, len(c["peak"]))
-                                mo = curve_motion(model, h, np.asarray(c["peak"])[:n], np.asarray(c["mu_m"])[:n],
-                                                  np.asarray(c["mu_v"])[:n], seed, params, no_trim,
-                                                  np.asarray(c["sigma_m"])[:n], np.asarray(c["sigma_v"])[:n])
-                                pos[h] = np.asarray(mo["positions"])
-                            results[name][pname].add(score_motion(truth, pos, rng))
+                        rate_params = _core.GenerateParams(fps=fb.FPS, seed=seed, peak_sampling=1)
+                        thesis_params = _core.GenerateParams(fps=fb.FPS, seed=seed, peak_sampling=0)
+                        for name, no_trim, gp in (("target curves", False, thesis_params),
+                                                  ("target curves, no trimming", True, thesis_params),
+                                                  ("target curves, rate", False, rate_params),
+                                                  ("target curves, rate, no trimming", True, rate_params)):
+                            results[name][pname].add(curves_score(model0, truth, tgt, frames, seed, gp,
+                                                                  no_trim, rng))
         print("  %s done (%.1f s)" % (pname, time.perf_counter() - t0), file=sys.stderr, flush=True)
     return results, nets, performers, time.perf_counter() - t0
+
+
+def curves_score(model, truth, curves, frames, seed, params, no_trim, rng):
+    pos = {}
+    for h in HANDS:
+        c = curves[h]
+        n = min(frames, len(c["peak"]))
+        mo = curve_motion(model, h, *(np.asarray(c[k])[:n] for k in ("peak", "mu_m", "mu_v")), seed, params,
+                          no_trim, np.asarray(c["sigma_m"])[:n], np.asarray(c["sigma_v"])[:n])
+        pos[h] = np.asarray(mo["positions"])
+    return score_motion(truth, pos, rng)
 
 
 def table(results, nets, performers):
@@ -167,10 +225,12 @@ def table(results, nets, performers):
         lines.append("| **%s** | **all** | **%.2f** | %.2f (%.2f) | %.2f | **%.2f** |" % (
             m, allt.normalised_f1(), allt.raw_f1(), allt.ceil / allt.n, allt.rate_ratio(), allt.reach_fraction()))
     lines += ["", "| networks on unseen pieces | performer | peak(t) AUC | peak(t) r | sqrt(mu_v) r |", "|---|---|---:|---:|---:|"]
-    for p in performers:
-        s = nets[p]
-        lines.append("| thesis | %s | %.2f | %.2f | %.2f |" % (
-            p, np.mean([x["auc"] for x in s]), np.mean([x["peak_r"] for x in s]), np.mean([x["reach_r"] for x in s])))
+    for m, per in nets.items():
+        for p in performers:
+            s = per[p]
+            lines.append("| %s | %s | %.2f | %.2f | %.2f |" % (
+                m, p, np.mean([x["auc"] for x in s]), np.mean([x["peak_r"] for x in s]),
+                np.mean([x["reach_r"] for x in s])))
     return "\n".join(lines)
 
 
@@ -179,14 +239,22 @@ def main():
     ap.add_argument("--seeds", type=int, default=3, help="generation seeds per piece (default 3)")
     ap.add_argument("--performer", action="append", help="only this performer (repeatable)")
     ap.add_argument("--stages", action="store_true", help="add the stage-loss rows")
+    ap.add_argument("--method", action="append", help="only this trained method (repeatable; default all)")
+    ap.add_argument("--variants", action="store_true", help="also the variants tried on the way")
+    ap.add_argument("--train-pieces", type=int, help="train on only the first N pieces of each fold")
+    ap.add_argument("--train-takes", type=int, help="train on only the first N takes of each piece")
     args = ap.parse_args()
+    if args.variants:
+        METHODS.update(VARIANTS)
     folder = fb.data_dir()
     if folder is None:
         sys.exit("the shared MIDI folder (../shared/data/midi beside the checkout) is not there")
-    results, nets, performers, seconds = run(folder, args.performer, args.seeds, args.stages)
+    results, nets, performers, seconds = run(folder, args.performer, args.seeds, args.stages, methods=args.method,
+                                             train_pieces=args.train_pieces, train_takes=args.train_takes)
     print(table(results, nets, performers))
-    print("\n%d performers, %d pieces in %d folds, %d takes each, %d seeds; %.1f s"
-          % (len(performers), len(fb.PIECES), len(fb.FOLDS), fb.TAKES, args.seeds, seconds))
+    print("\n%d performers, %d pieces in %d folds, %d takes each (trained on %s pieces, %s takes), %d seeds; %.1f s"
+          % (len(performers), len(fb.PIECES), len(fb.FOLDS), fb.TAKES, args.train_pieces or "all",
+             args.train_takes or "all", args.seeds, seconds))
 
 
 if __name__ == "__main__":

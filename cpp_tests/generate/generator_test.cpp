@@ -277,6 +277,26 @@ TEST(Generator, RateSamplingFollowsTheMassOfEachHump) {
   EXPECT_LE(mg::generate_hand(job).report.candidates, static_cast<int>(3 * single.size()));
 }
 
+TEST(Generator, MeanAmplitudesPutEveryPeakAtTheMeanDistance) {
+  Synthetic s = make_synthetic(30.0);
+  s.job.params.amplitude_sampling = 1;
+  s.job.curves.sigma_m.setConstant(0.2);  // large sigmas: ignored in this mode
+  s.job.curves.sigma_v.setConstant(0.01);
+  const auto out = mg::generate_hand(s.job);
+  ASSERT_GT(out.peak_times_s.size(), 3u);
+  std::size_t checked = 0;
+  for (std::size_t i = 0; i < out.control_times_s.size(); ++i) {
+    for (double t : out.peak_times_s) {
+      if (out.control_times_s[i] != t) continue;
+      const core::Vec3 d = out.control_points.row(static_cast<Eigen::Index>(i)).transpose() - s.job.limits.centre;
+      EXPECT_NEAR(d.norm(), 0.2 + 0.05, 1e-12);  // mu_m + sqrt(mu_v)
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, out.peak_times_s.size());
+  EXPECT_EQ(out.report.resampled, 0);
+}
+
 TEST(Generator, ValidateNamesTheField) {
   Synthetic s = make_synthetic(5.0);
   auto expect_field = [](mg::HandGenerationJob j, const std::string& field) {

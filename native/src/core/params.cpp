@@ -109,6 +109,8 @@ void GenerateParams::validate() const {
   if (!(reach_margin >= 0.0 && reach_margin <= 0.1)) bad(s, "reach_margin", "must be in [0, 0.1]");
   if (peak_sampling < -1 || peak_sampling > 1)
     bad(s, "peak_sampling", "must be -1 (as the model), 0 (thesis) or 1 (rate)");
+  if (amplitude_sampling < -1 || amplitude_sampling > 1)
+    bad(s, "amplitude_sampling", "must be -1 (as the model), 0 (thesis) or 1 (means)");
 }
 
 }  // namespace midimotion::core

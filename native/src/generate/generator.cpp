@@ -285,8 +285,13 @@ HandMotion generate_hand(const HandGenerationJob& job) {
     q.t = t;
     q.prob = cand[idx].prob;
     q.theta = rng.normal(theta_k, sigma_theta);
-    q.m = positive_normal(at(c.mu_m, fps, t), at(c.sigma_m, fps, t), rng, &rep.resampled);
-    q.sv = std::sqrt(positive_normal(at(c.mu_v, fps, t), at(c.sigma_v, fps, t), rng, &rep.resampled));
+    if (P.amplitude_sampling == 1) {
+      q.m = std::max(0.0, at(c.mu_m, fps, t));
+      q.sv = std::sqrt(std::max(0.0, at(c.mu_v, fps, t)));
+    } else {
+      q.m = positive_normal(at(c.mu_m, fps, t), at(c.sigma_m, fps, t), rng, &rep.resampled);
+      q.sv = std::sqrt(positive_normal(at(c.mu_v, fps, t), at(c.sigma_v, fps, t), rng, &rep.resampled));
+    }
     peaks.push_back(q);
   }
 

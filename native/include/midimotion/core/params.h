@@ -146,6 +146,10 @@ struct GenerateParams {
   // many per hump as its mass of peak(t) predicts, at its mass quantiles);
   // -1 as the model's preset (thesis when generating from plain curves).
   int peak_sampling = -1;
+  // Amplitudes at a peak (generator.h step 3): 0 thesis (m and v drawn from
+  // the predicted normals); 1 means (m = mu_m, v = mu_v: the predicted
+  // sigmas, noisy on new music, are left out); -1 as the model's preset.
+  int amplitude_sampling = -1;
 
   template <class V>
   void visit(V&& v) {
@@ -159,6 +163,7 @@ struct GenerateParams {
     v("wrist_exaggeration", wrist_exaggeration);
     v("reach_margin", reach_margin);
     v("peak_sampling", peak_sampling);
+    v("amplitude_sampling", amplitude_sampling);
   }
   void validate() const;
 };

@@ -33,7 +33,10 @@
 //     of two close candidates the more probable survives.
 //  3. At each kept peak: m ~ N(mu_m, sigma_m^2), m > 0 and v ~ N(mu_v,
 //     sigma_v^2), v > 0 (resampled; after 64 tries the mean, floored at 0),
-//     dist = m + sqrt(v).
+//     dist = m + sqrt(v). With amplitude_sampling 1 (means) [D, issue 10]:
+//     m = mu_m and v = mu_v (floored at 0), no draws: on music the model
+//     has not seen the predicted sigmas are mostly noise, and following the
+//     predicted means won on the fidelity benchmark (reach and peaks).
 //  4. r primary axes drawn once per hand uniformly in [-pi, pi); a new axis
 //     (one of the r at random, with a new sigma_theta uniform in
 //     (0, axis_sigma_max_deg]) whenever a peak enters a new musical phrase
