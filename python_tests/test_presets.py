@@ -102,3 +102,18 @@ def test_train_command_presets_and_explicit_options(cli, tmp_path):
     assert "did not train on" not in proc.stdout
     bad = cli("train", manifest, "-o", out, "--preset", "nonsense", check=False)
     assert bad.returncode == 2 and "preset" in bad.stderr
+
+
+def test_a_hand_whose_examples_never_moved_rests_at_its_centre():
+    # A performer who stood still (e.g. one who follows accents, on music
+    # without any) leaves v_max = a_max = 0; generation must not fail.
+    m = train_prepared(with_preset("fidelity"))
+    doc = json.loads(m.to_json())
+    doc["hands"]["left"]["v_max"] = 0.0
+    doc["hands"]["left"]["a_max"] = 0.0
+    still = _core.learn.Model.from_json(json.dumps(doc), "still.json")
+    notes, program, _ = small_set().pieces[0].load_notes()
+    g = generate(still, notes, program, _core.GenerateParams(fps=30.0, seed=3))
+    left = np.asarray(g.take.left)
+    assert g.report["trained"] == {"left": False, "right": True}
+    assert np.allclose(left, left[0]) and np.allclose(left[0], np.asarray(still.hand("left").centre))

@@ -24,7 +24,7 @@ MotionResult generate_motion(const learn::Model& model, const music::Features& f
     HandMotion& motion = out.hands[h];
     const double arm = hm.arm_length > 0.0 ? hm.arm_length : (rig.arm_length[h] > 0 ? rig.arm_length[h] : 1.0);
     const double k = rig.arm_length[h] > 0.0 ? rig.arm_length[h] / arm : 1.0;
-    if (!hm.trained) {
+    if (!hm.trained || !(hm.v_max > 0.0) || !(hm.a_max > 0.0)) {
       motion.fps = params.fps;
       motion.positions = core::Positions(frames, 3);
       motion.positions.rowwise() = (k * hm.centre).transpose();

@@ -32,7 +32,9 @@ struct MotionResult {
 };
 
 // frames = -1 covers the features. The model's hands that were not trained
-// rest at their motion centre (reported through `trained`).
+// rest at their motion centre (reported through `trained`), and so do hands
+// whose examples never moved (v_max or a_max 0: a performer who stood still
+// through every example gives no limits to move within) [D].
 MotionResult generate_motion(const learn::Model& model, const music::Features& features,
                              const core::GenerateParams& params, const RigPlacement& rig = {},
                              Eigen::Index frames = -1);

@@ -2,7 +2,8 @@
 
 Writes, for every frame (frame i at i / fps seconds), the 41 spatial and 22
 temporal inputs of SPEC 3 as CSV with the header ``time`` + the names in
-``_core.music.SPATIAL_NAMES`` + ``_core.music.TEMPORAL_NAMES``, and prints a
+``_core.music.SPATIAL_NAMES`` + ``_core.music.TEMPORAL_NAMES`` (with
+``--note-cues 1`` each followed by the 13 ``CUE_NAMES``), and prints a
 short summary (frames, extrema, phrases, sustain). Every ``MusicParams``
 field is an option (``--window-s 4``...), generated from
 ``MusicParams.fields()`` so a new parameter needs no edit here.
@@ -58,7 +59,9 @@ def run(args):
     program = int(track.program) if args.program is None else args.program
     f = _core.music.extract_features(track.notes, program, params, args.fps, args.frames)
     table = np.column_stack([f.times, f.spatial, f.temporal])
-    header = ",".join(("time",) + tuple(_core.music.SPATIAL_NAMES) + tuple(_core.music.TEMPORAL_NAMES))
+    cues = tuple(_core.music.CUE_NAMES) if params.note_cues else ()
+    header = ",".join(("time",) + tuple(_core.music.SPATIAL_NAMES) + cues + tuple(_core.music.TEMPORAL_NAMES) +
+                      tuple("temporal_" + c for c in cues))
     if args.output == "-":
         np.savetxt(sys.stdout, table, delimiter=",", fmt="%.9g", header=header, comments="")
     else:
