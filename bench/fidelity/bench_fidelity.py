@@ -54,7 +54,10 @@ def curve_motion(model, hand, peak, mu_m, mu_v, seed, params=None, no_trim=False
     out = _core.generate.generate_hand(
         peak, mu_m, z if sigma_m is None else sigma_m, mu_v, z if sigma_v is None else sigma_v,
         curve_fps=fb.FPS, hand=HANDS.index(hand), params=p,
-        v_max=big or hm.v_max, a_max=big or hm.a_max, arm_length=hm.arm_length, centre=hm.centre)
+        # A hand whose examples never moved has no limits (0): the baselines then use
+        # the generator's defaults.
+        v_max=big or (hm.v_max if hm.v_max > 0 else 1.0), a_max=big or (hm.a_max if hm.a_max > 0 else 10.0),
+        arm_length=hm.arm_length, centre=hm.centre)
     return out
 
 
