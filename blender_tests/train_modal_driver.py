@@ -165,6 +165,10 @@ def begin(name, iterations, model_name, win=None):
         assert bpy.ops.midimotion.examples_import(filepath=MANIFEST) == {"FINISHED"}
     settings = scene.midimotion_train
     settings.max_iterations, settings.model_name = iterations, model_name
+    # The scenarios time trainings that run to their iteration limit: the
+    # thesis method (no weight decay, so no early stop by tolerance), no
+    # held-out check after it.
+    settings.preset, settings.held_out_check = "thesis", False
     invoke_train(win or window())
 
 
