@@ -117,3 +117,12 @@ def test_a_hand_whose_examples_never_moved_rests_at_its_centre():
     left = np.asarray(g.take.left)
     assert g.report["trained"] == {"left": False, "right": True}
     assert np.allclose(left, left[0]) and np.allclose(left[0], np.asarray(still.hand("left").centre))
+
+
+def test_weight_decay_selection_scores_each_candidate_on_left_out_pieces():
+    from midimotion.training import select_weight_decay
+    best, checks = select_weight_decay(with_preset("fidelity"), candidates=(0.001, 0.3))
+    assert set(checks) == {0.001, 0.3} and best in checks
+    assert all(h["folds"] == 3 for h in checks.values())
+    score = {d: h["peak_r"] + h["reach_r"] for d, h in checks.items()}
+    assert score[best] == max(score.values())

@@ -25,7 +25,7 @@ import numpy as np  # noqa: E402
 import fidelity as fb  # noqa: E402
 from midimotion import _core  # noqa: E402
 from midimotion.generation import generate  # noqa: E402
-from midimotion.training import prepare, preset_params, train_prepared  # noqa: E402
+from midimotion.training import prepare, preset_params, select_weight_decay, train_prepared  # noqa: E402
 
 HANDS = ("left", "right")
 
@@ -101,6 +101,7 @@ VARIANTS = {
     "fidelity, 10 hidden": {"preset": "fidelity", "learn": {"hidden_units": 10}},
     "fidelity, speed fast": {"preset": "fidelity", "generate": {"speed": 0}},
     "fidelity, amplitudes drawn": {"preset": "fidelity", "generate": {"amplitude_sampling": 0}},
+    "fidelity, decay selected": {"preset": "fidelity", "select": True},
     "fidelity, 1000 it.": {"preset": "fidelity", "learn": {"max_iterations": 1000}},
     "fidelity, 10 hidden, 1000 it.": {"preset": "fidelity", "learn": {"max_iterations": 1000, "hidden_units": 10}},
 }
@@ -117,6 +118,8 @@ def train(es, method):
     learn.fps, learn.seed, learn.threads = fb.FPS, 1, 0
     prepared = prepare(es, music=params_of(method, "music", music), motion=motion,
                        learn=params_of(method, "learn", learn))
+    if METHODS[method].get("select"):
+        prepared.learn.weight_decay = select_weight_decay(prepared)[0]
     return train_prepared(prepared), prepared
 
 

@@ -348,3 +348,26 @@ def held_out_lines(h):
              "  peaks follow the performer %s (AUC %.2f; 0.5 is chance)" % (h["peaks_text"], h["peak_auc"]),
              "  reach follows the performer %s (r %.2f)" % (h["reach_text"], h["reach_r"])]
     return lines + ["warning: " + w for w in h["warnings"]]
+
+
+def select_weight_decay(prepared, candidates=(0.003, 0.01, 0.03), progress=None):
+    """Model selection on the user's own examples: the weight decay among
+    ``candidates`` whose held-out check (``held_out``) predicts the left-out
+    music best (the sum of the peak(t) and oscillation-size correlations).
+    Returns (decay, {decay: held-out dict}); the chosen check is the model's."""
+    checks = {}
+    for k, decay in enumerate(candidates):
+        learn = _core.LearnParams.from_dict(prepared.learn.to_dict())
+        learn.weight_decay = float(decay)
+        sub = Prepared(prepared.pieces, prepared.analysis, prepared.music, prepared.motion, learn, 0.0)
+
+        def step(s, total, error, k=k):
+            return progress is None or progress(k * total + s, len(candidates) * total, error)
+
+        checks[decay] = held_out(sub, step)
+
+    def score(h):
+        return sum(x if x == x else -1.0 for x in (h["peak_r"], h["reach_r"]))
+
+    best = max(candidates, key=lambda d: score(checks[d]))
+    return best, checks
