@@ -49,6 +49,8 @@ def curve_motion(model, hand, peak, mu_m, mu_v, seed, params=None, no_trim=False
         p.peak_sampling = int(model.learn.preset)
     if p.amplitude_sampling < 0:
         p.amplitude_sampling = int(model.learn.preset)
+    if p.peak_power == 0.0:
+        p.peak_power = 2.0 if int(model.learn.preset) == 1 else 1.0
     z = np.zeros_like(peak)
     big = 1e6 if no_trim else None
     out = _core.generate.generate_hand(
@@ -101,6 +103,8 @@ VARIANTS = {
     "fidelity, 10 hidden": {"preset": "fidelity", "learn": {"hidden_units": 10}},
     "fidelity, speed fast": {"preset": "fidelity", "generate": {"speed": 0}},
     "fidelity, amplitudes drawn": {"preset": "fidelity", "generate": {"amplitude_sampling": 0}},
+    "fidelity, peak power 1": {"preset": "fidelity", "generate": {"peak_power": 1.0}},
+    "fidelity, peak power 3": {"preset": "fidelity", "generate": {"peak_power": 3.0}},
     "fidelity, decay selected": {"preset": "fidelity", "select": True},
     "fidelity, 1000 it.": {"preset": "fidelity", "learn": {"max_iterations": 1000}},
     "fidelity, 10 hidden, 1000 it.": {"preset": "fidelity", "learn": {"max_iterations": 1000, "hidden_units": 10}},

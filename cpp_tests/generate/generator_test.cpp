@@ -297,6 +297,37 @@ TEST(Generator, MeanAmplitudesPutEveryPeakAtTheMeanDistance) {
   EXPECT_EQ(out.report.resampled, 0);
 }
 
+TEST(Generator, PeakPowerMovesCandidatesToTheConfidentHumpKeepingTheRate) {
+  // Two humps of one peak's mass each: one tall and narrow (1.0 over 13
+  // frames), one low and wide (0.25 over 52 frames). At power 1 both get one
+  // candidate; at power 2 mass moves to the tall one (rescaled to the same
+  // total, then clamped at 1): it keeps its one, the low one gets 0.4 on
+  // average.
+  mg::HandGenerationJob job = make_synthetic(20.0).job;
+  job.curves.peak.setZero();
+  job.curves.peak.segment(294, 13).setConstant(1.0);   // around 5 s
+  job.curves.peak.segment(874, 52).setConstant(0.25);  // around 15 s
+  job.params.peak_sampling = 1;
+  job.limits.v_max = job.limits.a_max = 1e6;
+  auto count = [&](double power) {
+    job.params.peak_power = power;
+    double tall = 0, low = 0;
+    for (int k = 0; k < 100; ++k) {
+      job.params.seed = 40 + static_cast<std::uint64_t>(k);
+      for (double t : mg::generate_hand(job).peak_times_s) (t < 10.0 ? tall : low) += 0.01;
+    }
+    return std::make_pair(tall, low);
+  };
+  const auto [tall1, low1] = count(1.0);
+  EXPECT_NEAR(tall1, 1.0, 1e-9);
+  EXPECT_NEAR(low1, 1.0, 1e-9);
+  // Power 2: masses 13 and 52/16 = 3.25, scaled by 26 / 16.25 = 1.6 and clamped
+  // at 1: the tall hump keeps 13 (e = 1), the low one 5.2 (e = 0.4).
+  const auto [tall2, low2] = count(2.0);
+  EXPECT_NEAR(tall2, 1.0, 1e-9);
+  EXPECT_NEAR(low2, 0.4, 0.12);
+}
+
 TEST(Generator, ValidateNamesTheField) {
   Synthetic s = make_synthetic(5.0);
   auto expect_field = [](mg::HandGenerationJob j, const std::string& field) {

@@ -111,6 +111,8 @@ void GenerateParams::validate() const {
     bad(s, "peak_sampling", "must be -1 (as the model), 0 (thesis) or 1 (rate)");
   if (amplitude_sampling < -1 || amplitude_sampling > 1)
     bad(s, "amplitude_sampling", "must be -1 (as the model), 0 (thesis) or 1 (means)");
+  if (!(peak_power == 0.0 || (peak_power >= 1.0 && peak_power <= 16.0)))
+    bad(s, "peak_power", "must be 0 (as the model) or in [1, 16]");
 }
 
 }  // namespace midimotion::core

@@ -103,6 +103,18 @@ double draw_time(const core::Vector& p, double fps, const Hump& h, core::Rng& rn
   return std::clamp(t, static_cast<double>(h.lo) / fps, static_cast<double>(h.hi) / fps);
 }
 
+// peak(t)^power (clamped to [0, 1]) rescaled to the curve's mass, then
+// clamped to 1 again; power <= 1 (0 = unresolved) leaves the curve.
+core::Vector sharpen(const core::Vector& p, double power) {
+  core::Vector c = p.cwiseMax(0.0).cwiseMin(1.0);
+  if (!(power > 1.0)) return c;
+  const double mass = c.sum();
+  core::Vector s = c.array().pow(power).matrix();
+  const double smass = s.sum();
+  if (smass > 0.0) s *= mass / smass;
+  return s.cwiseMin(1.0);
+}
+
 double hump_mass(const core::Vector& p, const Hump& h) {
   double total = 0.0;
   for (Eigen::Index i = h.lo; i <= h.hi; ++i) total += std::max(0.0, p[i]);
@@ -203,8 +215,10 @@ HandMotion generate_hand(const HandGenerationJob& job) {
   out.axes_rad.resize(static_cast<std::size_t>(P.primary_axes));
   for (auto& th : out.axes_rad) th = rng.uniform(-kPi, kPi);
 
-  // Step 1: candidates.
-  const std::vector<Hump> humps = find_humps(c.peak, job.min_hump_prominence);
+  // Step 1: candidates (rate sampling on the sharpened curve, see generator.h).
+  const core::Vector sharpened = P.peak_sampling == 1 ? sharpen(c.peak, P.peak_power) : core::Vector();
+  const core::Vector& peak_curve = P.peak_sampling == 1 ? sharpened : c.peak;
+  const std::vector<Hump> humps = find_humps(peak_curve, job.min_hump_prominence);
   rep.humps = static_cast<int>(humps.size());
   struct Candidate {
     double t, prob;
@@ -213,9 +227,9 @@ HandMotion generate_hand(const HandGenerationJob& job) {
   if (P.peak_sampling == 1) {
     const double per_peak = 2.0 * job.peak_dt_s * fps + 1.0;
     for (const Hump& h : humps) {
-      const double e = hump_mass(c.peak, h) / per_peak;
+      const double e = hump_mass(peak_curve, h) / per_peak;
       const int k = static_cast<int>(std::floor(e)) + (rng.uniform() < e - std::floor(e) ? 1 : 0);
-      for (double t : mass_quantiles(c.peak, fps, h, k)) cand.push_back({t, std::min(1.0, e)});
+      for (double t : mass_quantiles(peak_curve, fps, h, k)) cand.push_back({t, std::min(1.0, e)});
     }
   } else {
     for (const Hump& h : humps) {

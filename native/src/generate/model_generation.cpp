@@ -52,6 +52,7 @@ MotionResult generate_motion(const learn::Model& model, const music::Features& f
     job.params = params;
     if (job.params.peak_sampling < 0) job.params.peak_sampling = model.learn.preset == 1 ? 1 : 0;
     if (job.params.amplitude_sampling < 0) job.params.amplitude_sampling = model.learn.preset == 1 ? 1 : 0;
+    if (job.params.peak_power == 0.0) job.params.peak_power = model.learn.preset == 1 ? 2.0 : 1.0;
     job.peak_dt_s = model.motion.peak_dt_s;
     job.frames = frames;
     motion = generate_hand(job);

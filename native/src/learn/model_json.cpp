@@ -203,7 +203,8 @@ class Reader {
       // thesis's behaviour) when a file written before them lacks them.
       const std::string name(field);
       if ((name == "note_cues" || name == "piece_normalise" || name == "preset" ||
-           name == "peak_sampling" || name == "amplitude_sampling") && !v.contains(field)) return;
+           name == "peak_sampling" || name == "amplitude_sampling" ||
+           name == "peak_power") && !v.contains(field)) return;
       const json& f = member(v, path, field);
       const std::string at = path + "." + field;
       if constexpr (std::is_same_v<T, bool>) {

@@ -150,6 +150,11 @@ struct GenerateParams {
   // the predicted normals); 1 means (m = mu_m, v = mu_v: the predicted
   // sigmas, noisy on new music, are left out); -1 as the model's preset.
   int amplitude_sampling = -1;
+  // Rate sampling only: candidates follow peak(t)^peak_power, rescaled to
+  // keep the curve's total mass (the predicted rate); > 1 concentrates the
+  // peaks where the prediction is confident. 0 = as the model's preset (2
+  // for fidelity, 1 otherwise); else >= 1.
+  double peak_power = 0.0;
 
   template <class V>
   void visit(V&& v) {
@@ -164,6 +169,7 @@ struct GenerateParams {
     v("reach_margin", reach_margin);
     v("peak_sampling", peak_sampling);
     v("amplitude_sampling", amplitude_sampling);
+    v("peak_power", peak_power);
   }
   void validate() const;
 };

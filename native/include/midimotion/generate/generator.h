@@ -22,7 +22,12 @@
 //     mass (k candidates; one candidate sits at the hump's median). The
 //     expected count then follows the predicted rate, and the times follow
 //     where the mass is rather than a random draw across the hump. The
-//     candidate's probability (for trimming) is min(1, e).
+//     candidate's probability (for trimming) is min(1, e). Before that the
+//     curve (clamped to [0, 1]) is raised to peak_power and rescaled to its
+//     own total mass (then clamped to 1): the predicted rate is kept, and the
+//     peaks move to where the prediction is confident (on unseen music the
+//     networks' peak(t) has a broad floor that would otherwise spread them;
+//     power 2 won on the fidelity benchmark).
 //  2. Trimming: a pair of candidates is too close when they are less than
 //     2 T_seg apart, T_seg = max(16/9 A / v_max, sqrt(12 A / a_max)) * s with
 //     A = 2 sqrt(max mu_v at the two times) [D: SPEC's T_min bounds ONE
