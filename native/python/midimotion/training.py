@@ -11,8 +11,11 @@ intermediate arrays, for plots of what was learned.
 
 Presets (``PRESETS``): ``thesis`` is the method of the thesis exactly;
 ``fidelity`` (the default, ``DEFAULT_PRESET``) adds the note-level cues and
-per-piece normalisation of music/features.h, weight decay and rate-following
-candidate peaks, which won on the fidelity benchmark (bench/fidelity).
+per-piece normalisation of music/features.h and weight decay; a model
+trained with it also generates differently (generate/generator.h: candidate
+peaks that follow the predicted rate on the sharpened peak(t), amplitudes at
+the predicted means). Each step won on the fidelity benchmark
+(bench/fidelity, where their gains are listed).
 ``held_out`` retrains with each piece left out (or, with one piece, each half
 of it) and says how well the model predicts music it did not train on.
 """
