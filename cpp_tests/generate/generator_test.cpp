@@ -229,6 +229,105 @@ TEST(Generator, FlatPredictionRestsAtTheCentre) {
     EXPECT_EQ(m.positions.row(i), s.job.limits.centre.transpose());
 }
 
+TEST(Generator, RateSamplingFollowsTheMassOfEachHump) {
+  // Plateaus of height 1 that are 2 dt wide (one target peak each) or 4 dt
+  // plus a frame wide (two peaks next to each other), and a low hump of half
+  // a peak's mass; the rate rule gives 1, 2 and on average 0.5 candidates.
+  const double fps = 60.0;
+  const Eigen::Index n = 60 * 60;
+  mg::HandGenerationJob job = make_synthetic(60.0).job;
+  auto& c = job.curves;
+  c.peak.setZero(n);
+  for (auto* v : {&c.mu_m, &c.sigma_m, &c.mu_v, &c.sigma_v}) v->conservativeResize(n);
+  c.mu_m.setConstant(0.2);
+  c.sigma_m.setConstant(0.02);
+  c.mu_v.setConstant(0.0004);
+  c.sigma_v.setZero();
+  std::vector<double> single, dbl, low;
+  for (double t = 2.0; t < 56.0; t += 6.0) {
+    const auto i = static_cast<Eigen::Index>(std::lround(t * fps));
+    c.peak.segment(i - 6, 13).setConstant(1.0);        // 13 frames = one peak (2 dt fps + 1)
+    c.peak.segment(i + 114, 26).setConstant(1.0);      // two peaks' mass, 2 s later
+    c.peak.segment(i + 234, 13).setConstant(0.5);      // half a peak, 4 s later
+    single.push_back(t);
+    dbl.push_back(t + 126.5 / fps);
+    low.push_back(t + 4.0);
+  }
+  job.params.peak_sampling = 1;
+  job.params.speed = 0;
+  job.limits.v_max = job.limits.a_max = 1e6;  // no trimming
+  double lows = 0.0;
+  const int seeds = 200;
+  for (int k = 0; k < seeds; ++k) {
+    job.params.seed = 500 + static_cast<std::uint64_t>(k);
+    const auto out = mg::generate_hand(job);
+    int near_single = 0, near_double = 0, near_low = 0;
+    for (double t : out.peak_times_s) {
+      for (double s : single) near_single += std::abs(t - s) <= 1.0 / fps;
+      for (double d : dbl) near_double += std::abs(t - d) <= 0.25;
+      for (double l : low) near_low += std::abs(t - l) <= 1.0 / fps;
+    }
+    ASSERT_EQ(near_single, static_cast<int>(single.size())) << "seed " << job.params.seed;
+    ASSERT_EQ(near_double, 2 * static_cast<int>(dbl.size())) << "seed " << job.params.seed;
+    lows += near_low;
+  }
+  EXPECT_NEAR(lows / seeds / static_cast<double>(low.size()), 0.5, 0.05);
+  // The thesis's rule on the same curve: one candidate per hump, none double.
+  job.params.peak_sampling = 0;
+  EXPECT_LE(mg::generate_hand(job).report.candidates, static_cast<int>(3 * single.size()));
+}
+
+TEST(Generator, MeanAmplitudesPutEveryPeakAtTheMeanDistance) {
+  Synthetic s = make_synthetic(30.0);
+  s.job.params.amplitude_sampling = 1;
+  s.job.curves.sigma_m.setConstant(0.2);  // large sigmas: ignored in this mode
+  s.job.curves.sigma_v.setConstant(0.01);
+  const auto out = mg::generate_hand(s.job);
+  ASSERT_GT(out.peak_times_s.size(), 3u);
+  std::size_t checked = 0;
+  for (std::size_t i = 0; i < out.control_times_s.size(); ++i) {
+    for (double t : out.peak_times_s) {
+      if (out.control_times_s[i] != t) continue;
+      const core::Vec3 d = out.control_points.row(static_cast<Eigen::Index>(i)).transpose() - s.job.limits.centre;
+      EXPECT_NEAR(d.norm(), 0.2 + 0.05, 1e-12);  // mu_m + sqrt(mu_v)
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, out.peak_times_s.size());
+  EXPECT_EQ(out.report.resampled, 0);
+}
+
+TEST(Generator, PeakPowerMovesCandidatesToTheConfidentHumpKeepingTheRate) {
+  // Two humps of one peak's mass each: one tall and narrow (1.0 over 13
+  // frames), one low and wide (0.25 over 52 frames). At power 1 both get one
+  // candidate; at power 2 mass moves to the tall one (rescaled to the same
+  // total, then clamped at 1): it keeps its one, the low one gets 0.4 on
+  // average.
+  mg::HandGenerationJob job = make_synthetic(20.0).job;
+  job.curves.peak.setZero();
+  job.curves.peak.segment(294, 13).setConstant(1.0);   // around 5 s
+  job.curves.peak.segment(874, 52).setConstant(0.25);  // around 15 s
+  job.params.peak_sampling = 1;
+  job.limits.v_max = job.limits.a_max = 1e6;
+  auto count = [&](double power) {
+    job.params.peak_power = power;
+    double tall = 0, low = 0;
+    for (int k = 0; k < 100; ++k) {
+      job.params.seed = 40 + static_cast<std::uint64_t>(k);
+      for (double t : mg::generate_hand(job).peak_times_s) (t < 10.0 ? tall : low) += 0.01;
+    }
+    return std::make_pair(tall, low);
+  };
+  const auto [tall1, low1] = count(1.0);
+  EXPECT_NEAR(tall1, 1.0, 1e-9);
+  EXPECT_NEAR(low1, 1.0, 1e-9);
+  // Power 2: masses 13 and 52/16 = 3.25, scaled by 26 / 16.25 = 1.6 and clamped
+  // at 1: the tall hump keeps 13 (e = 1), the low one 5.2 (e = 0.4).
+  const auto [tall2, low2] = count(2.0);
+  EXPECT_NEAR(tall2, 1.0, 1e-9);
+  EXPECT_NEAR(low2, 0.4, 0.12);
+}
+
 TEST(Generator, ValidateNamesTheField) {
   Synthetic s = make_synthetic(5.0);
   auto expect_field = [](mg::HandGenerationJob j, const std::string& field) {

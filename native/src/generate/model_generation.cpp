@@ -24,7 +24,7 @@ MotionResult generate_motion(const learn::Model& model, const music::Features& f
     HandMotion& motion = out.hands[h];
     const double arm = hm.arm_length > 0.0 ? hm.arm_length : (rig.arm_length[h] > 0 ? rig.arm_length[h] : 1.0);
     const double k = rig.arm_length[h] > 0.0 ? rig.arm_length[h] / arm : 1.0;
-    if (!hm.trained) {
+    if (!hm.trained || !(hm.v_max > 0.0) || !(hm.a_max > 0.0)) {
       motion.fps = params.fps;
       motion.positions = core::Positions(frames, 3);
       motion.positions.rowwise() = (k * hm.centre).transpose();
@@ -50,6 +50,10 @@ MotionResult generate_motion(const learn::Model& model, const music::Features& f
     job.retarget.performer_shoulder = rig.shoulder[h] / k;
     job.phrases = features.phrases;
     job.params = params;
+    if (job.params.peak_sampling < 0) job.params.peak_sampling = model.learn.preset == 1 ? 1 : 0;
+    if (job.params.amplitude_sampling < 0) job.params.amplitude_sampling = model.learn.preset == 1 ? 1 : 0;
+    if (job.params.peak_power == 0.0) job.params.peak_power = model.learn.preset == 1 ? 2.0 : 1.0;
+    job.peak_dt_s = model.motion.peak_dt_s;
     job.frames = frames;
     motion = generate_hand(job);
   }

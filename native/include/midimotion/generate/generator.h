@@ -12,7 +12,22 @@
 //     (a valley must lie at least min_hump_prominence below both
 //     neighbouring maxima, so flat noise does not split a hump [D]); each
 //     hump is a candidate with probability equal to its height, at a time
-//     drawn within the hump with density proportional to peak(t).
+//     drawn within the hump with density proportional to peak(t)
+//     (peak_sampling 0, the thesis's rule). With peak_sampling 1 (rate)
+//     [D, issue 10]: a target peak(t) is 1 within +-peak_dt_s of each of a
+//     take's peaks, so one peak carries a mass of about
+//     w = 2 peak_dt_s fps + 1 frames of peak(t); a hump of mass M holds
+//     e = M / w peaks on average, and gets floor(e) candidates plus one more
+//     with probability e - floor(e), at the (j + 1/2) / k quantiles of its
+//     mass (k candidates; one candidate sits at the hump's median). The
+//     expected count then follows the predicted rate, and the times follow
+//     where the mass is rather than a random draw across the hump. The
+//     candidate's probability (for trimming) is min(1, e). Before that the
+//     curve (clamped to [0, 1]) is raised to peak_power and rescaled to its
+//     own total mass (then clamped to 1): the predicted rate is kept, and the
+//     peaks move to where the prediction is confident (on unseen music the
+//     networks' peak(t) has a broad floor that would otherwise spread them;
+//     power 2 won on the fidelity benchmark).
 //  2. Trimming: a pair of candidates is too close when they are less than
 //     2 T_seg apart, T_seg = max(16/9 A / v_max, sqrt(12 A / a_max)) * s with
 //     A = 2 sqrt(max mu_v at the two times) [D: SPEC's T_min bounds ONE
@@ -23,7 +38,10 @@
 //     of two close candidates the more probable survives.
 //  3. At each kept peak: m ~ N(mu_m, sigma_m^2), m > 0 and v ~ N(mu_v,
 //     sigma_v^2), v > 0 (resampled; after 64 tries the mean, floored at 0),
-//     dist = m + sqrt(v).
+//     dist = m + sqrt(v). With amplitude_sampling 1 (means) [D, issue 10]:
+//     m = mu_m and v = mu_v (floored at 0), no draws: on music the model
+//     has not seen the predicted sigmas are mostly noise, and following the
+//     predicted means won on the fidelity benchmark (reach and peaks).
 //  4. r primary axes drawn once per hand uniformly in [-pi, pi); a new axis
 //     (one of the r at random, with a new sigma_theta uniform in
 //     (0, axis_sigma_max_deg]) whenever a peak enters a new musical phrase
@@ -90,6 +108,7 @@ struct HandGenerationJob {
   core::GenerateParams params;
   Eigen::Index frames = -1;          // output frames at params.fps; -1 = cover the curves
   double min_hump_prominence = 0.02; // peak(t) units; [0, 1)
+  double peak_dt_s = 0.1;            // dt of the peak(t) targets (MotionParams), s; > 0
   double lead_min_s = 0.5;           // shortest lead-in / lead-out, s; > 0
 
   void validate() const;
