@@ -14,6 +14,7 @@ import shutil
 import sys
 import tempfile
 
+_profile = None
 if "bpy" not in sys.modules:
     # Plain Python: Blender as a module reads and writes the user's profile
     # unless told otherwise, so it gets a throw-away one (unless the caller,
@@ -40,6 +41,29 @@ def pytest_sessionstart(session):
     if not IS_MODULE and "--factory-startup" not in sys.argv:
         raise RuntimeError("run Blender with --factory-startup for the tests")
     install_and_enable(package_zip(BUILD))
+
+
+_exit_status = None
+
+
+@pytest.hookimpl(trylast=True)
+def pytest_sessionfinish(session, exitstatus):
+    global _exit_status
+    _exit_status = int(exitstatus)
+
+
+@pytest.hookimpl(trylast=True)
+def pytest_unconfigure(config):
+    # Blender 4.5 as a module can hang for ever in its own exit handlers (a
+    # static's destructor waits on a condition variable that its file-closing
+    # thread still waits on). Every result is reported by now, so the process
+    # leaves with pytest's status without running them.
+    if IS_MODULE and _exit_status is not None:
+        if _profile is not None:
+            shutil.rmtree(_profile, True)
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(_exit_status)
 
 
 def pytest_report_header(config):

@@ -49,8 +49,11 @@ for name in $(bpy_env_names); do
     continue
   fi
   # pytest's 5 ("no tests collected") is a failure too.
-  (cd "$repo/blender_tests" && env $(profile_env "$name") "$(bpy_env_dir "$name")/bin/python" -m pytest \
-     -p no:cacheprovider -c pytest.ini --rootdir . -q .) || status=1
+  # The time limit is a guard against a Blender that hangs (CI has a limit
+  # of its own); the suite takes minutes.
+  (cd "$repo/blender_tests" && env $(profile_env "$name") timeout --kill-after=30 1800 \
+     "$(bpy_env_dir "$name")/bin/python" -m pytest -p no:cacheprovider -c pytest.ini --rootdir . -q .) ||
+    { echo "test: the Blender $name suite FAILED (or hung: exit status 124 is the time limit)" >&2; status=1; }
 done
 
 for s in "${skipped[@]}"; do echo "test: SKIPPED, not passed: the Blender suite on $s" >&2; done
