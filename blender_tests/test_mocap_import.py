@@ -91,7 +91,7 @@ def test_a_lone_amc_finds_its_asf_by_the_cmu_convention_among_several(mm, shared
 
 
 def test_the_report_says_what_the_import_did_to_the_scene_frame_rate(mm, shared_data, tmp_path):
-    mod = importlib.import_module("midi_motion.ops.mocap_import")
+    mod = importlib.import_module(ADDON + ".ops.mocap_import")
     scene = bpy.context.scene
     scene.render.fps, scene.render.fps_base = 30, 1.0
     bpy.ops.midimotion.import_bvh(filepath=_mocap(shared_data, "cmu_60_10_scaled.bvh"))
