@@ -199,3 +199,25 @@ TEST(Asf, CmuSkeletonAndClip) {
                                        sk.joints[j].offset.norm()));
   EXPECT_LT(worst, 1e-9);
 }
+
+// Numbers that do not fit the integer they name are errors, not undefined
+// conversions (frame -9223372036854775808 before).
+TEST(Amc, FrameNumberBeyondTheLimitIsAnError) {
+  const Error e = amc_error(":FULLY-SPECIFIED\n1e30\nroot 0 0 0 0 0 0\nupper 0 0 0\nlower 0 0\n");
+  EXPECT_EQ(e.kind(), ErrorKind::kCorrupt);
+  EXPECT_EQ(e.where().line, 2);
+  EXPECT_NE(e.message().find("frame number 1e+30"), std::string::npos) << e.what();
+}
+
+TEST(Asf, BoneIdBeyondIntIsAnError) {
+  std::string bad = kAsf;
+  bad.replace(bad.find("id 1"), 4, "id 1e20");
+  try {
+    mm::io::parse_asf(bad, "b.asf");
+    ADD_FAILURE() << "accepted id 1e20";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kCorrupt);
+    EXPECT_EQ(e.where().field, "id");
+    EXPECT_NE(e.message().find("bone id 1e+20"), std::string::npos) << e.what();
+  }
+}

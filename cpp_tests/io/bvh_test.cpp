@@ -57,7 +57,7 @@ TEST(Bvh, WrongValueCountNamesTheLine) {
 
 TEST(Bvh, TooFewFramesIsRefused) {
   const Error e = error_of(small("Frames: 3\nFrame Time: 0.1\n1 2 3 4 5 6 7 8 9\n"));
-  EXPECT_NE(e.message().find("3 frames but the file has 1"), std::string::npos);
+  EXPECT_NE(e.message().find("3 frames but the file has"), std::string::npos) << e.what();
 }
 
 TEST(Bvh, MalformedHierarchies) {
@@ -95,4 +95,29 @@ TEST(Bvh, MocapBankKnownValues) {
   EXPECT_NEAR(c.values.col(c.column("Hips", mm::io::Channel::kXpos)).sum(), -19735.9027, 1e-4);
   EXPECT_EQ(sk.joints[static_cast<std::size_t>(sk.find("LeftShoulder"))].parent, 3);
   EXPECT_EQ(sk.joints[static_cast<std::size_t>(sk.find("Chest"))].parent, 0);
+}
+
+// Declared sizes are checked against the limits and the bytes that follow
+// before anything is allocated; rows grow with what is read.
+TEST(Bvh, HugeDeclaredFrameCountIsRefusedAgainstTheBytesLeft) {
+  // 100 M frames x 9 channels would be 7 GB; the file has a few bytes.
+  Error e = error_of(small("Frames: 100000000\nFrame Time: 0.01\n1 2 3 0 0 0 10 20 30\n"));
+  EXPECT_EQ(e.kind(), ErrorKind::kCorrupt);
+  EXPECT_EQ(e.where().field, "Frames");
+  EXPECT_NE(e.message().find("16777216"), std::string::npos) << e.what();
+  e = error_of(small("Frames: 1000000\nFrame Time: 0.01\n1 2 3 0 0 0 10 20 30\n"));
+  EXPECT_NE(e.message().find("room for at most 2 ("), std::string::npos) << e.what();
+  e = error_of(small("Frames: 1e300\nFrame Time: 0.01\n1 2 3 0 0 0 10 20 30\n"));
+  EXPECT_EQ(e.where().field, "Frames");
+}
+
+TEST(Bvh, FrameTimeOutsideThePolicyIsRefused) {
+  // 1e300 s per frame made a take of -9,223,372,036,854,775,807 frames.
+  Error e = error_of(small("Frames: 1\nFrame Time: 1e300\n1 2 3 0 0 0 10 20 30\n"));
+  EXPECT_EQ(e.where().field, "Frame Time");
+  EXPECT_NE(e.message().find("21600"), std::string::npos) << e.what();
+  // 1e-300 s per frame is 1e300 fps.
+  e = error_of(small("Frames: 1\nFrame Time: 1e-300\n1 2 3 0 0 0 10 20 30\n"));
+  EXPECT_EQ(e.where().field, "Frame Time");
+  EXPECT_NE(e.message().find("1000 fps"), std::string::npos) << e.what();
 }

@@ -135,3 +135,28 @@ TEST(RawRecording, ValidationRefusesTimeGoingBack) {
   rec.device_kind.clear();
   EXPECT_THROW(io::serialise_raw_recording(rec), core::Error);
 }
+
+// A header integer beyond int is an error naming the field (nlohmann's own
+// conversion of 1e20 to int is undefined).
+TEST(RawRecording, HeaderIntegersOutOfRangeAreCorrupt) {
+  for (const char* sensors : {"1e20", "9", "0", "2.5", "\"2\"", "18446744073709551615"}) {
+    io::RawRecording r = sample_recording();
+    auto bytes = io::serialise_raw_recording(r);
+    const std::uint32_t h = bytes[12] | bytes[13] << 8 | bytes[14] << 16 | bytes[15] << 24;
+    std::string header(bytes.begin() + 16, bytes.begin() + 16 + h);
+    const auto at = header.find("\"sensors\":2");
+    ASSERT_NE(at, std::string::npos) << header;
+    header.replace(at, 11, std::string("\"sensors\":") + sensors);
+    std::vector<std::uint8_t> edited(bytes.begin(), bytes.begin() + 12);
+    for (int i = 0; i < 4; ++i) edited.push_back(static_cast<std::uint8_t>(header.size() >> (8 * i)));
+    edited.insert(edited.end(), header.begin(), header.end());
+    edited.insert(edited.end(), bytes.begin() + 16 + h, bytes.end());
+    try {
+      io::parse_raw_recording(edited.data(), edited.size(), "s.mmraw");
+      ADD_FAILURE() << "accepted sensors " << sensors;
+    } catch (const core::Error& e) {
+      EXPECT_EQ(e.kind(), core::ErrorKind::kCorrupt) << e.what();
+      EXPECT_EQ(e.where().field, "sensors") << e.what();
+    }
+  }
+}

@@ -136,3 +136,24 @@ TEST(TakeCsv, WriterRefusesBadMetadataAndLeavesNoFile) {
   EXPECT_THROW(mm::io::write_take_csv(path, t, {{"k", "two\nlines"}}), Error);
   EXPECT_FALSE(std::filesystem::exists(path));
 }
+
+// The size policy (core/limits.h) is checked before the grid is allocated.
+TEST(TakeCsv, TwoRowsAMillionSecondsApartAreRefusedBeforeAllocating) {
+  // 90 bytes that would resample to 60 M frames (5.7 GB).
+  const Error e = parse_error("# fps: 60\n" + kHeader + "0,0,0,0,0,0,0\n1e6,0,0,0,0,0,0\n");
+  EXPECT_EQ(e.kind(), ErrorKind::kInvalidData);
+  EXPECT_NE(e.message().find("1e+06 s"), std::string::npos) << e.what();
+  EXPECT_NE(e.message().find("21600"), std::string::npos) << e.what();
+}
+
+TEST(TakeCsv, FrameRateAboveTheLimitNamesValueLimitAndLine) {
+  const Error e = parse_error("# fps: 1e7\n" + kHeader + "0,0,0,0,0,0,0\n");
+  EXPECT_EQ(e.kind(), ErrorKind::kCorrupt);
+  EXPECT_EQ(e.where().line, 1);
+  EXPECT_EQ(e.where().field, "fps");
+  EXPECT_NE(e.message().find("1e+07"), std::string::npos) << e.what();
+  EXPECT_NE(e.message().find("1000 fps"), std::string::npos) << e.what();
+  // Derived from the rows: 1 microsecond apart is 1e6 fps.
+  const Error d = parse_error(kHeader + "0,0,0,0,0,0,0\n0.000001,0,0,0,0,0,0\n");
+  EXPECT_NE(d.message().find("above the limit"), std::string::npos) << d.what();
+}

@@ -5,6 +5,7 @@
 
 #include "bind_util.h"
 #include "midimotion/core/error.h"
+#include "midimotion/core/limits.h"
 #include "midimotion/core/params.h"
 #include "midimotion/core/rng.h"
 #include "midimotion/core/types.h"
@@ -242,6 +243,23 @@ void bind_core(py::module_& m) {
   m.def("speed_index", [](const std::string& name) {
     return static_cast<int>(core::speed_from_name(name));
   }, py::arg("name"));
+
+  // The size policy (core/limits.h).
+  m.attr("MAX_FRAME_RATE") = core::kMaxFrameRate;
+  m.attr("MAX_DURATION_S") = core::kMaxDurationS;
+  m.attr("MAX_FRAMES") = core::kMaxFrames;
+  m.def("check_frame_rate", [](double fps, const std::string& field) {
+    core::Location where;
+    where.field = field;
+    core::check_frame_rate(fps, core::ErrorKind::kInvalidArgument, where);
+  }, py::arg("fps"), py::arg("field") = "fps",
+     "Raises MidiMotionError unless 0 < fps <= MAX_FRAME_RATE.");
+  m.def("check_duration", [](double seconds, const std::string& field) {
+    core::Location where;
+    where.field = field;
+    core::check_duration(seconds, core::ErrorKind::kInvalidArgument, where);
+  }, py::arg("seconds"), py::arg("field") = "duration_s",
+     "Raises MidiMotionError unless 0 <= seconds <= MAX_DURATION_S.");
 
   py::class_<core::Rng>(m, "Rng", "Seeded random numbers, identical on every platform.")
       .def(py::init<std::uint64_t>(), py::arg("seed") = 0)

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "midimotion/core/error.h"
+#include "midimotion/core/limits.h"
 
 namespace midimotion::core {
 
@@ -15,6 +16,11 @@ namespace {
 }
 void positive(const char* s, const char* f, double x) {
   if (!(x > 0.0) || !std::isfinite(x)) bad(s, f, "must be a finite number > 0");
+}
+void frame_rate(const char* s, const char* f, double x) {
+  Location where;
+  where.field = std::string(s) + "." + f;
+  check_frame_rate(x, ErrorKind::kInvalidArgument, where);
 }
 void non_negative(const char* s, const char* f, double x) {
   if (!(x >= 0.0) || !std::isfinite(x)) bad(s, f, "must be a finite number >= 0");
@@ -50,7 +56,7 @@ void MotionParams::validate() const {
 
 void LearnParams::validate() const {
   const char* s = "LearnParams";
-  positive(s, "fps", fps);
+  frame_rate(s, "fps", fps);
   if (hidden_units < 1 || hidden_units > 1000) bad(s, "hidden_units", "must be in 1..1000");
   if (max_iterations < 1) bad(s, "max_iterations", "must be >= 1");
   non_negative(s, "error_threshold", error_threshold);
@@ -97,7 +103,7 @@ Speed speed_from_name(const std::string& name) {
 
 void GenerateParams::validate() const {
   const char* s = "GenerateParams";
-  positive(s, "fps", fps);
+  frame_rate(s, "fps", fps);
   if (speed < 0 || speed > 3) bad(s, "speed", "must be 0 (fast), 1 (medium), 2 (slow) or 3 (very slow)");
   if (primary_axes < 1 || primary_axes > 64) bad(s, "primary_axes", "must be in 1..64");
   positive(s, "axis_hold_s", axis_hold_s);

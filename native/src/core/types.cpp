@@ -4,6 +4,7 @@
 #include <string>
 
 #include "midimotion/core/error.h"
+#include "midimotion/core/limits.h"
 
 namespace midimotion::core {
 
@@ -30,7 +31,14 @@ void Take::validate() const {
     where.field = field;
     throw Error(ErrorKind::kInvalidData, rule, where);
   };
-  if (!(fps > 0.0) || !std::isfinite(fps)) fail("fps", "must be a finite number > 0");
+  auto at = [this](const std::string& field) {
+    Location where;
+    where.path = source;
+    where.field = field;
+    return where;
+  };
+  check_frame_rate(fps, ErrorKind::kInvalidData, at("fps"));
+  check_frame_count(left.rows(), ErrorKind::kInvalidData, at("left"));
   if (!std::isfinite(start_s)) fail("start_s", "must be finite");
   if (left.rows() != right.rows())
     fail("right", "has " + std::to_string(right.rows()) + " frames but left has " +

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "midimotion/core/error.h"
+#include "midimotion/core/limits.h"
 
 namespace midimotion::generate {
 
@@ -16,8 +17,13 @@ MotionResult generate_motion(const learn::Model& model, const music::Features& f
     throw core::Error(core::ErrorKind::kInvalidArgument, "the features have no frames", where);
   }
   if (frames < 0)
-    frames = static_cast<Eigen::Index>(
-        std::llround(static_cast<double>(features.frames()) * params.fps / features.fps));
+    frames = core::saturating_round(static_cast<double>(features.frames()) * params.fps / features.fps, 0,
+                                    core::kMaxFrames + 1);
+  {
+    core::Location where;
+    where.field = "frames";
+    core::check_frame_count(frames, core::ErrorKind::kInvalidArgument, where);
+  }
   MotionResult out;
   for (int h = 0; h < 2; ++h) {
     const learn::HandModel& hm = model.hand(h);

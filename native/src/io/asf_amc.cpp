@@ -4,6 +4,7 @@
 #include <map>
 #include <set>
 
+#include "midimotion/core/limits.h"
 #include "mocap_text.h"
 
 namespace midimotion::io {
@@ -186,7 +187,8 @@ Asf parse_asf(const std::string& text, const std::string& name, const AsfOptions
           ++i;
           if (k == "end") break;
           if (k == "id") {
-            b.id = static_cast<int>(number(i, "id"));
+            b.id = core::to_integer<int>(number(i, "id"), core::ErrorKind::kCorrupt, at_line(name, line_of(i), "id"),
+                                         "bone id");
             ++i;
           } else if (k == "name") {
             if (i >= n) fail(i, "expected a bone name", "name");
@@ -374,10 +376,10 @@ Asf read_asf(const std::string& path, const AsfOptions& options) {
 }
 
 Clip parse_amc(const std::string& text, const std::string& name, const Asf& asf, double fps) {
-  if (!(fps > 0) || !std::isfinite(fps)) {
+  {
     core::Location where;
     where.field = "fps";
-    throw core::Error(core::ErrorKind::kInvalidArgument, "must be finite and > 0", where);
+    core::check_frame_rate(fps, core::ErrorKind::kInvalidArgument, where);
   }
   Clip clip;
   clip.skeleton = asf.skeleton;
@@ -414,6 +416,7 @@ Clip parse_amc(const std::string& text, const std::string& name, const Asf& asf,
     values.insert(values.end(), row.begin(), row.end());
     std::fill(seen.begin(), seen.end(), 0);
     ++frames;
+    core::check_frame_count(frames, core::ErrorKind::kCorrupt, at_line(name, next_line, "frames"));
   };
   for (std::size_t i = 0; i < lines.size(); ++i) {
     const auto lineno = static_cast<std::int64_t>(i + 1);
@@ -432,7 +435,8 @@ Clip parse_amc(const std::string& text, const std::string& name, const Asf& asf,
     if (tok.size() == 1 && detail::parse_double(tok[0], num) && num == std::floor(num)) {
       if (in_frames) finish_frame(lineno);
       in_frames = true;
-      const long next = static_cast<long>(num);
+      const auto next = core::to_integer<long>(num, core::ErrorKind::kCorrupt, at_line(name, lineno), "frame number",
+                                               -core::kMaxFrames, core::kMaxFrames);
       if (frames > 0 && next != frame_number + 1) {
         core::Warning w;
         w.message = "frame " + std::to_string(next) + " follows frame " + std::to_string(frame_number);

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "midimotion/core/limits.h"
 #include "mocap_text.h"
 
 namespace midimotion::io {
@@ -181,14 +182,29 @@ Clip parse_bvh(const std::string& text, const std::string& name, const BvhOption
   };
   const std::int64_t frames_line = lineno();
   const double frames_d = header_value("Frames: N", "frames");
-  if (frames_d < 0 || frames_d != std::floor(frames_d) || frames_d > 1e8)
-    throw core::Error(core::ErrorKind::kCorrupt, "expected a whole number of frames", at_line(name, frames_line, "Frames"));
+  const auto frames = core::to_integer<Eigen::Index>(frames_d, core::ErrorKind::kCorrupt,
+                                                     at_line(name, frames_line, "Frames"), "frame count", 0,
+                                                     core::kMaxFrames);
+  // A frame is `channels` numbers, each at least one character and a separator.
+  const std::size_t left =
+      i < lines.size() ? text.size() - static_cast<std::size_t>(lines[i].data() - text.data()) : 0;
+  const std::uint64_t room = channels > 0 ? (left + 1) / (2 * static_cast<std::uint64_t>(channels)) : 0;
+  if (channels > 0 && static_cast<std::uint64_t>(frames) > room)
+    throw core::Error(core::ErrorKind::kCorrupt,
+                      "the header says " + std::to_string(frames) + " frames but the file has room for at most " +
+                          std::to_string(room) + " (" + std::to_string(left) + " bytes follow, " +
+                          std::to_string(channels) + " channels a frame)",
+                      at_line(name, frames_line, "Frames"));
   const std::int64_t time_line = lineno();
   clip.frame_time = header_value("Frame Time: T", "frametime");
   if (!(clip.frame_time > 0) || !std::isfinite(clip.frame_time))
     throw core::Error(core::ErrorKind::kCorrupt, "expected a frame time > 0 seconds", at_line(name, time_line, "Frame Time"));
-  const auto frames = static_cast<Eigen::Index>(frames_d);
-  clip.values.resize(frames, channels);
+  core::check_frame_rate(1.0 / clip.frame_time, core::ErrorKind::kCorrupt, at_line(name, time_line, "Frame Time"));
+  core::check_duration(static_cast<double>(frames) * clip.frame_time, core::ErrorKind::kCorrupt,
+                       at_line(name, time_line, "Frame Time"));
+  // Rows grow with what is read; the declared count only bounds the loop.
+  std::vector<double> values;
+  std::vector<double> row(static_cast<std::size_t>(channels));
   Eigen::Index f = 0;
   for (; f < frames; ++f, ++i) {
     if (!next_nonblank())
@@ -200,15 +216,17 @@ Clip parse_bvh(const std::string& text, const std::string& name, const BvhOption
                         "frame " + std::to_string(f) + ": expected " + std::to_string(channels) +
                             " values (one per channel), got " + std::to_string(tok.size()),
                         at_line(name, lineno()));
-    double* row = clip.values.data() + f * channels;
     for (int c = 0; c < channels; ++c) {
-      if (!detail::parse_double(tok[static_cast<std::size_t>(c)], row[c]) || !std::isfinite(row[c]))
+      if (!detail::parse_double(tok[static_cast<std::size_t>(c)], row[static_cast<std::size_t>(c)]) ||
+          !std::isfinite(row[static_cast<std::size_t>(c)]))
         throw core::Error(core::ErrorKind::kCorrupt,
                           "frame " + std::to_string(f) + ": expected a number, got '" +
                               std::string(tok[static_cast<std::size_t>(c)]) + "'",
                           at_line(name, lineno()));
     }
+    values.insert(values.end(), row.begin(), row.end());
   }
+  clip.values = Eigen::Map<const core::RowMatrix>(values.data(), frames, channels);
   if (next_nonblank()) {
     core::Warning w;
     w.message = "lines after the " + std::to_string(frames) + " declared frames are ignored";

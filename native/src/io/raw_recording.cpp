@@ -1,5 +1,6 @@
 #include "midimotion/io/raw_recording.h"
 #include "midimotion/core/file_io.h"
+#include "midimotion/core/limits.h"
 
 #include <cmath>
 #include <cstdio>
@@ -81,6 +82,28 @@ core::Vec3 json_vec(const nlohmann::json& j) {
   return core::Vec3(j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>());
 }
 
+// An integer member (a whole number in JSON, written as 2 or 2.0), range-checked
+// before the conversion: nlohmann's own get<int>() of 1e20 is undefined.
+int json_int(const nlohmann::json& h, const char* key, int fallback, int lo, int hi, const std::string& name) {
+  if (!h.contains(key)) return fallback;
+  const auto& v = h.at(key);
+  if (!v.is_number())
+    throw fail(core::ErrorKind::kCorrupt, name, 16, key, std::string("expected a whole number, got ") + v.type_name());
+  core::Location where;
+  where.path = name;
+  where.byte_offset = 16;
+  where.field = key;
+  if (v.is_number_unsigned() && v.get<std::uint64_t>() > static_cast<std::uint64_t>(hi))
+    throw core::Error(core::ErrorKind::kCorrupt,
+                      std::string(key) + " " + v.dump() + " is not a whole number from " + std::to_string(lo) +
+                          " to " + std::to_string(hi),
+                      where);
+  const double d = v.is_number_float() ? v.get<double>()
+                                       : static_cast<double>(v.is_number_unsigned() ? static_cast<std::int64_t>(v.get<std::uint64_t>())
+                                                                                    : v.get<std::int64_t>());
+  return core::to_integer<int>(d, core::ErrorKind::kCorrupt, where, key, lo, hi);
+}
+
 }  // namespace
 
 void RawRecording::validate() const {
@@ -90,8 +113,9 @@ void RawRecording::validate() const {
     return core::Error(core::ErrorKind::kInvalidData, msg, where);
   };
   if (device_kind.empty()) throw bad("device_kind", "must name the device's record layout");
-  if (!(nominal_rate_hz >= 0) || !std::isfinite(nominal_rate_hz))
-    throw bad("nominal_rate_hz", "must be a finite number >= 0");
+  if (!(nominal_rate_hz >= 0) || !std::isfinite(nominal_rate_hz) || nominal_rate_hz > core::kMaxFrameRate)
+    throw bad("nominal_rate_hz", "must be a finite number from 0 to " + std::to_string(static_cast<int>(core::kMaxFrameRate)) +
+                                     " (the frame-rate limit), got " + std::to_string(nominal_rate_hz));
   if (sensors < 1 || sensors > 8) throw bad("sensors", "must be 1..8");
   for (std::size_t i = 0; i < chunks.size(); ++i) {
     if (!std::isfinite(chunks[i].time_s))
@@ -147,7 +171,7 @@ RawRecording parse_raw_recording(const std::uint8_t* data, std::size_t size, con
     field = "nominal_rate_hz";
     rec.nominal_rate_hz = h.value("nominal_rate_hz", 0.0);
     field = "sensors";
-    rec.sensors = h.value("sensors", 2);
+    rec.sensors = json_int(h, "sensors", 2, 1, 8, name);
     field = "clock";
     rec.clock = h.value("clock", std::string("steady"));
     field = "calibration";
@@ -163,12 +187,14 @@ RawRecording parse_raw_recording(const std::uint8_t* data, std::size_t size, con
       c.right_shoulder = json_vec(cj.at("right_shoulder"));
       c.left_arm_length = cj.at("left_arm_length").get<double>();
       c.right_arm_length = cj.at("right_arm_length").get<double>();
-      c.left_sensor = cj.value("left_sensor", 0);
+      c.left_sensor = json_int(cj, "left_sensor", 0, 0, 1, name);
       c.valid = true;
     }
     field = "metadata";
     if (h.contains("metadata"))
       rec.metadata = h["metadata"].get<std::map<std::string, std::string>>();
+  } catch (const core::Error&) {
+    throw;
   } catch (const std::exception& e) {
     throw fail(core::ErrorKind::kCorrupt, name, 16, field, std::string("bad header: ") + e.what());
   }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "midimotion/core/limits.h"
 #include "mocap_text.h"
 
 namespace midimotion::io {
@@ -119,8 +120,7 @@ TakeCsv parse_take_csv(const std::string& text, const std::string& name) {
   take.source = out.metadata.count("source") ? out.metadata["source"] : name;
   const std::int64_t fps_line = key_line.count("fps") ? key_line["fps"] : -1;
   double fps = metadata_number(out.metadata, "fps", name, fps_line, 0.0);
-  if (out.metadata.count("fps") && !(fps > 0.0))
-    throw core::Error(core::ErrorKind::kCorrupt, "expected fps > 0", at_line(name, fps_line, "fps"));
+  if (out.metadata.count("fps")) core::check_frame_rate(fps, core::ErrorKind::kCorrupt, at_line(name, fps_line, "fps"));
   if (fps <= 0.0) {
     if (n < 2)
       throw core::Error(core::ErrorKind::kInvalidData,
@@ -129,6 +129,8 @@ TakeCsv parse_take_csv(const std::string& text, const std::string& name) {
     for (Eigen::Index k = 1; k < n; ++k) d[static_cast<std::size_t>(k - 1)] = t[k] - t[k - 1];
     std::nth_element(d.begin(), d.begin() + static_cast<long>(d.size() / 2), d.end());
     fps = 1.0 / d[d.size() / 2];
+    core::check_frame_rate(fps, core::ErrorKind::kInvalidData,
+                           at_line(name, -1, "time (median row interval)"));
   }
   take.fps = fps;
   take.left_arm_length = metadata_number(out.metadata, "left_arm_length", name,
@@ -150,7 +152,8 @@ TakeCsv parse_take_csv(const std::string& text, const std::string& name) {
       }
   } else {
     const double span = t.back() - t.front();
-    const auto m = static_cast<Eigen::Index>(std::floor(span * fps + 1e-9)) + 1;
+    const auto m = core::frame_count(span, fps, core::ErrorKind::kInvalidData,
+                                     at_line(name, row_line.back(), "time (resampled at the take's fps)"));
     take.left.resize(m, 3);
     take.right.resize(m, 3);
     Eigen::Index k = 0;

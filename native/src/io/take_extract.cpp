@@ -7,6 +7,7 @@
 #include <cmath>
 #include <map>
 
+#include "midimotion/core/limits.h"
 #include "mocap_text.h"
 
 namespace midimotion::io {
@@ -185,13 +186,16 @@ ArmJoints resolve_arm_joints(const std::vector<std::string>& names, const ArmJoi
 }
 
 core::Positions resample_linear(const core::Positions& x, double fps_in, double fps_out) {
-  if (!(fps_in > 0) || !(fps_out > 0) || !std::isfinite(fps_in) || !std::isfinite(fps_out))
+  if (!(fps_in > 0) || !std::isfinite(fps_in))
     fail(core::ErrorKind::kInvalidArgument, "fps", "frame rates must be finite and > 0");
+  core::Location where;
+  where.field = "fps";
+  core::check_frame_rate(fps_out, core::ErrorKind::kInvalidArgument, where);
   const Eigen::Index n = x.rows();
   if (n == 0) return x;
   if (fps_in == fps_out) return x;
   const double span = static_cast<double>(n - 1) / fps_in;
-  const auto m = static_cast<Eigen::Index>(std::floor(span * fps_out + 1e-9)) + 1;
+  const auto m = core::frame_count(span, fps_out, core::ErrorKind::kInvalidArgument, where);
   core::Positions out(m, 3);
   for (Eigen::Index k = 0; k < m; ++k) {
     const double s = static_cast<double>(k) * fps_in / fps_out;  // source frame index
@@ -207,7 +211,11 @@ core::Positions resample_linear(const core::Positions& x, double fps_in, double 
 }
 
 core::Take take_from_world_tracks(const WorldTracks& tr, double fps, const std::string& source) {
-  if (!(fps > 0) || !std::isfinite(fps)) fail(core::ErrorKind::kInvalidArgument, "fps", "must be finite and > 0");
+  {
+    core::Location where;
+    where.field = "fps";
+    core::check_frame_rate(fps, core::ErrorKind::kInvalidArgument, where);
+  }
   if (!(tr.fps > 0) || !std::isfinite(tr.fps))
     fail(core::ErrorKind::kInvalidArgument, "tracks.fps", "must be finite and > 0");
   if (!(tr.metres_per_unit > 0) || !std::isfinite(tr.metres_per_unit))

@@ -5,6 +5,7 @@
 #include <limits>
 #include <string>
 
+#include "midimotion/core/limits.h"
 #include "midimotion/core/peaks.h"
 #include "signals.h"
 
@@ -131,13 +132,18 @@ std::vector<double> loudness_at(const core::NoteArrays& notes, int program,
 Features extract_features(const core::NoteArrays& notes, int program,
                           const core::MusicParams& params, double fps, Eigen::Index frames) {
   params.validate();
-  if (!(fps > 0.0) || !std::isfinite(fps) || fps > 10000.0)
-    bad_argument("fps", "must be a finite number in (0, 10000]");
+  core::Location where;
+  where.field = "fps";
+  core::check_frame_rate(fps, core::ErrorKind::kInvalidArgument, where);
   if (frames < -1) bad_argument("frames", "must be -1 (cover the notes) or >= 0");
   const Track tr = detail::make_track(notes);
-  if (frames == -1)
-    frames = tr.empty() ? 0 : static_cast<Eigen::Index>(std::ceil(tr.last_offset() * fps - 1e-9)) + 1;
-  if (frames > 100000000) bad_argument("frames", "is too large (more than 1e8 frames)");
+  where.field = "frames";
+  if (frames == -1 && !tr.empty()) {
+    core::check_duration(tr.last_offset(), core::ErrorKind::kInvalidArgument, where);
+    frames = static_cast<Eigen::Index>(std::ceil(tr.last_offset() * fps - 1e-9)) + 1;
+  }
+  if (frames == -1) frames = 0;
+  core::check_frame_count(frames, core::ErrorKind::kInvalidArgument, where);
 
   Features f;
   f.fps = fps;

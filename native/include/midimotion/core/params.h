@@ -70,7 +70,7 @@ struct MotionParams {
 
 // Learning, SPEC 4.
 struct LearnParams {
-  double fps = 60.0;              // frame rate of the training examples; > 0
+  double fps = 60.0;              // frame rate of the training examples; (0, kMaxFrameRate] (limits.h)
   int hidden_units = 6;           // tanh units of each network's hidden layer; >= 1
   int max_iterations = 300;       // SCG iteration limit per network; >= 1
   double error_threshold = 0.0;   // stop when the mean error falls below this; >= 0
@@ -109,7 +109,7 @@ Speed speed_from_name(const std::string& name);  // throws kInvalidArgument
 
 // Generation, SPEC 5.
 struct GenerateParams {
-  double fps = 60.0;               // output frame rate; > 0
+  double fps = 60.0;               // output frame rate; (0, kMaxFrameRate] (limits.h)
   int speed = static_cast<int>(Speed::kMedium);  // a Speed value
   std::uint64_t seed = 1;          // every random choice of one variation
   int primary_axes = 3;            // r: primary axes per hand; >= 1

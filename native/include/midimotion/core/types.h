@@ -47,7 +47,8 @@ struct Take {
 
   Eigen::Index frames() const { return left.rows(); }
   double duration_s() const { return fps > 0 ? static_cast<double>(frames()) / fps : 0.0; }
-  // Throws InvalidData naming the field when sizes or values are inconsistent.
+  // Throws InvalidData naming the field when sizes or values are inconsistent
+  // or beyond the size policy of core/limits.h (frame rate, frame count).
   void validate() const;
 };
 

@@ -1,0 +1,67 @@
+// The size policy of every take, clip and frame grid, and the one checked
+// conversion from floating point to integers.
+//
+// Every reader and command that turns a time span and a frame rate into a
+// number of frames asks frame_count() (or check_frame_rate() and
+// check_frame_count()) before it allocates, so no input can ask for more
+// memory than kMaxFrames frames. The errors name the value and the limit.
+//
+// Decisions:
+// [D] kMaxFrameRate = 1000 frames per second: the fastest tracker we read
+//     (Razer Hydra) sends 250 records per second, mocap files rarely exceed
+//     480; 1000 leaves room without letting a rate of 1e7 through.
+// [D] kMaxDurationS = 6 hours: longer than any performance we learn from.
+// [D] kMaxFrames = 2^24 (16,777,216) frames per take or clip: a take of that
+//     length holds 2 x 3 doubles per frame (805 MB); 6 hours at 60 fps is
+//     1.3 M frames, 6 hours at 240 fps 5.2 M.
+// [D] to_integer() takes an already rounded (floor, ceil, round) value and
+//     throws when it is not finite or not in [lo, hi]; it never wraps and
+//     never relies on undefined conversions.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <type_traits>
+
+#include "midimotion/core/error.h"
+
+namespace midimotion::core {
+
+inline constexpr double kMaxFrameRate = 1000.0;         // frames per second
+inline constexpr double kMaxDurationS = 6.0 * 3600.0;   // seconds
+inline constexpr std::int64_t kMaxFrames = std::int64_t{1} << 24;  // frames
+
+// Throws `kind` at `where` unless 0 < fps <= kMaxFrameRate (finite).
+void check_frame_rate(double fps, ErrorKind kind, const Location& where);
+// Throws `kind` at `where` unless 0 <= frames <= kMaxFrames.
+void check_frame_count(std::int64_t frames, ErrorKind kind, const Location& where);
+// Throws unless 0 <= span_s <= kMaxDurationS (finite).
+void check_duration(double span_s, ErrorKind kind, const Location& where);
+// Frames of a grid at `fps` from t0 to t0 + span_s inclusive:
+// floor(span_s * fps + 1e-9) + 1, after checking fps, the span and the count.
+std::int64_t frame_count(double span_s, double fps, ErrorKind kind, const Location& where);
+
+// The integer `x` names, for x already rounded by the caller: throws `kind`
+// at `where` (the message names `what`, the value and the range) unless x is
+// finite and lo <= x <= hi.
+std::int64_t checked_integer(double x, std::int64_t lo, std::int64_t hi, ErrorKind kind, const Location& where,
+                             const std::string& what);
+
+template <class Int>
+Int to_integer(double x, ErrorKind kind, const Location& where, const std::string& what,
+               Int lo = std::numeric_limits<Int>::min(), Int hi = std::numeric_limits<Int>::max()) {
+  static_assert(std::numeric_limits<Int>::is_integer && sizeof(Int) <= 8, "an integer type of at most 64 bits");
+  std::int64_t h = std::numeric_limits<std::int64_t>::max();  // unsigned 64-bit tops out here
+  if constexpr (!(std::is_unsigned_v<Int> && sizeof(Int) == 8)) h = static_cast<std::int64_t>(hi);
+  else if (hi < static_cast<Int>(h)) h = static_cast<std::int64_t>(hi);
+  const auto l = static_cast<std::int64_t>(lo);
+  return static_cast<Int>(checked_integer(x, l, h, kind, where, what));
+}
+
+// A value that need not throw: x rounded to nearest and clamped to [lo, hi]
+// (NaN gives lo). For counters where a saturated value is the right answer.
+std::int64_t saturating_round(double x, std::int64_t lo, std::int64_t hi);
+
+}  // namespace midimotion::core
