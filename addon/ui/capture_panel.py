@@ -49,7 +49,7 @@ class MIDIMOTION_PT_capture(bpy.types.Panel):
         box.label(text=s.device_info["name"], icon="OUTLINER_OB_EMPTY")
         box.label(text="%s, %.0f Hz, %d samples, %d lost" % (st["state"], st["measured_rate_hz"], st["samples"],
                                                                st["dropped"]))
-        if st["state"] == "disconnected":
+        if st["state"] in ("disconnected", "failed"):
             box.label(text=st["message"], icon="ERROR")
 
         box = layout.box()

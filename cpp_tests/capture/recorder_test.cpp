@@ -354,3 +354,90 @@ TEST(Recorder, ForgettingOldHistoryKeepsTheRecentPastConsistent) {
   EXPECT_EQ(offline.front().position, samples.front().position);
   EXPECT_EQ(offline.back().time_s, samples.back().time_s);
 }
+
+namespace {
+
+// A clock that fails (as an allocation does when memory runs out) once the
+// recorder asks it for the time of the take's end.
+class FailingClock : public Clock {
+ public:
+  explicit FailingClock(std::shared_ptr<SimulatedClock> inner) : inner_(std::move(inner)) {}
+  double now() const override {
+    if (armed) throw std::bad_alloc();
+    return inner_->now();
+  }
+  void sleep_until(double t) override { inner_->sleep_until(t); }
+  std::atomic<bool> armed{false};
+
+ private:
+  std::shared_ptr<SimulatedClock> inner_;
+};
+
+}  // namespace
+
+// Anything thrown on the recorder's thread used to reach std::terminate
+// (Blender died with SIGABRT): the thread stops, keeps the take so far and
+// reports the failure through status().
+TEST(Recorder, AFailureOnTheThreadStopsItAndKeepsTheTake) {
+  auto sim = std::make_shared<SimulatedClock>(0.0);
+  auto failing = std::make_shared<FailingClock>(sim);
+  FakeOptions o;
+  o.rate_hz = 120;
+  o.duration_s = 3;
+  Recorder rec(make_fake_device(o, sim), failing);
+  failing->armed = true;  // the fake's end is where the recorder asks its clock
+  rec.start();
+  run_to_end(rec);
+  const RecorderStatus st = rec.status();
+  EXPECT_EQ(st.state, "failed");
+  EXPECT_NE(st.message.find("bad_alloc"), std::string::npos) << st.message;
+  EXPECT_GE(st.samples, 2u * 3 * 120 - 4);
+  ASSERT_FALSE(st.warnings.empty());
+  EXPECT_NE(st.warnings.back().message.find("kept"), std::string::npos);
+  EXPECT_EQ(rec.samples().size(), st.samples);
+}
+
+// An endless source (capture fake --seconds 1e9) stops at the duration limit
+// instead of filling memory.
+TEST(Recorder, AnEndlessSourceStopsAtTheDurationLimit) {
+  auto clock = std::make_shared<SimulatedClock>(0.0);
+  FakeOptions o;
+  o.rate_hz = 100;
+  o.duration_s = 0;  // endless
+  RecorderOptions ro;
+  ro.max_duration_s = 5.0;
+  Recorder rec(make_fake_device(o, clock), clock, ro);
+  rec.start();
+  run_to_end(rec);
+  const RecorderStatus st = rec.status();
+  EXPECT_EQ(st.state, "failed");
+  EXPECT_NE(st.message.find("limit of 5 s"), std::string::npos) << st.message;
+  ASSERT_EQ(st.samples_per_sensor.size(), 2u);
+  EXPECT_NEAR(static_cast<double>(st.samples_per_sensor[0]), 500.0, 20.0);
+  EXPECT_GT(rec.take(60.0, 0.0).take.frames(), 290);
+  // The limit itself is bounded by the policy.
+  ro.max_duration_s = 1e9;
+  EXPECT_THROW(ro.validate(), core::Error);
+  o.duration_s = 1e9;
+  EXPECT_THROW(o.validate(), core::Error);
+}
+
+TEST(FrameChecker, HugeTimeGapsSaturateInsteadOfOverflowing) {
+  FrameChecker seq(240.0, true);
+  Sample s;
+  s.sequence = 0;
+  s.time_s = 0.0;
+  EXPECT_TRUE(seq.accept(s));
+  s.sequence = 1;
+  s.time_s = 1e300;  // llround(1e300 * 240) - 1 was undefined
+  EXPECT_TRUE(seq.accept(s));
+  EXPECT_EQ(seq.dropped(), static_cast<std::uint64_t>(core::kMaxFrames - 1));
+  FrameChecker timed(240.0, false);
+  s.sequence = -1;
+  s.time_s = 0.0;
+  EXPECT_TRUE(timed.accept(s));
+  s.time_s = 1e300;
+  s.position.x() = 1.0;
+  EXPECT_TRUE(timed.accept(s));
+  EXPECT_EQ(timed.dropped(), static_cast<std::uint64_t>(core::kMaxFrames - 1));
+}

@@ -282,7 +282,8 @@ void bind_capture(py::module_& m) {
 
   py::class_<Recorder>(m, "Recorder",
                        "Reads a device on its own thread; poll() drains new samples without blocking.")
-      .def(py::init([](DeviceHandle& h, std::size_t ring_capacity, double read_timeout_s, bool keep_raw) {
+      .def(py::init([](DeviceHandle& h, std::size_t ring_capacity, double read_timeout_s, bool keep_raw,
+                       double max_duration_s) {
              if (!h.device) {
                core::Location where;
                where.field = "device";
@@ -293,10 +294,11 @@ void bind_capture(py::module_& m) {
              o.ring_capacity = ring_capacity;
              o.read_timeout_s = read_timeout_s;
              o.keep_raw = keep_raw;
+             o.max_duration_s = max_duration_s;
              return std::make_unique<Recorder>(std::move(h.device), h.clock, o);
            }),
            py::arg("device"), py::arg("ring_capacity") = 1 << 14, py::arg("read_timeout_s") = 0.02,
-           py::arg("keep_raw") = true)
+           py::arg("keep_raw") = true, py::arg("max_duration_s") = core::kMaxDurationS)
       .def_property_readonly("device_info", [](const Recorder& r) { return info_dict(r.device_info()); })
       .def("start", &Recorder::start, py::call_guard<py::gil_scoped_release>())
       .def("stop", &Recorder::stop, py::call_guard<py::gil_scoped_release>())

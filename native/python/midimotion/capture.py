@@ -166,7 +166,7 @@ class CaptureSession:
         if self.phase not in ("count_in", "recording"):
             return self.phase
         if not self.recorder.running:
-            self.phase = "disconnected" if self.recorder.status()["state"] == "disconnected" else "done"
+            self.phase = "disconnected" if self.recorder.status()["state"] in ("disconnected", "failed") else "done"
             return self.phase
         now = self.now()
         if now >= self.music_start_time + self.duration_s:

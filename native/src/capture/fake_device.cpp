@@ -4,6 +4,7 @@
 #include <set>
 
 #include "midimotion/capture/device.h"
+#include "midimotion/core/limits.h"
 
 namespace midimotion::capture {
 
@@ -209,8 +210,13 @@ class ReplayDevice : public Device {
 void FakeOptions::validate() const {
   if (layout != "hydra" && layout != "isotrak2" && layout != "fastrak")
     throw invalid("layout", "must be hydra, isotrak2 or fastrak, not '" + layout + "'");
-  if (!(rate_hz > 0 && rate_hz <= 2000)) throw invalid("rate_hz", "must be in (0, 2000]");
-  if (!(duration_s >= 0) || !std::isfinite(duration_s)) throw invalid("duration_s", "must be >= 0");
+  {
+    core::Location where;
+    where.field = "rate_hz";
+    core::check_frame_rate(rate_hz, core::ErrorKind::kInvalidArgument, where);
+    where.field = "duration_s";
+    core::check_duration(duration_s, core::ErrorKind::kInvalidArgument, where);
+  }
   if (!(shoulders_s >= 0) || !(rest_s >= 0)) throw invalid("shoulders_s", "script times must be >= 0");
   if (chunk_bytes > 4096) throw invalid("chunk_bytes", "must be 0..4096");
 }

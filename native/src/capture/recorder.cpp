@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "midimotion/core/limits.h"
+
 namespace midimotion::capture {
 
 namespace {
@@ -40,7 +42,7 @@ bool FrameChecker::accept(const Sample& s) {
     std::int64_t missing = d - 1;
     // The counter wraps: a silence longer than half its cycle is measured by time.
     if (rate_ > 0 && dt * rate_ > modulus_ / 2.0)
-      missing = std::max<std::int64_t>(missing, std::llround(dt * rate_) - 1);
+      missing = std::max<std::int64_t>(missing, core::saturating_round(dt * rate_, 1, core::kMaxFrames) - 1);
     dropped_ += static_cast<std::uint64_t>(missing);
   } else if (rate_ > 0) {
     const double periods = dt * rate_;
@@ -49,7 +51,7 @@ bool FrameChecker::accept(const Sample& s) {
       return false;
     }
     if (periods > 1.5) {
-      pending_ += static_cast<std::uint64_t>(std::llround(periods) - 1);
+      pending_ += static_cast<std::uint64_t>(core::saturating_round(periods, 1, core::kMaxFrames) - 1);
     } else if (periods < 0.5 && pending_ > 0) {
       --pending_;  // a late record arriving in a burst was not lost
     }
@@ -96,10 +98,10 @@ std::uint64_t SampleProcessor::duplicates() const {
 
 CapturedTake build_take(const std::vector<Sample>& samples, const io::TrackerCalibration& cal, double fps,
                         double music_start_time_s, double begin_s, double end_s, const std::string& source) {
-  if (!(fps > 0) || !std::isfinite(fps)) {
+  {
     core::Location where;
     where.field = "fps";
-    throw core::Error(core::ErrorKind::kInvalidArgument, "must be a finite number > 0", where);
+    core::check_frame_rate(fps, core::ErrorKind::kInvalidArgument, where);
   }
   const int left_sensor = cal.valid ? cal.left_sensor : 0;
   std::vector<double> t[2];
@@ -119,7 +121,10 @@ CapturedTake build_take(const std::vector<Sample>& samples, const io::TrackerCal
   const double t0 = std::max({t[0].front(), t[1].front(), begin_s});
   const double t1 = std::min({t[0].back(), t[1].back(), end_s});
   if (!(t1 >= t0)) throw invalid_data("samples", "the two sensors have no time span in common in the take");
-  const auto n = static_cast<Eigen::Index>(std::floor((t1 - t0) * fps + 1e-9)) + 1;
+  core::Location span_at;
+  span_at.path = source;
+  span_at.field = "samples";
+  const auto n = core::frame_count(t1 - t0, fps, core::ErrorKind::kInvalidData, span_at);
   CapturedTake out;
   out.take.fps = fps;
   out.take.start_s = 0.0;
@@ -189,6 +194,10 @@ void RecorderOptions::validate() const {
   if (!(read_timeout_s > 0 && read_timeout_s <= 1.0)) {
     where.field = "read_timeout_s";
     throw core::Error(core::ErrorKind::kInvalidArgument, "must be in (0, 1] seconds", where);
+  }
+  if (!(max_duration_s > 0 && max_duration_s <= core::kMaxDurationS)) {
+    where.field = "max_duration_s";
+    throw core::Error(core::ErrorKind::kInvalidArgument, "must be in (0, 21600] seconds (6 hours)", where);
   }
 }
 
@@ -262,6 +271,52 @@ std::size_t Recorder::poll(std::vector<Sample>& out, std::size_t max) {
 }
 
 void Recorder::run() {
+  // Nothing may leave this thread: an exception here would end the process
+  // (std::terminate). Whatever fails is handed to the owner through status().
+  try {
+    read_loop();
+  } catch (const std::exception& e) {
+    fail_run(e.what());
+  } catch (...) {
+    fail_run("an unknown error");
+  }
+  running_ = false;
+}
+
+void Recorder::fail_run(const char* what) noexcept {
+  try {
+    std::lock_guard<std::mutex> lock(mutex_);
+    state_ = "failed";
+    message_ = what;
+    warnings_.push_back({"the recording stopped (" + message_ + "); the " + std::to_string(history_.size()) +
+                             " samples recorded so far are kept",
+                         {}});
+  } catch (...) {
+    // Out of memory even for the message: the state is what the owner needs.
+    try {
+      std::lock_guard<std::mutex> lock(mutex_);
+      state_ = "failed";
+    } catch (...) {
+    }
+  }
+}
+
+void Recorder::check_limits() const {
+  core::Location where;
+  where.field = "samples";
+  const auto sensors = static_cast<std::size_t>(std::max(1, info_.sensors));
+  if (history_.size() > static_cast<std::size_t>(core::kMaxFrames) * sensors)
+    throw core::Error(core::ErrorKind::kInvalidData,
+                      "the take reached the limit of " + std::to_string(core::kMaxFrames) + " samples per sensor",
+                      where);
+  if (!history_.empty() && history_.back().time_s - history_.front().time_s > options_.max_duration_s) {
+    std::ostringstream m;
+    m << "the take reached the limit of " << options_.max_duration_s << " s";
+    throw core::Error(core::ErrorKind::kInvalidData, m.str(), where);
+  }
+}
+
+void Recorder::read_loop() {
   std::vector<io::RawChunk> chunks;
   std::vector<Sample> fresh;
   while (!stop_requested_.load()) {
@@ -286,31 +341,32 @@ void Recorder::run() {
       history_.insert(history_.end(), fresh.begin(), fresh.end());
       for (const Sample& x : fresh)
         if (x.sensor >= 0 && x.sensor < static_cast<int>(per_sensor_.size())) ++per_sensor_[x.sensor];
-      if (st != ReadStatus::kOk) {
-        const double t = clock_->now();
-        if (st == ReadStatus::kEnded) {
-          state_ = "ended";
-          message_ = "the source has no more data";
-        } else {
-          state_ = "disconnected";
-          message_ = why.empty() ? "the device stopped responding" : why;
-          std::ostringstream w;
-          w << "the device disconnected " << (history_.empty() ? 0.0 : t - history_.front().time_s)
-            << " s into the take (" << message_ << "); the " << history_.size()
-            << " samples recorded so far are kept";
-          warnings_.push_back({w.str(), {}});
-          if (options_.keep_raw) {
-            const std::string text = "disconnected: " + message_;
-            const double stamp = raw_.chunks.empty() ? t : std::max(t, raw_.chunks.back().time_s);
-            raw_.chunks.push_back({stamp, io::RawChunk::kEvent, {text.begin(), text.end()}});
-          }
-        }
-      }
+      if (st != ReadStatus::kOk) end_run(st, why);
+      check_limits();
     }
     for (const Sample& s : fresh) push_live(s);
     if (st != ReadStatus::kOk) break;
   }
-  running_ = false;
+}
+
+void Recorder::end_run(ReadStatus st, const std::string& why) {
+  const double t = clock_->now();
+  if (st == ReadStatus::kEnded) {
+    state_ = "ended";
+    message_ = "the source has no more data";
+    return;
+  }
+  state_ = "disconnected";
+  message_ = why.empty() ? "the device stopped responding" : why;
+  std::ostringstream w;
+  w << "the device disconnected " << (history_.empty() ? 0.0 : t - history_.front().time_s)
+    << " s into the take (" << message_ << "); the " << history_.size() << " samples recorded so far are kept";
+  warnings_.push_back({w.str(), {}});
+  if (options_.keep_raw) {
+    const std::string text = "disconnected: " + message_;
+    const double stamp = raw_.chunks.empty() ? t : std::max(t, raw_.chunks.back().time_s);
+    raw_.chunks.push_back({stamp, io::RawChunk::kEvent, {text.begin(), text.end()}});
+  }
 }
 
 RecorderStatus Recorder::status() const {

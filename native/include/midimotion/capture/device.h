@@ -67,8 +67,8 @@ class Device {
 // shoulders_s + rest_s) arms hanging at rest, then dancing.
 struct FakeOptions {
   std::string layout = "hydra";   // bytes of which device: hydra, isotrak2, fastrak
-  double rate_hz = 240.0;         // records per second per sensor
-  double duration_s = 0.0;        // 0 = endless, else kEnded after this long
+  double rate_hz = 240.0;         // records per second per sensor; (0, core::kMaxFrameRate]
+  double duration_s = 0.0;        // 0 = endless, else kEnded after this long; <= core::kMaxDurationS
   double shoulders_s = 1.0;       // calibration script, see above
   double rest_s = 1.0;
   std::vector<std::int64_t> skip_frames;       // frame indices never sent

@@ -8,7 +8,11 @@
 // single-consumer ring; when the caller is too slow, samples that find the
 // ring full are left out of the *live view* (counted as live_overruns) but
 // the take history never loses one. If the device vanishes the thread stops, the take so far stays,
-// and status() says disconnected with a warning.
+// and status() says disconnected with a warning. If anything else fails in
+// the thread (out of memory, a decoder's error, the take reaching
+// options.max_duration_s or core::kMaxFrames samples per sensor), the thread
+// catches it, stops, keeps the take so far, and status() says "failed" with
+// the reason as its message and a warning.
 #pragma once
 
 #include <atomic>
@@ -20,6 +24,7 @@
 
 #include "midimotion/capture/calibration.h"
 #include "midimotion/capture/device.h"
+#include "midimotion/core/limits.h"
 
 namespace midimotion::capture {
 
@@ -96,6 +101,7 @@ struct RecorderOptions {
   std::size_t ring_capacity = 1 << 14;  // live-view samples buffered between polls (power of two)
   double read_timeout_s = 0.02;         // how long one device read may wait
   bool keep_raw = true;                 // keep every byte for a raw recording
+  double max_duration_s = core::kMaxDurationS;  // history span at which the take stops; (0, kMaxDurationS]
   void validate() const;
 };
 
@@ -152,6 +158,10 @@ class Recorder {
 
  private:
   void run();
+  void read_loop();
+  void end_run(ReadStatus st, const std::string& why);  // with mutex_ held
+  void check_limits() const;                             // with mutex_ held; throws at the size limits
+  void fail_run(const char* what) noexcept;
   void push_live(const Sample& s);
 
   std::unique_ptr<Device> device_;
