@@ -296,3 +296,29 @@ TEST(ModelJson, UntrainedHandHasNoNetworks) {
 
 }  // namespace
 }  // namespace midimotion::learn
+
+namespace midimotion::learn {
+namespace {
+
+// A number beyond double's range inside the text (JSON's out_of_range, not a
+// syntax error) is a core::Error naming the element it is in.
+TEST(ModelJson, NumberOverflowIsACoreErrorWithItsJsonPath) {
+  const std::string base = model_to_json(trained_model());
+  json doc = json::parse(base);
+  doc["hands"]["left"]["spatial"]["w1"][3][2] = 123456.0;
+  std::string text = doc.dump();
+  const auto at = text.find("123456.0");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 8, "1e999");
+  try {
+    model_from_json(text, "overflow.json");
+    ADD_FAILURE() << "accepted 1e999";
+  } catch (const core::Error& e) {
+    EXPECT_EQ(e.kind(), core::ErrorKind::kCorrupt) << e.what();
+    EXPECT_EQ(e.where().path, "overflow.json");
+    EXPECT_EQ(e.where().field, "hands.left.spatial.w1[3][2]") << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace midimotion::learn

@@ -109,6 +109,72 @@ json hand_json(const HandModel& h, const std::string& path) {
 
 // ---- reading ---------------------------------------------------------------
 
+// Where the parser is, as a JSON path ("hands.left.spatial.w1[3][2]"), kept
+// from the parser's callbacks so that an error inside the text (a number
+// beyond double's range) names the element it happened in.
+class PathTracker {
+ public:
+  bool on(int /*depth*/, json::parse_event_t event, const json& parsed) {
+    using E = json::parse_event_t;
+    switch (event) {
+      case E::object_start: stack_.push_back({false, {}, 0}); break;
+      case E::array_start: stack_.push_back({true, {}, 0}); break;
+      case E::key: if (!stack_.empty()) stack_.back().key = parsed.is_string() ? parsed.get<std::string>() : ""; break;
+      case E::object_end:
+      case E::array_end:
+        if (!stack_.empty()) stack_.pop_back();
+        completed();
+        break;
+      case E::value: completed(); break;
+    }
+    return true;
+  }
+  std::string path() const {
+    std::string out;
+    for (const auto& f : stack_) {
+      if (f.array) {
+        out += "[" + std::to_string(f.count) + "]";
+      } else if (!f.key.empty()) {
+        if (!out.empty()) out += ".";
+        out += f.key;
+      }
+    }
+    return out;
+  }
+
+ private:
+  struct Level {
+    bool array;
+    std::string key;   // objects: the member being read
+    long long count;   // arrays: elements completed, so the index of the one being read
+  };
+  void completed() {
+    if (!stack_.empty() && stack_.back().array) ++stack_.back().count;
+  }
+  std::vector<Level> stack_;
+};
+
+json parse_document(const std::string& text, const std::string& source) {
+  PathTracker tracker;
+  try {
+    return json::parse(text, [&tracker](int depth, json::parse_event_t event, json& parsed) {
+      return tracker.on(depth, event, parsed);
+    });
+  } catch (const json::exception& e) {
+    // parse_error (bad syntax) carries the byte; out_of_range (1e999) does not.
+    core::Location where;
+    where.path = source;
+    where.field = tracker.path();
+    if (const auto* pe = dynamic_cast<const json::parse_error*>(&e))
+      where.byte_offset = static_cast<std::int64_t>(pe->byte) - (pe->byte > 0 ? 1 : 0);
+    const bool syntax = dynamic_cast<const json::parse_error*>(&e) != nullptr;
+    throw core::Error(syntax ? core::ErrorKind::kNotFormat : core::ErrorKind::kCorrupt,
+                      syntax ? std::string("not a model file: the text is not JSON (") + e.what() + ")"
+                             : std::string("the model file holds a value this build cannot read (") + e.what() + ")",
+                      where);
+  }
+}
+
 class Reader {
  public:
   explicit Reader(std::string source) : source_(std::move(source)) {}
@@ -308,6 +374,8 @@ class Reader {
   std::string source_;
 };
 
+Model model_from_document(const json& doc, const Reader& rd);
+
 }  // namespace
 
 std::string model_to_json(const Model& m) {
@@ -338,16 +406,20 @@ std::string model_to_json(const Model& m) {
 
 Model model_from_json(const std::string& text, const std::string& source) {
   const Reader rd(source);
-  json doc;
+  const json doc = parse_document(text, source);
   try {
-    doc = json::parse(text);
-  } catch (const json::parse_error& e) {
+    return model_from_document(doc, rd);
+  } catch (const json::exception& e) {
+    // Every access is checked before it is made; this is the net under them.
     core::Location where;
     where.path = source;
-    where.byte_offset = static_cast<std::int64_t>(e.byte) - (e.byte > 0 ? 1 : 0);
-    throw core::Error(core::ErrorKind::kNotFormat,
-                      std::string("not a model file: the text is not JSON (") + e.what() + ")", where);
+    throw core::Error(core::ErrorKind::kCorrupt, std::string("unexpected model content (") + e.what() + ")", where);
   }
+}
+
+namespace {
+
+Model model_from_document(const json& doc, const Reader& rd) {
   if (!doc.is_object() || !doc.contains("format") || !doc["format"].is_string() ||
       doc["format"].get<std::string>() != kModelFormat)
     rd.fail("format", std::string("not a model file: expected \"format\": \"") + kModelFormat + "\"",
@@ -387,6 +459,8 @@ Model model_from_json(const std::string& text, const std::string& source) {
   }
   return m;
 }
+
+}  // namespace
 
 void save_model(const Model& model, const std::string& path) {
   core::write_file_atomically(path, model_to_json(model));
