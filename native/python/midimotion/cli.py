@@ -2,8 +2,10 @@
 
 Each sub-command lives in its own module under ``midimotion/commands/`` and
 defines ``register(subparsers)``, which adds its parser and sets
-``func(args) -> int`` as the parser's default. Errors from the native core
-(MidiMotionError) are printed as one clear line and exit with status 2.
+``func(args) -> int`` as the parser's default. Every failure (errors from
+the native core, bad values, files that cannot be opened, memory running
+out) is printed as one line, "midimotion: error: ...", and exits with status
+2; nothing prints a traceback.
 """
 
 import argparse
@@ -36,12 +38,31 @@ def main(argv=None):
         return 1
     try:
         return int(args.func(args) or 0)
-    except MidiMotionError as exc:
-        print("midimotion: error: %s" % exc, file=sys.stderr)
-        return 2
-    except OSError as exc:
-        print("midimotion: error: %s" % exc, file=sys.stderr)
-        return 2
     except KeyboardInterrupt:
         print("midimotion: interrupted", file=sys.stderr)
         return 130
+    except SystemExit as exc:
+        if isinstance(exc.code, str):  # a command's own one-line message
+            return _fail(exc.code[len("midimotion: error: "):] if exc.code.startswith("midimotion: error: ")
+                         else exc.code)
+        raise
+    except BaseException as exc:  # noqa: B902 (every failure is one line)
+        return _fail(describe_error(exc, args))
+
+
+def describe_error(exc, args=None):
+    """One line for any exception: the core's errors and OSError already name
+    their file; the rest get the command and the exception's kind."""
+    if isinstance(exc, (MidiMotionError, OSError)):
+        return str(exc)
+    command = getattr(args, "command", None) or "midimotion"
+    if isinstance(exc, MemoryError):
+        return "%s: out of memory (%s)" % (command, str(exc) or "the input asks for more than this machine has")
+    if isinstance(exc, ValueError):
+        return "%s: %s" % (command, exc)
+    return "%s: %s: %s" % (command, type(exc).__name__, exc)
+
+
+def _fail(message):
+    print("midimotion: error: %s" % " ".join(str(message).split()), file=sys.stderr)
+    return 2

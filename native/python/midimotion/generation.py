@@ -50,9 +50,18 @@ def _params(params):
     return params
 
 
+def _frames(duration_s, fps):
+    """Output frames for duration_s at fps (-1: cover the notes), within the size policy."""
+    if duration_s is None:
+        return -1
+    _core.check_frame_rate(float(fps))
+    _core.check_duration(float(duration_s))
+    return int(round(float(duration_s) * fps))
+
+
 def features_for(model, notes, program, fps, duration_s=None):
     """The track's music features with the model's music parameters at fps."""
-    frames = -1 if duration_s is None else int(round(float(duration_s) * fps))
+    frames = _frames(duration_s, fps)
     return _core.music.extract_features(notes, int(program), model.music, fps=float(fps), frames=frames)
 
 
@@ -72,7 +81,7 @@ def generate(model, notes, program=0, params=None, duration_s=None, features=Non
     params.validate()
     if features is None:
         features = features_for(model, notes, program, params.fps, duration_s)
-    frames = -1 if duration_s is None else int(round(float(duration_s) * params.fps))
+    frames = _frames(duration_s, params.fps)
     out = _core.generate.generate(model, features, params, rig_arm_length=rig_arm_length,
                                   rig_shoulders=rig_shoulders, frames=frames)
     hands = {side: out[side] for side in SIDES}
@@ -91,14 +100,17 @@ def generate(model, notes, program=0, params=None, duration_s=None, features=Non
 def generate_variations(model, notes, program=0, params=None, count=1, **kwargs):
     """``count`` variations with seeds params.seed, params.seed + 1, ...; the
     music features are extracted once."""
+    return list(iter_variations(model, notes, program, params, count, **kwargs))
+
+
+def iter_variations(model, notes, program=0, params=None, count=1, **kwargs):
+    """As generate_variations, one variation at a time (memory holds one)."""
     params = _params(params)
     duration_s = kwargs.pop("duration_s", None)
     features = kwargs.pop("features", None)
     if features is None:
         features = features_for(model, notes, program, params.fps, duration_s)
-    results = []
     for k in range(int(count)):
         p = _core.GenerateParams.from_dict(params.to_dict())
         p.seed = int(params.seed) + k
-        results.append(generate(model, notes, program, p, duration_s=duration_s, features=features, **kwargs))
-    return results
+        yield generate(model, notes, program, p, duration_s=duration_s, features=features, **kwargs)

@@ -58,8 +58,9 @@ def _write_take(path, info, source):
 
 
 def _replay(args):
-    from .. import capture
+    from .. import _core, capture
 
+    _core.check_frame_rate(args.fps, "--fps")
     info = capture.replay_to_take(args.raw, fps=args.fps, music_start_time=args.music_start)
     _write_take(args.output, info, args.raw)
     take = info["take"]
@@ -75,6 +76,8 @@ def _fake(args):
     from .. import _core
 
     cap = _core.capture
+    _core.check_duration(args.seconds, "--seconds")
+    _core.check_frame_rate(args.rate, "--rate")
     clock = cap.SimulatedClock(0.0)
     rec = cap.Recorder(cap.fake_device(layout=args.layout, rate_hz=args.rate, duration_s=args.seconds, clock=clock))
     rec.start()

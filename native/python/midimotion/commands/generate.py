@@ -5,13 +5,17 @@ writes it in the CSV take format (so it can be fed back as an example or
 compared with a recorded take); ``--bvh`` also writes the arms solved by the
 IK on a small skeleton. The report (peaks kept and trimmed, clamps, targets
 out of reach) goes to stdout, ``--json`` for machine-readable output.
-With ``--variations K`` the seeds seed .. seed+K-1 are generated and the
-outputs are named ``TAKE-seedS.csv`` (and ``OUT-seedS.bvh``).
+With ``--variations K`` (at most MAX_VARIATIONS) the seeds seed .. seed+K-1
+are generated and the outputs are named ``TAKE-seedS.csv`` (and
+``OUT-seedS.bvh``); each variation is written as soon as it is made, so
+memory holds one at a time.
 """
 
 import json
 import os
 import time
+
+MAX_VARIATIONS = 1000  # [D] files one command may write; more is a loop over seeds
 
 
 def register(subparsers):
@@ -28,7 +32,8 @@ def register(subparsers):
                         help="length in seconds (default: the track's)")
     parser.add_argument("--wrist-exaggeration", type=float, default=None, metavar="C",
                         help="C in phi_z = C v_x for the BVH's hands")
-    parser.add_argument("--variations", type=int, default=1, metavar="K")
+    parser.add_argument("--variations", type=int, default=1, metavar="K",
+                        help="seeds seed .. seed+K-1, one file each (1..%d)" % MAX_VARIATIONS)
     parser.add_argument("-o", "--output", required=True, metavar="TAKE.csv")
     parser.add_argument("--bvh", default=None, metavar="OUT.bvh", help="also write the solved arms as BVH")
     parser.add_argument("--json", action="store_true", help="print the report as JSON")
@@ -42,18 +47,19 @@ def _with_seed(path, seed, many):
     return "%s-seed%d%s" % (root, seed, ext)
 
 
-def _track(song, index):
-    from .. import MidiMotionError  # noqa: F401  (errors from the core print as one line)
+def _track(song, index, path=None):
+    name = path or song_name(song)
     tracks = song.tracks
     if index < 0:
         for i, t in enumerate(tracks):
             if len(t.notes):
                 return i, t
-        raise ValueError("%s has no track with notes" % song_name(song))
+        raise ValueError("%s has no track with notes" % name)
     if index >= len(tracks):
-        raise ValueError("the song has %d tracks (0..%d); track %d does not exist" % (len(tracks), len(tracks) - 1, index))
+        raise ValueError("%s has %d track(s) (0..%d); --track %d does not exist"
+                         % (name, len(tracks), len(tracks) - 1, index))
     if not len(tracks[index].notes):
-        raise ValueError("track %d has no notes" % index)
+        raise ValueError("%s: track %d has no notes" % (name, index))
     return index, tracks[index]
 
 
@@ -64,11 +70,14 @@ def song_name(song):
 def run(args):
     from .. import _core, generation
 
-    if args.variations < 1:
-        raise ValueError("--variations must be >= 1")
+    if not 1 <= args.variations <= MAX_VARIATIONS:
+        raise ValueError("--variations %d is outside 1..%d" % (args.variations, MAX_VARIATIONS))
+    _core.check_frame_rate(args.fps, "--fps")
+    if args.duration is not None:
+        _core.check_duration(args.duration, "--duration")
     model = _core.learn.load_model(args.model)
     song = _core.io.read_midi(args.song)
-    index, track = _track(song, args.track)
+    index, track = _track(song, args.track, args.song)
     params = _core.GenerateParams()
     params.fps = args.fps
     params.speed = _core.speed_index(args.speed)
@@ -77,9 +86,8 @@ def run(args):
         params.wrist_exaggeration = args.wrist_exaggeration
     params.validate()
     t0 = time.perf_counter()
-    results = generation.generate_variations(model, track.notes, track.program, params, count=args.variations,
-                                             duration_s=args.duration)
-    seconds = time.perf_counter() - t0
+    results = generation.iter_variations(model, track.notes, track.program, params, count=args.variations,
+                                         duration_s=args.duration)
     many = args.variations > 1
     reports = []
     for k, result in enumerate(results):
@@ -99,6 +107,8 @@ def run(args):
             report["bvh"] = bvh_path
         report["peak_times_s"] = {s: [round(float(t), 6) for t in result.peak_times_s[s]] for s in ("left", "right")}
         reports.append(report)
+        del result
+    seconds = time.perf_counter() - t0
     if args.json:
         print(json.dumps({"seconds": seconds, "variations": reports}, indent=2, sort_keys=True))
         return 0

@@ -10,6 +10,7 @@ units and arm lengths.
 import os
 import sys
 
+from .. import _core
 from .._core import io as _io
 
 ROLES = ("left_upper_arm", "left_forearm", "left_hand", "right_upper_arm", "right_forearm", "right_hand", "chest")
@@ -67,6 +68,9 @@ def load_clip(path, asf=None, clip_fps=0.0, metres_per_unit=0.0):
 
 def run(args, out=None):
     out = out or sys.stdout
+    _core.check_frame_rate(args.fps, "--fps")
+    if args.clip_fps:
+        _core.check_frame_rate(args.clip_fps, "--clip-fps")
     clip = load_clip(args.clip, args.asf, args.clip_fps, args.metres_per_unit)
     joints = _io.resolve_arm_joints(clip.skeleton.names, _joints(args))
     take = _io.extract_take(clip, joints, args.fps)

@@ -1,0 +1,143 @@
+"""Every failure of the command line is one line on stderr with exit status 2
+(no traceback), and sizes beyond the policy of core/limits.h are refused
+before anything is allocated; the module raises MidiMotionError for them."""
+
+import os
+import struct
+
+import pytest
+
+from midimotion import MidiMotionError, _core
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPO = os.path.dirname(HERE)
+EXAMPLES = os.path.join(REPO, "examples", "synthetic", "examples.json")
+HELDOUT = os.path.join(REPO, "examples", "synthetic", "songs", "synthetic_heldout.mid")
+CSV_HEADER = "time,left_x,left_y,left_z,right_x,right_y,right_z\n"
+BVH_HEAD = ("HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 0\n CHANNELS 3 Xposition Yposition Zposition\n"
+            " End Site\n {\n  OFFSET 0 1 0\n }\n}\nMOTION\n")
+
+
+def one_line_failure(proc, *words):
+    assert proc.returncode == 2, (proc.returncode, proc.stdout, proc.stderr)
+    assert "Traceback" not in proc.stderr, proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1, proc.stderr
+    assert lines[0].startswith("midimotion: error: "), lines[0]
+    for w in words:
+        assert w in lines[0], (w, lines[0])
+    return lines[0]
+
+
+@pytest.fixture(scope="module")
+def model_path(tmp_path_factory):
+    if not os.path.exists(EXAMPLES) or not os.path.exists(HELDOUT):
+        pytest.skip("the bundled synthetic example set is missing")
+    from midimotion.examples import ExampleSet
+    from midimotion.training import train_example_set
+
+    model = train_example_set(ExampleSet.load(EXAMPLES), learn=_core.LearnParams(max_iterations=5))
+    path = str(tmp_path_factory.mktemp("model") / "model.json")
+    model.save(path)
+    return path
+
+
+def smf_without_notes(path):
+    track = b"\x00\xff\x2f\x00"
+    data = b"MThd" + struct.pack(">IHHH", 6, 0, 1, 96) + b"MTrk" + struct.pack(">I", len(track)) + track
+    path.write_bytes(data)
+    return path
+
+
+def test_generate_failures_are_one_line(cli, model_path, tmp_path):
+    out = tmp_path / "x.csv"
+    empty = smf_without_notes(tmp_path / "empty.mid")
+    one_line_failure(cli("generate", model_path, empty, "-o", out, check=False), "empty.mid", "no track with notes")
+    one_line_failure(cli("generate", model_path, HELDOUT, "--track", "5", "-o", out, check=False),
+                     "synthetic_heldout.mid", "--track 5")
+    one_line_failure(cli("generate", model_path, HELDOUT, "--duration", "nan", "-o", out, check=False),
+                     "--duration", "nan")
+    one_line_failure(cli("generate", model_path, HELDOUT, "--duration", "1e6", "-o", out, check=False),
+                     "--duration", "21600")
+    one_line_failure(cli("generate", model_path, HELDOUT, "--fps", "1e7", "-o", out, check=False),
+                     "--fps", "1000 fps")
+    one_line_failure(cli("generate", model_path, HELDOUT, "--variations", "100000", "-o", out, check=False),
+                     "--variations 100000", "1000")
+    one_line_failure(cli("generate", tmp_path / "missing.json", HELDOUT, "-o", out, check=False), "missing.json")
+    assert list(tmp_path.glob("x*.csv")) == []
+
+
+def test_generate_variations_are_streamed_to_their_files(cli, model_path, tmp_path):
+    from midimotion import generation
+
+    model = _core.learn.load_model(model_path)
+    song = _core.io.read_midi(HELDOUT)
+    track = next(t for t in song.tracks if len(t.notes))
+    it = generation.iter_variations(model, track.notes, track.program, _core.GenerateParams(seed=3), count=3)
+    assert iter(it) is it  # a generator: one variation in memory at a time
+    seeds = [int(r.report["seed"]) for r in it]
+    assert seeds == [3, 4, 5]
+    cli("generate", model_path, HELDOUT, "--seed", "3", "--variations", "3", "--duration", "4", "-o", tmp_path / "v.csv")
+    assert sorted(p.name for p in tmp_path.glob("v-seed*.csv")) == ["v-seed3.csv", "v-seed4.csv", "v-seed5.csv"]
+
+
+def test_take_and_capture_frame_rates_are_bounded(cli, tmp_path):
+    bvh = tmp_path / "a.bvh"
+    bvh.write_text(BVH_HEAD + "Frames: 2\nFrame Time: 0.01\n0 0 0\n0 0 0\n")
+    one_line_failure(cli("take", bvh, "--fps", "1e7", "-o", tmp_path / "t.csv", check=False), "--fps", "1000 fps")
+    one_line_failure(cli("take", bvh, "--fps", "inf", "-o", tmp_path / "t.csv", check=False), "--fps")
+    huge = tmp_path / "huge.bvh"
+    huge.write_text(BVH_HEAD + "Frames: 2\nFrame Time: 1e300\n0 0 0\n0 0 0\n")
+    one_line_failure(cli("take", huge, "-o", tmp_path / "t.csv", check=False), "huge.bvh", "Frame Time")
+    tiny = tmp_path / "tiny.bvh"
+    tiny.write_text(BVH_HEAD + "Frames: 1\nFrame Time: 1e-300\n0 0 0\n")
+    one_line_failure(cli("take", tiny, "-o", tmp_path / "t.csv", check=False), "tiny.bvh", "1000 fps")
+    raw = tmp_path / "f.mmraw"
+    cli("capture", "fake", "-o", raw, "--seconds", "3", "--rate", "60")
+    one_line_failure(cli("capture", "replay", raw, "--fps", "1e7", "-o", tmp_path / "r.csv", check=False),
+                     "--fps", "1000 fps")
+    one_line_failure(cli("capture", "fake", "-o", tmp_path / "g.mmraw", "--seconds", "1e9", check=False),
+                     "--seconds", "21600")
+    assert not (tmp_path / "t.csv").exists() and not (tmp_path / "r.csv").exists()
+
+
+def test_module_raises_midimotion_error_for_sizes_beyond_the_policy(tmp_path):
+    far = tmp_path / "far.csv"
+    far.write_text("# fps: 60\n" + CSV_HEADER + "0,0,0,0,0,0,0\n1e6,0,0,0,0,0,0\n")  # 60 M frames
+    with pytest.raises(MidiMotionError, match="21600"):
+        _core.io.read_take_csv(str(far))
+    fast = tmp_path / "fast.csv"
+    fast.write_text("# fps: 1e7\n" + CSV_HEADER + "0,0,0,0,0,0,0\n")
+    with pytest.raises(MidiMotionError) as e:
+        _core.io.read_take_csv(str(fast))
+    assert e.value.line == 1 and e.value.field == "fps"
+    frames = tmp_path / "frames.bvh"
+    frames.write_text(BVH_HEAD + "Frames: 100000000\nFrame Time: 0.01\n0 0 0\n")
+    with pytest.raises(MidiMotionError) as e:
+        _core.io.read_bvh(str(frames))
+    assert e.value.field == "Frames"
+    with pytest.raises(MidiMotionError, match="1000 fps"):
+        _core.GenerateParams(fps=1e7).validate()
+    assert _core.MAX_FRAME_RATE == 1000.0 and _core.MAX_DURATION_S == 21600.0 and _core.MAX_FRAMES == 1 << 24
+
+
+def test_model_weight_beyond_double_is_a_midimotion_error(model_path, tmp_path):
+    with open(model_path) as f:
+        text = f.read()
+    key = '"a_max": '
+    at = text.index(key) + len(key)
+    end = at
+    while text[end] not in ",\n}":
+        end += 1
+    bad = tmp_path / "bad.json"
+    bad.write_text(text[:at] + "1e999" + text[end:])
+    with pytest.raises(MidiMotionError) as e:
+        _core.learn.load_model(str(bad))
+    assert e.value.field == "hands.left.a_max", str(e.value)
+
+
+def test_a_failed_cli_read_names_the_file(cli, tmp_path):
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"format": "midimotion-model", "version": 1e999}')
+    line = one_line_failure(cli("generate", bad, HELDOUT, "-o", tmp_path / "x.csv", check=False), "bad.json")
+    assert "version" in line
