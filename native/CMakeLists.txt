@@ -32,6 +32,16 @@ if(MIDIMOTION_WITH_HIDAPI)
 else()
   midimotion_add_module(capture DEPS midimotion::core midimotion::io)
 endif()
+# The AVX2 and AVX-512 learn kernels: GCC compiles them in `#pragma GCC
+# target` regions, which clang ignores; clang needs the instruction sets on
+# the command line of these two files only (mlp_kernel.cpp picks them at run
+# time, so the rest of the library still runs on any x86-64).
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|i[3-6]86")
+  set_source_files_properties("${CMAKE_CURRENT_SOURCE_DIR}/src/learn/mlp_kernel_avx2.cpp"
+                              PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+  set_source_files_properties("${CMAKE_CURRENT_SOURCE_DIR}/src/learn/mlp_kernel_avx512.cpp"
+                              PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512dq;-mavx2;-mfma")
+endif()
 find_package(Threads REQUIRED)
 target_link_libraries(midimotion_learn PUBLIC Threads::Threads)
 target_link_libraries(midimotion_capture PUBLIC Threads::Threads)
