@@ -190,15 +190,55 @@ def import_clip(context, clip, name, action_names, clips=None, set_scene_fps=Tru
     scene runs at the clip's rate (keys on whole frames) and its frame range
     covers the first clip. Returns (object, [channels], keys written,
     seconds spent writing keys)."""
-    import time
-
     scene = context.scene
     clips = clips or [clip]
     rest = midimotion._core.io.armature_rest(clip.skeleton)
+    rate = float(clip.fps)
+    midimotion._core.check_frame_rate(rate, "clip fps")  # before anything is made
+    with _undone_on_failure(context):
+        return _import_clip(context, clip, clips, rest, rate, name, action_names, set_scene_fps)
+
+
+class _undone_on_failure:
+    """An import that fails changes nothing: the objects, armatures and
+    Actions it made are removed and the scene's rate, range and active object
+    restored before the error goes on to the operator."""
+
+    KINDS = ("objects", "armatures", "actions")
+
+    def __init__(self, context):
+        self.context = context
+
+    def __enter__(self):
+        scene = self.context.scene
+        self.before = {k: {d.as_pointer() for d in getattr(bpy.data, k)} for k in self.KINDS}
+        self.scene = (scene.render.fps, scene.render.fps_base, scene.frame_end)
+        self.active = self.context.view_layer.objects.active
+        return self
+
+    def __exit__(self, kind, value, tb):
+        if kind is None:
+            return False
+        if self.context.mode != "OBJECT":
+            bpy.ops.object.mode_set(mode="OBJECT")
+        for k in self.KINDS:  # objects first: an armature in use cannot go
+            data = getattr(bpy.data, k)
+            for d in [d for d in data if d.as_pointer() not in self.before[k]]:
+                data.remove(d)
+        scene = self.context.scene
+        scene.render.fps, scene.render.fps_base, scene.frame_end = self.scene
+        if self.active is not None and self.active.name in bpy.data.objects:
+            self.context.view_layer.objects.active = self.active
+        return False
+
+
+def _import_clip(context, clip, clips, rest, rate, name, action_names, set_scene_fps):
+    import time
+
+    scene = context.scene
     obj = build_armature(context, name, rest)
     scene_fps = None
     if set_scene_fps:
-        rate = float(clip.fps)
         scene.render.fps = max(1, int(round(rate)))
         scene.render.fps_base = scene.render.fps / rate
     else:
