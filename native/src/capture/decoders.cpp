@@ -1,5 +1,7 @@
 #include "midimotion/capture/decoders.h"
 
+#include "midimotion/core/limits.h"
+
 #include <cmath>
 #include <cstring>
 #include <sstream>
@@ -12,9 +14,7 @@ std::int16_t i16(const std::uint8_t* p) {
   return static_cast<std::int16_t>(static_cast<std::uint16_t>(p[0] | (p[1] << 8)));
 }
 void put_i16(std::vector<std::uint8_t>& out, double v) {
-  long r = std::lround(v);
-  if (r > 32767) r = 32767;
-  if (r < -32768) r = -32768;
+  const auto r = core::saturating_round(v, -32768, 32767);
   const auto u = static_cast<std::uint16_t>(static_cast<std::int16_t>(r));
   out.push_back(static_cast<std::uint8_t>(u & 0xff));
   out.push_back(static_cast<std::uint8_t>(u >> 8));

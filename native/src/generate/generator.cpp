@@ -8,6 +8,7 @@
 #include <string>
 
 #include "midimotion/core/error.h"
+#include "midimotion/core/limits.h"
 #include "midimotion/core/rng.h"
 #include "midimotion/generate/quartic.h"
 
@@ -238,7 +239,7 @@ HandMotion generate_hand(const HandGenerationJob& job) {
                                  [](double x, const std::pair<double, double>& ph) { return x < ph.first; });
       e = static_cast<long>(it - job.phrases.begin()) - 1;  // -1: before the first phrase
     } else {
-      e = static_cast<long>(std::floor(t / P.axis_hold_s));
+      e = static_cast<long>(core::saturating_round(std::floor(t / P.axis_hold_s), -(1L << 62), 1L << 62));
     }
     if (e != epoch) {
       epoch = e;
@@ -318,7 +319,12 @@ HandMotion generate_hand(const HandGenerationJob& job) {
   // Step 7: per-axis quartic interpolation, sampled at the output rate.
   const Eigen::Index frames =
       job.frames >= 0 ? job.frames
-                      : static_cast<Eigen::Index>(std::llround(static_cast<double>(c.size()) * P.fps / fps));
+                      : core::saturating_round(static_cast<double>(c.size()) * P.fps / fps, 0, core::kMaxFrames + 1);
+  {
+    core::Location where;
+    where.field = "frames";
+    core::check_frame_count(frames, core::ErrorKind::kInvalidArgument, where);
+  }
   out.positions.resize(frames, 3);
   out.velocities.resize(frames, 3);
   for (int axis = 0; axis < 3; ++axis) {

@@ -1,5 +1,7 @@
 #include "smf_timing.h"
 
+#include "midimotion/core/limits.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -85,7 +87,9 @@ void Timing::seconds(const std::int64_t* ticks, double* out, std::size_t n) cons
 
 std::int64_t Timing::tick(double seconds) const {
   if (!std::isfinite(seconds) || seconds <= 0.0) return 0;
-  if (smpte_) return static_cast<std::int64_t>(std::llround(seconds * ticks_per_second_));
+  // Saturated far beyond any file (the writer refuses gaps a delta time cannot hold).
+  constexpr std::int64_t kFar = std::int64_t{1} << 62;
+  if (smpte_) return core::saturating_round(seconds * ticks_per_second_, 0, kFar);
   // Segment whose start time is at or before `seconds`.
   std::size_t k = 0;
   for (std::size_t j = 1; j < start_tick_.size(); ++j) {
@@ -93,7 +97,7 @@ std::int64_t Timing::tick(double seconds) const {
   }
   const double rest = seconds - static_cast<double>(base_[k]) / denom_;
   const double ticks = rest * denom_ / static_cast<double>(us_[k]);
-  return start_tick_[k] + static_cast<std::int64_t>(std::llround(ticks));
+  return start_tick_[k] + core::saturating_round(ticks, 0, kFar);
 }
 
 }  // namespace midimotion::io::detail

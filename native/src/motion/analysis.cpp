@@ -5,6 +5,7 @@
 #include <numeric>
 #include <string>
 
+#include "midimotion/core/limits.h"
 #include "midimotion/core/peaks.h"
 
 namespace midimotion::motion {
@@ -70,8 +71,8 @@ void align(const PieceTakes& p, std::size_t k, double fps, Eigen::Index& a, Eige
   const double lo = first + vec_or(p.trim_start_s, k, 0.0) - offset;  // music seconds
   const double hi = last - vec_or(p.trim_end_s, k, 0.0) - offset;
   if (!(hi >= lo)) return;
-  a = std::max<Eigen::Index>(0, static_cast<Eigen::Index>(std::ceil(lo * fps - 1e-9)));
-  b = std::min<Eigen::Index>(p.frames - 1, static_cast<Eigen::Index>(std::floor(hi * fps + 1e-9)));
+  a = core::saturating_round(std::ceil(lo * fps - 1e-9), 0, p.frames);
+  b = core::saturating_round(std::floor(hi * fps + 1e-9), -1, p.frames - 1);
   if (b < a) return;
   const Eigen::Index m = b - a + 1;
   left.resize(m, 3);
@@ -170,7 +171,7 @@ Analysis analyse(const std::vector<PieceTakes>& pieces, const core::MotionParams
     if (intervals == 0)
       out.warnings.push_back({"no two consecutive motion peaks in any take: the window S falls back to one second",
                               {}});
-    s = 2 * static_cast<int>(std::lround(mean / 2.0));
+    s = 2 * static_cast<int>(core::saturating_round(mean / 2.0, 1, 1 << 20));
     s = std::max(2, s);
   }
   out.window_frames = s;
@@ -257,8 +258,8 @@ Analysis analyse(const std::vector<PieceTakes>& pieces, const core::MotionParams
         std::vector<std::uint8_t> hit(static_cast<std::size_t>(x.count()), 0);
         for (double pk : x.peaks) {
           const double tp = pk / fps;
-          const auto f0 = std::max<Eigen::Index>(x.a, static_cast<Eigen::Index>(std::ceil((tp - dt) * fps - 1e-9)));
-          const auto f1 = std::min<Eigen::Index>(x.b, static_cast<Eigen::Index>(std::floor((tp + dt) * fps + 1e-9)));
+          const auto f0 = core::saturating_round(std::ceil((tp - dt) * fps - 1e-9), x.a, x.b + 1);
+          const auto f1 = core::saturating_round(std::floor((tp + dt) * fps + 1e-9), x.a - 1, x.b);
           for (Eigen::Index i = f0; i <= f1; ++i) hit[static_cast<std::size_t>(i - x.a)] = 1;
         }
         for (Eigen::Index i = x.a; i <= x.b; ++i) {

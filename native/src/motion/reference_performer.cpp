@@ -6,6 +6,7 @@
 #include <string>
 
 #include "midimotion/core/error.h"
+#include "midimotion/core/limits.h"
 #include "midimotion/core/rng.h"
 
 namespace midimotion::motion {
@@ -139,14 +140,21 @@ std::vector<double> ReferencePerformer::calls(const core::NoteArrays& notes) con
 Performance ReferencePerformer::perform(const core::NoteArrays& notes, int program, std::uint64_t seed,
                                         double fps, Eigen::Index frames, double offset_s) const {
   const PerformerHabits& h = habits_;
-  if (!(fps > 0) || !std::isfinite(fps)) bad("fps", "must be a finite number > 0");
+  core::Location where;
+  where.field = "fps";
+  core::check_frame_rate(fps, core::ErrorKind::kInvalidArgument, where);
   if (!(offset_s >= 0) || !std::isfinite(offset_s)) bad("offset_s", "must be finite and >= 0");
   if (frames < -1) bad("frames", "must be -1 (cover the music) or >= 0");
   const std::vector<Group> groups = groups_of(notes);
   const std::vector<Call> calls = scored_calls(groups, h);
   double last_off = 0.0;
   for (double o : notes.offset_s) last_off = std::max(last_off, o);
-  if (frames == -1) frames = static_cast<Eigen::Index>(std::ceil((offset_s + last_off + 1.0) * fps));
+  where.field = "frames";
+  if (frames == -1) {
+    core::check_duration(offset_s + last_off + 1.0, core::ErrorKind::kInvalidArgument, where);
+    frames = static_cast<Eigen::Index>(std::ceil((offset_s + last_off + 1.0) * fps));
+  }
+  core::check_frame_count(frames, core::ErrorKind::kInvalidArgument, where);
 
   Performance perf;
   for (const Call& c : calls) perf.called_s.push_back(c.time);

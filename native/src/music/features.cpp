@@ -138,8 +138,9 @@ Features extract_features(const core::NoteArrays& notes, int program,
   if (frames < -1) bad_argument("frames", "must be -1 (cover the notes) or >= 0");
   const Track tr = detail::make_track(notes);
   where.field = "frames";
+  // Notes beyond the duration limit would size the fine series past it.
+  if (!tr.empty()) core::check_duration(tr.last_offset(), core::ErrorKind::kInvalidArgument, where);
   if (frames == -1 && !tr.empty()) {
-    core::check_duration(tr.last_offset(), core::ErrorKind::kInvalidArgument, where);
     frames = static_cast<Eigen::Index>(std::ceil(tr.last_offset() * fps - 1e-9)) + 1;
   }
   if (frames == -1) frames = 0;
