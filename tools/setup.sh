@@ -13,7 +13,7 @@ packages=(
   fluidsynth fluid-soundfont-gm
   libsmf-dev libportsmf-dev
 )
-# Optional extras a caller may ask for (tools/fuzz_midi.sh asks for clang).
+# Optional extras a caller may ask for (tools/fuzz.sh asks for clang).
 if [ "$#" -gt 0 ]; then packages+=("$@"); fi
 
 # One dpkg query for the whole list; a package dpkg has never heard of is missing too.

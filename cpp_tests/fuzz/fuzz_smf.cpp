@@ -1,4 +1,4 @@
-// libFuzzer target for the SMF reader (built by tools/fuzz_midi.sh with
+// libFuzzer target for the SMF reader (built by tools/fuzz.sh with
 // clang, ASan and UBSan; not part of the GoogleTest suites).
 //
 // Every input must either parse or throw core::Error with a byte offset

@@ -1,0 +1,26 @@
+# libFuzzer harnesses, one per reader (tools/fuzz.sh builds and runs them).
+# Configure with clang and MIDIMOTION_BUILD_FUZZERS=ON; the libraries are
+# then compiled with -fsanitize=fuzzer-no-link plus the sanitizers given in
+# CMAKE_CXX_FLAGS, and each harness links libFuzzer's main.
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "MIDIMOTION_BUILD_FUZZERS needs clang (libFuzzer); this is ${CMAKE_CXX_COMPILER_ID}")
+endif()
+
+function(midimotion_fuzzer name source)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE ${ARGN} midimotion_warnings)
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+endfunction()
+
+midimotion_fuzzer(fuzz_smf fuzz_smf.cpp midimotion::io)
+midimotion_fuzzer(fuzz_bvh fuzz_bvh.cpp midimotion::io)
+midimotion_fuzzer(fuzz_asf fuzz_asf.cpp midimotion::io)
+midimotion_fuzzer(fuzz_amc fuzz_amc.cpp midimotion::io)
+midimotion_fuzzer(fuzz_take_csv fuzz_take_csv.cpp midimotion::io)
+midimotion_fuzzer(fuzz_model_json fuzz_model_json.cpp midimotion::learn)
+midimotion_fuzzer(fuzz_mmraw fuzz_mmraw.cpp midimotion::capture)
+foreach(_kind hydra isotrak2 fastrak)
+  midimotion_fuzzer(fuzz_decoder_${_kind} fuzz_decoder.cpp midimotion::capture)
+  target_compile_definitions(fuzz_decoder_${_kind} PRIVATE MIDIMOTION_FUZZ_DECODER="${_kind}")
+endforeach()
