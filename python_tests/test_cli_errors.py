@@ -141,3 +141,17 @@ def test_a_failed_cli_read_names_the_file(cli, tmp_path):
     bad.write_text('{"format": "midimotion-model", "version": 1e999}')
     line = one_line_failure(cli("generate", bad, HELDOUT, "-o", tmp_path / "x.csv", check=False), "bad.json")
     assert "version" in line
+
+
+def test_example_set_rates_are_bounded(tmp_path):
+    from midimotion import examples
+
+    doc = {"format": "midimotion-examples", "version": 1, "fps": 1e9, "pieces": []}
+    path = tmp_path / "examples.json"
+    path.write_text(__import__("json").dumps(doc))
+    with pytest.raises(MidiMotionError, match="frame-rate limit") as e:
+        examples.ExampleSet.load(str(path))
+    assert e.value.field == "fps"
+    take = _core.Take(fps=60.0, left=[[0, 0, 0], [1, 1, 1]], right=[[0, 0, 0], [1, 1, 1]])
+    with pytest.raises(MidiMotionError, match="1000 fps"):
+        examples.resample_take(take, 1e9)

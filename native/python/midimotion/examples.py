@@ -118,6 +118,7 @@ def resample_take(take, fps):
     if not _is_number(fps) or fps <= 0:
         raise make_error("fps must be a positive number, got %r" % (fps,), kind="invalid_argument",
                          field="fps")
+    _core.check_frame_rate(float(fps))
     if abs(take.fps - fps) <= 1e-9 * fps:
         return take
     n = int(take.frames)
@@ -126,7 +127,12 @@ def resample_take(take, fps):
     if n < 2:
         out_n, t_out, t_in = n, np.zeros(n), np.zeros(n)
     else:
-        out_n = int(math.floor((n - 1) * fps / take.fps + 1e-9)) + 1
+        span = (n - 1) / take.fps
+        _core.check_duration(span, "take")  # before the output is allocated
+        out_n = int(math.floor(span * fps + 1e-9)) + 1
+        if out_n > _core.MAX_FRAMES:
+            raise make_error("%d frames at %g fps is above the limit of %d frames" % (out_n, fps, _core.MAX_FRAMES),
+                             kind="invalid_argument", field="fps")
         t_in = np.arange(n, dtype=np.float64) / take.fps
         t_out = np.arange(out_n, dtype=np.float64) / fps
     new_left = np.empty((out_n, 3))
@@ -336,8 +342,9 @@ class ExampleSet:
             raise make_error("version %d is not supported (this reader knows version %d)" % (version, VERSION),
                              kind="unsupported", path=source, field="version")
         fps = data.get("fps", 60.0)
-        if not _is_number(fps) or fps <= 0:
-            raise fail("'fps' must be a positive number, got %r" % (fps,), "fps")
+        if not _is_number(fps) or not 0 < fps <= _core.MAX_FRAME_RATE:
+            raise fail("'fps' must be a positive number up to %g (the frame-rate limit), got %r"
+                       % (_core.MAX_FRAME_RATE, fps), "fps")
         pieces_data = data.get("pieces")
         if not isinstance(pieces_data, list):
             raise fail("'pieces' must be a list, got %s" % type(pieces_data).__name__, "pieces")
