@@ -1,5 +1,6 @@
 // The size policy and the checked float-to-integer conversion (core/limits.h).
 #include "midimotion/core/limits.h"
+#include "midimotion/core/types.h"
 
 #include <gtest/gtest.h>
 
@@ -78,4 +79,16 @@ TEST(Limits, SaturatingRoundClampsAndNeverOverflows) {
   EXPECT_EQ(saturating_round(std::nan(""), 3, 10), 3);
   const auto big = std::numeric_limits<std::int64_t>::max();
   EXPECT_EQ(saturating_round(1e19, 0, big), big);
+}
+
+TEST(Limits, TakeValidateAppliesThePolicy) {
+  mm::core::Take t;
+  t.left = mm::core::Positions::Zero(2, 3);
+  t.right = mm::core::Positions::Zero(2, 3);
+  t.fps = 60.0;
+  EXPECT_NO_THROW(t.validate());
+  t.fps = 1e7;
+  EXPECT_THROW(t.validate(), Error);
+  t.fps = std::nan("");
+  EXPECT_THROW(t.validate(), Error);
 }
