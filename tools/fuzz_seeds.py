@@ -16,6 +16,7 @@ import os
 import re
 import struct
 import sys
+import tempfile
 
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SHARED = os.environ.get("MIDIMOTION_SHARED_DATA") or os.path.join(os.path.dirname(REPO), "shared", "data")
@@ -141,7 +142,7 @@ def seeds_model_json():
 
     model = train_example_set(ExampleSet.load(os.path.join(EXAMPLES, "examples.json")),
                               learn=c.LearnParams(max_iterations=2, hidden_units=2))
-    path = os.path.join(os.environ.get("TMPDIR", "/tmp"), "midimotion-seed-model.json")
+    path = os.path.join(tempfile.gettempdir(), "midimotion-seed-model.json")
     model.save(path)
     out["trained.json"] = open(path, "rb").read()
     os.remove(path)
@@ -161,7 +162,7 @@ def raw_recordings():
         rec.wait(10.0)
         rec.stop()
         raw = rec.raw_recording()
-        path = os.path.join(os.environ.get("TMPDIR", "/tmp"), "midimotion-seed-%s.mmraw" % layout)
+        path = os.path.join(tempfile.gettempdir(), "midimotion-seed-%s.mmraw" % layout)
         c.io.write_raw_recording(raw, path)
         out[layout] = (raw, open(path, "rb").read())
         os.remove(path)
