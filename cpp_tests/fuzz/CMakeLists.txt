@@ -6,6 +6,14 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "MIDIMOTION_BUILD_FUZZERS needs clang (libFuzzer); this is ${CMAKE_CXX_COMPILER_ID}")
 endif()
 
+# No harness runs the learn module's SIMD kernels (the model harness loads and
+# writes models, it does not predict), and instrumenting their many
+# instantiations takes minutes: they are built plain here. tools/sanitize.sh
+# runs them under ASan and UBSan through the learn tests.
+set_source_files_properties("${PROJECT_SOURCE_DIR}/native/src/learn/mlp_kernel_avx2.cpp"
+                            "${PROJECT_SOURCE_DIR}/native/src/learn/mlp_kernel_avx512.cpp"
+                            DIRECTORY "${PROJECT_SOURCE_DIR}/native" PROPERTIES COMPILE_FLAGS "-fno-sanitize=all")
+
 function(midimotion_fuzzer name source)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE ${ARGN} midimotion_warnings)
