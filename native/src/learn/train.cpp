@@ -221,7 +221,13 @@ Model train(const std::vector<PieceData>& pieces, const MotionStats& stats,
     }
   };
   std::vector<std::thread> pool;
-  for (int i = 1; i < threads; ++i) pool.emplace_back(worker);
+  try {
+    pool.reserve(static_cast<std::size_t>(threads));
+    for (int i = 1; i < threads; ++i) pool.emplace_back(worker);
+  } catch (const std::exception&) {
+    // No more threads (or memory) to be had: the ones started and this one
+    // share the jobs; a pool left unjoined would end the process.
+  }
   worker();
   for (auto& t : pool) t.join();
   for (auto& f : failures)
