@@ -155,3 +155,12 @@ def test_example_set_rates_are_bounded(tmp_path):
     take = _core.Take(fps=60.0, left=[[0, 0, 0], [1, 1, 1]], right=[[0, 0, 0], [1, 1, 1]])
     with pytest.raises(MidiMotionError, match="1000 fps"):
         examples.resample_take(take, 1e9)
+
+
+def test_usage_errors_are_one_line(cli):
+    proc = cli("take", "--fps", "abc", "x.bvh", check=False)
+    assert proc.returncode == 2 and len(proc.stderr.strip().splitlines()) == 1, proc.stderr
+    assert "--fps" in proc.stderr and "Traceback" not in proc.stderr
+    proc = cli("generate", check=False)
+    assert proc.returncode == 2 and len(proc.stderr.strip().splitlines()) == 1, proc.stderr
+    assert "required" in proc.stderr and "Traceback" not in proc.stderr

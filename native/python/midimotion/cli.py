@@ -17,8 +17,15 @@ from . import MidiMotionError, __version__
 from . import commands as _commands
 
 
+class _Parser(argparse.ArgumentParser):
+    """Usage errors are one line too (the usage is one --help away)."""
+
+    def error(self, message):
+        self.exit(2, "%s: error: %s (see '%s --help')\n" % (self.prog, message, self.prog))
+
+
 def build_parser():
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="midimotion",
         description="MIDI Motion: learn arm motion to music by example, and dance to new music.",
     )
