@@ -1,0 +1,202 @@
+// Exact k-nearest-neighbour search (embed.h): brute force over row blocks.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <string>
+
+#include "midimotion/core/error.h"
+#include "midimotion/posemap/embed.h"
+#include "midimotion/posemap/postures.h"
+#include "parallel.h"
+
+namespace midimotion::posemap {
+
+namespace {
+
+using RowArray = Eigen::Array<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+constexpr long kBlock = 64;   // rows per work item
+
+// The k best (distance, index) pairs seen so far, as a max-heap.
+struct Best {
+  int k;
+  std::vector<std::pair<double, long>> heap;
+  bool full() const { return static_cast<int>(heap.size()) >= k; }
+  long size() const { return static_cast<long>(heap.size()); }
+  double worst() const { return heap.front().first; }
+  void offer(double d, long index) {
+    if (!full()) {
+      heap.emplace_back(d, index);
+      std::push_heap(heap.begin(), heap.end());
+    } else if (std::make_pair(d, index) < heap.front()) {
+      std::pop_heap(heap.begin(), heap.end());
+      heap.back() = {d, index};
+      std::push_heap(heap.begin(), heap.end());
+    }
+  }
+};
+
+void check_k(long frames, int k) {
+  if (k < 1 || k >= frames) {
+    core::Location where;
+    where.field = "EmbedParams.neighbours";
+    throw core::Error(core::ErrorKind::kInvalidArgument,
+                      "must be in 1.." + std::to_string(std::max(1L, frames - 1)) +
+                          " (fewer than the " + std::to_string(frames) + " frames)",
+                      where);
+  }
+}
+
+// Keeps the k pairs (distance, index) of `cand` with the smallest distance,
+// ties broken by index, into row `row` of `nb`.
+void keep_nearest(std::vector<std::pair<double, long>>& cand, int k, long row, Neighbours& nb) {
+  std::partial_sort(cand.begin(), cand.begin() + k, cand.end());
+  for (int j = 0; j < k; ++j) {
+    nb.distance(row, j) = cand[j].first;
+    nb.index(row, j) = cand[j].second;
+  }
+}
+
+Neighbours make_neighbours(long n, int k) {
+  Neighbours nb;
+  nb.index.resize(n, k);
+  nb.distance.resize(n, k);
+  return nb;
+}
+
+}  // namespace
+
+Neighbours posture_neighbours(const core::RowMatrix& quats, const std::vector<double>& bone_weights,
+                              int k, int threads) {
+  const long n = static_cast<long>(quats.rows());
+  const int bones = static_cast<int>(quats.cols() / 4);
+  check_k(n, k);
+  std::vector<double> w(bones, 1.0);
+  if (!bone_weights.empty()) {
+    if (static_cast<int>(bone_weights.size()) != bones || quats.cols() % 4 != 0) {
+      core::Location where;
+      where.field = "bone_weights";
+      throw core::Error(core::ErrorKind::kInvalidArgument, "expected one weight per bone", where);
+    }
+    w = bone_weights;
+  }
+  double weight_sum = 0.0;
+  for (double x : w) {
+    if (!(x >= 0.0) || !std::isfinite(x)) {
+      core::Location where;
+      where.field = "bone_weights";
+      throw core::Error(core::ErrorKind::kInvalidArgument, "must be finite and >= 0", where);
+    }
+    weight_sum += x;
+  }
+  if (!(weight_sum > 0.0)) {
+    core::Location where;
+    where.field = "bone_weights";
+    throw core::Error(core::ErrorKind::kInvalidArgument, "at least one bone weight must be > 0", where);
+  }
+  // Each bone's quaternion components as single-precision columns. The chord
+  // c = |a - s b| = sqrt(2 - 2 |a . b|) bounds the angle, 2 c <= angle, so a
+  // frame whose partial sum of 2 w c over some bones already exceeds the
+  // k-th best distance is not a neighbour. The k best start from the frames
+  // nearest in time (in a take they are near), which makes the bound tight.
+  const long bones_l = bones;
+  std::vector<Eigen::ArrayXf> comp(4 * bones_l);
+  for (long c = 0; c < 4 * bones_l; ++c) comp[c] = quats.col(c).cast<float>().array();
+  std::vector<int> order(bones);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return w[a] > w[b]; });
+  while (!order.empty() && w[order.back()] == 0.0) order.pop_back();
+  const float slack = static_cast<float>(2e-3 * weight_sum);  // single precision's error in 2 w c
+  Neighbours nb = make_neighbours(n, k);
+  detail::parallel_chunks(n, kBlock, detail::thread_count(threads), [&](long begin, long end) {
+    Eigen::ArrayXf partial(n);
+    std::vector<long> alive;
+    for (long i = begin; i < end; ++i) {
+      const double* qi = quats.row(i).data();
+      Best best{k, {}};
+      const long lo = std::max(0L, i - k), hi = std::min(n - 1, i + k);
+      for (long j = lo; j <= hi; ++j)
+        if (j != i) best.offer(posture_distance(qi, quats.row(j).data(), bones, w.data()), j);
+      partial.setZero();
+      alive.clear();
+      for (std::size_t o = 0; o < order.size(); ++o) {
+        const int b = order[o];
+        const float limit = static_cast<float>(best.worst()) + slack;
+        const float x0 = static_cast<float>(qi[4 * b]), x1 = static_cast<float>(qi[4 * b + 1]);
+        const float x2 = static_cast<float>(qi[4 * b + 2]), x3 = static_cast<float>(qi[4 * b + 3]);
+        const float wb = static_cast<float>(2.0 * w[b]);
+        if (o == 0) {  // every frame, vectorised
+          partial = wb * (2.0f - 2.0f * (x0 * comp[4 * b] + x1 * comp[4 * b + 1] + x2 * comp[4 * b + 2] +
+                                         x3 * comp[4 * b + 3]).abs()).max(0.0f).sqrt();
+          for (long j = 0; j < n; ++j)
+            if (partial[j] <= limit && (j < lo || j > hi)) alive.push_back(j);
+        } else {  // the survivors only
+          std::size_t kept = 0;
+          for (long j : alive) {
+            const float d = x0 * comp[4 * b][j] + x1 * comp[4 * b + 1][j] + x2 * comp[4 * b + 2][j] +
+                            x3 * comp[4 * b + 3][j];
+            partial[j] += wb * std::sqrt(std::max(0.0f, 2.0f - 2.0f * std::fabs(d)));
+            if (partial[j] <= limit) alive[kept++] = j;
+          }
+          alive.resize(kept);
+        }
+      }
+      for (long j : alive) best.offer(posture_distance(qi, quats.row(j).data(), bones, w.data()), j);
+      keep_nearest(best.heap, k, i, nb);
+    }
+  });
+  return nb;
+}
+
+Neighbours point_neighbours(const core::RowMatrix& points, int k, int threads) {
+  const long n = static_cast<long>(points.rows());
+  check_k(n, k);
+  if (!points.allFinite()) {
+    core::Location where;
+    where.field = "points";
+    throw core::Error(core::ErrorKind::kInvalidData, "the points are not all finite", where);
+  }
+  const Eigen::VectorXd norms = points.rowwise().squaredNorm();
+  const Eigen::MatrixXd cols = points.transpose();
+  const int extra = std::min<long>(k + 8, n - 1) - k;  // approximate distances pick k + extra
+  Neighbours nb = make_neighbours(n, k);
+  detail::parallel_chunks(n, kBlock, detail::thread_count(threads), [&](long begin, long end) {
+    const long rows = end - begin;
+    RowArray d2 = (points.middleRows(begin, rows) * cols).array() * -2.0;
+    d2.rowwise() += norms.transpose().array();
+    d2.colwise() += norms.segment(begin, rows).array();
+    std::vector<std::pair<double, long>> cand(n);
+    for (long r = 0; r < rows; ++r) {
+      const long i = begin + r;
+      for (long j = 0; j < n; ++j) cand[j] = {j == i ? std::numeric_limits<double>::infinity() : d2(r, j), j};
+      const int m = k + extra;
+      std::nth_element(cand.begin(), cand.begin() + (m - 1), cand.end());
+      std::vector<std::pair<double, long>> exact(cand.begin(), cand.begin() + m);
+      for (auto& c : exact) c.first = (points.row(i) - points.row(c.second)).norm();
+      keep_nearest(exact, k, i, nb);
+    }
+  });
+  return nb;
+}
+
+int count_components(const Neighbours& nb) {
+  const long n = static_cast<long>(nb.frames());
+  std::vector<long> parent(n);
+  std::iota(parent.begin(), parent.end(), 0L);
+  auto find = [&](long x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  int components = static_cast<int>(n);
+  for (long i = 0; i < n; ++i)
+    for (int j = 0; j < nb.k(); ++j) {
+      const long a = find(i), b = find(nb.index(i, j));
+      if (a != b) {
+        parent[a] = b;
+        --components;
+      }
+    }
+  return components;
+}
+
+}  // namespace midimotion::posemap
