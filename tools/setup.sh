@@ -9,6 +9,7 @@ packages=(
   python3 python3-dev pybind11-dev libeigen3-dev nlohmann-json3-dev libhidapi-dev
   googletest libgtest-dev
   blender python3-numpy python3-pytest python3-mido python3-scipy
+  python3-sklearn  # a test reference only (python_tests/test_posemap.py, bench/posemap)
   xvfb xauth  # a virtual X display (xvfb-run needs xauth) for blender_tests/test_train_modal.py
   fluidsynth fluid-soundfont-gm
   libsmf-dev libportsmf-dev

@@ -7,7 +7,8 @@ set_target_properties(midimotion_pymodule PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/python/midimotion")
 target_link_libraries(midimotion_pymodule PRIVATE
   midimotion::core midimotion::io midimotion::music midimotion::motion
-  midimotion::learn midimotion::generate midimotion::capture midimotion_warnings)
+  midimotion::learn midimotion::generate midimotion::capture midimotion::posemap
+  midimotion_warnings)
 target_compile_definitions(midimotion_pymodule PRIVATE MIDIMOTION_VERSION="${PROJECT_VERSION}")
 
 # Copy the pure-Python part next to the compiled module on every build.

@@ -12,6 +12,7 @@ void bind_motion(py::module_& m);
 void bind_learn(py::module_& m);
 void bind_generate(py::module_& m);
 void bind_capture(py::module_& m);
+void bind_posemap(py::module_& m);
 }  // namespace midimotion::python
 
 PYBIND11_MODULE(_core, m) {
@@ -31,4 +32,6 @@ PYBIND11_MODULE(_core, m) {
   bind_generate(generate);
   auto capture = m.def_submodule("capture", "Tracker devices and recording (SPEC 6)");
   bind_capture(capture);
+  auto posemap = m.def_submodule("posemap", "Pose maps: Isomap and LLE of postures, k-nearest blending (SPEC 6)");
+  bind_posemap(posemap);
 }

@@ -89,30 +89,36 @@ void geodesics_from(const Graph& g, long source, double* out) {
   }
 }
 
-std::vector<long> choose_landmarks(long n, const EmbedParams& p) {
-  std::vector<long> all(n);
-  for (long i = 0; i < n; ++i) all[i] = i;
-  if (p.landmarks == 0 || n <= p.landmarks) return all;
-  core::Rng rng(p.seed);
-  for (long i = 0; i < p.landmarks; ++i)  // partial Fisher-Yates
-    std::swap(all[i], all[i + static_cast<long>(rng.below(static_cast<std::uint64_t>(n - i)))]);
-  all.resize(p.landmarks);
-  std::sort(all.begin(), all.end());
-  return all;
-}
-
 core::RowMatrix isomap(const Neighbours& nb, const EmbedParams& p, detail::Progress& progress) {
   require_connected(nb);
   const long n = static_cast<long>(nb.frames());
   const Graph g = symmetric_graph(nb);
-  const std::vector<long> marks = choose_landmarks(n, p);
-  const long m = static_cast<long>(marks.size());
+  // [D] Landmarks: all frames, or farthest-point landmarks (each next one the
+  // frame farthest along the graph from those chosen, the first drawn with
+  // the seed), which cover the map evenly where random ones may leave holes.
+  const bool exact = p.landmarks == 0 || n <= p.landmarks;
+  const long m = exact ? n : p.landmarks;
+  std::vector<long> marks(m);
   core::RowMatrix geo(m, n);  // geodesics from each landmark
-  std::atomic<long> done{0};
-  detail::parallel_chunks(m, 8, detail::thread_count(p.threads), [&](long begin, long end) {
-    for (long l = begin; l < end; ++l) geodesics_from(g, marks[l], geo.row(l).data());
-    progress.report(1, static_cast<double>(done += end - begin) / static_cast<double>(m));
-  });
+  if (exact) {
+    for (long i = 0; i < n; ++i) marks[i] = i;
+    std::atomic<long> done{0};
+    detail::parallel_chunks(m, 8, detail::thread_count(p.threads), [&](long begin, long end) {
+      for (long l = begin; l < end; ++l) geodesics_from(g, marks[l], geo.row(l).data());
+      progress.report(1, static_cast<double>(done += end - begin) / static_cast<double>(m));
+    });
+  } else {
+    core::Rng rng(p.seed);
+    Eigen::VectorXd nearest = Eigen::VectorXd::Constant(n, std::numeric_limits<double>::infinity());
+    long next = static_cast<long>(rng.below(static_cast<std::uint64_t>(n)));
+    for (long l = 0; l < m; ++l) {
+      marks[l] = next;
+      geodesics_from(g, next, geo.row(l).data());
+      nearest = nearest.cwiseMin(geo.row(l).transpose());
+      nearest.maxCoeff(&next);
+      if (l % 16 == 0) progress.report(1, static_cast<double>(l + 1) / static_cast<double>(m));
+    }
+  }
   Eigen::MatrixXd sq(m, m);
   for (long a = 0; a < m; ++a)
     for (long b = 0; b < m; ++b) sq(a, b) = geo(a, marks[b]) * geo(a, marks[b]);

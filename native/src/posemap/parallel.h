@@ -62,13 +62,15 @@ class Progress {
     const long step = static_cast<long>(kStart[phase] + (kStart[phase + 1] - kStart[phase]) *
                                                            std::clamp(fraction, 0.0, 1.0));
     std::lock_guard<std::mutex> lock(mutex_);
-    if (!fn_(step, 1000, static_cast<double>(phase)))
+    last_ = std::max(last_, step);  // workers finish out of order; steps never go back
+    if (!fn_(last_, 1000, static_cast<double>(phase)))
       throw core::Error(core::ErrorKind::kCancelled, "the pose map build was cancelled");
   }
 
  private:
   const core::ProgressFn& fn_;
   std::mutex mutex_;
+  long last_ = 0;
 };
 
 }  // namespace midimotion::posemap::detail

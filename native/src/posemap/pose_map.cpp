@@ -123,7 +123,7 @@ PoseMap::PoseMap(core::RowMatrix points, core::RowMatrix quats)
       if (!(len > 1e-12) || !std::isfinite(len))
         bad_argument("postures", "frame " + std::to_string(i) + ", bone " + std::to_string(b / 4) +
                                      ": the quaternion is zero or not finite");
-      q /= len;
+      if (std::abs(len - 1.0) > 1e-12) q /= len;  // unit input stays bit for bit
     }
   tree_ = KdTree2(points_);
   extent_ = (points_.colwise().maxCoeff() - points_.colwise().minCoeff()).maxCoeff();

@@ -16,8 +16,9 @@
 // B = -1/2 J D^2 J, scaled by the square roots of their eigenvalues (as
 // scikit-learn's Isomap).
 // [D] Landmarks. With more frames than `landmarks`, Landmark Isomap (de Silva
-//     and Tenenbaum 2003): shortest paths only from `landmarks` frames drawn
-//     at random (seeded), classical MDS of the landmarks, and every frame
+//     and Tenenbaum 2003): shortest paths only from `landmarks` frames chosen
+//     farthest-point first (each the frame farthest along the graph from
+//     those already chosen; the first drawn with `seed`), classical MDS of the landmarks, and every frame
 //     placed by distance-based triangulation, y = -1/2 L# (delta - mean
 //     delta). Cost O(landmarks * N k log N) instead of O(N^2 k log N) and an
 //     N x N matrix. With N <= landmarks (or landmarks = 0) it is exact Isomap.
@@ -64,7 +65,7 @@ struct EmbedParams {
   double regularisation = 1e-3;  // LLE: added to C's diagonal times trace(C); > 0
   double tolerance = 1e-9;       // LLE eigen-solver residual (relative); in (0, 1e-2]
   int max_iterations = 500;      // LLE inverse iterations; >= 1
-  std::uint64_t seed = 1;        // landmark choice
+  std::uint64_t seed = 1;        // first landmark; LLE's starting vectors
   int threads = 0;               // worker threads; 0 = hardware threads
 
   template <class V>

@@ -46,8 +46,8 @@ struct QueryResult {
 
 class PoseMap {
  public:
-  // `points` N x 2 (finite), `quats` N x 4B postures (each quaternion is
-  // normalised here; signs are kept as given). Throws kInvalidArgument
+  // `points` N x 2 (finite), `quats` N x 4B postures (a quaternion off unit
+  // length by more than 1e-12 is normalised; signs are kept as given). Throws kInvalidArgument
   // naming the field on mismatched shapes or non-finite points.
   PoseMap(core::RowMatrix points, core::RowMatrix quats);
 
