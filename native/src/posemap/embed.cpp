@@ -89,6 +89,60 @@ void geodesics_from(const Graph& g, long source, double* out) {
   }
 }
 
+// The two algebraically largest eigenpairs of a symmetric matrix.
+// [D] MDS eigenvectors. Up to 600 rows: a dense decomposition. Above:
+//     subspace iteration on 16 vectors with Rayleigh-Ritz, taking the two
+//     largest Ritz values, until both residuals fall below 1e-10 |lambda_1|
+//     (the large negative eigenvalues of non-Euclidean geodesics are kept in
+//     the subspace, not mistaken for the top); a run that does not converge
+//     in 500 iterations falls back to the dense decomposition.
+struct TopTwo {
+  Eigen::Vector2d values;
+  Eigen::MatrixXd vectors;  // n x 2
+};
+
+TopTwo top_two_dense(const Eigen::MatrixXd& b) {
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(b);
+  if (eig.info() != Eigen::Success) bad_data("the MDS eigen-decomposition failed");
+  const long m = b.rows();
+  TopTwo t;
+  t.values << eig.eigenvalues()(m - 1), eig.eigenvalues()(m - 2);
+  t.vectors.resize(m, 2);
+  t.vectors.col(0) = eig.eigenvectors().col(m - 1);
+  t.vectors.col(1) = eig.eigenvectors().col(m - 2);
+  return t;
+}
+
+TopTwo top_two_eigenpairs(const Eigen::MatrixXd& b, std::uint64_t seed) {
+  const long n = b.rows();
+  if (n <= 600) return top_two_dense(b);
+  const int p = 16;
+  core::Rng rng(seed);
+  Eigen::MatrixXd v(n, p);
+  for (long i = 0; i < n; ++i)
+    for (int c = 0; c < p; ++c) v(i, c) = rng.normal();
+  auto orthonormal = [&](Eigen::MatrixXd& x) {
+    Eigen::HouseholderQR<Eigen::MatrixXd> qr(x);
+    x = qr.householderQ() * Eigen::MatrixXd::Identity(n, p);
+  };
+  orthonormal(v);
+  for (int it = 0; it < 500; ++it) {
+    const Eigen::MatrixXd w = b * v;
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> ritz(v.transpose() * w);
+    const Eigen::VectorXd& theta = ritz.eigenvalues();  // ascending: the top two are last
+    TopTwo t;
+    t.values << theta(p - 1), theta(p - 2);
+    t.vectors = v * ritz.eigenvectors().rightCols(2).rowwise().reverse();
+    const Eigen::MatrixXd bw = w * ritz.eigenvectors().rightCols(2).rowwise().reverse();
+    const double r0 = (bw.col(0) - t.values(0) * t.vectors.col(0)).norm();
+    const double r1 = (bw.col(1) - t.values(1) * t.vectors.col(1)).norm();
+    if (std::max(r0, r1) <= 1e-10 * std::abs(t.values(0))) return t;
+    v = w;
+    orthonormal(v);
+  }
+  return top_two_dense(b);
+}
+
 core::RowMatrix isomap(const Neighbours& nb, const EmbedParams& p, detail::Progress& progress) {
   require_connected(nb);
   const long n = static_cast<long>(nb.frames());
@@ -129,17 +183,15 @@ core::RowMatrix isomap(const Neighbours& nb, const EmbedParams& p, detail::Progr
   centred.rowwise() -= mean_sq.transpose();
   centred.array() += mean_sq.mean();
   centred *= -0.5;
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(centred);
-  if (eig.info() != Eigen::Success) bad_data("the MDS eigen-decomposition failed");
+  const TopTwo top = top_two_eigenpairs(centred, p.seed);
   progress.report(2, 1.0);
-  const Eigen::VectorXd& lambda = eig.eigenvalues();  // ascending
-  const double l1 = lambda(m - 1), l2 = lambda(m - 2);
+  const double l1 = top.values(0), l2 = top.values(1);
   if (!(l1 > 0.0) || !(l2 > 1e-12 * l1))
     bad_data("the postures span fewer than two dimensions (MDS eigenvalues " + std::to_string(l1) + ", " +
              std::to_string(l2) + ")");
   Eigen::Matrix<double, 2, Eigen::Dynamic> pinv(2, m);  // L#: eigenvectors over sqrt(lambda)
-  pinv.row(0) = eig.eigenvectors().col(m - 1).transpose() / std::sqrt(l1);
-  pinv.row(1) = eig.eigenvectors().col(m - 2).transpose() / std::sqrt(l2);
+  pinv.row(0) = top.vectors.col(0).transpose() / std::sqrt(l1);
+  pinv.row(1) = top.vectors.col(1).transpose() / std::sqrt(l2);
   core::RowMatrix out(n, 2);
   for (long i = 0; i < n; ++i) {
     const Eigen::VectorXd delta = geo.col(i).array().square().matrix() - mean_sq;

@@ -18,10 +18,14 @@
 // [D] Landmarks. With more frames than `landmarks`, Landmark Isomap (de Silva
 //     and Tenenbaum 2003): shortest paths only from `landmarks` frames chosen
 //     farthest-point first (each the frame farthest along the graph from
-//     those already chosen; the first drawn with `seed`), classical MDS of the landmarks, and every frame
-//     placed by distance-based triangulation, y = -1/2 L# (delta - mean
-//     delta). Cost O(landmarks * N k log N) instead of O(N^2 k log N) and an
-//     N x N matrix. With N <= landmarks (or landmarks = 0) it is exact Isomap.
+//     those already chosen; the first drawn with `seed`), classical MDS of
+//     the landmarks, and every frame placed by distance-based triangulation,
+//     y = -1/2 L# (delta - mean delta). Cost O(landmarks N k log N) and a
+//     landmarks x N matrix instead of O(N^2 k log N) and N x N. With
+//     N <= landmarks (or landmarks = 0) it is exact Isomap. Measured on a CMU
+//     clip (562 frames, seeds 1 and 2): Procrustes disparity from exact
+//     Isomap 0.016 to 0.031 with 100 or 200 farthest-point landmarks, 0.008
+//     to 0.11 with as many random ones (a wrong axis is about 0.5).
 //
 // LLE: reconstruction weights per frame, min |x_i - sum_j w_j x_j|^2 with
 // sum w = 1, regularised by adding `regularisation * trace(C)` to the local
@@ -47,6 +51,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "midimotion/core/progress.h"
