@@ -310,7 +310,7 @@ def is_map(obj):
 
 
 def find_map(context):
-    """The active object when it is a pose map, else the newest map of the active armature."""
+    """The active object when it is a pose map, else a map of the active armature (the last by name)."""
     obj = context.active_object
     if is_map(obj):
         return obj
