@@ -88,6 +88,19 @@ def test_lle_of_a_cmu_clip_equals_sklearn_on_its_quaternions(cmu_arms):
     assert disparity(ref[:, [0, 2]], ours) > 100 * TOLERANCE
 
 
+@pytest.mark.parametrize("bone", range(len(ARM_BONES)))
+def test_posture_lle_of_one_cmu_bone_equals_sklearn_on_its_quaternions(cmu_arms, bone):
+    # For one bone the chord |a - b| grows with the angle, so the posture
+    # distance and scikit-learn's Euclidean one pick the same neighbours,
+    # and neighbours share a hemisphere: the posture LLE itself is compared.
+    q = np.ascontiguousarray(cmu_arms[:, [bone]])
+    ours = pm.embed_postures(q, params=dict(method="lle", neighbours=10))
+    lle = sklearn_manifold.LocallyLinearEmbedding(n_neighbors=10, n_components=3, eigen_solver="dense")
+    ref = lle.fit_transform(q.reshape(len(q), 4))
+    assert disparity(ref[:, :2], ours) < TOLERANCE
+    assert disparity(ref[:, [0, 2]], ours) > 100 * TOLERANCE
+
+
 def test_landmark_isomap_of_a_cmu_clip_keeps_the_shape_of_exact_isomap(cmu_arms):
     # 200 landmarks of 562 frames: measured disparities 0.022 and 0.016
     # for seeds 1 and 2 (a wrong axis gives about 0.5, see above).
