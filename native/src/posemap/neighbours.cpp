@@ -14,7 +14,6 @@ namespace midimotion::posemap {
 
 namespace {
 
-using RowArray = Eigen::Array<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 constexpr long kBlock = 64;   // rows per work item
 
 // The k best (distance, index) pairs seen so far, as a max-heap.
@@ -156,24 +155,41 @@ Neighbours point_neighbours(const core::RowMatrix& points, int k, int threads) {
     where.field = "points";
     throw core::Error(core::ErrorKind::kInvalidData, "the points are not all finite", where);
   }
-  const Eigen::VectorXd norms = points.rowwise().squaredNorm();
-  const Eigen::MatrixXd cols = points.transpose();
-  const int extra = std::min<long>(k + 8, n - 1) - k;  // approximate distances pick k + extra
+  // Squared distances summed a few coordinates at a time: a frame is dropped
+  // once its partial sum exceeds the k-th best, which starts from the frames
+  // nearest in order (in a take, nearest in time).
+  const long dims = static_cast<long>(points.cols());
+  std::vector<Eigen::ArrayXd> col(dims);
+  for (long d = 0; d < dims; ++d) col[d] = points.col(d).array();
+  const long first = std::min<long>(dims, 4);
   Neighbours nb = make_neighbours(n, k);
   detail::parallel_chunks(n, kBlock, detail::thread_count(threads), [&](long begin, long end) {
-    const long rows = end - begin;
-    RowArray d2 = (points.middleRows(begin, rows) * cols).array() * -2.0;
-    d2.rowwise() += norms.transpose().array();
-    d2.colwise() += norms.segment(begin, rows).array();
-    std::vector<std::pair<double, long>> cand(n);
-    for (long r = 0; r < rows; ++r) {
-      const long i = begin + r;
-      for (long j = 0; j < n; ++j) cand[j] = {j == i ? std::numeric_limits<double>::infinity() : d2(r, j), j};
-      const int m = k + extra;
-      std::nth_element(cand.begin(), cand.begin() + (m - 1), cand.end());
-      std::vector<std::pair<double, long>> exact(cand.begin(), cand.begin() + m);
-      for (auto& c : exact) c.first = (points.row(i) - points.row(c.second)).norm();
-      keep_nearest(exact, k, i, nb);
+    Eigen::ArrayXd partial(n);
+    std::vector<long> alive;
+    for (long i = begin; i < end; ++i) {
+      auto exact2 = [&](long j) { return (points.row(i) - points.row(j)).squaredNorm(); };
+      Best best{k, {}};
+      const long lo = std::max(0L, i - k), hi = std::min(n - 1, i + k);
+      for (long j = lo; j <= hi; ++j)
+        if (j != i) best.offer(exact2(j), j);
+      partial.setZero();
+      for (long d = 0; d < first; ++d) partial += (col[d] - points(i, d)).square();
+      const double limit = best.worst() * (1.0 + 1e-12);  // rounding of the two summation orders
+      alive.clear();
+      for (long j = 0; j < n; ++j)
+        if (partial[j] <= limit && (j < lo || j > hi)) alive.push_back(j);
+      for (long d = first; d < dims && !alive.empty(); ++d) {
+        std::size_t kept = 0;
+        for (long j : alive) {
+          const double t = col[d][j] - points(i, d);
+          partial[j] += t * t;
+          if (partial[j] <= limit) alive[kept++] = j;
+        }
+        alive.resize(kept);
+      }
+      for (long j : alive) best.offer(exact2(j), j);
+      for (auto& c : best.heap) c.first = std::sqrt(c.first);
+      keep_nearest(best.heap, k, i, nb);
     }
   });
   return nb;

@@ -8,7 +8,9 @@
 // bounds its angle from below (2 c <= angle), the k best start from the
 // frames nearest in time, and a frame is dropped as soon as its partial sum
 // of 2 w c over the bones exceeds the k-th best distance; only the few left
-// get the exact angles (20,000 frames of 6 bones: about a second).
+// get the exact angles (20,000 frames of 6 bones: about a second). Points
+// are pruned the same way, by partial sums of squared coordinate
+// differences.
 //
 // Isomap: geodesic distances are shortest paths in the symmetrised graph
 // (an edge when either frame is among the other's neighbours); classical MDS
