@@ -15,8 +15,9 @@ records what the rig, the Actions and the operator did into RESULTS.json:
   map point under the mouse, the frame the native query finds there, and
   the angle between each bone's rotation and that frame's posture;
 - ``key``: I and a left click on two frames: the new Action's keys;
-- ``esc``: Esc: the bones' rotations and the Action afterwards against
-  those before the tool;
+- ``esc``: back on the tool's first frame, Esc: the bones' rotations
+  (right after, and after Blender evaluated the rig again) and the Action
+  against those before the tool;
 - ``record``: a second run, R, the timeline playing while the mouse moves,
   R again: the path Action's keys; then Enter.
 """
@@ -167,6 +168,7 @@ def invoke_tool(name):
     simulate("MOUSEMOVE", "NOTHING")
     yield 0.2
     rec["before"] = rotations(loaded.armature, loaded.bones)
+    rec["frame_before"] = bpy.context.scene.frame_current
     rec["action_before"] = loaded.armature.animation_data.action.name
     with override():
         rec["invoke_returned"] = sorted(bpy.ops.midimotion.pose_map("INVOKE_DEFAULT"))
@@ -230,6 +232,11 @@ def key_scenario():
 def esc_scenario():
     RESULTS["ran"].append("esc")
     rec = RESULTS["scenarios"]["esc"] = {}
+    # Back on the frame the tool started on: the restored Action drives the
+    # rig there as it did before the tool (on another frame it would pose
+    # the rig as that frame says as soon as Blender evaluates it).
+    bpy.context.scene.frame_set(RESULTS["scenarios"]["pose"]["frame_before"])
+    yield 0.2
     simulate("ESC")
     simulate("ESC", "RELEASE")
     yield 0.3
@@ -237,6 +244,9 @@ def esc_scenario():
     arm = loaded.armature
     before = RESULTS["scenarios"]["pose"]["before"]
     rec["max_angle_to_before"] = max(angle(a, b) for a, b in zip(rotations(arm, loaded.bones), before))
+    bpy.context.view_layer.update()  # and still so once Blender has evaluated the restored Action
+    yield 0.3
+    rec["max_angle_after_update"] = max(angle(a, b) for a, b in zip(rotations(arm, loaded.bones), before))
     rec["action_after"] = arm.animation_data.action.name if arm.animation_data.action else None
     rec["nla_actions"] = [s.action.name for t in arm.animation_data.nla_tracks for s in t.strips]
     rec["header_cleared"] = True
