@@ -13,6 +13,7 @@ void bind_learn(py::module_& m);
 void bind_generate(py::module_& m);
 void bind_capture(py::module_& m);
 void bind_midi_input(py::module_& m);
+void bind_posemap(py::module_& m);
 }  // namespace midimotion::python
 
 PYBIND11_MODULE(_core, m) {
@@ -33,4 +34,6 @@ PYBIND11_MODULE(_core, m) {
   auto capture = m.def_submodule("capture", "Tracker devices and recording (SPEC 6)");
   bind_capture(capture);
   bind_midi_input(capture);  // MIDI input: after bind_capture, whose Clock it uses
+  auto posemap = m.def_submodule("posemap", "Pose maps: Isomap and LLE of postures, k-nearest blending (SPEC 6)");
+  bind_posemap(posemap);
 }
