@@ -12,7 +12,8 @@ import bpy
 import numpy as np
 import pytest
 
-ADDON = "midi_motion"
+from blender_version import ADDON, action_fcurves
+
 FRAMES = 160
 
 
@@ -108,7 +109,7 @@ def test_keying_writes_a_new_action_and_undo_removes_it(make_rigs):
     rig_name = rig.name
     _build(rig, neighbours=8)
     dance = bpy.data.actions["Dance"]
-    before = [tuple(k.co) for fc in dance.fcurves for k in fc.keyframe_points]
+    before = [tuple(k.co) for fc in action_fcurves(dance) for k in fc.keyframe_points]
     names = {a.name for a in bpy.data.actions}
     scene = bpy.context.scene
     scene.frame_set(40)
@@ -120,20 +121,20 @@ def test_keying_writes_a_new_action_and_undo_removes_it(make_rigs):
     keys = rig.animation_data.action
     keys_name = keys.name
     assert keys.name in new and keys.get(_pm().KEYS_TAG)
-    assert sorted({fc.group.name for fc in keys.fcurves}) == sorted(_pm().LoadedMap(_pm().find_map(bpy.context)).bones)
-    assert all([k.co[0] for k in fc.keyframe_points] == [40.0] for fc in keys.fcurves)
-    assert [tuple(k.co) for fc in dance.fcurves for k in fc.keyframe_points] == before
+    assert sorted({fc.group.name for fc in action_fcurves(keys)}) == sorted(_pm().LoadedMap(_pm().find_map(bpy.context)).bones)
+    assert all([k.co[0] for k in fc.keyframe_points] == [40.0] for fc in action_fcurves(keys))
+    assert [tuple(k.co) for fc in action_fcurves(dance) for k in fc.keyframe_points] == before
     stash = [t for t in rig.animation_data.nla_tracks if t.name == "[Action Stash]"]
     assert stash and stash[0].strips[0].action == dance
     # A second key on another frame joins the same Action.
     scene.frame_set(60)
     assert bpy.ops.midimotion.pose_map_pose("EXEC_DEFAULT", True, x=-0.1, y=0.0, k=2, key=True) == {"FINISHED"}
     assert rig.animation_data.action == keys
-    assert all(len(fc.keyframe_points) == 2 for fc in keys.fcurves)
+    assert all(len(fc.keyframe_points) == 2 for fc in action_fcurves(keys))
 
     assert bpy.ops.ed.undo() == {"FINISHED"}  # the second key
     keys = bpy.data.actions[keys_name]
-    assert all(len(fc.keyframe_points) == 1 for fc in keys.fcurves)
+    assert all(len(fc.keyframe_points) == 1 for fc in action_fcurves(keys))
     assert bpy.ops.ed.undo() == {"FINISHED"}  # the first key, and the new Action
     rig = bpy.data.objects[rig_name]  # undo reloads the data: look it up again
     assert {a.name for a in bpy.data.actions} == names
@@ -149,7 +150,7 @@ def test_a_recorded_path_becomes_reduced_keys_within_the_tolerance(make_rigs):
     action = _pm().write_path(loaded, frames, path, tolerance_deg=0.5)
     assert rig.animation_data.action == action and action.get(_pm().KEYS_TAG)
     assert bpy.data.actions["Dance"].users >= 1  # stashed, not lost
-    total = sum(len(fc.keyframe_points) for fc in action.fcurves)
+    total = sum(len(fc.keyframe_points) for fc in action_fcurves(action))
     full = len(frames) * sum(4 if rig.pose.bones[b].rotation_mode == "QUATERNION" else 3 for b in loaded.bones)
     assert total < full
     scene = bpy.context.scene

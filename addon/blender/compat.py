@@ -93,6 +93,22 @@ def action_slot(holder):
     return getattr(holder, "action_slot", None)
 
 
+def all_fcurves(action):
+    """Every F-curve of ``action``: its own before 4.4, those of every slot's
+    channelbag on every keyframe strip on 4.4+. Guard:
+    test_pose_map.py (a map built from Actions keyed on the running Blender)."""
+    if not is_slotted(action):
+        return list(action.fcurves)
+    curves = []
+    for layer in action.layers:
+        for strip in layer.strips:
+            for slot in action.slots:
+                bag = strip.channelbag(slot)
+                if bag is not None:
+                    curves.extend(bag.fcurves)
+    return curves
+
+
 def object_slot(action):
     """The first slot of ``action`` that animates an Object on 4.4+ (None
     when it has none, and always before 4.4). Guard:

@@ -31,7 +31,7 @@ import bpy
 import mathutils
 
 from .core import midimotion
-from . import keyframes, rig
+from . import compat, keyframes, rig
 from ..midimotion import MidiMotionError
 
 MAP_KEY = "midimotion_pose_map"
@@ -87,19 +87,6 @@ def choose_actions(obj, actions_text=""):
     return found
 
 
-def _fcurves(action):
-    if hasattr(action, "fcurves") and not keyframes.has_slotted_actions(action):
-        return list(action.fcurves)
-    curves = []
-    for layer in getattr(action, "layers", ()):
-        for strip in layer.strips:
-            for slot in action.slots:
-                bag = strip.channelbag(slot)
-                if bag is not None:
-                    curves.extend(bag.fcurves)
-    return curves if curves else list(getattr(action, "fcurves", ()))
-
-
 def _curve_values(by_path, path, count, frames, default):
     out = np.empty((len(frames), count))
     for j in range(count):
@@ -133,7 +120,7 @@ def read_postures(obj, actions, bones):
     quats, action_index, frames, starts = [], [], [], []
     pbs = [obj.pose.bones[n] for n in bones]
     for a, action in enumerate(actions):
-        by_path = {(fc.data_path, fc.array_index): fc for fc in _fcurves(action)}
+        by_path = {(fc.data_path, fc.array_index): fc for fc in compat.all_fcurves(action)}
         f = action_frames(action)
         starts.append(sum(len(x) for x in frames))
         quats.append(np.stack([_bone_quaternions(action, pb, by_path, f) for pb in pbs], axis=1))
