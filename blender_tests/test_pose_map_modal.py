@@ -20,6 +20,7 @@ import bpy
 import pytest
 
 from addon_install import addon_zip
+from blender_version import IS_MODULE, VERSION_STRING
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 DRIVER = os.path.join(HERE, "pose_map_modal_driver.py")
@@ -34,6 +35,9 @@ def _tail(text, lines=60):
 
 @pytest.fixture(scope="module")
 def run(tmp_path_factory, build_dir):
+    if IS_MODULE:
+        pytest.skip("Blender %s runs here as the bpy module, which has no window: the windowed Pose Map "
+                    "test runs in the Blender executable (Debian's 3.4)" % VERSION_STRING)
     xvfb_run = shutil.which("xvfb-run")
     if xvfb_run is None:
         pytest.skip("xvfb-run is missing (Debian package xvfb, installed by tools/setup.sh): "
