@@ -8,8 +8,8 @@
 # clang with AddressSanitizer and UndefinedBehaviorSanitizer) and manifest
 # (the Python example-set reader, tools/fuzz_manifest.py).
 #
-# Builds in <build>/fuzz (MIDIMOTION_BUILD_DIR or ./build) with one job and
-# runs one fuzzing process (the machine may be shared). The corpus of each
+# Builds in <build>/fuzz (MIDIMOTION_BUILD_DIR or ./build) with FUZZ_JOBS
+# jobs (default: every core) and runs one fuzzing process. The corpus of each
 # target lives in <build>/fuzz/corpus/TARGET, seeded by tools/fuzz_seeds.py
 # (small files made there, the bundled examples, ../shared/data when
 # present); nothing is committed. Crashing inputs are kept as
@@ -64,7 +64,7 @@ if [ ! -f "$build/CMakeCache.txt" ]; then
     || { cat "$build/configure.log" >&2; rm -f "$build/CMakeCache.txt"; exit 1; }
 fi
 if [ -z "${FUZZ_NO_BUILD:-}" ]; then  # FUZZ_NO_BUILD=1: run the harness as last built
-  cmake --build "$build" --target "fuzz_$target" -j 1 >"$build/build.log" 2>&1 || { tail -40 "$build/build.log" >&2; exit 1; }
+  cmake --build "$build" --target "fuzz_$target" -j "${FUZZ_JOBS:-$(nproc)}" >"$build/build.log" 2>&1 || { tail -40 "$build/build.log" >&2; exit 1; }
 fi
 
 cd "$out"

@@ -19,8 +19,9 @@ packages=(
   xvfb xauth  # a virtual X display (xvfb-run needs xauth) for blender_tests/test_train_modal.py
   fluidsynth fluid-soundfont-gm
   libsmf-dev libportsmf-dev
+  clang libclang-rt-14-dev  # the fuzz harnesses (tools/fuzz.sh; a smoke run of each in python_tests/test_fuzz_smoke.py)
 )
-# Optional extras a caller may ask for (tools/fuzz.sh asks for clang).
+# Optional extras a caller may ask for.
 if [ "$#" -gt 0 ]; then packages+=("$@"); fi
 
 # One dpkg query for the whole list; a package dpkg has never heard of is missing too.
