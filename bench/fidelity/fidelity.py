@@ -111,6 +111,7 @@ class ExcerptPiece(Piece):
         self._notes = _core.NoteArrays(on[keep] - start, np.minimum(off[keep] - start, excerpt_s + 2.0),
                                        np.asarray(n.pitch)[keep], np.asarray(n.velocity)[keep],
                                        np.asarray(n.channel)[keep])
+        self._notes.meter = n.meter.shifted(start)  # the beat grid on the excerpt's timeline
         self._program = int(t.program)
         self._duration = float(np.max(np.asarray(self._notes.offset_s)))
 

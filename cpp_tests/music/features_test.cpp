@@ -399,3 +399,60 @@ TEST(MusicFeatures, PieceNormaliseStandardisesTheThesisColumnsOnly) {
   EXPECT_EQ(f.spatial.rightCols(mm::core::kNoteCueInputs), raw.spatial.rightCols(mm::core::kNoteCueInputs));
   EXPECT_EQ(f.contour, raw.contour);  // the displayed curves keep their units
 }
+
+namespace {
+
+TEST(MusicFeatures, MetricCuesPlaceTheNearestGroupOnTheBeatGrid) {
+  // 4/4 at 0.5-s beats; groups on the downbeat (0), on beat 2 (0.5), on
+  // the half beat after it (0.75) and on beat 3 (1.0).
+  NoteArrays n = notes({{0.0, 0.2, 60, 80}, {0.5, 0.7, 62, 80}, {0.75, 0.9, 64, 80}, {1.0, 1.2, 65, 80}});
+  for (int k = 0; k <= 8; ++k) n.meter.push_back(0.5 * k, k % 4, 4);
+  MusicParams p;
+  const auto thesis = mm::music::extract_features(n, 0, p, 100.0, 150);
+  p.metric_cues = 1;
+  const auto f = mm::music::extract_features(n, 0, p, 100.0, 150);
+  const int w = mm::core::kMetricCueInputs;
+  ASSERT_EQ(f.spatial.cols(), 41 + w);
+  ASSERT_EQ(f.temporal.cols(), 22 + w);
+  EXPECT_EQ(f.spatial.leftCols(41), thesis.spatial);
+  EXPECT_EQ(f.spatial.rightCols(w), f.temporal.rightCols(w));
+  namespace me = mm::music::metric;
+  auto cue = [&](double t, int c) { return f.spatial(at(t, 100.0), 41 + c); };
+  EXPECT_EQ(cue(0.05, me::kStrength), 1.0);
+  EXPECT_NEAR(cue(0.05, me::kBarCos), 1.0, 1e-12);
+  EXPECT_NEAR(cue(0.05, me::kBarSin), 0.0, 1e-12);
+  EXPECT_EQ(cue(0.45, me::kStrength), 0.25);                   // nearest: beat 2 at 0.5
+  EXPECT_NEAR(cue(0.45, me::kBarCos), std::cos(M_PI / 2), 1e-12);  // a quarter of the bar
+  EXPECT_NEAR(cue(0.45, me::kBarSin), 1.0, 1e-12);
+  EXPECT_EQ(cue(0.76, me::kStrength), 0.125);                  // the half beat
+  EXPECT_NEAR(cue(0.76, me::kBeatPhase), -0.5, 1e-12);
+  EXPECT_EQ(cue(1.4, me::kStrength), 0.5);                     // beat 3
+  EXPECT_NEAR(cue(1.4, me::kBarCos), -1.0, 1e-12);
+  // With the note cues too, the metric columns come last; without a metre
+  // they are all 0.
+  p.note_cues = 1;
+  const auto both = mm::music::extract_features(n, 0, p, 100.0, 150);
+  ASSERT_EQ(both.spatial.cols(), 41 + mm::core::kNoteCueInputs + w);
+  EXPECT_EQ(both.spatial.rightCols(w), f.spatial.rightCols(w));
+  n.meter = {};
+  const auto none = mm::music::extract_features(n, 0, p, 100.0, 150);
+  EXPECT_TRUE((none.spatial.rightCols(w).array() == 0.0).all());
+  EXPECT_EQ(none.spatial.leftCols(41 + mm::core::kNoteCueInputs),
+            both.spatial.leftCols(41 + mm::core::kNoteCueInputs));
+}
+
+TEST(MusicFeatures, InconsistentMeterIsRefusedNamingTheBeat) {
+  NoteArrays n = notes({{0.0, 0.2, 60, 80}});
+  n.meter.push_back(0.0, 0, 4);
+  n.meter.push_back(0.0, 1, 4);
+  MusicParams p;
+  p.metric_cues = 1;
+  try {
+    mm::music::extract_features(n, 0, p, 100.0, 10);
+    FAIL() << "a meter with a repeated beat was accepted";
+  } catch (const mm::core::Error& e) {
+    EXPECT_EQ(e.where().field, "notes.meter[1]");
+  }
+}
+
+}  // namespace

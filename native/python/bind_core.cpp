@@ -181,6 +181,41 @@ void bind_core(py::module_& m) {
                " fps from '" + t.source + "'>";
       });
 
+  py::class_<core::Meter>(m, "Meter",
+                          "A track's beat grid: beat times (seconds), each beat's place in its bar "
+                          "(0 = downbeat) and its bar's beat count (core/meter.h).")
+      .def(py::init<>())
+      .def(py::init([](py::array_t<double, py::array::c_style | py::array::forcecast> beat_s,
+                       py::array_t<int, py::array::c_style | py::array::forcecast> beat_in_bar,
+                       py::array_t<int, py::array::c_style | py::array::forcecast> beats_in_bar) {
+             const auto t = from_numpy<double>(beat_s, "beat_s");
+             const auto b = from_numpy<int>(beat_in_bar, "beat_in_bar");
+             const auto n = from_numpy<int>(beats_in_bar, "beats_in_bar");
+             core::Meter meter;
+             if (b.size() == t.size() && n.size() == t.size()) {
+               for (std::size_t k = 0; k < t.size(); ++k) {
+                 if (b[k] < 0 || b[k] > 254 || n[k] < 1 || n[k] > 255) {
+                   core::Location where;
+                   where.field = "meter[" + std::to_string(k) + "]";
+                   throw core::Error(core::ErrorKind::kInvalidArgument,
+                                     "beat_in_bar must be 0..254 and beats_in_bar 1..255", where);
+                 }
+                 meter.push_back(t[k], b[k], n[k]);
+               }
+             } else {
+               meter.beat_s = t;  // validate() reports the length mismatch
+             }
+             meter.validate("meter");
+             return meter;
+           }),
+           py::arg("beat_s"), py::arg("beat_in_bar"), py::arg("beats_in_bar"))
+      .def_property_readonly("beat_s", [](const core::Meter& g) { return to_numpy(g.beat_s); })
+      .def_property_readonly("beat_in_bar", [](const core::Meter& g) { return to_numpy(g.beat_in_bar); })
+      .def_property_readonly("beats_in_bar", [](const core::Meter& g) { return to_numpy(g.beats_in_bar); })
+      .def("shifted", &core::Meter::shifted, py::arg("start_s"),
+           "The same grid with every beat moved by -start_s (for an excerpt starting at start_s).")
+      .def("__len__", &core::Meter::size);
+
   py::class_<core::NoteArrays>(m, "NoteArrays",
                                "Notes of one track as parallel arrays (times in seconds).")
       .def(py::init<>())
@@ -230,6 +265,10 @@ void bind_core(py::module_& m) {
       .def_property_readonly("pitch", [](const core::NoteArrays& n) { return to_numpy(n.pitch); })
       .def_property_readonly("velocity", [](const core::NoteArrays& n) { return to_numpy(n.velocity); })
       .def_property_readonly("channel", [](const core::NoteArrays& n) { return to_numpy(n.channel); })
+      .def_property(
+          "meter", [](const core::NoteArrays& n) { return n.meter; },
+          [](core::NoteArrays& n, const core::Meter& g) { n.meter = g; },
+          "The track's beat grid (empty when no metre is known; the MIDI reader fills it).")
       .def("__len__", &core::NoteArrays::size);
 
   bind_params<core::MusicParams>(m, "MusicParams", "Music analysis parameters (SPEC 3).");

@@ -33,7 +33,7 @@ HAND_NAMES = ("left", "right")
 # Per stage, the fields a preset sets (an option given explicitly wins).
 # Measured gains: bench/fidelity/README.md.
 PRESETS = {
-    "thesis": {"music": {"note_cues": 0, "piece_normalise": 0}, "learn": {"weight_decay": 0.0, "preset": 0}},
+    "thesis": {"music": {"note_cues": 0, "piece_normalise": 0, "metric_cues": 0}, "learn": {"weight_decay": 0.0, "preset": 0}},
     "fidelity": {"music": {"note_cues": 1, "piece_normalise": 1}, "learn": {"weight_decay": 0.01, "preset": 1}},
 }
 DEFAULT_PRESET = "fidelity"

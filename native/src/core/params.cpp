@@ -38,6 +38,7 @@ void MusicParams::validate() const {
   positive(s, "missing_peak_cap_s", missing_peak_cap_s);
   if (note_cues != 0 && note_cues != 1) bad(s, "note_cues", "must be 0 (thesis inputs) or 1 (with note-level cues)");
   if (piece_normalise != 0 && piece_normalise != 1) bad(s, "piece_normalise", "must be 0 or 1");
+  if (metric_cues != 0 && metric_cues != 1) bad(s, "metric_cues", "must be 0 or 1");
 }
 
 void MotionParams::validate() const {

@@ -605,6 +605,8 @@ void Reader::finish() {
   }
   song_.duration_s = 0.0;
   for (const auto& tr : song_.tracks) song_.duration_s = std::max(song_.duration_s, tr.end_s);
+  for (std::size_t i = 0; i < song_.tracks.size(); ++i)
+    song_.tracks[i].notes.meter = meter_of(song_, static_cast<int>(i));
 }
 
 }  // namespace

@@ -1,4 +1,6 @@
 // The SMF data types' small helpers (timing of a song, arrays).
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "midimotion/io/smf.h"
@@ -51,6 +53,52 @@ detail::Timing timing_of(const Song& song, int track) {
 }  // namespace
 
 double Song::seconds_at(std::int64_t tick, int track) const { return timing_of(*this, track).seconds(tick); }
+
+core::Meter meter_of(const Song& song, int track) {
+  core::Meter m;
+  if (song.division.smpte || track < 0 || track >= static_cast<int>(song.tracks.size())) return m;
+  const detail::Timing timing = timing_of(song, track);
+  std::vector<TimeSignature> sigs;
+  std::int64_t end = 0;
+  for (const auto& ts : song.time_signatures)
+    if (song.format != 2 || ts.track == track) sigs.push_back(ts);
+  for (std::size_t i = 0; i < song.tracks.size(); ++i)
+    if (song.format != 2 || static_cast<int>(i) == track) end = std::max(end, song.tracks[i].end_tick);
+  auto seconds = [&](double tick) {  // linear between whole ticks
+    const auto whole = static_cast<std::int64_t>(std::floor(tick));
+    const double s0 = timing.seconds(whole);
+    const double frac = tick - static_cast<double>(whole);
+    return frac > 0.0 ? s0 + frac * (timing.seconds(whole + 1) - s0) : s0;
+  };
+  const double tpq = song.division.ticks_per_quarter;
+  int num = 4, den = 4, beat = 0;
+  std::size_t next_sig = 0;
+  double pos = 0.0;
+  while (m.size() < kMaxMeterBeats) {
+    bool changed = false;
+    while (next_sig < sigs.size() && static_cast<double>(sigs[next_sig].tick) <= pos) {
+      num = std::clamp(sigs[next_sig].numerator, 1, 255);
+      den = std::max(1, sigs[next_sig].denominator);
+      ++next_sig;
+      changed = true;
+    }
+    if (changed) beat = 0;
+    if (pos > static_cast<double>(end) && beat == 0 && !m.empty()) {
+      m.push_back(seconds(pos), beat, num);
+      break;
+    }
+    m.push_back(seconds(pos), beat, num);
+    const double step = tpq * 4.0 / den;
+    const double next = pos + step;
+    if (next_sig < sigs.size() && static_cast<double>(sigs[next_sig].tick) < next) {
+      pos = static_cast<double>(sigs[next_sig].tick);
+    } else {
+      pos = next;
+      beat = (beat + 1) % num;
+    }
+  }
+  return m;
+}
 
 std::int64_t Song::tick_at(double seconds, int track) const { return timing_of(*this, track).tick(seconds); }
 

@@ -166,6 +166,23 @@ void standardise_columns(core::RowMatrix& m) {
   }
 }
 
+// Index of the onset group nearest to t (at an exact midpoint the earlier).
+std::size_t nearest_group(const std::vector<double>& gon, double t) {
+  long k = last_at_or_before(gon, t);
+  if (k < 0 || (k + 1 < static_cast<long>(gon.size()) &&
+                gon[static_cast<std::size_t>(k + 1)] - t < t - gon[static_cast<std::size_t>(k)]))
+    ++k;  // the next group is nearer (or there is none before t)
+  return static_cast<std::size_t>(k);
+}
+
+void append_columns(const core::RowMatrix& cue, Features& f) {
+  for (core::RowMatrix* m : {&f.spatial, &f.temporal}) {
+    const Eigen::Index w = m->cols();
+    m->conservativeResize(Eigen::NoChange, w + cue.cols());
+    m->rightCols(cue.cols()) = cue;
+  }
+}
+
 // Appends the kNoteCueInputs columns to both input matrices.
 void append_note_cues(const Track& tr, const std::vector<double>& times, Features& f) {
   const Eigen::Index n = f.spatial.rows();
@@ -174,22 +191,33 @@ void append_note_cues(const Track& tr, const std::vector<double>& times, Feature
   const auto& gon = tr.group_on;
   for (Eigen::Index i = 0; i < n; ++i) {
     const double t = times[static_cast<std::size_t>(i)];
-    long k = last_at_or_before(gon, t);
-    if (k < 0 || (k + 1 < static_cast<long>(gon.size()) && gon[static_cast<std::size_t>(k + 1)] - t < t - gon[static_cast<std::size_t>(k)]))
-      ++k;  // the next group is nearer (or there is none before t)
-    const auto g = static_cast<std::size_t>(k);
+    const std::size_t g = nearest_group(gon, t);
     const double d = t - gon[g];
     cue(i, cues::kOffset) = std::clamp(d, -cues::kOffsetCap_s, cues::kOffsetCap_s);
     cue(i, cues::kProximity) = std::max(0.0, 1.0 - std::abs(d) / cues::kProximityWidth_s);
     for (int c = 0; c < cues::kGroupColumns; ++c) cue(i, cues::kLoudnessRise + c) = gc[g].c[static_cast<std::size_t>(c)];
   }
-  auto append = [&](core::RowMatrix& m) {
-    const Eigen::Index w = m.cols();
-    m.conservativeResize(Eigen::NoChange, w + core::kNoteCueInputs);
-    m.rightCols(core::kNoteCueInputs) = cue;
-  };
-  append(f.spatial);
-  append(f.temporal);
+  append_columns(cue, f);
+}
+
+// Appends the kMetricCueInputs columns (MusicParams::metric_cues).
+void append_metric_cues(const Track& tr, const core::Meter& meter, const std::vector<double>& times,
+                        Features& f) {
+  const Eigen::Index n = f.spatial.rows();
+  core::RowMatrix cue = core::RowMatrix::Zero(n, core::kMetricCueInputs);
+  const auto& gon = tr.group_on;
+  std::vector<core::MetricPosition> at(gon.size());
+  for (std::size_t g = 0; g < gon.size(); ++g) at[g] = core::metric_position(meter, gon[g]);
+  for (Eigen::Index i = 0; i < n && !gon.empty(); ++i) {
+    const core::MetricPosition& p = at[nearest_group(gon, times[static_cast<std::size_t>(i)])];
+    if (!p.known) continue;
+    const double angle = 6.283185307179586 * p.bar_phase;  // 2 pi
+    cue(i, metric::kBeatPhase) = p.beat_phase;
+    cue(i, metric::kBarCos) = std::cos(angle);
+    cue(i, metric::kBarSin) = std::sin(angle);
+    cue(i, metric::kStrength) = p.strength;
+  }
+  append_columns(cue, f);
 }
 
 }  // namespace
@@ -220,6 +248,7 @@ Features extract_features(const core::NoteArrays& notes, int program,
   if (!(fps > 0.0) || !std::isfinite(fps) || fps > 10000.0)
     bad_argument("fps", "must be a finite number in (0, 10000]");
   if (frames < -1) bad_argument("frames", "must be -1 (cover the notes) or >= 0");
+  notes.meter.validate("notes.meter");
   const Track tr = detail::make_track(notes);
   if (frames == -1)
     frames = tr.empty() ? 0 : static_cast<Eigen::Index>(std::ceil(tr.last_offset() * fps - 1e-9)) + 1;
@@ -241,12 +270,7 @@ Features extract_features(const core::NoteArrays& notes, int program,
     if (n > 0) f.spatial.col(spatial::kPhraseDuration).setZero();
     for (int c = spatial::kPitchMaxToMin; c <= spatial::kLoudnessMaxToMin; ++c)
       f.spatial.col(c).setConstant(cap);
-    if (params.note_cues) {
-      for (core::RowMatrix* m : {&f.spatial, &f.temporal}) {
-        m->conservativeResize(Eigen::NoChange, m->cols() + core::kNoteCueInputs);
-        m->rightCols(core::kNoteCueInputs).setZero();
-      }
-    }
+    if (params.cue_inputs() > 0) append_columns(core::RowMatrix::Zero(n, params.cue_inputs()), f);
     return f;
   }
 
@@ -288,6 +312,7 @@ Features extract_features(const core::NoteArrays& notes, int program,
   for (std::size_t k = 0; k < ph.start.size(); ++k) f.phrases.emplace_back(ph.start[k], ph.end[k]);
   if (n == 0) {
     if (params.note_cues) append_note_cues(tr, times, f);
+    if (params.metric_cues) append_metric_cues(tr, notes.meter, times, f);
     return f;
   }
 
@@ -377,6 +402,7 @@ Features extract_features(const core::NoteArrays& notes, int program,
     standardise_columns(f.temporal);
   }
   if (params.note_cues) append_note_cues(tr, times, f);
+  if (params.metric_cues) append_metric_cues(tr, notes.meter, times, f);
   return f;
 }
 
@@ -402,6 +428,12 @@ const std::array<const char*, core::kNoteCueInputs>& cue_names() {
       "cue_onset_offset_s", "cue_onset_proximity", "cue_loudness_rise", "cue_loudness_over_context",
       "cue_loudness_over_next", "cue_interval_from_prev", "cue_interval_to_next", "cue_ioi_before_s",
       "cue_gap_after_s", "cue_gap_ratio_log2", "cue_chord_size", "cue_register_oct", "cue_density"};
+  return names;
+}
+
+const std::array<const char*, core::kMetricCueInputs>& metric_cue_names() {
+  static const std::array<const char*, core::kMetricCueInputs> names = {
+      "cue_beat_phase", "cue_bar_phase_cos", "cue_bar_phase_sin", "cue_metric_strength"};
   return names;
 }
 

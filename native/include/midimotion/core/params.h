@@ -23,6 +23,8 @@ enum class Sustain : int {
 // Number of note-level cue inputs appended to both networks' inputs when
 // MusicParams::note_cues is 1 (music/features.h lists them).
 inline constexpr int kNoteCueInputs = 13;
+// Number of metric cue inputs appended after them when MusicParams::metric_cues is 1.
+inline constexpr int kMetricCueInputs = 4;
 
 // Music analysis, SPEC 3. Times in seconds, pitches in semitones.
 struct MusicParams {
@@ -46,9 +48,13 @@ struct MusicParams {
   // tempo, register and velocity range do not read as style; 0: as the
   // thesis. A model file without the field: 0.
   int piece_normalise = 0;
+  // 1: the metric cues of music/features.h (position in the beat and the
+  // bar, metric strength, from the notes' beat grid) appended after the
+  // note-level cues; 0: none. A model file without the field: 0.
+  int metric_cues = 0;
 
   // Columns the cues add to each network's inputs.
-  int cue_inputs() const { return note_cues ? kNoteCueInputs : 0; }
+  int cue_inputs() const { return (note_cues ? kNoteCueInputs : 0) + (metric_cues ? kMetricCueInputs : 0); }
 
   template <class V>
   void visit(V&& v) {
@@ -65,6 +71,7 @@ struct MusicParams {
     v("missing_peak_cap_s", missing_peak_cap_s);
     v("note_cues", note_cues);
     v("piece_normalise", piece_normalise);
+    v("metric_cues", metric_cues);
   }
   void validate() const;
 };

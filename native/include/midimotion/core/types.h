@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "midimotion/core/meter.h"
+
 namespace midimotion::core {
 
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
@@ -19,13 +21,16 @@ using Mat3 = Eigen::Matrix3d;
 using Mat4 = Eigen::Matrix4d;
 
 // Notes of one MIDI track as parallel arrays (struct of arrays), sorted by
-// onset then pitch. Times in seconds from the start of the song.
+// onset then pitch. Times in seconds from the start of the song. `meter` is
+// the track's beat grid on the same timeline (empty when none is known; the
+// SMF reader fills it from the tempo map and time signatures).
 struct NoteArrays {
   std::vector<double> onset_s;
   std::vector<double> offset_s;
   std::vector<std::uint8_t> pitch;     // 0..127
   std::vector<std::uint8_t> velocity;  // 1..127
   std::vector<std::uint8_t> channel;   // 0..15
+  Meter meter;
 
   std::size_t size() const { return onset_s.size(); }
   bool empty() const { return onset_s.empty(); }

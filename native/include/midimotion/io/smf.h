@@ -171,6 +171,21 @@ struct Song {
   std::int64_t tick_at(double seconds, int track = 0) const;
 };
 
+// The beat grid of track `track` (core/meter.h) from the time signatures
+// and the tempo map, in seconds on that track's timeline. The reader stores
+// it in every track's notes.meter. Decisions [D]:
+// - No time signature before the first one (or none at all): 4/4, the SMF
+//   default. An SMPTE division has no beats: an empty grid.
+// - Bars are counted from tick 0 as the file writes them; a signature event
+//   starts a new bar at its tick (even inside a bar or a beat). A pickup bar
+//   is right only when the file encodes it (a short bar with its own
+//   signature, or rests); downbeats are never guessed from the notes.
+// - Types 0 and 1: the signatures of every track apply to all; type 2: the
+//   track's own. The grid runs from tick 0 to the first downbeat after the
+//   latest track end (type 2: the track's end), at most kMaxMeterBeats beats.
+inline constexpr std::size_t kMaxMeterBeats = 1000000;
+core::Meter meter_of(const Song& song, int track);
+
 // Reads a file (SMF or RIFF RMID). Throws core::Error (kIo when it cannot be
 // read, kNotFormat, kCorrupt).
 Song read_smf(const std::string& path, const ReadOptions& options = {});

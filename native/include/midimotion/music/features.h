@@ -94,10 +94,30 @@
 //   minus the mean top pitch of the track's groups, in octaves (per-piece
 //   normalised). Density: onset groups within +-1 s of the group's onset,
 //   per second.
-// - Not (yet) included: metric position and strength (the notes carry no
-//   tempo map or time signature here) and the sustain pedal (controllers are
-//   not part of core::NoteArrays).
+// - Not (yet) included: the sustain pedal (controllers are not part of
+//   core::NoteArrays).
 // Cost: O(groups + frames log groups).
+//
+// Metric cues (MusicParams::metric_cues = 1; issue 10): 4 columns appended
+// after the note-level cues (or after the thesis's inputs without them), in
+// the order of namespace metric below, describing the same nearest onset
+// group by its place on the notes' beat grid (core/meter.h: NoteArrays::
+// meter, which the SMF reader fills from the tempo map and time
+// signatures; its [D] decisions on beats, tempo changes, pickups and
+// strength are there and in io/smf.h). Decisions [D]:
+// - The group's first onset is placed on the grid: its signed distance to
+//   the nearest beat in beats ([-0.5, 0.5)), the bar phase as cos and sin of
+//   2 pi (fraction of the bar since the downbeat), so the downbeat has no
+//   seam, and the metric strength (1 downbeat ... 0 off the grid).
+// - No metre known (an empty grid: notes made in memory, an SMPTE file) or
+//   a group before the first beat or after the last: all 4 columns are 0
+//   (a bar phase of 0 would read cos 1, so the pair is 0 too).
+// - A file with tempo changes keeps its beats exact (they come from the
+//   tempo map); a performance recorded without a tempo map (the default
+//   120 bpm, 4/4) gets a grid unrelated to the music, which the networks
+//   must learn to ignore: the cues say where the notation puts an onset,
+//   not where a listener hears the beat.
+// - The cues are not standardised by piece_normalise (already relative).
 //
 // Per-piece normalisation (MusicParams::piece_normalise = 1) [D]: each of
 // the thesis's 41 spatial and 22 temporal columns is standardised over the
@@ -171,9 +191,17 @@ inline constexpr double kOffsetCap_s = 0.5, kProximityWidth_s = 0.25, kIntervalC
 inline constexpr double kIoiCap_s = 4.0, kRatioCap = 3.0, kChordCap = 8.0, kDensityHalf_s = 1.0;
 }  // namespace cues
 
+// Column indices of the metric cues, counted from the first metric column.
+namespace metric {
+inline constexpr int kBeatPhase = 0;  // beats from the nearest beat, [-0.5, 0.5)
+inline constexpr int kBarCos = 1;     // cos(2 pi bar phase), [-1, 1]
+inline constexpr int kBarSin = 2;     // sin(2 pi bar phase), [-1, 1]
+inline constexpr int kStrength = 3;   // [0, 1]
+}  // namespace metric
+
 struct Features {
-  core::RowMatrix spatial;   // frames x 41, SPEC 3 order (+ 13 cues with note_cues)
-  core::RowMatrix temporal;  // frames x 22, SPEC 3 order (+ 13 cues with note_cues)
+  core::RowMatrix spatial;   // frames x 41, SPEC 3 order (+ 13 with note_cues, + 4 with metric_cues)
+  core::RowMatrix temporal;  // frames x 22, SPEC 3 order (+ 13 with note_cues, + 4 with metric_cues)
   double fps = 60.0;
   core::Vector contour;      // p(t_i), semitones (smoothed)
   core::Vector loudness;     // L(t_i)
@@ -209,5 +237,6 @@ std::vector<double> loudness_at(const core::NoteArrays& notes, int program,
 const std::array<const char*, kSpatialInputs>& spatial_names();
 const std::array<const char*, kTemporalInputs>& temporal_names();
 const std::array<const char*, core::kNoteCueInputs>& cue_names();
+const std::array<const char*, core::kMetricCueInputs>& metric_cue_names();
 
 }  // namespace midimotion::music

@@ -3,7 +3,8 @@
 Writes, for every frame (frame i at i / fps seconds), the 41 spatial and 22
 temporal inputs of SPEC 3 as CSV with the header ``time`` + the names in
 ``_core.music.SPATIAL_NAMES`` + ``_core.music.TEMPORAL_NAMES`` (with
-``--note-cues 1`` each followed by the 13 ``CUE_NAMES``), and prints a
+``--note-cues 1`` each followed by the 13 ``CUE_NAMES``, with
+``--metric-cues 1`` then by the 4 ``METRIC_CUE_NAMES``), and prints a
 short summary (frames, extrema, phrases, sustain). Every ``MusicParams``
 field is an option (``--window-s 4``...), generated from
 ``MusicParams.fields()`` so a new parameter needs no edit here.
@@ -60,6 +61,7 @@ def run(args):
     f = _core.music.extract_features(track.notes, program, params, args.fps, args.frames)
     table = np.column_stack([f.times, f.spatial, f.temporal])
     cues = tuple(_core.music.CUE_NAMES) if params.note_cues else ()
+    cues += tuple(_core.music.METRIC_CUE_NAMES) if params.metric_cues else ()
     header = ",".join(("time",) + tuple(_core.music.SPATIAL_NAMES) + cues + tuple(_core.music.TEMPORAL_NAMES) +
                       tuple("temporal_" + c for c in cues))
     if args.output == "-":
