@@ -79,3 +79,30 @@ def test_fidelity_preset_beats_the_thesis_on_unseen_pieces(bench):
     auc = {m: sum(x["auc"] for p in PERFORMERS for x in nets[m][p]) / sum(len(nets[m][p]) for p in PERFORMERS)
            for m in ("fidelity", "thesis")}
     assert auc["fidelity"] > 0.6 and auc["fidelity"] > auc["thesis"] + 0.05, auc
+
+
+def test_excerpts_keep_the_beat_grid_and_the_pulse_performer_calls_strong_beats():
+    # The metric habit of the family needs the tempo map and time signatures
+    # to reach the excerpts' notes: the Satie sarabande is in 3/4, its
+    # chords mostly on the beat.
+    import numpy as np
+    import fidelity as fb
+    from midimotion import _core
+    folder = fb.data_dir()
+    if folder is None or not os.path.exists(os.path.join(folder, "drywetmidi_satsara1.mid")):
+        pytest.skip("../shared/data/midi/drywetmidi_satsara1.mid is not there; skipping the beat-grid check")
+    piece = fb.ExcerptPiece("satie", os.path.join(folder, "drywetmidi_satsara1.mid"), None, 45.0)
+    notes, program, _ = piece.load_notes()
+    meter = notes.meter
+    assert len(meter) > 30 and set(np.asarray(meter.beats_in_bar).tolist()) == {3}
+    assert float(np.asarray(meter.beat_s)[0]) <= 0.0  # shifted onto the excerpt's timeline
+    habits = dict(fb.PERFORMERS["pulse"])
+    with_metre = np.asarray(_core.motion.perform_plan(notes, program, habits, 1, fb.FPS, -1, 0.0)["called_s"])
+    habits["metric_weight"] = 0.0
+    without = np.asarray(_core.motion.perform_plan(notes, program, habits, 1, fb.FPS, -1, 0.0)["called_s"])
+    downbeats = np.asarray(meter.beat_s)[np.asarray(meter.beat_in_bar) == 0]
+
+    def on_downbeats(calls):
+        return np.mean(np.min(np.abs(calls[:, None] - downbeats[None, :]), axis=1) < 0.05)
+    assert len(with_metre) > len(without)
+    assert on_downbeats(with_metre) > on_downbeats(without) + 0.1, (on_downbeats(with_metre), on_downbeats(without))

@@ -51,7 +51,8 @@ def test_thesis_preset_trains_and_generates_as_the_spec_defaults_bit_for_bit():
     # A model file written before the presets existed (no note_cues,
     # piece_normalise, preset) is a thesis model and generates the same motion.
     doc = json.loads(a.to_json())
-    for stage, field in (("music", "note_cues"), ("music", "piece_normalise"), ("learn", "preset")):
+    for stage, field in (("music", "note_cues"), ("music", "piece_normalise"), ("music", "metric_cues"),
+                         ("learn", "preset")):
         del doc[stage][field]
     old = _core.learn.Model.from_json(json.dumps(doc), "old.json")
     g2 = generate(old, notes, program, _core.GenerateParams(fps=30.0, seed=3))
@@ -63,7 +64,8 @@ def test_fidelity_preset_is_the_default_and_generation_follows_the_models_preset
     m = train_prepared(with_preset("fidelity"))
     assert preset_of(m) == "fidelity"
     assert m.music.note_cues == 1 and m.music.piece_normalise == 1 and m.learn.weight_decay == 0.01
-    assert m.hand("left").temporal.inputs == 22 + 13 and m.hand("left").spatial.inputs == 41 + 13
+    assert m.music.metric_cues == 1
+    assert m.hand("left").temporal.inputs == 22 + 13 + 4 and m.hand("left").spatial.inputs == 41 + 13 + 4
     notes, program, _ = small_set().pieces[0].load_notes()
     auto = generate(m, notes, program, _core.GenerateParams(fps=30.0, seed=3))
     rate = generate(m, notes, program, _core.GenerateParams(fps=30.0, seed=3, peak_sampling=1))

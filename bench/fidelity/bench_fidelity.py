@@ -98,6 +98,7 @@ VARIANTS = {
     "thesis + cues + decay 0.01": {"preset": "thesis", "music": {"note_cues": 1}, "learn": {"weight_decay": 0.01}},
     "thesis + cues + decay + rate peaks": {"preset": "thesis", "music": {"note_cues": 1},
                                            "learn": {"weight_decay": 0.01}, "generate": {"peak_sampling": 1}},
+    "fidelity, no metric cues": {"preset": "fidelity", "music": {"metric_cues": 0}},
     "fidelity, decay 0.003": {"preset": "fidelity", "learn": {"weight_decay": 0.003}},
     "fidelity, decay 0.03": {"preset": "fidelity", "learn": {"weight_decay": 0.03}},
     "fidelity, 10 hidden": {"preset": "fidelity", "learn": {"hidden_units": 10}},

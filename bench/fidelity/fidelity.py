@@ -80,7 +80,7 @@ PERFORMERS = {
                      loudness_reach_m=0.10, timing_jitter_s=0.05, skip_probability=0.2,
                      min_interval_s=0.4),
     "pulse": dict(loudness_accent_weight=0.3, pitch_leap_weight=0.3, onset_weight=0.4,
-                  peak_threshold=0.6, min_interval_s=0.25, density_reach_m=0.01,
+                  metric_weight=0.6, peak_threshold=0.6, min_interval_s=0.25, density_reach_m=0.01,
                   timing_jitter_s=0.02, skip_probability=0.05),
 }
 

@@ -154,3 +154,29 @@ TEST(ReferencePerformer, RejectsBadHabits) {
   EXPECT_THROW((void)ReferencePerformer(h), mm::core::Error);
   EXPECT_THROW(ReferencePerformer().perform(accent_and_leap(), 0, 0, 0.0, 10), mm::core::Error);
 }
+
+namespace {
+
+TEST(ReferencePerformer, MetricHabitCallsStrongBeats) {
+  // Equal notes on every beat of two 4/4 bars (0.5 s a beat): with only the
+  // metric habit, the downbeats (strength 1) and third beats (0.5) reach the
+  // threshold of 0.5, the other beats (0.25) do not; without a grid, none.
+  mm::core::NoteArrays n;
+  for (int k = 0; k < 8; ++k) n.push_back(0.5 * k, 0.5 * k + 0.3, 60, 80, 0);
+  for (int k = 0; k <= 8; ++k) n.meter.push_back(0.5 * k, k % 4, 4);
+  PerformerHabits h;
+  h.loudness_accent_weight = h.pitch_leap_weight = 0.0;
+  h.metric_weight = 1.0;
+  h.peak_threshold = 0.5;
+  h.min_interval_s = 0.0;
+  const std::vector<double> want{0.0, 1.0, 2.0, 3.0};
+  const auto calls = ReferencePerformer(h).calls(n);
+  ASSERT_EQ(calls.size(), want.size());
+  for (std::size_t k = 0; k < want.size(); ++k) EXPECT_DOUBLE_EQ(calls[k], want[k]) << k;
+  n.meter = {};
+  EXPECT_TRUE(ReferencePerformer(h).calls(n).empty());
+  h.metric_weight = -1.0;
+  EXPECT_THROW(ReferencePerformer{h}, mm::core::Error);
+}
+
+}  // namespace

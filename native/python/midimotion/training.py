@@ -10,7 +10,9 @@ analysis marks usable. ``prepare`` and ``learned_curves`` expose the
 intermediate arrays, for plots of what was learned.
 
 Presets (``PRESETS``): ``thesis`` is the method of the thesis exactly;
-``fidelity`` (the default, ``DEFAULT_PRESET``) adds the note-level cues and
+``fidelity`` (the default, ``DEFAULT_PRESET``) adds the note-level cues, the
+metric cues (position in the beat and bar, metric strength, from the MIDI
+file's tempo map and time signatures) and
 per-piece normalisation of music/features.h and weight decay; a model
 trained with it also generates differently (generate/generator.h: candidate
 peaks that follow the predicted rate on the sharpened peak(t), amplitudes at
@@ -34,7 +36,7 @@ HAND_NAMES = ("left", "right")
 # Measured gains: bench/fidelity/README.md.
 PRESETS = {
     "thesis": {"music": {"note_cues": 0, "piece_normalise": 0, "metric_cues": 0}, "learn": {"weight_decay": 0.0, "preset": 0}},
-    "fidelity": {"music": {"note_cues": 1, "piece_normalise": 1}, "learn": {"weight_decay": 0.01, "preset": 1}},
+    "fidelity": {"music": {"note_cues": 1, "piece_normalise": 1, "metric_cues": 1}, "learn": {"weight_decay": 0.01, "preset": 1}},
 }
 DEFAULT_PRESET = "fidelity"
 

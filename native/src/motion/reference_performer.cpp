@@ -26,6 +26,7 @@ struct Group {
   double on;
   double top;       // highest pitch
   double loudness;  // sum of velocity / 127
+  double strength = 0.0;  // metric strength of the onset on notes.meter (core/meter.h)
 };
 
 std::vector<Group> groups_of(const core::NoteArrays& notes) {
@@ -49,6 +50,10 @@ std::vector<Group> groups_of(const core::NoteArrays& notes) {
       g.back().top = std::max<double>(g.back().top, notes.pitch[k]);
       g.back().loudness += notes.velocity[k] / 127.0;
     }
+  }
+  if (!notes.meter.empty()) {
+    notes.meter.validate("notes.meter");
+    for (Group& x : g) x.strength = core::metric_position(notes.meter, x.on).strength;
   }
   return g;
 }
@@ -102,7 +107,8 @@ std::vector<Call> scored_calls(const std::vector<Group>& g, const PerformerHabit
                          h.pitch_leap_weight * (leap ? 1.0 : 0.0) + h.onset_weight +
                          h.context_accent_weight * (context_accent ? 1.0 : 0.0) +
                          h.leap_down_weight * (leap_down ? 1.0 : 0.0) +
-                         h.phrase_end_weight * (phrase_end ? 1.0 : 0.0);
+                         h.phrase_end_weight * (phrase_end ? 1.0 : 0.0) +
+                         h.metric_weight * g[k].strength;
     if (score >= h.peak_threshold)
       calls.push_back({g[k].on, score, g[k].top, g[k].loudness, density_around(g, k)});
   }
@@ -164,6 +170,7 @@ void PerformerHabits::validate() const {
   if (!(phrase_end_weight >= 0) || !finite(phrase_end_weight)) bad("phrase_end_weight", "must be >= 0");
   if (!(gap_factor > 1) || !finite(gap_factor)) bad("gap_factor", "must be > 1");
   if (!finite(density_reach_m)) bad("density_reach_m", "must be finite");
+  if (!(metric_weight >= 0) || !finite(metric_weight)) bad("metric_weight", "must be >= 0");
 }
 
 ReferencePerformer::ReferencePerformer(PerformerHabits habits) : habits_(habits) { habits_.validate(); }

@@ -9,7 +9,8 @@
 // 2. Each group gets a score
 //      loudness_accent_weight * [accent] + pitch_leap_weight * [leap]
 //      + onset_weight + context_accent_weight * [context accent]
-//      + leap_down_weight * [leap down] + phrase_end_weight * [phrase end],
+//      + leap_down_weight * [leap down] + phrase_end_weight * [phrase end]
+//      + metric_weight * strength,
 //    where [accent] = 1 when lambda rose by at least accent_threshold over
 //    the previous group and is not below the next group's (a loudness
 //    accent), and [leap] = 1 when the top pitch rose by at least
@@ -23,7 +24,11 @@
 //    reached by a leap); [phrase end] = 1 when the interval to the next
 //    onset group is at least gap_factor times the mean inter-onset interval
 //    of the (up to) 8 intervals before the group (the last note before a
-//    breath; the last group of the music counts too). A group with score >=
+//    breath; the last group of the music counts too); strength is the
+//    metric strength of the group's onset on the notes' beat grid
+//    (core::metric_position: 1 downbeat, 0.5 secondary, 0.25 other beats,
+//    0.125 half beats, 0 elsewhere and without a grid), so strong beats
+//    weigh more. A group with score >=
 //    peak_threshold calls for a motion peak at its onset. Of two calls closer
 //    than min_interval_s the higher score stays (the earlier on a tie).
 // 3. Per hand, each call is skipped with skip_probability; the others move
@@ -85,6 +90,7 @@ struct PerformerHabits {
   double phrase_end_weight = 0.0;       // >= 0: score of the last group before a gap
   double gap_factor = 2.0;              // a gap is this times the recent mean IOI; > 1
   double density_reach_m = 0.0;         // m per onset group per second around the peak
+  double metric_weight = 0.0;           // >= 0: score per unit of metric strength of the onset
 
   template <class V>
   void visit(V&& v) {
@@ -110,6 +116,7 @@ struct PerformerHabits {
     v("phrase_end_weight", phrase_end_weight);
     v("gap_factor", gap_factor);
     v("density_reach_m", density_reach_m);
+    v("metric_weight", metric_weight);
   }
   // Throws core::Error(kInvalidArgument) naming the field.
   void validate() const;
