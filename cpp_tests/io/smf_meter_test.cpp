@@ -36,9 +36,11 @@ TEST(SmfMeter, PickupBarSignatureChangeAndTempoChange) {
   const std::vector<double> when{0.0, 0.5, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0};
   const std::vector<int> beat{0, 0, 1, 2, 0, 1, 2, 0};
   const std::vector<int> beats{1, 3, 3, 3, 3, 3, 3, 3};
-  for (int track : {0, 1}) {  // type 1: the conductor's signatures apply to every track
-    const core::Meter& m = s.tracks[static_cast<std::size_t>(track)].notes.meter;
-    ASSERT_EQ(m.size(), when.size()) << track;
+  // Type 1: the conductor's signatures time the note track; the conductor
+  // has no notes, so no grid of its own, and meter_of gives it the same.
+  EXPECT_TRUE(s.tracks[0].notes.meter.empty());
+  for (const core::Meter& m : {s.tracks[1].notes.meter, io::meter_of(s, 0)}) {
+    ASSERT_EQ(m.size(), when.size());
     for (std::size_t k = 0; k < when.size(); ++k) {
       EXPECT_NEAR(m.beat_s[k], when[k], 1e-12) << k;
       EXPECT_EQ(m.beat_in_bar[k], beat[k]) << k;
@@ -61,6 +63,16 @@ TEST(SmfMeter, SignatureInsideABeatStartsANewBar) {
   EXPECT_EQ(m.beats_in_bar[1], 2);
   EXPECT_DOUBLE_EQ(m.beat_s[2], 0.75);
   EXPECT_EQ(m.beat_in_bar[2], 1);
+  m.validate();
+}
+
+TEST(SmfMeter, ATinyBeatUnitStopsAtTheBeatCap) {
+  // 1 tick per quarter and 2^30 as the denominator: far more beats than the
+  // cap before the note ends; the grid stops at kMaxMeterBeats, increasing.
+  const io::Song s = parse(smf_file(0, 1, {{0x00, 0xFF, 0x58, 0x04, 4, 30, 24, 8,
+                                            0x00, 0x90, 60, 100, 0x81, 0x00, 0x80, 60, 64}}));
+  const core::Meter& m = s.tracks[0].notes.meter;
+  EXPECT_EQ(m.size(), io::kMaxMeterBeats);
   m.validate();
 }
 

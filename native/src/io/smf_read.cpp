@@ -605,8 +605,30 @@ void Reader::finish() {
   }
   song_.duration_s = 0.0;
   for (const auto& tr : song_.tracks) song_.duration_s = std::max(song_.duration_s, tr.end_s);
-  for (std::size_t i = 0; i < song_.tracks.size(); ++i)
-    song_.tracks[i].notes.meter = meter_of(song_, static_cast<int>(i));
+  // The beat grid of every track with notes (types 0/1: one grid for all),
+  // within a budget of beats for the whole file.
+  std::size_t budget = kMaxMeterBeats * 4;
+  core::Meter shared;
+  bool have_shared = false;
+  for (std::size_t i = 0; i < song_.tracks.size(); ++i) {
+    Track& tr = song_.tracks[i];
+    if (tr.notes.empty()) continue;
+    if (song_.format == 2 || !have_shared) {
+      shared = meter_of(song_, static_cast<int>(i));
+      have_shared = true;
+    }
+    if (shared.size() > budget) {
+      core::Location where;
+      where.path = song_.path;
+      song_.warnings.push_back(core::Warning{
+          "the beat grids of the tracks from " + std::to_string(i) + " on are left out (more than " +
+              std::to_string(kMaxMeterBeats * 4) + " beats in all)",
+          where});
+      break;
+    }
+    budget -= shared.size();
+    tr.notes.meter = shared;
+  }
 }
 
 }  // namespace

@@ -5,7 +5,8 @@
 // timeline (the same timeline as its notes), is beat beat_in_bar[k] of its
 // bar (0 = the downbeat) and its bar has beats_in_bar[k] beats. The SMF
 // reader makes it from the tempo map and the time signatures
-// (io::meter_of); a track made in memory has an empty one (no metre known).
+// (io::meter_of, for the tracks with notes); a track made in memory has an
+// empty one (no metre known).
 //
 // Decisions [D]:
 // - A beat is the time signature's denominator note (6/8: six eighths), so

@@ -173,7 +173,9 @@ struct Song {
 
 // The beat grid of track `track` (core/meter.h) from the time signatures
 // and the tempo map, in seconds on that track's timeline. The reader stores
-// it in every track's notes.meter. Decisions [D]:
+// it in the notes.meter of every track with notes, at most 4 kMaxMeterBeats
+// beats for the whole file (the tracks beyond that get none, with a
+// warning). Decisions [D]:
 // - No time signature before the first one (or none at all): 4/4, the SMF
 //   default. An SMPTE division has no beats: an empty grid.
 // - Bars are counted from tick 0 as the file writes them; a signature event
