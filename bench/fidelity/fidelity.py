@@ -80,7 +80,7 @@ PERFORMERS = {
                      loudness_reach_m=0.10, timing_jitter_s=0.05, skip_probability=0.2,
                      min_interval_s=0.4),
     "pulse": dict(loudness_accent_weight=0.3, pitch_leap_weight=0.3, onset_weight=0.4,
-                  peak_threshold=0.6, min_interval_s=0.25, density_reach_m=0.01,
+                  metric_weight=0.6, peak_threshold=0.6, min_interval_s=0.25, density_reach_m=0.01,
                   timing_jitter_s=0.02, skip_probability=0.05),
 }
 
@@ -111,6 +111,7 @@ class ExcerptPiece(Piece):
         self._notes = _core.NoteArrays(on[keep] - start, np.minimum(off[keep] - start, excerpt_s + 2.0),
                                        np.asarray(n.pitch)[keep], np.asarray(n.velocity)[keep],
                                        np.asarray(n.channel)[keep])
+        self._notes.meter = n.meter.shifted(start)  # the beat grid on the excerpt's timeline
         self._program = int(t.program)
         self._duration = float(np.max(np.asarray(self._notes.offset_s)))
 
