@@ -1,15 +1,12 @@
 // Python bindings of the native 'capture' module (submodule midimotion._core.capture):
 // devices (fake, replay, Hydra, Polhemus), the Recorder thread, calibration
 // and takes. Blocking calls release the GIL; the Recorder reads on its own thread.
-#include <chrono>
-#include <thread>
-
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include "bind_util.h"
+#include "bind_capture_util.h"
 #include "midimotion/capture/recorder.h"
 
 namespace py = pybind11;
@@ -20,27 +17,9 @@ namespace {
 
 using namespace midimotion::capture;
 
-// A device not yet handed to a Recorder, with the clock it stamps on.
-struct DeviceHandle {
-  std::unique_ptr<Device> device;
-  std::shared_ptr<Clock> clock;
-  DeviceInfo info;
-};
-
-DeviceHandle make_handle(std::unique_ptr<Device> d, std::shared_ptr<Clock> clock) {
-  DeviceHandle h;
-  h.info = d->info();
-  h.device = std::move(d);
-  h.clock = std::move(clock);
-  return h;
-}
-
+// A tracker's info: its identity plus serial number, rate, sensors and access.
 py::dict info_dict(const DeviceInfo& i) {
-  py::dict d;
-  d["kind"] = i.kind;
-  d["backend"] = i.backend;
-  d["path"] = i.path;
-  d["name"] = i.name;
+  py::dict d = device_identity_dict(i);
   d["serial_number"] = i.serial_number;
   d["nominal_rate_hz"] = i.nominal_rate_hz;
   d["sensors"] = i.sensors;
@@ -115,24 +94,10 @@ void bind_capture(py::module_& m) {
       .def("advance", &SimulatedClock::advance, py::arg("dt"));
   m.def("steady_clock", &steady_clock, "The monotonic clock live capture uses.");
 
-  py::class_<DeviceHandle>(m, "Device", "A capture device not yet started (give it to a Recorder).")
-      .def_property_readonly("info", [](const DeviceHandle& h) { return info_dict(h.info); })
-      .def_property_readonly("clock", [](const DeviceHandle& h) { return h.clock; })
-      .def("__repr__", [](const DeviceHandle& h) { return "<Device " + h.info.name + ">"; });
+  bind_device_handle<DeviceHandle>(m, "Device", "A capture device not yet started (give it to a Recorder).",
+                                   info_dict);
 
-  m.def("enumerate", [] {
-    Enumeration e;
-    {
-      py::gil_scoped_release nogil;
-      e = enumerate_devices();
-    }
-    py::dict d;
-    py::list devs;
-    for (const auto& i : e.devices) devs.append(info_dict(i));
-    d["devices"] = devs;
-    d["message"] = e.message;
-    return d;
-  }, "What is connected: {'devices': [info dicts], 'message': str}. Never raises.");
+  m.def("enumerate", [] { return enumeration_dict(enumerate_devices, info_dict); }, "What is connected: {'devices': [info dicts], 'message': str}. Never raises.");
   m.def("hidapi_available", &hidapi_available);
 
   m.def("fake_device",
@@ -151,7 +116,7 @@ void bind_capture(py::module_& m) {
           o.chunk_bytes = chunk_bytes;
           o.realtime = realtime;
           if (!clock) clock = steady_clock();
-          return make_handle(make_fake_device(o, clock), clock);
+          return make_handle<DeviceHandle>(make_fake_device(o, clock), clock);
         },
         py::arg("layout") = "hydra", py::arg("rate_hz") = 240.0, py::arg("duration_s") = 0.0,
         py::arg("shoulders_s") = 1.0, py::arg("rest_s") = 1.0, py::arg("skip_frames") = std::vector<std::int64_t>{},
@@ -175,19 +140,12 @@ void bind_capture(py::module_& m) {
   m.def("replay_device",
         [](py::object source, double speed, bool keep_times, std::shared_ptr<Clock> clock) {
           if (!clock) clock = steady_clock();
-          io::RawRecording rec;
           std::string path;
-          if (py::isinstance<py::str>(source)) {
-            path = source.cast<std::string>();
-            py::gil_scoped_release nogil;
-            rec = io::read_raw_recording(path);
-          } else {
-            rec = source.cast<io::RawRecording>();
-          }
+          io::RawRecording rec = recording_of(source, path);
           ReplayOptions o;
           o.speed = speed;
           o.keep_times = keep_times;
-          return make_handle(make_replay_device(std::move(rec), o, clock, path), clock);
+          return make_handle<DeviceHandle>(make_replay_device(std::move(rec), o, clock, path), clock);
         },
         py::arg("recording"), py::arg("speed") = 1.0, py::arg("keep_times") = false, py::arg("clock") = nullptr,
         "Plays a raw recording (an io.RawRecording or a path) back as if live.");
@@ -212,7 +170,7 @@ void bind_capture(py::module_& m) {
                                 "fake_device() or replay_device() for the others)", where);
             }
           }
-          return make_handle(std::move(d), clock);
+          return make_handle<DeviceHandle>(std::move(d), clock);
         },
         py::arg("kind"), py::arg("path") = "", py::arg("baud") = 115200, py::arg("sensors") = 2,
         "Opens a real tracker. MidiMotionError (kind 'device') says what to check.");
@@ -284,18 +242,13 @@ void bind_capture(py::module_& m) {
                        "Reads a device on its own thread; poll() drains new samples without blocking.")
       .def(py::init([](DeviceHandle& h, std::size_t ring_capacity, double read_timeout_s, bool keep_raw,
                        double max_duration_s) {
-             if (!h.device) {
-               core::Location where;
-               where.field = "device";
-               throw core::Error(core::ErrorKind::kInvalidArgument, "this device is already used by a Recorder",
-                                 where);
-             }
+             std::unique_ptr<Device> device = take_device(h, "a Recorder");
              RecorderOptions o;
              o.ring_capacity = ring_capacity;
              o.read_timeout_s = read_timeout_s;
              o.keep_raw = keep_raw;
              o.max_duration_s = max_duration_s;
-             return std::make_unique<Recorder>(std::move(h.device), h.clock, o);
+             return std::make_unique<Recorder>(std::move(device), h.clock, o);
            }),
            py::arg("device"), py::arg("ring_capacity") = 1 << 14, py::arg("read_timeout_s") = 0.02,
            py::arg("keep_raw") = true, py::arg("max_duration_s") = core::kMaxDurationS)
@@ -309,13 +262,7 @@ void bind_capture(py::module_& m) {
         r.poll(s, max < 0 ? static_cast<std::size_t>(-1) : static_cast<std::size_t>(max));
         return samples_dict(s);
       }, py::arg("max") = -1, "New samples since the last poll, as numpy arrays.")
-      .def("wait", [](Recorder& r, double timeout_s) {
-        py::gil_scoped_release nogil;
-        const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-        while (r.running() && std::chrono::steady_clock::now() < deadline)
-          std::this_thread::sleep_for(std::chrono::milliseconds(1));
-        return !r.running();
-      }, py::arg("timeout_s") = 10.0, "Waits until the source ends or disconnects; True if it did.")
+      .def("wait", &wait_until_stopped<Recorder>, py::arg("timeout_s") = 10.0, "Waits until the source ends or disconnects; True if it did.")
       .def("status", [](const Recorder& r) {
         const RecorderStatus s = r.status();
         py::dict d;

@@ -29,14 +29,6 @@ namespace midimotion::python {
 
 namespace {
 
-using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
-
-[[noreturn]] void bad(const std::string& field, const std::string& msg) {
-  core::Location where;
-  where.field = field;
-  throw core::Error(core::ErrorKind::kInvalidArgument, msg, where);
-}
-
 core::Vector vector_of(const Array& a, const char* field) {
   if (a.ndim() != 1) bad(field, "expected a 1-D array");
   core::Vector v(a.shape(0));

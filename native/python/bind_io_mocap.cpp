@@ -21,22 +21,14 @@ namespace midimotion::python {
 
 namespace {
 
-using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
-
-[[noreturn]] void bad_arg(const std::string& field, const std::string& message) {
-  core::Location where;
-  where.field = field;
-  throw core::Error(core::ErrorKind::kInvalidArgument, message, where);
-}
-
 core::Positions positions_from(const py::object& obj, const char* field, py::ssize_t frames = -1) {
   Array a = Array::ensure(obj);
-  if (!a) bad_arg(field, "expected an array of shape (frames, 3)");
+  if (!a) bad(field, "expected an array of shape (frames, 3)");
   if (a.ndim() != 2 || a.shape(1) != 3)
-    bad_arg(field, "expected shape (frames, 3), got " + std::string(py::str(py::tuple(py::cast(
+    bad(field, "expected shape (frames, 3), got " + std::string(py::str(py::tuple(py::cast(
                                                              std::vector<py::ssize_t>(a.shape(), a.shape() + a.ndim()))))));
   if (frames >= 0 && a.shape(0) != frames)
-    bad_arg(field, "expected " + std::to_string(frames) + " frames, got " + std::to_string(a.shape(0)));
+    bad(field, "expected " + std::to_string(frames) + " frames, got " + std::to_string(a.shape(0)));
   core::Positions p(a.shape(0), 3);
   std::copy(a.data(), a.data() + a.size(), p.data());
   return p;
@@ -46,7 +38,7 @@ core::Positions positions_from(const py::object& obj, const char* field, py::ssi
 std::vector<core::Mat3> matrices_from(const py::object& obj, const char* field) {
   Array a = Array::ensure(obj);
   if (!a || a.ndim() != 3 || !((a.shape(1) == 4 && a.shape(2) == 4) || (a.shape(1) == 3 && a.shape(2) == 3)))
-    bad_arg(field, "expected an array of shape (frames, 4, 4) or (frames, 3, 3)");
+    bad(field, "expected an array of shape (frames, 4, 4) or (frames, 3, 3)");
   const py::ssize_t n = a.shape(0), k = a.shape(1);
   std::vector<core::Mat3> out(static_cast<std::size_t>(n));
   const double* d = a.data();
@@ -59,7 +51,7 @@ std::vector<core::Mat3> matrices_from(const py::object& obj, const char* field) 
 core::Mat3 matrix_from(const py::object& obj, const char* field) {
   Array a = Array::ensure(obj);
   if (!a || a.ndim() != 2 || !((a.shape(0) == 4 && a.shape(1) == 4) || (a.shape(0) == 3 && a.shape(1) == 3)))
-    bad_arg(field, "expected a 4x4 or 3x3 matrix");
+    bad(field, "expected a 4x4 or 3x3 matrix");
   const py::ssize_t k = a.shape(0);
   core::Mat3 m;
   for (int r = 0; r < 3; ++r)
@@ -69,7 +61,7 @@ core::Mat3 matrix_from(const py::object& obj, const char* field) {
 
 core::Vec3 vec3_from(const py::object& obj, const char* field) {
   Array a = Array::ensure(obj);
-  if (!a || a.size() != 3) bad_arg(field, "expected 3 numbers");
+  if (!a || a.size() != 3) bad(field, "expected 3 numbers");
   return {a.data()[0], a.data()[1], a.data()[2]};
 }
 
@@ -102,7 +94,7 @@ io::ArmJoints joints_from(const py::object& obj) {
         known = true;
         if (!item.second.is_none()) *fields[k] = py::cast<std::string>(item.second);
       }
-    if (!known) bad_arg(key, "is not a joint role (left_upper_arm, left_forearm, left_hand, right_..., chest)");
+    if (!known) bad(key, "is not a joint role (left_upper_arm, left_forearm, left_hand, right_..., chest)");
   }
   return j;
 }
@@ -138,7 +130,7 @@ io::Channel channel_named(const std::string& s) {
     for (char& c : n) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     if (low == n || low == acclaim[k]) return all[k];
   }
-  bad_arg("channel", "expected Xposition..Zrotation (or tx..rz, l), got '" + s + "'");
+  bad("channel", "expected Xposition..Zrotation (or tx..rz, l), got '" + s + "'");
 }
 
 py::dict pose_dict(const io::PoseTracks& t, double fps) {
@@ -216,7 +208,7 @@ void bind_io_mocap(py::module_& m) {
       }, py::arg("joint"), py::arg("channel"), "Column of (joint, channel) in values, or -1.")
       .def("channel", [](const io::Clip& c, const std::string& joint, const std::string& channel) {
         const int col = c.column(joint, channel_named(channel));
-        if (col < 0) bad_arg("channel", "joint '" + joint + "' has no channel " + channel);
+        if (col < 0) bad("channel", "joint '" + joint + "' has no channel " + channel);
         std::vector<double> v(static_cast<std::size_t>(c.frames()));
         for (Eigen::Index f = 0; f < c.frames(); ++f) v[static_cast<std::size_t>(f)] = c.values(f, col);
         return to_numpy(v);
@@ -459,7 +451,7 @@ void bind_io_mocap(py::module_& m) {
         tr.metres_per_unit = metres_per_unit;
         if (!chest_rest.is_none() || !left_shoulder_rest.is_none() || !right_shoulder_rest.is_none()) {
           if (chest_rest.is_none() || left_shoulder_rest.is_none() || right_shoulder_rest.is_none())
-            bad_arg("chest_rest", "give chest_rest, left_shoulder_rest and right_shoulder_rest together");
+            bad("chest_rest", "give chest_rest, left_shoulder_rest and right_shoulder_rest together");
           tr.has_rest = true;
           tr.chest_rest = matrix_from(chest_rest, "chest_rest");
           tr.left_shoulder_rest = vec3_from(left_shoulder_rest, "left_shoulder_rest");

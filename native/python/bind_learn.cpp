@@ -27,21 +27,15 @@ using learn::HandModel;
 using learn::Model;
 using learn::Network;
 
-[[noreturn]] void bad_argument(const std::string& field, const std::string& message) {
-  core::Location where;
-  where.field = field;
-  throw core::Error(core::ErrorKind::kInvalidArgument, message, where);
-}
-
 int hand_index(const py::object& hand) {
   if (py::isinstance<py::str>(hand)) {
     const auto s = hand.cast<std::string>();
     if (s == "left") return 0;
     if (s == "right") return 1;
-    bad_argument("hand", "must be 'left', 'right', 0 or 1");
+    bad("hand", "must be 'left', 'right', 0 or 1");
   }
   const int i = hand.cast<int>();
-  if (i != 0 && i != 1) bad_argument("hand", "must be 'left', 'right', 0 or 1");
+  if (i != 0 && i != 1) bad("hand", "must be 'left', 'right', 0 or 1");
   return i;
 }
 
@@ -49,15 +43,15 @@ int hand_index(const py::object& hand) {
 // the field on a wrong shape (cols < 0: any).
 core::RowMatrix matrix_arg(const py::handle& obj, const std::string& field, Eigen::Index cols) {
   auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obj);
-  if (!a) bad_argument(field, "must be a numeric array");
+  if (!a) bad(field, "must be a numeric array");
   if (a.ndim() == 1 && cols == 1) {
     core::RowMatrix m(a.shape(0), 1);
     std::copy(a.data(), a.data() + a.size(), m.data());
     return m;
   }
-  if (a.ndim() != 2) bad_argument(field, "must be a 2-D array (frames x columns)");
+  if (a.ndim() != 2) bad(field, "must be a 2-D array (frames x columns)");
   if (cols >= 0 && a.shape(1) != cols)
-    bad_argument(field, "must have " + std::to_string(cols) + " columns, has " +
+    bad(field, "must have " + std::to_string(cols) + " columns, has " +
                             std::to_string(a.shape(1)));
   core::RowMatrix m(a.shape(0), a.shape(1));
   if (a.size() > 0) std::copy(a.data(), a.data() + a.size(), m.data());
@@ -66,7 +60,7 @@ core::RowMatrix matrix_arg(const py::handle& obj, const std::string& field, Eige
 
 std::vector<double> vector_arg(const py::handle& obj, const std::string& field) {
   auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obj);
-  if (!a || a.ndim() != 1) bad_argument(field, "must be a 1-D numeric array");
+  if (!a || a.ndim() != 1) bad(field, "must be a 1-D numeric array");
   return std::vector<double>(a.data(), a.data() + a.size());
 }
 
@@ -79,9 +73,9 @@ learn::HandTargetData hand_targets(const py::object& obj, const std::string& fie
   if (obj.is_none()) return out;
   const py::dict d = obj.cast<py::dict>();
   py::object valid = item(d, "valid");
-  if (valid.is_none()) bad_argument(field + ".valid", "is missing");
+  if (valid.is_none()) bad(field + ".valid", "is missing");
   auto v = py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>::ensure(valid);
-  if (!v || v.ndim() != 1) bad_argument(field + ".valid", "must be a 1-D array");
+  if (!v || v.ndim() != 1) bad(field + ".valid", "must be a 1-D array");
   out.valid.assign(v.data(), v.data() + v.size());
   py::object targets = item(d, "targets");
   if (!targets.is_none()) {
@@ -91,10 +85,10 @@ learn::HandTargetData hand_targets(const py::object& obj, const std::string& fie
     out.targets.resize(static_cast<Eigen::Index>(out.valid.size()), 5);
     for (int k = 0; k < 5; ++k) {
       py::object col = item(d, names[k]);
-      if (col.is_none()) bad_argument(field + "." + names[k], "is missing");
+      if (col.is_none()) bad(field + "." + names[k], "is missing");
       const auto c = vector_arg(col, field + "." + names[k]);
       if (c.size() != out.valid.size())
-        bad_argument(field + "." + names[k], "must have one entry per frame (as valid)");
+        bad(field + "." + names[k], "must have one entry per frame (as valid)");
       for (std::size_t i = 0; i < c.size(); ++i) out.targets(static_cast<Eigen::Index>(i), k) = c[i];
     }
   }
@@ -110,7 +104,7 @@ learn::HandMotionStats hand_stats(const py::object& obj, const std::string& fiel
   if (d.contains("a_max")) s.a_max = d["a_max"].cast<double>();
   if (d.contains("centre")) {
     const auto c = vector_arg(d["centre"], field + ".centre");
-    if (c.size() != 3) bad_argument(field + ".centre", "must have 3 entries");
+    if (c.size() != 3) bad(field + ".centre", "must have 3 entries");
     s.centre = core::Vec3(c[0], c[1], c[2]);
   }
   return s;
@@ -164,12 +158,12 @@ learn::Objective python_objective(py::object f) {
   return [f](const core::Vector& w, core::Vector* grad) -> double {
     py::object r = f(w);
     py::tuple t = r.cast<py::tuple>();
-    if (t.size() != 2) bad_argument("objective", "must return (value, gradient)");
+    if (t.size() != 2) bad("objective", "must return (value, gradient)");
     const double v = t[0].cast<double>();
     if (grad) {
       const auto g = vector_arg(t[1], "objective gradient");
       if (static_cast<Eigen::Index>(g.size()) != w.size())
-        bad_argument("objective", "the gradient must have as many entries as the weights");
+        bad("objective", "the gradient must have as many entries as the weights");
       *grad = Eigen::Map<const core::Vector>(g.data(), w.size());
     }
     return v;
@@ -366,8 +360,8 @@ void bind_learn(py::module_& m) {
       const std::string at = "pieces[" + std::to_string(i) + "]";
       const py::dict d = pieces[i].cast<py::dict>();
       learn::PieceData pd;
-      if (!d.contains("spatial")) bad_argument(at + ".spatial", "is missing");
-      if (!d.contains("temporal")) bad_argument(at + ".temporal", "is missing");
+      if (!d.contains("spatial")) bad(at + ".spatial", "is missing");
+      if (!d.contains("temporal")) bad(at + ".temporal", "is missing");
       pd.spatial = matrix_arg(d["spatial"], at + ".spatial", -1);  // widths checked by train()
       pd.temporal = matrix_arg(d["temporal"], at + ".temporal", -1);
       pd.left = hand_targets(item(d, "left"), at + ".left");

@@ -2,10 +2,7 @@
 // added to midimotion._core.capture: MIDI devices (fake, replay, ALSA), the
 // MidiRecorder thread and takes as io.Song. Conversion only; calls that wait
 // release the GIL.
-#include <chrono>
-#include <thread>
-
-#include "bind_util.h"
+#include "bind_capture_util.h"
 #include "midimotion/capture/midi_recorder.h"
 
 namespace py = pybind11;
@@ -15,30 +12,6 @@ namespace midimotion::python {
 namespace {
 
 using namespace midimotion::capture;
-
-// A MIDI device not yet handed to a MidiRecorder, with the clock it stamps on.
-struct MidiDeviceHandle {
-  std::unique_ptr<Device> device;
-  std::shared_ptr<Clock> clock;
-  DeviceInfo info;
-};
-
-MidiDeviceHandle make_handle(std::unique_ptr<Device> d, std::shared_ptr<Clock> clock) {
-  MidiDeviceHandle h;
-  h.info = d->info();
-  h.device = std::move(d);
-  h.clock = std::move(clock);
-  return h;
-}
-
-py::dict info_dict(const DeviceInfo& i) {
-  py::dict d;
-  d["kind"] = i.kind;
-  d["backend"] = i.backend;
-  d["path"] = i.path;
-  d["name"] = i.name;
-  return d;
-}
 
 // Messages as a dict of numpy arrays: time_s, status, data1, data2.
 py::dict messages_dict(const std::vector<MidiMessage>& m) {
@@ -119,10 +92,8 @@ py::dict status_dict(const MidiRecorderStatus& s) {
 }
 
 void bind_midi_devices(py::module_& m) {
-  py::class_<MidiDeviceHandle>(m, "MidiDevice", "A MIDI input not yet started (give it to a MidiRecorder).")
-      .def_property_readonly("info", [](const MidiDeviceHandle& h) { return info_dict(h.info); })
-      .def_property_readonly("clock", [](const MidiDeviceHandle& h) { return h.clock; })
-      .def("__repr__", [](const MidiDeviceHandle& h) { return "<MidiDevice " + h.info.name + ">"; });
+  bind_device_handle<MidiDeviceHandle>(m, "MidiDevice", "A MIDI input not yet started (give it to a MidiRecorder).",
+                                       device_identity_dict);
 
   m.def("decode_midi", [](py::bytes data, double time_s) {
     const std::string bytes = data;
@@ -158,7 +129,7 @@ void bind_midi_devices(py::module_& m) {
           if (!clock) clock = steady_clock();
           const FakeMidiOptions o = fake_options(script, jitter_s, seed, running_status, interleave_realtime,
                                                  send_sysex, disconnect_at_s, duration_s, realtime);
-          return make_handle(make_fake_midi_device(o, clock), clock);
+          return make_handle<MidiDeviceHandle>(make_fake_midi_device(o, clock), clock);
         },
         py::arg("script") = py::none(), py::arg("jitter_s") = 0.0, py::arg("seed") = 1,
         py::arg("running_status") = true, py::arg("interleave_realtime") = true, py::arg("send_sysex") = true,
@@ -176,19 +147,12 @@ void bind_midi_devices(py::module_& m) {
   m.def("midi_replay_device",
         [](py::object source, double speed, bool keep_times, std::shared_ptr<Clock> clock) {
           if (!clock) clock = steady_clock();
-          io::RawRecording rec;
           std::string path;
-          if (py::isinstance<py::str>(source)) {
-            path = source.cast<std::string>();
-            py::gil_scoped_release nogil;
-            rec = io::read_raw_recording(path);
-          } else {
-            rec = source.cast<io::RawRecording>();
-          }
+          io::RawRecording rec = recording_of(source, path);
           ReplayOptions o;
           o.speed = speed;
           o.keep_times = keep_times;
-          return make_handle(make_midi_replay_device(std::move(rec), o, clock, path), clock);
+          return make_handle<MidiDeviceHandle>(make_midi_replay_device(std::move(rec), o, clock, path), clock);
         },
         py::arg("recording"), py::arg("speed") = 1.0, py::arg("keep_times") = false, py::arg("clock") = nullptr,
         "Plays a raw MIDI recording (an io.RawRecording or a path) back as if live.");
@@ -199,22 +163,10 @@ void bind_midi_devices(py::module_& m) {
       py::gil_scoped_release nogil;
       d = open_alsa_midi(port, clock);
     }
-    return make_handle(std::move(d), clock);
+    return make_handle<MidiDeviceHandle>(std::move(d), clock);
   }, py::arg("port") = "", "Opens an ALSA sequencer input port ('client:port' or a name; empty: the first). "
                            "MidiMotionError (kind 'device') says what to check.");
-  m.def("enumerate_midi", [] {
-    Enumeration e;
-    {
-      py::gil_scoped_release nogil;
-      e = enumerate_midi_inputs();
-    }
-    py::dict d;
-    py::list devs;
-    for (const auto& i : e.devices) devs.append(info_dict(i));
-    d["devices"] = devs;
-    d["message"] = e.message;
-    return d;
-  }, "MIDI inputs of the ALSA sequencer: {'devices': [info dicts], 'message': str}. Never raises.");
+  m.def("enumerate_midi", [] { return enumeration_dict(enumerate_midi_inputs, device_identity_dict); }, "MIDI inputs of the ALSA sequencer: {'devices': [info dicts], 'message': str}. Never raises.");
   m.def("alsa_midi_available", &alsa_midi_available);
   m.def("midi_song",
         [](const py::dict& messages, double begin_s, py::object end_s, double bpm, int tpq, int numerator,
@@ -234,16 +186,11 @@ void bind_midi_recorder(py::module_& m) {
   py::class_<MidiRecorder>(m, "MidiRecorder",
                            "Reads a MIDI device on its own thread; poll() hands over new messages without blocking.")
       .def(py::init([](MidiDeviceHandle& h, double read_timeout_s) {
-             if (!h.device) {
-               core::Location where;
-               where.field = "device";
-               throw core::Error(core::ErrorKind::kInvalidArgument, "this device is already used by a recorder",
-                                 where);
-             }
-             return std::make_unique<MidiRecorder>(std::move(h.device), h.clock, read_timeout_s);
+             std::unique_ptr<Device> device = take_device(h, "a recorder");
+             return std::make_unique<MidiRecorder>(std::move(device), h.clock, read_timeout_s);
            }),
            py::arg("device"), py::arg("read_timeout_s") = 0.02)
-      .def_property_readonly("device_info", [](const MidiRecorder& r) { return info_dict(r.device_info()); })
+      .def_property_readonly("device_info", [](const MidiRecorder& r) { return device_identity_dict(r.device_info()); })
       .def("start", &MidiRecorder::start, py::call_guard<py::gil_scoped_release>())
       .def("stop", &MidiRecorder::stop, py::call_guard<py::gil_scoped_release>())
       .def_property_readonly("running", &MidiRecorder::running)
@@ -260,13 +207,7 @@ void bind_midi_recorder(py::module_& m) {
         return messages_dict(m);
       }, "Messages that arrived since the last poll (clock times).")
       .def("clear", &MidiRecorder::clear, "Forget everything recorded (a new take); keeps reading.")
-      .def("wait", [](MidiRecorder& r, double timeout_s) {
-        py::gil_scoped_release nogil;
-        const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-        while (r.running() && std::chrono::steady_clock::now() < deadline)
-          std::this_thread::sleep_for(std::chrono::milliseconds(1));
-        return !r.running();
-      }, py::arg("timeout_s") = 10.0, "Waits until the source ends or disconnects; True if it did.")
+      .def("wait", &wait_until_stopped<MidiRecorder>, py::arg("timeout_s") = 10.0, "Waits until the source ends or disconnects; True if it did.")
       .def("status", [](const MidiRecorder& r) { return status_dict(r.status()); })
       .def("messages", [](const MidiRecorder& r, bool timeline) {
         return messages_dict(timeline ? r.timeline_messages() : r.messages());

@@ -20,14 +20,6 @@ namespace midimotion::python {
 
 namespace {
 
-using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
-
-[[noreturn]] void bad(const std::string& field, const std::string& msg) {
-  core::Location where;
-  where.field = field;
-  throw core::Error(core::ErrorKind::kInvalidArgument, msg, where);
-}
-
 core::RowMatrix matrix_of(const Array& a, const char* field) {
   if (a.ndim() != 2) bad(field, "expected a 2-D array");
   core::RowMatrix m(a.shape(0), a.shape(1));

@@ -7,6 +7,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,16 @@
 namespace midimotion::python {
 
 namespace py = pybind11;
+
+// Any array-like of numbers, as contiguous row-major doubles.
+using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// Throws InvalidArgument naming `field`.
+[[noreturn]] inline void bad(const std::string& field, const std::string& msg) {
+  core::Location where;
+  where.field = field;
+  throw core::Error(core::ErrorKind::kInvalidArgument, msg, where);
+}
 
 // A 1-D numpy array holding a copy of `v` (one bulk copy, no per-item objects).
 template <typename T>

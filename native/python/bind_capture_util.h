@@ -1,0 +1,106 @@
+// Helpers shared by the capture binding files (bind_capture.cpp for trackers,
+// bind_midi_input.cpp for MIDI): device handles, device info, enumeration,
+// replay sources and waiting on a recorder thread. Conversion only.
+#pragma once
+
+#include <chrono>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "bind_util.h"
+#include "midimotion/capture/device.h"
+#include "midimotion/io/raw_recording.h"
+
+namespace midimotion::python {
+
+// A device not yet handed to a recorder, with the clock it stamps on.
+struct DeviceHandle {
+  std::unique_ptr<capture::Device> device;
+  std::shared_ptr<capture::Clock> clock;
+  capture::DeviceInfo info;
+};
+
+// The same for MIDI inputs (its own type: Python sees a MidiDevice).
+struct MidiDeviceHandle : DeviceHandle {};
+
+template <typename Handle>
+Handle make_handle(std::unique_ptr<capture::Device> d, std::shared_ptr<capture::Clock> clock) {
+  Handle h;
+  h.info = d->info();
+  h.device = std::move(d);
+  h.clock = std::move(clock);
+  return h;
+}
+
+// Moves the device out of its handle for a recorder; throws InvalidArgument
+// (field 'device') when `user` already took it.
+inline std::unique_ptr<capture::Device> take_device(DeviceHandle& h, const std::string& user) {
+  if (!h.device) bad("device", "this device is already used by " + user);
+  return std::move(h.device);
+}
+
+// What every device says of itself: {kind, backend, path, name}.
+inline py::dict device_identity_dict(const capture::DeviceInfo& i) {
+  py::dict d;
+  d["kind"] = i.kind;
+  d["backend"] = i.backend;
+  d["path"] = i.path;
+  d["name"] = i.name;
+  return d;
+}
+
+// Registers a handle type as a Python class with `info`, `clock` and a repr
+// "<name device-name>"; `info_dict` converts its DeviceInfo.
+template <typename Handle>
+void bind_device_handle(py::module_& m, const char* name, const char* doc,
+                        py::dict (*info_dict)(const capture::DeviceInfo&)) {
+  const std::string prefix = std::string("<") + name + " ";
+  py::class_<Handle>(m, name, doc)
+      .def_property_readonly("info", [info_dict](const Handle& h) { return info_dict(h.info); })
+      .def_property_readonly("clock", [](const Handle& h) { return h.clock; })
+      .def("__repr__", [prefix](const Handle& h) { return prefix + h.info.name + ">"; });
+}
+
+// Runs `enumerate` without the GIL: {'devices': [info dicts], 'message': str}.
+template <typename EnumerateFn>
+py::dict enumeration_dict(EnumerateFn enumerate, py::dict (*info_dict)(const capture::DeviceInfo&)) {
+  capture::Enumeration e;
+  {
+    py::gil_scoped_release nogil;
+    e = enumerate();
+  }
+  py::dict d;
+  py::list devs;
+  for (const auto& i : e.devices) devs.append(info_dict(i));
+  d["devices"] = devs;
+  d["message"] = e.message;
+  return d;
+}
+
+// A replay source: an io.RawRecording, or a path read without the GIL (then
+// `path` is set to it).
+inline io::RawRecording recording_of(py::object source, std::string& path) {
+  io::RawRecording rec;
+  if (py::isinstance<py::str>(source)) {
+    path = source.cast<std::string>();
+    py::gil_scoped_release nogil;
+    rec = io::read_raw_recording(path);
+  } else {
+    rec = source.cast<io::RawRecording>();
+  }
+  return rec;
+}
+
+// Waits without the GIL until the recorder's source ends or disconnects, at
+// most timeout_s; true if it did.
+template <typename RecorderT>
+bool wait_until_stopped(RecorderT& r, double timeout_s) {
+  py::gil_scoped_release nogil;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (r.running() && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  return !r.running();
+}
+
+}  // namespace midimotion::python
