@@ -15,12 +15,11 @@ Figures 5.1-5.7) as animated custom properties of a helper Empty, in bulk,
 for the Graph Editor, and the phrase ends as timeline markers.
 """
 
-import threading
-
 import bpy
 import numpy as np
 
 from .core import midimotion
+from .jobs import BackgroundJob
 from ..midimotion import training as mm_training
 
 HELPER_NAME = "MIDI Motion Learned Curves"
@@ -144,65 +143,31 @@ def prepare_scene(scene):
     return mm_training.prepare(example_set, *preset_params(scene))
 
 
-class TrainingJob:
+class TrainingJob(BackgroundJob):
     """One training in a background thread; poll ``step``/``total``/``error``
     and ``done``; ``result`` is the Model, ``held_out`` the held-out check
     (``midimotion.training.held_out``, None when not asked for), ``failure``
     the exception. Steps count the training first, then the check's."""
 
+    thread_name = "midimotion-train"
+
     def __init__(self, prepared, check=False):
-        self.prepared = prepared
+        super().__init__(prepared)
         per = max(1, 4 * prepared.learn.max_iterations)
         folds = (len(prepared.pieces) if len(prepared.pieces) > 1 else 2) if check else 0
         self.step, self.total, self.error = 0, per * (1 + folds), float("nan")
         self._check, self._offset = check, 0
-        self.result = None
         self.held_out = None
-        self.failure = None
-        self._cancel = threading.Event()
-        self._thread = None
 
     def _progress(self, step, total, error):
         self.step, self.error = self._offset + step, error
-        return not self._cancel.is_set()
+        return self._keep_going()
 
-    def _run(self):
-        try:
-            self.result = mm_training.train_prepared(self.prepared, self._progress)
-            if self._check:
-                self._offset = self.step
-                self.held_out = mm_training.held_out(self.prepared, self._progress)
-        except Exception as exc:  # handed to the UI thread, which reports it
-            self.failure = exc
-
-    def start(self):
-        self._thread = threading.Thread(target=self._run, name="midimotion-train", daemon=True)
-        self._thread.start()
-        return self
-
-    def run(self):
-        """Synchronously, on the calling thread (scripts and tests)."""
-        self._run()
-        return self
-
-    def cancel(self):
-        self._cancel.set()
-
-    @property
-    def cancelled(self):
-        return self._cancel.is_set()
-
-    @property
-    def done(self):
-        return self._thread is None or not self._thread.is_alive()
-
-    @property
-    def fraction(self):
-        return min(1.0, self.step / float(self.total))
-
-    def join(self, timeout=None):
-        if self._thread is not None:
-            self._thread.join(timeout)
+    def _work(self):
+        self.result = mm_training.train_prepared(self.prepared, self._progress)
+        if self._check:
+            self._offset = self.step
+            self.held_out = mm_training.held_out(self.prepared, self._progress)
 
 
 # ---- what was learned --------------------------------------------------------

@@ -23,7 +23,6 @@ The maths (embedding, neighbours, weights, blend, key reduction) is native.
 """
 
 import colorsys
-import threading
 
 import numpy as np
 
@@ -32,6 +31,7 @@ import mathutils
 
 from .core import midimotion
 from . import compat, keyframes, rig
+from .jobs import BackgroundJob
 from ..midimotion import MidiMotionError
 
 MAP_KEY = "midimotion_pose_map"
@@ -144,56 +144,23 @@ def prepare(obj, settings):
     return data
 
 
-class PoseMapJob:
+class PoseMapJob(BackgroundJob):
     """One embedding in a background thread, polled like ``TrainingJob``:
     ``step``/``total``, ``done``, ``result`` (N x 2 points), ``failure``."""
 
+    thread_name = "midimotion-posemap"
+
     def __init__(self, prepared):
-        self.prepared = prepared
+        super().__init__(prepared)
         self.step, self.total = 0, 1000
-        self.result = None
-        self.failure = None
-        self._cancel = threading.Event()
-        self._thread = None
 
     def _progress(self, step, total, _phase):
         self.step, self.total = step, max(total, 1)
-        return not self._cancel.is_set()
+        return self._keep_going()
 
-    def _run(self):
-        try:
-            self.result = midimotion._core.posemap.embed_postures(
-                self.prepared["quats"], progress=self._progress, params=self.prepared["params"])
-        except Exception as exc:  # handed to the UI thread, which reports it
-            self.failure = exc
-
-    def start(self):
-        self._thread = threading.Thread(target=self._run, name="midimotion-posemap", daemon=True)
-        self._thread.start()
-        return self
-
-    def run(self):
-        self._run()
-        return self
-
-    def cancel(self):
-        self._cancel.set()
-
-    @property
-    def cancelled(self):
-        return self._cancel.is_set()
-
-    @property
-    def done(self):
-        return self._thread is None or not self._thread.is_alive()
-
-    @property
-    def fraction(self):
-        return min(1.0, self.step / float(self.total))
-
-    def join(self, timeout=None):
-        if self._thread is not None:
-            self._thread.join(timeout)
+    def _work(self):
+        self.result = midimotion._core.posemap.embed_postures(
+            self.prepared["quats"], progress=self._progress, params=self.prepared["params"])
 
 
 # ---- the map object -------------------------------------------------------------

@@ -28,6 +28,7 @@ from mathutils import Vector, geometry
 
 from ..blender import keyframes, posemap
 from ..blender.core import report_errors
+from .background import ModalJobOperator
 
 _CANCELLED = "Pose map build cancelled"
 
@@ -53,15 +54,14 @@ def _finish_build(op, scene, job):
     return {"FINISHED"}
 
 
-class MIDIMOTION_OT_pose_map_build(bpy.types.Operator):
+class MIDIMOTION_OT_pose_map_build(ModalJobOperator, bpy.types.Operator):
     """Build a 2-D map of the selected armature's postures over its Actions (Esc cancels)"""
     bl_idname = "midimotion.pose_map_build"
     bl_label = "Build Pose Map"
     bl_options = {"REGISTER", "UNDO"}
 
-    _job = None
-    _timer = None
-    _scene_name = ""
+    settings_name = "midimotion_pose_map"
+    cancelled_text = _CANCELLED
 
     @classmethod
     def poll(cls, context):
@@ -80,64 +80,18 @@ class MIDIMOTION_OT_pose_map_build(bpy.types.Operator):
         return _finish_build(self, context.scene, posemap.PoseMapJob(prepared).run())
 
     def invoke(self, context, event):  # (not decorated: Blender counts invoke's arguments)
-        scene = context.scene
-        settings = scene.midimotion_pose_map
         try:
-            prepared = posemap.prepare(context.active_object, settings)
+            prepared = posemap.prepare(context.active_object, context.scene.midimotion_pose_map)
         except (posemap.MidiMotionError, OSError, ValueError) as exc:
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}
-        self._job = posemap.PoseMapJob(prepared).start()
-        self._scene_name = scene.name
-        settings.running, settings.progress, settings.status = True, 0.0, "Building the pose map..."
-        wm = context.window_manager
-        self._timer = wm.event_timer_add(0.2, window=context.window)
-        wm.progress_begin(0, 1000)
-        wm.modal_handler_add(self)
-        return {"RUNNING_MODAL"}
+        return self._start_job(context, posemap.PoseMapJob(prepared), "Building the pose map...")
 
-    def _scene(self, context):
-        return bpy.data.scenes.get(self._scene_name) or context.scene
+    def _progress_text(self, job):
+        return "MIDI Motion: pose map %d%%  Esc to cancel" % (100 * job.fraction)
 
-    def _cleanup(self, context):
-        wm = context.window_manager
-        if self._timer is not None:
-            wm.event_timer_remove(self._timer)
-            self._timer = None
-        wm.progress_end()
-        if context.workspace is not None:
-            context.workspace.status_text_set(None)
-        self._scene(context).midimotion_pose_map.running = False
-
-    def modal(self, context, event):
-        job, settings = self._job, self._scene(context).midimotion_pose_map
-        if event.type == "ESC" and event.value == "PRESS":
-            job.cancel()
-            settings.status = "Cancelling..."
-            return {"RUNNING_MODAL"}
-        if event.type != "TIMER":
-            return {"PASS_THROUGH"}
-        if not job.done:
-            settings.progress = job.fraction
-            context.window_manager.progress_update(int(1000 * job.fraction))
-            if context.workspace is not None:
-                context.workspace.status_text_set("MIDI Motion: pose map %d%%  Esc to cancel" % (100 * job.fraction))
-            for area in context.screen.areas if context.screen else ():
-                area.tag_redraw()
-            return {"RUNNING_MODAL"}
-        self._cleanup(context)
-        try:
-            return _finish_build(self, self._scene(context), job)
-        except Exception as exc:  # noqa: BLE001 -- reported like report_errors does
-            self.report({"ERROR"}, str(exc))
-            return {"CANCELLED"}
-
-    def cancel(self, context):
-        if self._job is not None:
-            self._job.cancel()
-            self._job.join(10.0)
-        self._cleanup(context)
-        self._scene(context).midimotion_pose_map.status = _CANCELLED
+    def _finish_job(self, scene, job):
+        return _finish_build(self, scene, job)
 
 
 class MIDIMOTION_OT_pose_map_pose(bpy.types.Operator):

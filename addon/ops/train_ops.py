@@ -12,6 +12,7 @@ from bpy_extras.io_utils import ExportHelper, ImportHelper
 
 from ..blender import models
 from ..blender.core import WARNING_PREFIX, report_errors
+from .background import ModalJobOperator
 
 
 _CANCELLED = "Training cancelled"
@@ -50,15 +51,16 @@ def _finish(op, scene, job):
     return {"FINISHED"}
 
 
-class MIDIMOTION_OT_train(bpy.types.Operator):
+class MIDIMOTION_OT_train(ModalJobOperator, bpy.types.Operator):
     """Train the networks on the scene's example set (Esc cancels)"""
     bl_idname = "midimotion.train"
     bl_label = "Train"
     bl_options = {"REGISTER", "UNDO"}
 
-    _job = None
-    _timer = None
-    _scene_name = ""
+    settings_name = "midimotion_train"
+    cancelled_text = _CANCELLED
+    failed_text = "Training failed: %s"
+    finish_on_cancel = True  # a finished training is stored, not lost
 
     @classmethod
     def poll(cls, context):
@@ -86,79 +88,16 @@ class MIDIMOTION_OT_train(bpy.types.Operator):
         except (models.midimotion.MidiMotionError, OSError, ValueError) as exc:
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}
-        self._job = models.TrainingJob(prepared, settings.held_out_check).start()
-        self._scene_name = scene.name  # the training's scene, whichever scene is shown later
-        settings.running, settings.progress, settings.status = True, 0.0, "Training..."
-        wm = context.window_manager
-        self._timer = wm.event_timer_add(0.2, window=context.window)
-        wm.progress_begin(0, 1000)
-        wm.modal_handler_add(self)
-        return {"RUNNING_MODAL"}
+        return self._start_job(context, models.TrainingJob(prepared, settings.held_out_check), "Training...")
 
-    def _status(self, context, text):
-        if context.workspace is not None:
-            context.workspace.status_text_set(text)
-        for area in context.screen.areas if context.screen else ():
-            area.tag_redraw()
+    def _progress_text(self, job):
+        return "MIDI Motion: training %d%% (iteration %d of %d, error %.4g)  Esc to cancel" % (
+            100 * job.fraction, job.step, job.total, job.error)
 
-    def _scene(self, context):
-        return bpy.data.scenes.get(self._scene_name) or context.scene
-
-    def _cleanup(self, context):
-        wm = context.window_manager
-        if self._timer is not None:
-            wm.event_timer_remove(self._timer)
-            self._timer = None
-        wm.progress_end()
-        self._status(context, None)
-        self._scene(context).midimotion_train.running = False
-
-    def modal(self, context, event):
-        job, settings = self._job, self._scene(context).midimotion_train
-        if event.type == "ESC" and event.value == "PRESS":
-            if not job.cancelled:
-                job.cancel()
-                settings.status = "Cancelling..."
-            # This Esc was the training's; Blender's own bake and render
-            # operators keep theirs too. Passed on, it would also reach
-            # Esc's other keys (screen.animation_cancel stops playback).
-            return {"RUNNING_MODAL"}
-        if event.type != "TIMER":
-            return {"PASS_THROUGH"}
-        if not job.done:
-            settings.progress = job.fraction
-            context.window_manager.progress_update(int(1000 * job.fraction))
-            self._status(context, "MIDI Motion: training %d%% (iteration %d of %d, error %.4g)  Esc to cancel"
-                         % (100 * job.fraction, job.step, job.total, job.error))
-            return {"RUNNING_MODAL"}
-        self._cleanup(context)
-        settings.progress = 1.0 if job.failure is None else settings.progress
-        try:
-            return _finish(self, self._scene(context), job)
-        except Exception as exc:  # noqa: BLE001 -- reported like report_errors does
-            self.report({"ERROR"}, str(exc))
-            return {"CANCELLED"}
-
-    def cancel(self, context):
-        # Blender ends the operator itself: its window closed, a file is
-        # loaded, or Blender quits. A training that had already finished
-        # (before the timer could tell) is stored; one still running stops.
-        job = self._job
-        finished = job is not None and job.done and job.failure is None
-        if job is not None and not finished:
-            job.cancel()
-            job.join(10.0)
-        self._cleanup(context)
-        scene = self._scene(context)
-        if finished:
-            try:
-                scene.midimotion_train.progress = 1.0
-                _finish(self, scene, job)
-                return
-            except Exception as exc:  # noqa: BLE001 -- cancel() must not raise
-                scene.midimotion_train.status = "Training failed: %s" % exc
-                return
-        scene.midimotion_train.status = _CANCELLED
+    def _finish_job(self, scene, job):
+        if job.failure is None:
+            scene.midimotion_train.progress = 1.0
+        return _finish(self, scene, job)
 
 
 class MIDIMOTION_OT_show_learned(bpy.types.Operator):
