@@ -5,6 +5,7 @@
 
 #include "midimotion/capture/device.h"
 #include "midimotion/core/limits.h"
+#include "internal.h"
 
 namespace midimotion::capture {
 
@@ -12,20 +13,16 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-core::Error invalid(const std::string& field, const std::string& msg) {
-  core::Location where;
-  where.field = field;
-  return core::Error(core::ErrorKind::kInvalidArgument, msg, where);
-}
+using internal::invalid;
 
 double smoothstep(double u) {
   u = std::clamp(u, 0.0, 1.0);
   return u * u * (3 - 2 * u);
 }
 
-class FakeDevice : public Device {
+class FakeDevice : public internal::ClockedDevice {
  public:
-  FakeDevice(FakeOptions o, std::shared_ptr<Clock> clock) : o_(std::move(o)), clock_(std::move(clock)) {
+  FakeDevice(FakeOptions o, std::shared_ptr<Clock> clock) : ClockedDevice(std::move(clock)), o_(std::move(o)) {
     o_.validate();
     skip_.insert(o_.skip_frames.begin(), o_.skip_frames.end());
     dup_.insert(o_.duplicate_frames.begin(), o_.duplicate_frames.end());
@@ -36,20 +33,9 @@ class FakeDevice : public Device {
     info_.sensors = 2;
     info_.has_sequence = o_.layout == "hydra";
   }
-  const DeviceInfo& info() const override { return info_; }
-  void start() override {
-    start_ = clock_->now();
-    frame_ = 0;
-    started_ = true;
-  }
-  void stop() override { started_ = false; }
-  std::string message() const override { return message_; }
 
   ReadStatus read(double timeout_s, std::vector<io::RawChunk>& out) override {
-    if (!started_) {
-      message_ = "the fake device was not started";
-      return ReadStatus::kDisconnected;
-    }
+    if (not_started("the fake device")) return ReadStatus::kDisconnected;
     const double period = 1.0 / o_.rate_hz;
     int emitted = 0;
     while (emitted < 64) {
@@ -91,6 +77,8 @@ class FakeDevice : public Device {
   }
 
  private:
+  void rewind() override { frame_ = 0; }
+
   void emit(std::int64_t frame, double t, double stamp, std::vector<io::RawChunk>& out) {
     const SensorState l = fake_truth(o_, 0, t), r = fake_truth(o_, 1, t);
     std::vector<std::uint8_t> bytes;
@@ -115,20 +103,15 @@ class FakeDevice : public Device {
   }
 
   FakeOptions o_;
-  std::shared_ptr<Clock> clock_;
-  DeviceInfo info_;
   std::set<std::int64_t> skip_, dup_;
   std::vector<std::uint8_t> pending_;
-  double start_ = 0.0;
   std::int64_t frame_ = 0;
-  bool started_ = false;
-  std::string message_;
 };
 
-class ReplayDevice : public Device {
+class ReplayDevice : public internal::ClockedDevice {
  public:
   ReplayDevice(io::RawRecording rec, ReplayOptions o, std::shared_ptr<Clock> clock, std::string path)
-      : rec_(std::move(rec)), o_(o), clock_(std::move(clock)) {
+      : ClockedDevice(std::move(clock)), rec_(std::move(rec)), o_(o) {
     rec_.validate();
     if (!(o_.speed >= 0) || !std::isfinite(o_.speed)) throw invalid("speed", "must be a finite number >= 0");
     // Validates the layout now rather than at the first read.
@@ -141,21 +124,10 @@ class ReplayDevice : public Device {
     info_.sensors = rec_.sensors;
     info_.has_sequence = rec_.device_kind == "hydra";
   }
-  const DeviceInfo& info() const override { return info_; }
   const io::RawRecording& recording() const { return rec_; }
-  void start() override {
-    start_ = clock_->now();
-    next_ = 0;
-    started_ = true;
-  }
-  void stop() override { started_ = false; }
-  std::string message() const override { return message_; }
 
   ReadStatus read(double timeout_s, std::vector<io::RawChunk>& out) override {
-    if (!started_) {
-      message_ = "the replay was not started";
-      return ReadStatus::kDisconnected;
-    }
+    if (not_started("the replay")) return ReadStatus::kDisconnected;
     if (next_ >= rec_.chunks.size()) return ReadStatus::kEnded;
     const double t0 = rec_.chunks.front().time_s;
     int emitted = 0;
@@ -173,14 +145,14 @@ class ReplayDevice : public Device {
         }
         clock_->sleep_until(due);
       }
+      std::string disconnection;
+      if (internal::is_disconnection(c, disconnection)) {
+        if (emitted > 0) break;  // deliver the data first, the disconnection next read
+        ++next_;
+        message_ = std::move(disconnection);
+        return ReadStatus::kDisconnected;
+      }
       if (c.kind == io::RawChunk::kEvent) {
-        const std::string text(c.bytes.begin(), c.bytes.end());
-        if (text.rfind("disconnected", 0) == 0) {
-          if (emitted > 0) break;  // deliver the data first, the disconnection next read
-          ++next_;
-          message_ = "the recording ends with the device disconnecting (" + text + ")";
-          return ReadStatus::kDisconnected;
-        }
         ++next_;
         continue;
       }
@@ -195,14 +167,12 @@ class ReplayDevice : public Device {
   }
 
  private:
+ private:
+  void rewind() override { next_ = 0; }
+
   io::RawRecording rec_;
   ReplayOptions o_;
-  std::shared_ptr<Clock> clock_;
-  DeviceInfo info_;
-  double start_ = 0.0;
   std::size_t next_ = 0;
-  bool started_ = false;
-  std::string message_;
 };
 
 }  // namespace

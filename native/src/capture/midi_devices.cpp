@@ -4,16 +4,13 @@
 
 #include "midimotion/capture/midi_input.h"
 #include "midimotion/core/rng.h"
+#include "internal.h"
 
 namespace midimotion::capture {
 
 namespace {
 
-core::Error invalid(const std::string& field, const std::string& msg) {
-  core::Location where;
-  where.field = field;
-  return core::Error(core::ErrorKind::kInvalidArgument, msg, where);
-}
+using internal::invalid;
 
 // One delivery of the fake: bytes that arrive together at `at` seconds after start.
 struct Delivery {
@@ -42,9 +39,10 @@ std::vector<Delivery> fake_deliveries(const FakeMidiOptions& o) {
   return out;
 }
 
-class FakeMidiDevice : public Device {
+class FakeMidiDevice : public internal::ClockedDevice {
  public:
-  FakeMidiDevice(FakeMidiOptions o, std::shared_ptr<Clock> clock) : o_(std::move(o)), clock_(std::move(clock)) {
+  FakeMidiDevice(FakeMidiOptions o, std::shared_ptr<Clock> clock)
+      : ClockedDevice(std::move(clock)), o_(std::move(o)) {
     o_.validate();
     deliveries_ = fake_deliveries(o_);
     end_s_ = std::max(o_.duration_s, deliveries_.empty() ? 0.0 : deliveries_.back().at);
@@ -53,20 +51,9 @@ class FakeMidiDevice : public Device {
     info_.name = "Fake keyboard (" + std::to_string(o_.script.size()) + " scripted messages)";
     info_.sensors = 1;
   }
-  const DeviceInfo& info() const override { return info_; }
-  void start() override {
-    start_ = clock_->now();
-    next_ = 0;
-    started_ = true;
-  }
-  void stop() override { started_ = false; }
-  std::string message() const override { return message_; }
 
   ReadStatus read(double timeout_s, std::vector<io::RawChunk>& out) override {
-    if (!started_) {
-      message_ = "the fake keyboard was not started";
-      return ReadStatus::kDisconnected;
-    }
+    if (not_started("the fake keyboard")) return ReadStatus::kDisconnected;
     const double limit = clock_->now() + timeout_s;
     while (true) {
       const bool have = next_ < deliveries_.size();
@@ -89,6 +76,8 @@ class FakeMidiDevice : public Device {
   }
 
  private:
+  void rewind() override { next_ = 0; }
+
   // Sleeps until `t` unless that is past `limit` (then sleeps to the limit
   // and returns false). Without realtime, never waits.
   bool wait_until(double t, double limit) {
@@ -102,19 +91,15 @@ class FakeMidiDevice : public Device {
   }
 
   FakeMidiOptions o_;
-  std::shared_ptr<Clock> clock_;
-  DeviceInfo info_;
   std::vector<Delivery> deliveries_;
-  double end_s_ = 0.0, start_ = 0.0;
+  double end_s_ = 0.0;
   std::size_t next_ = 0;
-  bool started_ = false;
-  std::string message_;
 };
 
-class MidiReplayDevice : public Device {
+class MidiReplayDevice : public internal::ClockedDevice {
  public:
   MidiReplayDevice(io::RawRecording rec, ReplayOptions o, std::shared_ptr<Clock> clock, std::string path)
-      : rec_(std::move(rec)), o_(o), clock_(std::move(clock)) {
+      : ClockedDevice(std::move(clock)), rec_(std::move(rec)), o_(o) {
     rec_.validate();
     if (rec_.device_kind != "midi") {
       core::Location where;
@@ -130,20 +115,9 @@ class MidiReplayDevice : public Device {
     info_.name = "Replay of " + (rec_.device_name.empty() ? std::string("MIDI input") : rec_.device_name);
     info_.sensors = 1;
   }
-  const DeviceInfo& info() const override { return info_; }
-  void start() override {
-    start_ = clock_->now();
-    next_ = 0;
-    started_ = true;
-  }
-  void stop() override { started_ = false; }
-  std::string message() const override { return message_; }
 
   ReadStatus read(double timeout_s, std::vector<io::RawChunk>& out) override {
-    if (!started_) {
-      message_ = "the replay was not started";
-      return ReadStatus::kDisconnected;
-    }
+    if (not_started("the replay")) return ReadStatus::kDisconnected;
     const double limit = clock_->now() + timeout_s;
     while (next_ < rec_.chunks.size()) {
       const io::RawChunk& c = rec_.chunks[next_];
@@ -156,14 +130,8 @@ class MidiReplayDevice : public Device {
         clock_->sleep_until(due);
       }
       ++next_;
-      if (c.kind == io::RawChunk::kEvent) {
-        const std::string text(c.bytes.begin(), c.bytes.end());
-        if (text.rfind("disconnected", 0) == 0) {
-          message_ = "the recording ends with the device disconnecting (" + text + ")";
-          return ReadStatus::kDisconnected;
-        }
-        continue;
-      }
+      if (internal::is_disconnection(c, message_)) return ReadStatus::kDisconnected;
+      if (c.kind == io::RawChunk::kEvent) continue;
       io::RawChunk copy = c;
       if (!o_.keep_times) copy.time_s = clock_->now();
       out.push_back(std::move(copy));
@@ -173,14 +141,11 @@ class MidiReplayDevice : public Device {
   }
 
  private:
+  void rewind() override { next_ = 0; }
+
   io::RawRecording rec_;
   ReplayOptions o_;
-  std::shared_ptr<Clock> clock_;
-  DeviceInfo info_;
-  double start_ = 0.0;
   std::size_t next_ = 0;
-  bool started_ = false;
-  std::string message_;
 };
 
 }  // namespace

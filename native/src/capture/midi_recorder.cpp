@@ -7,15 +7,13 @@
 #include <map>
 #include <numeric>
 
+#include "internal.h"
+
 namespace midimotion::capture {
 
 namespace {
 
-core::Error invalid(const std::string& field, const std::string& msg) {
-  core::Location where;
-  where.field = field;
-  return core::Error(core::ErrorKind::kInvalidArgument, msg, where);
-}
+using internal::invalid;
 
 core::Warning warning(const std::string& field, const std::string& msg) {
   core::Warning w;
@@ -208,17 +206,8 @@ MidiRecorder::MidiRecorder(std::unique_ptr<Device> device, std::shared_ptr<Clock
 MidiRecorder::~MidiRecorder() { stop(); }
 
 void MidiRecorder::start() {
-  if (running_.load()) return;
-  if (thread_.joinable()) thread_.join();
-  device_->start();
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    state_ = "running";
-    message_.clear();
-  }
-  stop_requested_ = false;
-  running_ = true;
-  thread_ = std::thread([this] { run(); });
+  internal::ReaderThread{thread_, running_, stop_requested_, mutex_, state_, message_}.start(*device_,
+                                                                                           [this] { run(); });
 }
 
 void MidiRecorder::stop() {
@@ -241,40 +230,38 @@ void MidiRecorder::finish(const std::string& state, const std::string& why) {
   }
 }
 
-void MidiRecorder::run() {
+void MidiRecorder::read_loop() {
   std::vector<io::RawChunk> chunks;
-  try {
-    while (!stop_requested_.load()) {
-      chunks.clear();
-      const ReadStatus st = device_->read(read_timeout_s_, chunks);
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        for (io::RawChunk& c : chunks) {
-          if (!raw_.chunks.empty()) c.time_s = std::max(c.time_s, raw_.chunks.back().time_s);
-          if (c.kind == io::RawChunk::kBytes) {
-            raw_bytes_ += c.bytes.size();
-            decode_midi_bytes(parser_, c.bytes.data(), c.bytes.size(), c.time_s, history_);
-          } else {
-            warnings_.push_back(warning("device", std::string(c.bytes.begin(), c.bytes.end())));
-          }
-          raw_.chunks.push_back(std::move(c));
+  while (!stop_requested_.load()) {
+    chunks.clear();
+    const ReadStatus st = device_->read(read_timeout_s_, chunks);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      for (io::RawChunk& c : chunks) {
+        if (!raw_.chunks.empty()) c.time_s = std::max(c.time_s, raw_.chunks.back().time_s);
+        if (c.kind == io::RawChunk::kBytes) {
+          raw_bytes_ += c.bytes.size();
+          decode_midi_bytes(parser_, c.bytes.data(), c.bytes.size(), c.time_s, history_);
+        } else {
+          warnings_.push_back(warning("device", std::string(c.bytes.begin(), c.bytes.end())));
         }
-      }
-      if (st == ReadStatus::kDisconnected) {
-        finish("disconnected", device_->message());
-        break;
-      }
-      if (st == ReadStatus::kEnded) {
-        finish("ended", "");
-        break;
+        raw_.chunks.push_back(std::move(c));
       }
     }
-  } catch (const std::exception& e) {
-    finish("failed", e.what());
-  } catch (...) {
-    finish("failed", "unknown error in the MIDI input thread");
+    if (st == ReadStatus::kDisconnected) {
+      finish("disconnected", device_->message());
+      break;
+    }
+    if (st == ReadStatus::kEnded) {
+      finish("ended", "");
+      break;
+    }
   }
-  running_ = false;
+}
+
+void MidiRecorder::run() {
+  internal::run_guarded(running_, "unknown error in the MIDI input thread", [this] { read_loop(); },
+                        [this](const char* what) { finish("failed", what); });
 }
 
 void MidiRecorder::anchor(double timeline_s) { anchor_at(clock_->now(), timeline_s); }

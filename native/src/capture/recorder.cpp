@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "midimotion/core/limits.h"
+#include "internal.h"
 
 namespace midimotion::capture {
 
@@ -223,17 +224,8 @@ Recorder::Recorder(std::unique_ptr<Device> device, std::shared_ptr<Clock> clock,
 Recorder::~Recorder() { stop(); }
 
 void Recorder::start() {
-  if (running_.load()) return;
-  if (thread_.joinable()) thread_.join();
-  device_->start();
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    state_ = "running";
-    message_.clear();
-  }
-  stop_requested_ = false;
-  running_ = true;
-  thread_ = std::thread([this] { run(); });
+  internal::ReaderThread{thread_, running_, stop_requested_, mutex_, state_, message_}.start(*device_,
+                                                                                           [this] { run(); });
 }
 
 void Recorder::stop() {
@@ -271,16 +263,9 @@ std::size_t Recorder::poll(std::vector<Sample>& out, std::size_t max) {
 }
 
 void Recorder::run() {
-  // Nothing may leave this thread: an exception here would end the process
-  // (std::terminate). Whatever fails is handed to the owner through status().
-  try {
-    read_loop();
-  } catch (const std::exception& e) {
-    fail_run(e.what());
-  } catch (...) {
-    fail_run("an unknown error");
-  }
-  running_ = false;
+  // Whatever fails is handed to the owner through status().
+  internal::run_guarded(running_, "an unknown error", [this] { read_loop(); },
+                        [this](const char* what) { fail_run(what); });
 }
 
 void Recorder::fail_run(const char* what) noexcept {

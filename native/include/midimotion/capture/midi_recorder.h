@@ -107,6 +107,7 @@ class MidiRecorder {
 
  private:
   void run();
+  void read_loop();  // on the thread; throws what run() reports
   void finish(const std::string& state, const std::string& why);
 
   std::unique_ptr<Device> device_;
