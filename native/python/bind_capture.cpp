@@ -139,13 +139,7 @@ void bind_capture(py::module_& m) {
      py::arg("times") = py::array_t<double>(), "Exact tracker-frame positions of the fake performer's sensor.");
   m.def("replay_device",
         [](py::object source, double speed, bool keep_times, std::shared_ptr<Clock> clock) {
-          if (!clock) clock = steady_clock();
-          std::string path;
-          io::RawRecording rec = recording_of(source, path);
-          ReplayOptions o;
-          o.speed = speed;
-          o.keep_times = keep_times;
-          return make_handle<DeviceHandle>(make_replay_device(std::move(rec), o, clock, path), clock);
+          return replay_handle<DeviceHandle>(make_replay_device, source, speed, keep_times, clock);
         },
         py::arg("recording"), py::arg("speed") = 1.0, py::arg("keep_times") = false, py::arg("clock") = nullptr,
         "Plays a raw recording (an io.RawRecording or a path) back as if live.");

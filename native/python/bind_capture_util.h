@@ -92,6 +92,20 @@ inline io::RawRecording recording_of(py::object source, std::string& path) {
   return rec;
 }
 
+// A replay device made by `make` (make_replay_device or make_midi_replay_device)
+// from a recording or a path, on `clock` (None: the steady clock).
+template <typename Handle, typename Make>
+Handle replay_handle(Make make, py::object source, double speed, bool keep_times,
+                     std::shared_ptr<capture::Clock> clock) {
+  if (!clock) clock = capture::steady_clock();
+  std::string path;
+  io::RawRecording rec = recording_of(source, path);
+  capture::ReplayOptions o;
+  o.speed = speed;
+  o.keep_times = keep_times;
+  return make_handle<Handle>(make(std::move(rec), o, clock, path), clock);
+}
+
 // Waits without the GIL until the recorder's source ends or disconnects, at
 // most timeout_s; true if it did.
 template <typename RecorderT>

@@ -146,13 +146,7 @@ void bind_midi_devices(py::module_& m) {
         "When each scripted message arrives (seconds after the fake's start).");
   m.def("midi_replay_device",
         [](py::object source, double speed, bool keep_times, std::shared_ptr<Clock> clock) {
-          if (!clock) clock = steady_clock();
-          std::string path;
-          io::RawRecording rec = recording_of(source, path);
-          ReplayOptions o;
-          o.speed = speed;
-          o.keep_times = keep_times;
-          return make_handle<MidiDeviceHandle>(make_midi_replay_device(std::move(rec), o, clock, path), clock);
+          return replay_handle<MidiDeviceHandle>(make_midi_replay_device, source, speed, keep_times, clock);
         },
         py::arg("recording"), py::arg("speed") = 1.0, py::arg("keep_times") = false, py::arg("clock") = nullptr,
         "Plays a raw MIDI recording (an io.RawRecording or a path) back as if live.");

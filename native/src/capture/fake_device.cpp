@@ -108,11 +108,10 @@ class FakeDevice : public internal::ClockedDevice {
   std::int64_t frame_ = 0;
 };
 
-class ReplayDevice : public internal::ClockedDevice {
+class ReplayDevice : public internal::RecordingPlayer {
  public:
   ReplayDevice(io::RawRecording rec, ReplayOptions o, std::shared_ptr<Clock> clock, std::string path)
-      : ClockedDevice(std::move(clock)), rec_(std::move(rec)), o_(o) {
-    rec_.validate();
+      : RecordingPlayer(std::move(rec), o, std::move(clock)) {
     if (!(o_.speed >= 0) || !std::isfinite(o_.speed)) throw invalid("speed", "must be a finite number >= 0");
     // Validates the layout now rather than at the first read.
     (void)capture::make_decoder(rec_.device_kind);
@@ -166,13 +165,6 @@ class ReplayDevice : public internal::ClockedDevice {
     return ReadStatus::kOk;
   }
 
- private:
- private:
-  void rewind() override { next_ = 0; }
-
-  io::RawRecording rec_;
-  ReplayOptions o_;
-  std::size_t next_ = 0;
 };
 
 }  // namespace

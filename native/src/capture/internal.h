@@ -56,6 +56,21 @@ class ClockedDevice : public Device {
   std::string message_;
 };
 
+// A device that plays a raw recording (validated here): the recording, the
+// replay options and the index of the next chunk, rewound by start().
+class RecordingPlayer : public ClockedDevice {
+ protected:
+  RecordingPlayer(io::RawRecording rec, ReplayOptions o, std::shared_ptr<Clock> clock)
+      : ClockedDevice(std::move(clock)), rec_(std::move(rec)), o_(o) {
+    rec_.validate();
+  }
+  void rewind() override { next_ = 0; }
+
+  io::RawRecording rec_;
+  ReplayOptions o_;
+  std::size_t next_ = 0;
+};
+
 // True when `c` is a recording's "disconnected..." event; `message` then
 // says so (the replay reports kDisconnected there).
 inline bool is_disconnection(const io::RawChunk& c, std::string& message) {

@@ -96,11 +96,10 @@ class FakeMidiDevice : public internal::ClockedDevice {
   std::size_t next_ = 0;
 };
 
-class MidiReplayDevice : public internal::ClockedDevice {
+class MidiReplayDevice : public internal::RecordingPlayer {
  public:
   MidiReplayDevice(io::RawRecording rec, ReplayOptions o, std::shared_ptr<Clock> clock, std::string path)
-      : ClockedDevice(std::move(clock)), rec_(std::move(rec)), o_(o) {
-    rec_.validate();
+      : RecordingPlayer(std::move(rec), o, std::move(clock)) {
     if (rec_.device_kind != "midi") {
       core::Location where;
       where.path = path;
@@ -140,12 +139,6 @@ class MidiReplayDevice : public internal::ClockedDevice {
     return out.empty() ? ReadStatus::kEnded : ReadStatus::kOk;
   }
 
- private:
-  void rewind() override { next_ = 0; }
-
-  io::RawRecording rec_;
-  ReplayOptions o_;
-  std::size_t next_ = 0;
 };
 
 }  // namespace
