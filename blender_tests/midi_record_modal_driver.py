@@ -24,16 +24,15 @@ watchdog stopped a stuck run.
 """
 
 import importlib
-import json
 import os
 import sys
 import time
-import traceback
 
 import bpy
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from addon_install import ADDON, install_and_enable  # noqa: E402
+from addon_install import ADDON  # noqa: E402
+from windowed_driver import Session  # noqa: E402
 
 RESULTS_PATH, ADDON_ZIP, REPO = sys.argv[sys.argv.index("--") + 1:][:3]
 POLL_S = 0.02
@@ -42,36 +41,13 @@ WATCHDOG_S = 60.0
 FRAMES = 61     # the Action spans frames 1..61 at 30 fps: 2 s
 COUNT_IN_S = 0.3
 
-T0 = time.monotonic()
-RESULTS = {"blender": bpy.app.version_string, "scenarios": {}, "ticks": [], "error": None, "watchdog": False,
-           "ran": []}
+SESSION = Session(RESULTS_PATH, ticks=[])
+RESULTS, now, write = SESSION.results, SESSION.now, SESSION.write
 STATE = {"scenario": None}
-
-
-def now():
-    return round(time.monotonic() - T0, 4)
-
-
-def write():
-    tmp = RESULTS_PATH + ".tmp"
-    with open(tmp, "w") as f:
-        json.dump(RESULTS, f, indent=1)
-    os.replace(tmp, RESULTS_PATH)
 
 
 def record():
     return RESULTS["scenarios"][STATE["scenario"]]
-
-
-def tick():
-    RESULTS["ticks"].append(now())
-    return TICK_S
-
-
-def watchdog():
-    RESULTS["watchdog"] = True
-    write()
-    sys.exit(2)
 
 
 def ops():
@@ -204,31 +180,10 @@ def flow():
     yield 10.0
 
 
-def run(steps):
-    def step():
-        try:
-            return next(steps)
-        except StopIteration:
-            return None
-        except Exception:
-            RESULTS["error"] = "%s (scenario %s)" % (traceback.format_exc(), STATE["scenario"])
-            write()
-            sys.exit(1)
-    return step
-
-
-def main():
-    try:
-        install_and_enable(ADDON_ZIP)
-        spy_operator(ops().MIDIMOTION_OT_midi_record)
-    except Exception:
-        RESULTS["error"] = traceback.format_exc()
-        write()
-        sys.exit(1)
+def setup():
+    spy_operator(ops().MIDIMOTION_OT_midi_record)
     bpy.app.handlers.frame_change_pre.append(frame_changed)
-    bpy.app.timers.register(tick, first_interval=TICK_S, persistent=True)
-    bpy.app.timers.register(watchdog, first_interval=WATCHDOG_S, persistent=True)
-    bpy.app.timers.register(run(flow()), first_interval=0.5, persistent=True)
 
 
-main()
+SESSION.start(ADDON_ZIP, flow, WATCHDOG_S, setup=setup, tick_s=TICK_S,
+              where=lambda: "scenario %s" % STATE["scenario"])

@@ -23,40 +23,22 @@ records what the rig, the Actions and the operator did into RESULTS.json:
 """
 
 import importlib
-import json
 import math
 import os
 import sys
 import time
-import traceback
 
 import bpy
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from addon_install import ADDON, install_and_enable  # noqa: E402
+from addon_install import ADDON  # noqa: E402
+from windowed_driver import Session  # noqa: E402
 
 RESULTS_PATH, ADDON_ZIP, REPO = sys.argv[sys.argv.index("--") + 1:][:3]
 WATCHDOG_S = 90.0
-T0 = time.monotonic()
-RESULTS = {"blender": bpy.app.version_string, "scenarios": {}, "error": None, "watchdog": False, "ran": []}
+SESSION = Session(RESULTS_PATH)
+RESULTS, now, write = SESSION.results, SESSION.now, SESSION.write
 STATE = {}
-
-
-def now():
-    return round(time.monotonic() - T0, 4)
-
-
-def write():
-    tmp = RESULTS_PATH + ".tmp"
-    with open(tmp, "w") as f:
-        json.dump(RESULTS, f, indent=1)
-    os.replace(tmp, RESULTS_PATH)
-
-
-def watchdog():
-    RESULTS["watchdog"] = True
-    write()
-    sys.exit(2)
 
 
 def pm():
@@ -302,28 +284,4 @@ def flow():
     yield 10.0
 
 
-def run(steps):
-    def step():
-        try:
-            return next(steps)
-        except StopIteration:
-            return None
-        except Exception:
-            RESULTS["error"] = "%s (ran %s)" % (traceback.format_exc(), RESULTS["ran"])
-            write()
-            sys.exit(1)
-    return step
-
-
-def main():
-    try:
-        install_and_enable(ADDON_ZIP)
-    except Exception:
-        RESULTS["error"] = traceback.format_exc()
-        write()
-        sys.exit(1)
-    bpy.app.timers.register(watchdog, first_interval=WATCHDOG_S, persistent=True)
-    bpy.app.timers.register(run(flow()), first_interval=0.5, persistent=True)
-
-
-main()
+SESSION.start(ADDON_ZIP, flow, WATCHDOG_S, where=lambda: "ran %s" % RESULTS["ran"])

@@ -10,66 +10,24 @@ the frame Blender played, that the UI never stalled, and what was stored.
 Skipped, with the reason, where there is no windowed Blender or xvfb-run.
 """
 
-import json
 import os
-import shutil
-import signal
-import subprocess
-import time
 
-import bpy
 import pytest
 
-from addon_install import addon_zip
-from blender_version import IS_MODULE, VERSION_STRING
+from windowed import require_window, run_driver, tail
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(HERE)
 DRIVER = os.path.join(HERE, "midi_record_modal_driver.py")
-SCREEN = "-screen 0 640x480x24"
 TIMEOUT_S = 90.0
 FPS = 30.0
 MAX_GAP_S = 0.5
 
 
-def _tail(text, lines=60):
-    return "\n".join(text.splitlines()[-lines:])
-
-
 @pytest.fixture(scope="module")
 def run(tmp_path_factory, build_dir):
-    if IS_MODULE:
-        pytest.skip("Blender %s runs here as the bpy module, which has no window: the windowed Record MIDI "
-                    "test runs in the Blender executable (Debian's 3.4)" % VERSION_STRING)
-    xvfb_run = shutil.which("xvfb-run")
-    if xvfb_run is None:
-        pytest.skip("xvfb-run is missing (Debian package xvfb, installed by tools/setup.sh): "
-                    "the windowed Record MIDI test needs a virtual X display")
-    tmp = tmp_path_factory.mktemp("windowed_midi")
-    results = str(tmp / "results.json")
-    env = dict(os.environ, TMPDIR=str(tmp), BLENDER_USER_CONFIG=str(tmp / "config"),
-               BLENDER_USER_SCRIPTS=str(tmp / "scripts"), BLENDER_USER_DATAFILES=str(tmp / "datafiles"))
-    cmd = [xvfb_run, "-a", "-s", SCREEN, bpy.app.binary_path, "--factory-startup", "--enable-event-simulate",
-           "--python", DRIVER, "--", results, addon_zip(build_dir), REPO]
-    start = time.monotonic()
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=env, text=True,
-                            start_new_session=True)
-    try:
-        output, _ = proc.communicate(timeout=TIMEOUT_S)
-    except subprocess.TimeoutExpired:
-        os.killpg(proc.pid, signal.SIGKILL)
-        output, _ = proc.communicate()
-        pytest.fail("the windowed Blender did not end within %.0f s; its output ended with:\n%s"
-                    % (TIMEOUT_S, _tail(output)))
-    if not os.path.isfile(results):
-        pytest.fail("the windowed Blender (exit status %d) wrote no results; its output ended with:\n%s"
-                    % (proc.returncode, _tail(output)))
-    with open(results) as f:
-        data = json.load(f)
-    if data["error"] or data["watchdog"]:
-        pytest.fail("the driver stopped (exit status %d): %s\nBlender's output ended with:\n%s"
-                    % (proc.returncode, data["error"] or "watchdog after a stuck step", _tail(output)))
-    return data, proc.returncode, output, time.monotonic() - start
+    xvfb_run = require_window("Record MIDI")
+    return run_driver(xvfb_run, tmp_path_factory.mktemp("windowed_midi"), build_dir, DRIVER, [REPO], TIMEOUT_S)
 
 
 def _recording(rec):
@@ -104,7 +62,7 @@ def _assert_responsive(run, rec):
 def test_the_windowed_run_ends_cleanly(run):
     data, rc, output, seconds = run
     assert data["ran"] == ["complete", "esc", "stop"]
-    assert rc == 0, "the windowed Blender exited with %d:\n%s" % (rc, _tail(output))
+    assert rc == 0, "the windowed Blender exited with %d:\n%s" % (rc, tail(output))
     assert seconds < 60.0
 
 

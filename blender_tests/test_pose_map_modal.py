@@ -9,69 +9,27 @@ Alone: ``blender -b --factory-startup --python-exit-code 1 --python
 blender_tests/run.py -- -q blender_tests/test_pose_map_modal.py``.
 """
 
-import json
 import os
-import shutil
-import signal
-import subprocess
-import time
 
-import bpy
 import pytest
 
-from addon_install import addon_zip
+from windowed import require_window, run_driver, scenario
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 DRIVER = os.path.join(HERE, "pose_map_modal_driver.py")
-SCREEN = "-screen 0 640x480x24"  # as test_train_modal.py: 24 bits, small for software drawing
 TIMEOUT_S = 150.0  # the driver's own watchdog stops it at 90 s
 ANGLE_TOL = 1e-5   # radians: float F-curve values against the stored postures
 
 
-def _tail(text, lines=60):
-    return "\n".join(text.splitlines()[-lines:])
-
-
 @pytest.fixture(scope="module")
 def run(tmp_path_factory, build_dir):
-    xvfb_run = shutil.which("xvfb-run")
-    if xvfb_run is None:
-        pytest.skip("xvfb-run is missing (Debian package xvfb, installed by tools/setup.sh): "
-                    "the windowed Pose Map test needs a virtual X display")
-    tmp = tmp_path_factory.mktemp("windowed_pose_map")
-    results = str(tmp / "results.json")
-    env = dict(os.environ, TMPDIR=str(tmp), BLENDER_USER_CONFIG=str(tmp / "config"),
-               BLENDER_USER_SCRIPTS=str(tmp / "scripts"), BLENDER_USER_DATAFILES=str(tmp / "datafiles"))
-    cmd = [xvfb_run, "-a", "-s", SCREEN, bpy.app.binary_path, "--factory-startup", "--enable-event-simulate",
-           "--python", DRIVER, "--", results, addon_zip(build_dir), os.path.dirname(HERE)]
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=env, text=True,
-                            start_new_session=True)
-    try:
-        output, _ = proc.communicate(timeout=TIMEOUT_S)
-    except subprocess.TimeoutExpired:
-        os.killpg(proc.pid, signal.SIGKILL)
-        output, _ = proc.communicate()
-        pytest.fail("the windowed Blender did not end within %.0f s; its output ended with:\n%s"
-                    % (TIMEOUT_S, _tail(output)))
-    if not os.path.isfile(results):
-        pytest.fail("the windowed Blender (exit status %d) wrote no results; its output ended with:\n%s"
-                    % (proc.returncode, _tail(output)))
-    with open(results) as f:
-        data = json.load(f)
-    if data["error"] or data["watchdog"]:
-        pytest.fail("the driver stopped (exit status %d): %s\nBlender's output ended with:\n%s"
-                    % (proc.returncode, data["error"] or "watchdog after a stuck step", _tail(output)))
-    return data, output
-
-
-def _scenario(run, name):
-    data, output = run
-    assert name in data["scenarios"], "scenario %r did not run; ran %s\n%s" % (name, data["ran"], _tail(output))
-    return data["scenarios"][name]
+    xvfb_run = require_window("Pose Map", module_skips=False)
+    return run_driver(xvfb_run, tmp_path_factory.mktemp("windowed_pose_map"), build_dir, DRIVER,
+                      [os.path.dirname(HERE)], TIMEOUT_S)
 
 
 def test_build_runs_in_the_background_with_progress_and_leaves_the_map(run):
-    rec = _scenario(run, "build")
+    rec = scenario(run, "build")
     assert rec["invoke_returned"] == ["RUNNING_MODAL"]
     assert rec["samples"][0][1] is True, "the build did not run modally"
     assert rec["samples"][-1][1] is False, "the build did not finish within 30 s"
@@ -80,7 +38,7 @@ def test_build_runs_in_the_background_with_progress_and_leaves_the_map(run):
 
 
 def test_the_mouse_poses_the_rig_from_the_nearest_frame_at_k1(run):
-    rec = _scenario(run, "pose")
+    rec = scenario(run, "pose")
     assert rec["invoke_returned"] == ["RUNNING_MODAL"]
     assert len(rec["moves"]) == 3
     for move in rec["moves"]:
@@ -92,7 +50,7 @@ def test_the_mouse_poses_the_rig_from_the_nearest_frame_at_k1(run):
 
 
 def test_i_and_a_click_key_into_a_new_action_and_leave_the_dance_alone(run):
-    rec = _scenario(run, "key")
+    rec = scenario(run, "key")
     assert rec["tagged"] and rec["action"] != "Dance"
     assert rec["key_frames"] == [20.0, 50.0]
     assert rec["curves"] > 0
@@ -100,16 +58,16 @@ def test_i_and_a_click_key_into_a_new_action_and_leave_the_dance_alone(run):
 
 
 def test_esc_restores_the_rig_and_its_action(run):
-    rec = _scenario(run, "esc")
+    rec = scenario(run, "esc")
     assert rec["max_angle_to_before"] < ANGLE_TOL
     assert rec["max_angle_after_update"] < ANGLE_TOL
     assert rec["action_after"] == "Dance"
-    key_action = _scenario(run, "key")["action"]
+    key_action = scenario(run, "key")["action"]
     assert key_action in rec["nla_actions"], "the keyed Action was dropped"
 
 
 def test_record_path_keys_the_frames_played_and_stops_playback(run):
-    rec = _scenario(run, "record")
+    rec = scenario(run, "record")
     assert rec["playing_after"] is False
     assert len(rec["new_actions"]) == 1
     start, end = rec["key_frame_span"]

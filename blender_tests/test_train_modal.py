@@ -22,27 +22,15 @@ blender_tests/run.py -- -q blender_tests/test_train_modal.py`` (with the
 throw-away profile tools/test.sh sets up).
 """
 
-import json
 import os
-import shutil
-import signal
-import subprocess
-import time
 
-import bpy
 import pytest
 
-from addon_install import addon_zip
-from blender_version import IS_MODULE, VERSION_STRING
+from windowed import require_window, run_driver, scenario, tail
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 DRIVER = os.path.join(HERE, "train_modal_driver.py")
 MANIFEST = os.path.join(os.path.dirname(HERE), "examples", "synthetic", "examples.json")
-# xvfb-run's default screen is 8 bits deep, too few for Blender's OpenGL. The
-# window fills the screen, and a small one keeps software drawing cheap: a
-# full redraw of 1280 x 720 took 0.2 s idle and 0.5 s beside a training, and
-# every progress update redraws the window.
-SCREEN = "-screen 0 640x480x24"
 TIMEOUT_S = 150.0  # the driver's own watchdog stops it at 90 s
 # Longest pause of the 20 Hz app timer while training (0.2-0.5 s seen, the
 # software redraws). Each training lasts seconds, so a UI thread blocked by
@@ -50,57 +38,13 @@ TIMEOUT_S = 150.0  # the driver's own watchdog stops it at 90 s
 MAX_GAP_S = 1.5
 
 
-def _tail(text, lines=60):
-    return "\n".join(text.splitlines()[-lines:])
-
-
 @pytest.fixture(scope="module")
 def run(tmp_path_factory, build_dir):
-    """Runs the driver once; returns (results, exit status, output, seconds)."""
-    if IS_MODULE:
-        pytest.skip("Blender %s runs here as the bpy module, which has no window: the windowed Train "
-                    "test runs in the Blender executable (Debian's 3.4)" % VERSION_STRING)
-    xvfb_run = shutil.which("xvfb-run")
-    if xvfb_run is None:
-        pytest.skip("xvfb-run is missing (Debian package xvfb, installed by tools/setup.sh): "
-                    "the windowed Train test needs a virtual X display")
+    """Runs the driver once; returns a windowed.Run (results, exit status, output, seconds)."""
+    xvfb_run = require_window("Train")
     if not os.path.isfile(MANIFEST):
         pytest.fail("the bundled synthetic example set is missing: %s" % MANIFEST)
-    tmp = tmp_path_factory.mktemp("windowed")
-    results = str(tmp / "results.json")
-    # A throw-away profile (as tools/test.sh gives the suite), and Blender's
-    # temporary files (quit.blend) in the test's folder.
-    env = dict(os.environ, TMPDIR=str(tmp), BLENDER_USER_CONFIG=str(tmp / "config"),
-               BLENDER_USER_SCRIPTS=str(tmp / "scripts"), BLENDER_USER_DATAFILES=str(tmp / "datafiles"))
-    cmd = [xvfb_run, "-a", "-s", SCREEN, bpy.app.binary_path, "--factory-startup", "--enable-event-simulate",
-           "--python", DRIVER, "--", results, addon_zip(build_dir), MANIFEST]
-    start = time.monotonic()
-    # A session of its own, so that a timeout ends xvfb-run, Xvfb and Blender together.
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=env, text=True,
-                            start_new_session=True)
-    try:
-        output, _ = proc.communicate(timeout=TIMEOUT_S)
-    except subprocess.TimeoutExpired:
-        os.killpg(proc.pid, signal.SIGKILL)
-        output, _ = proc.communicate()
-        pytest.fail("the windowed Blender did not end within %.0f s; its output ended with:\n%s"
-                    % (TIMEOUT_S, _tail(output)))
-    seconds = time.monotonic() - start
-    if not os.path.isfile(results):
-        pytest.fail("the windowed Blender (exit status %d) wrote no results; its output ended with:\n%s"
-                    % (proc.returncode, _tail(output)))
-    with open(results) as f:
-        data = json.load(f)
-    if data["error"] or data["watchdog"]:
-        pytest.fail("the driver stopped (exit status %d): %s\nBlender's output ended with:\n%s"
-                    % (proc.returncode, data["error"] or "watchdog after a stuck step", _tail(output)))
-    return data, proc.returncode, output, seconds
-
-
-def _scenario(run, name):
-    data, _rc, output, _s = run
-    assert name in data["scenarios"], "scenario %r did not run; ran %s\n%s" % (name, data["ran"], _tail(output))
-    return data["scenarios"][name]
+    return run_driver(xvfb_run, tmp_path_factory.mktemp("windowed"), build_dir, DRIVER, [MANIFEST], TIMEOUT_S)
 
 
 def _between(times, t0, t1):
@@ -146,12 +90,12 @@ def test_the_windowed_run_ends_cleanly_within_a_minute(run):
     data, rc, output, seconds = run
     assert data["gpu"], "no OpenGL renderer"
     assert data["ran"] == ["cancel", "complete", "close_window", "reload", "quit"]
-    assert rc == 0, "the windowed Blender exited with %d:\n%s" % (rc, _tail(output))
+    assert rc == 0, "the windowed Blender exited with %d:\n%s" % (rc, tail(output))
     assert seconds < 60.0, "the windowed run took %.0f s" % seconds
 
 
 def test_esc_cancels_while_the_ui_stays_responsive(run):
-    rec = _scenario(run, "cancel")
+    rec = scenario(run, "cancel")
     after = rec["after"]
     assert rec["invoke_returned"] == ["RUNNING_MODAL"] and rec["invoke_timer_added"]
     assert _training_samples(rec), "running never became True"
@@ -173,7 +117,7 @@ def test_esc_cancels_while_the_ui_stays_responsive(run):
 
 
 def test_a_finished_training_stores_the_model_and_shows_curves(run):
-    rec = _scenario(run, "complete")
+    rec = scenario(run, "complete")
     after = rec["after"]
     assert rec["invoke_returned"] == ["RUNNING_MODAL"]
     _assert_progress_rises(rec)
@@ -195,7 +139,7 @@ def test_a_finished_training_stores_the_model_and_shows_curves(run):
 def _assert_cancelled_by_blender(run, name, why):
     """Blender ended the operator itself: cancel() ran once, without error,
     stopped the training, dropped it and cleaned up."""
-    rec = _scenario(run, name)
+    rec = scenario(run, name)
     assert rec["invoke_returned"] == ["RUNNING_MODAL"] and _training_samples(rec)
     assert rec.get("cancel_calls") == 1, "Blender did not cancel the operator when %s" % why
     assert "cancel_error" not in rec, rec.get("cancel_error")

@@ -36,8 +36,9 @@ import traceback
 import bpy
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from addon_install import ADDON, install_and_enable  # noqa: E402
+from addon_install import ADDON  # noqa: E402
 from blender_version import action_fcurves  # noqa: E402
+from windowed_driver import Session  # noqa: E402
 
 RESULTS_PATH, ADDON_ZIP, MANIFEST = sys.argv[sys.argv.index("--") + 1:][:3]
 POLL_S = 0.1        # how often a scenario samples the training settings
@@ -47,21 +48,9 @@ LONG = 100000       # iterations that no scenario waits for (the maximum)
 TRAIN_S = 4.0       # how long the Esc scenario trains before it presses Esc
 COMPLETE_S = 3.0    # how long the complete scenario should train, at the rate the Esc one measured
 
-T0 = time.monotonic()
-RESULTS = {"blender": bpy.app.version_string, "scenarios": {}, "ticks": [], "draws": [], "status_bar": [],
-           "error": None, "watchdog": False, "ran": []}
+SESSION = Session(RESULTS_PATH, ticks=[], draws=[], status_bar=[])
+RESULTS, now, write = SESSION.results, SESSION.now, SESSION.write
 STATE = {"scenario": None, "job": None, "steps_per_s": 0.0}
-
-
-def now():
-    return round(time.monotonic() - T0, 4)
-
-
-def write():
-    tmp = RESULTS_PATH + ".tmp"
-    with open(tmp, "w") as f:
-        json.dump(RESULTS, f, indent=1)
-    os.replace(tmp, RESULTS_PATH)
 
 
 def record():
@@ -70,19 +59,8 @@ def record():
 
 # ---- observers -----------------------------------------------------------------
 
-def tick():
-    RESULTS["ticks"].append(now())
-    return TICK_S
-
-
 def drawn():
     RESULTS["draws"].append(now())
-
-
-def watchdog():
-    RESULTS["watchdog"] = True
-    write()
-    sys.exit(2)
 
 
 def spy_status_bar():
@@ -295,36 +273,15 @@ def flow():
     yield from quit_scenario()
 
 
-def run(steps):
-    def step():
-        try:
-            return next(steps)
-        except StopIteration:
-            return None
-        except Exception:
-            RESULTS["error"] = "%s (scenario %s)" % (traceback.format_exc(), STATE["scenario"])
-            write()
-            sys.exit(1)
-    return step
+def setup():
+    import gpu
 
-
-def main():
-    try:
-        install_and_enable(ADDON_ZIP)
-        import gpu
-
-        RESULTS["gpu"] = gpu.platform.renderer_get()
-        spy_status_bar()
-        spy_operator(importlib.import_module(ADDON + ".ops.train_ops").MIDIMOTION_OT_train)
-    except Exception:
-        RESULTS["error"] = traceback.format_exc()
-        write()
-        sys.exit(1)
+    RESULTS["gpu"] = gpu.platform.renderer_get()
+    spy_status_bar()
+    spy_operator(importlib.import_module(ADDON + ".ops.train_ops").MIDIMOTION_OT_train)
     bpy.types.SpaceView3D.draw_handler_add(drawn, (), "WINDOW", "POST_PIXEL")
-    # persistent: the timers survive the file load of the reload scenario.
-    bpy.app.timers.register(tick, first_interval=TICK_S, persistent=True)
-    bpy.app.timers.register(watchdog, first_interval=WATCHDOG_S, persistent=True)
-    bpy.app.timers.register(run(flow()), first_interval=0.5, persistent=True)
 
 
-main()
+# (the session's timers are persistent: they survive the file load of the reload scenario)
+SESSION.start(ADDON_ZIP, flow, WATCHDOG_S, setup=setup, tick_s=TICK_S,
+              where=lambda: "scenario %s" % STATE["scenario"])
