@@ -23,7 +23,7 @@ ANGLE_TOL = 1e-5   # radians: float F-curve values against the stored postures
 
 @pytest.fixture(scope="module")
 def run(tmp_path_factory, build_dir):
-    xvfb_run = require_window("Pose Map", module_skips=False)
+    xvfb_run = require_window("Pose Map")
     return run_driver(xvfb_run, tmp_path_factory.mktemp("windowed_pose_map"), build_dir, DRIVER,
                       [os.path.dirname(HERE)], TIMEOUT_S)
 
