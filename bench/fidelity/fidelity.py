@@ -39,6 +39,7 @@ import numpy as np
 from midimotion import _core
 from midimotion.examples import ExampleSet, Piece, TakeRef
 from midimotion.generation import generate
+from midimotion import training
 from midimotion.training import prepare, train_prepared
 
 FPS = 60.0
@@ -318,18 +319,6 @@ def auc(score, label):
 def network_scores(model, prepared):
     """AUC and correlation of peak(t), correlation of sqrt(mu_v), over the
     valid frames of the prepared (unseen) pieces and both hands."""
-    pp, tp, pv, tv = [], [], [], []
-    for piece in prepared.pieces:
-        f = piece.features
-        for hand in ("left", "right"):
-            t = piece.hand_targets(hand)
-            if t is None or not model.hand(hand).trained:
-                continue
-            m = t["valid"].astype(bool)
-            pr = model.predict(hand, f.spatial, f.temporal)
-            pp.append(np.asarray(pr["peak"])[m])
-            tp.append(t["peak"][m])
-            pv.append(np.sqrt(np.maximum(np.asarray(pr["mu_v"])[m], 0)))
-            tv.append(np.sqrt(np.maximum(t["mu_v"][m], 0)))
-    pp, tp, pv, tv = (np.concatenate(x) for x in (pp, tp, pv, tv))
+    parts = training.predictions_and_targets(model, prepared.pieces)
+    pp, tp, pv, tv = (np.concatenate(x) for x in parts)
     return {"auc": auc(pp, tp >= 0.5), "peak_r": corr(pp, tp), "reach_r": corr(pv, tv)}

@@ -326,6 +326,27 @@ PEAK_WORDS = ((0.85, "closely"), (0.75, "fairly well"), (0.65, "loosely"), (-1.0
 REACH_WORDS = ((0.6, "closely"), (0.4, "fairly well"), (0.2, "loosely"), (-2.0, "hardly at all"))
 
 
+def predictions_and_targets(model, pieces):
+    """The model's predicted peak(t) and sqrt(mu_v) beside their targets over
+    the valid frames of ``pieces`` (prepared pieces), both trained hands:
+    four lists of arrays (predicted peak, target peak, predicted sqrt(mu_v),
+    target sqrt(mu_v)), one array per piece and hand."""
+    pp, tp, pv, tv = [], [], [], []
+    for piece in pieces:
+        f = piece.features
+        for hand in HAND_NAMES:
+            t = piece.hand_targets(hand)
+            if t is None or not model.hand(hand).trained:
+                continue
+            m = t["valid"].astype(bool)
+            pr = model.predict(hand, f.spatial, f.temporal)
+            pp.append(np.asarray(pr["peak"])[m])
+            tp.append(t["peak"][m])
+            pv.append(np.sqrt(np.maximum(np.asarray(pr["mu_v"])[m], 0.0)))
+            tv.append(np.sqrt(np.maximum(t["mu_v"][m], 0.0)))
+    return pp, tp, pv, tv
+
+
 def held_out(prepared, progress=None):
     """How well a model trained like ``prepared`` predicts music it has not
     seen: the model is retrained once per fold (each piece left out; with
@@ -353,18 +374,8 @@ def held_out(prepared, progress=None):
             if getattr(exc, "kind", "") == "cancelled":
                 raise
             continue  # a fold without usable frames of a hand
-        for piece in test:
-            f = piece.features
-            for hand in HAND_NAMES:
-                t = piece.hand_targets(hand)
-                if t is None or not model.hand(hand).trained:
-                    continue
-                m = t["valid"].astype(bool)
-                pr = model.predict(hand, f.spatial, f.temporal)
-                pp.append(np.asarray(pr["peak"])[m])
-                tp.append(t["peak"][m])
-                pv.append(np.sqrt(np.maximum(np.asarray(pr["mu_v"])[m], 0.0)))
-                tv.append(np.sqrt(np.maximum(t["mu_v"][m], 0.0)))
+        for out, part in zip((pp, tp, pv, tv), predictions_and_targets(model, test)):
+            out.extend(part)
     out = {"folds": len(folds), "pieces": len(prepared.pieces), "warnings": []}
     if not pp:
         out.update(peak_auc=float("nan"), peak_r=float("nan"), reach_r=float("nan"), rate=float("nan"),
