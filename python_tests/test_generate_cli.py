@@ -116,3 +116,9 @@ def test_reduce_keys_and_ik_bindings():
         assert np.degrees(np.abs(rebuilt - eul[:, j])).max() <= 0.5 / 3 + 1e-9
     with pytest.raises(_core.MidiMotionError):
         gen.reduce_keys(eul, "AXIS_ANGLE", tolerance_deg=0.5)
+
+
+def test_key_reduction_of_no_channels_is_refused():
+    with pytest.raises(_core.MidiMotionError) as err:
+        _core.generate.reduce_keys(np.zeros((5, 0)), "SCALAR", tolerance_deg=0.5)
+    assert err.value.field == "values"

@@ -129,3 +129,11 @@ def test_alsa_without_a_sequencer_fails_with_what_to_check():
     assert "/dev/snd/seq" in str(e.value) and "snd-seq" in str(e.value)
     found = cap.enumerate_midi()
     assert found["devices"] == [] and "/dev/snd/seq" in found["message"]
+
+
+def test_a_message_time_that_is_not_finite_names_the_message():
+    messages = {"time_s": np.array([0.5, float("nan")]), "status": np.array([0x90, 0x80]),
+                "data1": np.array([60, 60]), "data2": np.array([100, 0])}
+    with pytest.raises(_core.MidiMotionError) as err:
+        cap.midi_song(messages)
+    assert err.value.field == "messages[1].time_s"

@@ -167,3 +167,10 @@ def test_progress_reaches_the_end_and_cancel_stops():
     assert steps[-1] == 1000 and steps == sorted(steps)
     with pytest.raises(_core.MidiMotionError, match="cancelled"):
         pm.embed_points(x, progress=lambda s, total, phase: False)
+
+
+def test_postures_without_whole_quaternions_are_refused_by_every_method():
+    for method in ("isomap", "lle"):
+        with pytest.raises(_core.MidiMotionError) as err:
+            pm.embed_postures(np.random.default_rng(0).random((50, 6)), params={"method": method})
+        assert err.value.field == "postures" and "4 columns" in str(err.value)

@@ -167,6 +167,9 @@ void warn_pairing(const Pairing& p, core::Warnings& out) {
 
 io::Song song_from_midi(const std::vector<MidiMessage>& timeline_messages, const MidiTakeOptions& o) {
   o.validate();
+  for (std::size_t i = 0; i < timeline_messages.size(); ++i)
+    if (!std::isfinite(timeline_messages[i].time_s))
+      throw invalid("messages[" + std::to_string(i) + "].time_s", "must be a finite time in seconds");
   std::vector<MidiMessage> msgs = timeline_messages;
   std::stable_sort(msgs.begin(), msgs.end(), [](const MidiMessage& a, const MidiMessage& b) { return a.time_s < b.time_s; });
   const bool open_end = !std::isfinite(o.end_s) || o.end_s >= 1e299;
@@ -261,7 +264,14 @@ void MidiRecorder::read_loop() {
 
 void MidiRecorder::run() {
   internal::run_guarded(running_, "unknown error in the MIDI input thread", [this] { read_loop(); },
-                        [this](const char* what) { finish("failed", what); });
+                        [this](const char* what) noexcept {
+                          try {
+                            finish("failed", what);
+                          } catch (...) {  // no memory for the message: the state alone (a short string)
+                            std::lock_guard<std::mutex> lock(mutex_);
+                            state_ = "failed";
+                          }
+                        });
 }
 
 void MidiRecorder::anchor(double timeline_s) { anchor_at(clock_->now(), timeline_s); }

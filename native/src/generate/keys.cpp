@@ -77,6 +77,7 @@ ModeInfo mode_info(const core::RowMatrix& values, const std::string& mode, doubl
   m.scalar = mode == "SCALAR";
   if (!m.quat && !m.scalar) m.order = euler_order_from_name(mode);
   const Eigen::Index c = values.cols();
+  if (c == 0) fail("values", "needs at least one channel");
   if (m.quat && c != 4) fail("values", "QUATERNION needs frames x 4 (w, x, y, z)");
   if (!m.quat && !m.scalar && c != 3) fail("values", "an Euler mode needs frames x 3 (x, y, z)");
   const double tol = tolerance_deg * kPi / 180.0;

@@ -67,6 +67,12 @@ Neighbours make_neighbours(long n, int k) {
 
 Neighbours posture_neighbours(const core::RowMatrix& quats, const std::vector<double>& bone_weights,
                               int k, int threads) {
+  if (quats.cols() == 0 || quats.cols() % 4 != 0) {
+    core::Location where;
+    where.field = "postures";
+    throw core::Error(core::ErrorKind::kInvalidArgument,
+                      "expected 4 columns (w, x, y, z) per bone, got " + std::to_string(quats.cols()), where);
+  }
   const long n = static_cast<long>(quats.rows());
   const int bones = static_cast<int>(quats.cols() / 4);
   check_k(n, k);

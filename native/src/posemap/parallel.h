@@ -45,7 +45,12 @@ void parallel_chunks(long n, long chunk, int threads, F&& fn) {
   };
   const long useful = std::max(1L, std::min<long>(threads, (n + chunk - 1) / chunk));
   std::vector<std::thread> pool;
-  for (long t = 1; t < useful; ++t) pool.emplace_back(work);
+  try {
+    for (long t = 1; t < useful; ++t) pool.emplace_back(work);
+  } catch (const std::exception&) {
+    // A thread that cannot start: the chunks run on the threads there are
+    // (a pool left unjoined would end the process).
+  }
   work();
   for (auto& t : pool) t.join();
   if (error) std::rethrow_exception(error);
