@@ -186,6 +186,31 @@ def test_a_keyboard_that_vanishes_mid_take_keeps_what_was_recorded(mm, make_rigs
     os.remove(result["path"])
 
 
+def test_a_take_whose_folder_cannot_be_written_is_kept_in_the_temporary_folder(mm, make_rigs, tmp_path,
+                                                                                  monkeypatch):
+    ops = _ops()
+    scene = bpy.context.scene
+    _rig, action = _rig_with_action(make_rigs)
+    p = scene.midimotion_midi_record
+    p.source, p.action, p.count_in_s, p.render_sound, p.save_raw = "fake", action, 0.0, False, True
+    blocker = tmp_path / "not_a_folder"
+    blocker.write_text("a file where the take folder would go")
+    monkeypatch.setattr(ops, "_folder", lambda: str(blocker / "midi_recorded"))
+    ops.open_input(scene, script=_script(mm, 14))
+    try:
+        ops.start_take(bpy.context)
+        _play(ops, bpy.context)
+        result = ops.finish_take(bpy.context)
+    finally:
+        ops.close_input()
+    for path in (result["path"], result["raw_path"]):
+        assert os.path.isfile(path) and path.startswith(ops._temporary_folder())
+    assert sum("could not be written" in w for w in result["warnings"]) == 2, result["warnings"]
+    assert mm._core.io.read_midi(result["path"]).note_count >= 6
+    for path in (result["path"], result["raw_path"]):
+        os.remove(path)
+
+
 def test_the_real_alsa_input_says_what_is_missing(mm, make_rigs):
     if not mm._core.capture.alsa_midi_available():
         pytest.skip("this build has no ALSA backend")

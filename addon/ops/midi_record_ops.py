@@ -182,10 +182,30 @@ def _free_path(folder, base, ext):
     return os.path.join(folder, "%s_%03d%s" % (base, n, ext))
 
 
+def _temporary_folder():
+    return os.path.join(tempfile.gettempdir(), "midimotion_" + FOLDER)
+
+
 def _folder():
     if bpy.data.filepath:
         return bpy.path.abspath("//" + FOLDER)
-    return os.path.join(tempfile.gettempdir(), "midimotion_" + FOLDER)
+    return _temporary_folder()
+
+
+def _write_kept(write, base, ext, warnings):
+    """Writes a take's file with ``write(path)`` into the take folder; where
+    that folder cannot be written (a .blend in a read-only folder), into the
+    temporary folder instead, with a warning: a played take is never lost
+    because its folder was not writable. Returns the path written."""
+    try:
+        path = _free_path(_folder(), base, ext)
+        write(path)
+        return path
+    except (midimotion.MidiMotionError, OSError) as exc:
+        path = _free_path(_temporary_folder(), base, ext)
+        write(path)
+        warnings.append("the take's folder could not be written (%s); saved as %s instead" % (exc, path))
+        return path
 
 
 def finish_take(context):
@@ -210,10 +230,13 @@ def finish_take(context):
     base = bpy.path.clean_name(action.name) or "take"
     out = s.end_take(bpm=p.bpm, name="%s (recorded)" % action.name)
     warnings = list(out["warnings"])
-    path = _free_path(_folder(), base, ".mid")
-    midimotion._core.io.write_midi(out["song"], path)
+    raw_path = None
+    if p.save_raw:  # first: the raw bytes are the take itself
+        raw_path = _write_kept(lambda f: midimotion._core.io.write_raw_recording(out["raw"], f), base, ".mmraw",
+                               warnings)
+    path = _write_kept(lambda f: midimotion._core.io.write_midi(out["song"], f), base, ".mid", warnings)
     song_pg, song = songs.import_song(scene, path)
-    if bpy.data.filepath:
+    if bpy.data.filepath and not path.startswith(_temporary_folder()):
         song_pg.filepath = bpy.path.relpath(path)
     if not song.note_count:
         warnings.append("no notes were played during the take")
@@ -222,10 +245,6 @@ def finish_take(context):
             songs.render_sound(scene, song_pg)
         except RuntimeError as exc:
             warnings.append("no sound: %s" % exc)
-    raw_path = None
-    if p.save_raw:
-        raw_path = _free_path(_folder(), base, ".mmraw")
-        midimotion._core.io.write_raw_recording(out["raw"], raw_path)
     piece = examples.add_piece(scene, action.name, song_pg.name, 0)
     take = armature_io.take_from_action(scene, obj)
     fps = _fps(scene)
