@@ -106,3 +106,20 @@ class ModalJobOperator:
                 settings.status = self.failed_text % exc
                 return
         settings.status = self.cancelled_text
+
+
+def stale_job_reset(settings_name, cancelled_text):
+    """A load_post handler for the job whose settings are ``Scene.<settings_name>``:
+    a file saved during the job keeps ``running`` (a PropertyGroup saves every
+    field), and no job survives the load, so the panel is freed and says
+    ``cancelled_text``. Linked scenes are read-only and left alone."""
+
+    @bpy.app.handlers.persistent
+    def reset(_file):
+        for scene in bpy.data.scenes:
+            settings = getattr(scene, settings_name, None)
+            if scene.library is None and settings is not None and settings.running:
+                settings.running = False
+                settings.status = cancelled_text
+
+    return reset

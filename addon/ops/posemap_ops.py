@@ -28,7 +28,7 @@ from mathutils import Vector, geometry
 
 from ..blender import keyframes, posemap
 from ..blender.core import report_errors
-from .background import ModalJobOperator
+from .background import ModalJobOperator, stale_job_reset
 
 _CANCELLED = "Pose map build cancelled"
 
@@ -288,13 +288,7 @@ class MIDIMOTION_OT_pose_map(bpy.types.Operator):
         return {"PASS_THROUGH"}
 
 
-@bpy.app.handlers.persistent
-def _reset_stale_build(_file):
-    for scene in bpy.data.scenes:
-        settings = getattr(scene, "midimotion_pose_map", None)
-        if scene.library is None and settings is not None and settings.running:
-            settings.running = False
-            settings.status = _CANCELLED
+_reset_stale_build = stale_job_reset("midimotion_pose_map", _CANCELLED)
 
 
 def register():

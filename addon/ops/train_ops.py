@@ -12,7 +12,7 @@ from bpy_extras.io_utils import ExportHelper, ImportHelper
 
 from ..blender import models
 from ..blender.core import WARNING_PREFIX, report_errors
-from .background import ModalJobOperator
+from .background import ModalJobOperator, stale_job_reset
 
 
 _CANCELLED = "Training cancelled"
@@ -187,15 +187,7 @@ class MIDIMOTION_OT_model_remove(bpy.types.Operator):
         return {"FINISHED"}
 
 
-@bpy.app.handlers.persistent
-def _reset_stale_training(_file):
-    # A file saved during a training keeps `running` (a PropertyGroup saves
-    # every field); no training survives the load, so the panel is freed.
-    for scene in bpy.data.scenes:
-        settings = getattr(scene, "midimotion_train", None)
-        if scene.library is None and settings is not None and settings.running:
-            settings.running = False
-            settings.status = _CANCELLED
+_reset_stale_training = stale_job_reset("midimotion_train", _CANCELLED)
 
 
 def register():
