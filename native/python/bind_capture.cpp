@@ -294,17 +294,22 @@ void bind_capture(py::module_& m) {
       }, py::arg("fps"), py::arg("music_start_time"), py::arg("begin") = py::none(), py::arg("end") = py::none(),
          "The take resampled at fps in the body frame (see take_info for its offset).")
       .def("take_info", [](const Recorder& r, double fps, double music_start_time, py::object begin,
-                           py::object end) {
+                           py::object end, bool with_raw) {
         const double b = begin.is_none() ? -1e300 : begin.cast<double>();
         const double e = end.is_none() ? 1e300 : end.cast<double>();
         CapturedTake t;
+        io::RawRecording raw;
         {
           py::gil_scoped_release nogil;
-          t = r.take(fps, music_start_time, b, e);
+          t = r.take(fps, music_start_time, b, e, with_raw ? &raw : nullptr);
         }
-        return take_dict(t);
+        py::dict d = take_dict(t);
+        if (with_raw) d["raw"] = raw;
+        return d;
       }, py::arg("fps"), py::arg("music_start_time"), py::arg("begin") = py::none(), py::arg("end") = py::none(),
-         "{'take', 'offset_s' (music start in take time), 'first_time_s', 'warnings'}.");
+         py::arg("with_raw") = false,
+         "{'take', 'offset_s' (music start in take time), 'first_time_s', 'warnings'}; with_raw: also 'raw', "
+         "the raw recording copied at the same instant (its replay gives the same take).");
 }
 
 }  // namespace midimotion::python

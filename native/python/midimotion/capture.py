@@ -185,8 +185,9 @@ class CaptureSession:
         if self.take_start_time is None:
             raise _error("no take was started", field="take")
         end = (self.music_start_time or 0.0) + self.duration_s
-        info = self.recorder.take_info(fps, self.music_start_time, self.take_start_time, end)
-        raw = self.recorder.raw_recording()
+        # One snapshot for both, so that the raw recording replays to this take.
+        info = self.recorder.take_info(fps, self.music_start_time, self.take_start_time, end, with_raw=True)
+        raw = info["raw"]
         meta = dict(raw.metadata)
         meta["music_start_s"] = repr(float(self.music_start_time))
         meta["take_start_s"] = repr(float(self.take_start_time))

@@ -465,7 +465,8 @@ io::RawRecording Recorder::raw_recording() const {
   return r;
 }
 
-CapturedTake Recorder::take(double fps, double music_start_time_s, double begin_s, double end_s) const {
+CapturedTake Recorder::take(double fps, double music_start_time_s, double begin_s, double end_s,
+                            io::RawRecording* raw) const {
   std::vector<Sample> copy;
   io::TrackerCalibration cal;
   core::Warnings warnings;
@@ -474,6 +475,10 @@ CapturedTake Recorder::take(double fps, double music_start_time_s, double begin_
     copy = history_;
     cal = calibration_;
     warnings = warnings_;
+    if (raw != nullptr) {
+      *raw = raw_;
+      raw->calibration = calibration_;
+    }
   }
   CapturedTake t = build_take(copy, cal, fps, music_start_time_s, begin_s, end_s, info_.name);
   warnings.insert(warnings.end(), t.warnings.begin(), t.warnings.end());

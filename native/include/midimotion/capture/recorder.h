@@ -153,8 +153,10 @@ class Recorder {
   // Copies of the history.
   std::vector<Sample> samples() const;
   io::RawRecording raw_recording() const;
+  // The take between begin_s and end_s; with `raw`, also the raw recording
+  // copied at the same instant, so that the take replayed from it is the same.
   CapturedTake take(double fps, double music_start_time_s, double begin_s = -1e300,
-                    double end_s = 1e300) const;
+                    double end_s = 1e300, io::RawRecording* raw = nullptr) const;
 
  private:
   void run();
