@@ -3,21 +3,20 @@
 What the Generate operator calls. Per (track, armature) pair and per
 variation (seed, seed + 1, ...):
 
-1. the armature's bone mapping and rest/current pose as arrays (rig.py);
-2. the body frame of the rig from its shoulders and chest
-   (``_core.generate.body_frame_from_shoulders``) and the rig's arm lengths;
-3. the hands' motion from the model (``midimotion.generation.generate``,
-   retargeted onto the rig's shoulders and arm lengths, body frame);
-4. the wrist targets in armature space (``_core.generate.body_to_armature``)
-   and the arm IK (``_core.generate.solve_arm``) giving each pose bone's
-   local rotation in its own rotation mode;
-5. a guard: everything is solved before anything is written, and Generate
-   refuses when most of a hand's targets are out of reach (_reach_guard);
-6. optionally sparse Bezier keys at the generator's turning points and
-   where needed (``_core.generate.fit_sparse_keys``), or linear key
-   reduction (``_core.generate.reduce_keys``), within a tolerance in
+1. the armature's bone mapping and its mapped bones' rest and current pose
+   as arrays (rig.py), made the core's description of the rig
+   (``_core.generate.RigAtRest``);
+2. one native call per variation (``midimotion.generation.on_rig``, over
+   ``_core.generate.RigGeneration``, the music features extracted once):
+   the hands' motion from the model, retargeted to the rig's arm lengths;
+   the body frame of the rig; the arm IK in armature space giving each pose
+   bone's local rotation in its own rotation mode; and the keys to write:
+   every frame, linear key reduction, or sparse Bezier keys at the
+   generator's turning points and where needed, within a tolerance in
    degrees;
-7. the keys, in bulk, into a new Action (keyframes.py), named after the
+3. a guard: everything is solved before anything is written, and Generate
+   refuses when most of a hand's targets are out of reach (_reach_guard);
+4. the keys, in bulk, into a new Action (keyframes.py), named after the
    song, track, speed and seed, holding only the arms' channels (and, on a
    generated Rigify rig, its IK/FK switches keyed to FK); the first
    variation becomes the active Action, layered over the user's animation
@@ -26,11 +25,10 @@ variation (seed, seed + 1, ...):
    (the user's Action stashed on a muted track); the others go onto muted
    NLA tracks of their own. Regenerating replaces our own Actions and
    tracks, never the user's;
-8. a check that the evaluated hands (constraints applied) follow the
+5. a check that the evaluated hands (constraints applied) follow the
    solution, with a loud warning naming the bone and the likely cause when
    they do not (check_hands_follow);
-9. optionally timeline markers at the generated peaks.
-
+6. optionally timeline markers at the generated peaks.
 All numbers come from the native core; this module moves arrays between it
 and Blender. It is also what the tests and the benchmark call, with the same
 settings the panel edits.
@@ -92,101 +90,35 @@ def chosen_track(song_pg, track_index):
 
 
 def rig_arms(obj):
-    """The armature's arm description for generation and IK: mapping, rest
-    and pose arrays, body frame, shoulders and arm lengths (armature space)."""
+    """The armature's arms as generation needs them: the object, its bone
+    mapping, the mapped bones' rest and pose arrays (rig.rest_pose), its
+    IK/FK switches and the native description of the rig
+    (``_core.generate.RigAtRest``, from which the core derives the body
+    frame, the arm lengths and the chains of bones in between)."""
     bone_map = rig.mapping(obj)
     rest = rig.rest_pose(obj, bone_map)
-    gen = midimotion._core.generate
-    # Shoulders where the (possibly posed) clavicles put them; up along the chest bone.
-    pose = rest["pose"]
-    left_shoulder = pose[1][:3, 3]
-    right_shoulder = pose[4][:3, 3]
-    chest_up = pose[0][:3, 1]
-    origin, rotation = gen.body_frame_from_shoulders(left_shoulder, right_shoulder, chest_up)
-    lengths = rest["length"]
-    # Shoulder-to-wrist reach at full extension: upper arm + forearm.
-    arm_length = {"left": float(lengths[1] + lengths[2]), "right": float(lengths[4] + lengths[5])}
-    shoulders_body = gen.armature_to_body(np.stack([left_shoulder, right_shoulder]), origin, rotation)
-    return {
-        "chains": _chains(rest),
-        "switches": rig.fk_switches(obj, bone_map),
-        "object": obj,
-        "map": bone_map,
-        "rest": rest,
-        "origin": np.asarray(origin),
-        "rotation": np.asarray(rotation),
-        "arm_length": arm_length,
-        "shoulder_body": {"left": shoulders_body[0], "right": shoulders_body[1]},
-    }
-
-
-def _chains(rest):
-    """Per side (forearm chain, hand chain): the native chain transform of a
-    bone whose real parent is not the mapped bone above it (bones in
-    between), else None (a direct child at rest)."""
-    gen = midimotion._core.generate
-    names = rest["names"]
-    out = {}
-    for s, side in enumerate(SIDES):
-        i0 = 1 + 3 * s
-        chain = []
-        for i in (i0 + 1, i0 + 2):
-            if rest["parent_names"][i] == names[i - 1]:
-                chain.append(None)
-            else:
-                chain.append(np.asarray(gen.chain_offset(rest["pose"][i - 1], rest["parent_rest"][i],
-                                                         rest["parent_pose"][i], rest["rest"][i])))
-        out[side] = tuple(chain)
-    return out
-
-
-def solve_arms(arms, motion, fps, wrist_exaggeration, reach_margin):
-    """IK of both arms for the generated body-frame positions. Returns
-    {side: dict of the native solution plus 'targets' (frames x 3, armature
-    space)}."""
-    gen = midimotion._core.generate
-    rest = arms["rest"]
-    out = {}
-    for s, side in enumerate(SIDES):
-        i0 = 1 + 3 * s  # upper arm, forearm, hand at i0, i0+1, i0+2 in ROLES order
-        targets = gen.body_to_armature(np.ascontiguousarray(motion[side]), arms["origin"], arms["rotation"])
-        parent_pose = None
-        if not np.allclose(rest["parent_pose"][i0], rest["parent_rest"][i0], atol=1e-9):
-            # The clavicle is posed (constant over the new Action): hold that pose.
-            parent_pose = np.repeat(rest["parent_pose"][i0][None], targets.shape[0], axis=0)
-        modes = rest["rotation_modes"][i0:i0 + 3]
-        orders = [m if m in keyframes.EULER_MODES else "XYZ" for m in modes]
-        sol = gen.solve_arm(rest["rest"][i0], rest["rest"][i0 + 1], rest["rest"][i0 + 2], targets,
-                            parent=rest["parent_rest"][i0], parent_pose=parent_pose,
-                            forearm_chain=arms["chains"][side][0], hand_chain=arms["chains"][side][1],
-                            body=arms["rotation"], fps=fps, wrist_exaggeration=wrist_exaggeration,
-                            reach_margin=reach_margin, euler_orders=orders, matrices=True)
-        sol = dict(sol)
-        sol["targets"] = targets
-        sol["parent_pose"] = parent_pose
-        out[side] = sol
-    return out
+    names, parents = rest["names"], rest["parent_names"]
+    arm_roles = rig.ARM_ROLES["left"] + rig.ARM_ROLES["right"]
+    # The forearm and hand sit directly under the mapped bone above them, or with bones in between.
+    direct = [True] * len(names)
+    for side in SIDES:
+        for above, role in zip(rig.ARM_ROLES[side], rig.ARM_ROLES[side][1:]):
+            i = rig.ROLES.index(role)
+            direct[i] = parents[i] == names[rig.ROLES.index(above)]
+    native = midimotion._core.generate.RigAtRest(
+        rest=rest["rest"], pose=rest["pose"], parent_rest=rest["parent_rest"], parent_pose=rest["parent_pose"],
+        length=rest["length"], child_of_mapped_above=direct, rotation_modes=rest["rotation_modes"], names=names)
+    return {"object": obj, "map": bone_map, "rest": rest, "switches": rig.fk_switches(obj, bone_map),
+            "native": native, "roles": arm_roles}
 
 
 def bone_rotations(arms, solution):
     """[(pose bone, rotation mode, values (frames x k))] for the six arm bones,
-    each in its own rotation mode (quaternion, or Euler in its own order)."""
-    obj = arms["object"]
-    rest = arms["rest"]
-    result = []
-    for s, side in enumerate(SIDES):
-        for b, part in enumerate(("upper_arm", "forearm", "hand")):
-            i = 1 + 3 * s + b
-            pb = obj.pose.bones[rest["names"][i]]
-            mode = pb.rotation_mode
-            if mode == "QUATERNION":
-                values = solution[side][part + "_quaternion"]
-            elif mode in keyframes.EULER_MODES:
-                values = solution[side][part + "_euler"]
-            else:
-                raise _error("bone %r uses rotation mode %s; use quaternion or an Euler order" % (pb.name, mode))
-            result.append((pb, mode, np.asarray(values)))
-    return result
+    each in its own rotation mode (quaternion, or Euler in its own order), as
+    the core solved them (``solution["bones"]``)."""
+    pose_bones = arms["object"].pose.bones
+    names = arms["rest"]["names"]
+    return [(pose_bones[names[b["role"]]], b["mode"], np.asarray(b["values"])) for b in solution["bones"]]
 
 
 def _action_name(song_name, track_index, speed, seed):
@@ -196,81 +128,103 @@ def _action_name(song_name, track_index, speed, seed):
     return song_name[:max(8, 63 - len(rest))] + rest
 
 
-def _hands_motion(model, notes, program, params, duration_s, arms):
-    """Body-frame hand positions per frame at params.fps, retargeted by the
-    rig's arm lengths (scaled about the body origin, the shoulders'
-    midpoint), the peak times per hand and the generation report, from the
-    package's pipeline ``midimotion.generation.generate``."""
-    from ..midimotion import generation
-
-    result = generation.generate(model, notes, program, params, duration_s=duration_s,
-                                 rig_arm_length=(arms["arm_length"]["left"], arms["arm_length"]["right"]))
-    report = dict(result.report)
-    for side in SIDES:
-        if not report.get("trained", {}).get(side, True):
-            raise _error("the model has no trained %s hand" % side, "model")
-    report["control_times_s"] = {side: np.asarray(result.hands[side]["control_times_s"]) for side in SIDES}
-    return ({"left": np.asarray(result.take.left), "right": np.asarray(result.take.right)},
-            dict(result.peak_times_s), report)
-
-
 def make_params(scene, settings, seed):
     params = midimotion._core.GenerateParams()
     params.fps = scene_fps(scene)
-    params.speed = ["fast", "medium", "slow", "very_slow"].index(settings["speed"])
+    params.speed = list(midimotion.generation.SPEEDS).index(settings["speed"])
     params.seed = int(seed)
     params.wrist_exaggeration = float(settings["wrist_exaggeration"])
     params.validate()
     return params
 
 
-def solve_variation(scene, arms, model, notes, program, duration_s, settings, seed):
-    """Generation and IK of one variation, nothing written. Returns
-    (motion {side: frames x 3 body frame}, peaks {side: times s}, report,
-    IK solution per side, seconds per stage)."""
+def _key_choice(settings):
+    if settings.get("sparse_keys"):
+        return "SPARSE"
+    return "REDUCED" if settings.get("reduce_keys") else "EVERY_FRAME"
+
+
+def solve_variations(scene, arms, model, notes, program, duration_s, settings, seed, count, start_frame):
+    """Generation, IK and the choice of keys of ``count`` variations (seeds
+    seed, seed + 1, ...) in one native call each (``midimotion.generation.
+    on_rig``), nothing written. Returns per variation (peaks {side: times
+    s}, report, solution {side: IK dict, 'bones': the six bones' curves and
+    keys}, the native variation, seconds per stage)."""
+    from ..midimotion import generation
+
     params = make_params(scene, settings, seed)
+    out = []
     t0 = time.perf_counter()
-    motion, peaks, report = _hands_motion(model, notes, program, params, duration_s, arms)
-    t1 = time.perf_counter()
-    solution = solve_arms(arms, motion, params.fps, params.wrist_exaggeration, params.reach_margin)
-    t2 = time.perf_counter()
-    return motion, peaks, report, solution, {"generate": t1 - t0, "ik": t2 - t1}
+    for result, variation in generation.on_rig(model, notes, arms["native"], program, params, count=count,
+                                               duration_s=duration_s, keys=_key_choice(settings),
+                                               tolerance_deg=settings.get("tolerance_deg", 0.5),
+                                               first_frame=start_frame):
+        report = dict(result.report)
+        for side in SIDES:
+            if not report.get("trained", {}).get(side, True):
+                raise _error("the model has no trained %s hand" % side, "model")
+        solution = dict(variation.solution)
+        solution["bones"] = variation.bones
+        t1 = time.perf_counter()
+        out.append((dict(result.peak_times_s), report, solution, variation, {"generate": t1 - t0}))
+        t0 = t1
+    return out
 
 
-def generate_variation(scene, arms, model, notes, program, duration_s, settings, seed, start_frame, solved=None):
-    """One variation on one armature, written into a new Action (``solved``:
-    what :func:`solve_variation` returned for it, else it is solved here).
-    Returns (channels, info dict)."""
-    if solved is None:
-        solved = solve_variation(scene, arms, model, notes, program, duration_s, settings, seed)
-    _motion, peaks, report, solution, seconds = solved
+def solve_variation(scene, arms, model, notes, program, duration_s, settings, seed):
+    """One variation of :func:`solve_variations` (seed), nothing written:
+    (motion {side: frames x 3, body frame}, peaks, report, solution, seconds)."""
+    peaks, report, solution, variation, seconds = solve_variations(
+        scene, arms, model, notes, program, duration_s, settings, seed, 1, scene.frame_start)[0]
+    take = variation.take
+    return {"left": np.asarray(take.left), "right": np.asarray(take.right)}, peaks, report, solution, seconds
+
+
+def _key_info(variation, solution, arms, choice):
+    """The numbers for the report of the keys chosen: kept, total (every-frame
+    keys), max_error_deg; for sparse keys also the keys per curve and
+    'hand_mm', the largest distance between the wrist the keyed curves put
+    and the solution's."""
+    if choice == "EVERY_FRAME":
+        return None
+    info = {"kept": int(variation.keys), "total": int(variation.every_frame_keys),
+            "max_error_deg": float(variation.max_error_deg)}
+    if choice == "SPARSE":
+        info.update(sparse=True, per_curve=[len(c["frames"]) for b in solution["bones"] for c in b["curves"]],
+                    hand_mm=float(variation.hand_error) * rig.bone_map(arms["object"]).metres_per_unit * 1000.0)
+    return info
+
+
+def _write_keys(channels, rotations, solution, frames, settings, choice):
+    """The six bones' keys into the Action: sparse Bezier keys as the core
+    fitted them, reduced keys (Linear: the native bound holds for straight
+    lines between them) or a key at every frame."""
+    for (pb, mode, values), bone in zip(rotations, solution["bones"]):
+        if choice == "SPARSE":
+            path = pb.path_from_id(keyframes.rotation_property(mode)[0])
+            for j, curve in enumerate(bone["curves"]):
+                keyframes.write_bezier_fcurve(channels, path, j, curve["co"], curve["handle_left"],
+                                              curve["handle_right"], group_name=pb.name)
+        elif choice == "REDUCED":
+            per_curve = [(frames[np.asarray(idx)], values[np.asarray(idx), j]) for j, idx in enumerate(bone["kept"])]
+            keyframes.write_bone_rotation(channels, pb, None, per_curve, interpolation="LINEAR")
+        else:
+            keyframes.write_bone_rotation(channels, pb, frames, values, interpolation=settings["interpolation"])
+
+
+def generate_variation(scene, arms, settings, solved, start_frame):
+    """One solved variation (an item of :func:`solve_variations`) written
+    into a new Action on its armature. Returns (channels, info dict)."""
+    peaks, report, solution, variation, seconds = solved
     t2 = time.perf_counter()
     rotations = bone_rotations(arms, solution)
     n = solution["left"]["targets"].shape[0]
     frames = start_frame + np.arange(n, dtype=np.float64)
-
-    name = settings["action_name"](seed)
-    channels = keyframes.new_action(name, slot_name=arms["object"].name, generated=True)
-    reduce_info = None
-    if settings.get("sparse_keys"):
-        reduce_info = _write_sparse(channels, rotations, report["control_times_s"], settings, start_frame, arms,
-                                    solution)
-    elif settings["reduce_keys"]:
-        if not hasattr(midimotion._core.generate, "reduce_keys"):
-            raise _error("key reduction is not available in this build of the core (no _core.generate.reduce_keys)")
-        reduce_info = {"kept": 0, "total": 0, "max_error_deg": 0.0}
-        for pb, mode, values in rotations:
-            red = midimotion._core.generate.reduce_keys(values, mode, tolerance_deg=settings["tolerance_deg"])
-            per_curve = [(frames[np.asarray(idx)], np.asarray(values)[np.asarray(idx), j])
-                         for j, idx in enumerate(red["kept"])]
-            # The native bound holds for straight lines between the kept keys.
-            keyframes.write_bone_rotation(channels, pb, None, per_curve, interpolation="LINEAR")
-            reduce_info["kept"] += int(sum(len(idx) for idx in red["kept"]))
-            reduce_info["total"] += int(values.size)
-            reduce_info["max_error_deg"] = max(reduce_info["max_error_deg"], float(red["max_error_deg"]))
-    else:
-        for pb, mode, values in rotations:
-            keyframes.write_bone_rotation(channels, pb, frames, values, interpolation=settings["interpolation"])
+    choice = _key_choice(settings)
+    channels = keyframes.new_action(settings["action_name"](int(variation.seed)), slot_name=arms["object"].name,
+                                    generated=True)
+    _write_keys(channels, rotations, solution, frames, settings, choice)
+    report["control_times_s"] = {side: np.asarray(variation.hands[side]["control_times_s"]) for side in SIDES}
     switched = _key_fk_switches(channels, arms, frames[0], frames[-1])
     t3 = time.perf_counter()
     info = {
@@ -278,7 +232,7 @@ def generate_variation(scene, arms, model, notes, program, duration_s, settings,
         "action": channels.action.name,
         "frames": n,
         "keys": keyframes.count_keys(channels),
-        "reduce": reduce_info,
+        "reduce": _key_info(variation, solution, arms, choice),
         "report": report,
         "peak_times_s": peaks,
         "unreachable": int(solution["left"]["unreachable"] + solution["right"]["unreachable"]),
@@ -322,50 +276,6 @@ def _reach_guard(obj, seed, solution):
     return warnings
 
 
-def _write_sparse(channels, rotations, control_times_s, settings, start_frame, arms, solution):
-    """Sparse Bezier keys (native ``fit_sparse_keys``): each bone keyed at its
-    hand's control points (peaks, minima) and where needed within the
-    tolerance. Returns the numbers for the report: kept, total (every-frame
-    keys), max_error_deg, keys per curve, and 'hand_mm': the largest
-    distance between the wrist the keyed curves put (native
-    ``wrist_positions`` of the rebuilt upper arm and forearm) and the
-    solution's."""
-    gen = midimotion._core.generate
-    info = {"kept": 0, "total": 0, "max_error_deg": 0.0, "per_curve": [], "sparse": True}
-    rebuilt = {}
-    for pb, mode, values in rotations:
-        side = "left" if pb.name in arms["rest"]["names"][1:4] else "right"
-        fit = gen.fit_sparse_keys(np.ascontiguousarray(values), mode, settings["tolerance_deg"],
-                                  np.asarray(control_times_s[side], dtype=np.float64), float(settings["fps"]),
-                                  first_frame=start_frame)
-        prop, _k = keyframes.rotation_property(mode)
-        path = pb.path_from_id(prop)
-        for j, curve in enumerate(fit["curves"]):
-            keyframes.write_bezier_fcurve(channels, path, j, curve["co"], curve["handle_left"], curve["handle_right"],
-                                          group_name=pb.name)
-            info["per_curve"].append(len(curve["frames"]))
-        info["kept"] += int(fit["total_keys"])
-        info["total"] += int(values.size)
-        info["max_error_deg"] = max(info["max_error_deg"], float(fit["max_error_deg"]))
-        rebuilt[pb.name] = (np.ascontiguousarray(fit["rebuilt"]), mode)
-    info["hand_mm"] = max(_hand_error_m(arms, solution, side, rebuilt) for side in SIDES) * 1000.0
-    return info
-
-
-def _hand_error_m(arms, solution, side, rebuilt):
-    """Largest distance (metres) between the wrist of the rebuilt upper arm
-    and forearm curves and the solution's wrist."""
-    rest = arms["rest"]
-    i0 = 1 + 3 * SIDES.index(side)
-    (upper, upper_mode), (fore, fore_mode) = rebuilt[rest["names"][i0]], rebuilt[rest["names"][i0 + 1]]
-    _w, largest = midimotion._core.generate.wrist_positions(
-        rest["rest"][i0], rest["rest"][i0 + 1], rest["rest"][i0 + 2], upper, upper_mode, fore, fore_mode,
-        parent=rest["parent_rest"][i0], parent_pose=solution[side]["parent_pose"],
-        forearm_chain=arms["chains"][side][0], hand_chain=arms["chains"][side][1],
-        reference=np.ascontiguousarray(solution[side]["wrist"]))
-    return float(largest) * rig.bone_map(arms["object"]).metres_per_unit
-
-
 def _key_fk_switches(channels, arms, first_frame, last_frame):
     """Keys each arm's IK/FK switch (a generated Rigify rig's IK_FK on
     upper_arm_parent.L/.R) to FK, constant from the first to the last
@@ -407,6 +317,12 @@ def _fit_allowance(arms, solution, reduce_info):
     return bound * metres, 3.0 * err
 
 
+def _role_index(side, part):
+    """Where the bone of a side's 'upper_arm', 'forearm' or 'hand' stands in
+    the mapped bones (rig.ROLES order)."""
+    return rig.ROLES.index("%s_%s" % (side, part))
+
+
 def check_hands_follow(scene, arms, solution, start_frame, reduce_info=None):
     """Evaluates the rig (constraints applied) at frames spread over the
     generated range and compares the mapped hand bones' pose matrices with
@@ -419,10 +335,12 @@ def check_hands_follow(scene, arms, solution, start_frame, reduce_info=None):
     obj = arms["object"]
     rest = arms["rest"]
     names = rest["names"]
-    hands = [names[3], names[6]]
+    hand_index = [_role_index(side, "hand") for side in SIDES]
+    upper_index = [_role_index(side, "upper_arm") for side in SIDES]
+    hands = [names[i] for i in hand_index]
     # The upper arms' real parents: the hands are compared in their frames,
     # so a body the user animates under the arms does not count.
-    parents = [rest["parent_names"][1], rest["parent_names"][4]]
+    parents = [rest["parent_names"][i] for i in upper_index]
     n = solution["left"]["wrist"].shape[0]
     index = np.unique(np.linspace(0, n - 1, min(FOLLOW_SAMPLES, n)).round().astype(np.int64))
     sampled = hands + [p for p in parents if p]
@@ -436,7 +354,7 @@ def check_hands_follow(scene, arms, solution, start_frame, reduce_info=None):
         if parents[s]:
             assumed = solution[side]["parent_pose"]
             assumed = (np.asarray(assumed)[index] if assumed is not None
-                       else np.repeat(rest["parent_pose"][1 + 3 * s][None], index.size, axis=0))
+                       else np.repeat(rest["parent_pose"][upper_index[s]][None], index.size, axis=0))
             frames_parent = {"expected_parent": np.ascontiguousarray(assumed),
                              "evaluated_parent": np.ascontiguousarray(matrices[:, sampled.index(parents[s])])}
         check = dict(midimotion._core.generate.check_follow(
@@ -556,11 +474,11 @@ def _plan(context, settings, model, song_pg, song, opts, warnings):
             track_index = -1 if track_index is None else track_index
         track_index, track = _song_track(song, track_index)
         arms = rig_arms(obj)
-        for k in range(settings.variations):
-            solved = solve_variation(scene, arms, model, track.notes, int(track.program), float(song.duration_s),
-                                     opts, settings.seed + k)
-            warnings += _reach_guard(obj, settings.seed + k, solved[3])
-            planned.append((track_index, track, obj, arms, k, solved))
+        solved = solve_variations(scene, arms, model, track.notes, int(track.program), float(song.duration_s), opts,
+                                  settings.seed, settings.variations, scene.frame_start)
+        for k, one in enumerate(solved):
+            warnings += _reach_guard(obj, settings.seed + k, one[2])
+            planned.append((track_index, track, obj, arms, k, one))
     return planned
 
 
@@ -600,9 +518,7 @@ def generate(context):
         if k == 0:
             _make_room(obj, settings.layering)
         opts["action_name"] = lambda s, ti=track_index: _action_name(song_pg.name, ti, settings.speed, s)
-        channels, info = generate_variation(scene, arms, model, track.notes, int(track.program),
-                                            float(song.duration_s), opts, settings.seed + k, start_frame,
-                                            solved=solved)
+        channels, info = generate_variation(scene, arms, opts, solved, start_frame)
         info["first_frame"], info["last_frame"] = start_frame, start_frame + info["frames"] - 1
         if k == 0:
             keyframes.assign_action(obj, channels)

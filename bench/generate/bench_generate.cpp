@@ -12,6 +12,7 @@
 #include <ctime>
 
 #include "midimotion/core/rng.h"
+#include "midimotion/generate/bvh_arms.h"
 #include "midimotion/generate/generator.h"
 #include "midimotion/generate/ik.h"
 
@@ -41,23 +42,13 @@ int main(int argc, char** argv) {
   job.params.speed = 0;
 
   // A Blender-like rig: left arm along +X, right along -X, facing -Y.
-  auto bone = [](const core::Vec3& head, const core::Vec3& tail) {
-    const core::Vec3 y = (tail - head).normalized();
-    const core::Vec3 x = y.cross(core::Vec3::UnitZ()).normalized();
-    core::Mat4 m = core::Mat4::Identity();
-    m.block<3, 1>(0, 0) = x;
-    m.block<3, 1>(0, 1) = y;
-    m.block<3, 1>(0, 2) = x.cross(y);
-    m.block<3, 1>(0, 3) = head;
-    return m;
-  };
   mg::ArmRig rigs[2];
   for (int s = 0; s < 2; ++s) {
     const double sx = s == 0 ? 1.0 : -1.0;
     const core::Vec3 sh(sx * 0.18, 0, 1.4), el(sx * 0.49, 0.02, 1.4), wr(sx * 0.78, 0, 1.4), tip(sx * 0.88, 0, 1.4);
-    rigs[s].upper_arm = bone(sh, el);
-    rigs[s].forearm = bone(el, wr);
-    rigs[s].hand = bone(wr, tip);
+    rigs[s].upper_arm = mg::rest_bone(sh, el);
+    rigs[s].forearm = mg::rest_bone(el, wr);
+    rigs[s].hand = mg::rest_bone(wr, tip);
   }
   mg::BodyFrame body = mg::body_frame_from_shoulders(core::Vec3(0.18, 0, 1.4), core::Vec3(-0.18, 0, 1.4),
                                                      core::Vec3::UnitZ());

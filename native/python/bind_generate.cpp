@@ -10,9 +10,11 @@
 #include <Eigen/Geometry>
 #include <cstring>
 
+#include "bind_generate_util.h"
 #include "bind_util.h"
 #include "midimotion/core/error.h"
 #include "midimotion/core/params.h"
+#include "midimotion/generate/bvh_arms.h"
 #include "midimotion/generate/generator.h"
 #include "midimotion/generate/ik.h"
 #include "midimotion/generate/keys.h"
@@ -27,225 +29,10 @@ namespace py = pybind11;
 
 namespace midimotion::python {
 
-namespace {
-
-core::Vector vector_of(const Array& a, const char* field) {
-  if (a.ndim() != 1) bad(field, "expected a 1-D array");
-  core::Vector v(a.shape(0));
-  if (a.size()) std::memcpy(v.data(), a.data(), sizeof(double) * static_cast<std::size_t>(a.size()));
-  return v;
-}
-
-core::Positions positions_of(const Array& a, const char* field) {
-  if (a.ndim() != 2 || a.shape(1) != 3) bad(field, "expected an N x 3 array");
-  core::Positions p(a.shape(0), 3);
-  if (a.size()) std::memcpy(p.data(), a.data(), sizeof(double) * static_cast<std::size_t>(a.size()));
-  return p;
-}
-
-core::Vec3 vec3_of(py::handle h, const char* field, const core::Vec3& fallback) {
-  if (h.is_none()) return fallback;
-  Array a = py::cast<Array>(h);
-  if (a.size() != 3) bad(field, "expected 3 values");
-  return core::Vec3(a.data()[0], a.data()[1], a.data()[2]);
-}
-
-core::Mat4 mat4_of(py::handle h, const char* field, const core::Mat4& fallback) {
-  if (h.is_none()) return fallback;
-  Array a = py::cast<Array>(h);
-  if (a.ndim() != 2 || a.shape(0) != 4 || a.shape(1) != 4) bad(field, "expected a 4 x 4 matrix");
-  core::Mat4 m;
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) m(r, c) = a.data()[r * 4 + c];
-  return m;
-}
-
-core::Mat3 mat3_of(py::handle h, const char* field, const core::Mat3& fallback) {
-  if (h.is_none()) return fallback;
-  Array a = py::cast<Array>(h);
-  if (a.ndim() != 2 || a.shape(0) < 3 || a.shape(1) < 3 || a.shape(0) > 4 || a.shape(1) > 4)
-    bad(field, "expected a 3 x 3 rotation (or a 4 x 4 matrix whose rotation is used)");
-  core::Mat3 m;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) m(r, c) = a.data()[r * a.shape(1) + c];
-  return m;
-}
-
-// frames x 4 x 4 (or frames x 16) -> frames x 16 row-major.
-core::RowMatrix matrices_of(py::handle h, const char* field) {
-  if (h.is_none()) return core::RowMatrix();
-  Array a = py::cast<Array>(h);
-  const bool ok = (a.ndim() == 3 && a.shape(1) == 4 && a.shape(2) == 4) ||
-                  (a.ndim() == 2 && a.shape(1) == 16);
-  if (!ok) bad(field, "expected frames x 4 x 4 matrices");
-  core::RowMatrix m(a.shape(0), 16);
-  if (a.size()) std::memcpy(m.data(), a.data(), sizeof(double) * static_cast<std::size_t>(a.size()));
-  return m;
-}
-
-py::array_t<double> to_array(const core::RowMatrix& m) {
-  py::array_t<double> out({static_cast<py::ssize_t>(m.rows()), static_cast<py::ssize_t>(m.cols())});
-  if (m.size()) std::memcpy(out.mutable_data(), m.data(), sizeof(double) * static_cast<std::size_t>(m.size()));
-  return out;
-}
-
-py::array_t<double> to_array(const core::Positions& m) {
-  py::array_t<double> out({static_cast<py::ssize_t>(m.rows()), py::ssize_t{3}});
-  if (m.size()) std::memcpy(out.mutable_data(), m.data(), sizeof(double) * static_cast<std::size_t>(m.size()));
-  return out;
-}
-
-py::array_t<double> to_matrices(const core::RowMatrix& m) {
-  py::array_t<double> out({static_cast<py::ssize_t>(m.rows()), py::ssize_t{4}, py::ssize_t{4}});
-  if (m.size()) std::memcpy(out.mutable_data(), m.data(), sizeof(double) * static_cast<std::size_t>(m.size()));
-  return out;
-}
-
-py::dict report_dict(const generate::GenerationReport& r) {
-  py::dict d;
-  d["humps"] = r.humps;
-  d["candidates"] = r.candidates;
-  d["peaks"] = r.peaks;
-  d["trimmed"] = r.trimmed;
-  d["clamps"] = r.clamps;
-  d["minima_first"] = r.minima_first;
-  d["minima_second"] = r.minima_second;
-  d["minima_centre"] = r.minima_centre;
-  d["axis_changes"] = r.axis_changes;
-  d["resampled"] = r.resampled;
-  d["unreachable"] = r.unreachable;
-  d["t_seg_min_s"] = r.t_seg_min_s;
-  return d;
-}
-
-std::vector<std::pair<double, double>> phrases_of(py::handle h) {
-  std::vector<std::pair<double, double>> out;
-  if (h.is_none()) return out;
-  Array a = py::cast<Array>(h);
-  if (a.size() == 0) return out;
-  if (a.ndim() != 2 || a.shape(1) != 2) bad("phrases", "expected an N x 2 array of (start_s, end_s)");
-  for (py::ssize_t i = 0; i < a.shape(0); ++i) out.emplace_back(a.data()[2 * i], a.data()[2 * i + 1]);
-  return out;
-}
-
-
-// A bone's rest matrix (Blender convention: local Y from head to tail).
-core::Mat4 rest_bone(const core::Vec3& head, const core::Vec3& tail) {
-  const core::Vec3 y = (tail - head).normalized();
-  const core::Vec3 x = y.cross(core::Vec3::UnitZ()).normalized();
-  core::Mat4 m = core::Mat4::Identity();
-  m.block<3, 1>(0, 0) = x;
-  m.block<3, 1>(0, 1) = y;
-  m.block<3, 1>(0, 2) = x.cross(y);
-  m.block<3, 1>(0, 3) = head;
-  return m;
-}
-
-core::Mat3 pose_rot(const core::RowMatrix& pose, Eigen::Index i) {
-  core::Mat3 r;
-  for (int a = 0; a < 3; ++a)
-    for (int b = 0; b < 3; ++b) r(a, b) = pose(i, a * 4 + b);
-  return r;
-}
-
-// The solved arms of a take on a small skeleton in the body frame (BVH is Y
-// up; the body frame's x left, y up, z forward is used as is): Chest at the
-// shoulders' midpoint, then per side upper arm, forearm, hand, fingertip.
-// Arm segments from the take's arm length (0: 0.6 m): upper arm 52 %,
-// forearm 48 %, hand 18 %, shoulders 30 % of it either side of the chest.
-io::Clip arms_clip(const core::Take& take, double wrist_exaggeration, double reach_margin,
-                   int* unreachable) {
-  io::Clip clip;
-  clip.frame_time = 1.0 / take.fps;
-  clip.radians_per_unit = 3.14159265358979323846 / 180.0;
-  auto& joints = clip.skeleton.joints;
-  const int channel_root = 6, channel_joint = 3;
-  io::Joint chest;
-  chest.name = "Chest";
-  chest.channels = {io::Channel::kXpos, io::Channel::kYpos, io::Channel::kZpos,
-                    io::Channel::kZrot, io::Channel::kXrot, io::Channel::kYrot};
-  joints.push_back(chest);
-  const Eigen::Index n = take.frames();
-  clip.values = core::RowMatrix::Zero(n, channel_root + 6 * channel_joint);
-  *unreachable = 0;
-  for (int side = 0; side < 2; ++side) {
-    const double arm = (side == 0 ? take.left_arm_length : take.right_arm_length) > 0
-                           ? (side == 0 ? take.left_arm_length : take.right_arm_length)
-                           : 0.6;
-    const double sx = side == 0 ? 1.0 : -1.0;  // body x is the performer's left
-    const core::Vec3 sh(sx * 0.3 * arm, 0, 0), el = sh + core::Vec3(sx * 0.52 * arm, 0, 0);
-    const core::Vec3 wr = el + core::Vec3(sx * 0.48 * arm, 0, 0), tip = wr + core::Vec3(sx * 0.18 * arm, 0, 0);
-    const std::string prefix = side == 0 ? "Left" : "Right";
-    const int base = static_cast<int>(joints.size());
-    const core::Vec3 offsets[4] = {sh, el - sh, wr - el, tip - wr};
-    const char* names[4] = {"UpperArm", "Forearm", "Hand", "Tip"};
-    for (int b = 0; b < 4; ++b) {
-      io::Joint j;
-      j.name = prefix + names[b];
-      j.parent = b == 0 ? 0 : base + b - 1;
-      j.offset = offsets[b];
-      if (b < 3) {
-        j.channels = {io::Channel::kZrot, io::Channel::kXrot, io::Channel::kYrot};
-        j.first_channel = channel_root + (side * 3 + b) * channel_joint;
-      } else {
-        j.end_site = true;
-        j.first_channel = channel_root + 6 * channel_joint;
-      }
-      joints.push_back(j);
-    }
-    generate::ArmRig rig;
-    rig.upper_arm = rest_bone(sh, el);
-    rig.forearm = rest_bone(el, wr);
-    rig.hand = rest_bone(wr, tip);
-    rig.body = core::Mat3::Identity();
-    generate::ArmSolveOptions opt;
-    opt.fps = take.fps;
-    opt.wrist_exaggeration = wrist_exaggeration;
-    opt.reach_margin = reach_margin;
-    const auto sol = generate::solve_arm(rig, side == 0 ? take.left : take.right, core::RowMatrix(), opt);
-    *unreachable += sol.unreachable;
-    const core::Mat3 rests[3] = {rig.upper_arm.topLeftCorner<3, 3>(), rig.forearm.topLeftCorner<3, 3>(),
-                                 rig.hand.topLeftCorner<3, 3>()};
-    core::Vec3 prev[3];
-    for (Eigen::Index i = 0; i < n; ++i) {
-      // BVH joints have identity rest frames: world W = G R_rest^-1.
-      core::Mat3 w[3];
-      for (int b = 0; b < 3; ++b) w[b] = pose_rot(sol.pose[b], i) * rests[b].transpose();
-      const core::Mat3 local[3] = {w[0], w[0].transpose() * w[1], w[1].transpose() * w[2]};
-      for (int b = 0; b < 3; ++b) {
-        // Zrotation Xrotation Yrotation: R = Rz Rx Ry, Blender's order "YXZ".
-        const core::Vec3 e = generate::matrix_to_euler(local[b], generate::EulerOrder::kYXZ,
-                                                       i == 0 ? nullptr : &prev[b]);
-        prev[b] = e;
-        const int c = channel_root + (side * 3 + b) * channel_joint;
-        const double k = 180.0 / 3.14159265358979323846;
-        clip.values(i, c) = e.z() * k;
-        clip.values(i, c + 1) = e.x() * k;
-        clip.values(i, c + 2) = e.y() * k;
-      }
-    }
-  }
-  // Joints must be parent-first with contiguous channels: Chest, Left..., Right...
-  return clip;
-}
-
-}  // namespace
-
-static py::dict hand_motion_dict(const generate::HandMotion& m) {
-  py::dict d;
-  d["positions"] = to_array(m.positions);
-  d["velocities"] = to_array(m.velocities);
-  d["peak_times_s"] = to_numpy(m.peak_times_s);
-  d["peak_probability"] = to_numpy(m.peak_probability);
-  d["control_times_s"] = to_numpy(m.control_times_s);
-  d["control_points"] = to_array(m.control_points);
-  d["axes_rad"] = to_numpy(m.axes_rad);
-  d["fps"] = m.fps;
-  d["report"] = report_dict(m.report);
-  return d;
-}
+void bind_generate_rig(py::module_& m);
 
 void bind_generate(py::module_& m) {
+  bind_generate_rig(m);
   m.attr("QUARTIC_SPEED_FACTOR") = generate::kQuarticSpeedFactor;
   m.attr("QUARTIC_ACCEL_FACTOR") = generate::kQuarticAccelFactor;
   m.attr("EULER_ORDERS") = py::make_tuple("XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX");
@@ -406,24 +193,7 @@ rests at its motion centre.)doc");
           py::gil_scoped_release release;
           s = generate::solve_arm(rig, tgt, pp, opt);
         }
-        py::dict d;
-        const char* names[3] = {"upper_arm", "forearm", "hand"};
-        for (int b = 0; b < 3; ++b) {
-          d[(std::string(names[b]) + "_quaternion").c_str()] = to_array(s.quaternion[b]);
-          d[(std::string(names[b]) + "_euler").c_str()] = to_array(s.euler[b]);
-          if (matrices) d[(std::string(names[b]) + "_matrix").c_str()] = to_matrices(s.pose[b]);
-        }
-        d["shoulder"] = to_array(s.shoulder);
-        d["elbow"] = to_array(s.elbow);
-        d["wrist"] = to_array(s.wrist);
-        d["roll"] = py::array_t<double>(s.roll.size(), s.roll.data());
-        d["unreachable"] = s.unreachable;
-        d["unreachable_fraction"] = s.unreachable_fraction;
-        d["max_target_distance"] = s.max_target_distance;
-        d["max_reach_ratio"] = s.max_reach_ratio;
-        d["upper_length"] = s.upper_length;
-        d["lower_length"] = s.lower_length;
-        return d;
+        return arm_solution_dict(s, matrices);
       },
       py::arg("upper_arm"), py::arg("forearm"), py::arg("hand"), py::arg("targets"), py::kw_only(),
       py::arg("parent") = py::none(), py::arg("parent_pose") = py::none(),
@@ -636,7 +406,7 @@ rotation error of the rebuilt curves), max_channel_error, total_keys, structural
         int unreachable = 0;
         {
           py::gil_scoped_release release;
-          io::Clip clip = arms_clip(take, wrist_exaggeration, reach_margin, &unreachable);
+          io::Clip clip = generate::take_arms_clip(take, wrist_exaggeration, reach_margin, &unreachable);
           io::write_bvh(clip, path);
         }
         return unreachable;

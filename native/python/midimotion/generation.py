@@ -5,8 +5,12 @@ hand motion in the body frame out.
 features with the model's own music parameters at the output frame rate,
 predicts each hand's curves and generates the motion natively
 (``_core.generate.generate``). The result's take can be written as a CSV
-take, solved onto a rig (``_core.generate.solve_arm``) or written as BVH
-(``_core.generate.write_bvh``).
+take or as BVH (``_core.generate.write_bvh``).
+
+``on_rig(model, notes, rig, ...)`` is generation onto a rig in one native
+call per variation (``_core.generate.RigGeneration``): the motion, both arms
+solved by the IK and each bone's rotation curves and keys, what the add-on's
+Generate and ``midimotion generate --bvh`` use.
 """
 
 import numpy as np
@@ -84,17 +88,41 @@ def generate(model, notes, program=0, params=None, duration_s=None, features=Non
     frames = _frames(duration_s, params.fps)
     out = _core.generate.generate(model, features, params, rig_arm_length=rig_arm_length,
                                   rig_shoulders=rig_shoulders, frames=frames)
-    hands = {side: out[side] for side in SIDES}
+    phrases = np.asarray(features.phrases, dtype=np.float64).reshape(-1, 2)
+    return _result(out["take"], {side: out[side] for side in SIDES}, out["trained"], params, phrases)
+
+
+def _result(take, hands, trained, params, phrases):
+    """A GenerationResult with the report: per hand, their totals, the take's
+    size and the variation's speed and seed."""
     report = {side: dict(hands[side]["report"]) for side in SIDES}
     for key in _TOTALS:
         report[key] = int(sum(report[side].get(key, 0) for side in SIDES))
-    take = out["take"]
     report.update(frames=int(take.frames), fps=float(params.fps), duration_s=float(take.duration_s),
                   speed=SPEEDS[params.speed],
-                  seed=int(params.seed), trained={side: bool(t) for side, t in zip(SIDES, out["trained"])})
+                  seed=int(params.seed), trained={side: bool(t) for side, t in zip(SIDES, trained)})
     peaks = {side: np.asarray(hands[side]["peak_times_s"], dtype=np.float64) for side in SIDES}
-    phrases = np.asarray(features.phrases, dtype=np.float64).reshape(-1, 2)
     return GenerationResult(take, report, peaks, phrases, hands)
+
+
+def on_rig(model, notes, rig, program=0, params=None, count=1, duration_s=None, keys="EVERY_FRAME",
+           tolerance_deg=0.5, first_frame=0.0):
+    """Generation onto a rig (``_core.generate.RigGeneration``): yields
+    (GenerationResult, RigVariation) for seeds params.seed, params.seed + 1,
+    ... (``count`` of them), one at a time; the music features are extracted
+    once, natively. rig: ``_core.generate.RigAtRest``; keys: EVERY_FRAME,
+    REDUCED or SPARSE within tolerance_deg (first_frame: the scene frame of
+    generated frame 0, for the Bezier handles)."""
+    params = _params(params)
+    params.validate()
+    job = _core.generate.RigGeneration(model, notes, rig, program=int(program), params=params, variations=int(count),
+                                       duration_s=-1.0 if duration_s is None else float(duration_s), keys=keys,
+                                       tolerance_deg=float(tolerance_deg), first_frame=float(first_frame))
+    for k in range(len(job)):
+        v = job.variation(k)
+        p = _core.GenerateParams.from_dict(params.to_dict())
+        p.seed = int(v.seed)
+        yield _result(v.take, v.hands, v.trained, p, v.phrases), v
 
 
 def generate_variations(model, notes, program=0, params=None, count=1, **kwargs):

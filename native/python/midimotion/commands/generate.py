@@ -67,6 +67,32 @@ def song_name(song):
     return getattr(song, "name", "") or "the song"
 
 
+class _OnRig:
+    """A variation generated onto the BVH writer's skeleton, and that skeleton."""
+
+    def __init__(self, rig, generated):
+        self.rig = rig
+        self.generated = generated
+
+
+def _variations(model, track, params, args):
+    """(GenerationResult, _OnRig or None) per seed, one at a time. With
+    --bvh the motion is generated onto the BVH skeleton of the model's arm
+    lengths in one native call (what the add-on's Generate makes on a rig);
+    without it, the motion alone."""
+    from .. import _core, generation
+
+    if not args.bvh:
+        for result in generation.iter_variations(model, track.notes, track.program, params, count=args.variations,
+                                                 duration_s=args.duration):
+            yield result, None
+        return
+    rig = _core.generate.RigAtRest.bvh_arms((model.left.arm_length, model.right.arm_length))
+    for result, generated in generation.on_rig(model, track.notes, rig, track.program, params,
+                                               count=args.variations, duration_s=args.duration):
+        yield result, _OnRig(rig, generated)
+
+
 def run(args):
     from .. import _core, generation
 
@@ -86,11 +112,9 @@ def run(args):
         params.wrist_exaggeration = args.wrist_exaggeration
     params.validate()
     t0 = time.perf_counter()
-    results = generation.iter_variations(model, track.notes, track.program, params, count=args.variations,
-                                         duration_s=args.duration)
     many = args.variations > 1
     reports = []
-    for k, result in enumerate(results):
+    for k, (result, variation) in enumerate(_variations(model, track, params, args)):
         seed = args.seed + k
         csv_path = _with_seed(args.output, seed, many)
         metadata = {"generator": "midimotion generate", "model": os.path.basename(args.model),
@@ -101,13 +125,12 @@ def run(args):
         report.update(track=index, output=csv_path)
         if args.bvh:
             bvh_path = _with_seed(args.bvh, seed, many)
-            report["unreachable"] = int(_core.generate.write_bvh(bvh_path, result.take,
-                                                                 wrist_exaggeration=params.wrist_exaggeration,
-                                                                 reach_margin=params.reach_margin))
+            _core.generate.write_arms_bvh(bvh_path, variation.rig, variation.generated, params.fps)
+            report["unreachable"] = int(sum(variation.generated.solution[s]["unreachable"] for s in ("left", "right")))
             report["bvh"] = bvh_path
         report["peak_times_s"] = {s: [round(float(t), 6) for t in result.peak_times_s[s]] for s in ("left", "right")}
         reports.append(report)
-        del result
+        del result, variation
     seconds = time.perf_counter() - t0
     if args.json:
         print(json.dumps({"seconds": seconds, "variations": reports}, indent=2, sort_keys=True))
