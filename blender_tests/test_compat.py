@@ -39,3 +39,27 @@ def test_train_progress_is_a_bar_from_4_0_and_a_disabled_slider_before():
     else:
         assert bars == [] and len(sliders) == 1 and sliders[0][1]["slider"]
     assert not any(name == "operator" and a[:1] == ("midimotion.train",) for name, a, _kw in calls)
+
+
+def test_the_pose_maps_material_is_made_without_deprecated_calls():
+    """5.0 deprecates Material.use_nodes (a new material has its tree); the
+    pose map's emission material is built on every version without a
+    deprecation warning, and shows the map's colours."""
+    import importlib
+    import warnings
+
+    from blender_version import ADDON
+
+    posemap = importlib.import_module(ADDON + ".blender.posemap")
+    old = bpy.data.materials.get("MIDI Motion Pose Map")
+    if old is not None:
+        bpy.data.materials.remove(old)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        mat = posemap._material()
+    assert not [w for w in caught if issubclass(w.category, DeprecationWarning)], [str(w.message) for w in caught]
+    nodes = mat.node_tree.nodes
+    colour = next(n for n in nodes if n.bl_idname == "ShaderNodeVertexColor")
+    assert colour.layer_name == "pose_map"
+    out = next(n for n in nodes if n.bl_idname == "ShaderNodeOutputMaterial")
+    assert out.inputs["Surface"].links[0].from_node.bl_idname == "ShaderNodeEmission"

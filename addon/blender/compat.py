@@ -31,6 +31,10 @@ difference names the versions and the test of blender_tests/ that guards it
   Guard: test_midi_import.py::test_sound_strip_when_fluidsynth_is_there (warnings are errors there).
 * The progress bar, 4.0+: ``UILayout.progress``; before, a disabled slider.
   Guard: test_compat.py::test_train_progress_is_a_bar_from_4_0_and_a_disabled_slider_before.
+* Material node trees, 5.0: a new material has its node tree already and
+  ``Material.use_nodes`` is deprecated (it warns, and goes in 6.0); before,
+  the tree is made by setting ``use_nodes``.
+  Guard: test_compat.py::test_the_pose_maps_material_is_made_without_deprecated_calls.
 * The compiled core: built for one CPython ABI (the one Blender embeds; 3.4
   to 5.0 all embed 3.11, 5.1+ embeds 3.13). A Blender whose Python has no
   build gets a message saying so instead of an ImportError.
@@ -156,6 +160,15 @@ def progress_bar(layout, owner, prop, factor, text):
 
 
 # ---- The compiled core ---------------------------------------------------------
+
+# ---- Materials ----------------------------------------------------------------
+
+def material_node_tree(material):
+    """The node tree of ``material``, made where this Blender needs asking."""
+    if material.node_tree is None:
+        material.use_nodes = True
+    return material.node_tree
+
 
 def core_builds(package_dir):
     """The compiled core's file names in the bundled ``midimotion`` package."""

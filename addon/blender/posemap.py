@@ -4,7 +4,7 @@ and keying from it (SPEC 6, thesis B.3).
 * ``read_postures``: the local rotations of the chosen pose bones at every
   frame of each Action, as quaternions (w, x, y, z), from the Actions'
   F-curves (``FCurve.evaluate``; Euler and axis-angle channels are turned
-  into quaternions by ``mathutils``, Blender's own conversion).
+  into quaternions by the core, ``_core.rotations_to_quaternions``).
 * ``PoseMapJob``: the native embedding (``_core.posemap.embed_postures``)
   in a background thread with progress and cancel, like ``TrainingJob``.
 * ``store_map``: the map object, a flat mesh beside the rig with one small
@@ -98,13 +98,10 @@ def _curve_values(by_path, path, count, frames, default):
 def _bone_quaternions(action, pb, by_path, frames):
     base = 'pose.bones["%s"].' % pb.name.replace('"', '\\"')
     mode = pb.rotation_mode
-    if mode == "QUATERNION":
-        return _curve_values(by_path, base + "rotation_quaternion", 4, frames, (1.0, 0.0, 0.0, 0.0))
-    if mode == "AXIS_ANGLE":
-        aa = _curve_values(by_path, base + "rotation_axis_angle", 4, frames, (0.0, 0.0, 1.0, 0.0))
-        return np.array([tuple(mathutils.Quaternion(v[1:], v[0])) for v in aa])
-    eu = _curve_values(by_path, base + "rotation_euler", 3, frames, (0.0, 0.0, 0.0))
-    return np.array([tuple(mathutils.Euler(v, mode).to_quaternion()) for v in eu])
+    prop, count = keyframes.rotation_property(mode)
+    default = {"QUATERNION": (1.0, 0.0, 0.0, 0.0), "AXIS_ANGLE": (0.0, 0.0, 1.0, 0.0)}.get(mode, (0.0, 0.0, 0.0))
+    values = _curve_values(by_path, base + prop, count, frames, default)
+    return midimotion._core.rotations_to_quaternions(values, mode)
 
 
 def action_frames(action):
@@ -212,14 +209,14 @@ def _material():
     mat = bpy.data.materials.get("MIDI Motion Pose Map")
     if mat is None:
         mat = bpy.data.materials.new("MIDI Motion Pose Map")
-        mat.use_nodes = True
-        nodes = mat.node_tree.nodes
+        tree = compat.material_node_tree(mat)
+        nodes = tree.nodes
         attr = nodes.new("ShaderNodeVertexColor")
         attr.layer_name = "pose_map"
         emit = nodes.new("ShaderNodeEmission")
         out = nodes.get("Material Output")
-        mat.node_tree.links.new(attr.outputs["Color"], emit.inputs["Color"])
-        mat.node_tree.links.new(emit.outputs["Emission"], out.inputs["Surface"])
+        tree.links.new(attr.outputs["Color"], emit.inputs["Color"])
+        tree.links.new(emit.outputs["Emission"], out.inputs["Surface"])
     return mat
 
 
@@ -328,15 +325,11 @@ def restore_pose(arm, saved):
 
 
 def _in_mode(pb, q):
-    """Quaternion q (w, x, y, z) as the bone's rotation property value."""
-    quat = mathutils.Quaternion(q)
+    """Quaternion q (w, x, y, z) as the bone's rotation property value (an
+    Euler rotation closest to the bone's current one)."""
     mode = pb.rotation_mode
-    if mode == "QUATERNION":
-        return tuple(q)
-    if mode == "AXIS_ANGLE":
-        axis, angle = quat.to_axis_angle()
-        return (angle, axis[0], axis[1], axis[2])
-    return tuple(quat.to_euler(mode, pb.rotation_euler))
+    previous = tuple(pb.rotation_euler) if mode not in ("QUATERNION", "AXIS_ANGLE") else None
+    return tuple(midimotion._core.quaternions_to_rotations(np.asarray(q, dtype=np.float64)[None], mode, previous)[0])
 
 
 def apply_posture(arm, bones, posture):
@@ -383,12 +376,7 @@ def _path_values(quats, mode):
     angles each made compatible with the previous frame's (no flips)."""
     if mode == "QUATERNION":
         return np.ascontiguousarray(quats)
-    out, prev = [], None
-    for q in quats:
-        e = mathutils.Quaternion(q).to_euler(mode, prev) if prev is not None else mathutils.Quaternion(q).to_euler(mode)
-        out.append(tuple(e))
-        prev = e
-    return np.array(out)
+    return midimotion._core.quaternions_to_rotations(np.ascontiguousarray(quats), mode)
 
 
 def write_path(loaded, frames, postures, tolerance_deg, name="Pose Map Path"):

@@ -6,6 +6,7 @@ namespace py = pybind11;
 
 namespace midimotion::python {
 void bind_core(py::module_& m);
+void bind_rotation(py::module_& m);
 void bind_io(py::module_& m);
 void bind_music(py::module_& m);
 void bind_motion(py::module_& m);
@@ -21,6 +22,7 @@ PYBIND11_MODULE(_core, m) {
   m.doc() = "MIDI Motion native core";
   m.attr("__version__") = MIDIMOTION_VERSION;
   bind_core(m);  // first: registers the error translator the others rely on
+  bind_rotation(m);
   auto io = m.def_submodule("io", "MIDI, ASF/AMC, BVH, CSV takes, raw tracker recordings");
   bind_io(io);
   auto music = m.def_submodule("music", "Music analysis (SPEC 3)");

@@ -20,27 +20,6 @@ constexpr double kPi = 3.14159265358979323846;
   throw core::Error(core::ErrorKind::kInvalidArgument, msg, where);
 }
 
-struct OrderAxes {
-  int i, j, k;  // first, second, third axis applied
-  double parity; // +1 for cyclic orders (XYZ, YZX, ZXY), -1 otherwise
-};
-
-OrderAxes axes_of(EulerOrder o) {
-  switch (o) {
-    case EulerOrder::kXYZ: return {0, 1, 2, 1.0};
-    case EulerOrder::kXZY: return {0, 2, 1, -1.0};
-    case EulerOrder::kYXZ: return {1, 0, 2, -1.0};
-    case EulerOrder::kYZX: return {1, 2, 0, 1.0};
-    case EulerOrder::kZXY: return {2, 0, 1, 1.0};
-    case EulerOrder::kZYX: return {2, 1, 0, -1.0};
-  }
-  return {0, 1, 2, 1.0};
-}
-
-core::Mat3 axis_rotation(int axis, double angle) {
-  return Eigen::AngleAxisd(angle, core::Vec3::Unit(axis)).toRotationMatrix();
-}
-
 // Rotation with columns (a, b', a x b'), b' = b made perpendicular to a.
 core::Mat3 frame_of(const core::Vec3& a, const core::Vec3& b) {
   const core::Vec3 x = a.normalized();
@@ -91,10 +70,6 @@ core::Vec3 swing_apply(const core::Vec3& a, const core::Vec3& b, const core::Vec
   return c * v + k.cross(v) + (k.dot(v) / (1.0 + c)) * k;
 }
 
-double wrap_near(double x, double ref) {
-  return x + 2.0 * kPi * std::round((ref - x) / (2.0 * kPi));
-}
-
 void store_pose(core::RowMatrix& out, Eigen::Index row, const core::Mat3& r, const core::Vec3& p) {
   for (int a = 0; a < 3; ++a) {
     for (int b = 0; b < 3; ++b) out(row, a * 4 + b) = r(a, b);
@@ -107,56 +82,6 @@ void store_pose(core::RowMatrix& out, Eigen::Index row, const core::Mat3& r, con
 }
 
 }  // namespace
-
-EulerOrder euler_order_from_name(const std::string& name) {
-  static const char* names[] = {"XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"};
-  for (int i = 0; i < 6; ++i)
-    if (name == names[i]) return static_cast<EulerOrder>(i);
-  fail("euler_order", "must be one of XYZ, XZY, YXZ, YZX, ZXY, ZYX, got '" + name + "'");
-}
-
-const char* euler_order_name(EulerOrder order) {
-  static const char* names[] = {"XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"};
-  return names[static_cast<int>(order)];
-}
-
-core::Mat3 euler_to_matrix(const core::Vec3& e, EulerOrder order) {
-  const OrderAxes o = axes_of(order);
-  return axis_rotation(o.k, e[o.k]) * axis_rotation(o.j, e[o.j]) * axis_rotation(o.i, e[o.i]);
-}
-
-core::Vec3 matrix_to_euler(const core::Mat3& R, EulerOrder order, const core::Vec3* previous) {
-  // R = R_k(g) R_j(b) R_i(a): R[k][i] = -p sin b, R[k][j] = p cos b sin a,
-  // R[k][k] = cos b cos a. The third angle is not read from R[j][i], R[i][i]
-  // (= cos b times sin g, cos g): near gimbal lock those and the entries
-  // giving a are tiny, so rounding (or a rest matrix that is rigid only to
-  // float precision) makes a and g disagree and the angles describe another
-  // rotation. Instead g is solved from R R_i(-a) = R_k(g) R_j(b), whose j-th
-  // column is R_k(g) e_j = cos g e_j - p sin g e_i whatever a is; the result
-  // then reproduces R to rounding for any cos b.
-  const OrderAxes o = axes_of(order);
-  const double p = o.parity;
-  const double cb = std::hypot(R(o.k, o.j), R(o.k, o.k));
-  // At gimbal lock only a combination of a and g is defined: a = 0, g takes it.
-  const double a = cb > 1e-12 ? std::atan2(p * R(o.k, o.j), R(o.k, o.k)) : 0.0;
-  const double b = std::atan2(-p * R(o.k, o.i), cb);
-  const double sa = std::sin(a), ca = std::cos(a);
-  const double g = std::atan2(sa * R(o.i, o.k) - p * ca * R(o.i, o.j), ca * R(o.j, o.j) - p * sa * R(o.j, o.k));
-  core::Vec3 e1, e2;
-  e1[o.i] = a;
-  e1[o.j] = b;
-  e1[o.k] = g;
-  // The other solution: (a + pi, pi - b, g + pi), wrapped into (-pi, pi].
-  e2[o.i] = a > 0.0 ? a - kPi : a + kPi;
-  e2[o.j] = b > 0.0 ? kPi - b : -kPi - b;
-  e2[o.k] = g > 0.0 ? g - kPi : g + kPi;
-  if (!previous) return e1.cwiseAbs().sum() <= e2.cwiseAbs().sum() ? e1 : e2;
-  for (int c = 0; c < 3; ++c) {
-    e1[c] = wrap_near(e1[c], (*previous)[c]);
-    e2[c] = wrap_near(e2[c], (*previous)[c]);
-  }
-  return (e1 - *previous).cwiseAbs().sum() <= (e2 - *previous).cwiseAbs().sum() ? e1 : e2;
-}
 
 core::Mat3 blender_body_rotation() {
   core::Mat3 r;

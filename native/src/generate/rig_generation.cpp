@@ -20,12 +20,6 @@ constexpr const char* kRoleNames[kRigRoles] = {"chest",          "left_upper_arm
   throw core::Error(core::ErrorKind::kInvalidArgument, message, where);
 }
 
-bool is_euler(const std::string& mode) {
-  for (const char* order : {"XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"})
-    if (mode == order) return true;
-  return false;
-}
-
 std::string bone_label(const RigBone& bone, int role) {
   return bone.name.empty() ? std::string(kRoleNames[role]) : "bone '" + bone.name + "'";
 }
@@ -71,7 +65,7 @@ SideSolution solve_side(const RigArms& arms, int side, const core::Positions& mo
   opt.pose_matrices = true;
   for (int b = 0; b < 3; ++b) {
     const std::string& mode = rig.bones[arm_role(side, b)].rotation_mode;
-    opt.euler[b] = is_euler(mode) ? euler_order_from_name(mode) : EulerOrder::kXYZ;
+    opt.euler[b] = core::is_euler_order(mode) ? euler_order_from_name(mode) : EulerOrder::kXYZ;
   }
   s.ik = solve_arm(arms.arm[side], s.targets, s.parent_pose, opt);
   return s;
@@ -128,7 +122,7 @@ void RigAtRest::validate() const {
     if (role == kChest) continue;
     if (!(std::isfinite(b.length) && b.length > 0.0))
       invalid(std::string(kRoleNames[role]) + ".length", label + " has no length (" + std::to_string(b.length) + ")");
-    if (b.rotation_mode != "QUATERNION" && !is_euler(b.rotation_mode))
+    if (b.rotation_mode != "QUATERNION" && !core::is_euler_order(b.rotation_mode))
       invalid(std::string(kRoleNames[role]) + ".rotation_mode",
               label + " uses rotation mode " + b.rotation_mode + "; use quaternion or an Euler order");
   }

@@ -24,7 +24,7 @@
 //   the add-on checks the evaluated result.
 // - Quaternions are (w, x, y, z). Euler angles are stored by axis (x, y, z)
 //   like Blender's rotation_euler; the order names the axis applied first:
-//   "XYZ" means R = Rz * Ry * Rx.
+//   "XYZ" means R = Rz * Ry * Rx (core/rotation.h).
 // - The body frame (SPEC 1.2) is x to the performer's left, y up, z forward.
 //   ArmRig::body gives its axes in armature space (columns). For a Blender
 //   character facing -Y with Z up that is x = +X, y = +Z, z = -Y.
@@ -52,23 +52,18 @@
 #include <string>
 #include <vector>
 
+#include "midimotion/core/rotation.h"
 #include "midimotion/core/types.h"
 
 namespace midimotion::generate {
 
-// Euler orders, named as Blender's rotation_mode ("XYZ": X applied first).
-enum class EulerOrder : int { kXYZ = 0, kXZY = 1, kYXZ = 2, kYZX = 3, kZXY = 4, kZYX = 5 };
-EulerOrder euler_order_from_name(const std::string& name);  // throws InvalidArgument
-const char* euler_order_name(EulerOrder order);
-
-// Rotation matrix of Euler angles (x, y, z by axis, radians) in `order`.
-core::Mat3 euler_to_matrix(const core::Vec3& xyz, EulerOrder order);
-// Euler angles (x, y, z by axis) of a rotation matrix. With `previous`, of
-// the two solutions (and their 2 pi shifts) the one closest to it, so a
-// sequence has no jumps (like Blender's compatible Euler); without it the
-// solution with the smaller angles.
-core::Vec3 matrix_to_euler(const core::Mat3& rotation, EulerOrder order,
-                           const core::Vec3* previous = nullptr);
+// Euler orders and conversions live in core (core/rotation.h); the IK's
+// callers name them here too.
+using core::EulerOrder;
+using core::euler_order_from_name;
+using core::euler_order_name;
+using core::euler_to_matrix;
+using core::matrix_to_euler;
 
 // The body frame of a rig in armature space: armature = origin + rotation * body.
 struct BodyFrame {
