@@ -4,7 +4,7 @@
 #   bash tools/fuzz.sh all SECONDS         (every target, SECONDS each)
 #   bash tools/fuzz.sh list
 # Targets: smf bvh asf amc take_csv model_json mmraw decoder_hydra
-# decoder_isotrak2 decoder_fastrak (libFuzzer harnesses in cpp_tests/fuzz,
+# decoder_isotrak2 decoder_fastrak midi_input (libFuzzer harnesses in cpp_tests/fuzz,
 # clang with AddressSanitizer and UndefinedBehaviorSanitizer) and manifest
 # (the Python example-set reader, tools/fuzz_manifest.py).
 #
@@ -20,7 +20,7 @@ repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 main_build="${MIDIMOTION_BUILD_DIR:-$repo/build}"
 build="$main_build/fuzz"
 py=/usr/bin/python3
-targets=(smf bvh asf amc take_csv model_json mmraw decoder_hydra decoder_isotrak2 decoder_fastrak manifest)
+targets=(smf bvh asf amc take_csv model_json mmraw decoder_hydra decoder_isotrak2 decoder_fastrak midi_input manifest)
 target="${1:-}"
 seconds="${2:-60}"
 
@@ -62,6 +62,8 @@ if [ ! -f "$build/CMakeCache.txt" ]; then
     -DMIDIMOTION_BUILD_FUZZERS=ON -DMIDIMOTION_BUILD_TESTS=OFF -DMIDIMOTION_BUILD_PYTHON=OFF \
     -DMIDIMOTION_BUILD_BENCH=OFF -DMIDIMOTION_WITH_HIDAPI=OFF -DMIDIMOTION_CHECK_BLENDER=OFF >"$build/configure.log" 2>&1 \
     || { cat "$build/configure.log" >&2; rm -f "$build/CMakeCache.txt"; exit 1; }
+else  # a harness added since the last configure needs its rule
+  cmake "$build" >"$build/configure.log" 2>&1 || { cat "$build/configure.log" >&2; exit 1; }
 fi
 if [ -z "${FUZZ_NO_BUILD:-}" ]; then  # FUZZ_NO_BUILD=1: run the harness as last built
   cmake --build "$build" --target "fuzz_$target" -j "${FUZZ_JOBS:-$(nproc)}" >"$build/build.log" 2>&1 || { tail -40 "$build/build.log" >&2; exit 1; }

@@ -185,6 +185,20 @@ def seeds_decoder(layout):
     return {"stream": b"\x07" + data[:4096]}
 
 
+def seeds_midi_input():
+    """Byte streams as a keyboard sends them (the first byte is the harness's
+    piece size): notes with and without running status, a timing clock
+    inside a message, a sysex, a song position, a pitch bend, a program
+    change and stray data bytes."""
+    notes = bytes([0x90, 60, 100, 64, 90, 0x80, 60, 0, 0x90, 64, 0])
+    return {
+        "notes": b"\x03" + notes,
+        "realtime_inside": b"\x01" + bytes([0x90, 0xF8, 62, 0xFE, 80, 0xF8]),
+        "sysex_and_common": b"\x05" + bytes([0xF0, 0x7E, 0x01, 0xF7, 0xF2, 0x10, 0x20, 0x91, 70, 70]),
+        "bend_program_stray": b"\x02" + bytes([0x12, 0x34, 0xE0, 0x00, 0x40, 0xC5, 0x07, 0xD0, 0x33, 0x7F]),
+    }
+
+
 def seeds_manifest():
     out = {"examples.json": open(os.path.join(EXAMPLES, "examples.json"), "rb").read()}
     doc = json.loads(out["examples.json"])
@@ -197,7 +211,7 @@ TARGETS = {
     "smf": seeds_smf, "bvh": seeds_bvh, "asf": seeds_asf, "amc": seeds_amc, "take_csv": seeds_take_csv,
     "model_json": seeds_model_json, "mmraw": seeds_mmraw, "manifest": seeds_manifest,
     "decoder_hydra": lambda: seeds_decoder("hydra"), "decoder_isotrak2": lambda: seeds_decoder("isotrak2"),
-    "decoder_fastrak": lambda: seeds_decoder("fastrak"),
+    "decoder_fastrak": lambda: seeds_decoder("fastrak"), "midi_input": seeds_midi_input,
 }
 
 
