@@ -151,64 +151,88 @@ def run(folder, performers=None, seeds=3, stages=False, names=fb.PIECES, folds=f
         for fold in range(len(folds)):
             train_idx = folds[fold][:train_pieces]
             test_idx = folds[(fold + 1) % len(folds)]
-            es = fb.example_set([pieces[i] for i in train_idx], [takes[i][:train_takes] for i in train_idx])
-            test_es = fb.example_set([pieces[i] for i in test_idx], [takes[i] for i in test_idx])
-            models = {}
-            for m in trained:
-                model, prepared = train(es, m)
-                test_prep = prepare(test_es, music=model.music, learn=_core.LearnParams(fps=fb.FPS))
-                nets[m][pname].append(fb.network_scores(model, test_prep))
-                models[m] = (model, prepared, test_prep)
-            model0, prepared0, test_prep0 = models[trained[0]]
+            models = _train_fold(pieces, takes, train_idx, test_idx, trained, train_takes, nets, pname)
             rate = sum(len(p) for i in train_idx
                        for t in fb.motion_peaks(takes[i], takes[i][0].frames) for p in t.values())
             rate /= sum(2 * fb.TAKES * pieces[i].load_notes()[2] for i in train_idx)
             for j, i in enumerate(test_idx):
                 notes, program, duration = pieces[i].load_notes()
-                truth = fb.PieceTruth(takes[i], duration)
-                frames = truth.frames
-                tgt = {h: test_prep0.pieces[j].hand_targets(h) for h in HANDS}
-                mean_m = {h: float(np.mean(prepared0.pieces[0].hand_targets(h)["mu_m"])) for h in HANDS}
-                mean_v = {h: float(np.mean(prepared0.pieces[0].hand_targets(h)["mu_v"])) for h in HANDS}
+                fold_piece = (notes, program, duration, fb.PieceTruth(takes[i], duration), j, rate)
                 for seed in seeds:
-                    for m in trained:
-                        model = models[m][0]
-                        params = params_of(m, "generate", _core.GenerateParams(fps=fb.FPS, seed=seed))
-                        r = generate(model, notes, program, params, duration_s=frames / fb.FPS)
-                        pos = {"left": np.asarray(r.take.left), "right": np.asarray(r.take.right)}
-                        results[m][pname].add(score_motion(truth, pos, rng))
-                        if stages:
-                            feats = models[m][2].pieces[j].features
-                            pred = {h: model.predict(h, feats.spatial, feats.temporal) for h in HANDS}
-                            results["%s curves, no trimming" % m][pname].add(
-                                curves_score(model, truth, pred, frames, seed, params, True, rng))
-                            means = {h: dict(pred[h], sigma_m=np.zeros(frames), sigma_v=np.zeros(frames))
-                                     for h in HANDS}
-                            results["%s curves, means only" % m][pname].add(
-                                curves_score(model, truth, means, frames, seed, params, False, rng))
-                    params = _core.GenerateParams(fps=fb.FPS, seed=seed)
-                    # Baselines: peak times given directly; motion from the same generator with
-                    # constant amplitudes at the training mean.
-                    for name, times in (("onset-sync", onset_times(notes)),
-                                        ("random", np.sort(rng.uniform(0, duration, int(rate * duration))))):
-                        tally = fb.Tally()
-                        for h in HANDS:
-                            const = np.ones(frames)
-                            mo = curve_motion(model0, h, humps_at(times, frames), const * mean_m[h],
-                                              const * mean_v[h], seed, params)
-                            tally.add(truth.score(times, np.asarray(mo["positions"]), rng, h))
-                        results[name][pname].add(tally)
-                    if stages:
-                        rate_params = _core.GenerateParams(fps=fb.FPS, seed=seed, peak_sampling=1)
-                        thesis_params = _core.GenerateParams(fps=fb.FPS, seed=seed, peak_sampling=0)
-                        for name, no_trim, gp in (("target curves", False, thesis_params),
-                                                  ("target curves, no trimming", True, thesis_params),
-                                                  ("target curves, rate", False, rate_params),
-                                                  ("target curves, rate, no trimming", True, rate_params)):
-                            results[name][pname].add(curves_score(model0, truth, tgt, frames, seed, gp,
-                                                                  no_trim, rng))
+                    _score_seed(results, pname, models, trained, fold_piece, seed, stages, rng)
         print("  %s done (%.1f s)" % (pname, time.perf_counter() - t0), file=sys.stderr, flush=True)
     return results, nets, performers, time.perf_counter() - t0
+
+
+def _train_fold(pieces, takes, train_idx, test_idx, trained, train_takes, nets, pname):
+    """Every method trained on the fold's training pieces: {method: (model,
+    prepared training set, prepared test set)}; the networks' scores on the
+    test pieces go into nets."""
+    es = fb.example_set([pieces[i] for i in train_idx], [takes[i][:train_takes] for i in train_idx])
+    test_es = fb.example_set([pieces[i] for i in test_idx], [takes[i] for i in test_idx])
+    models = {}
+    for m in trained:
+        model, prepared = train(es, m)
+        test_prep = prepare(test_es, music=model.music, learn=_core.LearnParams(fps=fb.FPS))
+        nets[m][pname].append(fb.network_scores(model, test_prep))
+        models[m] = (model, prepared, test_prep)
+    return models
+
+
+def _score_seed(results, pname, models, trained, fold_piece, seed, stages, rng):
+    """One seed on one test piece: every method's motion, the baselines and,
+    with stages, the curves of each stage, scored into results."""
+    notes, program, duration, truth, j, rate = fold_piece
+    frames = truth.frames
+    for m in trained:
+        model = models[m][0]
+        params = params_of(m, "generate", _core.GenerateParams(fps=fb.FPS, seed=seed))
+        r = generate(model, notes, program, params, duration_s=frames / fb.FPS)
+        pos = {"left": np.asarray(r.take.left), "right": np.asarray(r.take.right)}
+        results[m][pname].add(score_motion(truth, pos, rng))
+        if stages:
+            _score_predicted_curves(results, pname, m, models[m], j, truth, seed, params, rng)
+    model0, prepared0, test_prep0 = models[trained[0]]
+    _score_baselines(results, pname, model0, prepared0, notes, duration, truth, seed, rate, rng)
+    if stages:
+        tgt = {h: test_prep0.pieces[j].hand_targets(h) for h in HANDS}
+        rate_params = _core.GenerateParams(fps=fb.FPS, seed=seed, peak_sampling=1)
+        thesis_params = _core.GenerateParams(fps=fb.FPS, seed=seed, peak_sampling=0)
+        for name, no_trim, gp in (("target curves", False, thesis_params),
+                                  ("target curves, no trimming", True, thesis_params),
+                                  ("target curves, rate", False, rate_params),
+                                  ("target curves, rate, no trimming", True, rate_params)):
+            results[name][pname].add(curves_score(model0, truth, tgt, frames, seed, gp, no_trim, rng))
+
+
+def _score_predicted_curves(results, pname, m, trained_model, j, truth, seed, params, rng):
+    """A method's predicted curves through the generator without trimming,
+    and its means alone (sigmas zero)."""
+    model, _prepared, test_prep = trained_model
+    frames = truth.frames
+    feats = test_prep.pieces[j].features
+    pred = {h: model.predict(h, feats.spatial, feats.temporal) for h in HANDS}
+    results["%s curves, no trimming" % m][pname].add(curves_score(model, truth, pred, frames, seed, params, True, rng))
+    means = {h: dict(pred[h], sigma_m=np.zeros(frames), sigma_v=np.zeros(frames)) for h in HANDS}
+    results["%s curves, means only" % m][pname].add(curves_score(model, truth, means, frames, seed, params, False, rng))
+
+
+def _score_baselines(results, pname, model0, prepared0, notes, duration, truth, seed, rate, rng):
+    """Baselines: peak times given directly (every onset; random at the
+    performer's rate); motion from the same generator with constant
+    amplitudes at the training mean."""
+    frames = truth.frames
+    params = _core.GenerateParams(fps=fb.FPS, seed=seed)
+    mean_m = {h: float(np.mean(prepared0.pieces[0].hand_targets(h)["mu_m"])) for h in HANDS}
+    mean_v = {h: float(np.mean(prepared0.pieces[0].hand_targets(h)["mu_v"])) for h in HANDS}
+    for name, times in (("onset-sync", onset_times(notes)),
+                        ("random", np.sort(rng.uniform(0, duration, int(rate * duration))))):
+        tally = fb.Tally()
+        for h in HANDS:
+            const = np.ones(frames)
+            mo = curve_motion(model0, h, humps_at(times, frames), const * mean_m[h], const * mean_v[h], seed, params)
+            tally.add(truth.score(times, np.asarray(mo["positions"]), rng, h))
+        results[name][pname].add(tally)
 
 
 def curves_score(model, truth, curves, frames, seed, params, no_trim, rng):
