@@ -205,3 +205,52 @@ def test_build_errors_are_reports_naming_the_problem(make_rigs):
     with pytest.raises(RuntimeError, match="2 separate components"):
         bpy.ops.midimotion.pose_map_build()
     assert rig.animation_data.action.name == "Dance"
+
+
+def test_the_lists_tick_the_armatures_actions_and_arms_and_the_build_takes_the_ticks(make_rigs):
+    rig = dance_rig(make_rigs)
+    kf = importlib.import_module(ADDON + ".blender.keyframes")
+    other = kf.new_action("Other", slot_name=rig.name).action  # in the file, not on this armature
+    settings = bpy.context.scene.midimotion_pose_map
+    settings.actions = settings.bones = ""
+    assert bpy.ops.midimotion.pose_map_lists() == {"FINISHED"}
+    actions = {c.name: c.use for c in settings.action_choices}
+    assert actions["Dance"] and not actions[other.name]
+    arms = ["mixamorig:" + b for b in ("LeftArm", "LeftForeArm", "LeftHand", "RightArm", "RightForeArm", "RightHand")]
+    bones = {c.name: c.use for c in settings.bone_choices}
+    assert set(bones) == {pb.name for pb in rig.pose.bones}
+    assert sorted(n for n, use in bones.items() if use) == sorted(arms)
+    # Untick a hand: the map is built of the other five; listing again keeps the tick.
+    next(c for c in settings.bone_choices if c.name == "mixamorig:RightHand").use = False
+    assert bpy.ops.midimotion.pose_map_lists() == {"FINISHED"}
+    assert not next(c for c in settings.bone_choices if c.name == "mixamorig:RightHand").use
+    obj = _build(rig, neighbours=8)
+    loaded = _pm().LoadedMap(obj)
+    assert loaded.bones == arms[:5] and loaded.actions == ["Dance"]
+    # Nothing ticked is refused, naming the list.
+    for c in settings.action_choices:
+        c.use = False
+    with pytest.raises(RuntimeError, match="no Actions are ticked"):
+        bpy.ops.midimotion.pose_map_build()
+
+
+def test_the_panel_shows_the_lists_not_text_fields():
+    import types
+
+    ui = importlib.import_module(ADDON + ".ui.posemap_panel")
+    settings = bpy.context.scene.midimotion_pose_map
+    settings.actions = settings.bones = ""
+    calls = []
+
+    class Layout:
+        def __getattr__(self, name):
+            def call(*args, **kwargs):
+                calls.append((name, args, kwargs))
+                return Layout()
+            return call
+
+    ui.MIDIMOTION_PT_pose_map.draw(types.SimpleNamespace(layout=Layout()), bpy.context)
+    lists = [args[3] for name, args, _k in calls if name == "template_list"]
+    assert lists == ["action_choices", "bone_choices"]
+    assert not [args for name, args, _k in calls if name == "prop" and args[1] in ("actions", "bones")]
+    assert ("operator", ("midimotion.pose_map_lists",)) in [(n, a) for n, a, _k in calls]

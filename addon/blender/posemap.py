@@ -52,26 +52,52 @@ def _names(text):
     return [s.strip() for s in text.split(",") if s.strip()]
 
 
-def choose_bones(obj, bones_text=""):
-    """The pose bones of the map: those named, or both arms of the bone mapping."""
-    names = _names(bones_text)
+def _ticked(choices):
+    """Names ticked in a list of choices; None when the list is empty (not filled)."""
+    if choices is None or not len(choices):
+        return None
+    return [c.name for c in choices if c.use]
+
+
+def choose_bones(obj, bones_text="", choices=None):
+    """The pose bones of the map: those named, else those ticked in the list,
+    else both arms of the bone mapping."""
+    names = _names(bones_text) or _ticked(choices)
+    if names == []:
+        raise _error("no bones are ticked in the Pose Map's bone list")
     if not names:
-        joints = rig.resolve(obj)
-        names = [joints[r] for r in ARM_ROLES]
+        names = default_bones(obj)
     missing = [n for n in names if n not in obj.pose.bones]
     if missing:
         raise _error("armature %r has no pose bones %s" % (obj.name, ", ".join(missing)))
     return names
 
 
-def choose_actions(obj, actions_text=""):
-    """The Actions named, or the armature's Action and those on its NLA tracks."""
-    names = _names(actions_text)
+def default_bones(obj):
+    """Both arms of the armature's bone mapping."""
+    joints = rig.resolve(obj)
+    return [joints[r] for r in ARM_ROLES]
+
+
+def choose_actions(obj, actions_text="", choices=None):
+    """The Actions named, else those ticked in the list, else the armature's
+    Action and those on its NLA tracks."""
+    names = _names(actions_text) or _ticked(choices)
+    if names == []:
+        raise _error("no Actions are ticked in the Pose Map's Action list")
     if names:
         missing = [n for n in names if n not in bpy.data.actions]
         if missing:
             raise _error("no Actions named %s" % ", ".join(missing))
         return [bpy.data.actions[n] for n in names]
+    found = armature_actions(obj)
+    if not found:
+        raise _error("armature %r has no Action to map: give the Actions' names" % obj.name)
+    return found
+
+
+def armature_actions(obj):
+    """The armature's Action and those on its NLA tracks (not the pose map's own)."""
     found = []
     anim = obj.animation_data
     if anim is not None:
@@ -81,10 +107,33 @@ def choose_actions(obj, actions_text=""):
             for strip in track.strips:
                 if strip.action is not None and strip.action not in found:
                     found.append(strip.action)
-    found = [a for a in found if not a.get(KEYS_TAG)]
-    if not found:
-        raise _error("armature %r has no Action to map: give the Actions' names" % obj.name)
-    return found
+    return [a for a in found if not a.get(KEYS_TAG)]
+
+
+def fill_choices(obj, settings):
+    """Fills the Action and bone lists from the armature: every Action of the
+    file but the pose map's own (ticked: the armature's, see
+    armature_actions) and every pose bone (ticked: both arms of the bone
+    mapping, when the rig has one). Entries already listed keep their tick.
+    Returns (Actions, bones) listed."""
+    own = {a.name for a in armature_actions(obj)}
+    actions = [a.name for a in bpy.data.actions if not a.get(KEYS_TAG)]
+    try:
+        arms = set(default_bones(obj))
+    except MidiMotionError:
+        arms = set()
+    _fill(settings.action_choices, actions, own)
+    _fill(settings.bone_choices, [pb.name for pb in obj.pose.bones], arms)
+    return len(actions), len(obj.pose.bones)
+
+
+def _fill(choices, names, ticked):
+    kept = {c.name: c.use for c in choices}
+    choices.clear()
+    for name in names:
+        item = choices.add()
+        item.name = name
+        item.use = kept.get(name, name in ticked)
 
 
 def _curve_values(by_path, path, count, frames, default):
@@ -131,8 +180,8 @@ def prepare(obj, settings):
     """Everything a build needs, read on the UI thread: a dict for ``PoseMapJob``."""
     if obj is None or obj.type != "ARMATURE":
         raise _error("select an armature to build a pose map of")
-    bones = choose_bones(obj, settings.bones)
-    actions = choose_actions(obj, settings.actions)
+    bones = choose_bones(obj, settings.bones, settings.bone_choices)
+    actions = choose_actions(obj, settings.actions, settings.action_choices)
     data = read_postures(obj, actions, bones)
     data["quats"] = midimotion._core.posemap.prepare_postures(data["quats"], data["starts"])
     data.update(armature=obj.name, bones=bones, actions=[a.name for a in actions],

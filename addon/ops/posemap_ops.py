@@ -38,6 +38,27 @@ def _poll_message(cls, text):
         cls.poll_message_set(text)
 
 
+class MIDIMOTION_OT_pose_map_lists(bpy.types.Operator):
+    """List the file's Actions and the armature's bones for the pose map, ticking the armature's Actions and arms"""
+    bl_idname = "midimotion.pose_map_lists"
+    bl_label = "List Actions and Bones"
+    bl_options = {"REGISTER", "UNDO"}
+
+    @classmethod
+    def poll(cls, context):
+        obj = context.active_object
+        if obj is None or obj.type != "ARMATURE":
+            _poll_message(cls, "Select an armature")
+            return False
+        return True
+
+    @report_errors
+    def execute(self, context):
+        actions, bones = posemap.fill_choices(context.active_object, context.scene.midimotion_pose_map)
+        self.report({"INFO"}, "Pose map: %d Actions and %d bones listed" % (actions, bones))
+        return {"FINISHED"}
+
+
 def _finish_build(op, scene, job):
     settings = scene.midimotion_pose_map
     if job.failure is not None:
@@ -300,4 +321,4 @@ def unregister():
         bpy.app.handlers.load_post.remove(_reset_stale_build)
 
 
-CLASSES = (MIDIMOTION_OT_pose_map_build, MIDIMOTION_OT_pose_map_pose, MIDIMOTION_OT_pose_map)
+CLASSES = (MIDIMOTION_OT_pose_map_lists, MIDIMOTION_OT_pose_map_build, MIDIMOTION_OT_pose_map_pose, MIDIMOTION_OT_pose_map)

@@ -6,7 +6,8 @@ so the map is saved, appended and undone with it.
 """
 
 import bpy
-from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty, PointerProperty, StringProperty
+from bpy.props import (BoolProperty, CollectionProperty, EnumProperty, FloatProperty, IntProperty, PointerProperty,
+                       StringProperty)
 
 ORDER = 60
 
@@ -14,14 +15,28 @@ METHODS = (("isomap", "Isomap", "k-nearest-neighbour graph, geodesic distances, 
            ("lle", "LLE", "Locally Linear Embedding: reconstruction weights, bottom eigenvectors"))
 
 
+class MIDIMOTION_PG_pose_map_choice(bpy.types.PropertyGroup):
+    """One Action or pose bone offered for the map, ticked to use it."""
+    name: StringProperty(name="Name", default="")
+    use: BoolProperty(name="Use", default=True, description="Use this in the pose map")
+
+
 class MIDIMOTION_PG_pose_map(bpy.types.PropertyGroup):
+    # What the map is built of: the ticked entries of the two lists (filled
+    # from the armature by midimotion.pose_map_lists). Scripts may name them
+    # in the text fields instead, which take precedence when set.
+    action_choices: CollectionProperty(type=MIDIMOTION_PG_pose_map_choice)
+    action_index: IntProperty(name="Action", default=0, min=0)
+    bone_choices: CollectionProperty(type=MIDIMOTION_PG_pose_map_choice)
+    bone_index: IntProperty(name="Bone", default=0, min=0)
     actions: StringProperty(
         name="Actions", default="",
-        description="Comma-separated Actions whose frames make the map; empty = the armature's Action "
-                    "and those on its NLA tracks")
+        description="Comma-separated Actions whose frames make the map (for scripts; takes precedence over the "
+                    "list); empty = the ticked Actions, else the armature's Action and those on its NLA tracks")
     bones: StringProperty(
         name="Bones", default="",
-        description="Comma-separated pose bones; empty = both arms of the armature's bone mapping")
+        description="Comma-separated pose bones (for scripts; takes precedence over the list); empty = the "
+                    "ticked bones, else both arms of the armature's bone mapping")
     method: EnumProperty(name="Method", items=METHODS, default="isomap")
     neighbours: IntProperty(name="Neighbours", default=10, min=3, max=100,
                             description="k of the neighbour graph the embedding is built on")
@@ -37,7 +52,7 @@ class MIDIMOTION_PG_pose_map(bpy.types.PropertyGroup):
     status: StringProperty(name="Status", default="")
 
 
-CLASSES = (MIDIMOTION_PG_pose_map,)
+CLASSES = (MIDIMOTION_PG_pose_map_choice, MIDIMOTION_PG_pose_map)
 
 
 def register():

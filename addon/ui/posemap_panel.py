@@ -7,6 +7,31 @@ from ..blender import posemap
 ORDER = 60
 
 
+class MIDIMOTION_UL_pose_map_choices(bpy.types.UIList):
+    """A tick and a name per Action or bone offered for the pose map."""
+
+    def draw_item(self, _context, layout, _data, item, _icon, _active_data, _active_prop, _index):
+        layout.prop(item, "use", text="")
+        layout.label(text=item.name)
+
+
+def _draw_lists(layout, settings):
+    """The Action and bone lists (or, when a script named them, the names)."""
+    if settings.actions or settings.bones:
+        col = layout.column(align=True)
+        col.prop(settings, "actions")
+        col.prop(settings, "bones")
+    if not settings.actions:
+        layout.label(text="Actions")
+        layout.template_list("MIDIMOTION_UL_pose_map_choices", "actions", settings, "action_choices", settings,
+                             "action_index", rows=3)
+    if not settings.bones:
+        layout.label(text="Bones")
+        layout.template_list("MIDIMOTION_UL_pose_map_choices", "bones", settings, "bone_choices", settings,
+                             "bone_index", rows=4)
+    layout.operator("midimotion.pose_map_lists", icon="FILE_REFRESH")
+
+
 class MIDIMOTION_PT_pose_map(bpy.types.Panel):
     bl_label = "Pose Map"
     bl_idname = "MIDIMOTION_PT_pose_map"
@@ -24,9 +49,8 @@ class MIDIMOTION_PT_pose_map(bpy.types.Panel):
     def draw(self, context):
         settings = context.scene.midimotion_pose_map
         layout = self.layout
+        _draw_lists(layout, settings)
         col = layout.column(align=True)
-        col.prop(settings, "actions")
-        col.prop(settings, "bones")
         col.prop(settings, "method")
         col.prop(settings, "neighbours")
         if settings.method == "isomap":
@@ -48,4 +72,4 @@ class MIDIMOTION_PT_pose_map(bpy.types.Panel):
             layout.label(text="Map: %s" % obj.name)
 
 
-CLASSES = (MIDIMOTION_PT_pose_map,)
+CLASSES = (MIDIMOTION_UL_pose_map_choices, MIDIMOTION_PT_pose_map)
