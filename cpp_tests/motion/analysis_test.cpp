@@ -198,3 +198,32 @@ TEST(MotionAnalysis, ResamplesOtherRatesAndRejectsBadInput) {
   EXPECT_THROW(mm::motion::analyse({bad}, {}, 60.0), mm::core::Error);
   EXPECT_THROW(mm::motion::analyse({}, {}, 0.0), mm::core::Error);
 }
+
+TEST(MotionAnalysis, ResamplesATakeOnceFromItsOwnFrames) {
+  // A 60 fps take on a 30 fps grid, synced by half a grid frame (1/60 s):
+  // each grid frame falls on a frame of the take, so the result is that of
+  // the take's odd frames given as a 30 fps take without offset; sampling
+  // the take at 30 fps first and interpolating again would average frames.
+  const mm::core::Take fine = sine_take(60.0, 1201, 0.2, 0.1, 0.13);
+  mm::core::Take odd = fine;
+  odd.fps = 30.0;
+  odd.left.resize(600, 3);
+  odd.right.resize(600, 3);
+  for (int i = 0; i < 600; ++i) {
+    odd.left.row(i) = fine.left.row(2 * i + 1);
+    odd.right.row(i) = fine.right.row(2 * i + 1);
+  }
+  PieceTakes at_own_rate = piece({fine}, 590);
+  at_own_rate.offset_s = {1.0 / 60.0};  // take time = music time + 1/60 s
+  const auto got = mm::motion::analyse({at_own_rate}, {}, 30.0);
+  const auto want = mm::motion::analyse({piece({odd}, 590)}, {}, 30.0);
+  EXPECT_EQ(got.window_frames, want.window_frames);
+  EXPECT_NEAR(got.left.v_max, want.left.v_max, 1e-9);
+  EXPECT_NEAR(got.right.a_max, want.right.a_max, 1e-7);
+  const auto& g = got.pieces[0].left;
+  const auto& w = want.pieces[0].left;
+  ASSERT_EQ(g.valid, w.valid);
+  EXPECT_LT((g.mu_m - w.mu_m).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((g.mu_v - w.mu_v).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_EQ(g.peak, w.peak);
+}

@@ -103,13 +103,18 @@ double percentile(std::vector<double> v, double q) {
   return x0 + frac * (x1 - x0);
 }
 
-Analysis analyse(const std::vector<PieceTakes>& pieces, const core::MotionParams& params, double fps) {
+namespace {
+
+// Step 1: the checks named in analysis.h.
+void check_inputs(const std::vector<PieceTakes>& pieces, const core::MotionParams& params, double fps) {
   params.validate();
   if (!(fps > 0.0) || !std::isfinite(fps)) bad_argument("fps", "must be a finite number > 0");
   for (std::size_t p = 0; p < pieces.size(); ++p) check_piece(pieces[p], p);
+}
 
-  Analysis out;
-  out.fps = fps;
+// Step 2: every take resampled once onto its piece's grid, one entry per
+// hand it is used for; a take that covers no frame is left out (a warning).
+std::vector<Aligned> align_takes(const std::vector<PieceTakes>& pieces, double fps, core::Warnings& warnings) {
   std::vector<Aligned> al;
   for (std::size_t p = 0; p < pieces.size(); ++p) {
     const PieceTakes& pc = pieces[p];
@@ -121,8 +126,7 @@ Analysis analyse(const std::vector<PieceTakes>& pieces, const core::MotionParams
         core::Location where;
         where.path = pc.takes[k].source;
         where.field = "pieces[" + std::to_string(p) + "].takes[" + std::to_string(k) + "]";
-        out.warnings.push_back({"the take covers no frame of its piece after trims and sync; it is not used",
-                                where});
+        warnings.push_back({"the take covers no frame of its piece after trims and sync; it is not used", where});
         continue;
       }
       const int hands = pc.hands.empty() ? 0 : pc.hands[k];
@@ -140,24 +144,28 @@ Analysis analyse(const std::vector<PieceTakes>& pieces, const core::MotionParams
       }
     }
   }
+  return al;
+}
 
-  // Centres, dist, peaks.
-  for (Aligned& x : al) {
-    const core::Vec3 c = x.pos.colwise().mean().transpose();
-    const Eigen::Index m = x.count();
-    x.dist.resize(static_cast<std::size_t>(m));
-    double lo = 1e300, hi = -1e300;
-    for (Eigen::Index i = 0; i < m; ++i) {
-      const double d = (x.pos.row(i).transpose() - c).norm();
-      x.dist[static_cast<std::size_t>(i)] = d;
-      lo = std::min(lo, d);
-      hi = std::max(hi, d);
-    }
-    const auto ex = core::find_extrema(x.dist.data(), m, params.peak_prominence * (hi - lo));
-    for (const auto& e : ex.maxima) x.peaks.push_back(static_cast<double>(x.a) + e.position);
+// Step 3: c_k, dist_k and the motion peaks of one hand of one take.
+void find_motion_peaks(Aligned& x, const core::MotionParams& params) {
+  const core::Vec3 c = x.pos.colwise().mean().transpose();
+  const Eigen::Index m = x.count();
+  x.dist.resize(static_cast<std::size_t>(m));
+  double lo = 1e300, hi = -1e300;
+  for (Eigen::Index i = 0; i < m; ++i) {
+    const double d = (x.pos.row(i).transpose() - c).norm();
+    x.dist[static_cast<std::size_t>(i)] = d;
+    lo = std::min(lo, d);
+    hi = std::max(hi, d);
   }
+  const auto ex = core::find_extrema(x.dist.data(), m, params.peak_prominence * (hi - lo));
+  for (const auto& e : ex.maxima) x.peaks.push_back(static_cast<double>(x.a) + e.position);
+}
 
-  // S: mean interval between consecutive peaks.
+// Step 4: S, the mean interval between consecutive peaks (or the override).
+int window_frames(const std::vector<Aligned>& al, const core::MotionParams& params, double fps,
+                  core::Warnings& warnings) {
   double interval_sum = 0.0;
   long intervals = 0;
   for (const Aligned& x : al)
@@ -169,139 +177,174 @@ Analysis analyse(const std::vector<PieceTakes>& pieces, const core::MotionParams
   if (s == 0) {
     double mean = intervals > 0 ? interval_sum / static_cast<double>(intervals) : std::round(fps);
     if (intervals == 0)
-      out.warnings.push_back({"no two consecutive motion peaks in any take: the window S falls back to one second",
-                              {}});
+      warnings.push_back({"no two consecutive motion peaks in any take: the window S falls back to one second", {}});
     s = 2 * static_cast<int>(core::saturating_round(mean / 2.0, 1, 1 << 20));
     s = std::max(2, s);
   }
-  out.window_frames = s;
-  const Eigen::Index half = s / 2;
+  return s;
+}
 
-  // Hand statistics.
-  for (int h = 0; h < 2; ++h) {
-    HandStats& st = h == 0 ? out.left : out.right;
-    std::vector<double> speed, accel;
-    core::Vec3 sum = core::Vec3::Zero();
-    double arm_sum = 0.0;
-    int arm_count = 0;
-    for (const Aligned& x : al) {
-      if (x.hand != h) continue;
-      sum += x.pos.colwise().sum().transpose();
-      st.frames_used += static_cast<long>(x.count());
-      st.peak_count += static_cast<long>(x.peaks.size());
-      if (x.arm_length > 0.0) {
-        arm_sum += x.arm_length;
-        ++arm_count;
-      }
-      for (Eigen::Index i = 1; i + 1 < x.count(); ++i) {
-        speed.push_back((x.pos.row(i + 1) - x.pos.row(i - 1)).norm() * fps * 0.5);
-        accel.push_back((x.pos.row(i + 1) - 2.0 * x.pos.row(i) + x.pos.row(i - 1)).norm() * fps * fps);
-      }
+// Step 5: centre, arm length and v_max / a_max of hand h over all takes.
+HandStats hand_stats(const std::vector<Aligned>& al, int h, const core::MotionParams& params, double fps,
+                     core::Warnings& warnings) {
+  HandStats st;
+  std::vector<double> speed, accel;
+  core::Vec3 sum = core::Vec3::Zero();
+  double arm_sum = 0.0;
+  int arm_count = 0;
+  for (const Aligned& x : al) {
+    if (x.hand != h) continue;
+    sum += x.pos.colwise().sum().transpose();
+    st.frames_used += static_cast<long>(x.count());
+    st.peak_count += static_cast<long>(x.peaks.size());
+    if (x.arm_length > 0.0) {
+      arm_sum += x.arm_length;
+      ++arm_count;
     }
-    if (st.frames_used > 0) st.centre = sum / static_cast<double>(st.frames_used);
-    st.arm_length = arm_count > 0 ? arm_sum / arm_count : 0.0;
-    if (st.frames_used > 0 && arm_count == 0)
-      out.warnings.push_back({std::string("no take gives the ") + (h == 0 ? "left" : "right") +
-                                  " arm length: it stays 0 (unknown)",
-                              {}});
-    st.v_max = percentile(std::move(speed), params.limit_percentile);
-    st.a_max = percentile(std::move(accel), params.limit_percentile);
+    for (Eigen::Index i = 1; i + 1 < x.count(); ++i) {
+      speed.push_back((x.pos.row(i + 1) - x.pos.row(i - 1)).norm() * fps * 0.5);
+      accel.push_back((x.pos.row(i + 1) - 2.0 * x.pos.row(i) + x.pos.row(i - 1)).norm() * fps * fps);
+    }
   }
+  if (st.frames_used > 0) st.centre = sum / static_cast<double>(st.frames_used);
+  st.arm_length = arm_count > 0 ? arm_sum / arm_count : 0.0;
+  if (st.frames_used > 0 && arm_count == 0)
+    warnings.push_back({std::string("no take gives the ") + (h == 0 ? "left" : "right") +
+                            " arm length: it stays 0 (unknown)",
+                        {}});
+  st.v_max = percentile(std::move(speed), params.limit_percentile);
+  st.a_max = percentile(std::move(accel), params.limit_percentile);
+  return st;
+}
 
-  // Per piece targets.
-  out.pieces.resize(pieces.size());
-  const double dt = params.peak_dt_s;
-  for (std::size_t p = 0; p < pieces.size(); ++p) {
-    const Eigen::Index n = pieces[p].frames;
-    for (int h = 0; h < 2; ++h) {
-      HandTargets& tg = h == 0 ? out.pieces[p].left : out.pieces[p].right;
-      tg.mu_m.setZero(n);
-      tg.sigma_m.setZero(n);
-      tg.mu_v.setZero(n);
-      tg.sigma_v.setZero(n);
-      tg.peak.setZero(n);
-      tg.valid.assign(static_cast<std::size_t>(n), 0);
-      tg.takes_covering.assign(static_cast<std::size_t>(n), 0);
-      tg.peak_times_s.assign(pieces[p].takes.size(), {});
-      std::vector<const Aligned*> mine;
-      for (const Aligned& x : al)
-        if (x.piece == p && x.hand == h) mine.push_back(&x);
-      if (mine.empty()) continue;
-      // m_k and v_k per take, then the two passes across takes.
-      std::vector<std::vector<double>> mk(mine.size()), vk(mine.size());
-      for (std::size_t q = 0; q < mine.size(); ++q) {
-        const Aligned& x = *mine[q];
-        const Eigen::Index m = x.count();
-        const double ref = std::accumulate(x.dist.begin(), x.dist.end(), 0.0) / static_cast<double>(m);
-        std::vector<double> s1(static_cast<std::size_t>(m) + 1, 0.0), s2(s1);
-        for (Eigen::Index i = 0; i < m; ++i) {
-          const double d = x.dist[static_cast<std::size_t>(i)] - ref;
-          s1[static_cast<std::size_t>(i) + 1] = s1[static_cast<std::size_t>(i)] + d;
-          s2[static_cast<std::size_t>(i) + 1] = s2[static_cast<std::size_t>(i)] + d * d;
-        }
-        mk[q].resize(static_cast<std::size_t>(m));
-        vk[q].resize(static_cast<std::size_t>(m));
-        for (Eigen::Index i = 0; i < m; ++i) {
-          const auto lo = static_cast<std::size_t>(std::max<Eigen::Index>(0, i - half));
-          const auto hi = static_cast<std::size_t>(std::min<Eigen::Index>(m - 1, i + half)) + 1;
-          const double cnt = static_cast<double>(hi - lo);
-          const double mean = (s1[hi] - s1[lo]) / cnt;
-          mk[q][static_cast<std::size_t>(i)] = mean + ref;
-          vk[q][static_cast<std::size_t>(i)] = std::max(0.0, (s2[hi] - s2[lo]) / cnt - mean * mean);
-        }
-        auto& times = tg.peak_times_s[x.take];
-        for (double pk : x.peaks) times.push_back(pk / fps);
-      }
-      // peak_k: 1 within dt of any peak of take k (a take adds at most 1).
-      for (std::size_t q = 0; q < mine.size(); ++q) {
-        const Aligned& x = *mine[q];
-        std::vector<std::uint8_t> hit(static_cast<std::size_t>(x.count()), 0);
-        for (double pk : x.peaks) {
-          const double tp = pk / fps;
-          const auto f0 = core::saturating_round(std::ceil((tp - dt) * fps - 1e-9), x.a, x.b + 1);
-          const auto f1 = core::saturating_round(std::floor((tp + dt) * fps + 1e-9), x.a - 1, x.b);
-          for (Eigen::Index i = f0; i <= f1; ++i) hit[static_cast<std::size_t>(i - x.a)] = 1;
-        }
-        for (Eigen::Index i = x.a; i <= x.b; ++i) {
-          tg.peak(i) += hit[static_cast<std::size_t>(i - x.a)];
-          tg.mu_m(i) += mk[q][static_cast<std::size_t>(i - x.a)];
-          tg.mu_v(i) += vk[q][static_cast<std::size_t>(i - x.a)];
-          tg.takes_covering[static_cast<std::size_t>(i)] += 1;
-        }
-      }
-      for (Eigen::Index i = 0; i < n; ++i) {
-        const int c = tg.takes_covering[static_cast<std::size_t>(i)];
-        if (c == 0) continue;
-        tg.valid[static_cast<std::size_t>(i)] = 1;
-        tg.mu_m(i) /= c;
-        tg.mu_v(i) /= c;
-        tg.peak(i) /= c;
-      }
-      for (std::size_t q = 0; q < mine.size(); ++q) {
-        const Aligned& x = *mine[q];
-        for (Eigen::Index i = x.a; i <= x.b; ++i) {
-          tg.sigma_m(i) += std::pow(mk[q][static_cast<std::size_t>(i - x.a)] - tg.mu_m(i), 2);
-          tg.sigma_v(i) += std::pow(vk[q][static_cast<std::size_t>(i - x.a)] - tg.mu_v(i), 2);
-        }
-      }
-      for (Eigen::Index i = 0; i < n; ++i) {
-        const int c = tg.takes_covering[static_cast<std::size_t>(i)];
-        if (c >= 2) {
-          tg.sigma_m(i) = std::sqrt(tg.sigma_m(i) / (c - 1));
-          tg.sigma_v(i) = std::sqrt(tg.sigma_v(i) / (c - 1));
-        } else {
-          tg.sigma_m(i) = 0.0;
-          tg.sigma_v(i) = 0.0;
-        }
-      }
-      if (mine.size() == 1) {
-        core::Location where;
-        where.field = "pieces[" + std::to_string(p) + "]";
-        out.warnings.push_back({std::string("the piece has one usable take of the ") + (h == 0 ? "left" : "right") +
-                                    " hand: sigma_m and sigma_v are 0 (variation needs at least two takes)",
-                                where});
-      }
+// Step 6: m_k and v_k of one take, the mean and variance of dist_k over
+// V(t_i) (half = S / 2), from prefix sums around the take's mean (for
+// precision), indexed from the take's first covered frame.
+void window_moments(const Aligned& x, Eigen::Index half, std::vector<double>& mk, std::vector<double>& vk) {
+  const Eigen::Index m = x.count();
+  const double ref = std::accumulate(x.dist.begin(), x.dist.end(), 0.0) / static_cast<double>(m);
+  std::vector<double> s1(static_cast<std::size_t>(m) + 1, 0.0), s2(s1);
+  for (Eigen::Index i = 0; i < m; ++i) {
+    const double d = x.dist[static_cast<std::size_t>(i)] - ref;
+    s1[static_cast<std::size_t>(i) + 1] = s1[static_cast<std::size_t>(i)] + d;
+    s2[static_cast<std::size_t>(i) + 1] = s2[static_cast<std::size_t>(i)] + d * d;
+  }
+  mk.resize(static_cast<std::size_t>(m));
+  vk.resize(static_cast<std::size_t>(m));
+  for (Eigen::Index i = 0; i < m; ++i) {
+    const auto lo = static_cast<std::size_t>(std::max<Eigen::Index>(0, i - half));
+    const auto hi = static_cast<std::size_t>(std::min<Eigen::Index>(m - 1, i + half)) + 1;
+    const double cnt = static_cast<double>(hi - lo);
+    const double mean = (s1[hi] - s1[lo]) / cnt;
+    mk[static_cast<std::size_t>(i)] = mean + ref;
+    vk[static_cast<std::size_t>(i)] = std::max(0.0, (s2[hi] - s2[lo]) / cnt - mean * mean);
+  }
+}
+
+// Step 7a: peak_k, 1 on the covered frames within dt of a peak of the take
+// (a take adds at most 1 per frame), indexed from its first covered frame.
+std::vector<std::uint8_t> peak_hits(const Aligned& x, double dt, double fps) {
+  std::vector<std::uint8_t> hit(static_cast<std::size_t>(x.count()), 0);
+  for (double pk : x.peaks) {
+    const double tp = pk / fps;
+    const auto f0 = core::saturating_round(std::ceil((tp - dt) * fps - 1e-9), x.a, x.b + 1);
+    const auto f1 = core::saturating_round(std::floor((tp + dt) * fps + 1e-9), x.a - 1, x.b);
+    for (Eigen::Index i = f0; i <= f1; ++i) hit[static_cast<std::size_t>(i - x.a)] = 1;
+  }
+  return hit;
+}
+
+// Step 7b: the targets of one hand of a piece across its takes `mine`
+// (their m_k and v_k in mk, vk): N_i, the means, then the sample sds.
+void combine_takes(const std::vector<const Aligned*>& mine, const std::vector<std::vector<double>>& mk,
+                   const std::vector<std::vector<double>>& vk, double dt, double fps, HandTargets& tg) {
+  const auto n = static_cast<Eigen::Index>(tg.valid.size());
+  for (std::size_t q = 0; q < mine.size(); ++q) {
+    const Aligned& x = *mine[q];
+    const std::vector<std::uint8_t> hit = peak_hits(x, dt, fps);
+    for (Eigen::Index i = x.a; i <= x.b; ++i) {
+      tg.peak(i) += hit[static_cast<std::size_t>(i - x.a)];
+      tg.mu_m(i) += mk[q][static_cast<std::size_t>(i - x.a)];
+      tg.mu_v(i) += vk[q][static_cast<std::size_t>(i - x.a)];
+      tg.takes_covering[static_cast<std::size_t>(i)] += 1;
     }
+  }
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const int c = tg.takes_covering[static_cast<std::size_t>(i)];
+    if (c == 0) continue;
+    tg.valid[static_cast<std::size_t>(i)] = 1;
+    tg.mu_m(i) /= c;
+    tg.mu_v(i) /= c;
+    tg.peak(i) /= c;
+  }
+  for (std::size_t q = 0; q < mine.size(); ++q) {
+    const Aligned& x = *mine[q];
+    for (Eigen::Index i = x.a; i <= x.b; ++i) {
+      tg.sigma_m(i) += std::pow(mk[q][static_cast<std::size_t>(i - x.a)] - tg.mu_m(i), 2);
+      tg.sigma_v(i) += std::pow(vk[q][static_cast<std::size_t>(i - x.a)] - tg.mu_v(i), 2);
+    }
+  }
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const int c = tg.takes_covering[static_cast<std::size_t>(i)];
+    if (c >= 2) {
+      tg.sigma_m(i) = std::sqrt(tg.sigma_m(i) / (c - 1));
+      tg.sigma_v(i) = std::sqrt(tg.sigma_v(i) / (c - 1));
+    } else {
+      tg.sigma_m(i) = 0.0;
+      tg.sigma_v(i) = 0.0;
+    }
+  }
+}
+
+// Steps 6 and 7: the targets of hand h on piece p (all 0 without takes).
+HandTargets piece_hand_targets(const std::vector<Aligned>& al, std::size_t p, int h, const PieceTakes& piece,
+                               const core::MotionParams& params, int s, double fps, core::Warnings& warnings) {
+  const Eigen::Index n = piece.frames;
+  HandTargets tg;
+  tg.mu_m.setZero(n);
+  tg.sigma_m.setZero(n);
+  tg.mu_v.setZero(n);
+  tg.sigma_v.setZero(n);
+  tg.peak.setZero(n);
+  tg.valid.assign(static_cast<std::size_t>(n), 0);
+  tg.takes_covering.assign(static_cast<std::size_t>(n), 0);
+  tg.peak_times_s.assign(piece.takes.size(), {});
+  std::vector<const Aligned*> mine;
+  for (const Aligned& x : al)
+    if (x.piece == p && x.hand == h) mine.push_back(&x);
+  if (mine.empty()) return tg;
+  std::vector<std::vector<double>> mk(mine.size()), vk(mine.size());
+  for (std::size_t q = 0; q < mine.size(); ++q) {
+    window_moments(*mine[q], s / 2, mk[q], vk[q]);
+    auto& times = tg.peak_times_s[mine[q]->take];
+    for (double pk : mine[q]->peaks) times.push_back(pk / fps);
+  }
+  combine_takes(mine, mk, vk, params.peak_dt_s, fps, tg);
+  if (mine.size() == 1) {
+    core::Location where;
+    where.field = "pieces[" + std::to_string(p) + "]";
+    warnings.push_back({std::string("the piece has one usable take of the ") + (h == 0 ? "left" : "right") +
+                            " hand: sigma_m and sigma_v are 0 (variation needs at least two takes)",
+                        where});
+  }
+  return tg;
+}
+
+}  // namespace
+
+Analysis analyse(const std::vector<PieceTakes>& pieces, const core::MotionParams& params, double fps) {
+  check_inputs(pieces, params, fps);
+  Analysis out;
+  out.fps = fps;
+  std::vector<Aligned> al = align_takes(pieces, fps, out.warnings);
+  for (Aligned& x : al) find_motion_peaks(x, params);
+  out.window_frames = window_frames(al, params, fps, out.warnings);
+  out.left = hand_stats(al, 0, params, fps, out.warnings);
+  out.right = hand_stats(al, 1, params, fps, out.warnings);
+  out.pieces.resize(pieces.size());
+  for (std::size_t p = 0; p < pieces.size(); ++p) {
+    out.pieces[p].left = piece_hand_targets(al, p, 0, pieces[p], params, out.window_frames, fps, out.warnings);
+    out.pieces[p].right = piece_hand_targets(al, p, 1, pieces[p], params, out.window_frames, fps, out.warnings);
   }
   return out;
 }

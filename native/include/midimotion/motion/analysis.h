@@ -6,11 +6,17 @@
 // Frame grid: frame i of a piece is at music time t_i = i / fps.
 // Alignment: music_time = take_time - offset_s, take_time of take frame j
 // being take.start_s + j / take.fps. Each take is linearly interpolated onto
-// the piece grid (which also resamples a take recorded at another rate).
+// the piece grid once, from its own frames: a take recorded at another rate
+// than fps is given as recorded (resampling it first would interpolate twice).
 // A take covers piece frame i when take_time(t_i) lies inside
 // [first frame + trim_start_s, last frame - trim_end_s] of the take; frames
 // outside are not counted for that take. Every per-take quantity (its centre
 // c_k, dist range, peaks, windows, speeds) uses only its covered frames.
+//
+// The steps, in analysis.cpp one function each: check the inputs; align
+// (resample) each take onto its piece's grid; find each take's centre, dist
+// and peaks; choose S; the hand statistics; per piece and hand the window
+// moments m_k, v_k of each take, then the targets across takes.
 //
 // Decisions [D] taken here:
 // - c_k is the mean hand position over the take's covered frames (the
