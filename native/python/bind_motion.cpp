@@ -101,9 +101,8 @@ motion::PieceTakes piece_from(const py::handle& obj, std::size_t index) {
 
 py::array_t<std::uint8_t> bytes_array(const std::vector<std::uint8_t>& v) { return to_numpy(v); }
 
-}  // namespace
-
-void bind_motion(py::module_& m) {
+// The analysis' results: per-hand statistics and per-frame targets.
+void bind_analysis_types(py::module_& m) {
   using motion::HandStats;
   using motion::HandTargets;
   py::class_<HandStats>(m, "HandStats", "Limits, arm length and global centre of one hand.")
@@ -138,7 +137,9 @@ void bind_motion(py::module_& m) {
       .def_readonly("right", &motion::Analysis::right)
       .def_readonly("pieces", &motion::Analysis::pieces)
       .def_property_readonly("warnings", [](const motion::Analysis& a) { return warnings_to_python(a.warnings); });
+}
 
+void bind_analysis(py::module_& m) {
   m.def("analyse",
         [](const py::list& pieces, py::object params, double fps) {
           std::vector<motion::PieceTakes> in;
@@ -150,11 +151,14 @@ void bind_motion(py::module_& m) {
         py::arg("pieces"), py::arg("params") = py::none(), py::arg("fps") = 60.0,
         "pieces: list of dict(takes=[Take], offset_s=[...], trim_start_s=[...], trim_end_s=[...], "
         "hands=[0|1|2 or 'both'|'left'|'right'], frames=int). Targets on each piece's grid "
-        "(frame i at i / fps music seconds).");
+        "(frame i at i / fps music seconds); each take, at any rate, is resampled once onto it.");
   m.def("percentile",
         [](std::vector<double> v, double q) { return motion::percentile(std::move(v), q); },
         py::arg("values"), py::arg("q"), "Percentile, linear between order statistics.");
+}
 
+// The SYNTHETIC reference performer.
+void bind_performer(py::module_& m) {
   m.def("performer_habits", []() { return habits_to({}); },
         "The reference performer's default habits (a dict; see reference_performer.h).");
   m.def("perform",
@@ -187,6 +191,14 @@ void bind_motion(py::module_& m) {
         py::arg("notes"), py::arg("program") = 0, py::arg("habits") = py::none(), py::arg("seed") = 0,
         py::arg("fps") = 60.0, py::arg("frames") = -1, py::arg("offset_s") = 0.0,
         "As perform, plus the music's calls and this take's peak times per hand (music seconds).");
+}
+
+}  // namespace
+
+void bind_motion(py::module_& m) {
+  bind_analysis_types(m);
+  bind_analysis(m);
+  bind_performer(m);
 }
 
 }  // namespace midimotion::python
