@@ -1,6 +1,8 @@
 // Python bindings of the native 'learn' module (submodule midimotion._core.learn):
 // networks, the SCG solver (over any Python objective, for tests and
-// experiments), models with their JSON, and training with the GIL released.
+// experiments), models with their JSON, and training with the GIL released
+// from native training input (PieceData, MotionStats: built from the music
+// features and the motion analysis without copies through numpy).
 #include <pybind11/eigen.h>
 #include <pybind11/functional.h>
 #include <pybind11/numpy.h>
@@ -16,6 +18,9 @@
 #include "midimotion/learn/model.h"
 #include "midimotion/learn/scg.h"
 #include "midimotion/learn/train.h"
+#include "midimotion/learn/training_input.h"
+#include "midimotion/motion/analysis.h"
+#include "midimotion/music/features.h"
 
 namespace py = pybind11;
 
@@ -170,14 +175,81 @@ learn::Objective python_objective(py::object f) {
   };
 }
 
-}  // namespace
 
-void bind_learn(py::module_& m) {
-  m.attr("TEMPORAL_INPUTS") = learn::kTemporalInputs;
-  m.attr("SPATIAL_INPUTS") = learn::kSpatialInputs;
-  m.attr("MODEL_VERSION") = learn::kModelVersion;
-  m.attr("MODEL_FORMAT") = learn::kModelFormat;
+// One piece's training input from a PieceData object or a dict (see train).
+learn::PieceData piece_arg(const py::handle& obj, std::size_t index) {
+  if (py::isinstance<learn::PieceData>(obj)) return obj.cast<const learn::PieceData&>();
+  const std::string at = "pieces[" + std::to_string(index) + "]";
+  const py::dict d = obj.cast<py::dict>();
+  learn::PieceData pd;
+  if (!d.contains("spatial")) bad(at + ".spatial", "is missing");
+  if (!d.contains("temporal")) bad(at + ".temporal", "is missing");
+  pd.spatial = matrix_arg(d["spatial"], at + ".spatial", -1);  // widths checked by train()
+  pd.temporal = matrix_arg(d["temporal"], at + ".temporal", -1);
+  pd.left = hand_targets(item(d, "left"), at + ".left");
+  pd.right = hand_targets(item(d, "right"), at + ".right");
+  return pd;
+}
 
+// The motion statistics from a MotionStats object or a dict (see train).
+learn::MotionStats stats_arg(const py::object& obj) {
+  if (py::isinstance<learn::MotionStats>(obj)) return obj.cast<const learn::MotionStats&>();
+  const py::dict stats = obj.cast<py::dict>();
+  learn::MotionStats ms;
+  if (stats.contains("window_frames")) ms.window_frames = stats["window_frames"].cast<int>();
+  ms.left = hand_stats(item(stats, "left"), "stats.left");
+  ms.right = hand_stats(item(stats, "right"), "stats.right");
+  return ms;
+}
+
+// The training input of one piece: its music features and the motion
+// analysis' targets on the same frames.
+learn::PieceData piece_data(const music::Features& f, const motion::PieceTargets& t) {
+  learn::PieceData pd;
+  pd.spatial = f.spatial;
+  pd.temporal = f.temporal;
+  auto hand = [&](const motion::HandTargets& h) {
+    return learn::hand_target_data({h.mu_m, h.sigma_m, h.mu_v, h.sigma_v, h.peak, h.valid}, f.frames());
+  };
+  pd.left = hand(t.left);
+  pd.right = hand(t.right);
+  return pd;
+}
+
+learn::MotionStats motion_stats(const motion::Analysis& a) {
+  learn::MotionStats ms;
+  ms.window_frames = a.window_frames;
+  auto hand = [](const motion::HandStats& s) {
+    learn::HandMotionStats h;
+    h.arm_length = s.arm_length;
+    h.v_max = s.v_max;
+    h.a_max = s.a_max;
+    h.centre = s.centre;
+    return h;
+  };
+  ms.left = hand(a.left);
+  ms.right = hand(a.right);
+  return ms;
+}
+
+// A hand's targets for plots and tests: None when it has none on the piece,
+// else {mu_m, sigma_m, mu_v, sigma_v, peak: float64, valid: uint8} per frame.
+py::object hand_targets_dict(const learn::HandTargetData& t) {
+  if (t.valid.empty()) return py::none();
+  const char* names[] = {"mu_m", "sigma_m", "mu_v", "sigma_v", "peak"};
+  py::dict d;
+  for (int k = 0; k < 5; ++k) d[names[k]] = core::Vector(t.targets.col(k));
+  d["valid"] = to_numpy(t.valid);
+  return d;
+}
+
+std::vector<std::uint8_t> mask_arg(const py::handle& obj) {
+  auto a = py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>::ensure(obj);
+  if (!a || a.ndim() != 1) bad("mask", "must be a 1-D array (one entry per frame)");
+  return std::vector<std::uint8_t>(a.data(), a.data() + a.size());
+}
+
+void bind_network(py::module_& m) {
   py::class_<Network>(m, "Network",
                       "One-hidden-layer network: tanh hidden units, logistic outputs (SPEC 4).")
       .def(py::init<int, int, int>(), py::arg("inputs"), py::arg("hidden"), py::arg("outputs"))
@@ -224,6 +296,10 @@ void bind_learn(py::module_& m) {
      "The error of SPEC 4 (mean relative cross-entropy + weight decay) of a network on (x, t); "
      "with gradient=True, (error, gradient over pack()'s layout).");
 
+}
+
+// The SCG solver over any objective, and one network trained on given data.
+void bind_solver(py::module_& m) {
   m.def("minimise_scg", [](py::object f, const core::Vector& w0, int max_iterations,
                            double error_threshold, double step_tolerance, double error_tolerance,
                            py::object progress) {
@@ -284,6 +360,9 @@ void bind_learn(py::module_& m) {
     return d;
   }, py::arg("f"), py::arg("w"), py::arg("step") = 1e-5);
 
+}
+
+void bind_model(py::module_& m) {
   py::class_<HandModel>(m, "HandModel", "The networks and motion statistics of one hand.")
       .def_readonly("temporal", &HandModel::temporal)
       .def_readonly("spatial", &HandModel::spatial)
@@ -351,27 +430,37 @@ void bind_learn(py::module_& m) {
     py::gil_scoped_release release;
     return learn::load_model(path);
   }, py::arg("path"));
+}
 
-  m.def("train", [](const py::list& pieces, const py::dict& stats, py::object music,
+// Training input kept native from the analysis to train(); Python sees it
+// through array accessors only.
+void bind_training_input(py::module_& m) {
+  py::class_<learn::PieceData>(m, "PieceData",
+                               "The training input of one piece: music features and per-hand targets.")
+      .def(py::init(&piece_data), py::arg("features"), py::arg("targets"),
+           "From music.Features and the motion analysis' PieceTargets of the same frames (a hand "
+           "without a valid frame has no targets).")
+      .def_property_readonly("frames", [](const learn::PieceData& p) { return p.spatial.rows(); })
+      .def_readonly("spatial", &learn::PieceData::spatial)
+      .def_readonly("temporal", &learn::PieceData::temporal)
+      .def("hand_targets", [](const learn::PieceData& p, const py::object& hand) {
+        return hand_targets_dict(hand_index(hand) == 0 ? p.left : p.right);
+      }, py::arg("hand"), "None, or {mu_m, sigma_m, mu_v, sigma_v, peak, valid} arrays (copies).")
+      .def("keep_frames", [](const learn::PieceData& p, const py::object& mask) {
+        return learn::keep_frames(p, mask_arg(mask));
+      }, py::arg("mask"), "A copy whose frames stay valid only where mask (one entry per frame) is true.");
+  py::class_<learn::MotionStats>(m, "MotionStats", "The window S and per-hand limits, centre and arm length.")
+      .def(py::init(&motion_stats), py::arg("analysis"), "From a motion.Analysis.")
+      .def_readonly("window_frames", &learn::MotionStats::window_frames);
+}
+
+void bind_train(py::module_& m) {
+  m.def("train", [](const py::list& pieces, const py::object& stats, py::object music,
                     py::object motion, py::object learn_params, py::object progress) {
     std::vector<learn::PieceData> data;
     data.reserve(pieces.size());
-    for (std::size_t i = 0; i < pieces.size(); ++i) {
-      const std::string at = "pieces[" + std::to_string(i) + "]";
-      const py::dict d = pieces[i].cast<py::dict>();
-      learn::PieceData pd;
-      if (!d.contains("spatial")) bad(at + ".spatial", "is missing");
-      if (!d.contains("temporal")) bad(at + ".temporal", "is missing");
-      pd.spatial = matrix_arg(d["spatial"], at + ".spatial", -1);  // widths checked by train()
-      pd.temporal = matrix_arg(d["temporal"], at + ".temporal", -1);
-      pd.left = hand_targets(item(d, "left"), at + ".left");
-      pd.right = hand_targets(item(d, "right"), at + ".right");
-      data.push_back(std::move(pd));
-    }
-    learn::MotionStats ms;
-    if (stats.contains("window_frames")) ms.window_frames = stats["window_frames"].cast<int>();
-    ms.left = hand_stats(item(stats, "left"), "stats.left");
-    ms.right = hand_stats(item(stats, "right"), "stats.right");
+    for (std::size_t i = 0; i < pieces.size(); ++i) data.push_back(piece_arg(pieces[i], i));
+    const learn::MotionStats ms = stats_arg(stats);
     const core::MusicParams mp = music.is_none() ? core::MusicParams{} : music.cast<core::MusicParams>();
     const core::MotionParams mop =
         motion.is_none() ? core::MotionParams{} : motion.cast<core::MotionParams>();
@@ -384,11 +473,27 @@ void bind_learn(py::module_& m) {
      py::arg("motion") = py::none(), py::arg("learn") = py::none(),
      py::arg("progress") = py::none(),
      "Trains all networks of a model with the GIL released.\n\n"
-     "pieces: list of dicts {spatial: frames x 41, temporal: frames x 22 (each + 13 with music.note_cues), left/right: None or "
+     "pieces: list of PieceData, or of dicts {spatial: frames x 41, temporal: frames x 22 (each + 13 with "
+     "music.note_cues), left/right: None or "
      "{valid: frames, targets: frames x 5 (mu_m, sigma_m, mu_v, sigma_v, peak) or those five "
-     "arrays by name}}. stats: {window_frames, left/right: {arm_length, v_max, a_max, centre}}. "
+     "arrays by name}}. stats: a MotionStats, or {window_frames, left/right: {arm_length, v_max, a_max, "
+     "centre}}. "
      "progress(step, total, error) -> bool, called from worker threads; False cancels "
      "(MidiMotionError kind 'cancelled').");
+}
+
+}  // namespace
+
+void bind_learn(py::module_& m) {
+  m.attr("TEMPORAL_INPUTS") = learn::kTemporalInputs;
+  m.attr("SPATIAL_INPUTS") = learn::kSpatialInputs;
+  m.attr("MODEL_VERSION") = learn::kModelVersion;
+  m.attr("MODEL_FORMAT") = learn::kModelFormat;
+  bind_network(m);
+  bind_solver(m);
+  bind_model(m);
+  bind_training_input(m);
+  bind_train(m);
 }
 
 }  // namespace midimotion::python

@@ -4,10 +4,12 @@ For every piece: read its track's notes, extract the music features at the
 learning frame rate (``_core.music.extract_features``), load its takes at
 that rate; analyse the motion of all takes together
 (``_core.motion.analyse``: targets per frame, the window S, v_max/a_max,
-motion centre and arm length per hand); then train the four networks
-(``_core.learn.train``, native threads, the GIL released) on the frames the
-analysis marks usable. ``prepare`` and ``learned_curves`` expose the
-intermediate arrays, for plots of what was learned.
+motion centre and arm length per hand); then train the four networks (``_core.learn.train``,
+native threads, the GIL released) on the frames the analysis marks usable.
+The training input stays native from the analysis to the networks
+(``_core.learn.PieceData`` and ``MotionStats``); ``prepare`` and
+``learned_curves`` expose copies of its arrays, for plots of what was
+learned.
 
 Presets (``PRESETS``): ``thesis`` is the method of the thesis exactly;
 ``fidelity`` (the default, ``DEFAULT_PRESET``) adds the note-level cues, the
@@ -70,30 +72,34 @@ def _params(cls, value):
 
 
 class PreparedPiece:
-    """One piece ready for training: its features and per-hand targets."""
+    """One piece ready for training: its features and per-hand targets, and
+    the two as the native training input (``data``)."""
 
-    def __init__(self, name, notes, program, duration_s, features, targets):
+    def __init__(self, name, notes, program, duration_s, features, targets, data=None):
         self.name = name
         self.notes = notes
         self.program = program
         self.duration_s = duration_s
         self.features = features  # _core.music.Features
         self.targets = targets    # _core.motion.PieceTargets (left/right HandTargets)
+        self._data = data
+
+    @property
+    def data(self):
+        """The ``_core.learn.PieceData`` the networks train on (made on first use)."""
+        if self._data is None:
+            self._data = _core.learn.PieceData(self.features, self.targets)
+        return self._data
 
     @property
     def frames(self):
         return int(self.features.frames)
 
     def hand_targets(self, hand):
-        """The targets of hand 'left'/'right' as a dict of numpy arrays
-        (mu_m, sigma_m, mu_v, sigma_v, peak, valid), or None without motion."""
-        t = getattr(self.targets, hand)
-        valid = np.asarray(t.valid, dtype=np.uint8)
-        if valid.size != self.frames or not valid.any():
-            return None
-        out = {name: np.asarray(getattr(t, name), dtype=np.float64) for name in TARGET_NAMES}
-        out["valid"] = valid
-        return out
+        """The training targets of hand 'left'/'right' as a dict of numpy
+        arrays (mu_m, sigma_m, mu_v, sigma_v, peak, valid), or None without
+        motion (copies, for plots and reports)."""
+        return self.data.hand_targets(hand)
 
 
 class Prepared:
@@ -108,19 +114,10 @@ class Prepared:
         self.seconds = seconds  # feature extraction and motion analysis, wall time
 
     def train_inputs(self):
-        """The ``pieces`` and ``stats`` arguments of ``_core.learn.train``."""
-        pieces = []
-        for p in self.pieces:
-            d = {"spatial": p.features.spatial, "temporal": p.features.temporal}
-            for hand in HAND_NAMES:
-                d[hand] = p.hand_targets(hand)
-            pieces.append(d)
-        stats = {"window_frames": int(self.analysis.window_frames)}
-        for hand in HAND_NAMES:
-            s = getattr(self.analysis, hand)
-            stats[hand] = {"arm_length": float(s.arm_length), "v_max": float(s.v_max),
-                           "a_max": float(s.a_max), "centre": np.asarray(s.centre, dtype=np.float64)}
-        return pieces, stats
+        """The ``pieces`` and ``stats`` arguments of ``_core.learn.train``
+        (native objects: a list of ``_core.learn.PieceData`` and a
+        ``_core.learn.MotionStats``)."""
+        return [p.data for p in self.pieces], _core.learn.MotionStats(self.analysis)
 
 
 def prepare(example_set, music=None, motion=None, learn=None):
@@ -270,16 +267,8 @@ class _BlockPiece(PreparedPiece):
     """A prepared piece whose usable frames are limited to a mask."""
 
     def __init__(self, piece, mask):
-        super().__init__(piece.name, piece.notes, piece.program, piece.duration_s, piece.features, piece.targets)
-        self._mask = mask
-
-    def hand_targets(self, hand):
-        t = PreparedPiece.hand_targets(self, hand)
-        if t is not None:
-            t["valid"] = (t["valid"].astype(bool) & self._mask).astype(np.uint8)
-            if not t["valid"].any():
-                return None
-        return t
+        super().__init__(piece.name, piece.notes, piece.program, piece.duration_s, piece.features, piece.targets,
+                         piece.data.keep_frames(mask))
 
 
 def _folds(prepared):

@@ -1,0 +1,85 @@
+// The training input built from the analysis' per-frame arrays: column
+// order, hands without valid frames, and restriction to frames.
+#include "midimotion/learn/training_input.h"
+
+#include <gtest/gtest.h>
+
+#include "midimotion/core/error.h"
+
+namespace midimotion::learn {
+namespace {
+
+struct Columns {
+  core::Vector mu_m, sigma_m, mu_v, sigma_v, peak;
+  std::vector<std::uint8_t> valid;
+  explicit Columns(Eigen::Index n) : mu_m(n), sigma_m(n), mu_v(n), sigma_v(n), peak(n), valid(n, 1) {
+    for (Eigen::Index i = 0; i < n; ++i) {
+      mu_m(i) = 0.2 + i;
+      sigma_m(i) = 0.01 * i;
+      mu_v(i) = 0.003 * i;
+      sigma_v(i) = 0.0004 * i;
+      peak(i) = i % 2 ? 0.5 : 0.0;
+    }
+  }
+  HandTargetColumns view() const { return {mu_m, sigma_m, mu_v, sigma_v, peak, valid}; }
+};
+
+TEST(TrainingInput, PacksTheColumnsInTargetColumnOrder) {
+  Columns c(6);
+  c.valid[0] = 0;
+  const HandTargetData d = hand_target_data(c.view(), 6);
+  ASSERT_EQ(d.targets.rows(), 6);
+  ASSERT_EQ(d.targets.cols(), 5);
+  EXPECT_EQ(d.valid, c.valid);
+  for (Eigen::Index i = 0; i < 6; ++i) {
+    EXPECT_EQ(d.targets(i, kMuM), c.mu_m(i));
+    EXPECT_EQ(d.targets(i, kSigmaM), c.sigma_m(i));
+    EXPECT_EQ(d.targets(i, kMuV), c.mu_v(i));
+    EXPECT_EQ(d.targets(i, kSigmaV), c.sigma_v(i));
+    EXPECT_EQ(d.targets(i, kPeak), c.peak(i));
+  }
+}
+
+TEST(TrainingInput, AHandWithoutValidFramesIsEmpty) {
+  Columns c(4);
+  c.valid.assign(4, 0);
+  const HandTargetData none = hand_target_data(c.view(), 4);
+  EXPECT_EQ(none.targets.rows(), 0);
+  EXPECT_TRUE(none.valid.empty());
+  Columns other(4);
+  EXPECT_TRUE(hand_target_data(other.view(), 5).valid.empty());  // not the piece's frames
+}
+
+TEST(TrainingInput, ColumnsOfAnotherLengthNameTheField) {
+  Columns c(4);
+  c.mu_v.resize(3);
+  try {
+    hand_target_data(c.view(), 4);
+    FAIL() << "expected an error";
+  } catch (const core::Error& e) {
+    EXPECT_EQ(e.kind(), core::ErrorKind::kInvalidArgument);
+    EXPECT_EQ(e.where().field, "mu_v");
+  }
+}
+
+TEST(TrainingInput, KeepFramesClearsValidAndEmptiesAHandLeftWithout) {
+  Columns c(4);
+  c.valid = {1, 1, 0, 1};
+  PieceData p;
+  p.spatial = core::RowMatrix::Ones(4, 2);
+  p.temporal = core::RowMatrix::Zero(4, 3);
+  p.left = hand_target_data(c.view(), 4);
+  c.valid = {0, 1, 0, 1};
+  p.right = hand_target_data(c.view(), 4);
+  const PieceData k = keep_frames(p, {1, 0, 1, 0});
+  EXPECT_EQ(k.spatial, p.spatial);
+  EXPECT_EQ(k.temporal, p.temporal);
+  EXPECT_EQ(k.left.valid, (std::vector<std::uint8_t>{1, 0, 0, 0}));
+  EXPECT_EQ(k.left.targets, p.left.targets);
+  EXPECT_TRUE(k.right.valid.empty());  // its valid frames 1 and 3 are both masked
+  EXPECT_THROW(keep_frames(p, {1, 0}), core::Error);
+  EXPECT_TRUE(keep_frames(HandTargetData{}, {1, 0}).valid.empty());  // nothing to restrict
+}
+
+}  // namespace
+}  // namespace midimotion::learn

@@ -1,0 +1,49 @@
+// The training input of train() (train.h) built from the motion analysis'
+// per-frame arrays, and its restriction to some frames (held-out folds), so
+// that the targets go from the analysis to the networks without leaving
+// native memory.
+//
+// Decisions [D] taken here:
+// - A hand with no valid frame on a piece, or whose valid mask does not have
+//   one entry per frame of the piece, gets empty targets (0 rows, no valid
+//   entries): train() skips it on that piece, as it skips a hand without
+//   takes.
+// - Restricting to frames keeps a frame valid only where it was valid and
+//   the mask is nonzero; a hand left without a valid frame becomes empty as
+//   above.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "midimotion/core/types.h"
+#include "midimotion/learn/train.h"
+
+namespace midimotion::learn {
+
+// The per-frame targets of one hand on a piece's grid (SPEC 2): metres,
+// metres^2 and [0, 1] as in HandTargetData; valid nonzero where a take
+// covers the frame.
+struct HandTargetColumns {
+  const core::Vector& mu_m;
+  const core::Vector& sigma_m;
+  const core::Vector& mu_v;
+  const core::Vector& sigma_v;
+  const core::Vector& peak;
+  const std::vector<std::uint8_t>& valid;
+};
+
+// The columns as frames x 5 targets in TargetColumn order (or empty, see
+// [D]). Throws core::Error(kInvalidArgument) naming the field when a
+// column's length differs from valid's.
+HandTargetData hand_target_data(const HandTargetColumns& columns, Eigen::Index frames);
+
+// `hand` with valid cleared where keep is 0 (see [D]). Throws
+// core::Error(kInvalidArgument, field "mask") unless keep has one entry per
+// frame of a non-empty hand.
+HandTargetData keep_frames(const HandTargetData& hand, const std::vector<std::uint8_t>& keep);
+
+// Both hands of `piece` restricted to `keep` (one entry per frame).
+PieceData keep_frames(const PieceData& piece, const std::vector<std::uint8_t>& keep);
+
+}  // namespace midimotion::learn

@@ -1,0 +1,58 @@
+#include "midimotion/learn/training_input.h"
+
+#include <algorithm>
+#include <string>
+
+#include "midimotion/core/error.h"
+
+namespace midimotion::learn {
+
+namespace {
+
+[[noreturn]] void bad_argument(const std::string& field, const std::string& rule) {
+  core::Location where;
+  where.field = field;
+  throw core::Error(core::ErrorKind::kInvalidArgument, rule, where);
+}
+
+bool any_valid(const std::vector<std::uint8_t>& valid) {
+  return std::any_of(valid.begin(), valid.end(), [](std::uint8_t v) { return v != 0; });
+}
+
+}  // namespace
+
+HandTargetData hand_target_data(const HandTargetColumns& c, Eigen::Index frames) {
+  HandTargetData out;
+  const auto n = static_cast<Eigen::Index>(c.valid.size());
+  const core::Vector* columns[5] = {&c.mu_m, &c.sigma_m, &c.mu_v, &c.sigma_v, &c.peak};
+  const char* names[5] = {"mu_m", "sigma_m", "mu_v", "sigma_v", "peak"};
+  static_assert(kMuM == 0 && kSigmaM == 1 && kMuV == 2 && kSigmaV == 3 && kPeak == 4, "column order");
+  for (int k = 0; k < 5; ++k)
+    if (columns[k]->size() != n) bad_argument(names[k], "must have one entry per frame (as valid)");
+  if (n != frames || !any_valid(c.valid)) return out;
+  out.targets.resize(n, 5);
+  for (int k = 0; k < 5; ++k) out.targets.col(k) = *columns[k];
+  out.valid = c.valid;
+  return out;
+}
+
+HandTargetData keep_frames(const HandTargetData& hand, const std::vector<std::uint8_t>& keep) {
+  if (hand.valid.empty()) return hand;
+  if (keep.size() != hand.valid.size())
+    bad_argument("mask", "must have one entry per frame (" + std::to_string(hand.valid.size()) + ")");
+  HandTargetData out = hand;
+  for (std::size_t i = 0; i < keep.size(); ++i) out.valid[i] = (hand.valid[i] != 0 && keep[i] != 0) ? 1 : 0;
+  if (!any_valid(out.valid)) return {};
+  return out;
+}
+
+PieceData keep_frames(const PieceData& piece, const std::vector<std::uint8_t>& keep) {
+  PieceData out;
+  out.spatial = piece.spatial;
+  out.temporal = piece.temporal;
+  out.left = keep_frames(piece.left, keep);
+  out.right = keep_frames(piece.right, keep);
+  return out;
+}
+
+}  // namespace midimotion::learn
