@@ -2,9 +2,10 @@
 
 For every piece: read its track's notes, extract the music features at the
 learning frame rate (``_core.music.extract_features``), load its takes at
-that rate; analyse the motion of all takes together
-(``_core.motion.analyse``: targets per frame, the window S, v_max/a_max,
-motion centre and arm length per hand); then train the four networks (``_core.learn.train``,
+their own rate; analyse the motion of all takes together
+(``_core.motion.analyse``, which resamples each take once onto its piece's
+frame grid: targets per frame, the window S, v_max/a_max, motion centre and
+arm length per hand); then train the four networks (``_core.learn.train``,
 native threads, the GIL released) on the frames the analysis marks usable.
 The training input stays native from the analysis to the networks
 (``_core.learn.PieceData`` and ``MotionStats``); ``prepare`` and
@@ -139,7 +140,8 @@ def prepare(example_set, music=None, motion=None, learn=None):
         frames = int(math.ceil(duration_s * fps - 1e-9))
         features = _core.music.extract_features(notes, program, music, fps, frames)
         loaded.append((piece, notes, program, duration_s, features))
-        takes.append({"takes": [t.load(fps) for t in piece.takes],
+        # Each take at its own rate: the analysis resamples it once, onto the piece's grid.
+        takes.append({"takes": [t.load(None) for t in piece.takes],
                       "offset_s": [t.offset_s for t in piece.takes],
                       "trim_start_s": [t.trim_start_s for t in piece.takes],
                       "trim_end_s": [t.trim_end_s for t in piece.takes],
