@@ -9,12 +9,6 @@ namespace midimotion::learn {
 
 namespace {
 
-[[noreturn]] void bad_argument(const std::string& field, const std::string& rule) {
-  core::Location where;
-  where.field = field;
-  throw core::Error(core::ErrorKind::kInvalidArgument, rule, where);
-}
-
 bool any_valid(const std::vector<std::uint8_t>& valid) {
   return std::any_of(valid.begin(), valid.end(), [](std::uint8_t v) { return v != 0; });
 }
@@ -28,7 +22,9 @@ HandTargetData hand_target_data(const HandTargetColumns& c, Eigen::Index frames)
   const char* names[5] = {"mu_m", "sigma_m", "mu_v", "sigma_v", "peak"};
   static_assert(kMuM == 0 && kSigmaM == 1 && kMuV == 2 && kSigmaV == 3 && kPeak == 4, "column order");
   for (int k = 0; k < 5; ++k)
-    if (columns[k]->size() != n) bad_argument(names[k], "must have one entry per frame (as valid)");
+    if (columns[k]->size() != n)
+      throw core::Error(core::ErrorKind::kInvalidArgument, "must have one entry per frame (as valid)",
+                        core::Location{{}, -1, -1, names[k]});
   if (n != frames || !any_valid(c.valid)) return out;
   out.targets.resize(n, 5);
   for (int k = 0; k < 5; ++k) out.targets.col(k) = *columns[k];
@@ -39,7 +35,9 @@ HandTargetData hand_target_data(const HandTargetColumns& c, Eigen::Index frames)
 HandTargetData keep_frames(const HandTargetData& hand, const std::vector<std::uint8_t>& keep) {
   if (hand.valid.empty()) return hand;
   if (keep.size() != hand.valid.size())
-    bad_argument("mask", "must have one entry per frame (" + std::to_string(hand.valid.size()) + ")");
+    throw core::Error(core::ErrorKind::kInvalidArgument,
+                      "must have one entry per frame (" + std::to_string(hand.valid.size()) + ")",
+                      core::Location{{}, -1, -1, "mask"});
   HandTargetData out = hand;
   for (std::size_t i = 0; i < keep.size(); ++i) out.valid[i] = (hand.valid[i] != 0 && keep[i] != 0) ? 1 : 0;
   if (!any_valid(out.valid)) return {};
