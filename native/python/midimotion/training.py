@@ -2,12 +2,15 @@
 
 For every piece: read its track's notes, extract the music features at the
 learning frame rate (``_core.music.extract_features``), load its takes at
-that rate; analyse the motion of all takes together
-(``_core.motion.analyse``: targets per frame, the window S, v_max/a_max,
-motion centre and arm length per hand); then train the four networks
-(``_core.learn.train``, native threads, the GIL released) on the frames the
-analysis marks usable. ``prepare`` and ``learned_curves`` expose the
-intermediate arrays, for plots of what was learned.
+their own rate; analyse the motion of all takes together
+(``_core.motion.analyse``, which resamples each take once onto its piece's
+frame grid: targets per frame, the window S, v_max/a_max, motion centre and
+arm length per hand); then train the four networks (``_core.learn.train``,
+native threads, the GIL released) on the frames the analysis marks usable.
+The training input stays native from the analysis to the networks
+(``_core.learn.PieceData`` and ``MotionStats``); ``prepare`` and
+``learned_curves`` expose copies of its arrays, for plots of what was
+learned.
 
 Presets (``PRESETS``): ``thesis`` is the method of the thesis exactly;
 ``fidelity`` (the default, ``DEFAULT_PRESET``) adds the note-level cues, the
@@ -70,30 +73,34 @@ def _params(cls, value):
 
 
 class PreparedPiece:
-    """One piece ready for training: its features and per-hand targets."""
+    """One piece ready for training: its features and per-hand targets, and
+    the two as the native training input (``data``)."""
 
-    def __init__(self, name, notes, program, duration_s, features, targets):
+    def __init__(self, name, notes, program, duration_s, features, targets, data=None):
         self.name = name
         self.notes = notes
         self.program = program
         self.duration_s = duration_s
         self.features = features  # _core.music.Features
         self.targets = targets    # _core.motion.PieceTargets (left/right HandTargets)
+        self._data = data
+
+    @property
+    def data(self):
+        """The ``_core.learn.PieceData`` the networks train on (made on first use)."""
+        if self._data is None:
+            self._data = _core.learn.PieceData(self.features, self.targets)
+        return self._data
 
     @property
     def frames(self):
         return int(self.features.frames)
 
     def hand_targets(self, hand):
-        """The targets of hand 'left'/'right' as a dict of numpy arrays
-        (mu_m, sigma_m, mu_v, sigma_v, peak, valid), or None without motion."""
-        t = getattr(self.targets, hand)
-        valid = np.asarray(t.valid, dtype=np.uint8)
-        if valid.size != self.frames or not valid.any():
-            return None
-        out = {name: np.asarray(getattr(t, name), dtype=np.float64) for name in TARGET_NAMES}
-        out["valid"] = valid
-        return out
+        """The training targets of hand 'left'/'right' as a dict of numpy
+        arrays (mu_m, sigma_m, mu_v, sigma_v, peak, valid), or None without
+        motion (copies, for plots and reports)."""
+        return self.data.hand_targets(hand)
 
 
 class Prepared:
@@ -108,19 +115,10 @@ class Prepared:
         self.seconds = seconds  # feature extraction and motion analysis, wall time
 
     def train_inputs(self):
-        """The ``pieces`` and ``stats`` arguments of ``_core.learn.train``."""
-        pieces = []
-        for p in self.pieces:
-            d = {"spatial": p.features.spatial, "temporal": p.features.temporal}
-            for hand in HAND_NAMES:
-                d[hand] = p.hand_targets(hand)
-            pieces.append(d)
-        stats = {"window_frames": int(self.analysis.window_frames)}
-        for hand in HAND_NAMES:
-            s = getattr(self.analysis, hand)
-            stats[hand] = {"arm_length": float(s.arm_length), "v_max": float(s.v_max),
-                           "a_max": float(s.a_max), "centre": np.asarray(s.centre, dtype=np.float64)}
-        return pieces, stats
+        """The ``pieces`` and ``stats`` arguments of ``_core.learn.train``
+        (native objects: a list of ``_core.learn.PieceData`` and a
+        ``_core.learn.MotionStats``)."""
+        return [p.data for p in self.pieces], _core.learn.MotionStats(self.analysis)
 
 
 def prepare(example_set, music=None, motion=None, learn=None):
@@ -142,7 +140,8 @@ def prepare(example_set, music=None, motion=None, learn=None):
         frames = int(math.ceil(duration_s * fps - 1e-9))
         features = _core.music.extract_features(notes, program, music, fps, frames)
         loaded.append((piece, notes, program, duration_s, features))
-        takes.append({"takes": [t.load(fps) for t in piece.takes],
+        # Each take at its own rate: the analysis resamples it once, onto the piece's grid.
+        takes.append({"takes": [t.load(None) for t in piece.takes],
                       "offset_s": [t.offset_s for t in piece.takes],
                       "trim_start_s": [t.trim_start_s for t in piece.takes],
                       "trim_end_s": [t.trim_end_s for t in piece.takes],
@@ -270,16 +269,8 @@ class _BlockPiece(PreparedPiece):
     """A prepared piece whose usable frames are limited to a mask."""
 
     def __init__(self, piece, mask):
-        super().__init__(piece.name, piece.notes, piece.program, piece.duration_s, piece.features, piece.targets)
-        self._mask = mask
-
-    def hand_targets(self, hand):
-        t = PreparedPiece.hand_targets(self, hand)
-        if t is not None:
-            t["valid"] = (t["valid"].astype(bool) & self._mask).astype(np.uint8)
-            if not t["valid"].any():
-                return None
-        return t
+        super().__init__(piece.name, piece.notes, piece.program, piece.duration_s, piece.features, piece.targets,
+                         piece.data.keep_frames(mask))
 
 
 def _folds(prepared):
