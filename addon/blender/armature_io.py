@@ -19,7 +19,7 @@ import numpy as np
 
 import bpy
 
-from .core import midimotion
+from .core import midimotion, scene_fps
 from . import keyframes, rig
 from ..midimotion import examples as mm_examples
 
@@ -80,7 +80,7 @@ def take_from_action(scene, obj, frames=None, fps=None, metres_per_unit=None):
     joints = dict(midimotion._core.io.arm_followers(rig.bone_names(obj), rig.resolve(obj)))
     if frames is None:
         frames = action_frames(obj)
-    scene_fps = scene.render.fps / scene.render.fps_base
+    rate = scene_fps(scene)
     names = [joints[r] for r in ("left_upper_arm", "right_upper_arm", "left_hand", "right_hand",
                                  "left_forearm", "right_forearm", "chest")]
     m = sample_bone_matrices(scene, obj, names, frames)
@@ -94,7 +94,7 @@ def take_from_action(scene, obj, frames=None, fps=None, metres_per_unit=None):
         metres_per_unit = rig.bone_map(obj).metres_per_unit * scene.unit_settings.scale_length
     action = obj.animation_data.action
     return midimotion._core.io.take_from_world_positions(
-        scene_fps, heads[:, 0], heads[:, 1], heads[:, 2], heads[:, 3], np.ascontiguousarray(m[:, 6]),
+        rate, heads[:, 0], heads[:, 1], heads[:, 2], heads[:, 3], np.ascontiguousarray(m[:, 6]),
         out_fps=float(fps or 0.0), left_elbow=heads[:, 4], right_elbow=heads[:, 5], up=(0.0, 0.0, 1.0),
         metres_per_unit=float(metres_per_unit), chest_rest=rest_chest, left_shoulder_rest=rest_ls,
         right_shoulder_rest=rest_rs, source="action:%s/%s" % (obj.name, action.name))
@@ -242,17 +242,17 @@ def _import_clip(context, clip, clips, rest, rate, name, action_names, set_scene
 
     scene = context.scene
     obj = build_armature(context, name, rest)
-    scene_fps = None
+    keys_fps = None  # None: one key a whole frame apart (the scene is set to the clip's rate)
     if set_scene_fps:
         scene.render.fps = max(1, int(round(rate)))
         scene.render.fps_base = scene.render.fps / rate
     else:
-        scene_fps = scene.render.fps / scene.render.fps_base
+        keys_fps = scene_fps(scene)
     start = float(scene.frame_start)
     written, keys, seconds = [], 0, 0.0
     for k, (c, action_name) in enumerate(zip(clips, action_names)):
         t0 = time.perf_counter()
-        channels, n = write_clip_action(obj, c, rest, action_name, frame_start=start, scene_fps=scene_fps)
+        channels, n = write_clip_action(obj, c, rest, action_name, frame_start=start, scene_fps=keys_fps)
         seconds += time.perf_counter() - t0
         keys += n
         written.append(channels)

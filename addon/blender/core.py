@@ -1,14 +1,34 @@
-"""Access to the bundled ``midimotion`` package and error reporting for operators."""
+"""What every add-on module shares: the bundled ``midimotion`` package, the
+add-on's errors and their reporting by operators, and the scene's frame rate.
+
+``from .. import midimotion`` is the package staged inside the add-on (see
+addon/README.md): native/python/midimotion plus its compiled ``_core``."""
 
 import functools
 
 from .. import midimotion  # noqa: F401  (the bundled package with its compiled core)
 from ..midimotion import MidiMotionError
+from ..midimotion.errors import argument_error
 
 # Lines of a kept report (Generate's last_report, Train's status) that are
 # warnings start with this; the panels show them with a warning icon until
 # the next run.
 WARNING_PREFIX = "Warning: "
+
+
+def error(message, field="", kind="invalid_argument"):
+    """The add-on's error: a MidiMotionError with the native attributes, its
+    ``kind`` (invalid_argument unless told) and ``field`` (the setting or
+    argument at fault, "" when none); ``str()`` is ``message`` alone, which
+    report_errors shows. Errors at a place in a file use the package's
+    ``midimotion.errors.make_error``."""
+    return argument_error(message, field=field, kind=kind)
+
+
+def scene_fps(scene):
+    """The scene's frame rate, frames per second: fps / fps_base (an
+    fps_base of 0 counts as 1)."""
+    return scene.render.fps / (scene.render.fps_base or 1.0)
 
 
 def report_errors(method):

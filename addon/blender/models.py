@@ -18,7 +18,7 @@ for the Graph Editor, and the phrase ends as timeline markers.
 import bpy
 import numpy as np
 
-from .core import midimotion
+from .core import error, midimotion, scene_fps
 from .jobs import BackgroundJob
 from ..midimotion import training as mm_training
 
@@ -26,12 +26,6 @@ HELPER_NAME = "MIDI Motion Learned Curves"
 MARKER_PREFIX = "phrase end"
 
 _cache = {}  # model name -> (json text, Model)
-
-
-def _error(message, field=""):
-    e = midimotion.MidiMotionError(message)
-    e.kind, e.message, e.path, e.byte_offset, e.line, e.field = "invalid_argument", message, "", -1, -1, field
-    return e
 
 
 def model_names(scene):
@@ -82,7 +76,7 @@ def load_model(scene, name):
     """The stored model ``name`` as a ``_core.learn.Model`` (parsed once per text)."""
     pg = find_model(scene, name)
     if pg is None:
-        raise _error("no model named %r in this scene" % name, "model")
+        raise error("no model named %r in this scene" % name, "model")
     hit = _cache.get(name)
     if hit is not None and hit[0] == pg.json:
         return hit[1]
@@ -139,7 +133,7 @@ def prepare_scene(scene):
 
     example_set = examples.example_set_from_scene(scene)
     if not example_set.pieces:
-        raise _error("the example set has no pieces", "pieces")
+        raise error("the example set has no pieces", "pieces")
     return mm_training.prepare(example_set, *preset_params(scene))
 
 
@@ -172,10 +166,6 @@ class TrainingJob(BackgroundJob):
 
 # ---- what was learned --------------------------------------------------------
 
-def _scene_fps(scene):
-    return scene.render.fps / scene.render.fps_base
-
-
 def show_learned_curves(scene, model, prepared_piece, name=HELPER_NAME):
     """Creates (or replaces the animation of) the helper Empty ``name`` with
     custom properties '<hand>_<quantity>_target' / '_predicted' for mu_m,
@@ -186,7 +176,7 @@ def show_learned_curves(scene, model, prepared_piece, name=HELPER_NAME):
     from . import keyframes
 
     curves = mm_training.learned_curves(model, prepared_piece)
-    frames = scene.frame_start + curves["times"] * _scene_fps(scene)
+    frames = scene.frame_start + curves["times"] * scene_fps(scene)
     obj = bpy.data.objects.get(name)
     if obj is None:
         obj = bpy.data.objects.new(name, None)
@@ -221,5 +211,5 @@ def show_learned_curves(scene, model, prepared_piece, name=HELPER_NAME):
         scene.timeline_markers.remove(m)
     for k, t in enumerate(curves["features"]["phrase_end_s"]):
         scene.timeline_markers.new("%s %d" % (MARKER_PREFIX, k + 1),
-                                   frame=int(round(scene.frame_start + t * _scene_fps(scene))))
+                                   frame=int(round(scene.frame_start + t * scene_fps(scene))))
     return obj

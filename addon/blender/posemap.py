@@ -29,21 +29,14 @@ import numpy as np
 import bpy
 import mathutils
 
-from .core import midimotion
+from .core import error, midimotion
 from . import compat, keyframes, rig
 from .jobs import BackgroundJob
-from ..midimotion import MidiMotionError
 
 MAP_KEY = "midimotion_pose_map"
 KEYS_TAG = "midimotion_pose_map_keys"  # on Actions this module made
 MARK_SIZE = 0.008  # triangle size, map units (the map spans 1)
 ARM_ROLES = ("left_upper_arm", "left_forearm", "left_hand", "right_upper_arm", "right_forearm", "right_hand")
-
-
-def _error(message, kind="invalid_argument"):
-    err = MidiMotionError(message)
-    err.kind = kind
-    return err
 
 
 # ---- reading postures ----------------------------------------------------------
@@ -60,7 +53,7 @@ def choose_bones(obj, bones_text=""):
         names = [joints[r] for r in ARM_ROLES]
     missing = [n for n in names if n not in obj.pose.bones]
     if missing:
-        raise _error("armature %r has no pose bones %s" % (obj.name, ", ".join(missing)))
+        raise error("armature %r has no pose bones %s" % (obj.name, ", ".join(missing)))
     return names
 
 
@@ -70,7 +63,7 @@ def choose_actions(obj, actions_text=""):
     if names:
         missing = [n for n in names if n not in bpy.data.actions]
         if missing:
-            raise _error("no Actions named %s" % ", ".join(missing))
+            raise error("no Actions named %s" % ", ".join(missing))
         return [bpy.data.actions[n] for n in names]
     found = []
     anim = obj.animation_data
@@ -83,7 +76,7 @@ def choose_actions(obj, actions_text=""):
                     found.append(strip.action)
     found = [a for a in found if not a.get(KEYS_TAG)]
     if not found:
-        raise _error("armature %r has no Action to map: give the Actions' names" % obj.name)
+        raise error("armature %r has no Action to map: give the Actions' names" % obj.name)
     return found
 
 
@@ -133,7 +126,7 @@ def read_postures(obj, actions, bones):
 def prepare(obj, settings):
     """Everything a build needs, read on the UI thread: a dict for ``PoseMapJob``."""
     if obj is None or obj.type != "ARMATURE":
-        raise _error("select an armature to build a pose map of")
+        raise error("select an armature to build a pose map of")
     bones = choose_bones(obj, settings.bones)
     actions = choose_actions(obj, settings.actions)
     data = read_postures(obj, actions, bones)
@@ -289,12 +282,12 @@ class LoadedMap:
         self.frames = np.array(d["frames"], dtype=np.float64)
         self.armature = bpy.data.objects.get(d["armature"])
         if self.armature is None or self.armature.type != "ARMATURE":
-            raise _error("the armature %r of pose map %r is not in this file" % (d["armature"], obj.name),
-                         kind="invalid_data")
+            raise error("the armature %r of pose map %r is not in this file" % (d["armature"], obj.name),
+                        kind="invalid_data")
         missing = [b for b in self.bones if b not in self.armature.pose.bones]
         if missing:
-            raise _error("armature %r lost the bones %s of its pose map" % (self.armature.name, ", ".join(missing)),
-                         kind="invalid_data")
+            raise error("armature %r lost the bones %s of its pose map" % (self.armature.name, ", ".join(missing)),
+                        kind="invalid_data")
         self.native = midimotion._core.posemap.PoseMap(self.points, postures)
         self.blend_point = bpy.data.objects.get(d.get("blend_point", ""))
 
@@ -401,7 +394,7 @@ def write_path(loaded, frames, postures, tolerance_deg, name="Pose Map Path"):
     frames = np.asarray(frames, dtype=np.float64)
     postures = np.asarray(postures, dtype=np.float64)
     if len(frames) < 2:
-        raise _error("a path needs at least two frames")
+        raise error("a path needs at least two frames")
     keyframes.stash_current_action(arm)
     channels = keyframes.new_action(name, slot_name=arm.name)
     channels.action[KEYS_TAG] = True

@@ -16,7 +16,7 @@ import tempfile
 import bpy
 
 from . import compat
-from .core import midimotion
+from .core import midimotion, scene_fps
 from ..midimotion import midi as _midi
 
 ORDER = 10
@@ -154,10 +154,6 @@ def import_song(scene, filepath):
     with open(filepath, "rb") as f:
         data = f.read()
     return store_song(scene, data, filepath=filepath)
-
-
-def scene_fps(scene):
-    return scene.render.fps / (scene.render.fps_base or 1.0)
 
 
 def set_frame_range(scene, song):

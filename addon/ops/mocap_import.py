@@ -13,9 +13,8 @@ from bpy.props import BoolProperty, CollectionProperty, FloatProperty, StringPro
 from bpy_extras.io_utils import ImportHelper
 
 from ..blender import armature_io
-from ..blender import songs as _songs
-from ..blender.core import midimotion, report_errors
-from ..midimotion.examples import make_error
+from ..blender.core import midimotion, report_errors, scene_fps
+from ..midimotion.errors import make_error
 
 
 def find_asf(amc_path):
@@ -41,7 +40,7 @@ def find_asf(amc_path):
 
 def _rate_note(scene, before, clip_fps):
     """What the import did to the scene's frame rate, for the report."""
-    after = _songs.scene_fps(scene)
+    after = scene_fps(scene)
     if abs(after - before) > 1e-9:
         return ("the scene's frame rate was changed from %g to %g fps to match the clip (untick Set Scene Frame "
                 "Rate to keep it)" % (before, after))
@@ -94,7 +93,7 @@ class MIDIMOTION_OT_import_asf_amc(bpy.types.Operator, ImportHelper):
             self.report({"INFO"}, "Imported skeleton '%s' (%d bones)" % (name, len(rest.names)))
             return {"FINISHED"}
         actions = [os.path.splitext(os.path.basename(p))[0] for p in amcs]
-        before = _songs.scene_fps(context.scene)
+        before = scene_fps(context.scene)
         obj, _channels, keys, seconds = armature_io.import_clip(context, clips[0], name, actions, clips,
                                                                  set_scene_fps=self.set_scene_fps)
         self.report({"INFO"}, "Imported '%s': %d bones, %d clip(s), %d keys (%.2f M keys/s); %s" % (
@@ -120,7 +119,7 @@ class MIDIMOTION_OT_import_bvh(bpy.types.Operator, ImportHelper):
     def execute(self, context):
         clip = midimotion._core.io.read_bvh(self.filepath, metres_per_unit=self.metres_per_unit)
         name = os.path.splitext(os.path.basename(self.filepath))[0]
-        before = _songs.scene_fps(context.scene)
+        before = scene_fps(context.scene)
         obj, _channels, keys, seconds = armature_io.import_clip(context, clip, name, [name],
                                                                  set_scene_fps=self.set_scene_fps)
         self.report({"INFO"}, "Imported '%s': %d bones, %d frames, %d keys (%.2f M keys/s); %s" % (

@@ -21,16 +21,11 @@ import numpy as np
 
 from . import _core
 from ._core import MidiMotionError  # noqa: F401  (re-exported for callers)
+from .errors import argument_error
 
 capture = _core.capture
 
 SOURCES = ("fake", "hydra", "isotrak2", "fastrak", "replay")
-
-
-def _error(message, field="", kind="invalid_argument"):
-    exc = MidiMotionError(message)
-    exc.kind, exc.message, exc.path, exc.byte_offset, exc.line, exc.field = kind, message, "", -1, -1, field
-    return exc
 
 
 def body_to_blender(points, shoulder_height=1.45):
@@ -66,12 +61,12 @@ class CaptureSession:
             dev = capture.fake_device(layout=layout, rate_hz=rate_hz, **fake_options)
         elif source == "replay":
             if not path:
-                raise _error("choose a raw recording to replay", field="path")
+                raise argument_error("choose a raw recording to replay", field="path")
             dev = capture.replay_device(path, speed=speed)
         elif source in ("hydra", "isotrak2", "fastrak"):
             dev = capture.open_device(source, path, baud=baud, sensors=sensors)
         else:
-            raise _error("unknown capture source %r (expected one of %s)" % (source, ", ".join(SOURCES)),
+            raise argument_error("unknown capture source %r (expected one of %s)" % (source, ", ".join(SOURCES)),
                          field="source")
         return cls(dev)
 
@@ -127,14 +122,14 @@ class CaptureSession:
         """Stores the mean sensor positions of the last `seconds` as the
         'shoulders' or 'rest' pose."""
         if which not in ("shoulders", "rest"):
-            raise _error("the calibration poses are 'shoulders' and 'rest', not %r" % which, field="pose")
+            raise argument_error("the calibration poses are 'shoulders' and 'rest', not %r" % which, field="pose")
         self.poses[which] = np.asarray(self.recorder.recent_mean(seconds))[:2]
         return self.poses[which]
 
     def calibrate(self, left_sensor=0):
         missing = [p for p in ("shoulders", "rest") if p not in self.poses]
         if missing:
-            raise _error("capture the %s pose first" % " and ".join(missing), field="pose")
+            raise argument_error("capture the %s pose first" % " and ".join(missing), field="pose")
         cal = capture.calibrate(self.poses["shoulders"], self.poses["rest"], left_sensor)
         self.recorder.calibration = cal
         return cal
@@ -149,10 +144,10 @@ class CaptureSession:
         """Starts a take now: the history is cleared, the music is due after
         the count-in and the take ends `duration_s` after the music starts."""
         if not self.recorder.running:
-            raise _error("the device is not running: start the live view first", field="device",
+            raise argument_error("the device is not running: start the live view first", field="device",
                          kind="device")
         if not duration_s > 0:
-            raise _error("the take needs a song of positive length", field="duration_s")
+            raise argument_error("the take needs a song of positive length", field="duration_s")
         self.recorder.clear()
         self.take_start_time = self.now()
         self.music_start_time = self.take_start_time + max(0.0, float(count_in_s))
@@ -183,7 +178,7 @@ class CaptureSession:
         'offset_s', 'first_time_s', 'warnings', 'raw', 'status'}. The raw
         recording carries the calibration and the music start."""
         if self.take_start_time is None:
-            raise _error("no take was started", field="take")
+            raise argument_error("no take was started", field="take")
         end = (self.music_start_time or 0.0) + self.duration_s
         # One snapshot for both, so that the raw recording replays to this take.
         info = self.recorder.take_info(fps, self.music_start_time, self.take_start_time, end, with_raw=True)

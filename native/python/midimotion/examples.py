@@ -46,6 +46,7 @@ import numpy as np
 
 from . import _core
 from ._core import MidiMotionError
+from .errors import make_error  # noqa: F401  (examples.make_error: kept for callers)
 
 FORMAT = "midimotion-examples"
 VERSION = 1
@@ -60,28 +61,6 @@ MOTION_EXTENSIONS = (".csv", ".bvh", ".amc")
 _SET_KEYS = ("format", "version", "fps", "pieces")
 _PIECE_KEYS = ("name", "midi", "track", "takes")
 _TAKE_KEYS = ("name", "motion", "offset_s", "trim_start_s", "trim_end_s", "hands", "skeleton", "joints")
-
-
-def make_error(message, kind="invalid_data", path="", field="", line=-1):
-    """A MidiMotionError built in Python with the same attributes as the
-    native ones (kind, message, path, byte_offset, line, field); ``str()`` is
-    "<where>: <message>" like theirs."""
-    where = []
-    if path:
-        where.append(str(path))
-    if line is not None and line >= 0:
-        where.append("line %d" % line)
-    if field:
-        where.append("field '%s'" % field)
-    text = (", ".join(where) + ": " + message) if where else message
-    err = MidiMotionError(text)
-    err.kind = kind
-    err.message = message
-    err.path = str(path or "")
-    err.byte_offset = -1
-    err.line = line if line is not None else -1
-    err.field = field or ""
-    return err
 
 
 def _is_number(value):

@@ -21,7 +21,7 @@ its arrival on the clock from there. The take's song has music time 0 at
 
 from . import _core
 from ._core import MidiMotionError  # noqa: F401  (re-exported for callers)
-from .capture import _error
+from .errors import argument_error
 
 SOURCES = ("fake", "alsa", "replay")
 
@@ -49,9 +49,9 @@ class MidiRecordSession:
                                             disconnect_at_s=disconnect_at_s, clock=clock))
         if source == "replay":
             if not path:
-                raise _error("choose a raw MIDI recording to replay", field="path")
+                raise argument_error("choose a raw MIDI recording to replay", field="path")
             return cls(cap.midi_replay_device(path, speed=speed, clock=clock))
-        raise _error("unknown MIDI source %r (expected %s)" % (source, ", ".join(SOURCES)), field="source")
+        raise argument_error("unknown MIDI source %r (expected %s)" % (source, ", ".join(SOURCES)), field="source")
 
     def start(self):
         self.recorder.start()
@@ -74,10 +74,10 @@ class MidiRecordSession:
         """Starts a take: after `count_in_s` seconds tick() says 'recording'
         (start playback at timeline `start_s` then); it ends at `end_s`."""
         if not self.recorder.running:
-            raise _error("the MIDI input is not running (%s)" % (self.status()["message"] or "not started"),
+            raise argument_error("the MIDI input is not running (%s)" % (self.status()["message"] or "not started"),
                          field="device", kind="device")
         if not end_s > start_s:
-            raise _error("the take must end after it starts (%g s to %g s)" % (start_s, end_s), field="end_s")
+            raise argument_error("the take must end after it starts (%g s to %g s)" % (start_s, end_s), field="end_s")
         self.recorder.clear()
         self.start_s, self.end_s = float(start_s), float(end_s)
         self.music_due = self.now() + max(0.0, float(count_in_s))
@@ -116,7 +116,7 @@ class MidiRecordSession:
         tempo `bpm`: {'song' (io.Song), 'warnings' (texts), 'raw'
         (io.RawRecording), 'status', 'end_s' (timeline end)}."""
         if self.start_s is None:
-            raise _error("no take was started", field="take")
+            raise argument_error("no take was started", field="take")
         if self.phase == "count_in":
             self.recorder.anchor(self.start_s)
         end = min(self.end_s, max(self.start_s, self.recorder.timeline_time(self.now())))
