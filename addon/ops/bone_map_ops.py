@@ -12,12 +12,7 @@ import bpy
 from bpy.props import StringProperty
 
 from ..blender.core import report_errors
-
-
-def _why_not(cls, text):
-    if hasattr(cls, "poll_message_set"):  # Blender 3.0+
-        cls.poll_message_set(text)
-    return False
+from .poll import poll_message
 
 
 class MIDIMOTION_OT_detect_bones(bpy.types.Operator):
@@ -33,7 +28,7 @@ class MIDIMOTION_OT_detect_bones(bpy.types.Operator):
     @classmethod
     def poll(cls, context):
         if context.scene is None or not any(o.type == "ARMATURE" for o in context.scene.objects):
-            return _why_not(cls, "The scene has no armature")
+            return poll_message(cls, "The scene has no armature")
         return True
 
     def _target(self, context):

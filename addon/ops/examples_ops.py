@@ -14,12 +14,7 @@ from bpy_extras.io_utils import ExportHelper, ImportHelper
 from ..blender import examples as bl_examples
 from ..blender.core import report_errors
 from ..props.examples import HAND_ITEMS
-
-
-def _why_not(cls, text):
-    if hasattr(cls, "poll_message_set"):
-        cls.poll_message_set(text)
-    return False
+from .poll import poll_message
 
 
 def _examples(context):
@@ -61,7 +56,7 @@ class MIDIMOTION_OT_example_piece_add(bpy.types.Operator):
     def poll(cls, context):
         songs = getattr(context.scene, "midimotion_songs", None)
         if songs is None or not len(songs):
-            return _why_not(cls, "Import a MIDI song first (File > Import > MIDI)")
+            return poll_message(cls, "Import a MIDI song first (File > Import > MIDI)")
         return True
 
     @report_errors
@@ -80,7 +75,7 @@ class MIDIMOTION_OT_example_piece_remove(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        return _active_piece(context) is not None or _why_not(cls, "No piece is selected")
+        return _active_piece(context) is not None or poll_message(cls, "No piece is selected")
 
     def execute(self, context):
         ex = _examples(context)
@@ -99,7 +94,7 @@ class MIDIMOTION_OT_example_piece_move(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        return _active_piece(context) is not None or _why_not(cls, "No piece is selected")
+        return _active_piece(context) is not None or poll_message(cls, "No piece is selected")
 
     def execute(self, context):
         ex = _examples(context)
@@ -122,7 +117,7 @@ class MIDIMOTION_OT_example_take_add_file(bpy.types.Operator, ImportHelper):
 
     @classmethod
     def poll(cls, context):
-        return _active_piece(context) is not None or _why_not(cls, "Add a piece first")
+        return _active_piece(context) is not None or poll_message(cls, "Add a piece first")
 
     @report_errors
     def execute(self, context):
@@ -146,12 +141,12 @@ class MIDIMOTION_OT_example_take_add_action(bpy.types.Operator):
     @classmethod
     def poll(cls, context):
         if _active_piece(context) is None:
-            return _why_not(cls, "Add a piece first")
+            return poll_message(cls, "Add a piece first")
         obj = bl_examples.take_armature(context)
         if obj is None:
-            return _why_not(cls, "Choose the Example Set's armature (Bone Mapping) or make one active")
+            return poll_message(cls, "Choose the Example Set's armature (Bone Mapping) or make one active")
         if obj.animation_data is None or obj.animation_data.action is None:
-            return _why_not(cls, "The armature has no Action")
+            return poll_message(cls, "The armature has no Action")
         return True
 
     @report_errors
@@ -176,7 +171,7 @@ class MIDIMOTION_OT_example_take_remove(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        return _active_take(context) is not None or _why_not(cls, "No take is selected")
+        return _active_take(context) is not None or poll_message(cls, "No take is selected")
 
     def execute(self, context):
         piece = _active_piece(context)
@@ -195,7 +190,7 @@ class MIDIMOTION_OT_example_take_move(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        return _active_take(context) is not None or _why_not(cls, "No take is selected")
+        return _active_take(context) is not None or poll_message(cls, "No take is selected")
 
     def execute(self, context):
         piece = _active_piece(context)
@@ -211,7 +206,7 @@ class MIDIMOTION_OT_example_take_show_paths(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        return _active_take(context) is not None or _why_not(cls, "No take is selected")
+        return _active_take(context) is not None or poll_message(cls, "No take is selected")
 
     @report_errors
     def execute(self, context):
@@ -233,7 +228,7 @@ class MIDIMOTION_OT_examples_export(bpy.types.Operator, ExportHelper):
 
     @classmethod
     def poll(cls, context):
-        return len(_examples(context).pieces) > 0 or _why_not(cls, "The example set has no pieces")
+        return len(_examples(context).pieces) > 0 or poll_message(cls, "The example set has no pieces")
 
     @report_errors
     def execute(self, context):

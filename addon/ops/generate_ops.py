@@ -7,12 +7,7 @@ Thin: ``poll`` says why not, ``execute`` calls ``blender.generate.generate``
 import bpy
 
 from ..blender.core import report_errors
-
-
-def _set_poll_message(cls, text):
-    if hasattr(cls, "poll_message_set"):  # Blender 3.0+
-        cls.poll_message_set(text)
-    return False
+from .poll import poll_message
 
 
 def _target_armatures(context):
@@ -38,14 +33,14 @@ class MIDIMOTION_OT_generate(bpy.types.Operator):
         if scene is None or not hasattr(scene, "midimotion_generate"):
             return False
         if context.mode not in ("OBJECT", "POSE"):
-            return _set_poll_message(cls, "Switch to Object or Pose mode")
+            return poll_message(cls, "Switch to Object or Pose mode")
         settings = scene.midimotion_generate
         if not _target_armatures(context):
-            return _set_poll_message(cls, "Select an armature, or add performers (track + armature)")
+            return poll_message(cls, "Select an armature, or add performers (track + armature)")
         if not settings.model:
-            return _set_poll_message(cls, "Choose a trained model")
+            return poll_message(cls, "Choose a trained model")
         if not settings.song:
-            return _set_poll_message(cls, "Choose a song (File > Import > MIDI)")
+            return poll_message(cls, "Choose a song (File > Import > MIDI)")
         return True
 
     @report_errors
@@ -88,7 +83,7 @@ class MIDIMOTION_OT_performer_remove(bpy.types.Operator):
     def poll(cls, context):
         settings = context.scene.midimotion_generate
         if not len(settings.performers):
-            return _set_poll_message(cls, "No performers to remove")
+            return poll_message(cls, "No performers to remove")
         return True
 
     def execute(self, context):

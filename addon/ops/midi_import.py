@@ -7,6 +7,7 @@ from bpy_extras.io_utils import ImportHelper
 
 from ..blender import songs as _songs
 from ..blender.core import report_errors
+from .poll import poll_message
 
 
 def _report_sound(op, scene, song_pg):
@@ -74,9 +75,7 @@ class MIDIMOTION_OT_song_render_sound(bpy.types.Operator):
     @classmethod
     def poll(cls, context):
         if _songs.active_song(context.scene) is None:
-            if hasattr(cls, "poll_message_set"):
-                cls.poll_message_set("Import a MIDI file first")
-            return False
+            return poll_message(cls, "Import a MIDI file first")
         return True
 
     @report_errors

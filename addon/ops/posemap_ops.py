@@ -29,13 +29,9 @@ from mathutils import Vector, geometry
 from ..blender import keyframes, posemap
 from ..blender.core import report_errors
 from .background import ModalJobOperator, stale_job_reset
+from .poll import poll_message
 
 _CANCELLED = "Pose map build cancelled"
-
-
-def _poll_message(cls, text):
-    if hasattr(cls, "poll_message_set"):
-        cls.poll_message_set(text)
 
 
 def _finish_build(op, scene, job):
@@ -67,11 +63,9 @@ class MIDIMOTION_OT_pose_map_build(ModalJobOperator, bpy.types.Operator):
     def poll(cls, context):
         obj = context.active_object
         if obj is None or obj.type != "ARMATURE":
-            _poll_message(cls, "Select an armature")
-            return False
+            return poll_message(cls, "Select an armature")
         if context.scene.midimotion_pose_map.running:
-            _poll_message(cls, "A pose map is being built")
-            return False
+            return poll_message(cls, "A pose map is being built")
         return True
 
     @report_errors
@@ -108,8 +102,7 @@ class MIDIMOTION_OT_pose_map_pose(bpy.types.Operator):
     @classmethod
     def poll(cls, context):
         if posemap.find_map(context) is None:
-            _poll_message(cls, "Select a pose map or its armature (Build Pose Map first)")
-            return False
+            return poll_message(cls, "Select a pose map or its armature (Build Pose Map first)")
         return True
 
     @report_errors
@@ -150,11 +143,9 @@ class MIDIMOTION_OT_pose_map(bpy.types.Operator):
     @classmethod
     def poll(cls, context):
         if context.area is None or context.area.type != "VIEW_3D":
-            _poll_message(cls, "Run it in a 3D View")
-            return False
+            return poll_message(cls, "Run it in a 3D View")
         if posemap.find_map(context) is None:
-            _poll_message(cls, "Select a pose map or its armature (Build Pose Map first)")
-            return False
+            return poll_message(cls, "Select a pose map or its armature (Build Pose Map first)")
         return True
 
     def invoke(self, context, event):

@@ -13,14 +13,10 @@ from bpy_extras.io_utils import ExportHelper, ImportHelper
 from ..blender import models
 from ..blender.core import WARNING_PREFIX, report_errors
 from .background import ModalJobOperator, stale_job_reset
+from .poll import poll_message
 
 
 _CANCELLED = "Training cancelled"
-
-
-def _poll_message(cls, text):
-    if hasattr(cls, "poll_message_set"):
-        cls.poll_message_set(text)
 
 
 def _finish(op, scene, job):
@@ -67,11 +63,9 @@ class MIDIMOTION_OT_train(ModalJobOperator, bpy.types.Operator):
         scene = context.scene
         ex = getattr(scene, "midimotion_examples", None)
         if ex is None or not len(ex.pieces):
-            _poll_message(cls, "Add pieces with takes to the example set first")
-            return False
+            return poll_message(cls, "Add pieces with takes to the example set first")
         if scene.midimotion_train.running:
-            _poll_message(cls, "A training is running")
-            return False
+            return poll_message(cls, "A training is running")
         return True
 
     @report_errors
@@ -110,11 +104,9 @@ class MIDIMOTION_OT_show_learned(bpy.types.Operator):
     def poll(cls, context):
         scene = context.scene
         if not len(scene.midimotion_models):
-            _poll_message(cls, "Train or load a model first")
-            return False
+            return poll_message(cls, "Train or load a model first")
         if not len(scene.midimotion_examples.pieces):
-            _poll_message(cls, "The example set has no pieces")
-            return False
+            return poll_message(cls, "The example set has no pieces")
         return True
 
     @report_errors
@@ -139,8 +131,7 @@ class MIDIMOTION_OT_model_export(bpy.types.Operator, ExportHelper):
     @classmethod
     def poll(cls, context):
         if not len(context.scene.midimotion_models):
-            _poll_message(cls, "There is no model to export")
-            return False
+            return poll_message(cls, "There is no model to export")
         return True
 
     @report_errors
@@ -176,8 +167,7 @@ class MIDIMOTION_OT_model_remove(bpy.types.Operator):
     @classmethod
     def poll(cls, context):
         if not len(context.scene.midimotion_models):
-            _poll_message(cls, "There is no model to remove")
-            return False
+            return poll_message(cls, "There is no model to remove")
         return True
 
     def execute(self, context):
