@@ -54,6 +54,10 @@ def ops():
     return importlib.import_module(ADDON + ".ops.midi_record_ops")
 
 
+def recording():
+    return importlib.import_module(ADDON + ".blender.midi_record")
+
+
 def spy_operator(cls):
     invoke, modal = cls.invoke, cls.modal
 
@@ -80,7 +84,7 @@ def window():
 
 def frame_changed(scene, *args):
     """When Blender sets a frame during a take: [t, frame, the recorder's timeline time then]."""
-    s = ops().session()
+    s = recording().session()
     if STATE["scenario"] and s is not None and s.phase == "recording":
         record()["frames"].append([now(), scene.frame_current, s.timeline_now()])
 
@@ -113,7 +117,7 @@ def invoke_record():
 
 
 def sample():
-    s = ops().session()
+    s = recording().session()
     screen = window().screen
     timeline = s.timeline_now() if s is not None else None
     record()["samples"].append([now(), bool(screen.is_animation_playing), bpy.context.scene.frame_current,
@@ -131,9 +135,9 @@ def stop_playback():
 def run_until_closed(esc_after_s=None, stop_after_s=None, timeout_s=15.0):
     end = time.monotonic() + timeout_s
     rec = record()
-    while ops().session() is not None or not rec.get("modal_returned"):
+    while recording().session() is not None or not rec.get("modal_returned"):
         sample()
-        s = ops().session()
+        s = recording().session()
         if (esc_after_s is not None and "t_esc" not in rec and s is not None and s.phase == "recording"
                 and s.timeline_now() >= esc_after_s):
             area = next(a for a in window().screen.areas if a.type == "VIEW_3D")

@@ -34,7 +34,7 @@ def _midi(seconds=3.0):
 def _modules():
     import importlib
 
-    return (importlib.import_module(ADDON + ".ops.capture_ops"),
+    return (importlib.import_module(ADDON + ".blender.capture"),
             importlib.import_module(ADDON + ".blender.examples"),
             importlib.import_module(ADDON + ".blender.songs"))
 

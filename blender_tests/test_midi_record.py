@@ -21,7 +21,7 @@ FPS = 30
 
 
 def _ops():
-    return importlib.import_module(ADDON + ".ops.midi_record_ops")
+    return importlib.import_module(ADDON + ".blender.midi_record")
 
 
 def _rig_with_action(make_rigs, frames=31):

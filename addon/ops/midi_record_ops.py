@@ -1,279 +1,19 @@
-"""Record MIDI against an animation (SPEC 6, thesis B.4): play an Action, play
-music on a MIDI keyboard that fits it, and keep the pair as a new piece of the
-example set with that Action as its take.
+"""The Record MIDI operators: play an Action, play music on a MIDI keyboard
+that fits it, and keep the pair as a new piece of the example set.
 
-The work is in plain step functions (``open_input``, ``start_take``,
-``record_step``, ``finish_take``, ``close_input``) that the modal operator's
-timer calls and that the tests drive directly in background mode. The input
-and its recorder thread live in ``midimotion.midi_record.MidiRecordSession``
-(no parsing or maths here). Timeline: seconds since the Action's first
-frame, which is music time 0 of the recorded song; the scene's frame range
-becomes the Action's, as Import MIDI makes it the song's.
+Thin: the work is in the step functions of ``blender/midi_record.py``, which
+the modal operator's timer calls and the tests drive directly in background
+mode.
 """
-
-import os
-import tempfile
 
 import bpy
 
-from ..blender import compat
+from ..blender import midi_record
 from ..blender.core import midimotion
-from ..midimotion import capture as mm_capture
-from ..midimotion import midi_record as mm_midi_record
+from .poll import poll_message
 
 TIMER_S = 1.0 / 30.0
-FOLDER = "midi_recorded"
 
-_state = {"session": None, "modal": False, "playing": False, "take": None}
-
-
-def session():
-    """The open MidiRecordSession, or None."""
-    return _state["session"]
-
-
-def _fps(scene):
-    return scene.render.fps / (scene.render.fps_base or 1.0)
-
-
-# ---- step functions -----------------------------------------------------
-
-def open_input(scene, clock=None, script=None, jitter_s=0.0, disconnect_at_s=-1.0):
-    """Opens and starts the input chosen in the panel (the fake's script,
-    jitter, disconnection and clock are for tests)."""
-    close_input()
-    p = scene.midimotion_midi_record
-    s = mm_midi_record.MidiRecordSession.open(
-        p.source, port=p.port if p.source == "alsa" else "",
-        path=bpy.path.abspath(p.raw_path) if p.source == "replay" else "",
-        clock=clock, script=script, jitter_s=jitter_s, disconnect_at_s=disconnect_at_s)
-    s.start()
-    _state["session"] = s
-    return s
-
-
-def close_input():
-    s = _state["session"]
-    _state["session"] = None
-    _state["take"] = None
-    if s is not None:
-        s.stop()
-
-
-def target(context):
-    """(armature, Action, why not): what the take plays; `why` is '' when both are there."""
-    from ..blender import examples
-
-    action = context.scene.midimotion_midi_record.action
-    obj = examples.take_armature(context)
-    if action is None:
-        return obj, None, "choose the Action to play against"
-    if obj is None:
-        return None, action, "choose the Example Set's armature (Bone Mapping) or make an armature active"
-    return obj, action, ""
-
-
-def _action_frames(action):
-    start, end = action.frame_range
-    return int(round(start)), max(int(round(start)) + 1, int(round(end)))
-
-
-def start_take(context):
-    """Plays the Action on the armature from its first frame after the
-    count-in (the armature gets its own Action back when the take ends); the
-    take ends at the Action's last frame. Returns the session's phase."""
-    s = _require_session()
-    obj, action, why = target(context)
-    if why:
-        raise mm_capture._error(why, field="action")
-    scene = context.scene
-    anim = obj.animation_data or obj.animation_data_create()
-    previous, slot = anim.action, compat.action_slot(anim)
-    _state["take"] = {"object": obj.name, "action": action.name,
-                      "previous": previous.name if previous is not None and previous != action else None,
-                      "previous_slot": getattr(slot, "identifier", "")}
-    if anim.action != action:
-        anim.action = action
-    if compat.action_slot(anim) is None:
-        compat.set_action_slot(anim, compat.object_slot(action))
-    first, last = _action_frames(action)
-    _state["take"].update(first=first, last=last)
-    scene.frame_start, scene.frame_end = first, last
-    scene.frame_current = first
-    p = scene.midimotion_midi_record
-    phase = s.begin_take(0.0, (last - first) / _fps(scene), count_in_s=p.count_in_s)
-    if phase == "recording":
-        _start_playback(context)
-    return phase
-
-
-def record_step(context):
-    """One timer tick: advances the take (count-in -> recording -> done or
-    disconnected, or 'stopped' when the user stopped playback) and starts or
-    stops playback at the transitions."""
-    s = _state["session"]
-    if s is None:
-        return "idle"
-    before = s.phase
-    phase = s.tick()
-    if before == "count_in" and phase == "recording":
-        _start_playback(context)
-        s.recorder.anchor(s.start_s)  # again, now that playback has started
-    elif phase == "recording" and _state["playing"] and not _screen_playing(context):
-        _state["playing"] = False
-        return "stopped"  # the user stopped playback (Space): the take ends as on Esc
-    if before in ("count_in", "recording") and phase not in ("count_in", "recording"):
-        _stop_playback(context)
-    return phase
-
-
-def _screen_playing(context):
-    screen = getattr(context, "screen", None)
-    return screen is not None and screen.is_animation_playing
-
-
-def _start_playback(context):
-    """Plays from the first frame in real time: the recorder's timeline runs
-    on the clock, so "Play Every Frame" (which slows down when drawing is
-    slow) becomes "Frame Dropping" for the take (restored afterwards)."""
-    scene = context.scene
-    scene.frame_current = scene.frame_start
-    screen = getattr(context, "screen", None)
-    if not bpy.app.background and screen is not None and not screen.is_animation_playing:
-        if scene.sync_mode == "NONE":
-            _state["sync_mode"] = scene.sync_mode
-            scene.sync_mode = "FRAME_DROP"
-        bpy.ops.screen.animation_play()
-        _state["playing"] = True
-
-
-def _stop_playback(context):
-    screen = getattr(context, "screen", None)
-    if _state["playing"] and screen is not None and screen.is_animation_playing:
-        bpy.ops.screen.animation_cancel(restore_frame=False)
-    _state["playing"] = False
-    if _state.get("sync_mode"):
-        context.scene.sync_mode = _state.pop("sync_mode")
-
-
-def restore_action(info=None):
-    """Gives the armature back the Action it had before the take (the take's
-    Action played only while recording)."""
-    info = info or _state["take"]
-    obj = bpy.data.objects.get(info["object"]) if info else None
-    if obj is None or obj.animation_data is None:
-        return
-    previous = bpy.data.actions.get(info["previous"]) if info["previous"] else None
-    if previous is None:
-        return
-    anim = obj.animation_data
-    anim.action = previous
-    if compat.action_slot(anim) is None:
-        slots = [sl for sl in getattr(previous, "slots", ()) if sl.identifier == info["previous_slot"]]
-        compat.set_action_slot(anim, slots[0] if slots else compat.object_slot(previous))
-
-
-def _free_path(folder, base, ext):
-    """A file name in `folder` that is not taken yet (nothing is overwritten)."""
-    os.makedirs(folder, exist_ok=True)
-    n = 1
-    while os.path.exists(os.path.join(folder, "%s_%03d%s" % (base, n, ext))):
-        n += 1
-    return os.path.join(folder, "%s_%03d%s" % (base, n, ext))
-
-
-def _temporary_folder():
-    return os.path.join(tempfile.gettempdir(), "midimotion_" + FOLDER)
-
-
-def _folder():
-    if bpy.data.filepath:
-        return bpy.path.abspath("//" + FOLDER)
-    return _temporary_folder()
-
-
-def _write_kept(write, base, ext, warnings):
-    """Writes a take's file with ``write(path)`` into the take folder; where
-    that folder cannot be written (a .blend in a read-only folder), into the
-    temporary folder instead, with a warning: a played take is never lost
-    because its folder was not writable. Returns the path written."""
-    try:
-        path = _free_path(_folder(), base, ext)
-        write(path)
-        return path
-    except (midimotion.MidiMotionError, OSError) as exc:
-        path = _free_path(_temporary_folder(), base, ext)
-        write(path)
-        warnings.append("the take's folder could not be written (%s); saved as %s instead" % (exc, path))
-        return path
-
-
-def finish_take(context):
-    """Ends the take (at the end frame, on Esc or after a disconnection):
-    the notes so far are saved as a MIDI file at the panel's tempo, stored
-    in the .blend as a song (as Import MIDI does, its sound rendered), and
-    a new piece of the example set gets that song with the Action as its
-    take. Returns {'piece', 'song', 'path' (the MIDI file), 'raw_path' (the
-    raw recording, when kept), 'warnings'}."""
-    from ..blender import armature_io, examples, songs
-
-    s = _require_session()
-    info = _state["take"]
-    if info is None:
-        raise mm_capture._error("no take was started", field="take")
-    _stop_playback(context)
-    scene = context.scene
-    p = scene.midimotion_midi_record
-    obj, action = bpy.data.objects.get(info["object"]), bpy.data.actions.get(info["action"])
-    if obj is None or action is None:
-        raise mm_capture._error("the armature or Action of the take was removed while recording", field="action")
-    base = bpy.path.clean_name(action.name) or "take"
-    out = s.end_take(bpm=p.bpm, name="%s (recorded)" % action.name)
-    warnings = list(out["warnings"])
-    raw_path = None
-    if p.save_raw:  # first: the raw bytes are the take itself
-        raw_path = _write_kept(lambda f: midimotion._core.io.write_raw_recording(out["raw"], f), base, ".mmraw",
-                               warnings)
-    path = _write_kept(lambda f: midimotion._core.io.write_midi(out["song"], f), base, ".mid", warnings)
-    song_pg, song = songs.import_song(scene, path)
-    if bpy.data.filepath and not path.startswith(_temporary_folder()):
-        song_pg.filepath = bpy.path.relpath(path)
-    if not song.note_count:
-        warnings.append("no notes were played during the take")
-    if p.render_sound:
-        try:
-            songs.render_sound(scene, song_pg)
-        except RuntimeError as exc:
-            warnings.append("no sound: %s" % exc)
-    piece = examples.add_piece(scene, action.name, song_pg.name, 0)
-    take = armature_io.take_from_action(scene, obj)
-    fps = _fps(scene)
-    # Music time 0 is the Action's first frame; the take starts at its first whole frame.
-    offset_s = (info["first"] - armature_io.action_frames(obj)[0]) / fps
-    restore_action(info)
-    _state["take"] = None
-    index = len(scene.midimotion_examples.pieces) - 1
-    examples.add_take(scene, index, take, "action:%s/%s" % (obj.name, action.name), offset_s, name=action.name)
-    p.status = "%s: %d notes, %.2f s%s" % (song_pg.name, song.note_count, song.duration_s,
-                                          " (input lost: kept what was recorded)"
-                                          if out["status"]["state"] in ("disconnected", "failed") else "")
-    return {"piece": piece, "song": song_pg, "path": path, "raw_path": raw_path, "warnings": warnings}
-
-
-def _require_session():
-    s = _state["session"]
-    if s is None:
-        raise mm_capture._error("open the MIDI input first", field="device", kind="device")
-    return s
-
-
-def _poll_message(cls, text):
-    if text and hasattr(cls, "poll_message_set"):
-        cls.poll_message_set(text)
-    return not text
-
-
-# ---- operators ------------------------------------------------------------
 
 class MIDIMOTION_OT_midi_inputs_refresh(bpy.types.Operator):
     """List the MIDI input ports of the ALSA sequencer"""
@@ -299,37 +39,37 @@ class MIDIMOTION_OT_midi_record(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        why = "A take is being recorded" if _state["modal"] else target(context)[2]
-        return _poll_message(cls, why[:1].upper() + why[1:])
+        why = "A take is being recorded" if midi_record.state["modal"] else midi_record.target(context)[2]
+        return poll_message(cls, why[:1].upper() + why[1:])
 
     def invoke(self, context, event):
         try:
-            open_input(context.scene)
-            start_take(context)
+            midi_record.open_input(context.scene)
+            midi_record.start_take(context)
         except (midimotion.MidiMotionError, OSError, ValueError) as exc:
-            if _state["take"] is not None:
-                restore_action()
-            close_input()
+            if midi_record.state["take"] is not None:
+                midi_record.restore_action()
+            midi_record.close_input()
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}
-        _state["modal"] = True
+        midi_record.state["modal"] = True
         self._timer = context.window_manager.event_timer_add(TIMER_S, window=context.window)
         context.window_manager.modal_handler_add(self)
         self.report({"INFO"}, "Recording from %s: playback starts in %.1f s (Esc stops)" % (
-            session().device_info["name"], context.scene.midimotion_midi_record.count_in_s))
+            midi_record.session().device_info["name"], context.scene.midimotion_midi_record.count_in_s))
         return {"RUNNING_MODAL"}
 
     def execute(self, context):
         return self.invoke(context, None)
 
     def modal(self, context, event):
-        if session() is None:
+        if midi_record.session() is None:
             return self._end(context, {"CANCELLED"})
         if event.type == "ESC" and event.value == "PRESS":
             return self._finish(context)
         if event.type == "TIMER":
             try:
-                phase = record_step(context)
+                phase = midi_record.record_step(context)
             except (midimotion.MidiMotionError, OSError) as exc:
                 self.report({"ERROR"}, str(exc))
                 return self._finish(context)
@@ -342,7 +82,7 @@ class MIDIMOTION_OT_midi_record(bpy.types.Operator):
 
     def _finish(self, context):
         try:
-            result = finish_take(context)
+            result = midi_record.finish_take(context)
         except (midimotion.MidiMotionError, OSError) as exc:
             self.report({"ERROR"}, str(exc))
             return self._end(context, {"CANCELLED"})
@@ -355,11 +95,11 @@ class MIDIMOTION_OT_midi_record(bpy.types.Operator):
         if self._timer is not None:
             context.window_manager.event_timer_remove(self._timer)
             self._timer = None
-        _stop_playback(context)
-        if _state["take"] is not None:  # the take was not kept: the armature gets its Action back
-            restore_action()
-        close_input()
-        _state["modal"] = False
+        midi_record.stop_playback(context)
+        if midi_record.state["take"] is not None:  # the take was not kept: the armature gets its Action back
+            midi_record.restore_action()
+        midi_record.close_input()
+        midi_record.state["modal"] = False
         return result
 
     def cancel(self, context):
@@ -368,7 +108,3 @@ class MIDIMOTION_OT_midi_record(bpy.types.Operator):
 
 CLASSES = (MIDIMOTION_OT_midi_inputs_refresh, MIDIMOTION_OT_midi_record)
 
-
-def unregister():
-    close_input()
-    _state["modal"] = False

@@ -1,6 +1,6 @@
 """Settings of the Capture panel (``scene.midimotion_capture``): which tracker
 (or raw recording, or the fake performer), the count-in and the take's frame
-rate. The live device itself is a runtime object (see ops/capture_ops.py),
+rate. The live device itself is a runtime object (see blender/capture.py),
 never stored in the .blend."""
 
 import bpy

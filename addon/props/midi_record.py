@@ -2,7 +2,7 @@
 MIDI input (an ALSA sequencer port, the fake keyboard or a raw MIDI
 recording), the Action to play against, the count-in and the tempo written
 to the file. The input itself is a runtime object (see
-ops/midi_record_ops.py), never stored in the .blend."""
+blender/midi_record.py), never stored in the .blend."""
 
 import bpy
 from bpy.props import BoolProperty, EnumProperty, FloatProperty, PointerProperty, StringProperty

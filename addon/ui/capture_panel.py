@@ -22,11 +22,11 @@ class MIDIMOTION_PT_capture(bpy.types.Panel):
     bl_order = 15
 
     def draw(self, context):
-        from ..ops import capture_ops
+        from ..blender import capture
 
         layout = self.layout
         p = context.scene.midimotion_capture
-        s = capture_ops.session()
+        s = capture.session()
         col = layout.column()
         col.enabled = s is None
         col.prop(p, "source")

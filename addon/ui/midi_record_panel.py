@@ -20,11 +20,11 @@ class MIDIMOTION_PT_midi_record(bpy.types.Panel):
     bl_options = {"DEFAULT_CLOSED"}
 
     def draw(self, context):
-        from ..ops import midi_record_ops as ops
+        from ..blender import midi_record
 
         layout = self.layout
         p = context.scene.midimotion_midi_record
-        s = ops.session()
+        s = midi_record.session()
         col = layout.column()
         col.enabled = s is None
         col.prop(p, "source")
@@ -35,7 +35,7 @@ class MIDIMOTION_PT_midi_record(bpy.types.Panel):
         elif p.source == "replay":
             col.prop(p, "raw_path")
         col.prop(p, "action")
-        obj = ops.target(context)[0]
+        obj = midi_record.target(context)[0]
         col.label(text="Armature: %s" % (obj.name if obj is not None else "none"), icon="ARMATURE_DATA")
         col.prop(p, "count_in_s")
         col.prop(p, "bpm")
