@@ -72,10 +72,7 @@ def unregister():
 
     for module in reversed(_loaded):
         if hasattr(module, "unregister"):
-            try:
-                module.unregister()
-            except Exception:  # keep unregistering the rest
-                pass
+            module.unregister()
         for cls in reversed(getattr(module, "CLASSES", ())):
             if getattr(cls, "is_registered", False):
                 bpy.utils.unregister_class(cls)

@@ -17,16 +17,11 @@ import os
 import bpy
 import numpy as np
 
+from . import songs
 from .core import midimotion
 from ..midimotion import examples as mm_examples
 
 _SAMPLE_DTYPE = np.dtype("<f8")
-
-
-def _songs():
-    from . import songs  # the MIDI part's module; imported late so either can land first
-
-    return songs
 
 
 def _extra(pg):
@@ -135,7 +130,6 @@ def add_take(scene, piece_index, take, source, offset_s, hands="both", name=None
 
 
 def _piece_song(scene, i, piece):
-    songs = _songs()
     song = songs.find_song(scene, piece.song) if piece.song else None
     if song is None:
         raise mm_examples.make_error(
@@ -156,7 +150,6 @@ def example_set_from_scene(scene):
     memory: each piece's MIDI as the song's bytes, each take as its stored
     ``core.Take``. Raises naming the piece when its song is missing."""
     ex = scene.midimotion_examples
-    songs = _songs()
     pieces = []
     for i, p in enumerate(ex.pieces):
         song = _piece_song(scene, i, p)
@@ -183,7 +176,6 @@ def export_manifest(scene, path):
 
 def _song_for_file(scene, midi_path):
     """The scene's song holding the bytes of ``midi_path``, imported when none does."""
-    songs = _songs()
     with open(midi_path, "rb") as f:
         data = f.read()
     digest = hashlib.sha1(data).hexdigest()
@@ -231,7 +223,6 @@ def import_manifest(scene, path, replace=True):
 
 def song_duration_s(scene, piece):
     """Duration of the piece's song in seconds, or None when it is missing."""
-    songs = _songs()
     song = songs.find_song(scene, piece.song) if piece.song else None
     if song is None:
         return None
@@ -250,7 +241,6 @@ def take_overlap_s(take_pg, music_duration_s, trimmed=False):
 def active_song_track(scene):
     """(song PG, track index) for a new piece: the active song and its active
     track, or its first track with notes."""
-    songs = _songs()
     song = songs.active_song(scene)
     if song is None:
         raise mm_examples.make_error("no song is active: import a MIDI file first", kind="invalid_argument")

@@ -33,8 +33,6 @@ from . import compat
 # RNA enum values of Keyframe.interpolation, which foreach_set takes as ints.
 INTERPOLATION = {"CONSTANT": 0, "LINEAR": 1, "BEZIER": 2}
 
-# Components per rotation mode, in the order of the pose bone property.
-ROTATION_COMPONENTS = {"QUATERNION": 4, "AXIS_ANGLE": 4}
 EULER_MODES = ("XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX")
 
 

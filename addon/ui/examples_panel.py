@@ -5,6 +5,7 @@ export/load."""
 
 import bpy
 
+from ..midimotion import MidiMotionError
 from .bone_map import draw_bone_map
 from .main_panel import CATEGORY
 
@@ -16,7 +17,7 @@ def _song_duration(context, piece):
 
     try:
         return bl_examples.song_duration_s(context.scene, piece)
-    except Exception:  # a missing module or a song that does not parse: shown as unknown
+    except MidiMotionError:  # a song that does not parse: shown as unknown
         return None
 
 
