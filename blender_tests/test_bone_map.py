@@ -229,15 +229,20 @@ def test_an_old_files_scene_mapping_is_moved_onto_the_armature_on_load(make_rigs
     assert bpy.data.scenes["Other"].midimotion_examples.armature == bpy.data.objects["MixamoDancer"]
 
 
-def test_an_old_scene_mapping_is_moved_when_first_read(make_rigs):
+def test_an_old_scene_mapping_is_moved_when_the_addon_is_enabled(make_rigs):
     """Old data reaching a session without a load (the add-on enabled after
-    opening the file, a scene appended): moved before the mapping is read."""
+    opening the file): moved by the timer enabling registers (background
+    mode runs no timers, so the test calls it), never by reading a mapping."""
     scene = bpy.context.scene
     rig = _custom_rig(make_rigs)
     _key_arm_motion(rig, last_frame=12)
     _old_style_scene_mapping(scene, None, CUSTOM)
     _examples().add_piece(scene, "Piece", "", 0)
     assert _stored(rig) == dict.fromkeys(ROLES, "")
+    bpy.ops.preferences.addon_disable(module=ADDON)
+    bpy.ops.preferences.addon_enable(module=ADDON)
+    assert bpy.app.timers.is_registered(_rig().migrate_after_enable)
+    _rig().migrate_after_enable()
     # No armature pointer in the old mapping: the scene's one armature with
     # all the mapped bones is the one it was made for.
     bpy.context.view_layer.objects.active = rig

@@ -36,7 +36,6 @@ from .jobs import BackgroundJob
 MAP_KEY = "midimotion_pose_map"
 KEYS_TAG = "midimotion_pose_map_keys"  # on Actions this module made
 MARK_SIZE = 0.008  # triangle size, map units (the map spans 1)
-ARM_ROLES = ("left_upper_arm", "left_forearm", "left_hand", "right_upper_arm", "right_forearm", "right_hand")
 
 
 # ---- reading postures ----------------------------------------------------------
@@ -50,7 +49,7 @@ def choose_bones(obj, bones_text=""):
     names = _names(bones_text)
     if not names:
         joints = rig.resolve(obj)
-        names = [joints[r] for r in ARM_ROLES]
+        names = [joints[r] for r in rig.ARM_ROLES["left"] + rig.ARM_ROLES["right"]]
     missing = [n for n in names if n not in obj.pose.bones]
     if missing:
         raise error("armature %r has no pose bones %s" % (obj.name, ", ".join(missing)))

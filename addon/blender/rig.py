@@ -12,8 +12,9 @@ what was used; a role the user set is never replaced, except by
 mapping is read as its library saved it and never written.
 
 Files saved before the mapping lived on the armature kept the Example Set's
-on the scene; :func:`migrate_scene_mappings` moves it (on load, when the
-add-on is enabled, and before a mapping is read).
+on the scene; :func:`migrate_scene_mappings` moves it once per file: on
+load (a load_post handler) and, for the file open when the add-on is
+enabled, on the first timer tick after. Reading a mapping never migrates.
 
 The rest pose is read with ``foreach_get`` into numpy arrays and handed to
 the native IK as it is; nothing is computed here. Spaces: "armature space"
@@ -29,10 +30,7 @@ import numpy as np
 from . import compat
 from .core import midimotion
 from ..midimotion import MidiMotionError
-from ..props.bone_map import ROLES
-
-# ROLES is in the order the native IK takes the bones.
-ARM_ROLES = {"left": ROLES[1:4], "right": ROLES[4:7]}
+from ..midimotion.roles import ARM_ROLES, ROLES  # noqa: F401  (rig.ARM_ROLES, rig.ROLES: the add-on's names)
 
 
 def bone_names(obj):
@@ -94,12 +92,9 @@ def detect_and_store(obj):
 def resolve(obj, store=True):
     """The armature's bone mapping {role: bone name}: the stored roles as they
     are, empty ones detected (native ``resolve_arm_joints``) and, with
-    ``store`` (and an editable armature), written back. Files of older
-    versions are migrated first. Raises MidiMotionError naming the armature
+    ``store`` (and an editable armature), written back. Raises MidiMotionError naming the armature
     when a stored bone does not exist, or when roles are empty and no naming
     convention finds them."""
-    if store:
-        migrate_scene_mappings()
     given = stored(obj)
     try:
         found = dict(midimotion._core.io.resolve_arm_joints(
@@ -244,21 +239,22 @@ def _migrate_on_load(_file):
     migrate_scene_mappings()
 
 
-def _migrate_open_file():
-    # The add-on enabled with a file already open: no load follows, and
-    # bpy.data may not be touched while registering.
+def migrate_after_enable():
+    """The timer registered when the add-on is enabled: the file already
+    open gets no load, and bpy.data may not be touched while registering,
+    so its scenes are migrated on the first tick after; runs once."""
     migrate_scene_mappings()
     return None  # once
 
 
 def register():
     bpy.app.handlers.load_post.append(_migrate_on_load)
-    bpy.app.timers.register(_migrate_open_file, first_interval=0.0)
+    bpy.app.timers.register(migrate_after_enable, first_interval=0.0)
 
 
 def unregister():
-    if bpy.app.timers.is_registered(_migrate_open_file):
-        bpy.app.timers.unregister(_migrate_open_file)
+    if bpy.app.timers.is_registered(migrate_after_enable):
+        bpy.app.timers.unregister(migrate_after_enable)
     if _migrate_on_load in bpy.app.handlers.load_post:
         bpy.app.handlers.load_post.remove(_migrate_on_load)
 

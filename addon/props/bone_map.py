@@ -20,19 +20,22 @@ Files saved before this kept the Example Set's mapping on the scene
 import bpy
 from bpy.props import FloatProperty, PointerProperty, StringProperty
 
+from ..midimotion.roles import ROLES
+
 ORDER = 10
 
-# (key, label, description) per role, in the order the native IK takes them.
-BONE_ROLES = (
-    ("chest", "Chest", "The body-frame bone (chest, thorax or spine top): positions are relative to it"),
-    ("left_upper_arm", "Left Upper Arm", "Bone whose head is at the left shoulder"),
-    ("left_forearm", "Left Forearm", "Bone whose head is at the left elbow"),
-    ("left_hand", "Left Hand", "Bone whose head is at the left wrist"),
-    ("right_upper_arm", "Right Upper Arm", "Bone whose head is at the right shoulder"),
-    ("right_forearm", "Right Forearm", "Bone whose head is at the right elbow"),
-    ("right_hand", "Right Hand", "Bone whose head is at the right wrist"),
-)
-ROLES = tuple(key for key, _label, _description in BONE_ROLES)
+# Label and description per role; the fields and the panel follow ROLES's order.
+_ROLE_TEXT = {
+    "chest": ("Chest", "The body-frame bone (chest, thorax or spine top): positions are relative to it"),
+    "left_upper_arm": ("Left Upper Arm", "Bone whose head is at the left shoulder"),
+    "left_forearm": ("Left Forearm", "Bone whose head is at the left elbow"),
+    "left_hand": ("Left Hand", "Bone whose head is at the left wrist"),
+    "right_upper_arm": ("Right Upper Arm", "Bone whose head is at the right shoulder"),
+    "right_forearm": ("Right Forearm", "Bone whose head is at the right elbow"),
+    "right_hand": ("Right Hand", "Bone whose head is at the right wrist"),
+}
+# (key, label, description) per role, in ROLES's order.
+BONE_ROLES = tuple((role,) + _ROLE_TEXT[role] for role in ROLES)
 
 _OVERRIDABLE = {"LIBRARY_OVERRIDABLE"}
 

@@ -47,13 +47,11 @@ import numpy as np
 from . import _core
 from ._core import MidiMotionError
 from .errors import make_error  # noqa: F401  (examples.make_error: kept for callers)
+from .roles import JOINT_MAP_ROLES
 
 FORMAT = "midimotion-examples"
 VERSION = 1
 HANDS = ("both", "left", "right")
-# Roles of the joints a skeletal take is extracted from (as detect_arm_joints returns them).
-JOINT_ROLES = ("left_upper_arm", "left_forearm", "left_hand",
-               "right_upper_arm", "right_forearm", "right_hand", "chest")
 DEFAULT_TRIM_START_S = 3.0  # SPEC 4 / LearnParams.trim_start_s
 DEFAULT_TRIM_END_S = 2.0    # SPEC 4 / LearnParams.trim_end_s
 MOTION_EXTENSIONS = (".csv", ".bvh", ".amc")
@@ -147,7 +145,7 @@ class TakeRef:
     Exactly one of ``motion`` (path of a .csv, .bvh or .amc file) and
     ``take`` (an in-memory ``core.Take``) is set. ``skeleton`` is the ASF path
     an AMC needs; ``joints`` optionally names the joints (roles of
-    ``JOINT_ROLES``) for skeletal files, otherwise they are auto-detected.
+    ``roles.ROLES``) for skeletal files, otherwise they are auto-detected.
     ``extra`` keeps the manifest keys this version does not know."""
 
     def __init__(self, motion=None, take=None, offset_s=0.0, trim_start_s=DEFAULT_TRIM_START_S,
@@ -406,8 +404,8 @@ class ExampleSet:
                 raise fail("'joints' must be an object mapping roles to joint names, got %s"
                            % type(joints).__name__, "joints")
             for role, joint in joints.items():
-                if role not in JOINT_ROLES:
-                    raise fail("'joints' has unknown role %r (known: %s)" % (role, ", ".join(JOINT_ROLES)),
+                if role not in JOINT_MAP_ROLES:
+                    raise fail("'joints' has unknown role %r (known: %s)" % (role, ", ".join(JOINT_MAP_ROLES)),
                                "joints")
                 if not isinstance(joint, str) or not joint:
                     raise fail("'joints.%s' must be a joint name, got %r" % (role, joint), "joints")

@@ -12,8 +12,10 @@ import sys
 
 from .. import _core
 from .._core import io as _io
+from ..roles import JOINT_MAP_ROLES
 
-ROLES = ("left_upper_arm", "left_forearm", "left_hand", "right_upper_arm", "right_forearm", "right_hand", "chest")
+# The roles in the native joint map's order: the options, the output and the CSV metadata list them so.
+ROLES = JOINT_MAP_ROLES
 
 
 def register(subparsers):
