@@ -9,6 +9,7 @@ file. Every test id names the Blender, e.g. ``test_x[blender-5.0.1]``.
 """
 
 import atexit
+import importlib.util
 import os
 import shutil
 import sys
@@ -35,6 +36,18 @@ from blender_version import IS_MODULE, TEST_ID, VERSION_STRING  # noqa: E402
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(HERE)
 BUILD = os.environ.get("MIDIMOTION_BUILD_DIR", os.path.join(REPO, "build"))
+
+
+def _load_test_helper(name):
+    """A helper module the package tests keep (python_tests/NAME.py), loaded
+    by its path as ``NAME`` so the test files here import it by name."""
+    spec = importlib.util.spec_from_file_location(name, os.path.join(REPO, "python_tests", name + ".py"))
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    sys.modules[name] = module
+
+
+_load_test_helper("smf_bytes")  # Standard MIDI File bytes built in the test
 
 
 def pytest_sessionstart(session):

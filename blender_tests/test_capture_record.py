@@ -10,25 +10,15 @@ import bpy
 import pytest
 
 from blender_version import ADDON
-
-
-def _vlq(n):
-    out = [n & 0x7F]
-    n >>= 7
-    while n:
-        out.insert(0, 0x80 | (n & 0x7F))
-        n >>= 7
-    return bytes(out)
+from smf_bytes import smf, track
 
 
 def _midi(seconds=3.0):
     """A format-0 SMF at the default 120 bpm (480 ticks = 0.5 s): one note per half second."""
-    events = b""
+    events = []
     for k in range(int(seconds / 0.5)):
-        events += _vlq(0) + bytes([0x90, 60 + k % 12, 100]) + _vlq(480) + bytes([0x80, 60 + k % 12, 0])
-    events += _vlq(0) + b"\xff\x2f\x00"
-    header = b"MThd" + (6).to_bytes(4, "big") + (0).to_bytes(2, "big") + (1).to_bytes(2, "big") + (480).to_bytes(2, "big")
-    return header + b"MTrk" + len(events).to_bytes(4, "big") + events
+        events += [(480 * k, bytes([0x90, 60 + k % 12, 100])), (480 * (k + 1), bytes([0x80, 60 + k % 12, 0]))]
+    return smf(0, 480, track(events))
 
 
 def _modules():

@@ -5,37 +5,22 @@ into a fresh file, and errors as reports."""
 import importlib
 import json
 import os
-import struct
 
 import bpy
 import numpy as np
 import pytest
 
 from blender_version import ADDON
+from smf_bytes import smf, tempo_event, track
 
 
-def smf_bytes(pitches, bpm=120, division=480, beats=0.5):
+def _equal_notes_smf(pitches, bpm=120, division=480, beats=0.5):
     """A type 1 SMF: a conductor track and one track of equal notes."""
-    def vlq(n):
-        out = [n & 0x7F]
-        n >>= 7
-        while n:
-            out.append(0x80 | (n & 0x7F))
-            n >>= 7
-        return bytes(reversed(out))
-
-    def chunk(kind, data):
-        return kind + struct.pack(">I", len(data)) + data
-
-    tempo = int(round(60e6 / bpm))
-    conductor = vlq(0) + b"\xff\x51\x03" + tempo.to_bytes(3, "big") + vlq(0) + b"\xff\x2f\x00"
     step = int(beats * division)
-    body = b""
-    for p in pitches:
-        body += vlq(0) + bytes([0x90, p, 80]) + vlq(step) + bytes([0x80, p, 0])
-    body += vlq(0) + b"\xff\x2f\x00"
-    return (chunk(b"MThd", struct.pack(">HHH", 1, 2, division)) + chunk(b"MTrk", conductor) +
-            chunk(b"MTrk", body))
+    notes = []
+    for k, p in enumerate(pitches):
+        notes += [(k * step, bytes([0x90, p, 80])), ((k + 1) * step, bytes([0x80, p, 0]))]
+    return smf(1, division, track([(0, tempo_event(bpm))]), track(notes))
 
 
 def _bl():
@@ -55,7 +40,7 @@ def _build(mm, tmp_path):
     paths = []
     for name, pitches in (("scale", range(60, 68)), ("arpeggio", [60, 64, 67, 72] * 3)):
         path = tmp_path / (name + ".mid")
-        path.write_bytes(smf_bytes(list(pitches)))
+        path.write_bytes(_equal_notes_smf(list(pitches)))
         paths.append(str(path))
         assert bpy.ops.midimotion.import_midi(filepath=str(path), add_sound=False) == {"FINISHED"}
         assert bpy.ops.midimotion.example_piece_add() == {"FINISHED"}

@@ -3,19 +3,14 @@
 
 import glob
 import os
-import struct
 
 import bpy
 import pytest
 
 from blender_version import ADDON, sequencer_strips
+from smf_bytes import smf
 
 EXTENSIONS = (".mid", ".midi", ".kar", ".rmi")
-
-
-def smf(fmt, division, *tracks):
-    body = b"".join(b"MTrk" + struct.pack(">I", len(t)) + t for t in tracks)
-    return b"MThd" + struct.pack(">IHHH", 6, fmt, len(tracks), division) + body
 
 
 EOT = b"\x00\xff\x2f\x00"

@@ -5,26 +5,17 @@ and the learned curves on a helper Empty."""
 import importlib
 import json
 import os
-import struct
 
 import bpy
 import numpy as np
 import pytest
 
 from blender_version import ADDON, action_fcurves
+from smf_bytes import legato_smf
 
 
 def _models():
     return importlib.import_module(ADDON + ".blender.models")
-
-
-def _smf(pitches, velocities):
-    """Type 0 SMF at 120 bpm, legato eighth notes (0.25 s each)."""
-    ev = bytearray(b"\x00\xff\x51\x03\x07\xa1\x20\x00\xc0\x00")
-    for p, v in zip(pitches, velocities):
-        ev += bytes((0x00, 0x90, int(p), int(v))) + bytes((0x81, 0x70, 0x80, int(p), 0x40))
-    ev += b"\x00\xff\x2f\x00"
-    return b"MThd" + struct.pack(">IHHH", 6, 0, 1, 480) + b"MTrk" + struct.pack(">I", len(ev)) + bytes(ev)
 
 
 def _manifest(mm, folder, pieces=2, seconds=24.0):
@@ -37,7 +28,7 @@ def _manifest(mm, folder, pieces=2, seconds=24.0):
         n = int(seconds / 0.25)
         pitch = 60 + np.cumsum(rng.choice([-1, 1, 5], size=n)) % 24
         vel = np.where(rng.uniform(size=n) < 0.15, 115, 35)
-        piece = ex.Piece("piece %d" % k, _smf(pitch, vel), track=0, midi_name="piece%d.mid" % k)
+        piece = ex.Piece("piece %d" % k, legato_smf(pitch, vel), track=0, midi_name="piece%d.mid" % k)
         notes, program, _d = piece.load_notes()
         for s in range(2):
             take = mm._core.motion.perform(notes, program, None, 10 * k + s, 30.0, -1, 0.5)

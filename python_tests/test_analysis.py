@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from midimotion import _core
+from smf_bytes import smf, tempo_event, track
 
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -59,24 +60,13 @@ def test_analyse_recovers_performer_peaks():
 
 def _write_midi(path, notes):
     """A one-track type-0 SMF at 120 bpm (0.5 s a beat), 480 ticks a beat."""
-    def vlq(n):
-        out = [n & 0x7F]
-        n >>= 7
-        while n:
-            out.append(0x80 | (n & 0x7F))
-            n >>= 7
-        return bytes(reversed(out))
     events = []
     for on, off, pitch, vel in notes:
         events.append((int(on * 960), 1, bytes((0x90, pitch, vel))))
         events.append((int(off * 960), 0, bytes((0x80, pitch, 0))))
-    data, last = bytearray(b"\x00\xff\x51\x03\x07\xa1\x20"), 0
-    for tick, _o, payload in sorted(events):
-        data += vlq(tick - last) + payload
-        last = tick
-    data += b"\x00\xff\x2f\x00"
+    data = track([(0, tempo_event(120))] + [(tick, payload) for tick, _o, payload in sorted(events)])
     with open(path, "wb") as f:
-        f.write(b"MThd\x00\x00\x00\x06\x00\x00\x00\x01\x01\xe0" + b"MTrk" + len(data).to_bytes(4, "big") + data)
+        f.write(smf(0, 480, data))
 
 
 def test_features_command(cli, tmp_path):

@@ -3,11 +3,11 @@
 before anything is allocated; the module raises MidiMotionError for them."""
 
 import os
-import struct
 
 import pytest
 
 from midimotion import MidiMotionError, _core
+from smf_bytes import smf, track
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(HERE)
@@ -43,9 +43,7 @@ def model_path(tmp_path_factory):
 
 
 def smf_without_notes(path):
-    track = b"\x00\xff\x2f\x00"
-    data = b"MThd" + struct.pack(">IHHH", 6, 0, 1, 96) + b"MTrk" + struct.pack(">I", len(track)) + track
-    path.write_bytes(data)
+    path.write_bytes(smf(0, 96, track([])))
     return path
 
 

@@ -5,43 +5,13 @@ BVH and ASF/AMC at the set's frame rate, in-memory sets saved as files, and
 import json
 import os
 import shutil
-import struct
 
 import numpy as np
 import pytest
 
 from midimotion import MidiMotionError, _core
 from midimotion import examples as ex
-
-
-def smf_bytes(notes, bpm=120, division=480):
-    """A type 1 SMF: a conductor track (tempo) and one track of
-    ``notes`` [(start_beat, length_beats, pitch, velocity)]."""
-    def vlq(n):
-        out = [n & 0x7F]
-        n >>= 7
-        while n:
-            out.append(0x80 | (n & 0x7F))
-            n >>= 7
-        return bytes(reversed(out))
-
-    def chunk(kind, data):
-        return kind + struct.pack(">I", len(data)) + data
-
-    tempo = int(round(60e6 / bpm))
-    conductor = vlq(0) + b"\xff\x51\x03" + tempo.to_bytes(3, "big") + vlq(0) + b"\xff\x2f\x00"
-    events = []
-    for start, length, pitch, velocity in notes:
-        events.append((int(start * division), 1, bytes([0x90, pitch, velocity])))
-        events.append((int((start + length) * division), 0, bytes([0x80, pitch, 0])))
-    events.sort(key=lambda e: (e[0], e[1]))
-    body, now = b"", 0
-    for tick, _order, data in events:
-        body += vlq(tick - now) + data
-        now = tick
-    body += vlq(0) + b"\xff\x2f\x00"
-    return (chunk(b"MThd", struct.pack(">HHH", 1, 2, division)) + chunk(b"MTrk", conductor) +
-            chunk(b"MTrk", body))
+from smf_bytes import notes_smf
 
 
 NOTES = [(i * 0.5, 0.5, 60 + i, 64 + 4 * i) for i in range(8)]  # 8 eighths at 120 bpm: 2 s
@@ -57,7 +27,7 @@ def _take(n=120, fps=60.0, phase=0.0):
 @pytest.fixture
 def small_set(tmp_path):
     (tmp_path / "songs").mkdir()
-    (tmp_path / "songs" / "a.mid").write_bytes(smf_bytes(NOTES))
+    (tmp_path / "songs" / "a.mid").write_bytes(notes_smf(NOTES))
     (tmp_path / "takes").mkdir()
     _core.io.write_take_csv(str(tmp_path / "takes" / "a1.csv"), _take(n=240, fps=120.0))
     _core.io.write_take_csv(str(tmp_path / "takes" / "a2.csv"), _take(n=90, fps=60.0, phase=1.0))
@@ -122,7 +92,7 @@ def test_summary_durations_and_overlaps(small_set):
 
 
 def test_in_memory_set_saves_files_and_loads_back(tmp_path):
-    midi = smf_bytes(NOTES)
+    midi = notes_smf(NOTES)
     takes = [_take(phase=k) for k in range(3)]
     s = ex.ExampleSet(fps=60.0, pieces=[
         ex.Piece("Piece A", midi, 1, takes=[ex.TakeRef(take=takes[0], offset_s=0.25, name="first"),
@@ -153,7 +123,7 @@ def test_skeletal_takes_equal_the_native_extraction(shared_data, tmp_path):
     mocap = os.path.join(shared_data, "mocap")
     for name in ("cmu_05.asf", "cmu_05_03.amc", "bvhtoolbox_walk01.bvh"):
         shutil.copy(os.path.join(mocap, name), str(tmp_path / name))
-    (tmp_path / "a.mid").write_bytes(smf_bytes(NOTES))
+    (tmp_path / "a.mid").write_bytes(notes_smf(NOTES))
     data = {"format": "midimotion-examples", "version": 1, "fps": 60, "pieces": [
         {"name": "P", "midi": "a.mid", "track": 1, "takes": [
             {"motion": "cmu_05_03.amc", "skeleton": "cmu_05.asf"},

@@ -11,7 +11,6 @@ loud accents at other random moments. The motion is SYNTHETIC (the
 reference performer of the native core).
 """
 
-import struct
 
 import numpy as np
 import pytest
@@ -19,10 +18,11 @@ import pytest
 from midimotion import _core
 from midimotion.examples import ExampleSet, Piece, TakeRef
 from midimotion.training import prepare, train_prepared
+from smf_bytes import legato_smf
 
 FPS = 30.0
 STEP_S = 0.25          # one note every eighth at 120 bpm
-DIVISION = 480         # ticks per quarter; 120 bpm: 0.25 s = 240 ticks
+# The songs are smf_bytes.legato_smf: 120 bpm, an eighth (STEP_S) 240 ticks at 480 a beat.
 TRAIN_PIECES = 4
 TEST_PIECES = 2
 TAKES = 3
@@ -52,23 +52,11 @@ def compose(seed):
     return np.arange(n) * STEP_S, pitch, vel
 
 
-def smf_bytes(pitches, velocities):
-    """A type 0 SMF at 120 bpm, legato eighths (each note held until the next)."""
-    ticks = DIVISION // 2
-    ev = bytearray(b"\x00\xff\x51\x03\x07\xa1\x20" b"\x00\xc0\x00")  # tempo 500000 us, piano
-    for k, (p, v) in enumerate(zip(pitches, velocities)):
-        ev += bytes((0x00, 0x90, int(p), int(v)))
-        ev += bytes((0x81, 0x70, 0x80, int(p), 0x40))  # delta 240 (VLQ 0x81 0x70), note off
-    ev += b"\x00\xff\x2f\x00"
-    assert ticks == 240
-    return b"MThd" + struct.pack(">IHHH", 6, 0, 1, DIVISION) + b"MTrk" + struct.pack(">I", len(ev)) + bytes(ev)
-
-
 def example_set(habits, seeds, take_seed):
     pieces = []
     for s in seeds:
         _on, pitch, vel = compose(s)
-        piece = Piece("piece %d" % s, smf_bytes(pitch, vel), track=0)
+        piece = Piece("piece %d" % s, legato_smf(pitch, vel), track=0)
         notes, program, _dur = piece.load_notes()
         for k in range(TAKES):
             offset = 0.5 + 0.1 * k

@@ -3,7 +3,6 @@ on small files made here (no shared data needed)."""
 
 import json
 import os
-import struct
 
 import numpy as np
 import pytest
@@ -11,11 +10,7 @@ import pytest
 import midimotion
 from midimotion import midi as mmidi
 from midimotion._core import NoteArrays, io
-
-
-def smf(fmt, division, *tracks):
-    body = b"".join(b"MTrk" + struct.pack(">I", len(t)) + t for t in tracks)
-    return b"MThd" + struct.pack(">IHHH", 6, fmt, len(tracks), division) + body
+from smf_bytes import smf
 
 
 EOT = b"\x00\xff\x2f\x00"
