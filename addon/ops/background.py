@@ -109,10 +109,11 @@ class ModalJobOperator:
 
 
 def stale_job_reset(settings_name, cancelled_text):
-    """A load_post handler for the job whose settings are ``Scene.<settings_name>``:
-    a file saved during the job keeps ``running`` (a PropertyGroup saves every
-    field), and no job survives the load, so the panel is freed and says
-    ``cancelled_text``. Linked scenes are read-only and left alone."""
+    """The module's ``(register, unregister)`` for a load_post handler of the
+    job whose settings are ``Scene.<settings_name>``: a file saved during the
+    job keeps ``running`` (a PropertyGroup saves every field), and no job
+    survives the load, so the panel is freed and says ``cancelled_text``.
+    Linked scenes are read-only and left alone."""
 
     @bpy.app.handlers.persistent
     def reset(_file):
@@ -122,4 +123,11 @@ def stale_job_reset(settings_name, cancelled_text):
                 settings.running = False
                 settings.status = cancelled_text
 
-    return reset
+    def register():
+        bpy.app.handlers.load_post.append(reset)
+
+    def unregister():
+        if reset in bpy.app.handlers.load_post:
+            bpy.app.handlers.load_post.remove(reset)
+
+    return register, unregister

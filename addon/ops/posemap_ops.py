@@ -279,16 +279,8 @@ class MIDIMOTION_OT_pose_map(bpy.types.Operator):
         return {"PASS_THROUGH"}
 
 
-_reset_stale_build = stale_job_reset("midimotion_pose_map", _CANCELLED)
-
-
-def register():
-    bpy.app.handlers.load_post.append(_reset_stale_build)
-
-
-def unregister():
-    if _reset_stale_build in bpy.app.handlers.load_post:
-        bpy.app.handlers.load_post.remove(_reset_stale_build)
+# A file saved during a build opens with the Pose Map panel free.
+register, unregister = stale_job_reset("midimotion_pose_map", _CANCELLED)
 
 
 CLASSES = (MIDIMOTION_OT_pose_map_build, MIDIMOTION_OT_pose_map_pose, MIDIMOTION_OT_pose_map)

@@ -177,16 +177,8 @@ class MIDIMOTION_OT_model_remove(bpy.types.Operator):
         return {"FINISHED"}
 
 
-_reset_stale_training = stale_job_reset("midimotion_train", _CANCELLED)
-
-
-def register():
-    bpy.app.handlers.load_post.append(_reset_stale_training)
-
-
-def unregister():
-    if _reset_stale_training in bpy.app.handlers.load_post:
-        bpy.app.handlers.load_post.remove(_reset_stale_training)
+# A file saved during a training opens with the Train panel free.
+register, unregister = stale_job_reset("midimotion_train", _CANCELLED)
 
 
 CLASSES = (MIDIMOTION_OT_train, MIDIMOTION_OT_show_learned, MIDIMOTION_OT_model_export,
