@@ -35,6 +35,12 @@ def _active_take(context):
     return None
 
 
+def _remove(collection, index):
+    """Removes item ``index``; returns the index of the item then active."""
+    collection.remove(index)
+    return min(index, max(0, len(collection) - 1))
+
+
 def _move(collection, index, direction):
     target = index + (-1 if direction == "UP" else 1)
     if 0 <= index < len(collection) and 0 <= target < len(collection):
@@ -79,8 +85,7 @@ class MIDIMOTION_OT_example_piece_remove(bpy.types.Operator):
 
     def execute(self, context):
         ex = _examples(context)
-        ex.pieces.remove(ex.piece_index)
-        ex.piece_index = min(ex.piece_index, max(0, len(ex.pieces) - 1))
+        ex.piece_index = _remove(ex.pieces, ex.piece_index)
         return {"FINISHED"}
 
 
@@ -175,8 +180,7 @@ class MIDIMOTION_OT_example_take_remove(bpy.types.Operator):
 
     def execute(self, context):
         piece = _active_piece(context)
-        piece.takes.remove(piece.take_index)
-        piece.take_index = min(piece.take_index, max(0, len(piece.takes) - 1))
+        piece.take_index = _remove(piece.takes, piece.take_index)
         return {"FINISHED"}
 
 
