@@ -21,6 +21,7 @@ import bpy
 from bpy.props import FloatProperty, PointerProperty, StringProperty
 
 from ..midimotion.roles import ROLES
+from . import properties_on
 
 ORDER = 10
 
@@ -65,9 +66,5 @@ class MIDIMOTION_PG_bone_map(bpy.types.PropertyGroup):
 CLASSES = (MIDIMOTION_PG_bone_map,)
 
 
-def register():
-    bpy.types.Armature.midimotion_bone_map = PointerProperty(type=MIDIMOTION_PG_bone_map, override=_OVERRIDABLE)
-
-
-def unregister():
-    del bpy.types.Armature.midimotion_bone_map
+register, unregister = properties_on(
+    bpy.types.Armature, midimotion_bone_map=PointerProperty(type=MIDIMOTION_PG_bone_map, override=_OVERRIDABLE))

@@ -6,6 +6,8 @@ never stored in the .blend."""
 import bpy
 from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty, StringProperty
 
+from . import properties_on
+
 SOURCE_ITEMS = (
     ("fake", "Fake Performer", "A synthetic performer, no hardware needed (hands on the shoulders for 1 s, "
                                "arms at rest for 1 s, then dancing)"),
@@ -54,10 +56,5 @@ class MIDIMOTION_PG_capture(bpy.types.PropertyGroup):
 CLASSES = (MIDIMOTION_PG_capture,)
 
 
-def register():
-    bpy.types.Scene.midimotion_capture = bpy.props.PointerProperty(type=MIDIMOTION_PG_capture)
-
-
-def unregister():
-    if hasattr(bpy.types.Scene, "midimotion_capture"):
-        del bpy.types.Scene.midimotion_capture
+register, unregister = properties_on(
+    bpy.types.Scene, midimotion_capture=bpy.props.PointerProperty(type=MIDIMOTION_PG_capture))

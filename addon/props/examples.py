@@ -13,6 +13,8 @@ import bpy
 from bpy.props import (CollectionProperty, EnumProperty, FloatProperty, IntProperty,
                        PointerProperty, StringProperty)
 
+from . import properties_on
+
 ORDER = 20
 
 HAND_ITEMS = (
@@ -85,10 +87,5 @@ class MIDIMOTION_PG_examples(bpy.types.PropertyGroup):
 CLASSES = (MIDIMOTION_PG_example_take, MIDIMOTION_PG_example_piece, MIDIMOTION_PG_examples)
 
 
-def register():
-    bpy.types.Scene.midimotion_examples = PointerProperty(type=MIDIMOTION_PG_examples)
-
-
-def unregister():
-    if hasattr(bpy.types.Scene, "midimotion_examples"):
-        del bpy.types.Scene.midimotion_examples
+register, unregister = properties_on(
+    bpy.types.Scene, midimotion_examples=PointerProperty(type=MIDIMOTION_PG_examples))

@@ -13,6 +13,8 @@ import bpy
 from bpy.props import (BoolProperty, CollectionProperty, EnumProperty, FloatProperty, IntProperty,
                        PointerProperty, StringProperty)
 
+from . import properties_on
+
 ORDER = 40
 
 # Identifiers are the native speed names (core::speed_name).
@@ -87,9 +89,5 @@ class MIDIMOTION_PG_generate(bpy.types.PropertyGroup):
 CLASSES = (MIDIMOTION_PG_performer, MIDIMOTION_PG_generate)
 
 
-def register():
-    bpy.types.Scene.midimotion_generate = PointerProperty(type=MIDIMOTION_PG_generate)
-
-
-def unregister():
-    del bpy.types.Scene.midimotion_generate
+register, unregister = properties_on(
+    bpy.types.Scene, midimotion_generate=PointerProperty(type=MIDIMOTION_PG_generate))

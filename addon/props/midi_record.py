@@ -8,6 +8,7 @@ import bpy
 from bpy.props import BoolProperty, EnumProperty, FloatProperty, PointerProperty, StringProperty
 
 from ..blender import compat
+from . import properties_on
 
 SOURCE_ITEMS = (
     ("alsa", "MIDI Keyboard", "A MIDI input port of the ALSA sequencer (Linux)"),
@@ -56,10 +57,5 @@ class MIDIMOTION_PG_midi_record(bpy.types.PropertyGroup):
 CLASSES = (MIDIMOTION_PG_midi_record,)
 
 
-def register():
-    bpy.types.Scene.midimotion_midi_record = PointerProperty(type=MIDIMOTION_PG_midi_record)
-
-
-def unregister():
-    if hasattr(bpy.types.Scene, "midimotion_midi_record"):
-        del bpy.types.Scene.midimotion_midi_record
+register, unregister = properties_on(
+    bpy.types.Scene, midimotion_midi_record=PointerProperty(type=MIDIMOTION_PG_midi_record))

@@ -9,6 +9,8 @@ import bpy
 from bpy.props import (BoolProperty, CollectionProperty, EnumProperty, FloatProperty, IntProperty,
                        PointerProperty, StringProperty)
 
+from . import properties_on
+
 ORDER = 30
 
 
@@ -56,13 +58,8 @@ class MIDIMOTION_PG_train(bpy.types.PropertyGroup):
 CLASSES = (MIDIMOTION_PG_model, MIDIMOTION_PG_train)
 
 
-def register():
-    bpy.types.Scene.midimotion_models = CollectionProperty(type=MIDIMOTION_PG_model)
-    bpy.types.Scene.midimotion_model_index = IntProperty(name="Active Model", default=0, min=0)
-    bpy.types.Scene.midimotion_train = PointerProperty(type=MIDIMOTION_PG_train)
-
-
-def unregister():
-    for attr in ("midimotion_train", "midimotion_model_index", "midimotion_models"):
-        if hasattr(bpy.types.Scene, attr):
-            delattr(bpy.types.Scene, attr)
+register, unregister = properties_on(
+    bpy.types.Scene,
+    midimotion_models=CollectionProperty(type=MIDIMOTION_PG_model),
+    midimotion_model_index=IntProperty(name="Active Model", default=0, min=0),
+    midimotion_train=PointerProperty(type=MIDIMOTION_PG_train))

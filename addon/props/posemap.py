@@ -8,6 +8,8 @@ so the map is saved, appended and undone with it.
 import bpy
 from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty, PointerProperty, StringProperty
 
+from . import properties_on
+
 ORDER = 60
 
 METHODS = (("isomap", "Isomap", "k-nearest-neighbour graph, geodesic distances, classical MDS (landmarks)"),
@@ -40,10 +42,5 @@ class MIDIMOTION_PG_pose_map(bpy.types.PropertyGroup):
 CLASSES = (MIDIMOTION_PG_pose_map,)
 
 
-def register():
-    bpy.types.Scene.midimotion_pose_map = PointerProperty(type=MIDIMOTION_PG_pose_map)
-
-
-def unregister():
-    if hasattr(bpy.types.Scene, "midimotion_pose_map"):
-        del bpy.types.Scene.midimotion_pose_map
+register, unregister = properties_on(
+    bpy.types.Scene, midimotion_pose_map=PointerProperty(type=MIDIMOTION_PG_pose_map))

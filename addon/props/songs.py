@@ -11,6 +11,7 @@ from bpy.props import (BoolProperty, CollectionProperty, FloatProperty, IntPrope
                        StringProperty)
 
 from ..blender import compat
+from . import properties_on
 
 ORDER = 10
 
@@ -68,13 +69,8 @@ class MIDIMOTION_PG_song_settings(bpy.types.PropertyGroup):
 CLASSES = (MIDIMOTION_PG_song_track, MIDIMOTION_PG_song, MIDIMOTION_PG_song_settings)
 
 
-def register():
-    bpy.types.Scene.midimotion_songs = CollectionProperty(type=MIDIMOTION_PG_song)
-    bpy.types.Scene.midimotion_song_index = IntProperty(name="Active song", default=0, min=0)
-    bpy.types.Scene.midimotion_song_settings = PointerProperty(type=MIDIMOTION_PG_song_settings)
-
-
-def unregister():
-    for attr in ("midimotion_song_settings", "midimotion_song_index", "midimotion_songs"):
-        if hasattr(bpy.types.Scene, attr):
-            delattr(bpy.types.Scene, attr)
+register, unregister = properties_on(
+    bpy.types.Scene,
+    midimotion_songs=CollectionProperty(type=MIDIMOTION_PG_song),
+    midimotion_song_index=IntProperty(name="Active song", default=0, min=0),
+    midimotion_song_settings=PointerProperty(type=MIDIMOTION_PG_song_settings))
