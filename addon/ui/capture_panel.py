@@ -4,17 +4,14 @@ example set's active piece."""
 
 import bpy
 
-from .main_panel import CATEGORY
+from .main_panel import SidebarPanel
 
 ORDER = 60
 
 
-class MIDIMOTION_PT_capture(bpy.types.Panel):
+class MIDIMOTION_PT_capture(SidebarPanel, bpy.types.Panel):
     bl_label = "Capture"
     bl_idname = "MIDIMOTION_PT_capture"
-    bl_space_type = "VIEW_3D"
-    bl_region_type = "UI"
-    bl_category = CATEGORY
     bl_parent_id = "MIDIMOTION_PT_main"
     bl_options = {"DEFAULT_CLOSED"}
     # In the order the work flows: Songs (10), Capture (takes to a song, 15),

@@ -7,7 +7,7 @@ import bpy
 
 from ..midimotion import MidiMotionError
 from .bone_map import draw_bone_map
-from .main_panel import CATEGORY
+from .main_panel import SidebarPanel
 
 ORDER = 20
 
@@ -47,12 +47,9 @@ class MIDIMOTION_UL_example_takes(bpy.types.UIList):
         sub.label(text="%.1f s" % item.duration_s)
 
 
-class MIDIMOTION_PT_examples(bpy.types.Panel):
+class MIDIMOTION_PT_examples(SidebarPanel, bpy.types.Panel):
     bl_label = "Example Set"
     bl_idname = "MIDIMOTION_PT_examples"
-    bl_space_type = "VIEW_3D"
-    bl_region_type = "UI"
-    bl_category = CATEGORY
     bl_parent_id = "MIDIMOTION_PT_main"
     bl_order = 20
 
@@ -122,12 +119,9 @@ class MIDIMOTION_PT_examples(bpy.types.Panel):
         layout.operator("midimotion.example_take_show_paths", icon="CURVE_PATH")
 
 
-class MIDIMOTION_PT_example_bones(bpy.types.Panel):
+class MIDIMOTION_PT_example_bones(SidebarPanel, bpy.types.Panel):
     bl_label = "Bone Mapping"
     bl_idname = "MIDIMOTION_PT_example_bones"
-    bl_space_type = "VIEW_3D"
-    bl_region_type = "UI"
-    bl_category = CATEGORY
     bl_parent_id = "MIDIMOTION_PT_examples"
     bl_options = {"DEFAULT_CLOSED"}
 

@@ -3,7 +3,7 @@
 import bpy
 
 from .bone_map import draw_bone_map
-from .main_panel import CATEGORY
+from .main_panel import SidebarPanel
 
 ORDER = 60
 
@@ -16,12 +16,9 @@ class MIDIMOTION_UL_performers(bpy.types.UIList):
         row.prop(item, "armature", text="")
 
 
-class MIDIMOTION_PT_generate(bpy.types.Panel):
+class MIDIMOTION_PT_generate(SidebarPanel, bpy.types.Panel):
     bl_label = "Generate"
     bl_idname = "MIDIMOTION_PT_generate"
-    bl_space_type = "VIEW_3D"
-    bl_region_type = "UI"
-    bl_category = CATEGORY
     bl_parent_id = "MIDIMOTION_PT_main"
     bl_order = 60
 
@@ -75,14 +72,11 @@ class MIDIMOTION_PT_generate(bpy.types.Panel):
         draw_report(layout, context, settings.last_report, WARNING_PREFIX)
 
 
-class MIDIMOTION_PT_generate_performers(bpy.types.Panel):
+class MIDIMOTION_PT_generate_performers(SidebarPanel, bpy.types.Panel):
     """Several tracks at once, each on its own armature."""
 
     bl_label = "Performers"
     bl_idname = "MIDIMOTION_PT_generate_performers"
-    bl_space_type = "VIEW_3D"
-    bl_region_type = "UI"
-    bl_category = CATEGORY
     bl_parent_id = "MIDIMOTION_PT_generate"
     bl_options = {"DEFAULT_CLOSED"}
 
@@ -97,14 +91,11 @@ class MIDIMOTION_PT_generate_performers(bpy.types.Panel):
             self.layout.label(text="Empty: the selected armature dances the track above", icon="INFO")
 
 
-class MIDIMOTION_PT_generate_bones(bpy.types.Panel):
+class MIDIMOTION_PT_generate_bones(SidebarPanel, bpy.types.Panel):
     """The active armature's bone mapping (shared with the Example Set)."""
 
     bl_label = "Bone Mapping"
     bl_idname = "MIDIMOTION_PT_generate_bones"
-    bl_space_type = "VIEW_3D"
-    bl_region_type = "UI"
-    bl_category = CATEGORY
     bl_parent_id = "MIDIMOTION_PT_generate"
     bl_options = {"DEFAULT_CLOSED"}
 

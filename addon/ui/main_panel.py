@@ -6,12 +6,17 @@ ORDER = 0
 CATEGORY = "MIDI Motion"
 
 
-class MIDIMOTION_PT_main(bpy.types.Panel):
-    bl_label = "MIDI Motion"
-    bl_idname = "MIDIMOTION_PT_main"
+class SidebarPanel:
+    """Where every panel of the add-on is: the 3D View's sidebar, in the
+    MIDI Motion tab. A panel class lists it before ``bpy.types.Panel``."""
     bl_space_type = "VIEW_3D"
     bl_region_type = "UI"
     bl_category = CATEGORY
+
+
+class MIDIMOTION_PT_main(SidebarPanel, bpy.types.Panel):
+    bl_label = "MIDI Motion"
+    bl_idname = "MIDIMOTION_PT_main"
     bl_order = 0
 
     def draw(self, context):

@@ -5,17 +5,14 @@ as its take."""
 
 import bpy
 
-from .main_panel import CATEGORY
+from .main_panel import SidebarPanel
 
 ORDER = 65
 
 
-class MIDIMOTION_PT_midi_record(bpy.types.Panel):
+class MIDIMOTION_PT_midi_record(SidebarPanel, bpy.types.Panel):
     bl_label = "Record MIDI"
     bl_idname = "MIDIMOTION_PT_midi_record"
-    bl_space_type = "VIEW_3D"
-    bl_region_type = "UI"
-    bl_category = CATEGORY
     bl_parent_id = "MIDIMOTION_PT_main"
     bl_options = {"DEFAULT_CLOSED"}
 

@@ -3,16 +3,14 @@
 import bpy
 
 from ..blender import posemap
+from .main_panel import SidebarPanel
 
 ORDER = 60
 
 
-class MIDIMOTION_PT_pose_map(bpy.types.Panel):
+class MIDIMOTION_PT_pose_map(SidebarPanel, bpy.types.Panel):
     bl_label = "Pose Map"
     bl_idname = "MIDIMOTION_PT_pose_map"
-    bl_space_type = "VIEW_3D"
-    bl_region_type = "UI"
-    bl_category = "MIDI Motion"
     bl_parent_id = "MIDIMOTION_PT_main"
     bl_order = 60
     bl_options = {"DEFAULT_CLOSED"}

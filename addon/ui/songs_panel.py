@@ -2,7 +2,7 @@
 
 import bpy
 
-from .main_panel import CATEGORY
+from .main_panel import SidebarPanel
 
 ORDER = 10
 
@@ -28,12 +28,9 @@ class MIDIMOTION_UL_song_tracks(bpy.types.UIList):
         row.label(text="%d notes" % item.note_count if item.note_count else "no notes")
 
 
-class MIDIMOTION_PT_songs(bpy.types.Panel):
+class MIDIMOTION_PT_songs(SidebarPanel, bpy.types.Panel):
     bl_label = "Songs"
     bl_idname = "MIDIMOTION_PT_songs"
-    bl_space_type = "VIEW_3D"
-    bl_region_type = "UI"
-    bl_category = CATEGORY
     bl_parent_id = "MIDIMOTION_PT_main"
     bl_order = 10
 

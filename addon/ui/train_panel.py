@@ -3,6 +3,7 @@
 import bpy
 
 from ..blender import compat, models
+from .main_panel import SidebarPanel
 
 ORDER = 30
 
@@ -25,12 +26,9 @@ def draw_held_out(layout, text):
             box.label(text=line.strip())
 
 
-class MIDIMOTION_PT_train(bpy.types.Panel):
+class MIDIMOTION_PT_train(SidebarPanel, bpy.types.Panel):
     bl_label = "Train"
     bl_idname = "MIDIMOTION_PT_train"
-    bl_space_type = "VIEW_3D"
-    bl_region_type = "UI"
-    bl_category = "MIDI Motion"
     bl_parent_id = "MIDIMOTION_PT_main"
     bl_order = 30
 
