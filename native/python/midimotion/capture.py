@@ -36,7 +36,23 @@ def body_to_blender(points, shoulder_height=1.45):
     return np.column_stack((p[:, 0], -p[:, 2], p[:, 1] + shoulder_height))
 
 
-class CaptureSession:
+class RecorderSession:
+    """What a session forwards to its native recorder (``self.recorder``,
+    a capture.Recorder or capture.MidiRecorder): whether its thread runs,
+    its status and its clock (seconds, monotonic)."""
+
+    @property
+    def running(self):
+        return self.recorder.running
+
+    def status(self):
+        return self.recorder.status()
+
+    def now(self):
+        return self.recorder.now()
+
+
+class CaptureSession(RecorderSession):
     """One device with its recorder; see the module docstring for the steps."""
 
     def __init__(self, device):
@@ -82,16 +98,6 @@ class CaptureSession:
             self.phase = "done"
         elif self.phase == "live":
             self.phase = "idle"
-
-    @property
-    def running(self):
-        return self.recorder.running
-
-    def status(self):
-        return self.recorder.status()
-
-    def now(self):
-        return self.recorder.now()
 
     def latest(self, body_frame=True):
         """Newest position of each hand (row 0 left, row 1 right), in the body

@@ -21,12 +21,13 @@ its arrival on the clock from there. The take's song has music time 0 at
 
 from . import _core
 from ._core import MidiMotionError  # noqa: F401  (re-exported for callers)
+from .capture import RecorderSession
 from .errors import argument_error
 
 SOURCES = ("fake", "alsa", "replay")
 
 
-class MidiRecordSession:
+class MidiRecordSession(RecorderSession):
     """One MIDI input and its recorder; see the module docstring."""
 
     def __init__(self, device):
@@ -59,16 +60,6 @@ class MidiRecordSession:
 
     def stop(self):
         self.recorder.stop()
-
-    @property
-    def running(self):
-        return self.recorder.running
-
-    def status(self):
-        return self.recorder.status()
-
-    def now(self):
-        return self.recorder.now()
 
     def begin_take(self, start_s, end_s, count_in_s=2.0):
         """Starts a take: after `count_in_s` seconds tick() says 'recording'
