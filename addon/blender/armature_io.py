@@ -21,7 +21,7 @@ import bpy
 
 from .core import midimotion, scene_fps
 from . import keyframes, rig
-from ..midimotion import examples as mm_examples
+from ..midimotion.errors import make_error
 
 
 # ---- reading evaluated poses --------------------------------------------------
@@ -39,8 +39,8 @@ def sample_bone_matrices(scene, obj, bone_names, frames, armature_space=False):
     index = np.array([bones.find(n) for n in bone_names], dtype=np.int64)
     if (index < 0).any():
         missing = [n for n, i in zip(bone_names, index) if i < 0]
-        raise mm_examples.make_error("bones not in '%s': %s" % (obj.name, ", ".join(missing)),
-                                     kind="invalid_argument")
+        raise make_error("bones not in '%s': %s" % (obj.name, ", ".join(missing)),
+                         kind="invalid_argument")
     count = len(bones)
     buf = np.empty(count * 16, dtype=np.float32)
     local = np.empty((len(frames), len(bone_names), 4, 4), dtype=np.float64)

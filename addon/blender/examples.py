@@ -20,6 +20,7 @@ import numpy as np
 from . import songs
 from .core import midimotion
 from ..midimotion import examples as mm_examples
+from ..midimotion.errors import make_error
 
 _SAMPLE_DTYPE = np.dtype("<f8")
 
@@ -62,7 +63,7 @@ def take_from_pg(take_pg):
     raw = base64.b64decode(take_pg.samples.encode("ascii")) if take_pg.samples else b""
     expected = (_HEADER + n * 6) * _SAMPLE_DTYPE.itemsize
     if len(raw) != expected:
-        raise mm_examples.make_error(
+        raise make_error(
             "take '%s': its stored samples hold %d bytes, %d frames need %d"
             % (take_pg.name, len(raw), n, expected), field="samples")
     values = np.frombuffer(raw, dtype=_SAMPLE_DTYPE)
@@ -104,11 +105,11 @@ def add_take(scene, piece_index, take, source, offset_s, hands="both", name=None
     default to the SPEC's 3 s and 2 s."""
     ex = scene.midimotion_examples
     if not 0 <= piece_index < len(ex.pieces):
-        raise mm_examples.make_error("there is no piece %d (the set has %d)" % (piece_index, len(ex.pieces)),
-                                     kind="invalid_argument", field="piece_index")
+        raise make_error("there is no piece %d (the set has %d)" % (piece_index, len(ex.pieces)),
+                         kind="invalid_argument", field="piece_index")
     if hands not in mm_examples.HANDS:
-        raise mm_examples.make_error("hands must be one of %s, got %r" % (", ".join(mm_examples.HANDS), hands),
-                                     kind="invalid_argument", field="hands")
+        raise make_error("hands must be one of %s, got %r" % (", ".join(mm_examples.HANDS), hands),
+                         kind="invalid_argument", field="hands")
     take.validate()
     piece = ex.pieces[piece_index]
     pg = piece.takes.add()
@@ -132,7 +133,7 @@ def add_take(scene, piece_index, take, source, offset_s, hands="both", name=None
 def _piece_song(scene, i, piece):
     song = songs.find_song(scene, piece.song) if piece.song else None
     if song is None:
-        raise mm_examples.make_error(
+        raise make_error(
             "piece %d '%s': %s" % (i + 1, piece.name, ("the song '%s' is not in the scene" % piece.song)
                                    if piece.song else "no song is chosen"),
             field="pieces[%d].song" % i)
@@ -243,7 +244,7 @@ def active_song_track(scene):
     track, or its first track with notes."""
     song = songs.active_song(scene)
     if song is None:
-        raise mm_examples.make_error("no song is active: import a MIDI file first", kind="invalid_argument")
+        raise make_error("no song is active: import a MIDI file first", kind="invalid_argument")
     tracks = getattr(song, "tracks", None)
     index = getattr(song, "track_index", None)
     if tracks is not None and index is not None and 0 <= index < len(tracks):
@@ -275,8 +276,8 @@ def add_takes_from_files(scene, piece_index, paths, offset_s=0.0, hands="both"):
     for path in paths:
         ext = os.path.splitext(path)[1].lower()
         if ext not in (".csv", ".bvh"):
-            raise mm_examples.make_error("'%s' is not a CSV take or a BVH clip" % os.path.basename(path),
-                                         kind="unsupported", path=path)
+            raise make_error("'%s' is not a CSV take or a BVH clip" % os.path.basename(path),
+                             kind="unsupported", path=path)
         takes.append(mm_examples.TakeRef(motion=path).load(None))
     return [add_take(scene, piece_index, take, source=path, offset_s=offset_s, hands=hands)
             for path, take in zip(paths, takes)]
