@@ -25,6 +25,18 @@ def error(message, field="", kind="invalid_argument"):
     return argument_error(message, field=field, kind=kind)
 
 
+def unique_name(names, wanted):
+    """``wanted``, or the first of "wanted.002", "wanted.003"... (Blender's
+    own numbering) that is not among ``names``."""
+    names = set(names)
+    if wanted not in names:
+        return wanted
+    n = 2
+    while "%s.%03d" % (wanted, n) in names:
+        n += 1
+    return "%s.%03d" % (wanted, n)
+
+
 def scene_fps(scene):
     """The scene's frame rate, frames per second: fps / fps_base (an
     fps_base of 0 counts as 1)."""

@@ -18,7 +18,7 @@ import bpy
 import numpy as np
 
 from . import songs
-from .core import midimotion
+from .core import midimotion, unique_name
 from ..midimotion import examples as mm_examples
 from ..midimotion.errors import make_error
 
@@ -76,21 +76,11 @@ def take_from_pg(take_pg):
 
 # ---- building the set -------------------------------------------------------
 
-def _unique_name(names, wanted):
-    names = set(names)
-    if wanted not in names:
-        return wanted
-    n = 2
-    while "%s.%03d" % (wanted, n) in names:
-        n += 1
-    return "%s.%03d" % (wanted, n)
-
-
 def add_piece(scene, name, song_name, track):
     """Appends a piece (song by name, track index) and makes it active."""
     ex = scene.midimotion_examples
     piece = ex.pieces.add()
-    piece.name = _unique_name([p.name for p in ex.pieces if p != piece], name or "Piece")
+    piece.name = unique_name([p.name for p in ex.pieces if p != piece], name or "Piece")
     piece.song = song_name or ""
     piece.track = max(0, int(track))
     ex.piece_index = len(ex.pieces) - 1
@@ -119,7 +109,7 @@ def add_take(scene, piece_index, take, source, offset_s, hands="both", name=None
         if ":" in base and not os.path.isabs(source or ""):
             base = base.split(":", 1)[1]
         name = base or "Take %d" % len(piece.takes)
-    pg.name = _unique_name([t.name for t in piece.takes if t != pg], name)
+    pg.name = unique_name([t.name for t in piece.takes if t != pg], name)
     pg.source = source or take.source or ""
     pg.offset_s = float(offset_s)
     pg.trim_start_s = mm_examples.DEFAULT_TRIM_START_S if trim_start_s is None else float(trim_start_s)

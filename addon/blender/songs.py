@@ -16,7 +16,7 @@ import tempfile
 import bpy
 
 from . import compat
-from .core import midimotion, scene_fps
+from .core import midimotion, scene_fps, unique_name
 from ..midimotion import midi as _midi
 
 ORDER = 10
@@ -77,16 +77,6 @@ def used_tracks(song_pg):
     return [t.index for t in song_pg.tracks if t.use]
 
 
-def _unique_name(scene, base):
-    names = {s.name for s in scene.midimotion_songs}
-    if base not in names:
-        return base
-    i = 2
-    while "%s.%03d" % (base, i) in names:
-        i += 1
-    return "%s.%03d" % (base, i)
-
-
 def find_song_by_data(scene, key):
     """The scene's song holding the MIDI bytes with SHA-1 ``key``, or None."""
     for pg in scene.midimotion_songs:
@@ -117,7 +107,7 @@ def store_song(scene, data, filepath="", name=None):
 
     base = name or os.path.splitext(os.path.basename(filepath))[0] or "Song"
     pg = scene.midimotion_songs.add()
-    pg.name = _unique_name(scene, base)
+    pg.name = unique_name([s.name for s in scene.midimotion_songs], base)
     pg.filepath = filepath
     pg.data_b64 = base64.b64encode(data).decode("ascii")
     pg.data_sha1 = key
