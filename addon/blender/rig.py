@@ -30,7 +30,7 @@ import numpy as np
 from . import compat
 from .core import midimotion
 from ..midimotion import MidiMotionError
-from ..midimotion.roles import ARM_ROLES, ROLES  # noqa: F401  (rig.ARM_ROLES, rig.ROLES: the add-on's names)
+from ..midimotion.roles import ARM_ROLES, ROLES  # the add-on reads them as rig.ARM_ROLES, rig.ROLES
 
 
 def bone_names(obj):

@@ -46,7 +46,7 @@ import numpy as np
 
 from . import _core
 from ._core import MidiMotionError
-from .errors import make_error  # noqa: F401  (examples.make_error: kept for callers)
+from .errors import make_error  # also examples.make_error, as callers had it
 from .roles import JOINT_MAP_ROLES
 
 FORMAT = "midimotion-examples"
