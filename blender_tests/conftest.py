@@ -38,8 +38,8 @@ REPO = os.path.dirname(HERE)
 BUILD = os.environ.get("MIDIMOTION_BUILD_DIR", os.path.join(REPO, "build"))
 
 
-def _load_test_helper(name):
-    """A helper module the package tests keep (python_tests/NAME.py), loaded
+def _load_shared_test_module(name):
+    """A module the package tests keep (python_tests/NAME.py), loaded
     by its path as ``NAME`` so the test files here import it by name."""
     spec = importlib.util.spec_from_file_location(name, os.path.join(REPO, "python_tests", name + ".py"))
     module = importlib.util.module_from_spec(spec)
@@ -47,7 +47,7 @@ def _load_test_helper(name):
     sys.modules[name] = module
 
 
-_load_test_helper("smf_bytes")  # Standard MIDI File bytes built in the test
+_load_shared_test_module("smf_bytes")  # Standard MIDI File bytes built in the test
 
 
 def pytest_sessionstart(session):
