@@ -17,16 +17,12 @@ import os
 import bpy
 import numpy as np
 
-from .core import midimotion
+from . import songs
+from .core import midimotion, unique_name
 from ..midimotion import examples as mm_examples
+from ..midimotion.errors import make_error
 
 _SAMPLE_DTYPE = np.dtype("<f8")
-
-
-def _songs():
-    from . import songs  # the MIDI part's module; imported late so either can land first
-
-    return songs
 
 
 def _extra(pg):
@@ -67,7 +63,7 @@ def take_from_pg(take_pg):
     raw = base64.b64decode(take_pg.samples.encode("ascii")) if take_pg.samples else b""
     expected = (_HEADER + n * 6) * _SAMPLE_DTYPE.itemsize
     if len(raw) != expected:
-        raise mm_examples.make_error(
+        raise make_error(
             "take '%s': its stored samples hold %d bytes, %d frames need %d"
             % (take_pg.name, len(raw), n, expected), field="samples")
     values = np.frombuffer(raw, dtype=_SAMPLE_DTYPE)
@@ -80,21 +76,11 @@ def take_from_pg(take_pg):
 
 # ---- building the set -------------------------------------------------------
 
-def _unique_name(names, wanted):
-    names = set(names)
-    if wanted not in names:
-        return wanted
-    n = 2
-    while "%s.%03d" % (wanted, n) in names:
-        n += 1
-    return "%s.%03d" % (wanted, n)
-
-
 def add_piece(scene, name, song_name, track):
     """Appends a piece (song by name, track index) and makes it active."""
     ex = scene.midimotion_examples
     piece = ex.pieces.add()
-    piece.name = _unique_name([p.name for p in ex.pieces if p != piece], name or "Piece")
+    piece.name = unique_name([p.name for p in ex.pieces if p != piece], name or "Piece")
     piece.song = song_name or ""
     piece.track = max(0, int(track))
     ex.piece_index = len(ex.pieces) - 1
@@ -109,11 +95,11 @@ def add_take(scene, piece_index, take, source, offset_s, hands="both", name=None
     default to the SPEC's 3 s and 2 s."""
     ex = scene.midimotion_examples
     if not 0 <= piece_index < len(ex.pieces):
-        raise mm_examples.make_error("there is no piece %d (the set has %d)" % (piece_index, len(ex.pieces)),
-                                     kind="invalid_argument", field="piece_index")
+        raise make_error("there is no piece %d (the set has %d)" % (piece_index, len(ex.pieces)),
+                         kind="invalid_argument", field="piece_index")
     if hands not in mm_examples.HANDS:
-        raise mm_examples.make_error("hands must be one of %s, got %r" % (", ".join(mm_examples.HANDS), hands),
-                                     kind="invalid_argument", field="hands")
+        raise make_error("hands must be one of %s, got %r" % (", ".join(mm_examples.HANDS), hands),
+                         kind="invalid_argument", field="hands")
     take.validate()
     piece = ex.pieces[piece_index]
     pg = piece.takes.add()
@@ -123,7 +109,7 @@ def add_take(scene, piece_index, take, source, offset_s, hands="both", name=None
         if ":" in base and not os.path.isabs(source or ""):
             base = base.split(":", 1)[1]
         name = base or "Take %d" % len(piece.takes)
-    pg.name = _unique_name([t.name for t in piece.takes if t != pg], name)
+    pg.name = unique_name([t.name for t in piece.takes if t != pg], name)
     pg.source = source or take.source or ""
     pg.offset_s = float(offset_s)
     pg.trim_start_s = mm_examples.DEFAULT_TRIM_START_S if trim_start_s is None else float(trim_start_s)
@@ -135,10 +121,9 @@ def add_take(scene, piece_index, take, source, offset_s, hands="both", name=None
 
 
 def _piece_song(scene, i, piece):
-    songs = _songs()
     song = songs.find_song(scene, piece.song) if piece.song else None
     if song is None:
-        raise mm_examples.make_error(
+        raise make_error(
             "piece %d '%s': %s" % (i + 1, piece.name, ("the song '%s' is not in the scene" % piece.song)
                                    if piece.song else "no song is chosen"),
             field="pieces[%d].song" % i)
@@ -156,7 +141,6 @@ def example_set_from_scene(scene):
     memory: each piece's MIDI as the song's bytes, each take as its stored
     ``core.Take``. Raises naming the piece when its song is missing."""
     ex = scene.midimotion_examples
-    songs = _songs()
     pieces = []
     for i, p in enumerate(ex.pieces):
         song = _piece_song(scene, i, p)
@@ -183,7 +167,6 @@ def export_manifest(scene, path):
 
 def _song_for_file(scene, midi_path):
     """The scene's song holding the bytes of ``midi_path``, imported when none does."""
-    songs = _songs()
     with open(midi_path, "rb") as f:
         data = f.read()
     digest = hashlib.sha1(data).hexdigest()
@@ -231,7 +214,6 @@ def import_manifest(scene, path, replace=True):
 
 def song_duration_s(scene, piece):
     """Duration of the piece's song in seconds, or None when it is missing."""
-    songs = _songs()
     song = songs.find_song(scene, piece.song) if piece.song else None
     if song is None:
         return None
@@ -250,10 +232,9 @@ def take_overlap_s(take_pg, music_duration_s, trimmed=False):
 def active_song_track(scene):
     """(song PG, track index) for a new piece: the active song and its active
     track, or its first track with notes."""
-    songs = _songs()
     song = songs.active_song(scene)
     if song is None:
-        raise mm_examples.make_error("no song is active: import a MIDI file first", kind="invalid_argument")
+        raise make_error("no song is active: import a MIDI file first", kind="invalid_argument")
     tracks = getattr(song, "tracks", None)
     index = getattr(song, "track_index", None)
     if tracks is not None and index is not None and 0 <= index < len(tracks):
@@ -285,8 +266,8 @@ def add_takes_from_files(scene, piece_index, paths, offset_s=0.0, hands="both"):
     for path in paths:
         ext = os.path.splitext(path)[1].lower()
         if ext not in (".csv", ".bvh"):
-            raise mm_examples.make_error("'%s' is not a CSV take or a BVH clip" % os.path.basename(path),
-                                         kind="unsupported", path=path)
+            raise make_error("'%s' is not a CSV take or a BVH clip" % os.path.basename(path),
+                             kind="unsupported", path=path)
         takes.append(mm_examples.TakeRef(motion=path).load(None))
     return [add_take(scene, piece_index, take, source=path, offset_s=offset_s, hands=hands)
             for path, take in zip(paths, takes)]

@@ -40,19 +40,10 @@ import numpy as np
 
 import bpy
 
-from .core import WARNING_PREFIX, midimotion
+from .core import WARNING_PREFIX, error, midimotion, scene_fps
 from . import keyframes, rig
-SIDES = ("left", "right")
 
-
-def _error(message, field=""):
-    # MidiMotionError is a ValueError subclass built by the native module; a
-    # plain ValueError reports the same way through report_errors.
-    return ValueError(message + ((" (%s)" % field) if field else ""))
-
-
-def scene_fps(scene):
-    return scene.render.fps / scene.render.fps_base
+SIDES = tuple(rig.ARM_ROLES)  # "left", "right"
 
 
 def _song_track(song, track_index):
@@ -61,13 +52,13 @@ def _song_track(song, track_index):
         for i, tr in enumerate(tracks):
             if np.asarray(tr.notes.onset_s).size:
                 return i, tr
-        raise _error("the song has no track with notes")
+        raise error("the song has no track with notes")
     if track_index >= len(tracks):
-        raise _error("the song has %d tracks (0..%d); track %d does not exist"
+        raise error("the song has %d tracks (0..%d); track %d does not exist"
                      % (len(tracks), len(tracks) - 1, track_index), "track")
     tr = tracks[track_index]
     if not np.asarray(tr.notes.onset_s).size:
-        raise _error("track %d (%s) has no notes" % (track_index, tr.name or "unnamed"), "track")
+        raise error("track %d (%s) has no notes" % (track_index, tr.name or "unnamed"), "track")
     return track_index, tr
 
 
@@ -162,7 +153,7 @@ def solve_variations(scene, arms, model, notes, program, duration_s, settings, s
         report = dict(result.report)
         for side in SIDES:
             if not report.get("trained", {}).get(side, True):
-                raise _error("the model has no trained %s hand" % side, "model")
+                raise error("the model has no trained %s hand" % side, "model")
         solution = dict(variation.solution)
         solution["bones"] = variation.bones
         t1 = time.perf_counter()
@@ -271,7 +262,7 @@ def _reach_guard(obj, seed, solution):
                 % (obj.name, seed, 100.0 * fraction, side, sol["max_target_distance"] * metres, ratio,
                    (sol["upper_length"] + sol["lower_length"]) * metres, cause))
         if fraction > REACH_REFUSE_FRACTION:
-            raise _error("refusing to generate: " + what)
+            raise error("refusing to generate: " + what)
         warnings.append(what + "; those targets were clamped to full reach")
     return warnings
 
@@ -435,7 +426,7 @@ def jobs(context, settings):
         return pairs
     obj = context.active_object
     if obj is None or obj.type != "ARMATURE":
-        raise _error("select an armature to dance, or add performers")
+        raise error("select an armature to dance, or add performers")
     return [(settings.track, obj)]
 
 
@@ -445,11 +436,11 @@ def _inputs(scene, settings):
     from . import models, songs
 
     if not settings.model:
-        raise _error("choose a trained model", "model")
+        raise error("choose a trained model", "model")
     model = models.load_model(scene, settings.model)
     song_pg = songs.find_song(scene, settings.song)
     if song_pg is None:
-        raise _error("no song named %r in this scene" % settings.song, "song")
+        raise error("no song named %r in this scene" % settings.song, "song")
     opts = {
         "speed": settings.speed,
         "wrist_exaggeration": settings.wrist_exaggeration,

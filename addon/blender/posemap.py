@@ -29,21 +29,14 @@ import numpy as np
 import bpy
 import mathutils
 
-from .core import midimotion
+from .core import error, midimotion
+from ..midimotion import MidiMotionError
 from . import compat, keyframes, rig
 from .jobs import BackgroundJob
-from ..midimotion import MidiMotionError
 
 MAP_KEY = "midimotion_pose_map"
 KEYS_TAG = "midimotion_pose_map_keys"  # on Actions this module made
 MARK_SIZE = 0.008  # triangle size, map units (the map spans 1)
-ARM_ROLES = ("left_upper_arm", "left_forearm", "left_hand", "right_upper_arm", "right_forearm", "right_hand")
-
-
-def _error(message, kind="invalid_argument"):
-    err = MidiMotionError(message)
-    err.kind = kind
-    return err
 
 
 # ---- reading postures ----------------------------------------------------------
@@ -64,19 +57,19 @@ def choose_bones(obj, bones_text="", choices=None):
     else both arms of the bone mapping."""
     names = _names(bones_text) or _ticked(choices)
     if names == []:
-        raise _error("no bones are ticked in the Pose Map's bone list")
+        raise error("no bones are ticked in the Pose Map's bone list")
     if not names:
         names = default_bones(obj)
     missing = [n for n in names if n not in obj.pose.bones]
     if missing:
-        raise _error("armature %r has no pose bones %s" % (obj.name, ", ".join(missing)))
+        raise error("armature %r has no pose bones %s" % (obj.name, ", ".join(missing)))
     return names
 
 
 def default_bones(obj):
     """Both arms of the armature's bone mapping."""
     joints = rig.resolve(obj)
-    return [joints[r] for r in ARM_ROLES]
+    return [joints[r] for r in rig.ARM_ROLES["left"] + rig.ARM_ROLES["right"]]
 
 
 def choose_actions(obj, actions_text="", choices=None):
@@ -84,15 +77,15 @@ def choose_actions(obj, actions_text="", choices=None):
     Action and those on its NLA tracks."""
     names = _names(actions_text) or _ticked(choices)
     if names == []:
-        raise _error("no Actions are ticked in the Pose Map's Action list")
+        raise error("no Actions are ticked in the Pose Map's Action list")
     if names:
         missing = [n for n in names if n not in bpy.data.actions]
         if missing:
-            raise _error("no Actions named %s" % ", ".join(missing))
+            raise error("no Actions named %s" % ", ".join(missing))
         return [bpy.data.actions[n] for n in names]
     found = armature_actions(obj)
     if not found:
-        raise _error("armature %r has no Action to map: give the Actions' names" % obj.name)
+        raise error("armature %r has no Action to map: give the Actions' names" % obj.name)
     return found
 
 
@@ -179,7 +172,7 @@ def read_postures(obj, actions, bones):
 def prepare(obj, settings):
     """Everything a build needs, read on the UI thread: a dict for ``PoseMapJob``."""
     if obj is None or obj.type != "ARMATURE":
-        raise _error("select an armature to build a pose map of")
+        raise error("select an armature to build a pose map of")
     bones = choose_bones(obj, settings.bones, settings.bone_choices)
     actions = choose_actions(obj, settings.actions, settings.action_choices)
     data = read_postures(obj, actions, bones)
@@ -335,12 +328,12 @@ class LoadedMap:
         self.frames = np.array(d["frames"], dtype=np.float64)
         self.armature = bpy.data.objects.get(d["armature"])
         if self.armature is None or self.armature.type != "ARMATURE":
-            raise _error("the armature %r of pose map %r is not in this file" % (d["armature"], obj.name),
-                         kind="invalid_data")
+            raise error("the armature %r of pose map %r is not in this file" % (d["armature"], obj.name),
+                        kind="invalid_data")
         missing = [b for b in self.bones if b not in self.armature.pose.bones]
         if missing:
-            raise _error("armature %r lost the bones %s of its pose map" % (self.armature.name, ", ".join(missing)),
-                         kind="invalid_data")
+            raise error("armature %r lost the bones %s of its pose map" % (self.armature.name, ", ".join(missing)),
+                        kind="invalid_data")
         self.native = midimotion._core.posemap.PoseMap(self.points, postures)
         self.blend_point = bpy.data.objects.get(d.get("blend_point", ""))
 
@@ -438,7 +431,7 @@ def write_path(loaded, frames, postures, tolerance_deg, name="Pose Map Path"):
     frames = np.asarray(frames, dtype=np.float64)
     postures = np.asarray(postures, dtype=np.float64)
     if len(frames) < 2:
-        raise _error("a path needs at least two frames")
+        raise error("a path needs at least two frames")
     keyframes.stash_current_action(arm)
     channels = keyframes.new_action(name, slot_name=arm.name)
     channels.action[KEYS_TAG] = True

@@ -29,13 +29,9 @@ from mathutils import Vector, geometry
 from ..blender import keyframes, posemap
 from ..blender.core import report_errors
 from .background import ModalJobOperator, stale_job_reset
+from .poll import poll_message
 
 _CANCELLED = "Pose map build cancelled"
-
-
-def _poll_message(cls, text):
-    if hasattr(cls, "poll_message_set"):
-        cls.poll_message_set(text)
 
 
 class MIDIMOTION_OT_pose_map_lists(bpy.types.Operator):
@@ -47,10 +43,7 @@ class MIDIMOTION_OT_pose_map_lists(bpy.types.Operator):
     @classmethod
     def poll(cls, context):
         obj = context.active_object
-        if obj is None or obj.type != "ARMATURE":
-            _poll_message(cls, "Select an armature")
-            return False
-        return True
+        return poll_message(cls, "" if obj is not None and obj.type == "ARMATURE" else "Select an armature")
 
     @report_errors
     def execute(self, context):
@@ -88,11 +81,9 @@ class MIDIMOTION_OT_pose_map_build(ModalJobOperator, bpy.types.Operator):
     def poll(cls, context):
         obj = context.active_object
         if obj is None or obj.type != "ARMATURE":
-            _poll_message(cls, "Select an armature")
-            return False
+            return poll_message(cls, "Select an armature")
         if context.scene.midimotion_pose_map.running:
-            _poll_message(cls, "A pose map is being built")
-            return False
+            return poll_message(cls, "A pose map is being built")
         return True
 
     @report_errors
@@ -129,8 +120,7 @@ class MIDIMOTION_OT_pose_map_pose(bpy.types.Operator):
     @classmethod
     def poll(cls, context):
         if posemap.find_map(context) is None:
-            _poll_message(cls, "Select a pose map or its armature (Build Pose Map first)")
-            return False
+            return poll_message(cls, "Select a pose map or its armature (Build Pose Map first)")
         return True
 
     @report_errors
@@ -171,11 +161,9 @@ class MIDIMOTION_OT_pose_map(bpy.types.Operator):
     @classmethod
     def poll(cls, context):
         if context.area is None or context.area.type != "VIEW_3D":
-            _poll_message(cls, "Run it in a 3D View")
-            return False
+            return poll_message(cls, "Run it in a 3D View")
         if posemap.find_map(context) is None:
-            _poll_message(cls, "Select a pose map or its armature (Build Pose Map first)")
-            return False
+            return poll_message(cls, "Select a pose map or its armature (Build Pose Map first)")
         return True
 
     def invoke(self, context, event):
@@ -309,16 +297,8 @@ class MIDIMOTION_OT_pose_map(bpy.types.Operator):
         return {"PASS_THROUGH"}
 
 
-_reset_stale_build = stale_job_reset("midimotion_pose_map", _CANCELLED)
-
-
-def register():
-    bpy.app.handlers.load_post.append(_reset_stale_build)
-
-
-def unregister():
-    if _reset_stale_build in bpy.app.handlers.load_post:
-        bpy.app.handlers.load_post.remove(_reset_stale_build)
+# A file saved during a build opens with the Pose Map panel free.
+register, unregister = stale_job_reset("midimotion_pose_map", _CANCELLED)
 
 
 CLASSES = (MIDIMOTION_OT_pose_map_lists, MIDIMOTION_OT_pose_map_build, MIDIMOTION_OT_pose_map_pose, MIDIMOTION_OT_pose_map)

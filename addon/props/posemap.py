@@ -9,6 +9,8 @@ import bpy
 from bpy.props import (BoolProperty, CollectionProperty, EnumProperty, FloatProperty, IntProperty, PointerProperty,
                        StringProperty)
 
+from . import properties_on
+
 ORDER = 60
 
 METHODS = (("isomap", "Isomap", "k-nearest-neighbour graph, geodesic distances, classical MDS (landmarks)"),
@@ -55,10 +57,5 @@ class MIDIMOTION_PG_pose_map(bpy.types.PropertyGroup):
 CLASSES = (MIDIMOTION_PG_pose_map_choice, MIDIMOTION_PG_pose_map)
 
 
-def register():
-    bpy.types.Scene.midimotion_pose_map = PointerProperty(type=MIDIMOTION_PG_pose_map)
-
-
-def unregister():
-    if hasattr(bpy.types.Scene, "midimotion_pose_map"):
-        del bpy.types.Scene.midimotion_pose_map
+register, unregister = properties_on(
+    bpy.types.Scene, midimotion_pose_map=PointerProperty(type=MIDIMOTION_PG_pose_map))

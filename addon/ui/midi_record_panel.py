@@ -5,26 +5,23 @@ as its take."""
 
 import bpy
 
-from .main_panel import CATEGORY
+from .main_panel import SidebarPanel
 
 ORDER = 65
 
 
-class MIDIMOTION_PT_midi_record(bpy.types.Panel):
+class MIDIMOTION_PT_midi_record(SidebarPanel, bpy.types.Panel):
     bl_label = "Record MIDI"
     bl_idname = "MIDIMOTION_PT_midi_record"
-    bl_space_type = "VIEW_3D"
-    bl_region_type = "UI"
-    bl_category = CATEGORY
     bl_parent_id = "MIDIMOTION_PT_main"
     bl_options = {"DEFAULT_CLOSED"}
 
     def draw(self, context):
-        from ..ops import midi_record_ops as ops
+        from ..blender import midi_record
 
         layout = self.layout
         p = context.scene.midimotion_midi_record
-        s = ops.session()
+        s = midi_record.session()
         col = layout.column()
         col.enabled = s is None
         col.prop(p, "source")
@@ -35,7 +32,7 @@ class MIDIMOTION_PT_midi_record(bpy.types.Panel):
         elif p.source == "replay":
             col.prop(p, "raw_path")
         col.prop(p, "action")
-        obj = ops.target(context)[0]
+        obj = midi_record.target(context)[0]
         col.label(text="Armature: %s" % (obj.name if obj is not None else "none"), icon="ARMATURE_DATA")
         col.prop(p, "count_in_s")
         col.prop(p, "bpm")

@@ -46,13 +46,12 @@ import numpy as np
 
 from . import _core
 from ._core import MidiMotionError
+from .errors import make_error  # also examples.make_error, as callers had it
+from .roles import JOINT_MAP_ROLES
 
 FORMAT = "midimotion-examples"
 VERSION = 1
 HANDS = ("both", "left", "right")
-# Roles of the joints a skeletal take is extracted from (as detect_arm_joints returns them).
-JOINT_ROLES = ("left_upper_arm", "left_forearm", "left_hand",
-               "right_upper_arm", "right_forearm", "right_hand", "chest")
 DEFAULT_TRIM_START_S = 3.0  # SPEC 4 / LearnParams.trim_start_s
 DEFAULT_TRIM_END_S = 2.0    # SPEC 4 / LearnParams.trim_end_s
 MOTION_EXTENSIONS = (".csv", ".bvh", ".amc")
@@ -60,28 +59,6 @@ MOTION_EXTENSIONS = (".csv", ".bvh", ".amc")
 _SET_KEYS = ("format", "version", "fps", "pieces")
 _PIECE_KEYS = ("name", "midi", "track", "takes")
 _TAKE_KEYS = ("name", "motion", "offset_s", "trim_start_s", "trim_end_s", "hands", "skeleton", "joints")
-
-
-def make_error(message, kind="invalid_data", path="", field="", line=-1):
-    """A MidiMotionError built in Python with the same attributes as the
-    native ones (kind, message, path, byte_offset, line, field); ``str()`` is
-    "<where>: <message>" like theirs."""
-    where = []
-    if path:
-        where.append(str(path))
-    if line is not None and line >= 0:
-        where.append("line %d" % line)
-    if field:
-        where.append("field '%s'" % field)
-    text = (", ".join(where) + ": " + message) if where else message
-    err = MidiMotionError(text)
-    err.kind = kind
-    err.message = message
-    err.path = str(path or "")
-    err.byte_offset = -1
-    err.line = line if line is not None else -1
-    err.field = field or ""
-    return err
 
 
 def _is_number(value):
@@ -168,7 +145,7 @@ class TakeRef:
     Exactly one of ``motion`` (path of a .csv, .bvh or .amc file) and
     ``take`` (an in-memory ``core.Take``) is set. ``skeleton`` is the ASF path
     an AMC needs; ``joints`` optionally names the joints (roles of
-    ``JOINT_ROLES``) for skeletal files, otherwise they are auto-detected.
+    ``roles.ROLES``) for skeletal files, otherwise they are auto-detected.
     ``extra`` keeps the manifest keys this version does not know."""
 
     def __init__(self, motion=None, take=None, offset_s=0.0, trim_start_s=DEFAULT_TRIM_START_S,
@@ -427,8 +404,8 @@ class ExampleSet:
                 raise fail("'joints' must be an object mapping roles to joint names, got %s"
                            % type(joints).__name__, "joints")
             for role, joint in joints.items():
-                if role not in JOINT_ROLES:
-                    raise fail("'joints' has unknown role %r (known: %s)" % (role, ", ".join(JOINT_ROLES)),
+                if role not in JOINT_MAP_ROLES:
+                    raise fail("'joints' has unknown role %r (known: %s)" % (role, ", ".join(JOINT_MAP_ROLES)),
                                "joints")
                 if not isinstance(joint, str) or not joint:
                     raise fail("'joints.%s' must be a joint name, got %r" % (role, joint), "joints")
