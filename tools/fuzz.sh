@@ -74,11 +74,11 @@ status=0
 ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1}" "$build/cpp_tests/fuzz/fuzz_$target" -max_total_time="$seconds" \
   -max_len=16384 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 "$corpus" >"$out/fuzz.log" 2>&1 || status=$?
 execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$out/fuzz.log" | tail -1)
-cov=$(grep -oE 'cov: [0-9]+ ft: [0-9]+' "$out/fuzz.log" | tail -1 || true)
+cov=$(grep -aoE 'cov: [0-9]+ ft: [0-9]+' "$out/fuzz.log" | tail -1 || true)
 crashes=$(find "$out" -maxdepth 1 -name 'crash-*' -o -maxdepth 1 -name 'leak-*' -o -maxdepth 1 -name 'timeout-*' \
           -o -maxdepth 1 -name 'oom-*' | wc -l)
 if [ "$status" -ne 0 ] || [ "$crashes" -ne 0 ]; then
-  grep -E "ERROR|SUMMARY|runtime error|deadly signal" "$out/fuzz.log" | head -20 >&2
+  grep -aE "ERROR|SUMMARY|runtime error|deadly signal" "$out/fuzz.log" | head -20 >&2
   echo "fuzz: $target: ${execs:-?} executions, ${cov:-no coverage line}, exit status $status, $crashes finding(s) in $out"
   exit 1
 fi
