@@ -54,6 +54,7 @@ def _scene_with(make_rigs, repo_dir, model_json, kinds=("metarig",), moved=False
     settings.seed = 3
     settings.variations = 1
     settings.interpolation = "LINEAR"
+    settings.sparse_keys = False  # a key at every frame: what most tests here compare (sparse keys are the default)
     bpy.context.view_layer.objects.active = rigs[0]
     return scene, settings, rigs
 

@@ -10,6 +10,7 @@ into a temporary .blend that each test opens.
 
 import importlib
 import os
+import re
 
 import addon_utils
 import bpy
@@ -61,6 +62,7 @@ def _scene(rigify_blend, repo_dir, model_json):
     settings.track = 1
     settings.speed = "fast"
     settings.seed = 3
+    settings.sparse_keys = False  # every frame: the hands follow the solution within 1 mm
     return scene, settings, rig
 
 
@@ -173,3 +175,30 @@ def test_a_take_read_from_the_rig_follows_an_arm_animated_in_ik(rigify_blend, re
     left = np.asarray(take.left)
     # Read through ORG-hand.L (which follows IK), not hand_fk.L (which stays put in IK).
     assert np.ptp(left, axis=0).max() > 0.1, np.ptp(left, axis=0)
+
+
+def test_by_default_generate_writes_sparse_bezier_keys_the_deforming_hands_follow(rigify_blend, repo_dir, model_json):
+    """An animator's default: few Bezier keys per curve (editable in the Graph
+    Editor), and the deforming hands still within what the report states."""
+    scene, settings, rig = _scene(rigify_blend, repo_dir, model_json)
+    props = importlib.import_module(ADDON + ".props.generate")
+    assert props.MIDIMOTION_PG_generate.bl_rna.properties["sparse_keys"].default is True
+    settings.property_unset("sparse_keys")
+    assert settings.sparse_keys
+    assert bpy.ops.midimotion.detect_bones() == {"FINISHED"}
+    assert bpy.ops.midimotion.generate() == {"FINISHED"}
+    report = settings.last_report
+    assert "sparse Bezier keys" in report and "does NOT follow" not in report, report
+    hand_mm = float(re.search(r"at the hand ([\d.]+) mm", report).group(1))
+    solution = _solution(scene, settings, rig)
+    n = solution["left"]["wrist"].shape[0]
+    curves = [fc for fc in action_fcurves(rig.animation_data.action) if "_fk" in fc.data_path]
+    assert len(curves) == 24
+    for fc in curves:
+        assert len(fc.keyframe_points) < n / 10  # sparse: a key on the turning points, not every frame
+        assert {k.interpolation for k in fc.keyframe_points} == {"BEZIER"}
+    frames = np.linspace(0, n - 1, 20).astype(int)
+    got = _heads(rig, ["DEF-hand.L", "DEF-hand.R"], scene.frame_start + frames)
+    for j, side in enumerate(("left", "right")):
+        err = np.linalg.norm(got[:, j] - solution[side]["wrist"][frames], axis=1).max()
+        assert err <= hand_mm / 1000.0 + MM_TOL, (side, err, hand_mm)

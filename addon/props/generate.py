@@ -64,7 +64,7 @@ class MIDIMOTION_PG_generate(bpy.types.PropertyGroup):
                               description="Keep only the keys needed to stay within the tolerance, for easier "
                                           "editing (reduced curves are always Linear: the bound is for straight "
                                           "lines between keys)")
-    sparse_keys: BoolProperty(name="Sparse Keys", default=False,
+    sparse_keys: BoolProperty(name="Sparse Keys", default=True,
                               description="Key each arm bone at the generated peaks and minima, and where needed "
                                           "between them, with Bezier handles fitted so the curves stay within the "
                                           "tolerance of the full solution (editable in the Graph Editor)")
