@@ -12,14 +12,8 @@ namespace py = pybind11;
 namespace midimotion::python {
 
 namespace {
-core::MusicParams params_or_default(const py::object& params) {
-  if (params.is_none()) return core::MusicParams{};
-  if (py::isinstance<py::dict>(params)) {
-    py::object cls = py::module_::import("midimotion._core").attr("MusicParams");
-    return cls.attr("from_dict")(params).cast<core::MusicParams>();
-  }
-  return params.cast<core::MusicParams>();
-}
+
+using namespace convert;
 
 py::tuple names_tuple(const char* const* names, std::size_t n) {
   py::tuple t(n);
@@ -39,26 +33,15 @@ void bind_music(py::module_& m) {
       .def_readonly("loudness", &Features::loudness, "loudness L(t_i)")
       .def_readonly("sustained", &Features::sustained, "notes treated as non-decaying")
       .def_property_readonly("frames", &Features::frames)
-      .def_property_readonly("times", [](const Features& f) {
-        py::array_t<double> t(static_cast<py::ssize_t>(f.frames()));
-        auto* d = t.mutable_data();
-        for (Eigen::Index i = 0; i < f.frames(); ++i) d[i] = static_cast<double>(i) / f.fps;
-        return t;
-      }, "frame times in seconds")
+      .def_property_readonly("times", [](const Features& f) { return to_numpy(f.times()); },
+                             "frame times in seconds")
       .def_property_readonly("pitch_maxima_s", [](const Features& f) { return to_numpy(f.pitch_maxima_s); })
       .def_property_readonly("pitch_minima_s", [](const Features& f) { return to_numpy(f.pitch_minima_s); })
       .def_property_readonly("loudness_maxima_s", [](const Features& f) { return to_numpy(f.loudness_maxima_s); })
       .def_property_readonly("loudness_minima_s", [](const Features& f) { return to_numpy(f.loudness_minima_s); })
       .def_property_readonly("phrase_end_s", [](const Features& f) { return to_numpy(f.phrase_end_s); })
-      .def_property_readonly("phrases", [](const Features& f) {
-        py::array_t<double> a({static_cast<py::ssize_t>(f.phrases.size()), py::ssize_t{2}});
-        auto r = a.mutable_unchecked<2>();
-        for (std::size_t k = 0; k < f.phrases.size(); ++k) {
-          r(static_cast<py::ssize_t>(k), 0) = f.phrases[k].first;
-          r(static_cast<py::ssize_t>(k), 1) = f.phrases[k].second;
-        }
-        return a;
-      }, "phrases x 2: (first onset, end) in seconds")
+      .def_property_readonly("phrases", [](const Features& f) { return pairs_array(f.phrases); },
+                             "phrases x 2: (first onset, end) in seconds")
       .def_property_readonly("warnings", [](const Features& f) { return warnings_to_python(f.warnings); })
       .def("__repr__", [](const Features& f) {
         return "<Features " + std::to_string(f.frames()) + " frames at " + std::to_string(f.fps) + " fps>";
@@ -66,7 +49,7 @@ void bind_music(py::module_& m) {
 
   m.def("extract_features",
         [](const core::NoteArrays& notes, int program, py::object params, double fps, long frames) {
-          const core::MusicParams p = params_or_default(params);
+          const core::MusicParams p = params_or<core::MusicParams>(params, "MusicParams");
           py::gil_scoped_release release;
           return music::extract_features(notes, program, p, fps, static_cast<Eigen::Index>(frames));
         },
@@ -76,7 +59,7 @@ void bind_music(py::module_& m) {
         "params: MusicParams, a dict of its fields, or None for the defaults.");
   m.def("pitch_contour_at",
         [](const core::NoteArrays& notes, std::vector<double> times, py::object params) {
-          const core::MusicParams p = params_or_default(params);
+          const core::MusicParams p = params_or<core::MusicParams>(params, "MusicParams");
           py::gil_scoped_release release;
           return music::pitch_contour_at(notes, p, times);
         },
@@ -84,7 +67,7 @@ void bind_music(py::module_& m) {
         "The smoothed pitch contour p(t) at sorted times (seconds).");
   m.def("loudness_at",
         [](const core::NoteArrays& notes, std::vector<double> times, int program, py::object params) {
-          const core::MusicParams p = params_or_default(params);
+          const core::MusicParams p = params_or<core::MusicParams>(params, "MusicParams");
           py::gil_scoped_release release;
           return music::loudness_at(notes, program, p, times);
         },

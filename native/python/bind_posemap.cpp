@@ -6,8 +6,6 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include <cstring>
-
 #include "bind_util.h"
 #include "midimotion/core/error.h"
 #include "midimotion/posemap/embed.h"
@@ -20,64 +18,38 @@ namespace midimotion::python {
 
 namespace {
 
-core::RowMatrix matrix_of(const Array& a, const char* field) {
-  if (a.ndim() != 2) bad(field, "expected a 2-D array");
-  core::RowMatrix m(a.shape(0), a.shape(1));
-  if (a.size()) std::memcpy(m.data(), a.data(), sizeof(double) * static_cast<std::size_t>(a.size()));
-  return m;
-}
+using namespace convert;
 
 // N x B x 4 (or N x 4B) quaternions as the native N x 4B matrix.
 core::RowMatrix postures_of(const Array& a) {
-  if (a.ndim() == 3) {
-    if (a.shape(2) != 4) bad("postures", "expected N x bones x 4 quaternions (w, x, y, z)");
-    core::RowMatrix m(a.shape(0), a.shape(1) * 4);
-    if (a.size()) std::memcpy(m.data(), a.data(), sizeof(double) * static_cast<std::size_t>(a.size()));
-    return m;
-  }
-  return matrix_of(a, "postures");
+  return blocks_of(a, "postures", 4, "expected N x bones x 4 quaternions (w, x, y, z)");
 }
 
+// N x 4B quaternions as N x B x 4.
 py::array_t<double> postures_out(const core::RowMatrix& m) {
-  py::array_t<double> out({static_cast<py::ssize_t>(m.rows()), static_cast<py::ssize_t>(m.cols() / 4),
-                           static_cast<py::ssize_t>(4)});
-  if (m.size()) std::memcpy(out.mutable_data(), m.data(), sizeof(double) * static_cast<std::size_t>(m.size()));
-  return out;
+  return shaped(m, {static_cast<py::ssize_t>(m.rows()), static_cast<py::ssize_t>(m.cols() / 4),
+                    static_cast<py::ssize_t>(4)});
 }
 
+// EmbedParams from a dict of its fields; `method` also by name ("isomap", "lle").
 posemap::EmbedParams params_of(const py::dict& d) {
   posemap::EmbedParams p;
   for (auto item : d) {
     const std::string key = py::cast<std::string>(item.first);
-    bool found = false;
-    p.visit([&](const char* field, auto& ref) {
-      if (key != field) return;
-      found = true;
-      using T = std::decay_t<decltype(ref)>;
-      try {
-        if (key == "method" && py::isinstance<py::str>(item.second))
-          ref = static_cast<T>(posemap::method_from_name(py::cast<std::string>(item.second)));
-        else
-          ref = py::cast<T>(item.second);
-      } catch (py::cast_error&) {
-        bad("EmbedParams." + key, "has the wrong type");
-      }
-    });
-    if (!found) bad("EmbedParams." + key, "is not a pose map parameter");
+    if (key == "method" && py::isinstance<py::str>(item.second)) {
+      p.method = static_cast<int>(posemap::method_from_name(py::cast<std::string>(item.second)));
+      continue;
+    }
+    const Assigned r = assign_field(p, key, item.second);
+    if (r == Assigned::kWrongType) bad("EmbedParams." + key, "has the wrong type");
+    if (r == Assigned::kUnknownField) bad("EmbedParams." + key, "is not a pose map parameter");
   }
   return p;
 }
 
-py::dict params_dict(posemap::EmbedParams p) {
-  py::dict d;
-  p.visit([&](const char* field, auto& value) { d[field] = py::cast(value); });
-  return d;
-}
-
-}  // namespace
-
-void bind_posemap(py::module_& m) {
-  m.def("default_params", []() { return params_dict({}); },
+// Posture preparation and distance, and the two embeddings.
+void bind_embedding(py::module_& m) {
+  m.def("default_params", []() { return fields_dict(posemap::EmbedParams{}); },
         "The embedding parameters (EmbedParams) with their defaults, as a dict.");
   m.def(
       "prepare_postures",
@@ -96,10 +68,7 @@ void bind_posemap(py::module_& m) {
       "posture_distance",
       [](const Array& a, const Array& b, std::vector<double> weights) {
         const core::RowMatrix qa = postures_of(a), qb = postures_of(b);
-        if (qa.size() != qb.size() || qa.size() % 4 != 0) bad("postures", "expected two postures of the same bones");
-        const int bones = static_cast<int>(qa.size() / 4);
-        if (!weights.empty() && static_cast<int>(weights.size()) != bones) bad("weights", "expected one per bone");
-        return posemap::posture_distance(qa.data(), qb.data(), bones, weights.empty() ? nullptr : weights.data());
+        return posemap::posture_distance(qa, qb, weights);
       },
       py::arg("a"), py::arg("b"), py::arg("weights") = std::vector<double>{},
       "Sum over bones of weight * rotation angle (radians) between two postures (bones x 4).");
@@ -126,6 +95,10 @@ void bind_posemap(py::module_& m) {
       },
       py::arg("points"), py::arg("progress") = py::none(), py::arg("params") = py::dict(),
       "N x 2 map of N x D points under the Euclidean distance (Isomap or LLE).");
+}
+
+// The built map and its k-nearest query.
+void bind_pose_map(py::module_& m) {
   py::class_<posemap::PoseMap>(m, "PoseMap", "Map points and postures, with the k-nearest query.")
       .def(py::init([](const Array& points, const Array& quats) {
              core::RowMatrix p = matrix_of(points, "points"), q = postures_of(quats);
@@ -157,12 +130,17 @@ void bind_posemap(py::module_& m) {
               py::gil_scoped_release release;
               q = pm.blend(x, y, k, power);
             }
-            py::array_t<double> out({static_cast<py::ssize_t>(q.size() / 4), static_cast<py::ssize_t>(4)});
-            std::memcpy(out.mutable_data(), q.data(), sizeof(double) * q.size());
-            return out;
+            return shaped(q, {static_cast<py::ssize_t>(q.size() / 4), static_cast<py::ssize_t>(4)});
           },
           py::arg("x"), py::arg("y"), py::arg("k"), py::arg("power") = 1.0,
           "The blended posture (bones x 4) at (x, y) from the k nearest frames.");
+}
+
+}  // namespace
+
+void bind_posemap(py::module_& m) {
+  bind_embedding(m);
+  bind_pose_map(m);
 }
 
 }  // namespace midimotion::python

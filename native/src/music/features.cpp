@@ -457,4 +457,10 @@ const std::array<const char*, kTemporalInputs>& temporal_names() {
   return names;
 }
 
+std::vector<double> Features::times() const {
+  std::vector<double> t(static_cast<std::size_t>(frames()));
+  for (std::size_t i = 0; i < t.size(); ++i) t[i] = static_cast<double>(i) / fps;
+  return t;
+}
+
 }  // namespace midimotion::music

@@ -113,4 +113,16 @@ void blend_postures(const core::RowMatrix& quats, const std::vector<long>& rows,
   }
 }
 
+double posture_distance(const core::RowMatrix& a, const core::RowMatrix& b, const std::vector<double>& weights) {
+  auto refuse = [](const char* field, const char* rule) {
+    core::Location where;
+    where.field = field;
+    throw core::Error(core::ErrorKind::kInvalidArgument, rule, where);
+  };
+  if (a.size() != b.size() || a.size() % 4 != 0) refuse("postures", "expected two postures of the same bones");
+  const int bones = static_cast<int>(a.size() / 4);
+  if (!weights.empty() && static_cast<int>(weights.size()) != bones) refuse("weights", "expected one per bone");
+  return posture_distance(a.data(), b.data(), bones, weights.empty() ? nullptr : weights.data());
+}
+
 }  // namespace midimotion::posemap

@@ -213,6 +213,8 @@ struct Features {
   core::Warnings warnings;
 
   Eigen::Index frames() const { return spatial.rows(); }
+  // Frame i's time, i / fps seconds, for every frame.
+  std::vector<double> times() const;
 };
 
 // True when the General MIDI program (0-based) sustains its notes (see above).

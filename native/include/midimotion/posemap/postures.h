@@ -44,6 +44,11 @@ void prepare_postures(core::RowMatrix& quats, const std::vector<long>& sequence_
 // d(a, b) of [D] Distance for two postures of `bones` bones (4 * bones
 // doubles each); `weights` has `bones` entries, or is null for all 1.
 double posture_distance(const double* a, const double* b, int bones, const double* weights);
+// The same for two postures given as 4B values each (any matrix shape);
+// `weights` empty for all 1, else one per bone. Throws
+// core::Error(kInvalidArgument): field "postures" when a and b differ in
+// size or are not whole quaternions, "weights" for a wrong count.
+double posture_distance(const core::RowMatrix& a, const core::RowMatrix& b, const std::vector<double>& weights);
 
 // The blend of [D] Blend. `rows` are rows of `quats` (N x 4B), `weights` the
 // same count, >= 0 and not all 0 (they need not sum to 1). `out` gets 4B
