@@ -7,6 +7,9 @@
 #include <pybind11/stl.h>
 
 #include "bind_capture_util.h"
+#include "midimotion/capture/calibration.h"
+#include "midimotion/capture/open_tracker.h"
+#include "midimotion/capture/raw_take.h"
 #include "midimotion/capture/recorder.h"
 
 namespace py = pybind11;
@@ -16,6 +19,8 @@ namespace midimotion::python {
 namespace {
 
 using namespace midimotion::capture;
+using namespace convert;
+using namespace pybind11::literals;
 
 // A tracker's info: its identity plus serial number, rate, sensors and access.
 py::dict info_dict(const DeviceInfo& i) {
@@ -73,6 +78,21 @@ py::dict take_dict(const CapturedTake& t) {
   return d;
 }
 
+py::dict status_dict(const RecorderStatus& s) {
+  return py::dict("state"_a = s.state, "samples"_a = s.samples, "samples_per_sensor"_a = s.samples_per_sensor,
+                  "dropped"_a = s.dropped, "duplicates"_a = s.duplicates, "live_overruns"_a = s.live_overruns,
+                  "raw_bytes"_a = s.raw_bytes, "first_time_s"_a = s.first_time_s, "last_time_s"_a = s.last_time_s,
+                  "measured_rate_hz"_a = s.measured_rate_hz, "message"_a = s.message,
+                  "warnings"_a = warnings_to_python(s.warnings));
+}
+
+// One row per sensor of (x, y, z).
+core::RowMatrix rows_of(const std::vector<core::Vec3>& points) {
+  core::RowMatrix out(static_cast<Eigen::Index>(points.size()), 3);
+  for (std::size_t i = 0; i < points.size(); ++i) out.row(static_cast<Eigen::Index>(i)) = points[i].transpose();
+  return out;
+}
+
 core::Vec3 row3(const core::RowMatrix& m, Eigen::Index r, const char* field) {
   if (m.cols() != 3 || m.rows() <= r) {
     core::Location where;
@@ -82,9 +102,7 @@ core::Vec3 row3(const core::RowMatrix& m, Eigen::Index r, const char* field) {
   return m.row(r).transpose();
 }
 
-}  // namespace
-
-void bind_capture(py::module_& m) {
+void bind_clocks(py::module_& m) {
   py::class_<Clock, std::shared_ptr<Clock>>(m, "Clock", "A capture clock (seconds).")
       .def("now", &Clock::now)
       .def("sleep_until", &Clock::sleep_until, py::call_guard<py::gil_scoped_release>());
@@ -93,7 +111,10 @@ void bind_capture(py::module_& m) {
       .def(py::init<double>(), py::arg("start_s") = 0.0)
       .def("advance", &SimulatedClock::advance, py::arg("dt"));
   m.def("steady_clock", &steady_clock, "The monotonic clock live capture uses.");
+}
 
+// Trackers: what is connected, the fake performer, replays and real devices.
+void bind_tracker_devices(py::module_& m) {
   bind_device_handle<DeviceHandle>(m, "Device", "A capture device not yet started (give it to a Recorder).",
                                    info_dict);
 
@@ -131,10 +152,7 @@ void bind_capture(py::module_& m) {
     o.layout = layout;
     o.shoulders_s = shoulders_s;
     o.rest_s = rest_s;
-    const auto t = from_numpy<double>(times, "times");
-    core::RowMatrix out(static_cast<Eigen::Index>(t.size()), 3);
-    for (std::size_t i = 0; i < t.size(); ++i) out.row(i) = fake_truth(o, sensor, t[i]).position.transpose();
-    return out;
+    return fake_truth_positions(o, sensor, from_numpy<double>(times, "times"));
   }, py::arg("layout") = "hydra", py::arg("shoulders_s") = 1.0, py::arg("rest_s") = 1.0, py::arg("sensor") = 0,
      py::arg("times") = py::array_t<double>(), "Exact tracker-frame positions of the fake performer's sensor.");
   m.def("replay_device",
@@ -149,26 +167,18 @@ void bind_capture(py::module_& m) {
           std::unique_ptr<Device> d;
           {
             py::gil_scoped_release nogil;
-            if (kind == "hydra") {
-              d = open_hydra(path, clock);
-            } else if (kind == "isotrak2" || kind == "fastrak") {
-              SerialOptions o;
-              o.baud = baud;
-              o.sensors = sensors;
-              d = open_polhemus(kind, path, o, clock);
-            } else {
-              core::Location where;
-              where.field = "kind";
-              throw core::Error(core::ErrorKind::kInvalidArgument,
-                                "unknown device '" + kind + "' (expected hydra, isotrak2 or fastrak; use "
-                                "fake_device() or replay_device() for the others)", where);
-            }
+            SerialOptions o;
+            o.baud = baud;
+            o.sensors = sensors;
+            d = open_tracker(kind, path, o, clock);
           }
           return make_handle<DeviceHandle>(std::move(d), clock);
         },
         py::arg("kind"), py::arg("path") = "", py::arg("baud") = 115200, py::arg("sensors") = 2,
         "Opens a real tracker. MidiMotionError (kind 'device') says what to check.");
+}
 
+void bind_calibration(py::module_& m) {
   m.def("calibrate",
         [](const core::RowMatrix& shoulders, const core::RowMatrix& rest, int left_sensor) {
           return calibrate(row3(shoulders, 0, "shoulders"), row3(shoulders, 1, "shoulders"),
@@ -178,16 +188,12 @@ void bind_capture(py::module_& m) {
         "Body frame from the mean sensor positions (rows: left hand, right hand) with the hands on the "
         "shoulders and with the arms hanging at rest.");
   m.def("to_body", [](const io::TrackerCalibration& c, const core::RowMatrix& points) {
-    if (points.cols() != 3) {
-      core::Location where;
-      where.field = "points";
-      throw core::Error(core::ErrorKind::kInvalidArgument, "expected an (N, 3) array", where);
-    }
-    core::RowMatrix out(points.rows(), 3);
-    for (Eigen::Index i = 0; i < points.rows(); ++i) out.row(i) = to_body(c, points.row(i).transpose()).transpose();
-    return out;
+    return points_to_body(c, points);
   }, py::arg("calibration"), py::arg("points"));
+}
 
+// Raw recordings decoded offline, and their takes.
+void bind_raw_decoding(py::module_& m) {
   m.def("decode_raw_recording", [](const io::RawRecording& rec) {
     core::Warnings w;
     std::vector<Sample> s;
@@ -199,31 +205,14 @@ void bind_capture(py::module_& m) {
   }, py::arg("recording"), "Decodes every byte of a recording: (samples dict, warnings).");
   m.def("take_from_raw", [](const io::RawRecording& rec, double fps, py::object music_start_time,
                             py::object begin, py::object end) {
-    auto meta = [&rec](const char* key, double fallback) {
-      const auto it = rec.metadata.find(key);
-      if (it == rec.metadata.end()) return fallback;
-      try {
-        return std::stod(it->second);
-      } catch (const std::exception&) {
-        core::Location where;
-        where.field = std::string("metadata.") + key;
-        throw core::Error(core::ErrorKind::kCorrupt, "is not a number: '" + it->second + "'", where);
-      }
-    };
-    const double b = begin.is_none() ? meta("take_start_s", -1e300) : begin.cast<double>();
-    const double e = end.is_none() ? meta("take_end_s", 1e300) : end.cast<double>();
-    const bool have_music = !music_start_time.is_none() || rec.metadata.count("music_start_s");
-    double music = music_start_time.is_none() ? meta("music_start_s", 0.0) : music_start_time.cast<double>();
+    RawTakeSpan span;
+    if (!music_start_time.is_none()) span.music_start_s = music_start_time.cast<double>();
+    if (!begin.is_none()) span.begin_s = begin.cast<double>();
+    if (!end.is_none()) span.end_s = end.cast<double>();
     CapturedTake t;
     {
       py::gil_scoped_release nogil;
-      core::Warnings w;
-      const auto s = decode_raw_recording(rec, &w);
-      if (!have_music && !s.empty()) music = s.front().time_s;
-      t = build_take(s, rec.calibration, fps, music, b, e,
-                     rec.device_name.empty() ? rec.device_kind : rec.device_name);
-      w.insert(w.end(), t.warnings.begin(), t.warnings.end());
-      t.warnings = w;
+      t = take_from_raw_recording(rec, fps, span);
     }
     return take_dict(t);
   }, py::arg("recording"), py::arg("fps") = 60.0, py::arg("music_start_time") = py::none(),
@@ -231,7 +220,10 @@ void bind_capture(py::module_& m) {
      "The take of a raw recording: {'take', 'offset_s', 'first_time_s', 'warnings'}. The music start, "
      "begin and end default to the recording's metadata 'music_start_s', 'take_start_s' and "
      "'take_end_s' (else: its first sample, the whole recording).");
+}
 
+// The Recorder's thread: start, stop, polling and its status.
+void bind_recorder(py::module_& m) {
   py::class_<Recorder>(m, "Recorder",
                        "Reads a device on its own thread; poll() drains new samples without blocking.")
       .def(py::init([](DeviceHandle& h, std::size_t ring_capacity, double read_timeout_s, bool keep_raw,
@@ -257,46 +249,24 @@ void bind_capture(py::module_& m) {
         return samples_dict(s);
       }, py::arg("max") = -1, "New samples since the last poll, as numpy arrays.")
       .def("wait", &wait_until_stopped<Recorder>, py::arg("timeout_s") = 10.0, "Waits until the source ends or disconnects; True if it did.")
-      .def("status", [](const Recorder& r) {
-        const RecorderStatus s = r.status();
-        py::dict d;
-        d["state"] = s.state;
-        d["samples"] = s.samples;
-        d["samples_per_sensor"] = s.samples_per_sensor;
-        d["dropped"] = s.dropped;
-        d["duplicates"] = s.duplicates;
-        d["live_overruns"] = s.live_overruns;
-        d["raw_bytes"] = s.raw_bytes;
-        d["first_time_s"] = s.first_time_s;
-        d["last_time_s"] = s.last_time_s;
-        d["measured_rate_hz"] = s.measured_rate_hz;
-        d["message"] = s.message;
-        d["warnings"] = warnings_to_python(s.warnings);
-        return d;
-      })
+      .def("status", [](const Recorder& r) { return status_dict(r.status()); })
       .def("clear", &Recorder::clear, "Forget the history (start of a new take); keeps reading.")
       .def("forget_older_than", &Recorder::forget_older_than, py::arg("seconds"),
            "Forget the history older than this many seconds before the newest sample.")
-      .def("recent_mean", [](const Recorder& r, double seconds) {
-        const auto m = r.recent_mean(seconds);
-        core::RowMatrix out(static_cast<Eigen::Index>(m.size()), 3);
-        for (std::size_t i = 0; i < m.size(); ++i) out.row(i) = m[i].transpose();
-        return out;
-      }, py::arg("seconds") = 0.5, "Mean tracker-frame position of each sensor over the last seconds.")
+      .def("recent_mean", [](const Recorder& r, double seconds) { return rows_of(r.recent_mean(seconds)); },
+           py::arg("seconds") = 0.5, "Mean tracker-frame position of each sensor over the last seconds.")
       .def_property("calibration", &Recorder::calibration, &Recorder::set_calibration)
       .def("samples", [](const Recorder& r) { return samples_dict(r.samples()); })
       .def("raw_recording", &Recorder::raw_recording, py::call_guard<py::gil_scoped_release>())
       .def("take", [](const Recorder& r, double fps, double music_start_time, py::object begin, py::object end) {
-        const double b = begin.is_none() ? -1e300 : begin.cast<double>();
-        const double e = end.is_none() ? 1e300 : end.cast<double>();
+        const double b = number_or(begin, -1e300), e = number_or(end, 1e300);
         py::gil_scoped_release nogil;
         return r.take(fps, music_start_time, b, e).take;
       }, py::arg("fps"), py::arg("music_start_time"), py::arg("begin") = py::none(), py::arg("end") = py::none(),
          "The take resampled at fps in the body frame (see take_info for its offset).")
       .def("take_info", [](const Recorder& r, double fps, double music_start_time, py::object begin,
                            py::object end, bool with_raw) {
-        const double b = begin.is_none() ? -1e300 : begin.cast<double>();
-        const double e = end.is_none() ? 1e300 : end.cast<double>();
+        const double b = number_or(begin, -1e300), e = number_or(end, 1e300);
         CapturedTake t;
         io::RawRecording raw;
         {
@@ -310,6 +280,16 @@ void bind_capture(py::module_& m) {
          py::arg("with_raw") = false,
          "{'take', 'offset_s' (music start in take time), 'first_time_s', 'warnings'}; with_raw: also 'raw', "
          "the raw recording copied at the same instant (its replay gives the same take).");
+}
+
+}  // namespace
+
+void bind_capture(py::module_& m) {
+  bind_clocks(m);
+  bind_tracker_devices(m);
+  bind_calibration(m);
+  bind_raw_decoding(m);
+  bind_recorder(m);
 }
 
 }  // namespace midimotion::python

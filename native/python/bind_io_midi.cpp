@@ -13,6 +13,7 @@
 
 #include "bind_util.h"
 #include "midimotion/io/smf.h"
+#include "midimotion/io/song_edit.h"
 
 namespace py = pybind11;
 
@@ -20,6 +21,8 @@ namespace midimotion::python {
 
 namespace {
 
+using namespace convert;
+using namespace pybind11::literals;
 using io::Song;
 using io::Track;
 
@@ -43,51 +46,25 @@ py::dict controllers_dict(const io::ControllerArrays& c) {
   return d;
 }
 
-py::list tempo_list(const Song& s) {
-  py::list out;
-  for (const auto& t : s.tempo_map) {
-    py::dict d;
-    d["tick"] = t.tick;
-    d["time_s"] = t.time_s;
-    d["us_per_quarter"] = t.us_per_quarter;
-    d["bpm"] = t.bpm();
-    d["track"] = t.track;
-    out.append(d);
-  }
-  return out;
+py::dict tempo_dict(const io::TempoChange& t) {
+  return py::dict("tick"_a = t.tick, "time_s"_a = t.time_s, "us_per_quarter"_a = t.us_per_quarter,
+                  "bpm"_a = t.bpm(), "track"_a = t.track);
 }
 
-py::list time_signature_list(const Song& s) {
-  py::list out;
-  for (const auto& t : s.time_signatures) {
-    py::dict d;
-    d["tick"] = t.tick;
-    d["time_s"] = t.time_s;
-    d["numerator"] = t.numerator;
-    d["denominator"] = t.denominator;
-    d["clocks_per_click"] = t.clocks_per_click;
-    d["thirty_seconds_per_quarter"] = t.thirty_seconds_per_quarter;
-    d["track"] = t.track;
-    out.append(d);
-  }
-  return out;
+py::dict time_signature_dict(const io::TimeSignature& t) {
+  return py::dict("tick"_a = t.tick, "time_s"_a = t.time_s, "numerator"_a = t.numerator,
+                  "denominator"_a = t.denominator, "clocks_per_click"_a = t.clocks_per_click,
+                  "thirty_seconds_per_quarter"_a = t.thirty_seconds_per_quarter, "track"_a = t.track);
 }
 
-py::list key_signature_list(const Song& s) {
-  py::list out;
-  for (const auto& k : s.key_signatures) {
-    py::dict d;
-    d["tick"] = k.tick;
-    d["time_s"] = k.time_s;
-    d["sharps"] = k.sharps;
-    d["minor"] = k.minor;
-    d["track"] = k.track;
-    out.append(d);
-  }
-  return out;
+py::dict key_signature_dict(const io::KeySignature& k) {
+  return py::dict("tick"_a = k.tick, "time_s"_a = k.time_s, "sharps"_a = k.sharps, "minor"_a = k.minor,
+                  "track"_a = k.track);
 }
 
-py::bytes as_bytes(const std::string& s) { return py::bytes(s.data(), s.size()); }
+py::list tempo_list(const Song& s) { return list_of(s.tempo_map, tempo_dict); }
+py::list time_signature_list(const Song& s) { return list_of(s.time_signatures, time_signature_dict); }
+py::list key_signature_list(const Song& s) { return list_of(s.key_signatures, key_signature_dict); }
 
 // Text meta events as str when they are valid UTF-8, else as Latin-1 (every
 // byte a character), so old files with 8-bit text never fail to list.
@@ -183,9 +160,16 @@ Song parse_buffer(py::buffer data, const std::string& name, bool strict) {
   return io::parse_smf(ptr, size, name, options);
 }
 
-}  // namespace
+py::dict text_dict(const io::TextEvent& e) {
+  return py::dict("tick"_a = e.tick, "time_s"_a = e.time_s, "type"_a = e.type, "text"_a = text_of(e.text),
+                  "raw"_a = to_bytes(e.text));
+}
 
-void bind_io_midi(py::module_& m) {
+py::dict sysex_dict(const io::SysexEvent& e) {
+  return py::dict("tick"_a = e.tick, "time_s"_a = e.time_s, "escape"_a = e.escape, "data"_a = to_bytes(e.data));
+}
+
+void bind_track(py::module_& m) {
   py::class_<Track>(m, "Track", "One MTrk chunk of a MIDI file: name, programs, channels, notes, controllers.")
       .def(py::init([](const std::string& name, py::object notes, int program) {
              Track t;
@@ -200,27 +184,15 @@ void bind_io_midi(py::module_& m) {
           "name", [](const Track& t) { return text_of(t.name); },
           [](Track& t, const std::string& name) { t.name = name; },
           "The track name (UTF-8, or Latin-1 when the bytes are not UTF-8; name_bytes has them as stored).")
-      .def_property_readonly("name_bytes", [](const Track& t) { return as_bytes(t.name); })
+      .def_property_readonly("name_bytes", [](const Track& t) { return to_bytes(t.name); })
       .def_property(
           "notes", [](Track& t) -> core::NoteArrays& { return t.notes; },
-          [](Track& t, const core::NoteArrays& n) {
-            t.notes = n;
-            t.note_on_tick.clear();  // the writer converts the new notes' seconds
-            t.note_off_tick.clear();
-          },
+          &io::replace_notes,
           py::return_value_policy::reference_internal,
           "NoteArrays (numpy onset_s, offset_s, pitch, velocity, channel), sorted by onset then pitch.")
       .def_property(
           "program", &Track::first_program,
-          [](Track& t, int p) {
-            if (p < 0 || p > 127) {
-              core::Location where;
-              where.field = "program";
-              throw core::Error(core::ErrorKind::kInvalidArgument, "must be 0..127", where);
-            }
-            t.programs = {p};
-            t.program_changes = io::ChannelEventArrays{};
-          },
+          &io::set_program,
           "The first program change (General MIDI program 0..127), or 0.")
       .def_readonly("programs", &Track::programs)
       .def_readonly("channels", &Track::channels)
@@ -230,15 +202,7 @@ void bind_io_midi(py::module_& m) {
                              "Control changes: dict of numpy arrays tick, time_s, channel, controller, value.")
       .def(
           "controller_events",
-          [](const Track& t, int number) {
-            io::ControllerArrays c;
-            for (std::size_t i = 0; i < t.controllers.size(); ++i) {
-              if (t.controllers.controller[i] != number) continue;
-              c.push_back(t.controllers.tick[i], t.controllers.channel[i], number, t.controllers.value[i]);
-              c.time_s.push_back(t.controllers.time_s[i]);
-            }
-            return controllers_dict(c);
-          },
+          [](const Track& t, int number) { return controllers_dict(io::controller_events(t, number)); },
           py::arg("number"), "The events of one controller (64 = sustain pedal) as numpy arrays.")
       .def_property_readonly("program_changes",
                              [](const Track& t) { return channel_events_dict(t.program_changes, "program", false); })
@@ -248,33 +212,8 @@ void bind_io_midi(py::module_& m) {
                              [](const Track& t) { return channel_events_dict(t.channel_pressure, "key", false); })
       .def_property_readonly("poly_aftertouch",
                              [](const Track& t) { return channel_events_dict(t.poly_aftertouch, "pitch", true); })
-      .def_property_readonly("texts",
-                             [](const Track& t) {
-                               py::list out;
-                               for (const auto& e : t.texts) {
-                                 py::dict d;
-                                 d["tick"] = e.tick;
-                                 d["time_s"] = e.time_s;
-                                 d["type"] = e.type;
-                                 d["text"] = text_of(e.text);
-                                 d["raw"] = as_bytes(e.text);
-                                 out.append(d);
-                               }
-                               return out;
-                             })
-      .def_property_readonly("sysex",
-                             [](const Track& t) {
-                               py::list out;
-                               for (const auto& e : t.sysex) {
-                                 py::dict d;
-                                 d["tick"] = e.tick;
-                                 d["time_s"] = e.time_s;
-                                 d["escape"] = e.escape;
-                                 d["data"] = as_bytes(e.data);
-                                 out.append(d);
-                               }
-                               return out;
-                             })
+      .def_property_readonly("texts", [](const Track& t) { return list_of(t.texts, text_dict); })
+      .def_property_readonly("sysex", [](const Track& t) { return list_of(t.sysex, sysex_dict); })
       .def_readonly("end_tick", &Track::end_tick)
       .def_readonly("end_s", &Track::end_s)
       .def("summary", [](const Track& t, bool notes) { return track_summary(t, 0, notes); },
@@ -283,6 +222,9 @@ void bind_io_midi(py::module_& m) {
       .def("__repr__", [](const Track& t) {
         return py::str("<midimotion Track '{}': {} notes>").format(text_of(t.name), t.notes.size());
       });
+}
+
+void bind_song(py::module_& m) {
 
   py::class_<Song>(m, "Song", "A MIDI file: tracks, tempo map, signatures and the warnings of reading it.")
       .def(py::init([](int ticks_per_quarter, int format) {
@@ -318,31 +260,11 @@ void bind_io_midi(py::module_& m) {
           py::arg("track"), "Appends a copy of `track`; returns the song's own copy.")
       .def(
           "add_tempo",
-          [](Song& s, double bpm, std::int64_t tick) {
-            if (!(bpm > 3.58) || !(bpm <= 60e6)) {
-              core::Location where;
-              where.field = "bpm";
-              throw core::Error(core::ErrorKind::kInvalidArgument, "must be > 3.58 and <= 6e7", where);
-            }
-            io::TempoChange t;
-            t.tick = tick;
-            t.us_per_quarter = static_cast<std::int32_t>(60e6 / bpm + 0.5);
-            s.tempo_map.push_back(t);
-            std::stable_sort(s.tempo_map.begin(), s.tempo_map.end(),
-                             [](const auto& a, const auto& b) { return a.tick < b.tick; });
-            for (auto& e : s.tempo_map) e.time_s = s.seconds_at(e.tick);
-          },
+          &io::add_tempo,
           py::arg("bpm"), py::arg("tick") = 0)
       .def(
           "add_time_signature",
-          [](Song& s, int numerator, int denominator, std::int64_t tick) {
-            io::TimeSignature t;
-            t.tick = tick;
-            t.numerator = numerator;
-            t.denominator = denominator;
-            t.time_s = s.seconds_at(tick);
-            s.time_signatures.push_back(t);
-          },
+          &io::add_time_signature,
           py::arg("numerator") = 4, py::arg("denominator") = 4, py::arg("tick") = 0)
       .def_property_readonly("tempo_map", &tempo_list,
                              "List of dicts tick, time_s, us_per_quarter, bpm, track (every tempo event).")
@@ -360,6 +282,9 @@ void bind_io_midi(py::module_& m) {
         return "<midimotion Song '" + s.path + "': format " + std::to_string(s.format) + ", " +
                std::to_string(s.tracks.size()) + " tracks, " + std::to_string(s.note_count()) + " notes>";
       });
+}
+
+void bind_midi_files(py::module_& m) {
 
   m.def(
       "read_midi",
@@ -383,7 +308,7 @@ void bind_io_midi(py::module_& m) {
           py::gil_scoped_release release;
           bytes = io::encode_smf(s);
         }
-        return py::bytes(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+        return to_bytes(bytes);
       },
       py::arg("song"), "The bytes of a type 1 MIDI file holding the song.");
   m.def(
@@ -393,6 +318,14 @@ void bind_io_midi(py::module_& m) {
         io::write_smf(s, path);
       },
       py::arg("song"), py::arg("path"), "Writes the song as a type 1 MIDI file (atomically).");
+}
+
+}  // namespace
+
+void bind_io_midi(py::module_& m) {
+  bind_track(m);
+  bind_song(m);
+  bind_midi_files(m);
 }
 
 }  // namespace midimotion::python

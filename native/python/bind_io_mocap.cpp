@@ -1,17 +1,17 @@
 // Python bindings of the io module's mocap part: BVH, ASF/AMC, CSV takes,
 // arm-joint detection, take extraction and the arrays the Blender importers
 // write in bulk. Big work runs with the GIL released.
-#include <cctype>
-
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
 #include "bind_util.h"
+#include "midimotion/io/arm_roles.h"
 #include "midimotion/io/armature.h"
 #include "midimotion/io/asf_amc.h"
 #include "midimotion/io/bvh.h"
+#include "midimotion/io/clip_channels.h"
 #include "midimotion/io/take_csv.h"
 #include "midimotion/io/take_extract.h"
 
@@ -21,80 +21,23 @@ namespace midimotion::python {
 
 namespace {
 
-core::Positions positions_from(const py::object& obj, const char* field, py::ssize_t frames = -1) {
-  Array a = Array::ensure(obj);
-  if (!a) bad(field, "expected an array of shape (frames, 3)");
-  if (a.ndim() != 2 || a.shape(1) != 3)
-    bad(field, "expected shape (frames, 3), got " + std::string(py::str(py::tuple(py::cast(
-                                                             std::vector<py::ssize_t>(a.shape(), a.shape() + a.ndim()))))));
-  if (frames >= 0 && a.shape(0) != frames)
-    bad(field, "expected " + std::to_string(frames) + " frames, got " + std::to_string(a.shape(0)));
-  core::Positions p(a.shape(0), 3);
-  std::copy(a.data(), a.data() + a.size(), p.data());
-  return p;
-}
-
-// (N, 4, 4) or (N, 3, 3) world matrices -> rotation parts (row-major input).
-std::vector<core::Mat3> matrices_from(const py::object& obj, const char* field) {
-  Array a = Array::ensure(obj);
-  if (!a || a.ndim() != 3 || !((a.shape(1) == 4 && a.shape(2) == 4) || (a.shape(1) == 3 && a.shape(2) == 3)))
-    bad(field, "expected an array of shape (frames, 4, 4) or (frames, 3, 3)");
-  const py::ssize_t n = a.shape(0), k = a.shape(1);
-  std::vector<core::Mat3> out(static_cast<std::size_t>(n));
-  const double* d = a.data();
-  for (py::ssize_t f = 0; f < n; ++f)
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) out[static_cast<std::size_t>(f)](r, c) = d[(f * k + r) * k + c];
-  return out;
-}
-
-core::Mat3 matrix_from(const py::object& obj, const char* field) {
-  Array a = Array::ensure(obj);
-  if (!a || a.ndim() != 2 || !((a.shape(0) == 4 && a.shape(1) == 4) || (a.shape(0) == 3 && a.shape(1) == 3)))
-    bad(field, "expected a 4x4 or 3x3 matrix");
-  const py::ssize_t k = a.shape(0);
-  core::Mat3 m;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) m(r, c) = a.data()[r * k + c];
-  return m;
-}
-
-core::Vec3 vec3_from(const py::object& obj, const char* field) {
-  Array a = Array::ensure(obj);
-  if (!a || a.size() != 3) bad(field, "expected 3 numbers");
-  return {a.data()[0], a.data()[1], a.data()[2]};
-}
+using namespace convert;
 
 py::dict joints_to_dict(const io::ArmJoints& j) {
   py::dict d;
-  d["convention"] = j.convention;
-  d["left_upper_arm"] = j.left_upper_arm;
-  d["left_forearm"] = j.left_forearm;
-  d["left_hand"] = j.left_hand;
-  d["right_upper_arm"] = j.right_upper_arm;
-  d["right_forearm"] = j.right_forearm;
-  d["right_hand"] = j.right_hand;
-  d["chest"] = j.chest;
+  for (const auto& name : io::arm_joint_fields()) d[py::str(name)] = *io::arm_joint_field(j, name);
   return d;
 }
 
+// ArmJoints from a dict of roles (None values and absent roles left empty).
 io::ArmJoints joints_from(const py::object& obj) {
   io::ArmJoints j;
   if (obj.is_none()) return j;
-  py::dict d = obj.cast<py::dict>();
-  static const char* keys[] = {"convention", "left_upper_arm", "left_forearm", "left_hand", "right_upper_arm",
-                               "right_forearm", "right_hand", "chest"};
-  std::string* fields[] = {&j.convention, &j.left_upper_arm, &j.left_forearm, &j.left_hand,
-                           &j.right_upper_arm, &j.right_forearm, &j.right_hand, &j.chest};
-  for (auto item : d) {
+  for (auto item : obj.cast<py::dict>()) {
     const auto key = py::cast<std::string>(item.first);
-    bool known = false;
-    for (int k = 0; k < 8; ++k)
-      if (key == keys[k]) {
-        known = true;
-        if (!item.second.is_none()) *fields[k] = py::cast<std::string>(item.second);
-      }
-    if (!known) bad(key, "is not a joint role (left_upper_arm, left_forearm, left_hand, right_..., chest)");
+    std::string* field = io::arm_joint_field(j, key);
+    if (!field) bad(key, "is not a joint role (left_upper_arm, left_forearm, left_hand, right_..., chest)");
+    if (!item.second.is_none()) *field = py::cast<std::string>(item.second);
   }
   return j;
 }
@@ -106,31 +49,10 @@ io::TakeMetadata metadata_from(const py::object& obj) {
   return md;
 }
 
-
-py::array_t<double> shaped(const std::vector<double>& v, std::vector<py::ssize_t> shape) {
-  py::array_t<double> out(shape);
-  if (!v.empty()) std::copy(v.begin(), v.end(), out.mutable_data());
-  return out;
-}
-
-py::array_t<double> matrix_array(const core::RowMatrix& m) {
-  py::array_t<double> out({static_cast<py::ssize_t>(m.rows()), static_cast<py::ssize_t>(m.cols())});
-  if (m.size()) std::copy(m.data(), m.data() + m.size(), out.mutable_data());
-  return out;
-}
-
-io::Channel channel_named(const std::string& s) {
-  static const io::Channel all[] = {io::Channel::kXpos, io::Channel::kYpos, io::Channel::kZpos, io::Channel::kXrot,
-                                    io::Channel::kYrot, io::Channel::kZrot, io::Channel::kLength};
-  std::string low;
-  for (char c : s) low += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  static const char* acclaim[] = {"tx", "ty", "tz", "rx", "ry", "rz", "l"};
-  for (int k = 0; k < 7; ++k) {
-    std::string n = io::channel_name(all[k]);
-    for (char& c : n) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    if (low == n || low == acclaim[k]) return all[k];
-  }
-  bad("channel", "expected Xposition..Zrotation (or tx..rz, l), got '" + s + "'");
+py::tuple take_csv_tuple(const io::TakeCsv& r) {
+  py::dict md;
+  for (const auto& [k, v] : r.metadata) md[py::str(k)] = v;
+  return py::make_tuple(r.take, md);
 }
 
 py::dict pose_dict(const io::PoseTracks& t, double fps) {
@@ -142,10 +64,14 @@ py::dict pose_dict(const io::PoseTracks& t, double fps) {
   return d;
 }
 
-}  // namespace
+// Forward kinematics of frames [begin, end) without the GIL.
+io::Pose world_pose(const io::Clip& c, Eigen::Index begin, Eigen::Index end) {
+  py::gil_scoped_release nogil;
+  return io::forward_kinematics(c, begin, end);
+}
 
-void bind_io_mocap(py::module_& m) {
-
+// The joint hierarchy shared by BVH and ASF.
+void bind_skeleton(py::module_& m) {
   py::class_<io::Skeleton>(m, "Skeleton",
                            "A joint hierarchy (see skeleton.h): joints parent-first, offsets in file units.")
       .def_property_readonly("names", &io::Skeleton::names)
@@ -157,7 +83,7 @@ void bind_io_mocap(py::module_& m) {
       .def_property_readonly("offsets", [](const io::Skeleton& s) {
         core::RowMatrix o(static_cast<Eigen::Index>(s.joints.size()), 3);
         for (std::size_t j = 0; j < s.joints.size(); ++j) o.row(static_cast<Eigen::Index>(j)) = s.joints[j].offset.transpose();
-        return matrix_array(o);
+        return to_array(o);
       })
       .def_property_readonly("end_sites", [](const io::Skeleton& s) {
         std::vector<std::uint8_t> e;
@@ -179,14 +105,17 @@ void bind_io_mocap(py::module_& m) {
       .def_property_readonly("up", [](const io::Skeleton& s) { return py::make_tuple(s.up.x(), s.up.y(), s.up.z()); })
       .def_readonly("source", &io::Skeleton::source)
       .def("find", &io::Skeleton::find, py::arg("name"), "Index of the joint named so, or -1.")
-      .def("rest_positions", [](const io::Skeleton& s) { return matrix_array(s.rest_positions()); },
+      .def("rest_positions", [](const io::Skeleton& s) { return to_array(s.rest_positions()); },
            "World position of every joint at rest (J x 3, file units).")
       .def("rest_extent", &io::Skeleton::rest_extent)
       .def("__len__", [](const io::Skeleton& s) { return s.joints.size(); })
       .def("__repr__", [](const io::Skeleton& s) {
         return "<Skeleton " + std::to_string(s.joints.size()) + " joints from '" + s.source + "'>";
       });
+}
 
+// A skeleton with its channel values, and forward kinematics over it.
+void bind_clip(py::module_& m) {
   py::class_<io::Clip>(m, "Clip", "A skeleton with channel values per frame (file units, degrees).")
       .def_readonly("skeleton", &io::Clip::skeleton)
       .def_readwrite("frame_time", &io::Clip::frame_time)
@@ -194,40 +123,23 @@ void bind_io_mocap(py::module_& m) {
       .def_property_readonly("frames", &io::Clip::frames)
       .def_property_readonly("duration_s", [](const io::Clip& c) { return static_cast<double>(c.frames()) * c.frame_time; })
       .def_readonly("radians_per_unit", &io::Clip::radians_per_unit)
-      .def_property_readonly("values", [](const io::Clip& c) { return matrix_array(c.values); },
+      .def_property_readonly("values", [](const io::Clip& c) { return to_array(c.values); },
                              "frames x channels (a copy), columns in skeleton channel order")
-      .def_property_readonly("channel_names", [](const io::Clip& c) {
-        std::vector<std::string> out;
-        for (const auto& j : c.skeleton.joints)
-          for (auto ch : j.channels) out.push_back(j.name + "." + io::channel_name(ch));
-        return out;
-      })
+      .def_property_readonly("channel_names", &io::channel_labels)
       .def_property_readonly("warnings", [](const io::Clip& c) { return warnings_to_python(c.warnings); })
       .def("column", [](const io::Clip& c, const std::string& joint, const std::string& channel) {
-        return c.column(joint, channel_named(channel));
+        return c.column(joint, io::channel_from_name(channel));
       }, py::arg("joint"), py::arg("channel"), "Column of (joint, channel) in values, or -1.")
       .def("channel", [](const io::Clip& c, const std::string& joint, const std::string& channel) {
-        const int col = c.column(joint, channel_named(channel));
-        if (col < 0) bad("channel", "joint '" + joint + "' has no channel " + channel);
-        std::vector<double> v(static_cast<std::size_t>(c.frames()));
-        for (Eigen::Index f = 0; f < c.frames(); ++f) v[static_cast<std::size_t>(f)] = c.values(f, col);
-        return to_numpy(v);
+        return to_numpy(io::channel_values(c, joint, channel));
       }, py::arg("joint"), py::arg("channel"), "Values of one channel over all frames.")
       .def("world_positions", [](const io::Clip& c, Eigen::Index begin, Eigen::Index end) {
-        io::Pose p;
-        {
-          py::gil_scoped_release nogil;
-          p = io::forward_kinematics(c, begin, end);
-        }
+        const io::Pose p = world_pose(c, begin, end);
         return shaped(p.positions, {static_cast<py::ssize_t>(p.frames), p.joints, 3});
       }, py::arg("frame_begin") = 0, py::arg("frame_end") = -1,
          "World position of every joint (end sites included) per frame: (frames, joints, 3), file units.")
       .def("world_rotations", [](const io::Clip& c, Eigen::Index begin, Eigen::Index end) {
-        io::Pose p;
-        {
-          py::gil_scoped_release nogil;
-          p = io::forward_kinematics(c, begin, end);
-        }
+        const io::Pose p = world_pose(c, begin, end);
         return shaped(p.rotations, {static_cast<py::ssize_t>(p.frames), p.joints, 3, 3});
       }, py::arg("frame_begin") = 0, py::arg("frame_end") = -1,
          "World orientation of every joint per frame: (frames, joints, 3, 3).")
@@ -235,7 +147,10 @@ void bind_io_mocap(py::module_& m) {
         return "<Clip " + std::to_string(c.frames()) + " frames at " + std::to_string(c.fps()) + " fps, " +
                std::to_string(c.skeleton.joints.size()) + " joints from '" + c.skeleton.source + "'>";
       });
+}
 
+// An Acclaim skeleton with its bone data.
+void bind_asf(py::module_& m) {
   py::class_<io::Asf>(m, "Asf", "An Acclaim skeleton (ASF): its Skeleton plus the bone data as read.")
       .def_readonly("skeleton", &io::Asf::skeleton)
       .def_readonly("name", &io::Asf::name)
@@ -269,7 +184,10 @@ void bind_io_mocap(py::module_& m) {
       .def("__repr__", [](const io::Asf& a) {
         return "<Asf '" + a.name + "' " + std::to_string(a.bones.size()) + " bones from '" + a.skeleton.source + "'>";
       });
+}
 
+// Readers of BVH, ASF and AMC, from files and from text.
+void bind_mocap_readers(py::module_& m) {
   m.def("read_bvh", [](const std::string& path, double metres_per_unit) {
     io::BvhOptions o;
     o.metres_per_unit = metres_per_unit;
@@ -312,6 +230,10 @@ void bind_io_mocap(py::module_& m) {
   m.def("parse_amc", [](const std::string& text, const io::Asf& asf, const std::string& name, double fps) {
     return io::parse_amc(text, name, asf, fps);
   }, py::arg("text"), py::arg("asf"), py::arg("name") = "<memory>", py::arg("fps") = 120.0);
+}
+
+// Finding the arm joints of a skeleton or rig, and a take made from them.
+void bind_arm_joints(py::module_& m) {
   m.def("arm_fk_switch", [](const std::vector<std::string>& names, const std::string& upper_arm) -> py::object {
     const io::FkSwitch s = io::arm_fk_switch(names, upper_arm);
     if (s.bone.empty()) return py::none();
@@ -336,27 +258,37 @@ void bind_io_mocap(py::module_& m) {
      "Each hand's position per frame in the body frame (SPEC 1.2), resampled to fps. joints: a dict "
      "of roles (partial: the rest detected), as detect_arm_joints returns.");
 
+  m.def(
+      "detect_arm_joints",
+      [](const std::vector<std::string>& names) { return joints_to_dict(io::detect_arm_joints(names)); },
+      py::arg("names"),
+      "The arm joints among `names`: dict with convention, left/right_upper_arm, _forearm, _hand "
+      "(joints whose head is at the shoulder, elbow, wrist) and chest. Raises MidiMotionError "
+      "(invalid_data) listing the names when no convention matches.");
+  m.def(
+      "resolve_arm_joints",
+      [](const std::vector<std::string>& names, py::object joints) {
+        return joints_to_dict(io::resolve_arm_joints(names, joints_from(joints)));
+      },
+      py::arg("names"), py::arg("joints") = py::none(),
+      "detect_arm_joints with the given roles (a partial dict) used as they are.");
+  m.attr("ARM_CONVENTIONS") = io::arm_conventions();
+}
+
+// Rest bones and per-frame pose tracks for a Blender armature.
+void bind_armature(py::module_& m) {
   py::class_<io::ArmatureRest>(m, "ArmatureRest",
                                "Rest bones for a Blender armature (see armature.h): armature space, Blender's bone "
                                "convention (Y along head->tail).")
       .def_readonly("names", &io::ArmatureRest::names)
       .def_property_readonly("parents", [](const io::ArmatureRest& r) { return to_numpy(r.parents); })
       .def_property_readonly("joints", [](const io::ArmatureRest& r) { return to_numpy(r.joints); })
-      .def_property_readonly("heads", [](const io::ArmatureRest& r) { return matrix_array(r.heads); })
-      .def_property_readonly("tails", [](const io::ArmatureRest& r) { return matrix_array(r.tails); })
-      .def_property_readonly("matrices", [](const io::ArmatureRest& r) {
-        std::vector<double> v;
-        v.reserve(r.matrices.size() * 16);
-        for (const auto& mm : r.matrices)
-          for (int a = 0; a < 4; ++a)
-            for (int b = 0; b < 4; ++b) v.push_back(mm(a, b));
-        return shaped(v, {static_cast<py::ssize_t>(r.matrices.size()), 4, 4});
-      }, "(bones, 4, 4) rest matrices, row-major (Blender's Matrix(rows) order)")
+      .def_property_readonly("heads", [](const io::ArmatureRest& r) { return to_array(r.heads); })
+      .def_property_readonly("tails", [](const io::ArmatureRest& r) { return to_array(r.tails); })
+      .def_property_readonly("matrices", [](const io::ArmatureRest& r) { return to_matrices(r.matrices); },
+                             "(bones, 4, 4) rest matrices, row-major (Blender's Matrix(rows) order)")
       .def_readonly("scale", &io::ArmatureRest::scale)
-      .def_property_readonly("axes", [](const io::ArmatureRest& r) {
-        core::RowMatrix a = r.axes;
-        return matrix_array(a);
-      })
+      .def_property_readonly("axes", [](const io::ArmatureRest& r) { return to_array(core::RowMatrix(r.axes)); })
       .def("__len__", [](const io::ArmatureRest& r) { return r.names.size(); });
   m.def("armature_rest", &io::armature_rest, py::arg("skeleton"), py::arg("scale") = 0.0, py::arg("z_up") = true,
         "Rest bones of a skeleton for a Blender armature. scale <= 0: skeleton.metres_per_unit; z_up: "
@@ -379,6 +311,10 @@ void bind_io_mocap(py::module_& m) {
   }, py::arg("clip"), py::arg("rest") = py::none(),
      "Per bone per frame pose: dict quaternions (frames, bones, 4) as (w, x, y, z) and locations "
      "(frames, bones, 3) in each bone's rest frame (Blender pose-bone convention, see armature.h).");
+}
+
+// CSV takes.
+void bind_take_csv(py::module_& m) {
   m.attr("TAKE_CSV_HEADER") = io::take_csv_header();
   m.def(
       "read_take_csv",
@@ -388,9 +324,7 @@ void bind_io_mocap(py::module_& m) {
           py::gil_scoped_release nogil;
           r = io::read_take_csv(path);
         }
-        py::dict md;
-        for (const auto& [k, v] : r.metadata) md[py::str(k)] = v;
-        return py::make_tuple(r.take, md);
+        return take_csv_tuple(r);
       },
       py::arg("path"),
       "Reads a CSV take; returns (Take, metadata dict of the '# key: value' lines, as strings).");
@@ -411,26 +345,13 @@ void bind_io_mocap(py::module_& m) {
       "parse_take_csv",
       [](const std::string& text, const std::string& name) {
         io::TakeCsv r = io::parse_take_csv(text, name);
-        py::dict md;
-        for (const auto& [k, v] : r.metadata) md[py::str(k)] = v;
-        return py::make_tuple(r.take, md);
+        return take_csv_tuple(r);
       },
       py::arg("text"), py::arg("name") = "<memory>");
-  m.def(
-      "detect_arm_joints",
-      [](const std::vector<std::string>& names) { return joints_to_dict(io::detect_arm_joints(names)); },
-      py::arg("names"),
-      "The arm joints among `names`: dict with convention, left/right_upper_arm, _forearm, _hand "
-      "(joints whose head is at the shoulder, elbow, wrist) and chest. Raises MidiMotionError "
-      "(invalid_data) listing the names when no convention matches.");
-  m.def(
-      "resolve_arm_joints",
-      [](const std::vector<std::string>& names, py::object joints) {
-        return joints_to_dict(io::resolve_arm_joints(names, joints_from(joints)));
-      },
-      py::arg("names"), py::arg("joints") = py::none(),
-      "detect_arm_joints with the given roles (a partial dict) used as they are.");
-  m.attr("ARM_CONVENTIONS") = io::arm_conventions();
+}
+
+// A take from world tracks read from an armature.
+void bind_world_tracks(py::module_& m) {
   m.def(
       "take_from_world_positions",
       [](double fps, py::object ls, py::object rs, py::object lw, py::object rw, py::object chest,
@@ -439,23 +360,23 @@ void bind_io_mocap(py::module_& m) {
          std::string source) {
         io::WorldTracks tr;
         tr.fps = fps;
-        tr.left_shoulder = positions_from(ls, "left_shoulder");
+        tr.left_shoulder = positions_of(ls, "left_shoulder");
         const auto n = static_cast<py::ssize_t>(tr.left_shoulder.rows());
-        tr.right_shoulder = positions_from(rs, "right_shoulder", n);
-        tr.left_wrist = positions_from(lw, "left_wrist", n);
-        tr.right_wrist = positions_from(rw, "right_wrist", n);
-        tr.chest = matrices_from(chest, "chest_matrices");
-        if (!left_elbow.is_none()) tr.left_elbow = positions_from(left_elbow, "left_elbow", n);
-        if (!right_elbow.is_none()) tr.right_elbow = positions_from(right_elbow, "right_elbow", n);
-        tr.up = vec3_from(up, "up");
+        tr.right_shoulder = positions_of(rs, "right_shoulder", n);
+        tr.left_wrist = positions_of(lw, "left_wrist", n);
+        tr.right_wrist = positions_of(rw, "right_wrist", n);
+        tr.chest = rotations_of(chest, "chest_matrices");
+        if (!left_elbow.is_none()) tr.left_elbow = positions_of(left_elbow, "left_elbow", n);
+        if (!right_elbow.is_none()) tr.right_elbow = positions_of(right_elbow, "right_elbow", n);
+        tr.up = vec3_of(up, "up");
         tr.metres_per_unit = metres_per_unit;
         if (!chest_rest.is_none() || !left_shoulder_rest.is_none() || !right_shoulder_rest.is_none()) {
           if (chest_rest.is_none() || left_shoulder_rest.is_none() || right_shoulder_rest.is_none())
             bad("chest_rest", "give chest_rest, left_shoulder_rest and right_shoulder_rest together");
           tr.has_rest = true;
-          tr.chest_rest = matrix_from(chest_rest, "chest_rest");
-          tr.left_shoulder_rest = vec3_from(left_shoulder_rest, "left_shoulder_rest");
-          tr.right_shoulder_rest = vec3_from(right_shoulder_rest, "right_shoulder_rest");
+          tr.chest_rest = mat3_of(chest_rest, "chest_rest");
+          tr.left_shoulder_rest = vec3_of(left_shoulder_rest, "left_shoulder_rest");
+          tr.right_shoulder_rest = vec3_of(right_shoulder_rest, "right_shoulder_rest");
         }
         py::gil_scoped_release nogil;
         return io::take_from_world_tracks(tr, out_fps > 0 ? out_fps : fps, source);
@@ -473,6 +394,19 @@ void bind_io_mocap(py::module_& m) {
       "otherwise they are averaged over the take (see take_extract.h).");
   // Alias: the same function under its other interface name.
   m.attr("hand_positions_body_frame") = m.attr("take_from_world_positions");
+}
+
+}  // namespace
+
+void bind_io_mocap(py::module_& m) {
+  bind_skeleton(m);
+  bind_clip(m);
+  bind_asf(m);
+  bind_mocap_readers(m);
+  bind_arm_joints(m);
+  bind_armature(m);
+  bind_take_csv(m);
+  bind_world_tracks(m);
 }
 
 }  // namespace midimotion::python

@@ -12,7 +12,19 @@ namespace py = pybind11;
 
 namespace midimotion::python {
 
-void bind_io_raw(py::module_& m) {
+namespace {
+
+using namespace convert;
+using namespace pybind11::literals;
+
+py::dict calibration_dict(const io::TrackerCalibration& c) {
+  return py::dict("valid"_a = c.valid, "rotation"_a = c.rotation, "origin"_a = c.origin,
+                  "left_shoulder"_a = c.left_shoulder, "right_shoulder"_a = c.right_shoulder,
+                  "left_arm_length"_a = c.left_arm_length, "right_arm_length"_a = c.right_arm_length,
+                  "left_sensor"_a = c.left_sensor);
+}
+
+void bind_tracker_calibration(py::module_& m) {
   py::class_<io::TrackerCalibration>(
       m, "TrackerCalibration",
       "The performer's body frame in the tracker's frame: body = rotation @ (p - origin) (SPEC 1.2).")
@@ -25,24 +37,15 @@ void bind_io_raw(py::module_& m) {
       .def_readwrite("left_arm_length", &io::TrackerCalibration::left_arm_length)
       .def_readwrite("right_arm_length", &io::TrackerCalibration::right_arm_length)
       .def_readwrite("left_sensor", &io::TrackerCalibration::left_sensor)
-      .def("to_dict", [](const io::TrackerCalibration& c) {
-        py::dict d;
-        d["valid"] = c.valid;
-        d["rotation"] = c.rotation;
-        d["origin"] = c.origin;
-        d["left_shoulder"] = c.left_shoulder;
-        d["right_shoulder"] = c.right_shoulder;
-        d["left_arm_length"] = c.left_arm_length;
-        d["right_arm_length"] = c.right_arm_length;
-        d["left_sensor"] = c.left_sensor;
-        return d;
-      })
+      .def("to_dict", &calibration_dict)
       .def("__repr__", [](const io::TrackerCalibration& c) {
         if (!c.valid) return std::string("<TrackerCalibration (not calibrated)>");
         return "<TrackerCalibration arms " + std::to_string(c.left_arm_length) + " / " +
                std::to_string(c.right_arm_length) + " m>";
       });
+}
 
+void bind_raw_recording(py::module_& m) {
   py::class_<io::RawRecording>(m, "RawRecording",
                                "Every byte a tracker sent, with its arrival time (see raw_recording.h).")
       .def(py::init<>())
@@ -73,18 +76,18 @@ void bind_io_raw(py::module_& m) {
       })
       .def("chunk_bytes", [](const io::RawRecording& r, std::size_t i) {
         if (i >= r.chunks.size()) throw py::index_error("chunk index out of range");
-        const auto& b = r.chunks[i].bytes;
-        return py::bytes(reinterpret_cast<const char*>(b.data()), b.size());
+        return to_bytes(r.chunks[i].bytes);
       }, py::arg("index"))
       .def("add_chunk", [](io::RawRecording& r, double time_s, py::bytes data, int kind) {
-        const std::string s = data;
-        r.chunks.push_back({time_s, static_cast<std::uint8_t>(kind), {s.begin(), s.end()}});
+        r.chunks.push_back({time_s, static_cast<std::uint8_t>(kind), bytes_of(data)});
       }, py::arg("time_s"), py::arg("data"), py::arg("kind") = 0)
       .def("validate", &io::RawRecording::validate)
       .def("__repr__", [](const io::RawRecording& r) {
         return "<RawRecording " + r.device_kind + ", " + std::to_string(r.chunks.size()) + " chunks>";
       });
+}
 
+void bind_raw_files(py::module_& m) {
   m.def("read_raw_recording", [](const std::string& path) {
     py::gil_scoped_release nogil;
     return io::read_raw_recording(path);
@@ -98,9 +101,16 @@ void bind_io_raw(py::module_& m) {
     return io::parse_raw_recording(reinterpret_cast<const std::uint8_t*>(s.data()), s.size(), name);
   }, py::arg("data"), py::arg("name") = "<memory>");
   m.def("serialise_raw_recording", [](const io::RawRecording& rec) {
-    const auto b = io::serialise_raw_recording(rec);
-    return py::bytes(reinterpret_cast<const char*>(b.data()), b.size());
+    return to_bytes(io::serialise_raw_recording(rec));
   }, py::arg("recording"));
+}
+
+}  // namespace
+
+void bind_io_raw(py::module_& m) {
+  bind_tracker_calibration(m);
+  bind_raw_recording(m);
+  bind_raw_files(m);
 }
 
 }  // namespace midimotion::python

@@ -12,6 +12,8 @@ namespace midimotion::python {
 namespace {
 
 using namespace midimotion::capture;
+using namespace convert;
+using namespace pybind11::literals;
 
 // Messages as a dict of numpy arrays: time_s, status, data1, data2.
 py::dict messages_dict(const std::vector<MidiMessage>& m) {
@@ -33,41 +35,20 @@ py::dict messages_dict(const std::vector<MidiMessage>& m) {
 
 std::vector<MidiMessage> messages_from(const py::dict& d) {
   for (const char* key : {"time_s", "status", "data1", "data2"})
-    if (!d.contains(key)) {
-      core::Location where;
-      where.field = key;
-      throw core::Error(core::ErrorKind::kInvalidArgument, "the messages dict has no '" + std::string(key) + "'",
-                        where);
-    }
-  using Doubles = py::array_t<double, py::array::c_style | py::array::forcecast>;
+    if (!d.contains(key)) bad(key, "the messages dict has no '" + std::string(key) + "'");
   using Ints = py::array_t<int, py::array::c_style | py::array::forcecast>;
-  const auto t = from_numpy<double>(d["time_s"].cast<Doubles>(), "time_s");
+  const auto t = from_numpy<double>(d["time_s"].cast<Array>(), "time_s");
   const auto s = from_numpy<int>(d["status"].cast<Ints>(), "status");
   const auto a = from_numpy<int>(d["data1"].cast<Ints>(), "data1");
   const auto b = from_numpy<int>(d["data2"].cast<Ints>(), "data2");
-  if (s.size() != t.size() || a.size() != t.size() || b.size() != t.size()) {
-    core::Location where;
-    where.field = "messages";
-    throw core::Error(core::ErrorKind::kInvalidArgument, "arrays of different lengths", where);
-  }
-  std::vector<MidiMessage> out(t.size());
-  for (std::size_t i = 0; i < t.size(); ++i) {
-    if (s[i] < 0x80 || s[i] > 0xEF || a[i] < 0 || a[i] > 127 || b[i] < 0 || b[i] > 127) {
-      core::Location where;
-      where.field = "messages[" + std::to_string(i) + "]";
-      throw core::Error(core::ErrorKind::kInvalidArgument,
-                        "status must be 0x80..0xEF and data bytes 0..127", where);
-    }
-    out[i] = {t[i], static_cast<std::uint8_t>(s[i]), static_cast<std::uint8_t>(a[i]), static_cast<std::uint8_t>(b[i])};
-  }
-  return out;
+  return midi_messages_from_columns(t, s, a, b);
 }
 
 MidiTakeOptions take_options(double begin_s, py::object end_s, double bpm, int tpq, int numerator, int denominator,
                              const std::string& name) {
   MidiTakeOptions o;
   o.begin_s = begin_s;
-  o.end_s = end_s.is_none() ? 1e300 : end_s.cast<double>();
+  o.end_s = number_or(end_s, 1e300);
   o.bpm = bpm;
   o.ticks_per_quarter = tpq;
   o.numerator = numerator;
@@ -77,24 +58,32 @@ MidiTakeOptions take_options(double begin_s, py::object end_s, double bpm, int t
 }
 
 py::dict status_dict(const MidiRecorderStatus& s) {
-  py::dict d;
-  d["state"] = s.state;
-  d["messages"] = s.messages;
-  d["raw_bytes"] = s.raw_bytes;
-  d["realtime_bytes"] = s.realtime_bytes;
-  d["sysex_messages"] = s.sysex_messages;
-  d["system_common"] = s.system_common;
-  d["stray_bytes"] = s.stray_bytes;
-  d["last_time_s"] = s.last_time_s;
-  d["message"] = s.message;
-  d["warnings"] = warnings_to_python(s.warnings);
-  return d;
+  return py::dict("state"_a = s.state, "messages"_a = s.messages, "raw_bytes"_a = s.raw_bytes,
+                  "realtime_bytes"_a = s.realtime_bytes, "sysex_messages"_a = s.sysex_messages,
+                  "system_common"_a = s.system_common, "stray_bytes"_a = s.stray_bytes,
+                  "last_time_s"_a = s.last_time_s, "message"_a = s.message,
+                  "warnings"_a = warnings_to_python(s.warnings));
 }
 
-void bind_midi_devices(py::module_& m) {
-  bind_device_handle<MidiDeviceHandle>(m, "MidiDevice", "A MIDI input not yet started (give it to a MidiRecorder).",
-                                       device_identity_dict);
+// The fake keyboard's options; script None: fake_midi_script().
+FakeMidiOptions fake_options(py::object script, double jitter_s, std::uint64_t seed, bool running_status,
+                             bool interleave_realtime, bool send_sysex, double disconnect_at_s, double duration_s,
+                             bool realtime) {
+  FakeMidiOptions o;
+  o.script = script.is_none() ? fake_midi_script() : messages_from(script.cast<py::dict>());
+  o.jitter_s = jitter_s;
+  o.seed = seed;
+  o.running_status = running_status;
+  o.interleave_realtime = interleave_realtime;
+  o.send_sysex = send_sysex;
+  o.disconnect_at_s = disconnect_at_s;
+  o.duration_s = duration_s;
+  o.realtime = realtime;
+  return o;
+}
 
+// Decoding MIDI bytes and the fake keyboard.
+void bind_midi_fakes(py::module_& m) {
   m.def("decode_midi", [](py::bytes data, double time_s) {
     const std::string bytes = data;
     MidiParserState s;
@@ -107,23 +96,8 @@ void bind_midi_devices(py::module_& m) {
   }, py::arg("notes") = 16, py::arg("step_s") = 0.25, py::arg("start_s") = 0.5, py::arg("channel") = 0,
      "A short scripted performance (messages dict, times in seconds from the fake's start).");
 
-  auto fake_options = [](py::object script, double jitter_s, std::uint64_t seed, bool running_status,
-                         bool interleave_realtime, bool send_sysex, double disconnect_at_s, double duration_s,
-                         bool realtime) {
-    FakeMidiOptions o;
-    o.script = script.is_none() ? fake_midi_script() : messages_from(script.cast<py::dict>());
-    o.jitter_s = jitter_s;
-    o.seed = seed;
-    o.running_status = running_status;
-    o.interleave_realtime = interleave_realtime;
-    o.send_sysex = send_sysex;
-    o.disconnect_at_s = disconnect_at_s;
-    o.duration_s = duration_s;
-    o.realtime = realtime;
-    return o;
-  };
   m.def("midi_fake_device",
-        [fake_options](py::object script, double jitter_s, std::uint64_t seed, bool running_status,
+        [](py::object script, double jitter_s, std::uint64_t seed, bool running_status,
                        bool interleave_realtime, bool send_sysex, double disconnect_at_s, double duration_s,
                        bool realtime, std::shared_ptr<Clock> clock) {
           if (!clock) clock = steady_clock();
@@ -138,12 +112,16 @@ void bind_midi_devices(py::module_& m) {
         "A fake keyboard playing `script` (a messages dict; None: fake_midi_script()) with jitter, running "
         "status, interleaved realtime bytes, a sysex and an optional disconnection.");
   m.def("fake_midi_arrivals",
-        [fake_options](py::object script, double jitter_s, std::uint64_t seed) {
+        [](py::object script, double jitter_s, std::uint64_t seed) {
           const auto o = fake_options(script, jitter_s, seed, true, true, true, -1.0, 0.0, true);
           return to_numpy(fake_midi_arrivals(o));
         },
         py::arg("script") = py::none(), py::arg("jitter_s") = 0.0, py::arg("seed") = 1,
         "When each scripted message arrives (seconds after the fake's start).");
+}
+
+// MIDI inputs: replays, ALSA ports, and a take's song from messages.
+void bind_midi_devices(py::module_& m) {
   m.def("midi_replay_device",
         [](py::object source, double speed, bool keep_times, std::shared_ptr<Clock> clock) {
           return replay_handle<MidiDeviceHandle>(make_midi_replay_device, source, speed, keep_times, clock);
@@ -223,6 +201,9 @@ void bind_midi_recorder(py::module_& m) {
 }  // namespace
 
 void bind_midi_input(py::module_& m) {
+  bind_device_handle<MidiDeviceHandle>(m, "MidiDevice", "A MIDI input not yet started (give it to a MidiRecorder).",
+                                       device_identity_dict);
+  bind_midi_fakes(m);
   bind_midi_devices(m);
   bind_midi_recorder(m);
 }

@@ -273,6 +273,16 @@ inline py::array_t<double> to_matrices(const core::RowMatrix& m) {
   return shaped(m, {static_cast<py::ssize_t>(m.rows()), py::ssize_t{4}, py::ssize_t{4}});
 }
 
+// 4 x 4 matrices as an N x 4 x 4 array, each row-major.
+inline py::array_t<double> to_matrices(const std::vector<core::Mat4>& matrices) {
+  py::array_t<double> out({static_cast<py::ssize_t>(matrices.size()), py::ssize_t{4}, py::ssize_t{4}});
+  double* d = out.mutable_data();
+  for (const auto& m : matrices)
+    for (int r = 0; r < 4; ++r)
+      for (int c = 0; c < 4; ++c) *d++ = m(r, c);
+  return out;
+}
+
 // Pairs (e.g. (start, end) in seconds) as an N x 2 array.
 inline py::array_t<double> pairs_array(const std::vector<std::pair<double, double>>& pairs) {
   py::array_t<double> a({static_cast<py::ssize_t>(pairs.size()), py::ssize_t{2}});
@@ -288,6 +298,14 @@ inline py::array_t<double> pairs_array(const std::vector<std::pair<double, doubl
 inline py::bytes to_bytes(const std::string& s) { return py::bytes(s.data(), s.size()); }
 inline py::bytes to_bytes(const std::vector<std::uint8_t>& b) {
   return py::bytes(reinterpret_cast<const char*>(b.data()), b.size());
+}
+
+// Every element of `items` converted by `to_python` (element -> py object).
+template <class T, class F>
+py::list list_of(const std::vector<T>& items, F&& to_python) {
+  py::list out;
+  for (const auto& x : items) out.append(to_python(x));
+  return out;
 }
 
 // ---- Dicts ----------------------------------------------------------------

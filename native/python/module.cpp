@@ -17,25 +17,41 @@ void bind_midi_input(py::module_& m);
 void bind_posemap(py::module_& m);
 }  // namespace midimotion::python
 
+namespace {
+
+using namespace midimotion::python;
+
+// The tracker bindings, then MIDI input, whose MidiRecorder uses their Clock.
+void bind_capture_and_midi_input(py::module_& m) {
+  bind_capture(m);
+  bind_midi_input(m);
+}
+
+// Each native module's submodule of _core, in binding order.
+struct Submodule {
+  const char* name;
+  const char* doc;
+  void (*bind)(py::module_&);
+};
+const Submodule kSubmodules[] = {
+    {"io", "MIDI, ASF/AMC, BVH, CSV takes, raw tracker recordings", bind_io},
+    {"music", "Music analysis (SPEC 3)", bind_music},
+    {"motion", "Motion analysis (SPEC 2)", bind_motion},
+    {"learn", "Networks, SCG training, models (SPEC 4)", bind_learn},
+    {"generate", "Generation and IK (SPEC 5)", bind_generate},
+    {"capture", "Tracker devices and recording (SPEC 6)", bind_capture_and_midi_input},
+    {"posemap", "Pose maps: Isomap and LLE of postures, k-nearest blending (SPEC 6)", bind_posemap},
+};
+
+}  // namespace
+
 PYBIND11_MODULE(_core, m) {
-  using namespace midimotion::python;
   m.doc() = "MIDI Motion native core";
   m.attr("__version__") = MIDIMOTION_VERSION;
   bind_core(m);  // first: registers the error translator the others rely on
   bind_rotation(m);
-  auto io = m.def_submodule("io", "MIDI, ASF/AMC, BVH, CSV takes, raw tracker recordings");
-  bind_io(io);
-  auto music = m.def_submodule("music", "Music analysis (SPEC 3)");
-  bind_music(music);
-  auto motion = m.def_submodule("motion", "Motion analysis (SPEC 2)");
-  bind_motion(motion);
-  auto learn = m.def_submodule("learn", "Networks, SCG training, models (SPEC 4)");
-  bind_learn(learn);
-  auto generate = m.def_submodule("generate", "Generation and IK (SPEC 5)");
-  bind_generate(generate);
-  auto capture = m.def_submodule("capture", "Tracker devices and recording (SPEC 6)");
-  bind_capture(capture);
-  bind_midi_input(capture);  // MIDI input: after bind_capture, whose Clock it uses
-  auto posemap = m.def_submodule("posemap", "Pose maps: Isomap and LLE of postures, k-nearest blending (SPEC 6)");
-  bind_posemap(posemap);
+  for (const Submodule& s : kSubmodules) {
+    py::module_ sub = m.def_submodule(s.name, s.doc);
+    s.bind(sub);
+  }
 }

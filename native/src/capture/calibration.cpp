@@ -52,4 +52,16 @@ core::Vec3 to_body(const io::TrackerCalibration& c, const core::Vec3& p) {
   return c.rotation * (p - c.origin);
 }
 
+core::RowMatrix points_to_body(const io::TrackerCalibration& c, const core::RowMatrix& tracker_points) {
+  if (tracker_points.cols() != 3) {
+    core::Location where;
+    where.field = "points";
+    throw core::Error(core::ErrorKind::kInvalidArgument, "expected an (N, 3) array", where);
+  }
+  core::RowMatrix out(tracker_points.rows(), 3);
+  for (Eigen::Index i = 0; i < tracker_points.rows(); ++i)
+    out.row(i) = to_body(c, tracker_points.row(i).transpose()).transpose();
+  return out;
+}
+
 }  // namespace midimotion::capture

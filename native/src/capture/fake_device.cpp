@@ -219,4 +219,11 @@ std::unique_ptr<Device> make_replay_device(io::RawRecording recording, const Rep
                                         clock ? std::move(clock) : steady_clock(), std::move(path));
 }
 
+core::RowMatrix fake_truth_positions(const FakeOptions& options, int sensor, const std::vector<double>& times_s) {
+  core::RowMatrix out(static_cast<Eigen::Index>(times_s.size()), 3);
+  for (std::size_t i = 0; i < times_s.size(); ++i)
+    out.row(static_cast<Eigen::Index>(i)) = fake_truth(options, sensor, times_s[i]).position.transpose();
+  return out;
+}
+
 }  // namespace midimotion::capture

@@ -80,4 +80,23 @@ std::vector<std::uint8_t> encode_midi_message(const MidiMessage& m) {
   return bytes;
 }
 
+std::vector<MidiMessage> midi_messages_from_columns(const std::vector<double>& time_s, const std::vector<int>& status,
+                                                    const std::vector<int>& data1, const std::vector<int>& data2) {
+  auto refuse = [](const std::string& field, const char* rule) {
+    core::Location where;
+    where.field = field;
+    throw core::Error(core::ErrorKind::kInvalidArgument, rule, where);
+  };
+  const std::size_t n = time_s.size();
+  if (status.size() != n || data1.size() != n || data2.size() != n) refuse("messages", "arrays of different lengths");
+  std::vector<MidiMessage> out(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const int s = status[i], a = data1[i], b = data2[i];
+    if (s < 0x80 || s > 0xEF || a < 0 || a > 127 || b < 0 || b > 127)
+      refuse("messages[" + std::to_string(i) + "]", "status must be 0x80..0xEF and data bytes 0..127");
+    out[i] = {time_s[i], static_cast<std::uint8_t>(s), static_cast<std::uint8_t>(a), static_cast<std::uint8_t>(b)};
+  }
+  return out;
+}
+
 }  // namespace midimotion::capture

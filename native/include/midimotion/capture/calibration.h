@@ -25,4 +25,8 @@ io::TrackerCalibration calibrate(const core::Vec3& left_shoulder, const core::Ve
 // Tracker frame -> body frame (identity when the calibration is not valid).
 core::Vec3 to_body(const io::TrackerCalibration& c, const core::Vec3& tracker_point);
 
+// to_body of every row of an N x 3 matrix of tracker points; throws
+// Error(kInvalidArgument), field "points", for another column count.
+core::RowMatrix points_to_body(const io::TrackerCalibration& c, const core::RowMatrix& tracker_points);
+
 }  // namespace midimotion::capture

@@ -122,4 +122,7 @@ Enumeration enumerate_devices();
 
 bool hidapi_available();
 
+// fake_truth's position at each of `times_s`: one row (x, y, z) per time, metres.
+core::RowMatrix fake_truth_positions(const FakeOptions& options, int sensor, const std::vector<double>& times_s);
+
 }  // namespace midimotion::capture

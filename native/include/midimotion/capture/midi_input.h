@@ -134,4 +134,11 @@ Enumeration enumerate_midi_inputs();
 // no ALSA (kUnsupported).
 std::unique_ptr<Device> open_alsa_midi(const std::string& port, std::shared_ptr<Clock> clock);
 
+// Messages from four parallel columns (times in seconds; status 0x80..0xEF,
+// data bytes 0..127), as callers outside C++ hand them over. Throws
+// Error(kInvalidArgument): field "messages" when the lengths differ,
+// "messages[i]" for the first message out of range.
+std::vector<MidiMessage> midi_messages_from_columns(const std::vector<double>& time_s, const std::vector<int>& status,
+                                                    const std::vector<int>& data1, const std::vector<int>& data2);
+
 }  // namespace midimotion::capture
