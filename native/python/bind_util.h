@@ -98,7 +98,7 @@ namespace convert {
 // ---- Arrays in ------------------------------------------------------------
 
 // `obj` as an Array; throws naming `field` when it is not numeric.
-inline Array array_of(const py::handle& obj, const std::string& field, const char* expected) {
+inline Array array_arg(const py::handle& obj, const std::string& field, const char* expected) {
   Array a = Array::ensure(obj);
   if (!a) bad(field, expected);
   return a;
@@ -157,7 +157,7 @@ inline core::RowMatrix blocks_of(const Array& a, const char* field, py::ssize_t 
 
 // An N x 3 array of positions; frames >= 0 requires that many rows.
 inline core::Positions positions_of(const py::handle& obj, const char* field, py::ssize_t frames = -1) {
-  Array a = array_of(obj, field, "expected an array of shape (frames, 3)");
+  Array a = array_arg(obj, field, "expected an array of shape (frames, 3)");
   if (a.ndim() != 2 || a.shape(1) != 3) {
     const std::vector<py::ssize_t> shape(a.shape(), a.shape() + a.ndim());
     bad(field, "expected shape (frames, 3), got " + std::string(py::str(py::tuple(py::cast(shape)))));
@@ -171,7 +171,7 @@ inline core::Positions positions_of(const py::handle& obj, const char* field, py
 
 // Three numbers (any shape holding 3).
 inline core::Vec3 vec3_of(const py::handle& h, const char* field) {
-  Array a = array_of(h, field, "expected 3 numbers");
+  Array a = array_arg(h, field, "expected 3 numbers");
   if (a.size() != 3) bad(field, "expected 3 numbers");
   return {a.data()[0], a.data()[1], a.data()[2]};
 }
@@ -183,7 +183,7 @@ inline core::Vec3 vec3_of(const py::handle& h, const char* field, const core::Ve
 // The rotation part of a 3 x 3 or 4 x 4 matrix (3 x 4 and 4 x 3 too), row-major.
 inline core::Mat3 mat3_of(const py::handle& h, const char* field) {
   const char* expected = "expected a 3 x 3 rotation (or a 4 x 4 matrix whose rotation is used)";
-  Array a = array_of(h, field, expected);
+  Array a = array_arg(h, field, expected);
   if (a.ndim() != 2 || a.shape(0) < 3 || a.shape(1) < 3 || a.shape(0) > 4 || a.shape(1) > 4) bad(field, expected);
   core::Mat3 m;
   for (int r = 0; r < 3; ++r)
@@ -198,7 +198,7 @@ inline core::Mat3 mat3_of(const py::handle& h, const char* field, const core::Ma
 // A 4 x 4 matrix, row-major; `fallback` for None.
 inline core::Mat4 mat4_of(const py::handle& h, const char* field, const core::Mat4& fallback) {
   if (h.is_none()) return fallback;
-  Array a = array_of(h, field, "expected a 4 x 4 matrix");
+  Array a = array_arg(h, field, "expected a 4 x 4 matrix");
   if (a.ndim() != 2 || a.shape(0) != 4 || a.shape(1) != 4) bad(field, "expected a 4 x 4 matrix");
   core::Mat4 m;
   for (int r = 0; r < 4; ++r)
@@ -209,7 +209,7 @@ inline core::Mat4 mat4_of(const py::handle& h, const char* field, const core::Ma
 // frames x 4 x 4 (or frames x 16) matrices as frames x 16 row-major; None: empty.
 inline core::RowMatrix matrices_of(const py::handle& h, const char* field) {
   if (h.is_none()) return core::RowMatrix();
-  Array a = array_of(h, field, "expected frames x 4 x 4 matrices");
+  Array a = array_arg(h, field, "expected frames x 4 x 4 matrices");
   const bool ok = (a.ndim() == 3 && a.shape(1) == 4 && a.shape(2) == 4) || (a.ndim() == 2 && a.shape(1) == 16);
   if (!ok) bad(field, "expected frames x 4 x 4 matrices");
   core::RowMatrix m(a.shape(0), 16);
@@ -220,7 +220,7 @@ inline core::RowMatrix matrices_of(const py::handle& h, const char* field) {
 // The rotation parts of frames x 4 x 4 or frames x 3 x 3 matrices, row-major.
 inline std::vector<core::Mat3> rotations_of(const py::handle& obj, const char* field) {
   const char* expected = "expected an array of shape (frames, 4, 4) or (frames, 3, 3)";
-  Array a = array_of(obj, field, expected);
+  Array a = array_arg(obj, field, expected);
   if (a.ndim() != 3 || !((a.shape(1) == 4 && a.shape(2) == 4) || (a.shape(1) == 3 && a.shape(2) == 3)))
     bad(field, expected);
   const py::ssize_t n = a.shape(0), k = a.shape(1);
@@ -229,6 +229,18 @@ inline std::vector<core::Mat3> rotations_of(const py::handle& obj, const char* f
   for (py::ssize_t f = 0; f < n; ++f)
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) out[static_cast<std::size_t>(f)](r, c) = d[(f * k + r) * k + c];
+  return out;
+}
+
+// An N x 2 array of pairs (e.g. phrases as (start_s, end_s)); None or an
+// empty array: none.
+inline std::vector<std::pair<double, double>> pairs_of(const py::handle& h, const char* field) {
+  std::vector<std::pair<double, double>> out;
+  if (h.is_none()) return out;
+  Array a = array_arg(h, field, "expected an N x 2 array of (start_s, end_s)");
+  if (a.size() == 0) return out;
+  if (a.ndim() != 2 || a.shape(1) != 2) bad(field, "expected an N x 2 array of (start_s, end_s)");
+  for (py::ssize_t i = 0; i < a.shape(0); ++i) out.emplace_back(a.data()[2 * i], a.data()[2 * i + 1]);
   return out;
 }
 
