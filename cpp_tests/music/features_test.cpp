@@ -456,3 +456,13 @@ TEST(MusicFeatures, InconsistentMeterIsRefusedNamingTheBeat) {
 }
 
 }  // namespace
+
+TEST(Features, TimesAreFrameIndexOverFps) {
+  mm::music::Features f;
+  f.fps = 30.0;
+  f.spatial = mm::core::RowMatrix::Zero(4, 41);
+  const auto t = f.times();
+  ASSERT_EQ(t.size(), 4u);
+  EXPECT_EQ(t[0], 0.0);
+  EXPECT_DOUBLE_EQ(t[3], 0.1);
+}

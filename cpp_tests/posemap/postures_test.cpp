@@ -113,3 +113,14 @@ TEST(BlendPostures, TwoFramesBlendOnTheArcBetweenThem) {
     }
   }
 }
+
+TEST(PostureDistance, TheMatrixFormEqualsThePointerFormAndChecksItsSizes) {
+  midimotion::core::RowMatrix a(1, 8), b(1, 8);
+  a << 1, 0, 0, 0, 0.6, 0.8, 0, 0;
+  b << 0.6, 0, 0.8, 0, 1, 0, 0, 0;
+  const std::vector<double> w = {1.0, 2.0};
+  EXPECT_EQ(pm::posture_distance(a, b, w), pm::posture_distance(a.data(), b.data(), 2, w.data()));
+  EXPECT_EQ(pm::posture_distance(a, b, {}), pm::posture_distance(a.data(), b.data(), 2, nullptr));
+  EXPECT_THROW(pm::posture_distance(a, midimotion::core::RowMatrix(1, 4), {}), midimotion::core::Error);
+  EXPECT_THROW(pm::posture_distance(a, b, {1.0}), midimotion::core::Error);
+}
