@@ -86,7 +86,7 @@ void bind_generate(py::module_& m) {
         job.retarget.rig_arm_length = rig_arm_length;
         job.retarget.performer_shoulder = vec3_of(performer_shoulder, "performer_shoulder", core::Vec3::Zero());
         job.retarget.rig_shoulder = vec3_of(rig_shoulder, "rig_shoulder", core::Vec3::Zero());
-        job.phrases = phrases_of(phrases);
+        job.phrases = pairs_of(phrases, "phrases");
         job.frames = frames;
         job.min_hump_prominence = min_hump_prominence;
         generate::HandMotion motion;

@@ -99,15 +99,6 @@ py::list bones_list(const generate::RigVariation& v) {
   return out;
 }
 
-py::array_t<double> phrases_array(const std::vector<std::pair<double, double>>& phrases) {
-  py::array_t<double> out({static_cast<py::ssize_t>(phrases.size()), py::ssize_t{2}});
-  for (std::size_t i = 0; i < phrases.size(); ++i) {
-    out.mutable_data()[2 * i] = phrases[i].first;
-    out.mutable_data()[2 * i + 1] = phrases[i].second;
-  }
-  return out;
-}
-
 generate::KeyChoice key_choice(const std::string& name) {
   if (name == "EVERY_FRAME") return generate::KeyChoice::kEveryFrame;
   if (name == "REDUCED") return generate::KeyChoice::kReduced;
@@ -157,7 +148,7 @@ void bind_rig_variation(py::module_& m) {
                              },
                              "{'left', 'right'}: as generate_hand returns")
       .def_property_readonly("trained", [](const V& v) { return py::make_tuple(v.motion.trained[0], v.motion.trained[1]); })
-      .def_property_readonly("phrases", [](const V& v) { return phrases_array(v.phrases); }, "N x 2 (start_s, end_s)")
+      .def_property_readonly("phrases", [](const V& v) { return pairs_array(v.phrases); }, "N x 2 (start_s, end_s)")
       .def_property_readonly("solution",
                              [](const V& v) {
                                py::dict d;

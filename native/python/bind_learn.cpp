@@ -28,6 +28,8 @@ namespace midimotion::python {
 
 namespace {
 
+using namespace convert;
+
 using learn::HandModel;
 using learn::Model;
 using learn::Network;
@@ -42,35 +44,6 @@ int hand_index(const py::object& hand) {
   const int i = hand.cast<int>();
   if (i != 0 && i != 1) bad("hand", "must be 'left', 'right', 0 or 1");
   return i;
-}
-
-// A row-major double matrix from an array-like, with a clear error naming
-// the field on a wrong shape (cols < 0: any).
-core::RowMatrix matrix_arg(const py::handle& obj, const std::string& field, Eigen::Index cols) {
-  auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obj);
-  if (!a) bad(field, "must be a numeric array");
-  if (a.ndim() == 1 && cols == 1) {
-    core::RowMatrix m(a.shape(0), 1);
-    std::copy(a.data(), a.data() + a.size(), m.data());
-    return m;
-  }
-  if (a.ndim() != 2) bad(field, "must be a 2-D array (frames x columns)");
-  if (cols >= 0 && a.shape(1) != cols)
-    bad(field, "must have " + std::to_string(cols) + " columns, has " +
-                            std::to_string(a.shape(1)));
-  core::RowMatrix m(a.shape(0), a.shape(1));
-  if (a.size() > 0) std::copy(a.data(), a.data() + a.size(), m.data());
-  return m;
-}
-
-std::vector<double> vector_arg(const py::handle& obj, const std::string& field) {
-  auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obj);
-  if (!a || a.ndim() != 1) bad(field, "must be a 1-D numeric array");
-  return std::vector<double>(a.data(), a.data() + a.size());
-}
-
-py::object item(const py::dict& d, const char* key) {
-  return d.contains(key) ? py::reinterpret_borrow<py::object>(d[key]) : py::none();
 }
 
 learn::HandTargetData hand_targets(const py::object& obj, const std::string& field) {

@@ -14,14 +14,7 @@ namespace midimotion::python {
 
 namespace {
 
-core::MotionParams motion_params(const py::object& params) {
-  if (params.is_none()) return core::MotionParams{};
-  if (py::isinstance<py::dict>(params)) {
-    py::object cls = py::module_::import("midimotion._core").attr("MotionParams");
-    return cls.attr("from_dict")(params).cast<core::MotionParams>();
-  }
-  return params.cast<core::MotionParams>();
-}
+using namespace convert;
 
 motion::PerformerHabits habits_from(const py::object& obj) {
   motion::PerformerHabits h;
@@ -49,17 +42,6 @@ motion::PerformerHabits habits_from(const py::object& obj) {
   }
   h.validate();
   return h;
-}
-
-py::dict habits_to(motion::PerformerHabits h) {
-  py::dict d;
-  h.visit([&](const char* name, double& value) { d[name] = value; });
-  return d;
-}
-
-template <class T>
-T item_or(const py::dict& d, const char* key, T dflt) {
-  return d.contains(key) ? d[key].cast<T>() : dflt;
 }
 
 motion::PieceTakes piece_from(const py::handle& obj, std::size_t index) {
@@ -144,7 +126,7 @@ void bind_analysis(py::module_& m) {
         [](const py::list& pieces, py::object params, double fps) {
           std::vector<motion::PieceTakes> in;
           for (std::size_t i = 0; i < pieces.size(); ++i) in.push_back(piece_from(pieces[i], i));
-          const core::MotionParams p = motion_params(params);
+          const core::MotionParams p = params_or<core::MotionParams>(params, "MotionParams");
           py::gil_scoped_release release;
           return motion::analyse(in, p, fps);
         },
@@ -159,7 +141,7 @@ void bind_analysis(py::module_& m) {
 
 // The SYNTHETIC reference performer.
 void bind_performer(py::module_& m) {
-  m.def("performer_habits", []() { return habits_to({}); },
+  m.def("performer_habits", []() { return fields_dict(motion::PerformerHabits{}); },
         "The reference performer's default habits (a dict; see reference_performer.h).");
   m.def("perform",
         [](const core::NoteArrays& notes, int program, py::object habits, std::uint64_t seed, double fps,

@@ -10,34 +10,19 @@ namespace py = pybind11;
 
 namespace midimotion::python {
 
-namespace {
-
-core::RowMatrix rows_of(const Array& a, const char* field) {
-  if (a.ndim() != 2) bad(field, "expected an N x channels array");
-  core::RowMatrix m(a.shape(0), a.shape(1));
-  if (a.size()) std::memcpy(m.data(), a.data(), sizeof(double) * static_cast<std::size_t>(a.size()));
-  return m;
-}
-
-py::array_t<double> array_of(const core::RowMatrix& m) {
-  py::array_t<double> out({static_cast<py::ssize_t>(m.rows()), static_cast<py::ssize_t>(m.cols())});
-  if (m.size()) std::memcpy(out.mutable_data(), m.data(), sizeof(double) * static_cast<std::size_t>(m.size()));
-  return out;
-}
-
-}  // namespace
+using namespace convert;
 
 void bind_rotation(py::module_& m) {
   m.def(
       "rotations_to_quaternions",
       [](const Array& values, const std::string& mode) {
-        const core::RowMatrix v = rows_of(values, "values");
+        const core::RowMatrix v = matrix_of(values, "values");
         core::RowMatrix q;
         {
           py::gil_scoped_release release;
           q = core::rotations_to_quaternions(v, mode);
         }
-        return array_of(q);
+        return to_array(q);
       },
       py::arg("values"), py::arg("mode"),
       "Rows of a pose bone's rotation channels (N x 4 for QUATERNION (w x y z) and AXIS_ANGLE (angle x y z), "
@@ -45,7 +30,7 @@ void bind_rotation(py::module_& m) {
   m.def(
       "quaternions_to_rotations",
       [](const Array& quats, const std::string& mode, py::object previous) {
-        const core::RowMatrix q = rows_of(quats, "quaternions");
+        const core::RowMatrix q = matrix_of(quats, "quaternions");
         core::Vec3 prev = core::Vec3::Zero();
         if (!previous.is_none()) {
           const Array p = py::cast<Array>(previous);
@@ -57,7 +42,7 @@ void bind_rotation(py::module_& m) {
           py::gil_scoped_release release;
           out = core::quaternions_to_rotations(q, mode, previous.is_none() ? nullptr : &prev);
         }
-        return array_of(out);
+        return to_array(out);
       },
       py::arg("quaternions"), py::arg("mode"), py::arg("previous") = py::none(),
       "Quaternions (N x 4, w x y z) as a pose bone's rotation channels in mode: normalised quaternions, "
