@@ -18,12 +18,12 @@
 #include "midimotion/generate/generator.h"
 #include "midimotion/generate/ik.h"
 #include "midimotion/generate/keys.h"
+#include "midimotion/generate/model_generation.h"
+#include "midimotion/generate/quartic.h"
 #include "midimotion/io/bvh_writer.h"
 #include "midimotion/io/skeleton.h"
-#include "midimotion/generate/model_generation.h"
 #include "midimotion/learn/model.h"
 #include "midimotion/music/features.h"
-#include "midimotion/generate/quartic.h"
 
 namespace py = pybind11;
 
@@ -31,12 +31,10 @@ namespace midimotion::python {
 
 void bind_generate_rig(py::module_& m);
 
-void bind_generate(py::module_& m) {
-  bind_generate_rig(m);
-  m.attr("QUARTIC_SPEED_FACTOR") = generate::kQuarticSpeedFactor;
-  m.attr("QUARTIC_ACCEL_FACTOR") = generate::kQuarticAccelFactor;
-  m.attr("EULER_ORDERS") = py::make_tuple("XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX");
+namespace {
 
+// The quartic segments (generate/quartic.h).
+void bind_quartic(py::module_& m) {
   m.def("min_segment_duration", &generate::min_segment_duration, py::arg("amplitude"),
         py::arg("v_max"), py::arg("a_max"), py::arg("speed_factor") = 1.0,
         "Shortest duration (s) of one quartic segment of rise `amplitude` (m) within v_max "
@@ -63,7 +61,10 @@ void bind_generate(py::module_& m) {
       py::arg("start_accel") = 0.0,
       "The chained quartic through control points (t_i, p_i) with zero velocity at each, "
       "sampled at frames i / fps: dict(values, velocities, clamps, segment_accel).");
+}
 
+// One hand's motion from predicted curves (generate/generator.h).
+void bind_hand_generation(py::module_& m) {
   m.def(
       "generate_hand",
       [](Array peak, Array mu_m, Array sigma_m, Array mu_v, Array sigma_v, double curve_fps,
@@ -116,7 +117,10 @@ Returns dict: positions (frames x 3, body frame, m), velocities (frames x 3, m/s
 peak_times_s, peak_probability, control_times_s, control_points (x 3), axes_rad, fps,
 report {humps, candidates, peaks, trimmed, clamps, minima_first, minima_second,
 minima_centre, axis_changes, resampled, unreachable, t_seg_min_s}.)doc");
+}
 
+// Both hands from a model and features (generate/model_generation.h).
+void bind_model_generation(py::module_& m) {
   m.def(
       "generate",
       [](const learn::Model& model, const music::Features& features, py::object params,
@@ -158,8 +162,10 @@ performer's); rig_shoulders: (left, right) body-frame shoulder positions of the 
 frames: output frames (-1 covers the features). Returns dict: take (core.Take, body frame,
 retargeted), left / right (as generate_hand), trained (bool, bool): an untrained hand
 rests at its motion centre.)doc");
+}
 
-  // ---- IK ---------------------------------------------------------------
+// The arm IK (generate/ik.h).
+void bind_arm_ik(py::module_& m) {
   m.def(
       "solve_arm",
       [](py::object upper_arm, py::object forearm, py::object hand, Array targets,
@@ -226,7 +232,10 @@ elbow, wrist (frames x 3 solved positions), roll (phi_z per frame), unreachable 
 clamped to the reachable shell) and unreachable_fraction (of the frames), max_target_distance
 (largest shoulder-to-target distance, armature units) and max_reach_ratio (that over
 upper_length + lower_length), upper_length, lower_length.)doc");
+}
 
+// What the IK's results are checked with: the wrist of given rotations, how an evaluated rig follows.
+void bind_ik_checks(py::module_& m) {
   m.def(
       "wrist_positions",
       [](py::object upper_arm, py::object forearm, py::object hand, Array upper, const std::string& upper_mode,
@@ -297,21 +306,10 @@ evaluated_parent (N x 4 x 4, the upper arm's parent as assumed and as evaluated)
 compared in that parent's frame. Returns dict max_error,
 median_error (head distances, armature units), max_angle_deg, frames_off (beyond either
 tolerance), frames.)doc");
+}
 
-  m.def(
-      "chain_offset",
-      [](py::object ancestor_pose, py::object parent_rest, py::object parent_pose, py::object bone_rest) {
-        return to_array(core::RowMatrix(generate::chain_offset(
-            mat4_of(ancestor_pose, "ancestor_pose", core::Mat4::Identity()),
-            mat4_of(parent_rest, "parent_rest", core::Mat4::Identity()),
-            mat4_of(parent_pose, "parent_pose", core::Mat4::Identity()),
-            mat4_of(bone_rest, "bone_rest", core::Mat4::Identity()))));
-      },
-      py::arg("ancestor_pose"), py::arg("parent_rest"), py::arg("parent_pose"), py::arg("bone_rest"),
-      R"doc(Chain transform C = ancestor_pose^-1 parent_pose parent_rest^-1 bone_rest (4x4, armature
-space): where a bone sits in its mapped ancestor's pose frame, through its real parent, when
-its own local transform is the identity (ik.h, "Bones in between").)doc");
-
+// Linear key reduction and its bound at the wrist (generate/keys.h).
+void bind_key_reduction(py::module_& m) {
   m.def(
       "reduce_keys",
       [](Array values, const std::string& mode, double tolerance_deg) {
@@ -351,7 +349,10 @@ error of the rebuilt curves), max_channel_error, total_keys.)doc");
         py::arg("upper_length"), py::arg("forearm_length"),
         "Largest wrist displacement (length units) for upper arm and forearm rotation errors in degrees "
         "(generate/keys.h).");
+}
 
+// Sparse Bezier keys (generate/keys.h).
+void bind_sparse_keys(py::module_& m) {
   m.def(
       "fit_sparse_keys",
       [](Array values, const std::string& mode, double tolerance_deg, std::vector<double> control_times_s,
@@ -398,6 +399,23 @@ keys x 2 arrays of (scene frame, value) with keys at first_frame + index, for 'F
 handles and 'BEZIER' interpolation; frames, the key indices), max_error_deg (largest
 rotation error of the rebuilt curves), max_channel_error, total_keys, structural_keys, rebuilt
 (frames x channels: the curves evaluated at every frame).)doc");
+}
+
+// The body frame, armature space and chain transforms (generate/ik.h); the BVH of a take's arms.
+void bind_frames(py::module_& m) {
+  m.def(
+      "chain_offset",
+      [](py::object ancestor_pose, py::object parent_rest, py::object parent_pose, py::object bone_rest) {
+        return to_array(core::RowMatrix(generate::chain_offset(
+            mat4_of(ancestor_pose, "ancestor_pose", core::Mat4::Identity()),
+            mat4_of(parent_rest, "parent_rest", core::Mat4::Identity()),
+            mat4_of(parent_pose, "parent_pose", core::Mat4::Identity()),
+            mat4_of(bone_rest, "bone_rest", core::Mat4::Identity()))));
+      },
+      py::arg("ancestor_pose"), py::arg("parent_rest"), py::arg("parent_pose"), py::arg("bone_rest"),
+      R"doc(Chain transform C = ancestor_pose^-1 parent_pose parent_rest^-1 bone_rest (4x4, armature
+space): where a bone sits in its mapped ancestor's pose frame, through its real parent, when
+its own local transform is the identity (ik.h, "Bones in between").)doc");
 
   m.def(
       "write_bvh",
@@ -451,7 +469,10 @@ Zrotation Xrotation Yrotation in degrees). Segment lengths from the take's arm l
       },
       py::arg("positions"), py::arg("origin"), py::arg("rotation") = py::none(),
       "Armature-space positions (N x 3) to the body frame: rotation^T @ (p - origin).");
+}
 
+// Euler conversions in bulk (core/rotation.h).
+void bind_euler(py::module_& m) {
   m.def(
       "euler_to_matrix",
       [](Array angles, const std::string& order) {
@@ -490,6 +511,24 @@ Zrotation Xrotation Yrotation in degrees). Segment lengths from the take's arm l
       },
       py::arg("matrices"), py::arg("order") = "XYZ",
       "Continuous Euler angles (N x 3, x y z by axis) of rotations (N x 3 x 3) in a Blender order.");
+}
+
+}  // namespace
+
+void bind_generate(py::module_& m) {
+  bind_generate_rig(m);
+  m.attr("QUARTIC_SPEED_FACTOR") = generate::kQuarticSpeedFactor;
+  m.attr("QUARTIC_ACCEL_FACTOR") = generate::kQuarticAccelFactor;
+  m.attr("EULER_ORDERS") = py::make_tuple("XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX");
+  bind_quartic(m);
+  bind_hand_generation(m);
+  bind_model_generation(m);
+  bind_arm_ik(m);
+  bind_ik_checks(m);
+  bind_key_reduction(m);
+  bind_sparse_keys(m);
+  bind_frames(m);
+  bind_euler(m);
 }
 
 }  // namespace midimotion::python
