@@ -82,7 +82,8 @@ def test_build_equals_the_native_call_on_the_actions_postures(make_rigs, method)
     data = pm.read_postures(rig, [bpy.data.actions["Dance"]], loaded.bones)
     quats = _mm()._core.posemap.prepare_postures(data["quats"], data["starts"])
     expected = _mm()._core.posemap.embed_postures(quats, params=dict(method=method, neighbours=8))
-    np.testing.assert_allclose(loaded.points, pm._normalised(expected), atol=1e-9)
+    lo, hi = expected.min(axis=0), expected.max(axis=0)  # the map's units: centred, the larger side spans 1
+    np.testing.assert_allclose(loaded.points, (expected - 0.5 * (lo + hi)) / (hi - lo).max(), atol=1e-9)
     assert np.isfinite(loaded.points).all()
     assert len(obj.data.polygons) == FRAMES
 

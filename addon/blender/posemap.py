@@ -204,14 +204,6 @@ class PoseMapJob(BackgroundJob):
 
 # ---- the map object -------------------------------------------------------------
 
-def _normalised(points):
-    """Points centred and scaled so the larger side spans 1 (the map's units)."""
-    p = np.asarray(points, dtype=np.float64)
-    lo, hi = p.min(axis=0), p.max(axis=0)
-    span = max(float((hi - lo).max()), 1e-300)
-    return (p - 0.5 * (lo + hi)) / span
-
-
 def _colours(action_index, frames, n_actions):
     out = np.empty((len(frames), 4), dtype=np.float32)
     for a in range(n_actions):
@@ -266,7 +258,7 @@ def store_map(scene, prepared, points):
     """Creates the map object beside the armature (standing, facing -Y, as
     tall as the rig) and its blend point; returns the map object."""
     arm = bpy.data.objects[prepared["armature"]]
-    pts = _normalised(points)
+    pts = midimotion._core.posemap.to_map_units(np.ascontiguousarray(points, dtype=np.float64))
     name = "%s Pose Map" % arm.name
     me = _map_mesh(name, pts, _colours(prepared["action_index"], prepared["frames"], len(prepared["actions"])))
     me.materials.append(_material())

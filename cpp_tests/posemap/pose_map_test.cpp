@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "midimotion/core/error.h"
 #include "posemap_test_util.h"
@@ -75,4 +76,21 @@ TEST(PoseMapQuery, KLargerThanTheMapIsClampedAndBadInputIsRefused) {
   EXPECT_THROW(map.query(std::nan(""), 0.0, 1), core::Error);
   EXPECT_THROW(pm::PoseMap(core::RowMatrix::Zero(3, 2), core::RowMatrix::Ones(2, 4)), core::Error);
   EXPECT_THROW(pm::PoseMap(core::RowMatrix::Zero(3, 2), core::RowMatrix::Zero(3, 4)), core::Error);
+}
+
+TEST(MapUnits, CentredWithTheLargerSideSpanningOneAndTheShapeKept) {
+  core::RowMatrix p(4, 2);
+  p << 2, 10, 6, 11, 4, 12, 3, 10.5;  // box x [2, 6], y [10, 12]
+  const core::RowMatrix u = pm::to_map_units(p);
+  EXPECT_DOUBLE_EQ(u.col(0).maxCoeff() - u.col(0).minCoeff(), 1.0);
+  EXPECT_DOUBLE_EQ(u.col(1).maxCoeff() - u.col(1).minCoeff(), 0.5);
+  EXPECT_DOUBLE_EQ(u.col(0).maxCoeff() + u.col(0).minCoeff(), 0.0);
+  EXPECT_DOUBLE_EQ(u.col(1).maxCoeff() + u.col(1).minCoeff(), 0.0);
+  for (Eigen::Index i = 0; i < 4; ++i) EXPECT_NEAR(u(i, 0) * 4.0 + 4.0, p(i, 0), 1e-12);  // one scale for both
+  core::RowMatrix same = core::RowMatrix::Constant(3, 2, 7.0);
+  EXPECT_TRUE(pm::to_map_units(same).isZero());
+  core::RowMatrix bad = p;
+  bad(1, 1) = std::nan("");
+  EXPECT_THROW(pm::to_map_units(bad), core::Error);
+  EXPECT_THROW(pm::to_map_units(core::RowMatrix::Zero(3, 3)), core::Error);
 }

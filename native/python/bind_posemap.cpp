@@ -99,6 +99,9 @@ void bind_embedding(py::module_& m) {
 
 // The built map and its k-nearest query.
 void bind_pose_map(py::module_& m) {
+  m.def("to_map_units", [](const Array& points) { return to_array(posemap::to_map_units(matrix_of(points, "points"))); },
+        py::arg("points"),
+        "Embedded points (N x 2) centred and scaled so the larger side of their box spans 1 (pose_map.h).");
   py::class_<posemap::PoseMap>(m, "PoseMap", "Map points and postures, with the k-nearest query.")
       .def(py::init([](const Array& points, const Array& quats) {
              core::RowMatrix p = matrix_of(points, "points"), q = postures_of(quats);

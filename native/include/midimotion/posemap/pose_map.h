@@ -44,6 +44,13 @@ struct QueryResult {
   std::vector<double> weight;   // [D] Query; sum 1
 };
 
+// [D] Map units. The embedding's points (N x 2, finite) centred on the
+// middle of their bounding box and scaled so its larger side spans 1, the
+// units the map object is drawn in. All points equal: all at the origin.
+// Throws kInvalidArgument naming "points" on a wrong shape or non-finite
+// points.
+core::RowMatrix to_map_units(const core::RowMatrix& points);
+
 class PoseMap {
  public:
   // `points` N x 2 (finite), `quats` N x 4B postures (a quaternion off unit
