@@ -5,13 +5,12 @@
 
 #include "midimotion/capture/device.h"
 #include "midimotion/core/limits.h"
+#include "midimotion/core/math.h"
 #include "internal.h"
 
 namespace midimotion::capture {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 using internal::invalid;
 
@@ -196,9 +195,9 @@ SensorState fake_truth(const FakeOptions& o, int sensor, double t) {
     const core::Vec3 rest = shoulder + core::Vec3(0, -0.6, 0);
     const double u = t - dance;
     const double ph = sensor == 0 ? 0.0 : 1.3;
-    const core::Vec3 moving(0.2 * side + 0.15 * side * std::sin(2 * kPi * 0.5 * u + ph),
-                            -0.2 + 0.25 * std::sin(2 * kPi * 0.7 * u + ph),
-                            0.35 + 0.1 * std::cos(2 * kPi * 0.3 * u + ph));
+    const core::Vec3 moving(0.2 * side + 0.15 * side * std::sin(2 * core::kPi * 0.5 * u + ph),
+                            -0.2 + 0.25 * std::sin(2 * core::kPi * 0.7 * u + ph),
+                            0.35 + 0.1 * std::cos(2 * core::kPi * 0.3 * u + ph));
     const double w = t < dance ? 0.0 : smoothstep(u / 0.5);
     body = (1 - w) * rest + w * moving;
   }

@@ -44,4 +44,19 @@ Error::Error(ErrorKind kind, std::string message, Location where)
 
 std::string Warning::describe() const { return compose(message, where); }
 
+Error field_error(ErrorKind kind, std::string field, std::string message, std::string path) {
+  Location where;
+  where.path = std::move(path);
+  where.field = std::move(field);
+  return Error(kind, std::move(message), std::move(where));
+}
+
+void throw_invalid_argument(std::string field, std::string rule) {
+  throw field_error(ErrorKind::kInvalidArgument, std::move(field), std::move(rule));
+}
+
+void throw_invalid_argument(const char* params, const char* field, std::string rule) {
+  throw_invalid_argument(std::string(params) + "." + field, std::move(rule));
+}
+
 }  // namespace midimotion::core

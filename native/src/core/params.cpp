@@ -9,13 +9,8 @@
 namespace midimotion::core {
 
 namespace {
-[[noreturn]] void bad(const char* strct, const char* field, const std::string& rule) {
-  Location where;
-  where.field = std::string(strct) + "." + field;
-  throw Error(ErrorKind::kInvalidArgument, rule, where);
-}
 void positive(const char* s, const char* f, double x) {
-  if (!(x > 0.0) || !std::isfinite(x)) bad(s, f, "must be a finite number > 0");
+  if (!(x > 0.0) || !std::isfinite(x)) throw_invalid_argument(s, f, "must be a finite number > 0");
 }
 void frame_rate(const char* s, const char* f, double x) {
   Location where;
@@ -23,7 +18,7 @@ void frame_rate(const char* s, const char* f, double x) {
   check_frame_rate(x, ErrorKind::kInvalidArgument, where);
 }
 void non_negative(const char* s, const char* f, double x) {
-  if (!(x >= 0.0) || !std::isfinite(x)) bad(s, f, "must be a finite number >= 0");
+  if (!(x >= 0.0) || !std::isfinite(x)) throw_invalid_argument(s, f, "must be a finite number >= 0");
 }
 }  // namespace
 
@@ -33,44 +28,48 @@ void MusicParams::validate() const {
   positive(s, "split2_s", split2_s);
   positive(s, "split3_s", split3_s);
   if (!(split3_s < split2_s && split2_s < window_s))
-    bad(s, "split2_s", "the windows need 0 < split3_s < split2_s < window_s");
+    throw_invalid_argument(s, "split2_s", "the windows need 0 < split3_s < split2_s < window_s");
   non_negative(s, "contour_smoothing_s", contour_smoothing_s);
-  if (!(kappa > 0.0 && kappa <= 1.0)) bad(s, "kappa", "must be in (0, 1]");
-  if (sustain < 0 || sustain > 2) bad(s, "sustain", "must be 0 (auto), 1 (decaying) or 2 (non-decaying)");
+  if (!(kappa > 0.0 && kappa <= 1.0)) throw_invalid_argument(s, "kappa", "must be in (0, 1]");
+  if (sustain < 0 || sustain > 2)
+    throw_invalid_argument(s, "sustain", "must be 0 (auto), 1 (decaying) or 2 (non-decaying)");
   positive(s, "pitch_prominence", pitch_prominence);
   positive(s, "loudness_prominence", loudness_prominence);
   positive(s, "flag_dt_s", flag_dt_s);
-  if (!(phrase_factor > 1.0) || !std::isfinite(phrase_factor)) bad(s, "phrase_factor", "must be > 1");
+  if (!(phrase_factor > 1.0) || !std::isfinite(phrase_factor))
+    throw_invalid_argument(s, "phrase_factor", "must be > 1");
   positive(s, "missing_peak_cap_s", missing_peak_cap_s);
-  if (note_cues != 0 && note_cues != 1) bad(s, "note_cues", "must be 0 (thesis inputs) or 1 (with note-level cues)");
-  if (piece_normalise != 0 && piece_normalise != 1) bad(s, "piece_normalise", "must be 0 or 1");
-  if (metric_cues != 0 && metric_cues != 1) bad(s, "metric_cues", "must be 0 or 1");
+  if (note_cues != 0 && note_cues != 1)
+    throw_invalid_argument(s, "note_cues", "must be 0 (thesis inputs) or 1 (with note-level cues)");
+  if (piece_normalise != 0 && piece_normalise != 1) throw_invalid_argument(s, "piece_normalise", "must be 0 or 1");
+  if (metric_cues != 0 && metric_cues != 1) throw_invalid_argument(s, "metric_cues", "must be 0 or 1");
 }
 
 void MotionParams::validate() const {
   const char* s = "MotionParams";
-  if (!(peak_prominence > 0.0 && peak_prominence < 1.0)) bad(s, "peak_prominence", "must be in (0, 1)");
+  if (!(peak_prominence > 0.0 && peak_prominence < 1.0))
+    throw_invalid_argument(s, "peak_prominence", "must be in (0, 1)");
   positive(s, "peak_dt_s", peak_dt_s);
   if (!(limit_percentile > 0.0 && limit_percentile <= 100.0))
-    bad(s, "limit_percentile", "must be in (0, 100]");
+    throw_invalid_argument(s, "limit_percentile", "must be in (0, 100]");
   if (window_frames < 0 || window_frames % 2 != 0)
-    bad(s, "window_frames", "must be 0 (derived) or an even number of frames");
+    throw_invalid_argument(s, "window_frames", "must be 0 (derived) or an even number of frames");
 }
 
 void LearnParams::validate() const {
   const char* s = "LearnParams";
   frame_rate(s, "fps", fps);
-  if (hidden_units < 1 || hidden_units > 1000) bad(s, "hidden_units", "must be in 1..1000");
-  if (max_iterations < 1) bad(s, "max_iterations", "must be >= 1");
+  if (hidden_units < 1 || hidden_units > 1000) throw_invalid_argument(s, "hidden_units", "must be in 1..1000");
+  if (max_iterations < 1) throw_invalid_argument(s, "max_iterations", "must be >= 1");
   non_negative(s, "error_threshold", error_threshold);
   non_negative(s, "step_tolerance", step_tolerance);
   non_negative(s, "error_tolerance", error_tolerance);
   non_negative(s, "weight_decay", weight_decay);
-  if (!(target_scale >= 1.0) || !std::isfinite(target_scale)) bad(s, "target_scale", "must be >= 1");
+  if (!(target_scale >= 1.0) || !std::isfinite(target_scale)) throw_invalid_argument(s, "target_scale", "must be >= 1");
   non_negative(s, "trim_start_s", trim_start_s);
   non_negative(s, "trim_end_s", trim_end_s);
-  if (threads < 0) bad(s, "threads", "must be >= 0 (0 = all hardware threads)");
-  if (preset != 0 && preset != 1) bad(s, "preset", "must be 0 (thesis) or 1 (fidelity)");
+  if (threads < 0) throw_invalid_argument(s, "threads", "must be >= 0 (0 = all hardware threads)");
+  if (preset != 0 && preset != 1) throw_invalid_argument(s, "preset", "must be 0 (thesis) or 1 (fidelity)");
 }
 
 double speed_factor(Speed sp) {
@@ -108,18 +107,19 @@ Speed speed_from_name(const std::string& name) {
 void GenerateParams::validate() const {
   const char* s = "GenerateParams";
   frame_rate(s, "fps", fps);
-  if (speed < 0 || speed > 3) bad(s, "speed", "must be 0 (fast), 1 (medium), 2 (slow) or 3 (very slow)");
-  if (primary_axes < 1 || primary_axes > 64) bad(s, "primary_axes", "must be in 1..64");
+  if (speed < 0 || speed > 3)
+    throw_invalid_argument(s, "speed", "must be 0 (fast), 1 (medium), 2 (slow) or 3 (very slow)");
+  if (primary_axes < 1 || primary_axes > 64) throw_invalid_argument(s, "primary_axes", "must be in 1..64");
   positive(s, "axis_hold_s", axis_hold_s);
   positive(s, "axis_sigma_max_deg", axis_sigma_max_deg);
-  if (!std::isfinite(wrist_exaggeration)) bad(s, "wrist_exaggeration", "must be finite");
-  if (!(reach_margin >= 0.0 && reach_margin <= 0.1)) bad(s, "reach_margin", "must be in [0, 0.1]");
+  if (!std::isfinite(wrist_exaggeration)) throw_invalid_argument(s, "wrist_exaggeration", "must be finite");
+  if (!(reach_margin >= 0.0 && reach_margin <= 0.1)) throw_invalid_argument(s, "reach_margin", "must be in [0, 0.1]");
   if (peak_sampling < -1 || peak_sampling > 1)
-    bad(s, "peak_sampling", "must be -1 (as the model), 0 (thesis) or 1 (rate)");
+    throw_invalid_argument(s, "peak_sampling", "must be -1 (as the model), 0 (thesis) or 1 (rate)");
   if (amplitude_sampling < -1 || amplitude_sampling > 1)
-    bad(s, "amplitude_sampling", "must be -1 (as the model), 0 (thesis) or 1 (means)");
+    throw_invalid_argument(s, "amplitude_sampling", "must be -1 (as the model), 0 (thesis) or 1 (means)");
   if (!(peak_power == 0.0 || (peak_power >= 1.0 && peak_power <= 16.0)))
-    bad(s, "peak_power", "must be 0 (as the model) or in [1, 16]");
+    throw_invalid_argument(s, "peak_power", "must be 0 (as the model) or in [1, 16]");
 }
 
 }  // namespace midimotion::core

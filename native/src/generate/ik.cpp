@@ -7,18 +7,11 @@
 #include <vector>
 
 #include "midimotion/core/error.h"
+#include "midimotion/core/math.h"
 
 namespace midimotion::generate {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-
-[[noreturn]] void fail(const std::string& field, const std::string& msg) {
-  core::Location where;
-  where.field = field;
-  throw core::Error(core::ErrorKind::kInvalidArgument, msg, where);
-}
 
 // Rotation with columns (a, b', a x b'), b' = b made perpendicular to a.
 core::Mat3 frame_of(const core::Vec3& a, const core::Vec3& b) {
@@ -55,7 +48,7 @@ core::Mat3 swing(const core::Vec3& a, const core::Vec3& b, const core::Vec3& fal
   const double cs = a.dot(b);
   if (sn < 1e-12) {
     if (cs > 0.0) return core::Mat3::Identity();
-    return Eigen::AngleAxisd(kPi, fallback_axis.normalized()).toRotationMatrix();
+    return Eigen::AngleAxisd(core::kPi, fallback_axis.normalized()).toRotationMatrix();
   }
   return Eigen::AngleAxisd(std::atan2(sn, cs), axis / sn).toRotationMatrix();
 }
@@ -94,10 +87,12 @@ core::Mat3 blender_body_rotation() {
 BodyFrame body_frame_from_shoulders(const core::Vec3& left, const core::Vec3& right,
                                     const core::Vec3& up) {
   const core::Vec3 x = left - right;
-  if (!(x.norm() > 1e-9) || !x.allFinite()) fail("left_shoulder", "the shoulders must be apart");
+  if (!(x.norm() > 1e-9) || !x.allFinite())
+    core::throw_invalid_argument("left_shoulder", "the shoulders must be apart");
   const core::Vec3 xn = x.normalized();
   const core::Vec3 y = up - up.dot(xn) * xn;
-  if (!(y.norm() > 1e-9) || !y.allFinite()) fail("up", "must not be parallel to the shoulder line");
+  if (!(y.norm() > 1e-9) || !y.allFinite())
+    core::throw_invalid_argument("up", "must not be parallel to the shoulder line");
   BodyFrame f;
   f.origin = 0.5 * (left + right);
   f.rotation.col(0) = xn;
@@ -144,7 +139,8 @@ core::Mat4 chain_offset(const core::Mat4& ancestor_pose, const core::Mat4& paren
                                                             {"parent_pose", &parent_pose},
                                                             {"bone_rest", &bone_rest}};
   for (const auto& [name, m] : mats)
-    if (!is_rigid(*m)) fail(name, "must be a rigid 4x4 transform (rotation and translation, no scale)");
+    if (!is_rigid(*m))
+      core::throw_invalid_argument(name, "must be a rigid 4x4 transform (rotation and translation, no scale)");
   return orthonormalised(rigid_inverse(ancestor_pose) * parent_pose * rigid_inverse(parent_rest) * bone_rest);
 }
 
@@ -152,36 +148,38 @@ void ArmRig::validate() const {
   const std::pair<const char*, const core::Mat4*> mats[] = {
       {"upper_arm", &upper_arm}, {"forearm", &forearm}, {"hand", &hand}, {"parent", &parent}};
   for (const auto& [name, m] : mats)
-    if (!is_rigid(*m)) fail(name, "must be a rigid 4x4 transform (rotation and translation, no scale)");
+    if (!is_rigid(*m))
+      core::throw_invalid_argument(name, "must be a rigid 4x4 transform (rotation and translation, no scale)");
   if (chain_given(forearm_chain) && !is_rigid(forearm_chain))
-    fail("forearm_chain", "must be all zero or a rigid 4x4 transform");
+    core::throw_invalid_argument("forearm_chain", "must be all zero or a rigid 4x4 transform");
   if (chain_given(hand_chain) && !is_rigid(hand_chain))
-    fail("hand_chain", "must be all zero or a rigid 4x4 transform");
+    core::throw_invalid_argument("hand_chain", "must be all zero or a rigid 4x4 transform");
   if ((body.transpose() * body - core::Mat3::Identity()).cwiseAbs().maxCoeff() > 1e-5 ||
       body.determinant() < 0.0)
-    fail("body", "must be a rotation (columns: body x, y, z in armature space)");
+    core::throw_invalid_argument("body", "must be a rotation (columns: body x, y, z in armature space)");
   const double l1 = chain_given(forearm_chain) ? pos(forearm_chain).norm() : (pos(forearm) - pos(upper_arm)).norm();
   const double l2 = chain_given(hand_chain) ? pos(hand_chain).norm() : (pos(hand) - pos(forearm)).norm();
-  if (!(l1 > 1e-9)) fail("forearm", "the elbow (forearm head) must be away from the shoulder");
-  if (!(l2 > 1e-9)) fail("hand", "the wrist (hand head) must be away from the elbow");
+  if (!(l1 > 1e-9)) core::throw_invalid_argument("forearm", "the elbow (forearm head) must be away from the shoulder");
+  if (!(l2 > 1e-9)) core::throw_invalid_argument("hand", "the wrist (hand head) must be away from the elbow");
   if (!(finger_axis.norm() > 1e-9) || !finger_axis.allFinite())
-    fail("finger_axis", "must be a non-zero vector");
-  if (!palm_normal.allFinite()) fail("palm_normal", "must be finite");
+    core::throw_invalid_argument("finger_axis", "must be a non-zero vector");
+  if (!palm_normal.allFinite()) core::throw_invalid_argument("palm_normal", "must be finite");
   if (palm_normal.norm() > 0.0 && palm_normal.normalized().cross(finger_axis.normalized()).norm() < 1e-3)
-    fail("palm_normal", "must not be parallel to finger_axis");
-  if (!hinge.allFinite()) fail("hinge", "must be finite");
+    core::throw_invalid_argument("palm_normal", "must not be parallel to finger_axis");
+  if (!hinge.allFinite()) core::throw_invalid_argument("hinge", "must be finite");
 }
 
 ArmSolution solve_arm(const ArmRig& rig, const core::Positions& targets,
                       const core::RowMatrix& parent_pose, const ArmSolveOptions& opt) {
   rig.validate();
-  if (!(opt.fps > 0.0) || !std::isfinite(opt.fps)) fail("fps", "must be > 0");
-  if (!std::isfinite(opt.wrist_exaggeration)) fail("wrist_exaggeration", "must be finite");
-  if (!(opt.reach_margin >= 0.0 && opt.reach_margin <= 0.1)) fail("reach_margin", "must be in [0, 0.1]");
-  if (!targets.allFinite()) fail("targets", "must be finite");
+  if (!(opt.fps > 0.0) || !std::isfinite(opt.fps)) core::throw_invalid_argument("fps", "must be > 0");
+  if (!std::isfinite(opt.wrist_exaggeration)) core::throw_invalid_argument("wrist_exaggeration", "must be finite");
+  if (!(opt.reach_margin >= 0.0 && opt.reach_margin <= 0.1))
+    core::throw_invalid_argument("reach_margin", "must be in [0, 0.1]");
+  if (!targets.allFinite()) core::throw_invalid_argument("targets", "must be finite");
   const Eigen::Index n = targets.rows();
   if (parent_pose.size() != 0 && (parent_pose.rows() != n || parent_pose.cols() != 16))
-    fail("parent_pose", "must be empty or frames x 16 (one 4x4 matrix per frame)");
+    core::throw_invalid_argument("parent_pose", "must be empty or frames x 16 (one 4x4 matrix per frame)");
 
   // The forearm and hand as their chains place them under an upper arm at
   // rest: the mapped bones themselves for direct children at rest.
@@ -257,7 +255,8 @@ ArmSolution solve_arm(const ArmRig& rig, const core::Positions& targets,
       core::Mat4 m;
       for (int a = 0; a < 4; ++a)
         for (int b = 0; b < 4; ++b) m(a, b) = parent_pose(i, a * 4 + b);
-      if (!is_rigid(m)) fail("parent_pose[" + std::to_string(i) + "]", "must be a rigid transform");
+      if (!is_rigid(m))
+        core::throw_invalid_argument("parent_pose[" + std::to_string(i) + "]", "must be a rigid transform");
       pr = rotation_of(rot(m));
       pp = pos(m);
     }
@@ -351,8 +350,8 @@ void check_rotations(const core::RowMatrix& v, const std::string& mode, Eigen::I
   const Eigen::Index want = mode == "QUATERNION" ? 4 : 3;
   if (mode != "QUATERNION") euler_order_from_name(mode);
   if (v.rows() != n || v.cols() != want)
-    fail(field, "must be frames x " + std::to_string(want) + " for mode " + mode);
-  if (!v.allFinite()) fail(field, "must be finite");
+    core::throw_invalid_argument(field, "must be frames x " + std::to_string(want) + " for mode " + mode);
+  if (!v.allFinite()) core::throw_invalid_argument(field, "must be finite");
 }
 
 }  // namespace
@@ -365,7 +364,7 @@ core::Positions wrist_positions(const ArmRig& rig, const core::RowMatrix& parent
   check_rotations(upper, upper_mode, n, "upper");
   check_rotations(forearm, forearm_mode, n, "forearm");
   if (parent_pose.size() != 0 && (parent_pose.rows() != n || parent_pose.cols() != 16))
-    fail("parent_pose", "must be empty or frames x 16 (one 4x4 matrix per frame)");
+    core::throw_invalid_argument("parent_pose", "must be empty or frames x 16 (one 4x4 matrix per frame)");
   const core::Mat4 fc = chain_given(rig.forearm_chain) ? rig.forearm_chain
                                                        : core::Mat4(rigid_inverse(rig.upper_arm) * rig.forearm);
   const core::Mat4 hc = chain_given(rig.hand_chain) ? rig.hand_chain
@@ -395,19 +394,21 @@ core::Mat4 matrix_row(const core::RowMatrix& m, Eigen::Index i) {
 FollowCheck check_follow(const core::RowMatrix& expected, const core::RowMatrix& evaluated, double tolerance,
                          double tolerance_deg, const core::RowMatrix& expected_parent,
                          const core::RowMatrix& evaluated_parent) {
-  if (expected.cols() != 16) fail("expected", "must be N x 16 (one row-major 4x4 matrix per frame)");
+  if (expected.cols() != 16)
+    core::throw_invalid_argument("expected", "must be N x 16 (one row-major 4x4 matrix per frame)");
   if (evaluated.cols() != 16 || evaluated.rows() != expected.rows())
-    fail("evaluated", "must be N x 16 with as many rows as expected");
-  if (!expected.allFinite()) fail("expected", "must be finite");
-  if (!evaluated.allFinite()) fail("evaluated", "must be finite");
-  if (!(tolerance >= 0.0) || !std::isfinite(tolerance)) fail("tolerance", "must be >= 0");
-  if (!(tolerance_deg >= 0.0) || !std::isfinite(tolerance_deg)) fail("tolerance_deg", "must be >= 0");
+    core::throw_invalid_argument("evaluated", "must be N x 16 with as many rows as expected");
+  if (!expected.allFinite()) core::throw_invalid_argument("expected", "must be finite");
+  if (!evaluated.allFinite()) core::throw_invalid_argument("evaluated", "must be finite");
+  if (!(tolerance >= 0.0) || !std::isfinite(tolerance)) core::throw_invalid_argument("tolerance", "must be >= 0");
+  if (!(tolerance_deg >= 0.0) || !std::isfinite(tolerance_deg))
+    core::throw_invalid_argument("tolerance_deg", "must be >= 0");
   const bool in_parent = expected_parent.size() != 0 || evaluated_parent.size() != 0;
   if (in_parent) {
     if (expected_parent.rows() != expected.rows() || expected_parent.cols() != 16 || !expected_parent.allFinite())
-      fail("expected_parent", "must be N x 16 finite matrices, as many as expected");
+      core::throw_invalid_argument("expected_parent", "must be N x 16 finite matrices, as many as expected");
     if (evaluated_parent.rows() != expected.rows() || evaluated_parent.cols() != 16 || !evaluated_parent.allFinite())
-      fail("evaluated_parent", "must be N x 16 finite matrices, as many as expected");
+      core::throw_invalid_argument("evaluated_parent", "must be N x 16 finite matrices, as many as expected");
   }
   FollowCheck out;
   out.frames = static_cast<int>(expected.rows());
@@ -421,8 +422,7 @@ FollowCheck check_follow(const core::RowMatrix& expected, const core::RowMatrix&
     const double d = (pos(e) - pos(v)).norm();
     // Columns normalised first: a bone's pose matrix may carry its scale.
     const Eigen::Quaterniond qe(core::Mat3(rot(e).colwise().normalized())), qv(core::Mat3(rot(v).colwise().normalized()));
-    const double angle =
-        Eigen::AngleAxisd(qe.normalized().conjugate() * qv.normalized()).angle() * 180.0 / kPi;
+    const double angle = Eigen::AngleAxisd(qe.normalized().conjugate() * qv.normalized()).angle() * 180.0 / core::kPi;
     errors[static_cast<std::size_t>(i)] = d;
     out.max_error = std::max(out.max_error, d);
     out.max_angle_deg = std::max(out.max_angle_deg, angle);

@@ -6,19 +6,12 @@
 #include <cmath>
 
 #include "midimotion/core/error.h"
+#include "midimotion/core/math.h"
 #include "midimotion/generate/ik.h"
 
 namespace midimotion::generate {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-
-[[noreturn]] void fail(const std::string& field, const std::string& msg) {
-  core::Location where;
-  where.field = field;
-  throw core::Error(core::ErrorKind::kInvalidArgument, msg, where);
-}
 
 bool segment_ok(const double* v, Eigen::Index stride, Eigen::Index a, Eigen::Index b, double tol) {
   const double va = v[a * stride], vb = v[b * stride];
@@ -70,17 +63,19 @@ struct ModeInfo {
 };
 
 ModeInfo mode_info(const core::RowMatrix& values, const std::string& mode, double tolerance_deg) {
-  if (!(tolerance_deg > 0.0) || !std::isfinite(tolerance_deg)) fail("tolerance_deg", "must be > 0");
-  if (!values.allFinite()) fail("values", "must be finite");
+  if (!(tolerance_deg > 0.0) || !std::isfinite(tolerance_deg))
+    core::throw_invalid_argument("tolerance_deg", "must be > 0");
+  if (!values.allFinite()) core::throw_invalid_argument("values", "must be finite");
   ModeInfo m;
   m.quat = mode == "QUATERNION";
   m.scalar = mode == "SCALAR";
   if (!m.quat && !m.scalar) m.order = euler_order_from_name(mode);
   const Eigen::Index c = values.cols();
-  if (c == 0) fail("values", "needs at least one channel");
-  if (m.quat && c != 4) fail("values", "QUATERNION needs frames x 4 (w, x, y, z)");
-  if (!m.quat && !m.scalar && c != 3) fail("values", "an Euler mode needs frames x 3 (x, y, z)");
-  const double tol = tolerance_deg * kPi / 180.0;
+  if (c == 0) core::throw_invalid_argument("values", "needs at least one channel");
+  if (m.quat && c != 4) core::throw_invalid_argument("values", "QUATERNION needs frames x 4 (w, x, y, z)");
+  if (!m.quat && !m.scalar && c != 3)
+    core::throw_invalid_argument("values", "an Euler mode needs frames x 3 (x, y, z)");
+  const double tol = tolerance_deg * core::kPi / 180.0;
   m.channel_tol = m.quat ? std::sin(0.5 * tol) / 2.0 : m.scalar ? tolerance_deg : tol / 3.0;
   return m;
 }
@@ -104,7 +99,7 @@ double largest_error(const core::RowMatrix& values, const core::RowMatrix& rebui
     }
     worst = std::max(worst, angle);
   }
-  return worst * 180.0 / kPi;
+  return worst * 180.0 / core::kPi;
 }
 
 }  // namespace
@@ -130,7 +125,7 @@ KeyReduction reduce_keys(const core::RowMatrix& values, const std::string& mode,
 // ---- sparse Bezier keys ----------------------------------------------------
 
 std::vector<Eigen::Index> structure_frames(const std::vector<double>& times_s, double fps, Eigen::Index n) {
-  if (!(fps > 0.0) || !std::isfinite(fps)) fail("fps", "must be > 0");
+  if (!(fps > 0.0) || !std::isfinite(fps)) core::throw_invalid_argument("fps", "must be > 0");
   std::vector<Eigen::Index> out;
   if (n <= 0) return out;
   out.push_back(0);
@@ -273,7 +268,7 @@ SparseKeys fit_sparse_keys(const core::RowMatrix& values, const std::string& mod
   const Eigen::Index n = values.rows(), c = values.cols();
   for (std::size_t k = 0; k < structure.size(); ++k)
     if (structure[k] < 0 || structure[k] >= n || (k > 0 && structure[k] <= structure[k - 1]))
-      fail("structure", "must be increasing frame indices in [0, frames)");
+      core::throw_invalid_argument("structure", "must be increasing frame indices in [0, frames)");
   std::vector<Eigen::Index> base = structure;
   if (n > 0 && (base.empty() || base.front() != 0)) base.insert(base.begin(), 0);
   if (n > 1 && base.back() != n - 1) base.push_back(n - 1);
@@ -313,8 +308,8 @@ double wrist_error_bound(double upper_deg, double forearm_deg, double upper_leng
   const double in[4] = {upper_deg, forearm_deg, upper_length, forearm_length};
   const char* names[4] = {"upper_deg", "forearm_deg", "upper_length", "forearm_length"};
   for (int k = 0; k < 4; ++k)
-    if (!(in[k] >= 0.0) || !std::isfinite(in[k])) fail(names[k], "must be >= 0");
-  const double rad = kPi / 180.0;
+    if (!(in[k] >= 0.0) || !std::isfinite(in[k])) core::throw_invalid_argument(names[k], "must be >= 0");
+  const double rad = core::kPi / 180.0;
   return upper_deg * rad * (upper_length + forearm_length) + forearm_deg * rad * forearm_length;
 }
 

@@ -35,20 +35,15 @@ double clamp_start_accel(double a, double d, bool* clamped) {
 QuarticCurve::QuarticCurve(std::vector<double> times, std::vector<double> values,
                            double start_accel)
     : times_(std::move(times)), values_(std::move(values)) {
-  auto fail = [](const std::string& field, const std::string& msg) {
-    core::Location where;
-    where.field = field;
-    throw core::Error(core::ErrorKind::kInvalidArgument, msg, where);
-  };
-  if (times_.empty()) fail("times", "a curve needs at least one control point");
-  if (times_.size() != values_.size()) fail("values", "must have as many entries as times");
+  if (times_.empty()) core::throw_invalid_argument("times", "a curve needs at least one control point");
+  if (times_.size() != values_.size()) core::throw_invalid_argument("values", "must have as many entries as times");
   for (std::size_t i = 0; i < times_.size(); ++i) {
     if (!std::isfinite(times_[i]) || !std::isfinite(values_[i]))
-      fail("times[" + std::to_string(i) + "]", "control points must be finite");
+      core::throw_invalid_argument("times[" + std::to_string(i) + "]", "control points must be finite");
     if (i > 0 && !(times_[i] > times_[i - 1]))
-      fail("times[" + std::to_string(i) + "]", "control times must be strictly increasing");
+      core::throw_invalid_argument("times[" + std::to_string(i) + "]", "control times must be strictly increasing");
   }
-  if (!std::isfinite(start_accel)) fail("start_accel", "must be finite");
+  if (!std::isfinite(start_accel)) core::throw_invalid_argument("start_accel", "must be finite");
   const std::size_t n = segments();
   accel_.resize(n);
   clamped_.assign(n, 0);

@@ -17,12 +17,6 @@ using ArrayBlock = Eigen::Array<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::R
 using ConstMatMap = Eigen::Map<const core::RowMatrix>;
 using MatMap = Eigen::Map<core::RowMatrix>;
 
-[[noreturn]] void invalid(const std::string& field, const std::string& message) {
-  core::Location where;
-  where.field = field;
-  throw core::Error(core::ErrorKind::kInvalidArgument, message, where);
-}
-
 // Rows per block: the block's inputs (rows x 41 doubles) and activations
 // stay in the L1/L2 cache between the forward and the backward pass, so the
 // inputs are read from memory once per evaluation.
@@ -46,9 +40,9 @@ double entropy(double t) {
 }  // namespace
 
 Network::Network(int inputs, int hidden, int outputs) {
-  if (inputs < 1) invalid("inputs", "a network needs at least one input");
-  if (hidden < 1) invalid("hidden_units", "a network needs at least one hidden unit");
-  if (outputs < 1) invalid("outputs", "a network needs at least one output");
+  if (inputs < 1) core::throw_invalid_argument("inputs", "a network needs at least one input");
+  if (hidden < 1) core::throw_invalid_argument("hidden_units", "a network needs at least one hidden unit");
+  if (outputs < 1) core::throw_invalid_argument("outputs", "a network needs at least one output");
   w1 = core::RowMatrix::Zero(inputs, hidden);
   b1 = core::Vector::Zero(hidden);
   w2 = core::RowMatrix::Zero(hidden, outputs);
@@ -74,8 +68,8 @@ core::Vector Network::pack() const {
 
 void Network::unpack(const core::Vector& w) {
   if (w.size() != weight_count())
-    invalid("weights", "expected " + std::to_string(weight_count()) + " weights, got " +
-                           std::to_string(w.size()));
+    core::throw_invalid_argument(
+        "weights", "expected " + std::to_string(weight_count()) + " weights, got " + std::to_string(w.size()));
   Eigen::Index k = 0;
   std::copy(w.data() + k, w.data() + k + w1.size(), w1.data());
   k += w1.size();
@@ -97,8 +91,8 @@ void Network::initialise(core::Rng& rng) {
 
 core::RowMatrix Network::evaluate(const core::RowMatrix& x) const {
   if (x.cols() != inputs())
-    invalid("inputs", "expected " + std::to_string(inputs()) + " input columns, got " +
-                          std::to_string(x.cols()));
+    core::throw_invalid_argument(
+        "inputs", "expected " + std::to_string(inputs()) + " input columns, got " + std::to_string(x.cols()));
   core::RowMatrix a = x * w1;
   a.rowwise() += b1.transpose();
   ArrayBlock z;
@@ -113,20 +107,20 @@ CrossEntropyObjective::CrossEntropyObjective(int inputs, int hidden, int outputs
                                              double weight_decay)
     : shape_(inputs, hidden, outputs), x_(x), t_(t), weight_decay_(weight_decay) {
   if (x.cols() != inputs)
-    invalid("inputs", "expected " + std::to_string(inputs) + " input columns, got " +
-                          std::to_string(x.cols()));
+    core::throw_invalid_argument(
+        "inputs", "expected " + std::to_string(inputs) + " input columns, got " + std::to_string(x.cols()));
   if (t.cols() != outputs)
-    invalid("targets", "expected " + std::to_string(outputs) + " target columns, got " +
-                           std::to_string(t.cols()));
+    core::throw_invalid_argument(
+        "targets", "expected " + std::to_string(outputs) + " target columns, got " + std::to_string(t.cols()));
   if (x.rows() != t.rows())
-    invalid("targets", "inputs have " + std::to_string(x.rows()) + " rows but targets " +
-                           std::to_string(t.rows()));
-  if (x.rows() == 0) invalid("inputs", "the training set is empty");
-  if (!x.allFinite()) invalid("inputs", "inputs must be finite");
+    core::throw_invalid_argument(
+        "targets", "inputs have " + std::to_string(x.rows()) + " rows but targets " + std::to_string(t.rows()));
+  if (x.rows() == 0) core::throw_invalid_argument("inputs", "the training set is empty");
+  if (!x.allFinite()) core::throw_invalid_argument("inputs", "inputs must be finite");
   if (!(t.array() >= 0.0).all() || !(t.array() <= 1.0).all())
-    invalid("targets", "targets must lie in [0, 1]");
+    core::throw_invalid_argument("targets", "targets must lie in [0, 1]");
   if (!(weight_decay >= 0.0) || !std::isfinite(weight_decay))
-    invalid("weight_decay", "must be a finite number >= 0");
+    core::throw_invalid_argument("weight_decay", "must be a finite number >= 0");
   double h = 0.0;
   for (Eigen::Index i = 0; i < t.size(); ++i) h += entropy(t.data()[i]);
   target_entropy_ = h / static_cast<double>(x.rows());
@@ -148,8 +142,8 @@ double CrossEntropyObjective::operator()(const core::Vector& w, core::Vector* gr
   if (!uses_vector_kernel()) return evaluate_portable(w, grad);
   const Eigen::Index nin = shape_.inputs(), nh = shape_.hidden(), nout = shape_.outputs();
   if (w.size() != shape_.weight_count())
-    invalid("weights", "expected " + std::to_string(shape_.weight_count()) + " weights, got " +
-                           std::to_string(w.size()));
+    core::throw_invalid_argument(
+        "weights", "expected " + std::to_string(shape_.weight_count()) + " weights, got " + std::to_string(w.size()));
   if (grad) grad->setZero(shape_.weight_count());
   detail::KernelArgs args;
   args.x = packed_x_.get();
@@ -218,8 +212,8 @@ double CrossEntropyObjective::operator()(const core::Vector& w, core::Vector* gr
 double CrossEntropyObjective::evaluate_portable(const core::Vector& w, core::Vector* grad) const {
   const Eigen::Index nin = shape_.inputs(), nh = shape_.hidden(), nout = shape_.outputs();
   if (w.size() != shape_.weight_count())
-    invalid("weights", "expected " + std::to_string(shape_.weight_count()) + " weights, got " +
-                           std::to_string(w.size()));
+    core::throw_invalid_argument(
+        "weights", "expected " + std::to_string(shape_.weight_count()) + " weights, got " + std::to_string(w.size()));
   const double* p = w.data();
   ConstMatMap w1(p, nin, nh);
   Eigen::Map<const Eigen::RowVectorXd> b1(p + nin * nh, nh);

@@ -7,14 +7,6 @@
 
 namespace midimotion::learn {
 
-namespace {
-[[noreturn]] void invalid(const std::string& field, const std::string& message) {
-  core::Location where;
-  where.field = field;
-  throw core::Error(core::ErrorKind::kInvalidArgument, message, where);
-}
-}  // namespace
-
 Standardisation Standardisation::fit(const core::RowMatrix& x) {
   Standardisation s;
   const double n = static_cast<double>(std::max<Eigen::Index>(x.rows(), 1));
@@ -31,8 +23,8 @@ Standardisation Standardisation::fit(const core::RowMatrix& x) {
 
 core::RowMatrix Standardisation::apply(const core::RowMatrix& x) const {
   if (x.cols() != mean.size())
-    invalid("inputs", "expected " + std::to_string(mean.size()) + " columns, got " +
-                          std::to_string(x.cols()));
+    core::throw_invalid_argument(
+        "inputs", "expected " + std::to_string(mean.size()) + " columns, got " + std::to_string(x.cols()));
   core::RowMatrix out = x.rowwise() - mean.transpose();
   out.array().rowwise() /= scale.transpose().array();
   return out;
@@ -41,27 +33,27 @@ core::RowMatrix Standardisation::apply(const core::RowMatrix& x) const {
 HandModel& Model::hand(int index) {
   if (index == 0) return left;
   if (index == 1) return right;
-  invalid("hand", "must be 0 (left) or 1 (right)");
+  core::throw_invalid_argument("hand", "must be 0 (left) or 1 (right)");
 }
 
 const HandModel& Model::hand(int index) const {
   if (index == 0) return left;
   if (index == 1) return right;
-  invalid("hand", "must be 0 (left) or 1 (right)");
+  core::throw_invalid_argument("hand", "must be 0 (left) or 1 (right)");
 }
 
 Prediction Model::predict(int index, const core::RowMatrix& spatial,
                           const core::RowMatrix& temporal) const {
   const HandModel& h = hand(index);
   if (spatial.cols() != spatial_inputs(music))
-    invalid("spatial", "expected " + std::to_string(spatial_inputs(music)) + " columns, got " +
-                           std::to_string(spatial.cols()));
+    core::throw_invalid_argument("spatial", "expected " + std::to_string(spatial_inputs(music)) + " columns, got " +
+                                                std::to_string(spatial.cols()));
   if (temporal.cols() != temporal_inputs(music))
-    invalid("temporal", "expected " + std::to_string(temporal_inputs(music)) + " columns, got " +
-                            std::to_string(temporal.cols()));
+    core::throw_invalid_argument("temporal", "expected " + std::to_string(temporal_inputs(music)) + " columns, got " +
+                                                 std::to_string(temporal.cols()));
   if (spatial.rows() != temporal.rows())
-    invalid("temporal", "spatial has " + std::to_string(spatial.rows()) +
-                            " frames but temporal " + std::to_string(temporal.rows()));
+    core::throw_invalid_argument("temporal", "spatial has " + std::to_string(spatial.rows()) + " frames but temporal " +
+                                                 std::to_string(temporal.rows()));
   if (!h.trained) {
     core::Location where;
     where.field = index == 0 ? "hands.left" : "hands.right";

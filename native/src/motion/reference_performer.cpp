@@ -7,21 +7,15 @@
 
 #include "midimotion/core/error.h"
 #include "midimotion/core/limits.h"
+#include "midimotion/core/math.h"
 #include "midimotion/core/rng.h"
 
 namespace midimotion::motion {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kGroupTolerance_s = 0.02;
 constexpr std::size_t kContextGroups = 8;
-
-[[noreturn]] void bad(const char* field, const std::string& rule) {
-  core::Location where;
-  where.field = std::string("PerformerHabits.") + field;
-  throw core::Error(core::ErrorKind::kInvalidArgument, rule, where);
-}
 
 struct Group {
   double on;
@@ -138,7 +132,7 @@ void ease(const std::vector<double>& times, const std::vector<core::Vec3>& pts, 
     else if (k + 1 >= times.size()) p = pts.back();
     else {
       const double u = (t - times[k]) / (times[k + 1] - times[k]);
-      const double w = 0.5 * (1.0 - std::cos(kPi * u));
+      const double w = 0.5 * (1.0 - std::cos(core::kPi * u));
       p = (1.0 - w) * pts[k] + w * pts[k + 1];
     }
     out.row(static_cast<Eigen::Index>(i)) = p.transpose();
@@ -149,29 +143,46 @@ void ease(const std::vector<double>& times, const std::vector<core::Vec3>& pts, 
 
 void PerformerHabits::validate() const {
   auto finite = [](double x) { return std::isfinite(x); };
-  if (!(loudness_accent_weight >= 0) || !finite(loudness_accent_weight)) bad("loudness_accent_weight", "must be >= 0");
-  if (!(pitch_leap_weight >= 0) || !finite(pitch_leap_weight)) bad("pitch_leap_weight", "must be >= 0");
-  if (!(onset_weight >= 0) || !finite(onset_weight)) bad("onset_weight", "must be >= 0");
-  if (!(accent_threshold > 0) || !finite(accent_threshold)) bad("accent_threshold", "must be > 0");
-  if (!(leap_semitones > 0) || !finite(leap_semitones)) bad("leap_semitones", "must be > 0");
-  if (!(peak_threshold > 0) || !finite(peak_threshold)) bad("peak_threshold", "must be > 0");
-  if (!(min_interval_s >= 0) || !finite(min_interval_s)) bad("min_interval_s", "must be >= 0");
-  if (!(timing_jitter_s >= 0) || !finite(timing_jitter_s)) bad("timing_jitter_s", "must be >= 0");
-  if (!(skip_probability >= 0 && skip_probability < 1)) bad("skip_probability", "must be in [0, 1)");
-  if (!(reach_m > 0) || !finite(reach_m)) bad("reach_m", "must be > 0");
-  if (!finite(register_reach_m)) bad("register_reach_m", "must be finite");
-  if (!finite(loudness_reach_m)) bad("loudness_reach_m", "must be finite");
-  if (!(spatial_jitter_m >= 0) || !finite(spatial_jitter_m)) bad("spatial_jitter_m", "must be >= 0");
-  if (!finite(direction_deg)) bad("direction_deg", "must be finite");
-  if (!finite(register_direction_deg)) bad("register_direction_deg", "must be finite");
-  if (!finite(forward_m)) bad("forward_m", "must be finite");
-  if (!(arm_length_m > 0.3) || !finite(arm_length_m)) bad("arm_length_m", "must be > 0.3");
-  if (!(context_accent_weight >= 0) || !finite(context_accent_weight)) bad("context_accent_weight", "must be >= 0");
-  if (!(leap_down_weight >= 0) || !finite(leap_down_weight)) bad("leap_down_weight", "must be >= 0");
-  if (!(phrase_end_weight >= 0) || !finite(phrase_end_weight)) bad("phrase_end_weight", "must be >= 0");
-  if (!(gap_factor > 1) || !finite(gap_factor)) bad("gap_factor", "must be > 1");
-  if (!finite(density_reach_m)) bad("density_reach_m", "must be finite");
-  if (!(metric_weight >= 0) || !finite(metric_weight)) bad("metric_weight", "must be >= 0");
+  if (!(loudness_accent_weight >= 0) || !finite(loudness_accent_weight))
+    core::throw_invalid_argument("PerformerHabits", "loudness_accent_weight", "must be >= 0");
+  if (!(pitch_leap_weight >= 0) || !finite(pitch_leap_weight))
+    core::throw_invalid_argument("PerformerHabits", "pitch_leap_weight", "must be >= 0");
+  if (!(onset_weight >= 0) || !finite(onset_weight))
+    core::throw_invalid_argument("PerformerHabits", "onset_weight", "must be >= 0");
+  if (!(accent_threshold > 0) || !finite(accent_threshold))
+    core::throw_invalid_argument("PerformerHabits", "accent_threshold", "must be > 0");
+  if (!(leap_semitones > 0) || !finite(leap_semitones))
+    core::throw_invalid_argument("PerformerHabits", "leap_semitones", "must be > 0");
+  if (!(peak_threshold > 0) || !finite(peak_threshold))
+    core::throw_invalid_argument("PerformerHabits", "peak_threshold", "must be > 0");
+  if (!(min_interval_s >= 0) || !finite(min_interval_s))
+    core::throw_invalid_argument("PerformerHabits", "min_interval_s", "must be >= 0");
+  if (!(timing_jitter_s >= 0) || !finite(timing_jitter_s))
+    core::throw_invalid_argument("PerformerHabits", "timing_jitter_s", "must be >= 0");
+  if (!(skip_probability >= 0 && skip_probability < 1))
+    core::throw_invalid_argument("PerformerHabits", "skip_probability", "must be in [0, 1)");
+  if (!(reach_m > 0) || !finite(reach_m)) core::throw_invalid_argument("PerformerHabits", "reach_m", "must be > 0");
+  if (!finite(register_reach_m)) core::throw_invalid_argument("PerformerHabits", "register_reach_m", "must be finite");
+  if (!finite(loudness_reach_m)) core::throw_invalid_argument("PerformerHabits", "loudness_reach_m", "must be finite");
+  if (!(spatial_jitter_m >= 0) || !finite(spatial_jitter_m))
+    core::throw_invalid_argument("PerformerHabits", "spatial_jitter_m", "must be >= 0");
+  if (!finite(direction_deg)) core::throw_invalid_argument("PerformerHabits", "direction_deg", "must be finite");
+  if (!finite(register_direction_deg))
+    core::throw_invalid_argument("PerformerHabits", "register_direction_deg", "must be finite");
+  if (!finite(forward_m)) core::throw_invalid_argument("PerformerHabits", "forward_m", "must be finite");
+  if (!(arm_length_m > 0.3) || !finite(arm_length_m))
+    core::throw_invalid_argument("PerformerHabits", "arm_length_m", "must be > 0.3");
+  if (!(context_accent_weight >= 0) || !finite(context_accent_weight))
+    core::throw_invalid_argument("PerformerHabits", "context_accent_weight", "must be >= 0");
+  if (!(leap_down_weight >= 0) || !finite(leap_down_weight))
+    core::throw_invalid_argument("PerformerHabits", "leap_down_weight", "must be >= 0");
+  if (!(phrase_end_weight >= 0) || !finite(phrase_end_weight))
+    core::throw_invalid_argument("PerformerHabits", "phrase_end_weight", "must be >= 0");
+  if (!(gap_factor > 1) || !finite(gap_factor))
+    core::throw_invalid_argument("PerformerHabits", "gap_factor", "must be > 1");
+  if (!finite(density_reach_m)) core::throw_invalid_argument("PerformerHabits", "density_reach_m", "must be finite");
+  if (!(metric_weight >= 0) || !finite(metric_weight))
+    core::throw_invalid_argument("PerformerHabits", "metric_weight", "must be >= 0");
 }
 
 ReferencePerformer::ReferencePerformer(PerformerHabits habits) : habits_(habits) { habits_.validate(); }
@@ -188,8 +199,9 @@ Performance ReferencePerformer::perform(const core::NoteArrays& notes, int progr
   core::Location where;
   where.field = "fps";
   core::check_frame_rate(fps, core::ErrorKind::kInvalidArgument, where);
-  if (!(offset_s >= 0) || !std::isfinite(offset_s)) bad("offset_s", "must be finite and >= 0");
-  if (frames < -1) bad("frames", "must be -1 (cover the music) or >= 0");
+  if (!(offset_s >= 0) || !std::isfinite(offset_s))
+    core::throw_invalid_argument("PerformerHabits", "offset_s", "must be finite and >= 0");
+  if (frames < -1) core::throw_invalid_argument("PerformerHabits", "frames", "must be -1 (cover the music) or >= 0");
   const std::vector<Group> groups = groups_of(notes);
   const std::vector<Call> calls = scored_calls(groups, h);
   double last_off = 0.0;
@@ -230,7 +242,7 @@ Performance ReferencePerformer::perform(const core::NoteArrays& notes, int progr
       const double d = std::max(0.05, h.reach_m + h.register_reach_m * oct +
                                           h.loudness_reach_m * std::min(c.loudness, 1.5) +
                                           h.density_reach_m * std::min(c.density, 16.0) + reach_noise);
-      const double theta = (h.direction_deg + h.register_direction_deg * oct) * kPi / 180.0;
+      const double theta = (h.direction_deg + h.register_direction_deg * oct) * core::kPi / 180.0;
       peaks.push_back({c.time + jitter, d, theta});
     }
     std::sort(peaks.begin(), peaks.end(), [](const Peak& a, const Peak& b) { return a.time < b.time; });

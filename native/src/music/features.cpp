@@ -32,12 +32,6 @@ bool is_sustained(int program, const core::MusicParams& params) {
 
 namespace {
 
-[[noreturn]] void bad_argument(const char* field, const std::string& rule) {
-  core::Location where;
-  where.field = field;
-  throw core::Error(core::ErrorKind::kInvalidArgument, rule, where);
-}
-
 double effective_kappa(int program, const core::MusicParams& params) {
   return is_sustained(program, params) ? 1.0 : params.kappa;
 }
@@ -226,7 +220,7 @@ void append_metric_cues(const Track& tr, const core::Meter& meter, const std::ve
 std::vector<double> pitch_contour_at(const core::NoteArrays& notes, const core::MusicParams& params,
                                      const std::vector<double>& times_s) {
   params.validate();
-  if (!std::is_sorted(times_s.begin(), times_s.end())) bad_argument("times_s", "must be sorted");
+  if (!std::is_sorted(times_s.begin(), times_s.end())) core::throw_invalid_argument("times_s", "must be sorted");
   const Track tr = detail::make_track(notes);
   std::vector<double> out(times_s.size());
   detail::contour_at(tr, params.contour_smoothing_s, {times_s.data()}, times_s.size(), out.data());
@@ -236,7 +230,7 @@ std::vector<double> pitch_contour_at(const core::NoteArrays& notes, const core::
 std::vector<double> loudness_at(const core::NoteArrays& notes, int program,
                                 const core::MusicParams& params, const std::vector<double>& times_s) {
   params.validate();
-  if (!std::is_sorted(times_s.begin(), times_s.end())) bad_argument("times_s", "must be sorted");
+  if (!std::is_sorted(times_s.begin(), times_s.end())) core::throw_invalid_argument("times_s", "must be sorted");
   const Track tr = detail::make_track(notes);
   std::vector<double> out(times_s.size());
   detail::loudness_at(tr, effective_kappa(program, params), {times_s.data()}, times_s.size(), out.data());
@@ -249,7 +243,7 @@ Features extract_features(const core::NoteArrays& notes, int program,
   core::Location where;
   where.field = "fps";
   core::check_frame_rate(fps, core::ErrorKind::kInvalidArgument, where);
-  if (frames < -1) bad_argument("frames", "must be -1 (cover the notes) or >= 0");
+  if (frames < -1) core::throw_invalid_argument("frames", "must be -1 (cover the notes) or >= 0");
   notes.meter.validate("notes.meter");
   const Track tr = detail::make_track(notes);
   where.field = "frames";

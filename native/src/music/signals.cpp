@@ -19,21 +19,17 @@ double Track::last_offset() const {
 
 Track make_track(const core::NoteArrays& notes) {
   const std::size_t n = notes.size();
-  auto fail = [](const std::string& field, const std::string& rule) {
-    core::Location where;
-    where.field = field;
-    throw core::Error(core::ErrorKind::kInvalidArgument, rule, where);
-  };
   if (notes.offset_s.size() != n || notes.pitch.size() != n || notes.velocity.size() != n)
-    fail("notes", "onset_s, offset_s, pitch and velocity must have the same length");
+    core::throw_invalid_argument("notes", "onset_s, offset_s, pitch and velocity must have the same length");
   std::vector<std::size_t> order(n);
   std::iota(order.begin(), order.end(), std::size_t{0});
   for (std::size_t i = 0; i < n; ++i) {
     const double a = notes.onset_s[i], b = notes.offset_s[i];
     if (!std::isfinite(a) || !std::isfinite(b) || !(b >= a))
-      fail("notes[" + std::to_string(i) + "]", "onset and offset must be finite with offset >= onset");
+      core::throw_invalid_argument("notes[" + std::to_string(i) + "]",
+                                   "onset and offset must be finite with offset >= onset");
     if (notes.pitch[i] > 127 || notes.velocity[i] < 1 || notes.velocity[i] > 127)
-      fail("notes[" + std::to_string(i) + "]", "pitch must be 0..127 and velocity 1..127");
+      core::throw_invalid_argument("notes[" + std::to_string(i) + "]", "pitch must be 0..127 and velocity 1..127");
   }
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
     if (notes.onset_s[a] != notes.onset_s[b]) return notes.onset_s[a] < notes.onset_s[b];

@@ -19,12 +19,6 @@ namespace midimotion::posemap {
 
 namespace {
 
-[[noreturn]] void bad_param(const char* field, const std::string& rule) {
-  core::Location where;
-  where.field = std::string("EmbedParams.") + field;
-  throw core::Error(core::ErrorKind::kInvalidArgument, rule, where);
-}
-
 [[noreturn]] void bad_data(const std::string& what) {
   throw core::Error(core::ErrorKind::kInvalidData, what);
 }
@@ -299,7 +293,7 @@ core::RowMatrix lle_from(const Neighbours& nb, const core::RowMatrix& w, const E
 void check_frames(const core::RowMatrix& x, const EmbedParams& p) {
   p.validate();
   if (p.method == static_cast<int>(Method::kLle) && p.neighbours < 3)
-    bad_param("neighbours", "LLE needs at least 3 neighbours");
+    core::throw_invalid_argument("EmbedParams", "neighbours", "LLE needs at least 3 neighbours");
   if (x.rows() < 4) bad_data("a map needs at least 4 frames, got " + std::to_string(x.rows()));
 }
 
@@ -310,17 +304,21 @@ const char* method_name(Method m) { return m == Method::kLle ? "lle" : "isomap";
 Method method_from_name(const std::string& s) {
   if (s == "isomap") return Method::kIsomap;
   if (s == "lle") return Method::kLle;
-  bad_param("method", "unknown method '" + s + "'; expected isomap or lle");
+  core::throw_invalid_argument("EmbedParams", "method", "unknown method '" + s + "'; expected isomap or lle");
 }
 
 void EmbedParams::validate() const {
-  if (method != 0 && method != 1) bad_param("method", "must be 0 (Isomap) or 1 (LLE)");
-  if (neighbours < 1) bad_param("neighbours", "must be >= 1");
-  if (landmarks != 0 && landmarks < 3) bad_param("landmarks", "must be 0 (exact) or >= 3");
-  if (!(regularisation > 0.0) || !std::isfinite(regularisation)) bad_param("regularisation", "must be > 0");
-  if (!(tolerance > 0.0 && tolerance <= 1e-2)) bad_param("tolerance", "must be in (0, 1e-2]");
-  if (max_iterations < 1) bad_param("max_iterations", "must be >= 1");
-  if (threads < 0) bad_param("threads", "must be >= 0 (0 = hardware threads)");
+  if (method != 0 && method != 1)
+    core::throw_invalid_argument("EmbedParams", "method", "must be 0 (Isomap) or 1 (LLE)");
+  if (neighbours < 1) core::throw_invalid_argument("EmbedParams", "neighbours", "must be >= 1");
+  if (landmarks != 0 && landmarks < 3)
+    core::throw_invalid_argument("EmbedParams", "landmarks", "must be 0 (exact) or >= 3");
+  if (!(regularisation > 0.0) || !std::isfinite(regularisation))
+    core::throw_invalid_argument("EmbedParams", "regularisation", "must be > 0");
+  if (!(tolerance > 0.0 && tolerance <= 1e-2))
+    core::throw_invalid_argument("EmbedParams", "tolerance", "must be in (0, 1e-2]");
+  if (max_iterations < 1) core::throw_invalid_argument("EmbedParams", "max_iterations", "must be >= 1");
+  if (threads < 0) core::throw_invalid_argument("EmbedParams", "threads", "must be >= 0 (0 = hardware threads)");
 }
 
 core::RowMatrix embed_points(const core::RowMatrix& points, const EmbedParams& params,

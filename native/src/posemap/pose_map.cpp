@@ -15,12 +15,6 @@ namespace {
 
 constexpr long kLeaf = 8;
 
-[[noreturn]] void bad_argument(const char* field, const std::string& what) {
-  core::Location where;
-  where.field = field;
-  throw core::Error(core::ErrorKind::kInvalidArgument, what, where);
-}
-
 // The k best (distance^2, index) seen so far, as a max-heap on the pair.
 struct Best {
   int k;
@@ -110,19 +104,21 @@ void KdTree2::nearest(double x, double y, int k, std::vector<long>& index, std::
 
 PoseMap::PoseMap(core::RowMatrix points, core::RowMatrix quats)
     : points_(std::move(points)), quats_(std::move(quats)) {
-  if (points_.cols() != 2) bad_argument("points", "expected N x 2 map points");
-  if (points_.rows() < 1) bad_argument("points", "the map has no frames");
-  if (!points_.allFinite()) bad_argument("points", "the map points are not all finite");
+  if (points_.cols() != 2) core::throw_invalid_argument("points", "expected N x 2 map points");
+  if (points_.rows() < 1) core::throw_invalid_argument("points", "the map has no frames");
+  if (!points_.allFinite()) core::throw_invalid_argument("points", "the map points are not all finite");
   if (quats_.rows() != points_.rows())
-    bad_argument("postures", "expected one posture per map point (" + std::to_string(points_.rows()) + ")");
-  if (quats_.cols() % 4 != 0 || quats_.cols() == 0) bad_argument("postures", "expected 4 columns per bone");
+    core::throw_invalid_argument("postures",
+                                 "expected one posture per map point (" + std::to_string(points_.rows()) + ")");
+  if (quats_.cols() % 4 != 0 || quats_.cols() == 0)
+    core::throw_invalid_argument("postures", "expected 4 columns per bone");
   for (Eigen::Index i = 0; i < quats_.rows(); ++i)
     for (Eigen::Index b = 0; b < quats_.cols(); b += 4) {
       auto q = quats_.row(i).segment(b, 4);
       const double len = q.norm();
       if (!(len > 1e-12) || !std::isfinite(len))
-        bad_argument("postures", "frame " + std::to_string(i) + ", bone " + std::to_string(b / 4) +
-                                     ": the quaternion is zero or not finite");
+        core::throw_invalid_argument("postures", "frame " + std::to_string(i) + ", bone " + std::to_string(b / 4) +
+                                                     ": the quaternion is zero or not finite");
       if (std::abs(len - 1.0) > 1e-12) q /= len;  // unit input stays bit for bit
     }
   tree_ = KdTree2(points_);
@@ -130,9 +126,9 @@ PoseMap::PoseMap(core::RowMatrix points, core::RowMatrix quats)
 }
 
 QueryResult PoseMap::query(double x, double y, int k, double power) const {
-  if (k < 1) bad_argument("k", "must be >= 1");
-  if (!(power > 0.0) || !std::isfinite(power)) bad_argument("power", "must be a finite number > 0");
-  if (!std::isfinite(x) || !std::isfinite(y)) bad_argument("point", "must be finite");
+  if (k < 1) core::throw_invalid_argument("k", "must be >= 1");
+  if (!(power > 0.0) || !std::isfinite(power)) core::throw_invalid_argument("power", "must be a finite number > 0");
+  if (!std::isfinite(x) || !std::isfinite(y)) core::throw_invalid_argument("point", "must be finite");
   QueryResult r;
   tree_.nearest(x, y, k, r.frames, r.distance);
   const double on_frame = 1e-12 * std::max(extent_, 1e-300);

@@ -10,15 +10,8 @@ namespace midimotion::posemap {
 namespace {
 
 [[noreturn]] void bad_data(long frame, long bone, const std::string& what) {
-  core::Location where;
-  where.field = "postures[frame " + std::to_string(frame) + ", bone " + std::to_string(bone) + "]";
-  throw core::Error(core::ErrorKind::kInvalidData, what, where);
-}
-
-[[noreturn]] void bad_argument(const char* field, const std::string& what) {
-  core::Location where;
-  where.field = field;
-  throw core::Error(core::ErrorKind::kInvalidArgument, what, where);
+  throw core::field_error(core::ErrorKind::kInvalidData,
+                          "postures[frame " + std::to_string(frame) + ", bone " + std::to_string(bone) + "]", what);
 }
 
 double dot4(const double* a, const double* b) {
@@ -41,13 +34,13 @@ double rotation_angle(const double* a, const double* b) {
 
 void prepare_postures(core::RowMatrix& quats, const std::vector<long>& sequence_starts) {
   if (quats.cols() % 4 != 0 || quats.cols() == 0)
-    bad_argument("postures", "expected 4 columns (w, x, y, z) per bone, got " +
-                                 std::to_string(quats.cols()));
+    core::throw_invalid_argument("postures",
+                                 "expected 4 columns (w, x, y, z) per bone, got " + std::to_string(quats.cols()));
   const long n = static_cast<long>(quats.rows());
   for (std::size_t s = 0; s < sequence_starts.size(); ++s) {
     const long at = sequence_starts[s];
     if (at < 0 || at >= std::max(n, 1L) || (s == 0 && at != 0) || (s > 0 && at <= sequence_starts[s - 1]))
-      bad_argument("sequence_starts", "must start at 0 and ascend within the frames");
+      core::throw_invalid_argument("sequence_starts", "must start at 0 and ascend within the frames");
   }
   const long bones = static_cast<long>(quats.cols() / 4);
   std::size_t next_seq = 0;
@@ -81,15 +74,16 @@ double posture_distance(const double* a, const double* b, int bones, const doubl
 void blend_postures(const core::RowMatrix& quats, const std::vector<long>& rows,
                     const std::vector<double>& weights, double* out) {
   if (rows.empty() || rows.size() != weights.size())
-    bad_argument("weights", "expected one weight per row, and at least one row");
+    core::throw_invalid_argument("weights", "expected one weight per row, and at least one row");
   std::size_t heaviest = 0, nonzero = 0;
   for (std::size_t i = 0; i < rows.size(); ++i) {
-    if (!(weights[i] >= 0.0) || !std::isfinite(weights[i])) bad_argument("weights", "must be finite and >= 0");
-    if (rows[i] < 0 || rows[i] >= quats.rows()) bad_argument("rows", "row out of range");
+    if (!(weights[i] >= 0.0) || !std::isfinite(weights[i]))
+      core::throw_invalid_argument("weights", "must be finite and >= 0");
+    if (rows[i] < 0 || rows[i] >= quats.rows()) core::throw_invalid_argument("rows", "row out of range");
     if (weights[i] > 0.0) ++nonzero;
     if (weights[i] > weights[heaviest]) heaviest = i;
   }
-  if (nonzero == 0) bad_argument("weights", "all weights are 0");
+  if (nonzero == 0) core::throw_invalid_argument("weights", "all weights are 0");
   const long width = static_cast<long>(quats.cols());
   const double* ref = quats.row(rows[heaviest]).data();
   if (nonzero == 1) {

@@ -61,4 +61,15 @@ struct Warning {
 
 using Warnings = std::vector<Warning>;
 
+// The one way the modules build an Error that names the field concerned: the
+// message is kept as given (Error adds the "field '...'" place in front).
+// `path` is the file the value came from, empty for in-memory data.
+Error field_error(ErrorKind kind, std::string field, std::string message, std::string path = {});
+// Throws field_error(kInvalidArgument, field, rule): the parameter or option
+// `field` breaks `rule` ("must be >= 1").
+[[noreturn]] void throw_invalid_argument(std::string field, std::string rule);
+// The same for field `field` of the parameter struct `params`, named
+// "params.field" ("EmbedParams.neighbours").
+[[noreturn]] void throw_invalid_argument(const char* params, const char* field, std::string rule);
+
 }  // namespace midimotion::core
