@@ -70,6 +70,70 @@ const char* channel_message_name(unsigned hi) {
   }
 }
 
+// Sorts a track's notes by onset, then pitch, then channel (stable: file
+// order otherwise). Notes were appended in onset order, so only runs that
+// share a tick may be out of order: each is sorted in place (short runs by
+// insertion, long ones through a permutation), with no copy of the whole track.
+void sort_notes(Track& tr) {
+  std::vector<std::uint8_t>& pitch = tr.notes.pitch;
+  std::vector<std::uint8_t>& velocity = tr.notes.velocity;
+  std::vector<std::uint8_t>& channel = tr.notes.channel;
+  const std::vector<std::int64_t>& on_tick = tr.note_on_tick;
+  std::vector<std::int64_t>& off_tick = tr.note_off_tick;
+  const std::size_t n = on_tick.size();
+  auto key_of = [&](std::size_t i) { return (unsigned(pitch[i]) << 4) | channel[i]; };
+  auto swap_notes = [&](std::size_t a, std::size_t b) {
+    std::swap(pitch[a], pitch[b]);
+    std::swap(velocity[a], velocity[b]);
+    std::swap(channel[a], channel[b]);
+    std::swap(off_tick[a], off_tick[b]);  // on_tick is equal within a run
+  };
+  std::vector<std::uint32_t> order;
+  for (std::size_t i = 0; i < n;) {
+    std::size_t j = i + 1;
+    bool sorted = true;
+    while (j < n && on_tick[j] == on_tick[i]) {
+      if (key_of(j) < key_of(j - 1)) sorted = false;
+      ++j;
+    }
+    if (!sorted) {
+      if (j - i <= 32) {
+        for (std::size_t a = i + 1; a < j; ++a)
+          for (std::size_t b = a; b > i && key_of(b) < key_of(b - 1); --b) swap_notes(b, b - 1);
+      } else {
+        order.resize(j - i);
+        std::iota(order.begin(), order.end(), static_cast<std::uint32_t>(i));
+        std::stable_sort(order.begin(), order.end(),
+                         [&](std::uint32_t x, std::uint32_t y) { return key_of(x) < key_of(y); });
+        auto permute = [&](auto& v) {
+          std::vector<std::remove_reference_t<decltype(v[0])>> run(j - i);
+          for (std::size_t k = 0; k < run.size(); ++k) run[k] = v[order[k]];
+          std::copy(run.begin(), run.end(), v.begin() + static_cast<std::ptrdiff_t>(i));
+        };
+        permute(pitch);
+        permute(velocity);
+        permute(channel);
+        permute(off_tick);
+      }
+    }
+    i = j;
+  }
+}
+
+// What read_track keeps about one track besides the tick and running status.
+struct TrackScan {
+  Track& tr;
+  int index;          // 0-based track number
+  std::string label;  // "track 3", the start of every message
+  unsigned channel_mask = 0;  // bit c set when channel c has an event
+  std::array<bool, 128> seen_program{};
+  bool end_of_track = false;
+  bool truncated = false;
+  long orphan_offs = 0;  // note-offs without a sounding note
+  long illegal = 0;      // system common/real-time messages skipped
+  const std::uint8_t* first_illegal = nullptr;
+};
+
 class Reader {
  public:
   Reader(const std::uint8_t* data, std::size_t size, const std::string& name, const ReadOptions& options)
@@ -102,6 +166,30 @@ class Reader {
   void read_smf(const std::uint8_t* begin, const std::uint8_t* end);
   void read_header(const std::uint8_t* begin, const std::uint8_t* end, const std::uint8_t** body);
   void read_track(const std::uint8_t* p, const std::uint8_t* e, const std::uint8_t* chunk);
+  // The parts of read_track. Those returning bool return false when the track
+  // ends there (a truncated event, or End of Track); they advance p past what
+  // they read.
+  void start_track(Track& tr, std::size_t bytes);
+  void truncated_event(TrackScan& s, const std::uint8_t* ev, const char* what);
+  bool read_delta(TrackScan& s, const std::uint8_t*& p, const std::uint8_t* e, const std::uint8_t* ev,
+                  std::int64_t& tick);
+  bool read_channel_event(TrackScan& s, const std::uint8_t*& p, const std::uint8_t* e, const std::uint8_t* ev,
+                          unsigned& status, std::int64_t tick);
+  void note_on(Track& tr, unsigned key, unsigned ch, unsigned pitch, unsigned velocity, std::int64_t tick);
+  void note_off(TrackScan& s, unsigned key, std::int64_t tick);
+  bool read_meta_or_sysex(TrackScan& s, unsigned b, const std::uint8_t*& p, const std::uint8_t* e,
+                          const std::uint8_t* ev, std::int64_t tick);
+  void read_meta(TrackScan& s, unsigned type, const std::uint8_t* d, std::uint32_t len, const std::uint8_t* ev,
+                 std::int64_t tick);
+  void read_tempo(TrackScan& s, const std::uint8_t* d, std::uint32_t len, const std::uint8_t* ev,
+                  std::int64_t tick);
+  void read_time_signature(TrackScan& s, const std::uint8_t* d, std::uint32_t len, const std::uint8_t* ev,
+                           std::int64_t tick);
+  void read_key_signature(TrackScan& s, const std::uint8_t* d, std::uint32_t len, const std::uint8_t* ev,
+                          std::int64_t tick);
+  bool skip_system_message(TrackScan& s, unsigned b, const std::uint8_t*& p, const std::uint8_t* e,
+                           const std::uint8_t* ev);
+  void end_track(TrackScan& s, const std::uint8_t* e, const std::uint8_t* chunk, std::int64_t tick);
   void finish();
 
   const std::uint8_t* base_;
@@ -253,14 +341,9 @@ void Reader::read_smf(const std::uint8_t* begin, const std::uint8_t* end) {
   finish();
 }
 
-void Reader::read_track(const std::uint8_t* p, const std::uint8_t* e, const std::uint8_t* chunk) {
-  const int index = static_cast<int>(song_.tracks.size());
-  song_.tracks.emplace_back();
-  Track& tr = song_.tracks.back();
-  const std::string label = "track " + std::to_string(index);
-
+void Reader::start_track(Track& tr, std::size_t bytes) {
   // A note takes at least 6 bytes (two 3-byte events with running status).
-  const std::size_t estimate = static_cast<std::size_t>(e - p) / 6 + 4;
+  const std::size_t estimate = bytes / 6 + 4;
   tr.notes.pitch.reserve(estimate);
   tr.notes.velocity.reserve(estimate);
   tr.notes.channel.reserve(estimate);
@@ -270,287 +353,292 @@ void Reader::read_track(const std::uint8_t* p, const std::uint8_t* e, const std:
   next_.reserve(estimate);
   head_.fill(-1);
   tail_.fill(-1);
+}
 
-  std::vector<std::uint8_t>& pitch = tr.notes.pitch;
-  std::vector<std::uint8_t>& velocity = tr.notes.velocity;
-  std::vector<std::uint8_t>& channel = tr.notes.channel;
-  std::vector<std::int64_t>& on_tick = tr.note_on_tick;
-  std::vector<std::int64_t>& off_tick = tr.note_off_tick;
+void Reader::truncated_event(TrackScan& s, const std::uint8_t* ev, const char* what) {
+  recoverable(s.label + ": last event truncated by the end of the track chunk (" + std::string(what) + "); dropped",
+              at(ev));
+  s.truncated = true;
+}
 
-  std::int64_t tick = 0;
-  unsigned status = 0;  // running status (a channel status byte), 0 = none
-  unsigned channel_mask = 0;
-  std::array<bool, 128> seen_program{};
-  bool end_of_track = false;
-  bool truncated = false;
-  long orphan_offs = 0;
-  long illegal = 0;
-  const std::uint8_t* first_illegal = nullptr;
-
-  auto truncate = [&](const std::uint8_t* ev, const char* what) {
-    recoverable(label + ": last event truncated by the end of the track chunk (" + std::string(what) +
-                    "); dropped",
-                at(ev));
-    truncated = true;
-  };
-
-  while (p < e) {
-    const std::uint8_t* ev = p;
-    // Delta time: a variable-length quantity of at most 4 bytes.
-    std::uint32_t delta = 0;
-    {
-      int n = 0;
-      std::uint8_t c;
-      do {
-        if (p >= e) break;
-        if (n == 4) fail(ErrorKind::kCorrupt, label + ": delta time longer than 4 bytes", at(p));
-        c = *p++;
-        delta = (delta << 7) | (c & 0x7Fu);
-        ++n;
-      } while (c & 0x80u);
-      if (p >= e) {
-        truncate(ev, "delta time without an event");
-        break;
-      }
-    }
-    tick += delta;
-    unsigned b = *p;
-    if (b < 0xF0) {
-      // Channel voice message, with its own status byte or running status.
-      if (b & 0x80u) {
-        status = b;
-        ++p;
-      } else if (status == 0) {
-        fail(ErrorKind::kCorrupt, label + ": expected a status byte, found data byte " + hex_byte(b) +
-                                      " with no running status",
-             at(p));
-      }
-      const unsigned hi = status & 0xF0u;
-      const unsigned ch = status & 0x0Fu;
-      const bool one = hi == 0xC0u || hi == 0xD0u;
-      if (e - p < (one ? 1 : 2)) {
-        truncate(ev, channel_message_name(hi));
-        break;
-      }
-      const unsigned d1 = p[0];
-      const unsigned d2 = one ? 0u : p[1];
-      if ((d1 | d2) & 0x80u) {
-        const std::uint8_t* bad = (d1 & 0x80u) ? p : p + 1;
-        fail(ErrorKind::kCorrupt, label + ": expected a data byte (< 0x80) of a " + channel_message_name(hi) +
-                                      " message, found " + hex_byte(*bad),
-             at(bad));
-      }
-      p += one ? 1 : 2;
-      channel_mask |= 1u << ch;
-      const unsigned key = (ch << 7) | d1;
-      if (hi == 0x90u && d2 != 0) {
-        const auto idx = static_cast<std::int32_t>(on_tick.size());
-        pitch.push_back(static_cast<std::uint8_t>(d1));
-        velocity.push_back(static_cast<std::uint8_t>(d2));
-        channel.push_back(static_cast<std::uint8_t>(ch));
-        on_tick.push_back(tick);
-        off_tick.push_back(-1);
-        next_.push_back(-1);
-        if (tail_[key] >= 0) next_[tail_[key]] = idx; else head_[key] = idx;
-        tail_[key] = idx;
-      } else if (hi <= 0x90u) {  // note-off, or note-on with velocity 0
-        const std::int32_t idx = head_[key];
-        if (idx >= 0) {
-          off_tick[idx] = tick;
-          head_[key] = next_[idx];
-          if (head_[key] < 0) tail_[key] = -1;
-        } else {
-          ++orphan_offs;
-        }
-      } else if (hi == 0xB0u) {
-        tr.controllers.push_back(tick, ch, d1, d2);
-      } else if (hi == 0xC0u) {
-        tr.program_changes.push_back(tick, ch, d1, d1);
-        if (!seen_program[d1]) {
-          seen_program[d1] = true;
-          tr.programs.push_back(static_cast<int>(d1));
-        }
-      } else if (hi == 0xE0u) {
-        tr.pitch_bends.push_back(tick, ch, 0, static_cast<int>((d2 << 7) | d1) - 8192);
-      } else if (hi == 0xD0u) {
-        tr.channel_pressure.push_back(tick, ch, 0, d1);
-      } else {  // 0xA0
-        tr.poly_aftertouch.push_back(tick, ch, d1, d2);
-      }
-      continue;
-    }
-    ++p;  // the status byte of a meta, sysex or system event
-    if (b == 0xFF || b == 0xF0 || b == 0xF7) {
-      unsigned type = 0;
-      if (b == 0xFF) {
-        if (p >= e) {
-          truncate(ev, "meta event without its type");
-          break;
-        }
-        type = *p++;
-      }
-      std::uint32_t len = 0;
-      int n = 0;
-      std::uint8_t c = 0x80;
-      while (p < e && (c & 0x80u)) {
-        if (n == 4) fail(ErrorKind::kCorrupt, label + ": event length longer than 4 bytes", at(p));
-        c = *p++;
-        len = (len << 7) | (c & 0x7Fu);
-        ++n;
-      }
-      if ((c & 0x80u) || static_cast<std::uint64_t>(e - p) < len) {
-        truncate(ev, b == 0xFF ? "meta event" : "system exclusive event");
-        break;
-      }
-      const std::uint8_t* d = p;
-      p += len;
-      if (b != 0xFF) {
-        SysexEvent sx;
-        sx.tick = tick;
-        sx.escape = b == 0xF7;
-        sx.data.assign(reinterpret_cast<const char*>(d), len);
-        tr.sysex.push_back(std::move(sx));
-        continue;
-      }
-      if (type == 0x2F) {
-        end_of_track = true;
-        if (p < e)
-          warn(label + ": " + std::to_string(e - p) + " bytes after End of Track ignored", at(p));
-        p = e;
-        break;
-      }
-      if (type >= 0x01 && type <= 0x0F) {
-        TextEvent te;
-        te.tick = tick;
-        te.type = static_cast<int>(type);
-        te.text.assign(reinterpret_cast<const char*>(d), len);
-        if (type == 0x03 && tr.name.empty()) tr.name = te.text;
-        tr.texts.push_back(std::move(te));
-      } else if (type == 0x51) {
-        const std::uint32_t us = len >= 3 ? (std::uint32_t(d[0]) << 16) | (std::uint32_t(d[1]) << 8) | d[2] : 0;
-        if (len < 3 || us == 0) {
-          recoverable(label + ": tempo event " +
-                          (len < 3 ? "with " + std::to_string(len) + " data bytes (expected 3)"
-                                   : std::string("of 0 microseconds per quarter note")) +
-                          "; ignored",
-                      at(ev));
-        } else {
-          TempoChange t;
-          t.tick = tick;
-          t.us_per_quarter = static_cast<std::int32_t>(us);
-          t.track = index;
-          song_.tempo_map.push_back(t);
-        }
-      } else if (type == 0x58) {
-        if (len < 4 || d[1] > 30) {
-          recoverable(label + ": time signature event with bad data (expected 4 bytes, denominator "
-                              "exponent <= 30); ignored",
-                      at(ev));
-        } else {
-          TimeSignature ts;
-          ts.tick = tick;
-          ts.numerator = d[0];
-          ts.denominator = 1 << d[1];
-          ts.clocks_per_click = d[2];
-          ts.thirty_seconds_per_quarter = d[3];
-          ts.track = index;
-          song_.time_signatures.push_back(ts);
-        }
-      } else if (type == 0x59) {
-        if (len < 2) {
-          recoverable(label + ": key signature event with " + std::to_string(len) +
-                          " data bytes (expected 2); ignored",
-                      at(ev));
-        } else {
-          KeySignature ks;
-          ks.tick = tick;
-          ks.sharps = static_cast<std::int8_t>(d[0]);
-          ks.minor = d[1] != 0;
-          ks.track = index;
-          song_.key_signatures.push_back(ks);
-        }
-      }
-      // Other meta events (sequence number, channel prefix, port, SMPTE
-      // offset, sequencer specific, unknown) carry nothing we keep.
-      continue;
-    }
-    // System common / real-time status bytes (F1..F6, F8..FE) do not belong
-    // in a file; skipped with the data bytes they take on the wire.
-    const int data_bytes = (b == 0xF2) ? 2 : (b == 0xF1 || b == 0xF3) ? 1 : 0;
-    if (e - p < data_bytes) {
-      truncate(ev, "system message");
-      break;
-    }
-    p += data_bytes;
-    if (illegal++ == 0) first_illegal = ev;
+bool Reader::read_delta(TrackScan& s, const std::uint8_t*& p, const std::uint8_t* e, const std::uint8_t* ev,
+                        std::int64_t& tick) {
+  // A variable-length quantity of at most 4 bytes.
+  std::uint32_t delta = 0;
+  int n = 0;
+  std::uint8_t c;
+  do {
+    if (p >= e) break;
+    if (n == 4) fail(ErrorKind::kCorrupt, s.label + ": delta time longer than 4 bytes", at(p));
+    c = *p++;
+    delta = (delta << 7) | (c & 0x7Fu);
+    ++n;
+  } while (c & 0x80u);
+  if (p >= e) {
+    truncated_event(s, ev, "delta time without an event");
+    return false;
   }
-  if (illegal > 0)
-    recoverable(label + ": " + std::to_string(illegal) +
+  tick += delta;
+  return true;
+}
+
+void Reader::note_on(Track& tr, unsigned key, unsigned ch, unsigned pitch, unsigned velocity, std::int64_t tick) {
+  const auto idx = static_cast<std::int32_t>(tr.note_on_tick.size());
+  tr.notes.pitch.push_back(static_cast<std::uint8_t>(pitch));
+  tr.notes.velocity.push_back(static_cast<std::uint8_t>(velocity));
+  tr.notes.channel.push_back(static_cast<std::uint8_t>(ch));
+  tr.note_on_tick.push_back(tick);
+  tr.note_off_tick.push_back(-1);
+  next_.push_back(-1);
+  if (tail_[key] >= 0) next_[tail_[key]] = idx; else head_[key] = idx;
+  tail_[key] = idx;
+}
+
+void Reader::note_off(TrackScan& s, unsigned key, std::int64_t tick) {
+  const std::int32_t idx = head_[key];
+  if (idx >= 0) {
+    s.tr.note_off_tick[idx] = tick;
+    head_[key] = next_[idx];
+    if (head_[key] < 0) tail_[key] = -1;
+  } else {
+    ++s.orphan_offs;
+  }
+}
+
+bool Reader::read_channel_event(TrackScan& s, const std::uint8_t*& p, const std::uint8_t* e,
+                                const std::uint8_t* ev, unsigned& status, std::int64_t tick) {
+  // With its own status byte or running status.
+  const unsigned b = *p;
+  if (b & 0x80u) {
+    status = b;
+    ++p;
+  } else if (status == 0) {
+    fail(ErrorKind::kCorrupt, s.label + ": expected a status byte, found data byte " + hex_byte(b) +
+                                  " with no running status",
+         at(p));
+  }
+  const unsigned hi = status & 0xF0u;
+  const unsigned ch = status & 0x0Fu;
+  const bool one = hi == 0xC0u || hi == 0xD0u;
+  if (e - p < (one ? 1 : 2)) {
+    truncated_event(s, ev, channel_message_name(hi));
+    return false;
+  }
+  const unsigned d1 = p[0];
+  const unsigned d2 = one ? 0u : p[1];
+  if ((d1 | d2) & 0x80u) {
+    const std::uint8_t* bad = (d1 & 0x80u) ? p : p + 1;
+    fail(ErrorKind::kCorrupt, s.label + ": expected a data byte (< 0x80) of a " + channel_message_name(hi) +
+                                  " message, found " + hex_byte(*bad),
+         at(bad));
+  }
+  p += one ? 1 : 2;
+  s.channel_mask |= 1u << ch;
+  Track& tr = s.tr;
+  const unsigned key = (ch << 7) | d1;
+  if (hi == 0x90u && d2 != 0) {
+    note_on(tr, key, ch, d1, d2, tick);
+  } else if (hi <= 0x90u) {  // note-off, or note-on with velocity 0
+    note_off(s, key, tick);
+  } else if (hi == 0xB0u) {
+    tr.controllers.push_back(tick, ch, d1, d2);
+  } else if (hi == 0xC0u) {
+    tr.program_changes.push_back(tick, ch, d1, d1);
+    if (!s.seen_program[d1]) {
+      s.seen_program[d1] = true;
+      tr.programs.push_back(static_cast<int>(d1));
+    }
+  } else if (hi == 0xE0u) {
+    tr.pitch_bends.push_back(tick, ch, 0, static_cast<int>((d2 << 7) | d1) - 8192);
+  } else if (hi == 0xD0u) {
+    tr.channel_pressure.push_back(tick, ch, 0, d1);
+  } else {  // 0xA0
+    tr.poly_aftertouch.push_back(tick, ch, d1, d2);
+  }
+  return true;
+}
+
+bool Reader::read_meta_or_sysex(TrackScan& s, unsigned b, const std::uint8_t*& p, const std::uint8_t* e,
+                                const std::uint8_t* ev, std::int64_t tick) {
+  unsigned type = 0;
+  if (b == 0xFF) {
+    if (p >= e) {
+      truncated_event(s, ev, "meta event without its type");
+      return false;
+    }
+    type = *p++;
+  }
+  std::uint32_t len = 0;
+  int n = 0;
+  std::uint8_t c = 0x80;
+  while (p < e && (c & 0x80u)) {
+    if (n == 4) fail(ErrorKind::kCorrupt, s.label + ": event length longer than 4 bytes", at(p));
+    c = *p++;
+    len = (len << 7) | (c & 0x7Fu);
+    ++n;
+  }
+  if ((c & 0x80u) || static_cast<std::uint64_t>(e - p) < len) {
+    truncated_event(s, ev, b == 0xFF ? "meta event" : "system exclusive event");
+    return false;
+  }
+  const std::uint8_t* d = p;
+  p += len;
+  if (b != 0xFF) {
+    SysexEvent sx;
+    sx.tick = tick;
+    sx.escape = b == 0xF7;
+    sx.data.assign(reinterpret_cast<const char*>(d), len);
+    s.tr.sysex.push_back(std::move(sx));
+    return true;
+  }
+  if (type == 0x2F) {
+    s.end_of_track = true;
+    if (p < e) warn(s.label + ": " + std::to_string(e - p) + " bytes after End of Track ignored", at(p));
+    p = e;
+    return false;
+  }
+  read_meta(s, type, d, len, ev, tick);
+  return true;
+}
+
+void Reader::read_meta(TrackScan& s, unsigned type, const std::uint8_t* d, std::uint32_t len,
+                       const std::uint8_t* ev, std::int64_t tick) {
+  if (type >= 0x01 && type <= 0x0F) {
+    TextEvent te;
+    te.tick = tick;
+    te.type = static_cast<int>(type);
+    te.text.assign(reinterpret_cast<const char*>(d), len);
+    if (type == 0x03 && s.tr.name.empty()) s.tr.name = te.text;
+    s.tr.texts.push_back(std::move(te));
+  } else if (type == 0x51) {
+    read_tempo(s, d, len, ev, tick);
+  } else if (type == 0x58) {
+    read_time_signature(s, d, len, ev, tick);
+  } else if (type == 0x59) {
+    read_key_signature(s, d, len, ev, tick);
+  }
+  // Other meta events (sequence number, channel prefix, port, SMPTE
+  // offset, sequencer specific, unknown) carry nothing we keep.
+}
+
+void Reader::read_tempo(TrackScan& s, const std::uint8_t* d, std::uint32_t len, const std::uint8_t* ev,
+                        std::int64_t tick) {
+  const std::uint32_t us = len >= 3 ? (std::uint32_t(d[0]) << 16) | (std::uint32_t(d[1]) << 8) | d[2] : 0;
+  if (len < 3 || us == 0) {
+    recoverable(s.label + ": tempo event " +
+                    (len < 3 ? "with " + std::to_string(len) + " data bytes (expected 3)"
+                             : std::string("of 0 microseconds per quarter note")) +
+                    "; ignored",
+                at(ev));
+    return;
+  }
+  TempoChange t;
+  t.tick = tick;
+  t.us_per_quarter = static_cast<std::int32_t>(us);
+  t.track = s.index;
+  song_.tempo_map.push_back(t);
+}
+
+void Reader::read_time_signature(TrackScan& s, const std::uint8_t* d, std::uint32_t len, const std::uint8_t* ev,
+                                 std::int64_t tick) {
+  if (len < 4 || d[1] > 30) {
+    recoverable(s.label + ": time signature event with bad data (expected 4 bytes, denominator "
+                          "exponent <= 30); ignored",
+                at(ev));
+    return;
+  }
+  TimeSignature ts;
+  ts.tick = tick;
+  ts.numerator = d[0];
+  ts.denominator = 1 << d[1];
+  ts.clocks_per_click = d[2];
+  ts.thirty_seconds_per_quarter = d[3];
+  ts.track = s.index;
+  song_.time_signatures.push_back(ts);
+}
+
+void Reader::read_key_signature(TrackScan& s, const std::uint8_t* d, std::uint32_t len, const std::uint8_t* ev,
+                                std::int64_t tick) {
+  if (len < 2) {
+    recoverable(s.label + ": key signature event with " + std::to_string(len) + " data bytes (expected 2); ignored",
+                at(ev));
+    return;
+  }
+  KeySignature ks;
+  ks.tick = tick;
+  ks.sharps = static_cast<std::int8_t>(d[0]);
+  ks.minor = d[1] != 0;
+  ks.track = s.index;
+  song_.key_signatures.push_back(ks);
+}
+
+bool Reader::skip_system_message(TrackScan& s, unsigned b, const std::uint8_t*& p, const std::uint8_t* e,
+                                 const std::uint8_t* ev) {
+  // System common / real-time status bytes (F1..F6, F8..FE) do not belong
+  // in a file; skipped with the data bytes they take on the wire.
+  const int data_bytes = (b == 0xF2) ? 2 : (b == 0xF1 || b == 0xF3) ? 1 : 0;
+  if (e - p < data_bytes) {
+    truncated_event(s, ev, "system message");
+    return false;
+  }
+  p += data_bytes;
+  if (s.illegal++ == 0) s.first_illegal = ev;
+  return true;
+}
+
+void Reader::end_track(TrackScan& s, const std::uint8_t* e, const std::uint8_t* chunk, std::int64_t tick) {
+  if (s.illegal > 0)
+    recoverable(s.label + ": " + std::to_string(s.illegal) +
                     " system common/real-time message(s) (status 0xF1..0xFE) that do not belong in a "
                     "file; skipped",
-                at(first_illegal));
-  tr.end_tick = tick;
-  if (!end_of_track && !truncated)
-    recoverable(label + ": no End of Track event; the track ends at the end of its chunk", at(e));
+                at(s.first_illegal));
+  s.tr.end_tick = tick;
+  if (!s.end_of_track && !s.truncated)
+    recoverable(s.label + ": no End of Track event; the track ends at the end of its chunk", at(e));
 
   // Notes still sounding end at the end of the track.
   long held = 0;
   for (int k = 0; k < kKeys; ++k) {
     for (std::int32_t idx = head_[k]; idx >= 0; idx = next_[idx]) {
-      off_tick[idx] = tick;
+      s.tr.note_off_tick[idx] = tick;
       ++held;
     }
   }
   if (held > 0)
-    warn(label + ": " + std::to_string(held) + " note(s) still on at the end of the track; ended there",
-         at(e));
-  if (orphan_offs > 0)
-    warn(label + ": " + std::to_string(orphan_offs) + " note-off(s) without a sounding note; ignored", at(chunk));
-
-  // Sort by onset, then pitch, then channel (stable: file order otherwise).
-  // Notes were appended in onset order, so only runs that share a tick may
-  // be out of order: each is sorted in place (short runs by insertion, long
-  // ones through a permutation), with no copy of the whole track.
-  const std::size_t n = on_tick.size();
-  auto key_of = [&](std::size_t i) { return (unsigned(pitch[i]) << 4) | channel[i]; };
-  auto swap_notes = [&](std::size_t a, std::size_t b) {
-    std::swap(pitch[a], pitch[b]);
-    std::swap(velocity[a], velocity[b]);
-    std::swap(channel[a], channel[b]);
-    std::swap(off_tick[a], off_tick[b]);  // on_tick is equal within a run
-  };
-  std::vector<std::uint32_t> order;
-  for (std::size_t i = 0; i < n;) {
-    std::size_t j = i + 1;
-    bool sorted = true;
-    while (j < n && on_tick[j] == on_tick[i]) {
-      if (key_of(j) < key_of(j - 1)) sorted = false;
-      ++j;
-    }
-    if (!sorted) {
-      if (j - i <= 32) {
-        for (std::size_t a = i + 1; a < j; ++a)
-          for (std::size_t b = a; b > i && key_of(b) < key_of(b - 1); --b) swap_notes(b, b - 1);
-      } else {
-        order.resize(j - i);
-        std::iota(order.begin(), order.end(), static_cast<std::uint32_t>(i));
-        std::stable_sort(order.begin(), order.end(),
-                         [&](std::uint32_t x, std::uint32_t y) { return key_of(x) < key_of(y); });
-        auto permute = [&](auto& v) {
-          std::vector<std::remove_reference_t<decltype(v[0])>> run(j - i);
-          for (std::size_t k = 0; k < run.size(); ++k) run[k] = v[order[k]];
-          std::copy(run.begin(), run.end(), v.begin() + static_cast<std::ptrdiff_t>(i));
-        };
-        permute(pitch);
-        permute(velocity);
-        permute(channel);
-        permute(off_tick);
-      }
-    }
-    i = j;
-  }
+    warn(s.label + ": " + std::to_string(held) + " note(s) still on at the end of the track; ended there", at(e));
+  if (s.orphan_offs > 0)
+    warn(s.label + ": " + std::to_string(s.orphan_offs) + " note-off(s) without a sounding note; ignored",
+         at(chunk));
   for (unsigned ch = 0; ch < 16; ++ch)
-    if (channel_mask & (1u << ch)) tr.channels.push_back(static_cast<int>(ch));
+    if (s.channel_mask & (1u << ch)) s.tr.channels.push_back(static_cast<int>(ch));
+}
+
+void Reader::read_track(const std::uint8_t* p, const std::uint8_t* e, const std::uint8_t* chunk) {
+  const int index = static_cast<int>(song_.tracks.size());
+  song_.tracks.emplace_back();
+  TrackScan s{song_.tracks.back(), index, "track " + std::to_string(index)};
+  start_track(s.tr, static_cast<std::size_t>(e - p));
+  // The hot state stays in locals: the absolute tick and the running status
+  // (a channel status byte, 0 = none).
+  std::int64_t tick = 0;
+  unsigned status = 0;
+  while (p < e) {
+    const std::uint8_t* ev = p;
+    if (!read_delta(s, p, e, ev, tick)) break;
+    const unsigned b = *p;
+    if (b < 0xF0) {  // a channel voice message
+      if (!read_channel_event(s, p, e, ev, status, tick)) break;
+      continue;
+    }
+    ++p;  // the status byte of a meta, sysex or system event
+    if (b == 0xFF || b == 0xF0 || b == 0xF7) {
+      if (!read_meta_or_sysex(s, b, p, e, ev, tick)) break;
+      continue;
+    }
+    if (!skip_system_message(s, b, p, e, ev)) break;
+  }
+  end_track(s, e, chunk, tick);
+  sort_notes(s.tr);
 }
 
 template <class Events>
