@@ -17,12 +17,6 @@ namespace midimotion::learn {
 
 namespace {
 
-[[noreturn]] void invalid(const std::string& field, const std::string& message) {
-  core::Location where;
-  where.field = field;
-  throw core::Error(core::ErrorKind::kInvalidArgument, message, where);
-}
-
 // The training set of one network, gathered from the valid frames.
 struct Job {
   int hand = 0;          // 0 left, 1 right
@@ -43,6 +37,199 @@ std::uint64_t network_seed(std::uint64_t seed, int index) {
   return s;
 }
 
+// Checks the shapes of the examples and counts the valid frames of each hand
+// (adding every frame to `frames_total`).
+std::array<long, 2> count_valid_frames(const std::vector<PieceData>& pieces, const core::MusicParams& music,
+                                       long& frames_total) {
+  std::array<long, 2> rows{0, 0};
+  for (std::size_t p = 0; p < pieces.size(); ++p) {
+    const PieceData& pd = pieces[p];
+    const std::string at = "pieces[" + std::to_string(p) + "]";
+    const Eigen::Index frames = pd.spatial.rows();
+    if (pd.spatial.cols() != spatial_inputs(music))
+      core::throw_invalid_argument(at + ".spatial", "expected " + std::to_string(spatial_inputs(music)) + " columns");
+    if (pd.temporal.cols() != temporal_inputs(music))
+      core::throw_invalid_argument(at + ".temporal", "expected " + std::to_string(temporal_inputs(music)) + " columns");
+    if (pd.temporal.rows() != frames)
+      core::throw_invalid_argument(at + ".temporal", "must have as many frames as spatial");
+    frames_total += static_cast<long>(frames);
+    for (int h = 0; h < 2; ++h) {
+      const HandTargetData& ht = h == 0 ? pd.left : pd.right;
+      const std::string hat = at + (h == 0 ? ".left" : ".right");
+      if (ht.targets.rows() == 0 && ht.valid.empty()) continue;
+      if (ht.targets.rows() != frames || ht.targets.cols() != 5)
+        core::throw_invalid_argument(hat + ".targets", "expected frames x 5 (mu_m, sigma_m, mu_v, sigma_v, peak)");
+      if (static_cast<Eigen::Index>(ht.valid.size()) != frames)
+        core::throw_invalid_argument(hat + ".valid", "expected one entry per frame");
+      for (Eigen::Index i = 0; i < frames; ++i) {
+        if (!ht.valid[i]) continue;
+        if (!ht.targets.row(i).allFinite())
+          core::throw_invalid_argument(hat + ".targets",
+                                       "a valid frame has a non-finite target (frame " + std::to_string(i) + ")");
+        ++rows[h];
+      }
+    }
+  }
+  return rows;
+}
+
+// Adds the two jobs of hand h (temporal, then spatial) trained on its `rows`
+// valid frames, and fills the hand's standardisations and target scales.
+void add_hand_jobs(int h, long rows, const std::vector<PieceData>& pieces, const core::MusicParams& music,
+                   const core::LearnParams& learn, HandModel& hm, HandReport& hr, std::vector<Job>& jobs) {
+  core::RowMatrix xs(rows, spatial_inputs(music)), xt(rows, temporal_inputs(music)), y(rows, 5);
+  Eigen::Index r = 0;
+  for (const PieceData& pd : pieces) {
+    const HandTargetData& ht = h == 0 ? pd.left : pd.right;
+    if (ht.valid.empty()) continue;
+    for (Eigen::Index i = 0; i < pd.spatial.rows(); ++i) {
+      if (!ht.valid[i]) continue;
+      xs.row(r) = pd.spatial.row(i);
+      xt.row(r) = pd.temporal.row(i);
+      y.row(r) = ht.targets.row(i);
+      ++r;
+    }
+  }
+  if (!xs.allFinite() || !xt.allFinite())
+    core::throw_invalid_argument(h == 0 ? "left" : "right", "the music features of a valid frame are not finite");
+  // Spatial targets into [0, 1]: divide by target_scale x the maximum.
+  for (int k = 0; k < kSpatialOutputs; ++k) {
+    const double mx = y.col(k).cwiseAbs().maxCoeff();
+    hm.target_scale[k] = mx > 0.0 ? learn.target_scale * mx : 1.0;
+  }
+  Job jt;
+  jt.hand = h;
+  jt.spatial = false;
+  hm.temporal_norm = Standardisation::fit(xt);
+  jt.x = hm.temporal_norm.apply(xt);
+  jt.t = y.col(kPeak).cwiseMax(0.0).cwiseMin(1.0);
+  jt.net = &hm.temporal;
+  jt.norm = &hm.temporal_norm;
+  jt.report = &hr.temporal;
+  jt.seed = network_seed(learn.seed, 2 * h);
+  Job js;
+  js.hand = h;
+  js.spatial = true;
+  hm.spatial_norm = Standardisation::fit(xs);
+  js.x = hm.spatial_norm.apply(xs);
+  js.t.resize(rows, kSpatialOutputs);
+  for (int k = 0; k < kSpatialOutputs; ++k) js.t.col(k) = (y.col(k) / hm.target_scale[k]).cwiseMax(0.0).cwiseMin(1.0);
+  js.net = &hm.spatial;
+  js.norm = &hm.spatial_norm;
+  js.report = &hr.spatial;
+  js.seed = network_seed(learn.seed, 2 * h + 1);
+  jobs.push_back(std::move(jt));
+  jobs.push_back(std::move(js));
+  hm.trained = true;
+}
+
+// Runs the jobs on a small pool of threads; each job is independent and
+// deterministic. Progress sums the iterations of all jobs; a callback that
+// returns false, or a job that fails, stops the others.
+class JobPool {
+ public:
+  JobPool(std::vector<Job>& jobs, const core::MusicParams& music, const core::LearnParams& learn,
+          const core::ProgressFn& progress)
+      : jobs_(jobs), music_(music), learn_(learn), progress_(progress),
+        total_(static_cast<long>(jobs.size()) * learn.max_iterations), done_(jobs.size(), 0),
+        failures_(jobs.size()) {}
+
+  // Runs every job on up to `threads` threads (this one included); rethrows
+  // the first failure, or throws kCancelled.
+  void run(int threads);
+
+ private:
+  void run_job(std::size_t j);
+  bool report_progress(std::size_t j, long step, double error);
+  void work();
+
+  std::vector<Job>& jobs_;
+  const core::MusicParams& music_;
+  const core::LearnParams& learn_;
+  const core::ProgressFn& progress_;
+  const long total_;
+  std::atomic<bool> cancelled_{false};
+  std::mutex progress_mutex_;
+  std::vector<int> done_;  // iterations done by each job
+  std::atomic<std::size_t> next_{0};
+  std::vector<std::exception_ptr> failures_;
+};
+
+bool JobPool::report_progress(std::size_t j, long step, double error) {
+  if (cancelled_.load()) return false;
+  std::lock_guard<std::mutex> lock(progress_mutex_);
+  done_[j] = static_cast<int>(step);
+  long sum = 0;
+  for (int d : done_) sum += d;
+  if (progress_ && !progress_(sum, total_, error)) {
+    cancelled_.store(true);
+    return false;
+  }
+  return true;
+}
+
+void JobPool::run_job(std::size_t j) {
+  Job& job = jobs_[j];
+  const auto t0 = std::chrono::steady_clock::now();
+  *job.net = Network(job.spatial ? spatial_inputs(music_) : temporal_inputs(music_), learn_.hidden_units,
+                     job.spatial ? kSpatialOutputs : 1);
+  core::Rng rng(job.seed);
+  job.net->initialise(rng);
+  CrossEntropyObjective objective(job.net->inputs(), job.net->hidden(), job.net->outputs(), job.x, job.t,
+                                  learn_.weight_decay);
+  ScgOptions opt;
+  opt.max_iterations = learn_.max_iterations;
+  opt.error_threshold = learn_.error_threshold;
+  opt.step_tolerance = learn_.step_tolerance;
+  opt.error_tolerance = learn_.error_tolerance;
+  opt.progress = [this, j](long step, long, double error) -> bool { return report_progress(j, step, error); };
+  core::Vector w = job.net->pack();
+  const ScgReport rep = minimise_scg(objective.as_function(), w, opt);
+  job.net->unpack(w);
+  NetworkReport& nr = *job.report;
+  nr.trained = true;
+  nr.rows = static_cast<long>(job.x.rows());
+  nr.iterations = rep.iterations;
+  nr.successful_steps = rep.successful_steps;
+  nr.initial_error = rep.initial_error;
+  nr.final_error = rep.final_error;
+  nr.function_evaluations = rep.function_evaluations;
+  nr.gradient_evaluations = rep.gradient_evaluations;
+  nr.stop_reason = stop_reason_name(rep.reason);
+  nr.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (rep.reason == StopReason::kCancelled) cancelled_.store(true);
+}
+
+void JobPool::work() {
+  for (;;) {
+    const std::size_t j = next_.fetch_add(1);
+    if (j >= jobs_.size()) return;
+    if (cancelled_.load()) continue;
+    try {
+      run_job(j);
+    } catch (...) {
+      failures_[j] = std::current_exception();
+      cancelled_.store(true);
+    }
+  }
+}
+
+void JobPool::run(int threads) {
+  std::vector<std::thread> pool;
+  try {
+    pool.reserve(static_cast<std::size_t>(threads));
+    for (int i = 1; i < threads; ++i) pool.emplace_back([this] { work(); });
+  } catch (const std::exception&) {
+    // No more threads (or memory) to be had: the ones started and this one
+    // share the jobs; a pool left unjoined would end the process.
+  }
+  work();
+  for (auto& t : pool) t.join();
+  for (auto& f : failures_)
+    if (f) std::rethrow_exception(f);
+  if (cancelled_.load()) throw core::Error(core::ErrorKind::kCancelled, "training was cancelled");
+}
+
 }  // namespace
 
 Model train(const std::vector<PieceData>& pieces, const MotionStats& stats,
@@ -60,36 +247,7 @@ Model train(const std::vector<PieceData>& pieces, const MotionStats& stats,
   model.window_frames = stats.window_frames;
   model.report.pieces = static_cast<int>(pieces.size());
 
-  // Count the valid frames of each hand and check shapes.
-  std::array<long, 2> rows{0, 0};
-  for (std::size_t p = 0; p < pieces.size(); ++p) {
-    const PieceData& pd = pieces[p];
-    const std::string at = "pieces[" + std::to_string(p) + "]";
-    const Eigen::Index frames = pd.spatial.rows();
-    if (pd.spatial.cols() != spatial_inputs(music))
-      invalid(at + ".spatial", "expected " + std::to_string(spatial_inputs(music)) + " columns");
-    if (pd.temporal.cols() != temporal_inputs(music))
-      invalid(at + ".temporal", "expected " + std::to_string(temporal_inputs(music)) + " columns");
-    if (pd.temporal.rows() != frames)
-      invalid(at + ".temporal", "must have as many frames as spatial");
-    model.report.frames += static_cast<long>(frames);
-    for (int h = 0; h < 2; ++h) {
-      const HandTargetData& ht = h == 0 ? pd.left : pd.right;
-      const std::string hat = at + (h == 0 ? ".left" : ".right");
-      if (ht.targets.rows() == 0 && ht.valid.empty()) continue;
-      if (ht.targets.rows() != frames || ht.targets.cols() != 5)
-        invalid(hat + ".targets", "expected frames x 5 (mu_m, sigma_m, mu_v, sigma_v, peak)");
-      if (static_cast<Eigen::Index>(ht.valid.size()) != frames)
-        invalid(hat + ".valid", "expected one entry per frame");
-      for (Eigen::Index i = 0; i < frames; ++i) {
-        if (!ht.valid[i]) continue;
-        if (!ht.targets.row(i).allFinite())
-          invalid(hat + ".targets", "a valid frame has a non-finite target (frame " +
-                                        std::to_string(i) + ")");
-        ++rows[h];
-      }
-    }
-  }
+  const std::array<long, 2> rows = count_valid_frames(pieces, music, model.report.frames);
   if (rows[0] == 0 && rows[1] == 0)
     throw core::Error(core::ErrorKind::kInvalidData,
                       "no frame of the examples is usable for training (check takes, offsets "
@@ -105,135 +263,14 @@ Model train(const std::vector<PieceData>& pieces, const MotionStats& stats,
     hm.a_max = hs.a_max;
     hm.centre = hs.centre;
     HandReport& hr = h == 0 ? model.report.left : model.report.right;
-    if (rows[h] == 0) continue;
-    core::RowMatrix xs(rows[h], spatial_inputs(music)), xt(rows[h], temporal_inputs(music)), y(rows[h], 5);
-    Eigen::Index r = 0;
-    for (const PieceData& pd : pieces) {
-      const HandTargetData& ht = h == 0 ? pd.left : pd.right;
-      if (ht.valid.empty()) continue;
-      for (Eigen::Index i = 0; i < pd.spatial.rows(); ++i) {
-        if (!ht.valid[i]) continue;
-        xs.row(r) = pd.spatial.row(i);
-        xt.row(r) = pd.temporal.row(i);
-        y.row(r) = ht.targets.row(i);
-        ++r;
-      }
-    }
-    if (!xs.allFinite() || !xt.allFinite())
-      invalid(h == 0 ? "left" : "right", "the music features of a valid frame are not finite");
-    // Spatial targets into [0, 1]: divide by target_scale x the maximum.
-    for (int k = 0; k < kSpatialOutputs; ++k) {
-      const double mx = y.col(k).cwiseAbs().maxCoeff();
-      hm.target_scale[k] = mx > 0.0 ? learn.target_scale * mx : 1.0;
-    }
-    Job jt;
-    jt.hand = h;
-    jt.spatial = false;
-    hm.temporal_norm = Standardisation::fit(xt);
-    jt.x = hm.temporal_norm.apply(xt);
-    jt.t = y.col(kPeak).cwiseMax(0.0).cwiseMin(1.0);
-    jt.net = &hm.temporal;
-    jt.norm = &hm.temporal_norm;
-    jt.report = &hr.temporal;
-    jt.seed = network_seed(learn.seed, 2 * h);
-    Job js;
-    js.hand = h;
-    js.spatial = true;
-    hm.spatial_norm = Standardisation::fit(xs);
-    js.x = hm.spatial_norm.apply(xs);
-    js.t.resize(rows[h], kSpatialOutputs);
-    for (int k = 0; k < kSpatialOutputs; ++k)
-      js.t.col(k) = (y.col(k) / hm.target_scale[k]).cwiseMax(0.0).cwiseMin(1.0);
-    js.net = &hm.spatial;
-    js.norm = &hm.spatial_norm;
-    js.report = &hr.spatial;
-    js.seed = network_seed(learn.seed, 2 * h + 1);
-    jobs.push_back(std::move(jt));
-    jobs.push_back(std::move(js));
-    hm.trained = true;
+    if (rows[h] > 0) add_hand_jobs(h, rows[h], pieces, music, learn, hm, hr, jobs);
   }
 
-  // Run the jobs on a small pool; each job is independent and deterministic.
   int threads = learn.threads > 0 ? learn.threads
                                   : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   threads = std::min<int>(threads, static_cast<int>(jobs.size()));
   model.report.threads = threads;
-  const long total = static_cast<long>(jobs.size()) * learn.max_iterations;
-  std::atomic<bool> cancelled{false};
-  std::mutex progress_mutex;
-  std::vector<int> done(jobs.size(), 0);
-  std::atomic<std::size_t> next{0};
-  std::vector<std::exception_ptr> failures(jobs.size());
-
-  auto run_job = [&](std::size_t j) {
-    Job& job = jobs[j];
-    const auto t0 = std::chrono::steady_clock::now();
-    *job.net = Network(job.spatial ? spatial_inputs(music) : temporal_inputs(music), learn.hidden_units,
-                       job.spatial ? kSpatialOutputs : 1);
-    core::Rng rng(job.seed);
-    job.net->initialise(rng);
-    CrossEntropyObjective objective(job.net->inputs(), job.net->hidden(), job.net->outputs(),
-                                    job.x, job.t, learn.weight_decay);
-    ScgOptions opt;
-    opt.max_iterations = learn.max_iterations;
-    opt.error_threshold = learn.error_threshold;
-    opt.step_tolerance = learn.step_tolerance;
-    opt.error_tolerance = learn.error_tolerance;
-    opt.progress = [&, j](long step, long, double error) -> bool {
-      if (cancelled.load()) return false;
-      std::lock_guard<std::mutex> lock(progress_mutex);
-      done[j] = static_cast<int>(step);
-      long sum = 0;
-      for (int d : done) sum += d;
-      if (progress && !progress(sum, total, error)) {
-        cancelled.store(true);
-        return false;
-      }
-      return true;
-    };
-    core::Vector w = job.net->pack();
-    const ScgReport rep = minimise_scg(objective.as_function(), w, opt);
-    job.net->unpack(w);
-    NetworkReport& nr = *job.report;
-    nr.trained = true;
-    nr.rows = static_cast<long>(job.x.rows());
-    nr.iterations = rep.iterations;
-    nr.successful_steps = rep.successful_steps;
-    nr.initial_error = rep.initial_error;
-    nr.final_error = rep.final_error;
-    nr.function_evaluations = rep.function_evaluations;
-    nr.gradient_evaluations = rep.gradient_evaluations;
-    nr.stop_reason = stop_reason_name(rep.reason);
-    nr.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (rep.reason == StopReason::kCancelled) cancelled.store(true);
-  };
-  auto worker = [&]() {
-    for (;;) {
-      const std::size_t j = next.fetch_add(1);
-      if (j >= jobs.size()) return;
-      if (cancelled.load()) continue;
-      try {
-        run_job(j);
-      } catch (...) {
-        failures[j] = std::current_exception();
-        cancelled.store(true);
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  try {
-    pool.reserve(static_cast<std::size_t>(threads));
-    for (int i = 1; i < threads; ++i) pool.emplace_back(worker);
-  } catch (const std::exception&) {
-    // No more threads (or memory) to be had: the ones started and this one
-    // share the jobs; a pool left unjoined would end the process.
-  }
-  worker();
-  for (auto& t : pool) t.join();
-  for (auto& f : failures)
-    if (f) std::rethrow_exception(f);
-  if (cancelled.load())
-    throw core::Error(core::ErrorKind::kCancelled, "training was cancelled");
+  JobPool(jobs, music, learn, progress).run(threads);
   model.report.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return model;
