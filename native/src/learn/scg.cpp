@@ -23,138 +23,184 @@ StopReason stop_reason_from_name(const std::string& name) {
     const auto r = static_cast<StopReason>(i);
     if (name == stop_reason_name(r)) return r;
   }
-  core::Location where;
-  where.field = "stop_reason";
-  throw core::Error(core::ErrorKind::kInvalidArgument,
-                    "'" + name + "' is not one of max_iterations, error_threshold, converged, cancelled",
-                    where);
+  core::throw_invalid_argument("stop_reason",
+                               "'" + name + "' is not one of max_iterations, error_threshold, converged, cancelled");
 }
 
 namespace {
-[[noreturn]] void invalid(const char* field, const std::string& message) {
-  core::Location where;
-  where.field = field;
-  throw core::Error(core::ErrorKind::kInvalidArgument, message, where);
+
+// Constants as in Moller's paper: sigma0 sets the finite-difference step
+// of the curvature estimate, lambda (here `scale`) starts at 1 and is kept
+// in [1e-15, 1e100].
+constexpr double kSigma0 = 1e-4;
+constexpr double kScaleMin = 1e-15, kScaleMax = 1e100;
+
+// The state of one minimisation and the steps of an iteration, in the order
+// run() takes them.
+class Scg {
+ public:
+  Scg(const Objective& f, core::Vector& w, const ScgOptions& opt) : f_(f), w_(w), opt_(opt), n_(w.size()) {}
+
+  ScgReport run();
+
+ private:
+  // Evaluates the starting point; false when it already meets the error threshold.
+  bool start();
+  // Moller's step 2 after a successful step: mu = d'g, kappa = |d|^2 and
+  // theta = d'Hd from a finite difference of the gradient. False when the
+  // direction has vanished (converged).
+  bool estimate_curvature();
+  // Step length alpha along d, raising the scale until the curvature is positive.
+  double step_length();
+  // Evaluates w + alpha d and takes the step when it reduces the error.
+  // Returns the ratio of actual to predicted reduction (-1 when not finite);
+  // `stop` is set when a stopping rule holds after the step (rep_.reason says which).
+  double try_step(double alpha, bool& stop);
+  // Adjusts the scale from how well the quadratic model predicted.
+  void adjust_scale(double comparison);
+  // New direction: Polak-Ribiere, restarting every n successful steps.
+  void next_direction();
+
+  const Objective& f_;
+  core::Vector& w_;
+  const ScgOptions& opt_;
+  const Eigen::Index n_;
+  ScgReport rep_;
+  core::Vector g_new_, g_old_, g_plus_, d_, w_plus_, w_new_, g_try_;
+  double f_old_ = 0.0;
+  bool success_ = true;
+  long since_restart_ = 0;
+  double scale_ = 1.0;
+  double mu_ = 0.0, kappa_ = 0.0, theta_ = 0.0;
+};
+
+ScgReport Scg::run() {
+  if (!start()) return rep_;
+  for (int it = 1; it <= opt_.max_iterations; ++it) {
+    rep_.iterations = it;
+    if (success_ && !estimate_curvature()) {
+      rep_.reason = StopReason::kConverged;
+      break;
+    }
+    const double alpha = step_length();
+    bool stop = false;
+    const double comparison = try_step(alpha, stop);
+    if (stop) {
+      if (opt_.progress) opt_.progress(it, opt_.max_iterations, f_old_);
+      return rep_;
+    }
+    if (opt_.progress && !opt_.progress(it, opt_.max_iterations, f_old_)) {
+      rep_.reason = StopReason::kCancelled;
+      return rep_;
+    }
+    adjust_scale(comparison);
+    next_direction();
+    rep_.reason = StopReason::kMaxIterations;
+  }
+  return rep_;
 }
+
+bool Scg::start() {
+  f_old_ = f_(w_, &g_new_);
+  ++rep_.function_evaluations;
+  ++rep_.gradient_evaluations;
+  if (!std::isfinite(f_old_) || !g_new_.allFinite())
+    throw core::Error(core::ErrorKind::kInvalidData, "the objective is not finite at the starting point");
+  rep_.initial_error = rep_.final_error = f_old_;
+  if (opt_.error_threshold > 0.0 && f_old_ < opt_.error_threshold) {
+    rep_.reason = StopReason::kErrorThreshold;
+    return false;
+  }
+  d_ = -g_new_;
+  return true;
+}
+
+bool Scg::estimate_curvature() {
+  mu_ = d_.dot(g_new_);
+  if (mu_ >= 0.0) {  // not a descent direction: restart along -g
+    d_ = -g_new_;
+    mu_ = d_.dot(g_new_);
+  }
+  kappa_ = d_.squaredNorm();
+  if (kappa_ < std::numeric_limits<double>::epsilon()) return false;
+  const double sigma = kSigma0 / std::sqrt(kappa_);
+  w_plus_ = w_ + sigma * d_;
+  f_(w_plus_, &g_plus_);
+  ++rep_.function_evaluations;
+  ++rep_.gradient_evaluations;
+  theta_ = d_.dot(g_plus_ - g_new_) / sigma;  // d' H d, estimated
+  return true;
+}
+
+double Scg::step_length() {
+  double delta = theta_ + scale_ * kappa_;
+  if (delta <= 0.0) {
+    delta = scale_ * kappa_;
+    scale_ -= theta_ / kappa_;
+  }
+  return -mu_ / delta;
+}
+
+double Scg::try_step(double alpha, bool& stop) {
+  w_new_ = w_ + alpha * d_;
+  // The gradient at the new point is needed only when the step succeeds,
+  // which is the common case: compute it with the value in one pass.
+  const double f_new = f_(w_new_, &g_try_);
+  ++rep_.function_evaluations;
+  ++rep_.gradient_evaluations;
+  const double comparison = std::isfinite(f_new) ? 2.0 * (f_new - f_old_) / (alpha * mu_) : -1.0;
+  if (!(comparison >= 0.0)) {  // also when NaN
+    success_ = false;
+    return comparison;
+  }
+  success_ = true;
+  ++rep_.successful_steps;
+  ++since_restart_;
+  const double step_max = (alpha * d_).cwiseAbs().maxCoeff();
+  w_.swap(w_new_);
+  const double change = std::abs(f_new - f_old_);
+  const double f_prev = f_old_;
+  f_old_ = f_new;
+  g_old_.swap(g_new_);
+  g_new_.swap(g_try_);
+  rep_.final_error = f_new;
+  if (opt_.error_threshold > 0.0 && f_new < opt_.error_threshold) {
+    rep_.reason = StopReason::kErrorThreshold;
+    stop = true;
+  } else if (step_max < opt_.step_tolerance &&
+             change <= opt_.error_tolerance * std::max(std::abs(f_prev), 1e-12)) {
+    rep_.reason = StopReason::kConverged;
+    stop = true;
+  } else if (g_new_.squaredNorm() == 0.0) {
+    rep_.reason = StopReason::kConverged;
+    stop = true;
+  }
+  return comparison;
+}
+
+void Scg::adjust_scale(double comparison) {
+  if (comparison < 0.25) scale_ = std::min(4.0 * scale_, kScaleMax);
+  if (comparison > 0.75) scale_ = std::max(0.5 * scale_, kScaleMin);
+}
+
+void Scg::next_direction() {
+  if (since_restart_ == n_) {
+    d_ = -g_new_;
+    since_restart_ = 0;
+  } else if (success_) {
+    const double gamma = (g_old_ - g_new_).dot(g_new_) / mu_;
+    d_ = gamma * d_ - g_new_;
+  }
+}
+
 }  // namespace
 
 ScgReport minimise_scg(const Objective& f, core::Vector& w, const ScgOptions& opt) {
-  if (opt.max_iterations < 1) invalid("max_iterations", "must be >= 1");
-  if (!(opt.step_tolerance >= 0.0)) invalid("step_tolerance", "must be >= 0");
-  if (!(opt.error_tolerance >= 0.0)) invalid("error_tolerance", "must be >= 0");
-  if (w.size() == 0) invalid("weights", "there is nothing to optimise");
-
-  // Constants as in Moller's paper: sigma0 sets the finite-difference step
-  // of the curvature estimate, lambda (here `scale`) starts at 1 and is kept
-  // in [1e-15, 1e100].
-  constexpr double kSigma0 = 1e-4;
-  constexpr double kScaleMin = 1e-15, kScaleMax = 1e100;
-  const Eigen::Index n = w.size();
-
-  ScgReport rep;
-  core::Vector g_new, g_old, g_plus, d, w_plus, w_new, g_try;
-  double f_old = f(w, &g_new);
-  ++rep.function_evaluations;
-  ++rep.gradient_evaluations;
-  if (!std::isfinite(f_old) || !g_new.allFinite())
-    throw core::Error(core::ErrorKind::kInvalidData,
-                      "the objective is not finite at the starting point");
-  rep.initial_error = rep.final_error = f_old;
-  if (opt.error_threshold > 0.0 && f_old < opt.error_threshold) {
-    rep.reason = StopReason::kErrorThreshold;
-    return rep;
-  }
-  d = -g_new;
-  bool success = true;
-  long since_restart = 0;
-  double scale = 1.0;
-  double mu = 0.0, kappa = 0.0, theta = 0.0;
-
-  for (int it = 1; it <= opt.max_iterations; ++it) {
-    rep.iterations = it;
-    if (success) {
-      mu = d.dot(g_new);
-      if (mu >= 0.0) {  // not a descent direction: restart along -g
-        d = -g_new;
-        mu = d.dot(g_new);
-      }
-      kappa = d.squaredNorm();
-      if (kappa < std::numeric_limits<double>::epsilon()) {
-        rep.reason = StopReason::kConverged;
-        break;
-      }
-      const double sigma = kSigma0 / std::sqrt(kappa);
-      w_plus = w + sigma * d;
-      f(w_plus, &g_plus);
-      ++rep.function_evaluations;
-      ++rep.gradient_evaluations;
-      theta = d.dot(g_plus - g_new) / sigma;  // d' H d, estimated
-    }
-    // Make the curvature positive by raising the scale when needed.
-    double delta = theta + scale * kappa;
-    if (delta <= 0.0) {
-      delta = scale * kappa;
-      scale -= theta / kappa;
-    }
-    const double alpha = -mu / delta;
-    w_new = w + alpha * d;
-    // The gradient at the new point is needed only when the step succeeds,
-    // which is the common case: compute it with the value in one pass.
-    const double f_new = f(w_new, &g_try);
-    ++rep.function_evaluations;
-    ++rep.gradient_evaluations;
-    // Ratio of actual to predicted reduction.
-    const double comparison = std::isfinite(f_new) ? 2.0 * (f_new - f_old) / (alpha * mu) : -1.0;
-    double step_max = 0.0;
-    if (comparison >= 0.0) {
-      success = true;
-      ++rep.successful_steps;
-      ++since_restart;
-      step_max = (alpha * d).cwiseAbs().maxCoeff();
-      w.swap(w_new);
-      const double change = std::abs(f_new - f_old);
-      const double f_prev = f_old;
-      f_old = f_new;
-      g_old.swap(g_new);
-      g_new.swap(g_try);
-      rep.final_error = f_new;
-      if (opt.error_threshold > 0.0 && f_new < opt.error_threshold) {
-        rep.reason = StopReason::kErrorThreshold;
-        if (opt.progress) opt.progress(it, opt.max_iterations, f_new);
-        return rep;
-      }
-      if (step_max < opt.step_tolerance &&
-          change <= opt.error_tolerance * std::max(std::abs(f_prev), 1e-12)) {
-        rep.reason = StopReason::kConverged;
-        if (opt.progress) opt.progress(it, opt.max_iterations, f_new);
-        return rep;
-      }
-      if (g_new.squaredNorm() == 0.0) {
-        rep.reason = StopReason::kConverged;
-        if (opt.progress) opt.progress(it, opt.max_iterations, f_new);
-        return rep;
-      }
-    } else {
-      success = false;
-    }
-    if (opt.progress && !opt.progress(it, opt.max_iterations, f_old)) {
-      rep.reason = StopReason::kCancelled;
-      return rep;
-    }
-    // Adjust the scale from how well the quadratic model predicted.
-    if (comparison < 0.25) scale = std::min(4.0 * scale, kScaleMax);
-    if (comparison > 0.75) scale = std::max(0.5 * scale, kScaleMin);
-    // New direction: Polak-Ribiere, restarting every n successful steps.
-    if (since_restart == n) {
-      d = -g_new;
-      since_restart = 0;
-    } else if (success) {
-      const double gamma = (g_old - g_new).dot(g_new) / mu;
-      d = gamma * d - g_new;
-    }
-    rep.reason = StopReason::kMaxIterations;
-  }
-  return rep;
+  if (opt.max_iterations < 1) core::throw_invalid_argument("max_iterations", "must be >= 1");
+  if (!(opt.step_tolerance >= 0.0)) core::throw_invalid_argument("step_tolerance", "must be >= 0");
+  if (!(opt.error_tolerance >= 0.0)) core::throw_invalid_argument("error_tolerance", "must be >= 0");
+  if (w.size() == 0) core::throw_invalid_argument("weights", "there is nothing to optimise");
+  return Scg(f, w, opt).run();
 }
 
 }  // namespace midimotion::learn
