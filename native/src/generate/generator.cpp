@@ -9,20 +9,13 @@
 
 #include "midimotion/core/error.h"
 #include "midimotion/core/limits.h"
+#include "midimotion/core/math.h"
 #include "midimotion/core/rng.h"
 #include "midimotion/generate/quartic.h"
 
 namespace midimotion::generate {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-
-[[noreturn]] void fail(const std::string& field, const std::string& msg) {
-  core::Location where;
-  where.field = field;
-  throw core::Error(core::ErrorKind::kInvalidArgument, msg, where);
-}
 
 // Linear interpolation of a curve sampled at i / fps, held at the ends.
 double at(const core::Vector& v, double fps, double t) {
@@ -166,64 +159,71 @@ double min_segment_duration(double amplitude, double v_max, double a_max, double
 
 void HandGenerationJob::validate() const {
   params.validate();
-  if (hand != 0 && hand != 1) fail("hand", "must be 0 (left) or 1 (right)");
-  if (!(curves.fps > 0.0) || !std::isfinite(curves.fps)) fail("curves.fps", "must be > 0");
+  if (hand != 0 && hand != 1) core::throw_invalid_argument("hand", "must be 0 (left) or 1 (right)");
+  if (!(curves.fps > 0.0) || !std::isfinite(curves.fps)) core::throw_invalid_argument("curves.fps", "must be > 0");
   const Eigen::Index n = curves.peak.size();
-  if (n < 1) fail("curves.peak", "needs at least one frame");
+  if (n < 1) core::throw_invalid_argument("curves.peak", "needs at least one frame");
   const std::pair<const char*, const core::Vector*> all[] = {
       {"curves.peak", &curves.peak},       {"curves.mu_m", &curves.mu_m},
       {"curves.sigma_m", &curves.sigma_m}, {"curves.mu_v", &curves.mu_v},
       {"curves.sigma_v", &curves.sigma_v}};
   for (const auto& [name, v] : all) {
-    if (v->size() != n) fail(name, "must have as many frames as curves.peak");
-    if (!v->allFinite()) fail(name, "must be finite");
+    if (v->size() != n) core::throw_invalid_argument(name, "must have as many frames as curves.peak");
+    if (!v->allFinite()) core::throw_invalid_argument(name, "must be finite");
   }
-  if ((curves.sigma_m.array() < 0).any()) fail("curves.sigma_m", "must be >= 0");
-  if ((curves.sigma_v.array() < 0).any()) fail("curves.sigma_v", "must be >= 0");
-  if (!(limits.v_max > 0.0) || !std::isfinite(limits.v_max)) fail("limits.v_max", "must be > 0");
-  if (!(limits.a_max > 0.0) || !std::isfinite(limits.a_max)) fail("limits.a_max", "must be > 0");
+  if ((curves.sigma_m.array() < 0).any()) core::throw_invalid_argument("curves.sigma_m", "must be >= 0");
+  if ((curves.sigma_v.array() < 0).any()) core::throw_invalid_argument("curves.sigma_v", "must be >= 0");
+  if (!(limits.v_max > 0.0) || !std::isfinite(limits.v_max))
+    core::throw_invalid_argument("limits.v_max", "must be > 0");
+  if (!(limits.a_max > 0.0) || !std::isfinite(limits.a_max))
+    core::throw_invalid_argument("limits.a_max", "must be > 0");
   if (!(limits.arm_length > 0.0) || !std::isfinite(limits.arm_length))
-    fail("limits.arm_length", "must be > 0");
-  if (!limits.centre.allFinite()) fail("limits.centre", "must be finite");
+    core::throw_invalid_argument("limits.arm_length", "must be > 0");
+  if (!limits.centre.allFinite()) core::throw_invalid_argument("limits.centre", "must be finite");
   if (!(retarget.rig_arm_length >= 0.0) || !std::isfinite(retarget.rig_arm_length))
-    fail("retarget.rig_arm_length", "must be >= 0 (0 = the performer's)");
+    core::throw_invalid_argument("retarget.rig_arm_length", "must be >= 0 (0 = the performer's)");
   if (!retarget.performer_shoulder.allFinite() || !retarget.rig_shoulder.allFinite())
-    fail("retarget", "shoulder positions must be finite");
+    core::throw_invalid_argument("retarget", "shoulder positions must be finite");
   for (std::size_t i = 0; i < phrases.size(); ++i) {
     if (!(phrases[i].second >= phrases[i].first) || !std::isfinite(phrases[i].first) ||
         !std::isfinite(phrases[i].second) || (i > 0 && phrases[i].first < phrases[i - 1].first))
-      fail("phrases[" + std::to_string(i) + "]", "phrases must be (start, end) pairs, sorted by start");
+      core::throw_invalid_argument("phrases[" + std::to_string(i) + "]",
+                                   "phrases must be (start, end) pairs, sorted by start");
   }
-  if (frames < -1) fail("frames", "must be >= 0, or -1 to cover the curves");
+  if (frames < -1) core::throw_invalid_argument("frames", "must be >= 0, or -1 to cover the curves");
   if (!(min_hump_prominence >= 0.0 && min_hump_prominence < 1.0))
-    fail("min_hump_prominence", "must be in [0, 1)");
-  if (!(lead_min_s > 0.0) || !std::isfinite(lead_min_s)) fail("lead_min_s", "must be > 0");
-  if (!(peak_dt_s > 0.0) || !std::isfinite(peak_dt_s)) fail("peak_dt_s", "must be > 0");
+    core::throw_invalid_argument("min_hump_prominence", "must be in [0, 1)");
+  if (!(lead_min_s > 0.0) || !std::isfinite(lead_min_s)) core::throw_invalid_argument("lead_min_s", "must be > 0");
+  if (!(peak_dt_s > 0.0) || !std::isfinite(peak_dt_s)) core::throw_invalid_argument("peak_dt_s", "must be > 0");
 }
 
-HandMotion generate_hand(const HandGenerationJob& job) {
-  job.validate();
+namespace {
+
+struct Candidate {
+  double t, prob;  // peak time (s) and its probability
+};
+
+// A kept peak: time, probability, amplitude m, velocity spread sv, direction.
+struct Peak {
+  double t, prob, m, sv, theta;
+};
+
+using KeptPeaks = std::set<std::pair<double, std::size_t>>;  // (time, candidate index)
+
+// The shortest segment that covers `amplitude` within the hand's limits.
+double segment_min(const HandGenerationJob& job, double speed, double amplitude) {
+  return min_segment_duration(amplitude, job.limits.v_max, job.limits.a_max, speed);
+}
+
+// Step 1: candidate peaks (rate sampling on the sharpened curve, see generator.h).
+std::vector<Candidate> sample_candidates(const HandGenerationJob& job, core::Rng& rng, GenerationReport& rep) {
   const auto& c = job.curves;
   const auto& P = job.params;
-  const double s = core::speed_factor(static_cast<core::Speed>(P.speed));
   const double fps = c.fps;
-  core::Rng rng(hand_stream_seed(P.seed, job.hand));
-  HandMotion out;
-  out.fps = P.fps;
-  GenerationReport& rep = out.report;
-
-  // Primary axes, once per hand (step 4).
-  out.axes_rad.resize(static_cast<std::size_t>(P.primary_axes));
-  for (auto& th : out.axes_rad) th = rng.uniform(-kPi, kPi);
-
-  // Step 1: candidates (rate sampling on the sharpened curve, see generator.h).
   const core::Vector sharpened = P.peak_sampling == 1 ? sharpen(c.peak, P.peak_power) : core::Vector();
   const core::Vector& peak_curve = P.peak_sampling == 1 ? sharpened : c.peak;
   const std::vector<Hump> humps = find_humps(peak_curve, job.min_hump_prominence);
   rep.humps = static_cast<int>(humps.size());
-  struct Candidate {
-    double t, prob;
-  };
   std::vector<Candidate> cand;
   if (P.peak_sampling == 1) {
     const double per_peak = 2.0 * job.peak_dt_s * fps + 1.0;
@@ -238,14 +238,18 @@ HandMotion generate_hand(const HandGenerationJob& job) {
     }
   }
   rep.candidates = static_cast<int>(cand.size());
+  return cand;
+}
 
-  // Step 2: trimming, most probable first.
-  auto seg_min = [&](double amplitude) {
-    return min_segment_duration(amplitude, job.limits.v_max, job.limits.a_max, s);
-  };
+// Step 2: trimming, most probable first: a candidate is kept when it leaves
+// room for a segment to each kept neighbour.
+KeptPeaks trim_candidates(const std::vector<Candidate>& cand, const HandGenerationJob& job, double speed,
+                          GenerationReport& rep) {
+  const auto& c = job.curves;
+  const double fps = c.fps;
   auto gap_needed = [&](double t1, double t2) {
     const double v = std::max({at(c.mu_v, fps, t1), at(c.mu_v, fps, t2), 0.0});
-    return 2.0 * seg_min(2.0 * std::sqrt(v));
+    return 2.0 * segment_min(job, speed, 2.0 * std::sqrt(v));
   };
   std::vector<std::size_t> order(cand.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
@@ -253,7 +257,7 @@ HandMotion generate_hand(const HandGenerationJob& job) {
     if (cand[a].prob != cand[b].prob) return cand[a].prob > cand[b].prob;
     return cand[a].t < cand[b].t;
   });
-  std::set<std::pair<double, std::size_t>> kept;
+  KeptPeaks kept;
   for (std::size_t i : order) {
     const double t = cand[i].t;
     auto next = kept.lower_bound({t, 0});
@@ -270,13 +274,19 @@ HandMotion generate_hand(const HandGenerationJob& job) {
   {
     std::vector<double> muv(c.mu_v.data(), c.mu_v.data() + c.mu_v.size());
     std::nth_element(muv.begin(), muv.begin() + static_cast<long>(muv.size() / 2), muv.end());
-    rep.t_seg_min_s = seg_min(2.0 * std::sqrt(std::max(0.0, muv[muv.size() / 2])));
+    rep.t_seg_min_s = segment_min(job, speed, 2.0 * std::sqrt(std::max(0.0, muv[muv.size() / 2])));
   }
+  return kept;
+}
 
-  // Steps 3-5: spatial sampling and directions at each kept peak.
-  struct Peak {
-    double t, prob, m, sv, theta;
-  };
+// Steps 3-5: spatial sampling and directions at each kept peak; the axis is
+// held per phrase or per axis_hold_s.
+std::vector<Peak> sample_peaks(const KeptPeaks& kept, const std::vector<Candidate>& cand,
+                               const HandGenerationJob& job, const std::vector<double>& axes_rad, core::Rng& rng,
+                               GenerationReport& rep) {
+  const auto& c = job.curves;
+  const auto& P = job.params;
+  const double fps = c.fps;
   std::vector<Peak> peaks;
   long epoch = std::numeric_limits<long>::min();
   double theta_k = 0.0, sigma_theta = 0.0;
@@ -292,8 +302,8 @@ HandMotion generate_hand(const HandGenerationJob& job) {
     }
     if (e != epoch) {
       epoch = e;
-      theta_k = out.axes_rad[static_cast<std::size_t>(rng.below(out.axes_rad.size()))];
-      sigma_theta = (1.0 - rng.uniform()) * P.axis_sigma_max_deg * kPi / 180.0;  // (0, max]
+      theta_k = axes_rad[static_cast<std::size_t>(rng.below(axes_rad.size()))];
+      sigma_theta = (1.0 - rng.uniform()) * P.axis_sigma_max_deg * core::kPi / 180.0;  // (0, max]
       ++rep.axis_changes;
     }
     Peak q;
@@ -309,16 +319,20 @@ HandMotion generate_hand(const HandGenerationJob& job) {
     }
     peaks.push_back(q);
   }
+  return peaks;
+}
 
-  // Steps 5-6: control points (offsets from the global centre, frontal plane).
-  std::vector<double> ct;
-  std::vector<core::Vec3> cp;
+// Steps 5-6: control points (offsets from the global centre, frontal plane):
+// a lead-in at the centre, each peak and a minimum between neighbours, a
+// lead-out at the centre.
+void place_control_points(const std::vector<Peak>& peaks, const HandGenerationJob& job, double speed,
+                          std::vector<double>& ct, std::vector<core::Vec3>& cp, GenerationReport& rep) {
   auto along = [](double dist, double theta) {
     return core::Vec3(dist * std::sin(theta), dist * std::cos(theta), 0.0);
   };
   if (!peaks.empty()) {
     const double d0 = peaks.front().m + peaks.front().sv;
-    ct.push_back(peaks.front().t - std::max(job.lead_min_s, seg_min(d0)));
+    ct.push_back(peaks.front().t - std::max(job.lead_min_s, segment_min(job, speed, d0)));
     cp.push_back(core::Vec3::Zero());
   }
   for (std::size_t q = 0; q < peaks.size(); ++q) {
@@ -345,35 +359,35 @@ HandMotion generate_hand(const HandGenerationJob& job) {
   }
   if (!peaks.empty()) {
     const double dn = peaks.back().m + peaks.back().sv;
-    ct.push_back(peaks.back().t + std::max(job.lead_min_s, seg_min(dn)));
+    ct.push_back(peaks.back().t + std::max(job.lead_min_s, segment_min(job, speed, dn)));
     cp.push_back(core::Vec3::Zero());
   }
   if (ct.empty()) {  // no peak at all: the hand rests at the centre
     ct.push_back(0.0);
     cp.push_back(core::Vec3::Zero());
   }
+}
 
-  // Step 8 (applied to the control points: the quartic is affine-equivariant,
-  // so interpolating retargeted points equals retargeting the curve).
-  const double k = job.retarget.rig_arm_length > 0.0
-                       ? job.retarget.rig_arm_length / job.limits.arm_length
-                       : 1.0;
-  out.control_times_s = ct;
+// Step 8 (applied to the control points: the quartic is affine-equivariant,
+// so interpolating retargeted points equals retargeting the curve).
+void retarget_control_points(const HandGenerationJob& job, const std::vector<core::Vec3>& cp, HandMotion& out) {
+  const double k = job.retarget.rig_arm_length > 0.0 ? job.retarget.rig_arm_length / job.limits.arm_length : 1.0;
   out.control_points.resize(static_cast<Eigen::Index>(cp.size()), 3);
   for (std::size_t i = 0; i < cp.size(); ++i) {
     const core::Vec3 body = job.limits.centre + cp[i];
     out.control_points.row(static_cast<Eigen::Index>(i)) =
         (job.retarget.rig_shoulder + k * (body - job.retarget.performer_shoulder)).transpose();
   }
-  for (const Peak& q : peaks) {
-    out.peak_times_s.push_back(q.t);
-    out.peak_probability.push_back(q.prob);
-  }
+}
 
-  // Step 7: per-axis quartic interpolation, sampled at the output rate.
+// Step 7: per-axis quartic interpolation of the control points, sampled at
+// the output rate.
+void sample_quartics(const HandGenerationJob& job, HandMotion& out) {
+  const auto& c = job.curves;
+  const auto& P = job.params;
   const Eigen::Index frames =
       job.frames >= 0 ? job.frames
-                      : core::saturating_round(static_cast<double>(c.size()) * P.fps / fps, 0, core::kMaxFrames + 1);
+                      : core::saturating_round(static_cast<double>(c.size()) * P.fps / c.fps, 0, core::kMaxFrames + 1);
   {
     core::Location where;
     where.field = "frames";
@@ -381,15 +395,44 @@ HandMotion generate_hand(const HandGenerationJob& job) {
   }
   out.positions.resize(frames, 3);
   out.velocities.resize(frames, 3);
+  const Eigen::Index points = out.control_points.rows();
   for (int axis = 0; axis < 3; ++axis) {
-    std::vector<double> vals(cp.size());
-    for (std::size_t i = 0; i < cp.size(); ++i)
-      vals[i] = out.control_points(static_cast<Eigen::Index>(i), axis);
-    const QuarticCurve curve(ct, std::move(vals));
-    rep.clamps += curve.clamps();
-    if (frames > 0)
-      curve.sample(P.fps, frames, out.positions.data() + axis, out.velocities.data() + axis, 3);
+    std::vector<double> vals(static_cast<std::size_t>(points));
+    for (Eigen::Index i = 0; i < points; ++i) vals[static_cast<std::size_t>(i)] = out.control_points(i, axis);
+    const QuarticCurve curve(out.control_times_s, std::move(vals));
+    out.report.clamps += curve.clamps();
+    if (frames > 0) curve.sample(P.fps, frames, out.positions.data() + axis, out.velocities.data() + axis, 3);
   }
+}
+
+}  // namespace
+
+HandMotion generate_hand(const HandGenerationJob& job) {
+  job.validate();
+  const auto& P = job.params;
+  const double speed = core::speed_factor(static_cast<core::Speed>(P.speed));
+  core::Rng rng(hand_stream_seed(P.seed, job.hand));
+  HandMotion out;
+  out.fps = P.fps;
+  GenerationReport& rep = out.report;
+
+  // Primary axes, once per hand (step 4).
+  out.axes_rad.resize(static_cast<std::size_t>(P.primary_axes));
+  for (auto& th : out.axes_rad) th = rng.uniform(-core::kPi, core::kPi);
+
+  const std::vector<Candidate> cand = sample_candidates(job, rng, rep);
+  const KeptPeaks kept = trim_candidates(cand, job, speed, rep);
+  const std::vector<Peak> peaks = sample_peaks(kept, cand, job, out.axes_rad, rng, rep);
+  std::vector<double> ct;
+  std::vector<core::Vec3> cp;
+  place_control_points(peaks, job, speed, ct, cp, rep);
+  out.control_times_s = ct;
+  retarget_control_points(job, cp, out);
+  for (const Peak& q : peaks) {
+    out.peak_times_s.push_back(q.t);
+    out.peak_probability.push_back(q.prob);
+  }
+  sample_quartics(job, out);
   return out;
 }
 
