@@ -85,14 +85,6 @@ core::Mat3 orthonormal(const core::Mat3& m) {
   return r;
 }
 
-[[noreturn]] void fail(core::ErrorKind kind, const std::string& field, const std::string& message,
-                       const std::string& path = {}) {
-  core::Location where;
-  where.field = field;
-  where.path = path;
-  throw core::Error(kind, message, where);
-}
-
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
@@ -142,10 +134,12 @@ ArmJoints detect_arm_joints(const std::vector<std::string>& names) {
     if (j.convention == std::string("mixamo") && !mixamo_prefix) j.convention = "motionbuilder";
     return j;
   }
-  fail(core::ErrorKind::kInvalidData, "joints",
-       "cannot tell which joints are the arms (known conventions: cmu_asf, cmu_bvh_daz, cmu_bvh_max, "
-       "mixamo/motionbuilder, biovision, rigify_fk, rigify, auto_rig_pro, makehuman, makehuman_game, vrm, vroid); "
-       "name them explicitly. Joints found: " + list_names(names));
+  throw core::field_error(
+      core::ErrorKind::kInvalidData, "joints",
+      "cannot tell which joints are the arms (known conventions: cmu_asf, cmu_bvh_daz, cmu_bvh_max, "
+      "mixamo/motionbuilder, biovision, rigify_fk, rigify, auto_rig_pro, makehuman, makehuman_game, vrm, vroid); "
+      "name them explicitly. Joints found: " +
+          list_names(names));
 }
 
 FkSwitch arm_fk_switch(const std::vector<std::string>& names, const std::string& upper_arm) {
@@ -191,8 +185,8 @@ ArmJoints resolve_arm_joints(const std::vector<std::string>& names, const ArmJoi
       continue;
     }
     if (std::find(names.begin(), names.end(), *fields[k]) == names.end())
-      fail(core::ErrorKind::kInvalidData, field_names[k],
-           "no joint named '" + *fields[k] + "'. Joints found: " + list_names(names));
+      throw core::field_error(core::ErrorKind::kInvalidData, field_names[k],
+                              "no joint named '" + *fields[k] + "'. Joints found: " + list_names(names));
   }
   ArmJoints out;
   if (all) {
@@ -220,7 +214,7 @@ ArmJoints resolve_arm_joints(const std::vector<std::string>& names, const ArmJoi
 
 core::Positions resample_linear(const core::Positions& x, double fps_in, double fps_out) {
   if (!(fps_in > 0) || !std::isfinite(fps_in))
-    fail(core::ErrorKind::kInvalidArgument, "fps", "frame rates must be finite and > 0");
+    core::throw_invalid_argument("fps", "frame rates must be finite and > 0");
   core::Location where;
   where.field = "fps";
   core::check_frame_rate(fps_out, core::ErrorKind::kInvalidArgument, where);
@@ -243,43 +237,41 @@ core::Positions resample_linear(const core::Positions& x, double fps_in, double 
   return out;
 }
 
-core::Take take_from_world_tracks(const WorldTracks& tr, double fps, const std::string& source) {
+namespace {
+
+// The shapes and values take_from_world_tracks needs.
+void check_world_tracks(const WorldTracks& tr, double fps) {
   {
     core::Location where;
     where.field = "fps";
     core::check_frame_rate(fps, core::ErrorKind::kInvalidArgument, where);
   }
-  if (!(tr.fps > 0) || !std::isfinite(tr.fps))
-    fail(core::ErrorKind::kInvalidArgument, "tracks.fps", "must be finite and > 0");
+  if (!(tr.fps > 0) || !std::isfinite(tr.fps)) core::throw_invalid_argument("tracks.fps", "must be finite and > 0");
   if (!(tr.metres_per_unit > 0) || !std::isfinite(tr.metres_per_unit))
-    fail(core::ErrorKind::kInvalidArgument, "metres_per_unit", "must be finite and > 0");
+    core::throw_invalid_argument("metres_per_unit", "must be finite and > 0");
   const Eigen::Index n = tr.left_shoulder.rows();
   const std::pair<const core::Positions*, const char*> req[] = {
       {&tr.right_shoulder, "right_shoulder"}, {&tr.left_wrist, "left_wrist"}, {&tr.right_wrist, "right_wrist"}};
   for (const auto& [p, name] : req)
     if (p->rows() != n)
-      fail(core::ErrorKind::kInvalidArgument, name,
-           "has " + std::to_string(p->rows()) + " frames but left_shoulder has " + std::to_string(n));
+      core::throw_invalid_argument(
+          name, "has " + std::to_string(p->rows()) + " frames but left_shoulder has " + std::to_string(n));
   if (static_cast<Eigen::Index>(tr.chest.size()) != n)
-    fail(core::ErrorKind::kInvalidArgument, "chest",
-         "has " + std::to_string(tr.chest.size()) + " matrices but left_shoulder has " + std::to_string(n) +
-             " frames");
+    core::throw_invalid_argument("chest", "has " + std::to_string(tr.chest.size()) +
+                                              " matrices but left_shoulder has " + std::to_string(n) + " frames");
   const bool elbows = tr.left_elbow.rows() > 0 || tr.right_elbow.rows() > 0;
   if (elbows && (tr.left_elbow.rows() != n || tr.right_elbow.rows() != n))
-    fail(core::ErrorKind::kInvalidArgument, "elbows", "left_elbow and right_elbow need one row per frame");
+    core::throw_invalid_argument("elbows", "left_elbow and right_elbow need one row per frame");
   if (!tr.left_shoulder.allFinite() || !tr.right_shoulder.allFinite() || !tr.left_wrist.allFinite() ||
       !tr.right_wrist.allFinite())
-    fail(core::ErrorKind::kInvalidData, "positions", "contain a non-finite value");
-  if (tr.up.norm() < 1e-12) fail(core::ErrorKind::kInvalidArgument, "up", "must not be zero");
-  const core::Vec3 up = tr.up.normalized();
+    throw core::field_error(core::ErrorKind::kInvalidData, "positions", "contain a non-finite value");
+  if (tr.up.norm() < 1e-12) core::throw_invalid_argument("up", "must not be zero");
+}
 
-  std::vector<core::Mat3> chest(static_cast<std::size_t>(n));
-  for (Eigen::Index f = 0; f < n; ++f) {
-    if (!tr.chest[static_cast<std::size_t>(f)].allFinite())
-      fail(core::ErrorKind::kInvalidData, "chest", "matrix of frame " + std::to_string(f) + " is not finite");
-    chest[static_cast<std::size_t>(f)] = orthonormal(tr.chest[static_cast<std::size_t>(f)]);
-  }
-  // Body axes in the chest's frame (Q's columns).
+// The body axes in the chest's frame (Q's columns: left, up, forward), from
+// the rest pose when there is one, else averaged over the frames.
+core::Mat3 body_axes_in_chest(const WorldTracks& tr, const std::vector<core::Mat3>& chest, const core::Vec3& up) {
+  const Eigen::Index n = tr.left_shoulder.rows();
   core::Vec3 x0, y0;
   core::Mat3 q;
   if (tr.has_rest) {
@@ -296,15 +288,47 @@ core::Take take_from_world_tracks(const WorldTracks& tr, double fps, const std::
       y0 += c.transpose() * up;
     }
   }
-  if (x0.norm() < 1e-12) fail(core::ErrorKind::kInvalidData, "shoulders", "left and right shoulders coincide");
+  if (x0.norm() < 1e-12)
+    throw core::field_error(core::ErrorKind::kInvalidData, "shoulders", "left and right shoulders coincide");
   x0.normalize();
   y0 -= x0 * x0.dot(y0);
   if (y0.norm() < 1e-9)
-    fail(core::ErrorKind::kInvalidData, "shoulders", "the shoulder line is parallel to the up axis");
+    throw core::field_error(core::ErrorKind::kInvalidData, "shoulders", "the shoulder line is parallel to the up axis");
   y0.normalize();
   q.col(0) = x0;
   q.col(1) = y0;
   q.col(2) = x0.cross(y0);
+  return q;
+}
+
+// An arm's length in metres: the median of shoulder-elbow-wrist when the
+// elbows are known, else the 99th percentile of shoulder-wrist.
+double arm_length(const core::Positions& s, const core::Positions& e, const core::Positions& w, bool elbows,
+                  double metres_per_unit) {
+  const Eigen::Index n = s.rows();
+  std::vector<double> d(static_cast<std::size_t>(n));
+  for (Eigen::Index f = 0; f < n; ++f)
+    d[static_cast<std::size_t>(f)] =
+        elbows ? (e.row(f) - s.row(f)).norm() + (w.row(f) - e.row(f)).norm() : (w.row(f) - s.row(f)).norm();
+  return percentile(d, elbows ? 0.5 : 0.99) * metres_per_unit;
+}
+
+}  // namespace
+
+core::Take take_from_world_tracks(const WorldTracks& tr, double fps, const std::string& source) {
+  check_world_tracks(tr, fps);
+  const Eigen::Index n = tr.left_shoulder.rows();
+  const bool elbows = tr.left_elbow.rows() > 0 || tr.right_elbow.rows() > 0;
+  const core::Vec3 up = tr.up.normalized();
+
+  std::vector<core::Mat3> chest(static_cast<std::size_t>(n));
+  for (Eigen::Index f = 0; f < n; ++f) {
+    if (!tr.chest[static_cast<std::size_t>(f)].allFinite())
+      throw core::field_error(core::ErrorKind::kInvalidData, "chest",
+                              "matrix of frame " + std::to_string(f) + " is not finite");
+    chest[static_cast<std::size_t>(f)] = orthonormal(tr.chest[static_cast<std::size_t>(f)]);
+  }
+  const core::Mat3 q = body_axes_in_chest(tr, chest, up);
 
   core::Positions left(n, 3), right(n, 3);
   for (Eigen::Index f = 0; f < n; ++f) {
@@ -318,16 +342,13 @@ core::Take take_from_world_tracks(const WorldTracks& tr, double fps, const std::
   take.source = source;
   take.left = resample_linear(left, tr.fps, fps);
   take.right = resample_linear(right, tr.fps, fps);
-  auto arm = [&](const core::Positions& s, const core::Positions& e, const core::Positions& w) {
-    std::vector<double> d(static_cast<std::size_t>(n));
-    for (Eigen::Index f = 0; f < n; ++f)
-      d[static_cast<std::size_t>(f)] =
-          elbows ? (e.row(f) - s.row(f)).norm() + (w.row(f) - e.row(f)).norm() : (w.row(f) - s.row(f)).norm();
-    return percentile(d, elbows ? 0.5 : 0.99) * tr.metres_per_unit;
-  };
-  take.left_arm_length = tr.left_arm_length > 0 ? tr.left_arm_length : arm(tr.left_shoulder, tr.left_elbow, tr.left_wrist);
+  take.left_arm_length = tr.left_arm_length > 0
+                             ? tr.left_arm_length
+                             : arm_length(tr.left_shoulder, tr.left_elbow, tr.left_wrist, elbows, tr.metres_per_unit);
   take.right_arm_length =
-      tr.right_arm_length > 0 ? tr.right_arm_length : arm(tr.right_shoulder, tr.right_elbow, tr.right_wrist);
+      tr.right_arm_length > 0
+          ? tr.right_arm_length
+          : arm_length(tr.right_shoulder, tr.right_elbow, tr.right_wrist, elbows, tr.metres_per_unit);
   take.validate();
   return take;
 }
@@ -339,8 +360,10 @@ core::Take extract_take(const Clip& clip, const ArmJoints& given, double fps) {
   const int le = sk.find(j.left_forearm), re = sk.find(j.right_forearm);
   const int lw = sk.find(j.left_hand), rw = sk.find(j.right_hand);
   const int ch = sk.find(j.chest);
-  if (clip.frames() < 1) fail(core::ErrorKind::kInvalidData, "frames", "the clip has no frames", sk.source);
-  if (!(clip.frame_time > 0)) fail(core::ErrorKind::kInvalidData, "frame_time", "must be > 0", sk.source);
+  if (clip.frames() < 1)
+    throw core::field_error(core::ErrorKind::kInvalidData, "frames", "the clip has no frames", sk.source);
+  if (!(clip.frame_time > 0))
+    throw core::field_error(core::ErrorKind::kInvalidData, "frame_time", "must be > 0", sk.source);
   const Pose pose = forward_kinematics(clip);
   const Eigen::Index n = pose.frames;
   WorldTracks tr;
