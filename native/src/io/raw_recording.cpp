@@ -147,20 +147,26 @@ std::vector<std::uint8_t> serialise_raw_recording(const RawRecording& rec) {
   return out;
 }
 
-RawRecording parse_raw_recording(const std::uint8_t* data, std::size_t size, const std::string& name) {
-  if (size < 16 || std::memcmp(data, kMagic, 8) != 0)
-    throw fail(core::ErrorKind::kNotFormat, name, 0, "magic",
-               "not a raw tracker recording (expected the 8 bytes 'MMRAWREC' at the start)");
-  const std::uint32_t version = get_u32(data + 8);
-  if (version != kVersion)
-    throw fail(core::ErrorKind::kUnsupported, name, 8, "version",
-               "format version " + std::to_string(version) + " is not supported (this build reads 1)");
-  const std::uint32_t hlen = get_u32(data + 12);
-  if (hlen > size - 16)
-    throw fail(core::ErrorKind::kCorrupt, name, 12, "header",
-               "header length " + std::to_string(hlen) + " runs past the end of the file (" +
-                   std::to_string(size) + " bytes)");
-  RawRecording rec;
+namespace {
+
+// The tracker calibration object of the header.
+void read_calibration(const nlohmann::json& cj, TrackerCalibration& c, const std::string& name) {
+  const auto& rot = cj.at("rotation");
+  if (!rot.is_array() || rot.size() != 9) throw std::runtime_error("rotation must have 9 numbers");
+  for (int r = 0; r < 3; ++r)
+    for (int k = 0; k < 3; ++k) c.rotation(r, k) = rot.at(3 * r + k).get<double>();
+  c.origin = json_vec(cj.at("origin"));
+  c.left_shoulder = json_vec(cj.at("left_shoulder"));
+  c.right_shoulder = json_vec(cj.at("right_shoulder"));
+  c.left_arm_length = cj.at("left_arm_length").get<double>();
+  c.right_arm_length = cj.at("right_arm_length").get<double>();
+  c.left_sensor = json_int(cj, "left_sensor", 0, 0, 1, name);
+  c.valid = true;
+}
+
+// The JSON header (hlen bytes at byte 16) into rec; errors name the field
+// being read.
+void read_header(const std::uint8_t* data, std::uint32_t hlen, const std::string& name, RawRecording& rec) {
   std::string field = "header";
   try {
     const auto h = nlohmann::json::parse(data + 16, data + 16 + hlen);
@@ -175,30 +181,21 @@ RawRecording parse_raw_recording(const std::uint8_t* data, std::size_t size, con
     field = "clock";
     rec.clock = h.value("clock", std::string("steady"));
     field = "calibration";
-    if (h.contains("calibration") && !h["calibration"].is_null()) {
-      const auto& cj = h["calibration"];
-      auto& c = rec.calibration;
-      const auto& rot = cj.at("rotation");
-      if (!rot.is_array() || rot.size() != 9) throw std::runtime_error("rotation must have 9 numbers");
-      for (int r = 0; r < 3; ++r)
-        for (int k = 0; k < 3; ++k) c.rotation(r, k) = rot.at(3 * r + k).get<double>();
-      c.origin = json_vec(cj.at("origin"));
-      c.left_shoulder = json_vec(cj.at("left_shoulder"));
-      c.right_shoulder = json_vec(cj.at("right_shoulder"));
-      c.left_arm_length = cj.at("left_arm_length").get<double>();
-      c.right_arm_length = cj.at("right_arm_length").get<double>();
-      c.left_sensor = json_int(cj, "left_sensor", 0, 0, 1, name);
-      c.valid = true;
-    }
+    if (h.contains("calibration") && !h["calibration"].is_null())
+      read_calibration(h["calibration"], rec.calibration, name);
     field = "metadata";
-    if (h.contains("metadata"))
-      rec.metadata = h["metadata"].get<std::map<std::string, std::string>>();
+    if (h.contains("metadata")) rec.metadata = h["metadata"].get<std::map<std::string, std::string>>();
   } catch (const core::Error&) {
     throw;
   } catch (const std::exception& e) {
     throw fail(core::ErrorKind::kCorrupt, name, 16, field, std::string("bad header: ") + e.what());
   }
-  std::size_t pos = 16 + hlen;
+}
+
+// The chunks from byte pos to the end: each a 13-byte head (time, kind,
+// length) and its bytes, in time order.
+void read_chunks(const std::uint8_t* data, std::size_t size, std::size_t pos, const std::string& name,
+                 RawRecording& rec) {
   while (pos < size) {
     if (size - pos < kChunkHead)
       throw fail(core::ErrorKind::kCorrupt, name, static_cast<std::int64_t>(pos), "chunk",
@@ -220,6 +217,26 @@ RawRecording parse_raw_recording(const std::uint8_t* data, std::size_t size, con
     rec.chunks.push_back(std::move(c));
     pos += kChunkHead + n;
   }
+}
+
+}  // namespace
+
+RawRecording parse_raw_recording(const std::uint8_t* data, std::size_t size, const std::string& name) {
+  if (size < 16 || std::memcmp(data, kMagic, 8) != 0)
+    throw fail(core::ErrorKind::kNotFormat, name, 0, "magic",
+               "not a raw tracker recording (expected the 8 bytes 'MMRAWREC' at the start)");
+  const std::uint32_t version = get_u32(data + 8);
+  if (version != kVersion)
+    throw fail(core::ErrorKind::kUnsupported, name, 8, "version",
+               "format version " + std::to_string(version) + " is not supported (this build reads 1)");
+  const std::uint32_t hlen = get_u32(data + 12);
+  if (hlen > size - 16)
+    throw fail(core::ErrorKind::kCorrupt, name, 12, "header",
+               "header length " + std::to_string(hlen) + " runs past the end of the file (" +
+                   std::to_string(size) + " bytes)");
+  RawRecording rec;
+  read_header(data, hlen, name, rec);
+  read_chunks(data, size, 16 + hlen, name, rec);
   try {
     rec.validate();
   } catch (const core::Error& e) {
