@@ -10,18 +10,11 @@
 
 #include "midimotion/core/error.h"
 #include "midimotion/core/file_io.h"
+#include "midimotion/core/math.h"
 
 namespace midimotion::io {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-
-[[noreturn]] void fail(const std::string& field, const std::string& msg) {
-  core::Location where;
-  where.field = field;
-  throw core::Error(core::ErrorKind::kInvalidArgument, msg, where);
-}
 
 void number(std::string& out, double v) {
   char buf[32];
@@ -32,34 +25,38 @@ void number(std::string& out, double v) {
 
 bool is_rotation(Channel c) { return c == Channel::kXrot || c == Channel::kYrot || c == Channel::kZrot; }
 
-}  // namespace
-
-std::string format_bvh(const Clip& clip) {
+// Checks that BVH can express the clip; returns each joint's children.
+std::vector<std::vector<int>> check_clip(const Clip& clip) {
   const Skeleton& s = clip.skeleton;
-  if (s.joints.empty()) fail("skeleton", "has no joints");
-  if (!(clip.frame_time > 0.0) || !std::isfinite(clip.frame_time)) fail("frame_time", "must be > 0");
+  if (s.joints.empty()) core::throw_invalid_argument("skeleton", "has no joints");
+  if (!(clip.frame_time > 0.0) || !std::isfinite(clip.frame_time))
+    core::throw_invalid_argument("frame_time", "must be > 0");
   const int channels = s.channel_count();
   if (clip.values.cols() != channels && clip.values.rows() > 0)
-    fail("values", "must have one column per channel (" + std::to_string(channels) + ")");
+    core::throw_invalid_argument("values", "must have one column per channel (" + std::to_string(channels) + ")");
   std::vector<std::vector<int>> children(s.joints.size());
   for (std::size_t j = 0; j < s.joints.size(); ++j) {
     const Joint& jt = s.joints[j];
-    if (jt.parent >= static_cast<int>(j)) fail(jt.name, "joints must be parent-first");
-    if (j > 0 && jt.parent < 0) fail(jt.name, "a BVH file has a single root");
-    if (j == 0 && jt.parent >= 0) fail(jt.name, "the first joint must be the root");
-    if (!jt.axis.isIdentity(1e-12)) fail(jt.name, "BVH joints have no axis rotation");
+    if (jt.parent >= static_cast<int>(j)) core::throw_invalid_argument(jt.name, "joints must be parent-first");
+    if (j > 0 && jt.parent < 0) core::throw_invalid_argument(jt.name, "a BVH file has a single root");
+    if (j == 0 && jt.parent >= 0) core::throw_invalid_argument(jt.name, "the first joint must be the root");
+    if (!jt.axis.isIdentity(1e-12)) core::throw_invalid_argument(jt.name, "BVH joints have no axis rotation");
     if (jt.euler != EulerConvention::kChannelOrder || jt.translation != TranslationMode::kReplace)
-      fail(jt.name, "uses ASF conventions that BVH cannot express");
-    if (jt.end_site && !jt.channels.empty()) fail(jt.name, "an end site has no channels");
+      core::throw_invalid_argument(jt.name, "uses ASF conventions that BVH cannot express");
+    if (jt.end_site && !jt.channels.empty()) core::throw_invalid_argument(jt.name, "an end site has no channels");
     if (jt.name.empty() || jt.name.find_first_of(" \t\r\n{}") != std::string::npos)
-      fail("joint " + std::to_string(j), "a BVH joint name must be one word");
+      core::throw_invalid_argument("joint " + std::to_string(j), "a BVH joint name must be one word");
     for (Channel c : jt.channels)
-      if (c == Channel::kLength) fail(jt.name, "BVH has no length channel");
+      if (c == Channel::kLength) core::throw_invalid_argument(jt.name, "BVH has no length channel");
     if (jt.parent >= 0) children[static_cast<std::size_t>(jt.parent)].push_back(static_cast<int>(j));
   }
+  return children;
+}
 
-  std::string out = "HIERARCHY\n";
-  // Depth-first, in the skeleton's order (children of a joint by index).
+// The HIERARCHY section: depth-first, in the skeleton's order (children of a
+// joint by index).
+void write_hierarchy(std::string& out, const Skeleton& s, const std::vector<std::vector<int>>& children) {
+  out += "HIERARCHY\n";
   struct Item {
     int joint;
     int depth;
@@ -88,19 +85,24 @@ std::string format_bvh(const Clip& clip) {
       for (Channel c : jt.channels) out += std::string(" ") + channel_name(c);
       out += "\n";
       if (children[static_cast<std::size_t>(it.joint)].empty())
-        fail(jt.name, "a joint without children needs an end site");
+        core::throw_invalid_argument(jt.name, "a joint without children needs an end site");
     }
     stack.push_back({it.joint, it.depth, true});
     const auto& ch = children[static_cast<std::size_t>(it.joint)];
     for (auto c = ch.rbegin(); c != ch.rend(); ++c) stack.push_back({*c, it.depth + 1, false});
   }
+}
 
+// The MOTION section: rotations in degrees, one line per frame.
+void write_motion(std::string& out, const Clip& clip) {
+  const Skeleton& s = clip.skeleton;
+  const int channels = s.channel_count();
   // Each column's unit factor.
   std::vector<double> factor(static_cast<std::size_t>(channels), 1.0);
   for (const Joint& jt : s.joints)
     for (std::size_t k = 0; k < jt.channels.size(); ++k)
       if (is_rotation(jt.channels[k]))
-        factor[static_cast<std::size_t>(jt.first_channel) + k] = clip.radians_per_unit * 180.0 / kPi;
+        factor[static_cast<std::size_t>(jt.first_channel) + k] = clip.radians_per_unit * 180.0 / core::kPi;
 
   out += "MOTION\nFrames: " + std::to_string(clip.values.rows()) + "\nFrame Time: ";
   number(out, clip.frame_time);
@@ -109,11 +111,20 @@ std::string format_bvh(const Clip& clip) {
     for (int c = 0; c < channels; ++c) {
       if (c) out += ' ';
       const double v = clip.values(f, c) * factor[static_cast<std::size_t>(c)];
-      if (!std::isfinite(v)) fail("values", "frame " + std::to_string(f) + " is not finite");
+      if (!std::isfinite(v)) core::throw_invalid_argument("values", "frame " + std::to_string(f) + " is not finite");
       number(out, v);
     }
     out += "\n";
   }
+}
+
+}  // namespace
+
+std::string format_bvh(const Clip& clip) {
+  const std::vector<std::vector<int>> children = check_clip(clip);
+  std::string out;
+  write_hierarchy(out, clip.skeleton, children);
+  write_motion(out, clip);
   return out;
 }
 
