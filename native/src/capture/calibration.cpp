@@ -7,30 +7,27 @@
 namespace midimotion::capture {
 
 io::TrackerCalibration calibrate(const core::Vec3& left_shoulder, const core::Vec3& right_shoulder,
-                                 const core::Vec3& left_rest, const core::Vec3& right_rest,
-                                 int left_sensor) {
-  auto bad = [](const char* field, const std::string& msg) {
-    core::Location where;
-    where.field = field;
-    return core::Error(core::ErrorKind::kInvalidData, msg, where);
-  };
+                                 const core::Vec3& left_rest, const core::Vec3& right_rest, int left_sensor) {
   if (!left_shoulder.allFinite() || !right_shoulder.allFinite() || !left_rest.allFinite() ||
       !right_rest.allFinite())
-    throw bad("pose", "calibration positions must be finite");
-  if (left_sensor < 0 || left_sensor > 1) throw bad("left_sensor", "must be 0 or 1");
+    throw core::field_error(core::ErrorKind::kInvalidData, "pose", "calibration positions must be finite");
+  if (left_sensor < 0 || left_sensor > 1)
+    throw core::field_error(core::ErrorKind::kInvalidData, "left_sensor", "must be 0 or 1");
   core::Vec3 x = left_shoulder - right_shoulder;
   const double width = x.norm();
   if (width < 0.1)
-    throw bad("shoulders", "the two hands were only " + std::to_string(width) +
-                               " m apart: touch the left shoulder with the left hand's sensor and "
-                               "the right shoulder with the right one");
+    throw core::field_error(core::ErrorKind::kInvalidData, "shoulders",
+                            "the two hands were only " + std::to_string(width) +
+                                " m apart: touch the left shoulder with the left hand's sensor and "
+                                "the right shoulder with the right one");
   x /= width;
   const core::Vec3 down = 0.5 * ((left_rest - left_shoulder) + (right_rest - right_shoulder));
   core::Vec3 y = -down;
   y -= x * x.dot(y);
   if (y.norm() < 0.05)
-    throw bad("rest", "the arms did not hang below the shoulders: let both arms hang straight down "
-                      "for the rest pose");
+    throw core::field_error(core::ErrorKind::kInvalidData, "rest",
+                            "the arms did not hang below the shoulders: let both arms hang straight down "
+                            "for the rest pose");
   y.normalize();
   const core::Vec3 z = x.cross(y);
   io::TrackerCalibration c;

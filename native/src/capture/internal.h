@@ -18,9 +18,7 @@ namespace midimotion::capture::internal {
 
 // An InvalidArgument error naming `field`.
 inline core::Error invalid(const std::string& field, const std::string& msg) {
-  core::Location where;
-  where.field = field;
-  return core::Error(core::ErrorKind::kInvalidArgument, msg, where);
+  return core::field_error(core::ErrorKind::kInvalidArgument, field, msg);
 }
 
 // A device played from a script or a recording against a clock: its info,

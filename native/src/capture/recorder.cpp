@@ -12,9 +12,7 @@ namespace midimotion::capture {
 namespace {
 
 core::Error invalid_data(const std::string& field, const std::string& msg) {
-  core::Location where;
-  where.field = field;
-  return core::Error(core::ErrorKind::kInvalidData, msg, where);
+  return core::field_error(core::ErrorKind::kInvalidData, field, msg);
 }
 
 bool same_pose(const Sample& a, const Sample& b) {

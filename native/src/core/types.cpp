@@ -25,12 +25,6 @@ void NoteArrays::push_back(double on, double off, int p, int v, int c) {
 }
 
 void Take::validate() const {
-  auto fail = [this](const std::string& field, const std::string& rule) {
-    Location where;
-    where.path = source;
-    where.field = field;
-    throw Error(ErrorKind::kInvalidData, rule, where);
-  };
   auto at = [this](const std::string& field) {
     Location where;
     where.path = source;
@@ -39,16 +33,17 @@ void Take::validate() const {
   };
   check_frame_rate(fps, ErrorKind::kInvalidData, at("fps"));
   check_frame_count(left.rows(), ErrorKind::kInvalidData, at("left"));
-  if (!std::isfinite(start_s)) fail("start_s", "must be finite");
+  if (!std::isfinite(start_s)) throw field_error(ErrorKind::kInvalidData, "start_s", "must be finite", source);
   if (left.rows() != right.rows())
-    fail("right", "has " + std::to_string(right.rows()) + " frames but left has " +
-                      std::to_string(left.rows()));
-  if (!left.allFinite()) fail("left", "contains a non-finite position");
-  if (!right.allFinite()) fail("right", "contains a non-finite position");
+    throw field_error(ErrorKind::kInvalidData, "right",
+                      "has " + std::to_string(right.rows()) + " frames but left has " + std::to_string(left.rows()),
+                      source);
+  if (!left.allFinite()) throw field_error(ErrorKind::kInvalidData, "left", "contains a non-finite position", source);
+  if (!right.allFinite()) throw field_error(ErrorKind::kInvalidData, "right", "contains a non-finite position", source);
   if (!(left_arm_length >= 0.0) || !std::isfinite(left_arm_length))
-    fail("left_arm_length", "must be finite and >= 0");
+    throw field_error(ErrorKind::kInvalidData, "left_arm_length", "must be finite and >= 0", source);
   if (!(right_arm_length >= 0.0) || !std::isfinite(right_arm_length))
-    fail("right_arm_length", "must be finite and >= 0");
+    throw field_error(ErrorKind::kInvalidData, "right_arm_length", "must be finite and >= 0", source);
 }
 
 }  // namespace midimotion::core

@@ -107,23 +107,24 @@ int json_int(const nlohmann::json& h, const char* key, int fallback, int lo, int
 }  // namespace
 
 void RawRecording::validate() const {
-  auto bad = [](const std::string& field, const std::string& msg) {
-    core::Location where;
-    where.field = field;
-    return core::Error(core::ErrorKind::kInvalidData, msg, where);
-  };
-  if (device_kind.empty()) throw bad("device_kind", "must name the device's record layout");
+  if (device_kind.empty())
+    throw core::field_error(core::ErrorKind::kInvalidData, "device_kind", "must name the device's record layout");
   if (!(nominal_rate_hz >= 0) || !std::isfinite(nominal_rate_hz) || nominal_rate_hz > core::kMaxFrameRate)
-    throw bad("nominal_rate_hz", "must be a finite number from 0 to " + std::to_string(static_cast<int>(core::kMaxFrameRate)) +
-                                     " (the frame-rate limit), got " + std::to_string(nominal_rate_hz));
-  if (sensors < 1 || sensors > 8) throw bad("sensors", "must be 1..8");
+    throw core::field_error(core::ErrorKind::kInvalidData, "nominal_rate_hz",
+                            "must be a finite number from 0 to " +
+                                std::to_string(static_cast<int>(core::kMaxFrameRate)) +
+                                " (the frame-rate limit), got " + std::to_string(nominal_rate_hz));
+  if (sensors < 1 || sensors > 8) throw core::field_error(core::ErrorKind::kInvalidData, "sensors", "must be 1..8");
   for (std::size_t i = 0; i < chunks.size(); ++i) {
     if (!std::isfinite(chunks[i].time_s))
-      throw bad("chunks[" + std::to_string(i) + "].time_s", "must be finite");
+      throw core::field_error(core::ErrorKind::kInvalidData, "chunks[" + std::to_string(i) + "].time_s",
+                              "must be finite");
     if (i > 0 && chunks[i].time_s < chunks[i - 1].time_s)
-      throw bad("chunks[" + std::to_string(i) + "].time_s", "goes back in time");
+      throw core::field_error(core::ErrorKind::kInvalidData, "chunks[" + std::to_string(i) + "].time_s",
+                              "goes back in time");
     if (chunks[i].kind > RawChunk::kEvent)
-      throw bad("chunks[" + std::to_string(i) + "].kind", "must be 0 (bytes) or 1 (event)");
+      throw core::field_error(core::ErrorKind::kInvalidData, "chunks[" + std::to_string(i) + "].kind",
+                              "must be 0 (bytes) or 1 (event)");
   }
 }
 
