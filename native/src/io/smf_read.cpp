@@ -120,12 +120,12 @@ void sort_notes(Track& tr) {
   }
 }
 
-// What read_track keeps about one track besides the tick and running status.
+// What read_track keeps about one track besides the state every event
+// touches (tick, running status, channels seen), which stays in its locals.
 struct TrackScan {
   Track& tr;
   int index;          // 0-based track number
   std::string label;  // "track 3", the start of every message
-  unsigned channel_mask = 0;  // bit c set when channel c has an event
   std::array<bool, 128> seen_program{};
   bool end_of_track = false;
   bool truncated = false;
@@ -173,10 +173,10 @@ class Reader {
   void truncated_event(TrackScan& s, const std::uint8_t* ev, const char* what);
   bool read_delta(TrackScan& s, const std::uint8_t*& p, const std::uint8_t* e, const std::uint8_t* ev,
                   std::int64_t& tick);
-  bool read_channel_event(TrackScan& s, const std::uint8_t*& p, const std::uint8_t* e, const std::uint8_t* ev,
-                          unsigned& status, std::int64_t tick);
+  bool read_channel_event(TrackScan& s, Track& tr, const std::uint8_t*& p, const std::uint8_t* e,
+                          const std::uint8_t* ev, unsigned& status, unsigned& channel_mask, std::int64_t tick);
   void note_on(Track& tr, unsigned key, unsigned ch, unsigned pitch, unsigned velocity, std::int64_t tick);
-  void note_off(TrackScan& s, unsigned key, std::int64_t tick);
+  void note_off(TrackScan& s, Track& tr, unsigned key, std::int64_t tick);
   bool read_meta_or_sysex(TrackScan& s, unsigned b, const std::uint8_t*& p, const std::uint8_t* e,
                           const std::uint8_t* ev, std::int64_t tick);
   void read_meta(TrackScan& s, unsigned type, const std::uint8_t* d, std::uint32_t len, const std::uint8_t* ev,
@@ -189,7 +189,8 @@ class Reader {
                           std::int64_t tick);
   bool skip_system_message(TrackScan& s, unsigned b, const std::uint8_t*& p, const std::uint8_t* e,
                            const std::uint8_t* ev);
-  void end_track(TrackScan& s, const std::uint8_t* e, const std::uint8_t* chunk, std::int64_t tick);
+  void end_track(TrackScan& s, const std::uint8_t* e, const std::uint8_t* chunk, std::int64_t tick,
+                 unsigned channel_mask);
   void finish();
 
   const std::uint8_t* base_;
@@ -394,10 +395,10 @@ void Reader::note_on(Track& tr, unsigned key, unsigned ch, unsigned pitch, unsig
   tail_[key] = idx;
 }
 
-void Reader::note_off(TrackScan& s, unsigned key, std::int64_t tick) {
+void Reader::note_off(TrackScan& s, Track& tr, unsigned key, std::int64_t tick) {
   const std::int32_t idx = head_[key];
   if (idx >= 0) {
-    s.tr.note_off_tick[idx] = tick;
+    tr.note_off_tick[idx] = tick;
     head_[key] = next_[idx];
     if (head_[key] < 0) tail_[key] = -1;
   } else {
@@ -405,8 +406,9 @@ void Reader::note_off(TrackScan& s, unsigned key, std::int64_t tick) {
   }
 }
 
-bool Reader::read_channel_event(TrackScan& s, const std::uint8_t*& p, const std::uint8_t* e,
-                                const std::uint8_t* ev, unsigned& status, std::int64_t tick) {
+bool Reader::read_channel_event(TrackScan& s, Track& tr, const std::uint8_t*& p, const std::uint8_t* e,
+                                const std::uint8_t* ev, unsigned& status, unsigned& channel_mask,
+                                std::int64_t tick) {
   // With its own status byte or running status.
   const unsigned b = *p;
   if (b & 0x80u) {
@@ -433,13 +435,12 @@ bool Reader::read_channel_event(TrackScan& s, const std::uint8_t*& p, const std:
          at(bad));
   }
   p += one ? 1 : 2;
-  s.channel_mask |= 1u << ch;
-  Track& tr = s.tr;
+  channel_mask |= 1u << ch;
   const unsigned key = (ch << 7) | d1;
   if (hi == 0x90u && d2 != 0) {
     note_on(tr, key, ch, d1, d2, tick);
   } else if (hi <= 0x90u) {  // note-off, or note-on with velocity 0
-    note_off(s, key, tick);
+    note_off(s, tr, key, tick);
   } else if (hi == 0xB0u) {
     tr.controllers.push_back(tick, ch, d1, d2);
   } else if (hi == 0xC0u) {
@@ -586,7 +587,8 @@ bool Reader::skip_system_message(TrackScan& s, unsigned b, const std::uint8_t*& 
   return true;
 }
 
-void Reader::end_track(TrackScan& s, const std::uint8_t* e, const std::uint8_t* chunk, std::int64_t tick) {
+void Reader::end_track(TrackScan& s, const std::uint8_t* e, const std::uint8_t* chunk, std::int64_t tick,
+                       unsigned channel_mask) {
   if (s.illegal > 0)
     recoverable(s.label + ": " + std::to_string(s.illegal) +
                     " system common/real-time message(s) (status 0xF1..0xFE) that do not belong in a "
@@ -610,7 +612,7 @@ void Reader::end_track(TrackScan& s, const std::uint8_t* e, const std::uint8_t* 
     warn(s.label + ": " + std::to_string(s.orphan_offs) + " note-off(s) without a sounding note; ignored",
          at(chunk));
   for (unsigned ch = 0; ch < 16; ++ch)
-    if (s.channel_mask & (1u << ch)) s.tr.channels.push_back(static_cast<int>(ch));
+    if (channel_mask & (1u << ch)) s.tr.channels.push_back(static_cast<int>(ch));
 }
 
 void Reader::read_track(const std::uint8_t* p, const std::uint8_t* e, const std::uint8_t* chunk) {
@@ -618,16 +620,18 @@ void Reader::read_track(const std::uint8_t* p, const std::uint8_t* e, const std:
   song_.tracks.emplace_back();
   TrackScan s{song_.tracks.back(), index, "track " + std::to_string(index)};
   start_track(s.tr, static_cast<std::size_t>(e - p));
-  // The hot state stays in locals: the absolute tick and the running status
-  // (a channel status byte, 0 = none).
+  // The hot state stays in locals: the absolute tick, the running status (a
+  // channel status byte, 0 = none) and the channels seen (bit c for channel c).
+  Track& tr = s.tr;
   std::int64_t tick = 0;
   unsigned status = 0;
+  unsigned channel_mask = 0;
   while (p < e) {
     const std::uint8_t* ev = p;
     if (!read_delta(s, p, e, ev, tick)) break;
     const unsigned b = *p;
     if (b < 0xF0) {  // a channel voice message
-      if (!read_channel_event(s, p, e, ev, status, tick)) break;
+      if (!read_channel_event(s, tr, p, e, ev, status, channel_mask, tick)) break;
       continue;
     }
     ++p;  // the status byte of a meta, sysex or system event
@@ -637,8 +641,8 @@ void Reader::read_track(const std::uint8_t* p, const std::uint8_t* e, const std:
     }
     if (!skip_system_message(s, b, p, e, ev)) break;
   }
-  end_track(s, e, chunk, tick);
-  sort_notes(s.tr);
+  end_track(s, e, chunk, tick, channel_mask);
+  sort_notes(tr);
 }
 
 template <class Events>
