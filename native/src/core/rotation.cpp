@@ -4,18 +4,11 @@
 #include <cmath>
 
 #include "midimotion/core/error.h"
+#include "midimotion/core/math.h"
 
 namespace midimotion::core {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-
-[[noreturn]] void invalid(const std::string& field, const std::string& msg) {
-  Location where;
-  where.field = field;
-  throw Error(ErrorKind::kInvalidArgument, msg, where);
-}
 
 struct OrderAxes {
   int i, j, k;  // first, second, third axis applied
@@ -44,7 +37,7 @@ double wrap_near(double x, double ref) {
 
 void check_width(const RowMatrix& m, int channels, const char* field) {
   if (m.cols() != channels)
-    invalid(field, "expected " + std::to_string(channels) + " columns, got " + std::to_string(m.cols()));
+    throw_invalid_argument(field, "expected " + std::to_string(channels) + " columns, got " + std::to_string(m.cols()));
 }
 
 Eigen::Quaterniond euler_quaternion(const Vec3& e, EulerOrder order) {
@@ -76,7 +69,7 @@ EulerOrder euler_order_from_name(const std::string& name) {
   static const char* names[] = {"XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"};
   for (int i = 0; i < 6; ++i)
     if (name == names[i]) return static_cast<EulerOrder>(i);
-  invalid("euler_order", "must be one of XYZ, XZY, YXZ, YZX, ZXY, ZYX, got '" + name + "'");
+  throw_invalid_argument("euler_order", "must be one of XYZ, XZY, YXZ, YZX, ZXY, ZYX, got '" + name + "'");
 }
 
 const char* euler_order_name(EulerOrder order) {
@@ -131,7 +124,8 @@ bool is_euler_order(const std::string& name) {
 int rotation_channels(const std::string& mode) {
   if (mode == "QUATERNION" || mode == "AXIS_ANGLE") return 4;
   if (is_euler_order(mode)) return 3;
-  invalid("rotation_mode", "expected QUATERNION, AXIS_ANGLE or an Euler order (XYZ ... ZYX), got '" + mode + "'");
+  throw_invalid_argument("rotation_mode",
+                         "expected QUATERNION, AXIS_ANGLE or an Euler order (XYZ ... ZYX), got '" + mode + "'");
 }
 
 RowMatrix rotations_to_quaternions(const RowMatrix& values, const std::string& mode) {
@@ -158,7 +152,7 @@ RowMatrix quaternions_to_rotations(const RowMatrix& quats, const std::string& mo
     Eigen::Quaterniond q(quats(i, 0), quats(i, 1), quats(i, 2), quats(i, 3));
     const double n = q.norm();
     if (!(n > 0.0) || !std::isfinite(n))
-      invalid("quaternions", "row " + std::to_string(i) + " is not a rotation (zero or not finite)");
+      throw_invalid_argument("quaternions", "row " + std::to_string(i) + " is not a rotation (zero or not finite)");
     q.coeffs() /= n;
     if (mode == "QUATERNION") {
       out.row(i) << q.w(), q.x(), q.y(), q.z();

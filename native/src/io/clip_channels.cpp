@@ -8,12 +8,6 @@ namespace midimotion::io {
 
 namespace {
 
-[[noreturn]] void refuse_channel(const std::string& rule) {
-  core::Location where;
-  where.field = "channel";
-  throw core::Error(core::ErrorKind::kInvalidArgument, rule, where);
-}
-
 std::string lower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return s;
@@ -28,7 +22,7 @@ Channel channel_from_name(const std::string& name) {
   const std::string low = lower(name);
   for (int k = 0; k < 7; ++k)
     if (low == lower(channel_name(all[k])) || low == acclaim[k]) return all[k];
-  refuse_channel("expected Xposition..Zrotation (or tx..rz, l), got '" + name + "'");
+  core::throw_invalid_argument("channel", "expected Xposition..Zrotation (or tx..rz, l), got '" + name + "'");
 }
 
 std::vector<std::string> channel_labels(const Clip& clip) {
@@ -40,7 +34,7 @@ std::vector<std::string> channel_labels(const Clip& clip) {
 
 std::vector<double> channel_values(const Clip& clip, const std::string& joint, const std::string& channel) {
   const int col = clip.column(joint, channel_from_name(channel));
-  if (col < 0) refuse_channel("joint '" + joint + "' has no channel " + channel);
+  if (col < 0) core::throw_invalid_argument("channel", "joint '" + joint + "' has no channel " + channel);
   std::vector<double> v(static_cast<std::size_t>(clip.frames()));
   for (Eigen::Index f = 0; f < clip.frames(); ++f) v[static_cast<std::size_t>(f)] = clip.values(f, col);
   return v;

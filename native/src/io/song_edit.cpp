@@ -6,16 +6,6 @@
 
 namespace midimotion::io {
 
-namespace {
-
-[[noreturn]] void refuse(const char* field, const char* rule) {
-  core::Location where;
-  where.field = field;
-  throw core::Error(core::ErrorKind::kInvalidArgument, rule, where);
-}
-
-}  // namespace
-
 ControllerArrays controller_events(const Track& track, int number) {
   const ControllerArrays& all = track.controllers;
   ControllerArrays c;
@@ -28,7 +18,7 @@ ControllerArrays controller_events(const Track& track, int number) {
 }
 
 void set_program(Track& track, int program) {
-  if (program < 0 || program > 127) refuse("program", "must be 0..127");
+  if (program < 0 || program > 127) core::throw_invalid_argument("program", "must be 0..127");
   track.programs = {program};
   track.program_changes = ChannelEventArrays{};
 }
@@ -40,7 +30,7 @@ void replace_notes(Track& track, const core::NoteArrays& notes) {
 }
 
 void add_tempo(Song& song, double bpm, std::int64_t tick) {
-  if (!(bpm > 3.58) || !(bpm <= 60e6)) refuse("bpm", "must be > 3.58 and <= 6e7");
+  if (!(bpm > 3.58) || !(bpm <= 60e6)) core::throw_invalid_argument("bpm", "must be > 3.58 and <= 6e7");
   TempoChange t;
   t.tick = tick;
   t.us_per_quarter = static_cast<std::int32_t>(60e6 / bpm + 0.5);
