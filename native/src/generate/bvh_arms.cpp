@@ -3,12 +3,14 @@
 #include <Eigen/Geometry>
 #include <string>
 
+#include "midimotion/core/math.h"
+
 
 namespace midimotion::generate {
 
 namespace {
 
-constexpr double kDegPerRad = 180.0 / 3.14159265358979323846;
+constexpr double kDegPerRad = 180.0 / core::kPi;
 constexpr int kRootChannels = 6, kJointChannels = 3;
 
 struct ArmJoints {

@@ -14,11 +14,6 @@ namespace {
 constexpr const char* kRoleNames[kRigRoles] = {"chest",          "left_upper_arm", "left_forearm", "left_hand",
                                                "right_upper_arm", "right_forearm", "right_hand"};
 
-[[noreturn]] void invalid(const std::string& field, const std::string& message) {
-  core::Location where;
-  where.field = field;
-  throw core::Error(core::ErrorKind::kInvalidArgument, message, where);
-}
 
 std::string bone_label(const RigBone& bone, int role) {
   return bone.name.empty() ? std::string(kRoleNames[role]) : "bone '" + bone.name + "'";
@@ -116,15 +111,15 @@ double sparse_hand_error(const RigArms& arms, const RigVariation& v, int side) {
 void RigAtRest::validate() const {
   for (int role = 0; role < kRigRoles; ++role) {
     const RigBone& b = bones[role];
-    const std::string label = bone_label(b, role);
+    const std::string label = bone_label(b, role), field = kRoleNames[role];
     for (const core::Mat4* m : {&b.rest, &b.pose, &b.parent_rest, &b.parent_pose})
-      if (!m->allFinite()) invalid(std::string(kRoleNames[role]) + ".matrix", label + " has a non-finite matrix");
+      if (!m->allFinite()) core::throw_invalid_argument(field + ".matrix", label + " has a non-finite matrix");
     if (role == kChest) continue;
     if (!(std::isfinite(b.length) && b.length > 0.0))
-      invalid(std::string(kRoleNames[role]) + ".length", label + " has no length (" + std::to_string(b.length) + ")");
+      core::throw_invalid_argument(field + ".length", label + " has no length (" + std::to_string(b.length) + ")");
     if (b.rotation_mode != "QUATERNION" && !core::is_euler_order(b.rotation_mode))
-      invalid(std::string(kRoleNames[role]) + ".rotation_mode",
-              label + " uses rotation mode " + b.rotation_mode + "; use quaternion or an Euler order");
+      core::throw_invalid_argument(field + ".rotation_mode", label + " uses rotation mode " + b.rotation_mode +
+                                                                 "; use quaternion or an Euler order");
   }
 }
 
@@ -157,13 +152,13 @@ Eigen::Index output_frames(double duration_s, double fps) {
 }
 
 RigGeneration::RigGeneration(const RigGenerationJob& job, const RigAtRest& rig) {
-  if (job.model == nullptr || job.notes == nullptr) invalid("job", "generation needs a model and notes");
+  if (job.model == nullptr || job.notes == nullptr) core::throw_invalid_argument("job", "generation needs a model and notes");
   if (job.variations < 1 || job.variations > kMaxVariations)
-    invalid("variations", "variations must be 1.." + std::to_string(kMaxVariations) + ", not " +
+    core::throw_invalid_argument("variations", "variations must be 1.." + std::to_string(kMaxVariations) + ", not " +
                               std::to_string(job.variations));
   if (job.keys.choice != KeyChoice::kEveryFrame && !(job.keys.tolerance_deg > 0.0))
-    invalid("tolerance_deg", "the key tolerance must be above 0 degrees");
-  if (!std::isfinite(job.keys.first_frame)) invalid("first_frame", "the first frame must be finite");
+    core::throw_invalid_argument("tolerance_deg", "the key tolerance must be above 0 degrees");
+  if (!std::isfinite(job.keys.first_frame)) core::throw_invalid_argument("first_frame", "the first frame must be finite");
   job.params.validate();
   model_ = *job.model;
   params_ = job.params;
@@ -177,7 +172,7 @@ RigGeneration::RigGeneration(const RigGenerationJob& job, const RigAtRest& rig) 
 
 RigVariation RigGeneration::variation(int k) const {
   if (k < 0 || k >= variations_)
-    invalid("variation", "variation " + std::to_string(k) + " of " + std::to_string(variations_));
+    core::throw_invalid_argument("variation", "variation " + std::to_string(k) + " of " + std::to_string(variations_));
   RigVariation v;
   core::GenerateParams params = params_;
   params.seed = params_.seed + static_cast<std::uint64_t>(k);

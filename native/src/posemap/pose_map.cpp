@@ -155,11 +155,7 @@ std::vector<double> PoseMap::blend(double x, double y, int k, double power) cons
 }
 
 core::RowMatrix to_map_units(const core::RowMatrix& points) {
-  if (points.cols() != 2 || !points.allFinite()) {
-    core::Location where;
-    where.field = "points";
-    throw core::Error(core::ErrorKind::kInvalidArgument, "expected N x 2 finite map points", where);
-  }
+  if (points.cols() != 2 || !points.allFinite()) core::throw_invalid_argument("points", "expected N x 2 finite map points");
   if (points.rows() == 0) return points;
   const Eigen::RowVector2d lo = points.colwise().minCoeff(), hi = points.colwise().maxCoeff();
   const double span = std::max((hi - lo).maxCoeff(), 1e-300);
