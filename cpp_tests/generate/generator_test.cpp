@@ -361,3 +361,44 @@ TEST(Generator, ValidateNamesTheField) {
   j.params.speed = 7;
   expect_field(j, "GenerateParams.speed");
 }
+
+TEST(Generator, DepthTiltsEachPeakOutOfTheFrontalPlaneAndChangesNothingElse) {
+  Synthetic s = make_synthetic(60.0);
+  s.job.curves.sigma_m.setZero();
+  s.job.curves.sigma_v.setZero();
+  s.job.params.seed = 11;
+  s.job.limits.depth_mean_rad = 30.0 * kPi / 180.0;
+  s.job.params.depth = 0;  // the thesis: the frontal plane whatever the examples' depth
+  const auto flat = mg::generate_hand(s.job);
+  s.job.params.depth = 1;
+  const auto deep = mg::generate_hand(s.job);
+  const core::Vec3 centre = s.job.limits.centre;
+  ASSERT_EQ(deep.control_times_s, flat.control_times_s);  // the same peaks, minima and times
+  ASSERT_EQ(deep.peak_times_s, flat.peak_times_s);
+  for (Eigen::Index i = 1; i + 1 < deep.control_points.rows(); ++i) {
+    const core::Vec3 a = flat.control_points.row(i).transpose() - centre;
+    const core::Vec3 b = deep.control_points.row(i).transpose() - centre;
+    EXPECT_NEAR(a.z(), 0.0, 1e-15);
+    EXPECT_NEAR(b.norm(), a.norm(), 1e-12);  // the same distance from the centre
+    EXPECT_NEAR(std::atan2(b.z(), std::hypot(b.x(), b.y())), 30.0 * kPi / 180.0, 1e-12);
+    // The same direction within the frontal plane (theta).
+    EXPECT_NEAR(std::atan2(b.x(), b.y()), std::atan2(a.x(), a.y()), 1e-12);
+  }
+  // With a spread, each peak draws its own elevation around the mean.
+  s.job.limits.depth_sd_rad = 10.0 * kPi / 180.0;
+  const auto spread = mg::generate_hand(s.job);
+  ASSERT_EQ(spread.peak_times_s, flat.peak_times_s);
+  std::vector<double> phi;
+  for (Eigen::Index i = 1; i + 1 < spread.control_points.rows(); i += 2) {
+    const core::Vec3 b = spread.control_points.row(i).transpose() - centre;
+    phi.push_back(std::atan2(b.z(), std::hypot(b.x(), b.y())));
+  }
+  double mean = 0.0;
+  for (double p : phi) mean += p / static_cast<double>(phi.size());
+  double var = 0.0;
+  for (double p : phi) var += (p - mean) * (p - mean) / static_cast<double>(phi.size());
+  const double se = 10.0 * kPi / 180.0 / std::sqrt(static_cast<double>(phi.size()));
+  EXPECT_NEAR(mean, 30.0 * kPi / 180.0, 4.0 * se);
+  EXPECT_GT(std::sqrt(var), 5.0 * kPi / 180.0);
+  EXPECT_LT(std::sqrt(var), 15.0 * kPi / 180.0);
+}

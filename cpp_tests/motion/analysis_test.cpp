@@ -227,3 +227,31 @@ TEST(MotionAnalysis, ResamplesATakeOnceFromItsOwnFrames) {
   EXPECT_LT((g.mu_v - w.mu_v).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_EQ(g.peak, w.peak);
 }
+
+TEST(MotionAnalysis, PeakDepthIsTheElevationOfThePeaksOutOfTheFrontalPlane) {
+  // Each hand circles in a plane containing the direction d (elevation phi,
+  // azimuth theta) with a radius largest where it points along d: one peak
+  // of distance per turn, at the hand's centre plus a multiple of d.
+  auto hand = [](double phi_deg, double theta_deg, const mm::core::Vec3& c0, mm::core::Positions& pos) {
+    const double phi = phi_deg * kPi / 180.0, th = theta_deg * kPi / 180.0;
+    const mm::core::Vec3 d(std::sin(th) * std::cos(phi), std::cos(th) * std::cos(phi), std::sin(phi));
+    const mm::core::Vec3 e(std::cos(th), -std::sin(th), 0.0);  // perpendicular to d
+    for (Eigen::Index i = 0; i < pos.rows(); ++i) {
+      const double a = 2.0 * kPi * static_cast<double>(i) / 60.0;  // one turn a second
+      const double r = 0.15 + 0.05 * std::cos(a);
+      pos.row(i) = (c0 + r * (std::cos(a) * d + std::sin(a) * e)).transpose();
+    }
+  };
+  mm::core::Take t = sine_take(60.0, 600, 0.1, 0.1);
+  hand(25.0, 40.0, mm::core::Vec3(0.2, -0.3, 0.1), t.left);
+  hand(-10.0, -70.0, mm::core::Vec3(-0.2, -0.3, 0.1), t.right);
+  const auto a = mm::motion::analyse({piece({t}, 600)}, {}, 60.0);
+  EXPECT_GE(a.left.peak_count, 8);
+  EXPECT_NEAR(a.left.depth_mean_rad, 25.0 * kPi / 180.0, 1e-9);
+  EXPECT_NEAR(a.left.depth_sd_rad, 0.0, 1e-9);
+  EXPECT_NEAR(a.right.depth_mean_rad, -10.0 * kPi / 180.0, 1e-9);
+  // The sine takes of the other tests swing within the frontal plane.
+  const auto flat = mm::motion::analyse({piece({sine_take(60.0, 600, 0.1, 0.1)}, 600)}, {}, 60.0);
+  EXPECT_EQ(flat.left.depth_mean_rad, 0.0);
+  EXPECT_EQ(flat.left.depth_sd_rad, 0.0);
+}

@@ -80,6 +80,8 @@ learn::HandMotionStats hand_stats(const py::object& obj, const std::string& fiel
   if (d.contains("arm_length")) s.arm_length = d["arm_length"].cast<double>();
   if (d.contains("v_max")) s.v_max = d["v_max"].cast<double>();
   if (d.contains("a_max")) s.a_max = d["a_max"].cast<double>();
+  if (d.contains("depth_mean_rad")) s.depth_mean_rad = d["depth_mean_rad"].cast<double>();
+  if (d.contains("depth_sd_rad")) s.depth_sd_rad = d["depth_sd_rad"].cast<double>();
   if (d.contains("centre")) {
     const auto c = vector_arg(d["centre"], field + ".centre");
     if (c.size() != 3) bad(field + ".centre", "must have 3 entries");
@@ -198,6 +200,8 @@ learn::MotionStats motion_stats(const motion::Analysis& a) {
     h.v_max = s.v_max;
     h.a_max = s.a_max;
     h.centre = s.centre;
+    h.depth_mean_rad = s.depth_mean_rad;
+    h.depth_sd_rad = s.depth_sd_rad;
     return h;
   };
   ms.left = hand(a.left);
@@ -348,6 +352,8 @@ void bind_model(py::module_& m) {
       .def_readonly("v_max", &HandModel::v_max)
       .def_readonly("a_max", &HandModel::a_max)
       .def_property_readonly("centre", [](const HandModel& h) { return core::Vector(h.centre); })
+      .def_readonly("depth_mean_rad", &HandModel::depth_mean_rad, "the examples' peaks out of the frontal plane, rad")
+      .def_readonly("depth_sd_rad", &HandModel::depth_sd_rad, "their spread, rad")
       .def_readonly("trained", &HandModel::trained);
 
   py::class_<Model>(m, "Model", "A trained model (SPEC 4); plain versioned JSON.")

@@ -93,7 +93,9 @@ void bind_analysis_types(py::module_& m) {
       .def_readonly("arm_length", &HandStats::arm_length, "m (0 = unknown)")
       .def_readonly("centre", &HandStats::centre, "global motion centre, body frame, m")
       .def_readonly("frames_used", &HandStats::frames_used)
-      .def_readonly("peak_count", &HandStats::peak_count);
+      .def_readonly("peak_count", &HandStats::peak_count)
+      .def_readonly("depth_mean_rad", &HandStats::depth_mean_rad, "peaks' elevation out of the frontal plane: mean, rad")
+      .def_readonly("depth_sd_rad", &HandStats::depth_sd_rad, "and its standard deviation, rad");
   py::class_<HandTargets>(m, "HandTargets", "Per-frame targets of one hand on a piece's grid.")
       .def_readonly("mu_m", &HandTargets::mu_m)
       .def_readonly("sigma_m", &HandTargets::sigma_m)

@@ -151,6 +151,21 @@ std::uint64_t hand_stream_seed(std::uint64_t seed, int hand) {
   return seed ^ (0x9E3779B97F4A7C15ULL * static_cast<std::uint64_t>(hand + 1));
 }
 
+namespace {
+
+// The depth draws' own stream (step 5), mixed into the hand's seed.
+constexpr std::uint64_t kDepthStream = 0xD1B54A32D192ED03ULL;
+
+// A peak's elevation out of the frontal plane (step 5), +-80 degrees at most.
+double peak_elevation(const HandLimits& limits, core::Rng& rng) {
+  const double lim = 80.0 * core::kPi / 180.0;
+  const double phi = limits.depth_sd_rad > 0.0 ? rng.normal(limits.depth_mean_rad, limits.depth_sd_rad)
+                                               : limits.depth_mean_rad;
+  return std::clamp(phi, -lim, lim);
+}
+
+}  // namespace
+
 double min_segment_duration(double amplitude, double v_max, double a_max, double speed_factor) {
   const double A = std::abs(amplitude);
   return std::max(kQuarticSpeedFactor * A / v_max, std::sqrt(kQuarticAccelFactor * A / a_max)) *
@@ -205,7 +220,7 @@ struct Candidate {
 
 // A kept peak: time, probability, amplitude m, velocity spread sv, direction.
 struct Peak {
-  double t, prob, m, sv, theta;
+  double t, prob, m, sv, theta, phi;
 };
 
 using KeptPeaks = std::set<std::pair<double, std::size_t>>;  // (time, candidate index)
@@ -287,6 +302,7 @@ std::vector<Peak> sample_peaks(const KeptPeaks& kept, const std::vector<Candidat
   const auto& c = job.curves;
   const auto& P = job.params;
   const double fps = c.fps;
+  core::Rng depth_rng(hand_stream_seed(P.seed, job.hand) ^ kDepthStream);  // step 5, a stream of its own
   std::vector<Peak> peaks;
   long epoch = std::numeric_limits<long>::min();
   double theta_k = 0.0, sigma_theta = 0.0;
@@ -310,6 +326,7 @@ std::vector<Peak> sample_peaks(const KeptPeaks& kept, const std::vector<Candidat
     q.t = t;
     q.prob = cand[idx].prob;
     q.theta = rng.normal(theta_k, sigma_theta);
+    q.phi = P.depth == 1 ? peak_elevation(job.limits, depth_rng) : 0.0;
     if (P.amplitude_sampling == 1) {
       q.m = std::max(0.0, at(c.mu_m, fps, t));
       q.sv = std::sqrt(std::max(0.0, at(c.mu_v, fps, t)));
@@ -327,8 +344,9 @@ std::vector<Peak> sample_peaks(const KeptPeaks& kept, const std::vector<Candidat
 // lead-out at the centre.
 void place_control_points(const std::vector<Peak>& peaks, const HandGenerationJob& job, double speed,
                           std::vector<double>& ct, std::vector<core::Vec3>& cp, GenerationReport& rep) {
-  auto along = [](double dist, double theta) {
-    return core::Vec3(dist * std::sin(theta), dist * std::cos(theta), 0.0);
+  auto along = [](double dist, double theta, double phi) {
+    return core::Vec3(dist * std::sin(theta) * std::cos(phi), dist * std::cos(theta) * std::cos(phi),
+                      dist * std::sin(phi));
   };
   if (!peaks.empty()) {
     const double d0 = peaks.front().m + peaks.front().sv;
@@ -339,17 +357,17 @@ void place_control_points(const std::vector<Peak>& peaks, const HandGenerationJo
     const Peak& a = peaks[q];
     const double da = a.m + a.sv;
     ct.push_back(a.t);
-    cp.push_back(along(da, a.theta));
+    cp.push_back(along(da, a.theta, a.phi));
     if (q + 1 < peaks.size()) {
       const Peak& b = peaks[q + 1];
       const double db = b.m + b.sv;
       const double r1 = a.m - a.sv, r2 = b.m - b.sv;
       ct.push_back(0.5 * (a.t + b.t));
       if (r1 < da && r1 < db) {
-        cp.push_back(along(r1, a.theta));
+        cp.push_back(along(r1, a.theta, a.phi));
         ++rep.minima_first;
       } else if (r2 < da && r2 < db) {
-        cp.push_back(along(r2, b.theta));
+        cp.push_back(along(r2, b.theta, b.phi));
         ++rep.minima_second;
       } else {
         cp.push_back(core::Vec3::Zero());

@@ -51,6 +51,8 @@ MotionResult generate_motion(const learn::Model& model, const music::Features& f
     job.limits.a_max = hm.a_max;
     job.limits.arm_length = arm;
     job.limits.centre = hm.centre;
+    job.limits.depth_mean_rad = hm.depth_mean_rad;
+    job.limits.depth_sd_rad = hm.depth_sd_rad;
     job.retarget.rig_arm_length = rig.arm_length[h];
     job.retarget.rig_shoulder = rig.shoulder[h];
     job.retarget.performer_shoulder = rig.shoulder[h] / k;
@@ -59,6 +61,7 @@ MotionResult generate_motion(const learn::Model& model, const music::Features& f
     if (job.params.peak_sampling < 0) job.params.peak_sampling = model.learn.preset == 1 ? 1 : 0;
     if (job.params.amplitude_sampling < 0) job.params.amplitude_sampling = model.learn.preset == 1 ? 1 : 0;
     if (job.params.peak_power == 0.0) job.params.peak_power = model.learn.preset == 1 ? 2.0 : 1.0;
+    if (job.params.depth < 0) job.params.depth = model.learn.preset == 1 ? 1 : 0;
     job.peak_dt_s = model.motion.peak_dt_s;
     job.frames = frames;
     motion = generate_hand(job);

@@ -100,6 +100,10 @@ json hand_json(const HandModel& h, const std::string& path) {
   o["a_max"] = number(h.a_max, path + ".a_max");
   o["centre"] = vector_json(h.centre, path + ".centre");
   o["target_scale"] = vector_json(h.target_scale, path + ".target_scale");
+  if (h.depth_mean_rad != 0.0 || h.depth_sd_rad != 0.0) {  // absent: flat (files of earlier builds)
+    o["depth_mean_rad"] = number(h.depth_mean_rad, path + ".depth_mean_rad");
+    o["depth_sd_rad"] = number(h.depth_sd_rad, path + ".depth_sd_rad");
+  }
   if (h.trained) {
     o["temporal"] = network_json(h.temporal, h.temporal_norm, path + ".temporal");
     o["spatial"] = network_json(h.spatial, h.spatial_norm, path + ".spatial");
@@ -350,11 +354,20 @@ class Reader {
     return r;
   }
 
+  // The peaks' elevation, optional (0 and 0 without it).
+  void depth(const json& v, const std::string& path, HandModel& h) const {
+    if (v.contains("depth_mean_rad")) h.depth_mean_rad = real(v["depth_mean_rad"], path + ".depth_mean_rad");
+    if (v.contains("depth_sd_rad")) h.depth_sd_rad = real(v["depth_sd_rad"], path + ".depth_sd_rad");
+    if (std::abs(h.depth_mean_rad) > 1.5707963267948966)
+      fail(path + ".depth_mean_rad", "must be within [-pi/2, pi/2]");
+    if (!(h.depth_sd_rad >= 0.0) || h.depth_sd_rad > 3.2) fail(path + ".depth_sd_rad", "must be within [0, pi]");
+  }
+
   void hand(const json& v, const std::string& path, int hidden, const core::MusicParams& music,
             HandModel& h) const {
     if (!v.is_object()) fail(path, "must be an object");
     only_keys(v, path, {"trained", "arm_length", "v_max", "a_max", "centre", "target_scale",
-                        "temporal", "spatial"});
+                        "depth_mean_rad", "depth_sd_rad", "temporal", "spatial"});
     h.trained = boolean(member(v, path, "trained"), path + ".trained");
     h.arm_length = real(member(v, path, "arm_length"), path + ".arm_length");
     if (h.arm_length < 0) fail(path + ".arm_length", "must be >= 0");
@@ -363,6 +376,7 @@ class Reader {
     h.a_max = real(member(v, path, "a_max"), path + ".a_max");
     if (h.a_max < 0) fail(path + ".a_max", "must be >= 0");
     h.centre = vector(member(v, path, "centre"), path + ".centre", 3);
+    depth(v, path, h);
     h.target_scale = vector(member(v, path, "target_scale"), path + ".target_scale", 4);
     for (int k = 0; k < 4; ++k)
       if (!(h.target_scale[k] > 0.0))

@@ -262,6 +262,8 @@ Model train(const std::vector<PieceData>& pieces, const MotionStats& stats,
     hm.v_max = hs.v_max;
     hm.a_max = hs.a_max;
     hm.centre = hs.centre;
+    hm.depth_mean_rad = hs.depth_mean_rad;
+    hm.depth_sd_rad = hs.depth_sd_rad;
     HandReport& hr = h == 0 ? model.report.left : model.report.right;
     if (rows[h] > 0) add_hand_jobs(h, rows[h], pieces, music, learn, hm, hr, jobs);
   }

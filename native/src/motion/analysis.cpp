@@ -218,6 +218,26 @@ HandStats hand_stats(const std::vector<Aligned>& al, int h, const core::MotionPa
 }
 
 // Step 6: m_k and v_k of one take, the mean and variance of dist_k over
+// Step 5 (depth): the elevation of hand h's peaks out of the frontal plane.
+void peak_depth(const std::vector<Aligned>& al, int h, HandStats& st) {
+  std::vector<double> phi;
+  for (const Aligned& x : al) {
+    if (x.hand != h) continue;
+    for (double p : x.peaks) {
+      const auto i = std::clamp<Eigen::Index>(static_cast<Eigen::Index>(std::llround(p)) - x.a, 0, x.count() - 1);
+      const core::Vec3 o = x.pos.row(i).transpose() - st.centre;
+      if (o.norm() > 1e-3) phi.push_back(std::atan2(o.z(), std::hypot(o.x(), o.y())));
+    }
+  }
+  if (phi.size() < 2) return;
+  const double n = static_cast<double>(phi.size());
+  const double mean = std::accumulate(phi.begin(), phi.end(), 0.0) / n;
+  double var = 0.0;
+  for (double v : phi) var += (v - mean) * (v - mean);
+  st.depth_mean_rad = mean;
+  st.depth_sd_rad = std::sqrt(var / n);
+}
+
 // V(t_i) (half = S / 2), from prefix sums around the take's mean (for
 // precision), indexed from the take's first covered frame.
 void window_moments(const Aligned& x, Eigen::Index half, std::vector<double>& mk, std::vector<double>& vk) {
@@ -341,6 +361,8 @@ Analysis analyse(const std::vector<PieceTakes>& pieces, const core::MotionParams
   out.window_frames = window_frames(al, params, fps, out.warnings);
   out.left = hand_stats(al, 0, params, fps, out.warnings);
   out.right = hand_stats(al, 1, params, fps, out.warnings);
+  peak_depth(al, 0, out.left);
+  peak_depth(al, 1, out.right);
   out.pieces.resize(pieces.size());
   for (std::size_t p = 0; p < pieces.size(); ++p) {
     out.pieces[p].left = piece_hand_targets(al, p, 0, pieces[p], params, out.window_frames, fps, out.warnings);

@@ -162,6 +162,11 @@ struct GenerateParams {
   // peaks where the prediction is confident. 0 = as the model's preset (2
   // for fidelity, 1 otherwise); else >= 1.
   double peak_power = 0.0;
+  // Peaks out of the frontal plane (generator.h step 5): 0 thesis (z = 0,
+  // the frontal plane), 1 each peak's elevation drawn from the examples'
+  // (the model's depth_mean_rad, depth_sd_rad), -1 as the model's preset
+  // (1 for fidelity, 0 otherwise).
+  int depth = -1;
 
   template <class V>
   void visit(V&& v) {
@@ -177,6 +182,7 @@ struct GenerateParams {
     v("peak_sampling", peak_sampling);
     v("amplitude_sampling", amplitude_sampling);
     v("peak_power", peak_power);
+    v("depth", depth);
   }
   void validate() const;
 };

@@ -48,7 +48,14 @@
 //     (phrases known and hold_axis_per_phrase) or a new axis_hold_s interval;
 //     theta(t_q) ~ N(theta_k, sigma_theta^2).
 //  5. Peak point relative to the global motion centre, frontal plane:
-//     x = dist sin(theta), y = dist cos(theta), z = 0 (body frame).
+//     x = dist sin(theta), y = dist cos(theta), z = 0 (body frame). With
+//     GenerateParams::depth 1 [D, issue 12] the point leaves the plane by an
+//     elevation phi ~ N(depth_mean_rad, depth_sd_rad^2) of the examples
+//     (HandLimits), clamped to +-80 degrees: (dist sin(theta) cos(phi),
+//     dist cos(theta) cos(phi), dist sin(phi)), the same distance from the
+//     centre. phi is drawn from a stream of its own (the hand's seed mixed
+//     with a constant), so every other choice is as without depth; a
+//     minimum (step 6) lies along its peak's direction.
 //  6. Minimum between peaks q and q+1 at the midpoint time: candidate r,
 //     dist = m_q - sqrt(v_q) along theta_q, if it is below both peaks' dists;
 //     else candidate r+1, dist = m_{q+1} - sqrt(v_{q+1}) along theta_{q+1}, if
@@ -87,6 +94,8 @@ struct HandLimits {
   double a_max = 10.0;       // hand acceleration limit, m/s^2; > 0
   double arm_length = 0.6;   // performer's shoulder-to-wrist length, m; > 0
   core::Vec3 centre = core::Vec3::Zero();  // global motion centre, body frame, m
+  double depth_mean_rad = 0.0;  // peaks' elevation out of the frontal plane (step 5), rad
+  double depth_sd_rad = 0.0;    // its spread, rad; >= 0
 };
 
 // Placement on the target rig (SPEC 5 step 8).

@@ -72,6 +72,10 @@ struct HandModel {
   double v_max = 0.0;            // speed percentile of the examples, m/s
   double a_max = 0.0;            // acceleration percentile, m/s^2
   core::Vec3 centre = core::Vec3::Zero();  // global motion centre, body frame, metres
+  // Elevation of the examples' peaks out of the frontal plane (motion/
+  // analysis.h): mean in [-pi/2, pi/2] and standard deviation >= 0, radians;
+  // both 0 (flat, the thesis) in a model file without them.
+  double depth_mean_rad = 0.0, depth_sd_rad = 0.0;
   bool trained = false;          // false when the examples had no motion of this hand
 };
 

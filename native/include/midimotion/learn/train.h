@@ -27,6 +27,7 @@ struct PieceData {
 struct HandMotionStats {
   double arm_length = 0.0, v_max = 0.0, a_max = 0.0;
   core::Vec3 centre = core::Vec3::Zero();
+  double depth_mean_rad = 0.0, depth_sd_rad = 0.0;  // motion/analysis.h, HandStats
 };
 
 struct MotionStats {

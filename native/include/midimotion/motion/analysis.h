@@ -44,6 +44,14 @@
 //   peak(t_i) = mean over the covering takes of peak_k(t_i), peak_k = 1 when a
 //   peak of take k lies within [t_i - dt, t_i + dt]. valid[i] = 1 when
 //   N_i >= 1; all targets are 0 where it is 0.
+// - Depth of the peaks (beyond the thesis, issue 12): the elevation of each
+//   motion peak out of the frontal plane, phi = atan2(z, hypot(x, y)) of the
+//   hand's position at the peak (the nearest frame) minus the global centre
+//   (z = forward), radians; depth_mean_rad and depth_sd_rad (population) over
+//   every peak of all takes of the hand farther than 1 mm from the centre;
+//   both 0 with fewer than two such peaks. The generator places its peaks
+//   at elevations drawn from them (generate/generator.h step 5), so a
+//   performer who reaches forward is not flattened onto the frontal plane.
 // - v_max / a_max: the limit_percentile (99th) percentile, linear between
 //   order statistics (as numpy's default), of |velocity| and |acceleration|
 //   from central differences on the piece grid,
@@ -81,6 +89,8 @@ struct HandStats {
   core::Vec3 centre = core::Vec3::Zero();  // global motion centre, body frame, m
   long frames_used = 0;     // covered frames of all takes for this hand
   long peak_count = 0;      // motion peaks found in all takes
+  double depth_mean_rad = 0.0;  // peaks' elevation out of the frontal plane: mean, rad (see above)
+  double depth_sd_rad = 0.0;    // and standard deviation, rad; >= 0
 };
 
 struct HandTargets {
