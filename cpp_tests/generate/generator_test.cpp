@@ -8,6 +8,7 @@
 #include <set>
 
 #include "midimotion/core/error.h"
+#include "midimotion/core/math.h"
 #include "midimotion/core/rng.h"
 
 namespace mg = midimotion::generate;
@@ -367,7 +368,7 @@ TEST(Generator, DepthTiltsEachPeakOutOfTheFrontalPlaneAndChangesNothingElse) {
   s.job.curves.sigma_m.setZero();
   s.job.curves.sigma_v.setZero();
   s.job.params.seed = 11;
-  s.job.limits.depth_mean_rad = 30.0 * kPi / 180.0;
+  s.job.limits.depth_mean_rad = 30.0 * core::kPi / 180.0;
   s.job.params.depth = 0;  // the thesis: the frontal plane whatever the examples' depth
   const auto flat = mg::generate_hand(s.job);
   s.job.params.depth = 1;
@@ -380,12 +381,12 @@ TEST(Generator, DepthTiltsEachPeakOutOfTheFrontalPlaneAndChangesNothingElse) {
     const core::Vec3 b = deep.control_points.row(i).transpose() - centre;
     EXPECT_NEAR(a.z(), 0.0, 1e-15);
     EXPECT_NEAR(b.norm(), a.norm(), 1e-12);  // the same distance from the centre
-    EXPECT_NEAR(std::atan2(b.z(), std::hypot(b.x(), b.y())), 30.0 * kPi / 180.0, 1e-12);
+    EXPECT_NEAR(std::atan2(b.z(), std::hypot(b.x(), b.y())), 30.0 * core::kPi / 180.0, 1e-12);
     // The same direction within the frontal plane (theta).
     EXPECT_NEAR(std::atan2(b.x(), b.y()), std::atan2(a.x(), a.y()), 1e-12);
   }
   // With a spread, each peak draws its own elevation around the mean.
-  s.job.limits.depth_sd_rad = 10.0 * kPi / 180.0;
+  s.job.limits.depth_sd_rad = 10.0 * core::kPi / 180.0;
   const auto spread = mg::generate_hand(s.job);
   ASSERT_EQ(spread.peak_times_s, flat.peak_times_s);
   std::vector<double> phi;
@@ -397,8 +398,8 @@ TEST(Generator, DepthTiltsEachPeakOutOfTheFrontalPlaneAndChangesNothingElse) {
   for (double p : phi) mean += p / static_cast<double>(phi.size());
   double var = 0.0;
   for (double p : phi) var += (p - mean) * (p - mean) / static_cast<double>(phi.size());
-  const double se = 10.0 * kPi / 180.0 / std::sqrt(static_cast<double>(phi.size()));
-  EXPECT_NEAR(mean, 30.0 * kPi / 180.0, 4.0 * se);
-  EXPECT_GT(std::sqrt(var), 5.0 * kPi / 180.0);
-  EXPECT_LT(std::sqrt(var), 15.0 * kPi / 180.0);
+  const double se = 10.0 * core::kPi / 180.0 / std::sqrt(static_cast<double>(phi.size()));
+  EXPECT_NEAR(mean, 30.0 * core::kPi / 180.0, 4.0 * se);
+  EXPECT_GT(std::sqrt(var), 5.0 * core::kPi / 180.0);
+  EXPECT_LT(std::sqrt(var), 15.0 * core::kPi / 180.0);
 }

@@ -252,6 +252,6 @@ TEST(MotionAnalysis, PeakDepthIsTheElevationOfThePeaksOutOfTheFrontalPlane) {
   EXPECT_NEAR(a.right.depth_mean_rad, -10.0 * kPi / 180.0, 1e-9);
   // The sine takes of the other tests swing within the frontal plane.
   const auto flat = mm::motion::analyse({piece({sine_take(60.0, 600, 0.1, 0.1)}, 600)}, {}, 60.0);
-  EXPECT_EQ(flat.left.depth_mean_rad, 0.0);
-  EXPECT_EQ(flat.left.depth_sd_rad, 0.0);
+  EXPECT_NEAR(flat.left.depth_mean_rad, 0.0, 1e-12);
+  EXPECT_NEAR(flat.left.depth_sd_rad, 0.0, 1e-12);
 }

@@ -70,7 +70,8 @@ void bind_hand_generation(py::module_& m) {
       [](Array peak, Array mu_m, Array sigma_m, Array mu_v, Array sigma_v, double curve_fps,
          int hand, py::object params, double v_max, double a_max, double arm_length,
          py::object centre, double rig_arm_length, py::object performer_shoulder,
-         py::object rig_shoulder, py::object phrases, long frames, double min_hump_prominence) {
+         py::object rig_shoulder, py::object phrases, long frames, double min_hump_prominence,
+         double depth_mean_rad, double depth_sd_rad) {
         generate::HandGenerationJob job;
         job.hand = hand;
         job.curves.fps = curve_fps;
@@ -84,6 +85,8 @@ void bind_hand_generation(py::module_& m) {
         job.limits.a_max = a_max;
         job.limits.arm_length = arm_length;
         job.limits.centre = vec3_of(centre, "centre", core::Vec3::Zero());
+        job.limits.depth_mean_rad = depth_mean_rad;
+        job.limits.depth_sd_rad = depth_sd_rad;
         job.retarget.rig_arm_length = rig_arm_length;
         job.retarget.performer_shoulder = vec3_of(performer_shoulder, "performer_shoulder", core::Vec3::Zero());
         job.retarget.rig_shoulder = vec3_of(rig_shoulder, "rig_shoulder", core::Vec3::Zero());
@@ -102,7 +105,7 @@ void bind_hand_generation(py::module_& m) {
       py::arg("v_max"), py::arg("a_max"), py::arg("arm_length"), py::arg("centre") = py::none(),
       py::arg("rig_arm_length") = 0.0, py::arg("performer_shoulder") = py::none(),
       py::arg("rig_shoulder") = py::none(), py::arg("phrases") = py::none(), py::arg("frames") = -1,
-      py::arg("min_hump_prominence") = 0.02,
+      py::arg("min_hump_prominence") = 0.02, py::arg("depth_mean_rad") = 0.0, py::arg("depth_sd_rad") = 0.0,
       R"doc(One hand's motion from predicted curves (SPEC 5 steps 1-8).
 
 peak, mu_m, sigma_m (m), mu_v, sigma_v (m^2): 1-D arrays on the grid i / curve_fps.
@@ -111,7 +114,8 @@ hand: 0 left, 1 right (its own random stream of params.seed). params: GeneratePa
 centre (3,) body frame: the performer's (model's) hand. rig_arm_length: 0 = same as the
 performer; positions become rig_shoulder + k (p - performer_shoulder), k = rig/performer.
 phrases: N x 2 (start_s, end_s) or None. frames: output frames at params.fps (-1 covers
-the curves).
+the curves). depth_mean_rad, depth_sd_rad: the peaks' elevation out of the frontal plane
+(used with params.depth 1; see generator.h step 5).
 
 Returns dict: positions (frames x 3, body frame, m), velocities (frames x 3, m/s),
 peak_times_s, peak_probability, control_times_s, control_points (x 3), axes_rad, fps,
