@@ -531,3 +531,33 @@ def test_a_body_the_user_animates_under_the_arms_is_not_a_hand_that_does_not_fol
     con.target, con.subtarget = rig, "spine.006"
     assert bpy.ops.midimotion.generate() == {"FINISHED"}
     assert "'hand.L' does NOT follow" in settings.last_report
+
+
+def test_the_hands_move_in_depth_as_the_examples_do_with_the_fidelity_preset(make_rigs, repo_dir, model_json):
+    """Issue 12, "flat motion": the thesis puts every peak in the frontal
+    plane, so the evaluated hands barely change depth; a fidelity model keeps
+    the examples' depth (learned with it), and the hands reach forward and
+    back on the rig."""
+    mm = importlib.import_module(ADDON + ".midimotion")
+    models = importlib.import_module(ADDON + ".blender.models")
+    examples = importlib.import_module(ADDON + ".midimotion.examples")
+    training = importlib.import_module(ADDON + ".midimotion.training")
+    scene, settings, (rig,) = _scene_with(make_rigs, repo_dir, model_json, ("metarig",))
+    music, motion, learn = training.preset_params("fidelity", learn={"max_iterations": 15, "hidden_units": 4})
+    fidelity = training.train_example_set(
+        examples.ExampleSet.load(os.path.join(repo_dir, "examples", "synthetic", "examples.json")), music, motion, learn)
+    assert fidelity.left.depth_sd_rad > 0.0
+    models.store_model(scene, fidelity, "tiny fidelity")
+    hands = ["hand.L", "hand.R"]  # the Human meta-rig's
+    targets, evaluated = {}, {}
+    for name in ("tiny", "tiny fidelity"):
+        settings.model = name
+        _arms, solution = _native_targets(scene, settings, rig, settings.seed)
+        # The wrist targets' depth (the metarig faces -Y) before the IK clamps any to reach.
+        targets[name] = [np.ptp(solution[side]["targets"][:, 1]) for side in ("left", "right")]
+        assert bpy.ops.midimotion.generate() == {"FINISHED"}, settings.last_report
+        heads = _world_hands(rig, hands, scene.frame_start + np.arange(0, 20 * FPS, 3))
+        evaluated[name] = np.ptp(heads[:, :, 1], axis=0).sum()
+    assert max(targets["tiny"]) < 1e-6, targets  # the frontal plane
+    assert min(targets["tiny fidelity"]) > 0.02, targets
+    assert evaluated["tiny fidelity"] > 1.5 * evaluated["tiny"], evaluated  # what the user sees
