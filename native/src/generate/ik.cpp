@@ -169,9 +169,10 @@ void ArmRig::validate() const {
   if (!hinge.allFinite()) core::throw_invalid_argument("hinge", "must be finite");
 }
 
-ArmSolution solve_arm(const ArmRig& rig, const core::Positions& targets,
-                      const core::RowMatrix& parent_pose, const ArmSolveOptions& opt) {
-  rig.validate();
+namespace {
+
+void check_solve_inputs(const core::Positions& targets, const core::RowMatrix& parent_pose,
+                        const ArmSolveOptions& opt) {
   if (!(opt.fps > 0.0) || !std::isfinite(opt.fps)) core::throw_invalid_argument("fps", "must be > 0");
   if (!std::isfinite(opt.wrist_exaggeration)) core::throw_invalid_argument("wrist_exaggeration", "must be finite");
   if (!(opt.reach_margin >= 0.0 && opt.reach_margin <= 0.1))
@@ -180,7 +181,51 @@ ArmSolution solve_arm(const ArmRig& rig, const core::Positions& targets,
   const Eigen::Index n = targets.rows();
   if (parent_pose.size() != 0 && (parent_pose.rows() != n || parent_pose.cols() != 16))
     core::throw_invalid_argument("parent_pose", "must be empty or frames x 16 (one 4x4 matrix per frame)");
+}
 
+// The arm at rest as the solver uses it, derived once per solve.
+struct ArmRest {
+  core::Vec3 head_u, head_f, head_h;  // upper arm, forearm, hand heads, armature space
+  core::Mat3 ru, rf, rh;              // their rest rotations (orthonormalised)
+  core::Mat3 rp;                      // rest rotation of the upper arm's parent
+  core::Vec3 parent_head;             // rest position of the upper arm's parent
+  core::Vec3 left, up, fwd;           // body axes, armature space (unit)
+  double l1 = 0.0, l2 = 0.0;          // upper arm and forearm lengths, armature units
+  double lo = 0.0, hi = 0.0;          // reachable shell [lo, hi] for |T - S|
+  core::Mat3 local_frame[3];          // per ArmBone: rest frame of (bone vector, hinge or palm), transposed
+};
+
+// The elbow hinge axis at rest, armature space, not normalised: the rig's,
+// else the rest plane normal, else (straight arm) upper arm x forward or up.
+core::Vec3 rest_hinge(const core::Vec3& given, const ArmRest& a) {
+  core::Vec3 hinge = given;
+  if (!(hinge.norm() > 1e-12)) {
+    hinge = (a.head_f - a.head_u).cross(a.head_h - a.head_f);
+    if (hinge.norm() < 1e-4 * a.l1 * a.l2) {
+      const core::Vec3 dir = (a.head_f - a.head_u).normalized();
+      hinge = dir.cross(a.fwd);
+      if (hinge.norm() < 1e-3) hinge = dir.cross(a.up);
+    }
+  }
+  return hinge;
+}
+
+// The hand-local palm normal, unit and perpendicular to `fingers_l`: the
+// rig's, else body down (or, fingers pointing down, back) at rest.
+core::Vec3 rest_palm(const core::Vec3& given, const core::Vec3& fingers_l, const ArmRest& a) {
+  core::Vec3 palm_l = given;
+  if (!(palm_l.norm() > 0.0)) {
+    const core::Vec3 down_l = a.rh.transpose() * (-a.up);
+    palm_l = down_l - down_l.dot(fingers_l) * fingers_l;
+    if (palm_l.norm() < 1e-3) {  // fingers pointing down at rest: the palm faces back
+      const core::Vec3 back_l = a.rh.transpose() * (-a.fwd);
+      palm_l = back_l - back_l.dot(fingers_l) * fingers_l;
+    }
+  }
+  return (palm_l - palm_l.dot(fingers_l) * fingers_l).normalized();
+}
+
+ArmRest arm_rest(const ArmRig& rig, double reach_margin) {
   // The forearm and hand as their chains place them under an upper arm at
   // rest: the mapped bones themselves for direct children at rest.
   const core::Mat4 forearm_rest = chain_given(rig.forearm_chain) ? core::Mat4(rig.upper_arm * rig.forearm_chain)
@@ -191,142 +236,210 @@ ArmSolution solve_arm(const ArmRig& rig, const core::Positions& targets,
       chain_given(rig.hand_chain)      ? core::Mat4(forearm_rest * rig.hand_chain)
       : chain_given(rig.forearm_chain) ? core::Mat4(forearm_rest * rigid_inverse(rig.forearm) * rig.hand)
                                        : rig.hand;
-  const core::Vec3 head_u = pos(rig.upper_arm), head_f = pos(forearm_rest), head_h = pos(hand_rest);
-  const core::Mat3 ru = rotation_of(rot(rig.upper_arm)), rf = rotation_of(rot(forearm_rest)),
-                   rh = rotation_of(rot(hand_rest));
-  const core::Mat3 rp = rotation_of(rot(rig.parent));
+  ArmRest a;
+  a.head_u = pos(rig.upper_arm);
+  a.head_f = pos(forearm_rest);
+  a.head_h = pos(hand_rest);
+  a.ru = rotation_of(rot(rig.upper_arm));
+  a.rf = rotation_of(rot(forearm_rest));
+  a.rh = rotation_of(rot(hand_rest));
+  a.rp = rotation_of(rot(rig.parent));
+  a.parent_head = pos(rig.parent);
   const core::Mat3 body = rotation_of(rig.body);
-  const core::Vec3 left = body.col(0), up = body.col(1), fwd = body.col(2);
-  const double l1 = (head_f - head_u).norm(), l2 = (head_h - head_f).norm();
+  a.left = body.col(0);
+  a.up = body.col(1);
+  a.fwd = body.col(2);
+  a.l1 = (a.head_f - a.head_u).norm();
+  a.l2 = (a.head_h - a.head_f).norm();
 
   // Rest vectors in each bone's local frame.
-  const core::Vec3 r1 = ru.transpose() * (head_f - head_u);
-  const core::Vec3 r2 = rf.transpose() * (head_h - head_f);
-  core::Vec3 hinge = rig.hinge;
-  if (!(hinge.norm() > 1e-12)) {
-    hinge = (head_f - head_u).cross(head_h - head_f);
-    if (hinge.norm() < 1e-4 * l1 * l2) {
-      const core::Vec3 dir = (head_f - head_u).normalized();
-      hinge = dir.cross(fwd);
-      if (hinge.norm() < 1e-3) hinge = dir.cross(up);
-    }
-  }
-  const core::Vec3 hinge_u = ru.transpose() * hinge.normalized();
-  const core::Vec3 hinge_f = rf.transpose() * hinge.normalized();
+  const core::Vec3 r1 = a.ru.transpose() * (a.head_f - a.head_u);
+  const core::Vec3 r2 = a.rf.transpose() * (a.head_h - a.head_f);
+  const core::Vec3 hinge = rest_hinge(rig.hinge, a);
+  const core::Vec3 hinge_u = a.ru.transpose() * hinge.normalized();
+  const core::Vec3 hinge_f = a.rf.transpose() * hinge.normalized();
   const core::Vec3 fingers_l = rig.finger_axis.normalized();
-  core::Vec3 palm_l = rig.palm_normal;
-  if (!(palm_l.norm() > 0.0)) {
-    const core::Vec3 down_l = rh.transpose() * (-up);
-    palm_l = down_l - down_l.dot(fingers_l) * fingers_l;
-    if (palm_l.norm() < 1e-3) {  // fingers pointing down at rest: the palm faces back
-      const core::Vec3 back_l = rh.transpose() * (-fwd);
-      palm_l = back_l - back_l.dot(fingers_l) * fingers_l;
-    }
-  }
-  palm_l = (palm_l - palm_l.dot(fingers_l) * fingers_l).normalized();
+  const core::Vec3 palm_l = rest_palm(rig.palm_normal, fingers_l, a);
 
-  const double lo = std::abs(l1 - l2) + opt.reach_margin * (l1 + l2);
-  const double hi = (l1 + l2) * (1.0 - opt.reach_margin);
+  a.lo = std::abs(a.l1 - a.l2) + reach_margin * (a.l1 + a.l2);
+  a.hi = (a.l1 + a.l2) * (1.0 - reach_margin);
+  a.local_frame[kUpperArm] = frame_of(r1, hinge_u).transpose();
+  a.local_frame[kForearm] = frame_of(r2, hinge_f).transpose();
+  a.local_frame[kHand] = frame_of(fingers_l, palm_l).transpose();
+  return a;
+}
 
+ArmSolution sized_solution(Eigen::Index n, const ArmRest& a, bool pose_matrices) {
   ArmSolution out;
-  out.upper_length = l1;
-  out.lower_length = l2;
+  out.upper_length = a.l1;
+  out.lower_length = a.l2;
   for (int b = 0; b < 3; ++b) {
     out.quaternion[b].resize(n, 4);
     out.euler[b].resize(n, 3);
-    if (opt.pose_matrices) out.pose[b].resize(n, 16);
+    if (pose_matrices) out.pose[b].resize(n, 16);
   }
   out.shoulder.resize(n, 3);
   out.elbow.resize(n, 3);
   out.wrist.resize(n, 3);
   out.roll.resize(n);
+  return out;
+}
 
-  // Each bone's rest frame of (bone vector, hinge or palm), transposed once.
-  const core::Mat3 local_frame[3] = {frame_of(r1, hinge_u).transpose(), frame_of(r2, hinge_f).transpose(),
-                                     frame_of(fingers_l, palm_l).transpose()};
-  Eigen::Quaterniond prev_q[3];
-  core::Vec3 prev_e[3];
+// The parent's pose at frame i and the shoulder S it carries (rigid).
+struct CarriedShoulder {
+  core::Mat3 pr;     // parent's pose rotation
+  core::Mat3 carry;  // rest -> pose rotation of the parent
+  core::Vec3 s;      // shoulder, armature space
+};
+
+CarriedShoulder carried_shoulder(const ArmRest& a, const core::RowMatrix& parent_pose, Eigen::Index i) {
+  core::Mat3 pr = a.rp;
+  core::Vec3 pp = a.parent_head;
+  if (parent_pose.size() != 0) {
+    core::Mat4 m;
+    for (int r = 0; r < 4; ++r)
+      for (int c = 0; c < 4; ++c) m(r, c) = parent_pose(i, r * 4 + c);
+    if (!is_rigid(m))
+      core::throw_invalid_argument("parent_pose[" + std::to_string(i) + "]", "must be a rigid transform");
+    pr = rotation_of(rot(m));
+    pp = pos(m);
+  }
+  const core::Mat3 carry = pr * a.rp.transpose();
+  const core::Vec3 s = pp + carry * (a.head_u - a.parent_head);
+  return {pr, carry, s};
+}
+
+// The wrist W = S + d wn, d = |T - S| clamped into the reachable shell;
+// counts the unreachable target and the largest distance into `out`.
+struct Reach {
+  core::Vec3 wn;     // unit direction S -> T
+  double d;          // clamped distance
+  core::Vec3 wrist;  // armature space
+};
+
+Reach clamp_reach(const ArmRest& a, const CarriedShoulder& sh, const core::Vec3& target, ArmSolution& out) {
+  const core::Vec3 w = target - sh.s;
+  double d = w.norm();
+  out.max_target_distance = std::max(out.max_target_distance, d);
+  const core::Vec3 wn = d > 1e-12 ? core::Vec3(w / d) : core::Vec3(sh.carry * (a.head_h - a.head_u).normalized());
+  if (d < a.lo - 1e-12 || d > a.hi + 1e-12) ++out.unreachable;
+  d = std::clamp(d, a.lo, a.hi);
+  return {wn, d, sh.s + d * wn};
+}
+
+// phi_z = C v_x, v_x the targets' body-frame x velocity at frame i (central
+// differences, one-sided at the ends, zero for a single frame).
+double wrist_roll(const core::Positions& targets, Eigen::Index i, const core::Vec3& left, const ArmSolveOptions& opt) {
+  const Eigen::Index n = targets.rows();
+  const Eigen::Index i0 = i > 0 ? i - 1 : i, i1 = i + 1 < n ? i + 1 : i;
+  const double vx = i1 > i0 ? (targets.row(i1) - targets.row(i0)).dot(left.transpose()) * opt.fps /
+                                  static_cast<double>(i1 - i0)
+                            : 0.0;
+  return opt.wrist_exaggeration * vx;
+}
+
+// The palm-to-fingertip direction: the default hand (fingers up) swung so
+// the palm normal lies along wn, then rolled about wn by phi_z.
+core::Vec3 hand_fingers(const ArmRest& a, const core::Vec3& wn, double phi_z) {
+  const core::Vec3 f0 = swing_apply(a.fwd, wn, a.up, a.up);
+  return (Eigen::AngleAxisd(phi_z, wn) * f0).normalized();
+}
+
+struct ArmPlane {
+  core::Vec3 elbow;   // armature space
+  core::Vec3 normal;  // solved hinge axis (plane normal)
+};
+
+// The elbow in the plane through S and T containing the fingers, on the
+// lower side; `side` keeps the previous frame's side when the fingers are
+// almost horizontal (first frame: always chosen).
+ArmPlane arm_plane(const ArmRest& a, const core::Vec3& s, const Reach& r, const core::Vec3& fingers,
+                   bool first, double& side) {
+  const double fu = fingers.dot(a.up);
+  if (first || std::abs(fu) >= 0.1) side = fu >= 0.0 ? -1.0 : 1.0;
+  const double l1 = a.l1, l2 = a.l2, d = r.d;
+  const double ca = std::clamp((l1 * l1 + d * d - l2 * l2) / (2.0 * l1 * d), -1.0, 1.0);
+  const double sa = std::sqrt(std::max(0.0, 1.0 - ca * ca));
+  const core::Vec3 elbow = s + l1 * (ca * r.wn + side * sa * fingers);
+  return {elbow, side * fingers.cross(r.wn)};
+}
+
+// Twist: each bone's armature-space pose rotation g (its rest hinge or palm
+// onto the solved plane normal or wn) and its local rotation L.
+void bone_rotations(const ArmRest& a, const core::Mat3& pr, const core::Vec3& s, const ArmPlane& plane,
+                    const Reach& r, const core::Vec3& fingers, core::Mat3 (&g)[3], core::Mat3 (&local)[3]) {
+  g[kUpperArm] = frame_of(plane.elbow - s, plane.normal) * a.local_frame[kUpperArm];
+  g[kForearm] = frame_of(r.wrist - plane.elbow, plane.normal) * a.local_frame[kForearm];
+  g[kHand] = frame_of(fingers, r.wn) * a.local_frame[kHand];
+
+  local[kUpperArm] = a.ru.transpose() * a.rp * pr.transpose() * g[kUpperArm];
+  local[kForearm] = a.rf.transpose() * a.ru * g[kUpperArm].transpose() * g[kForearm];
+  local[kHand] = a.rh.transpose() * a.rf * g[kForearm].transpose() * g[kHand];
+}
+
+// Previous frame's outputs, for sign- and angle-continuity.
+struct Continuity {
+  Eigen::Quaterniond q[3];
+  core::Vec3 e[3];
+};
+
+// Row i of each bone's quaternion (sign-continuous) and Euler angles (of the
+// quaternion's own matrix, so both describe one rotation, continuous).
+void store_rotations(const core::Mat3 (&local)[3], Eigen::Index i, const ArmSolveOptions& opt, Continuity& prev,
+                     ArmSolution& out) {
+  for (int b = 0; b < 3; ++b) {
+    Eigen::Quaterniond q(local[b]);
+    q.normalize();
+    if (i == 0 ? q.w() < 0.0 : q.coeffs().dot(prev.q[b].coeffs()) < 0.0) q.coeffs() = -q.coeffs();
+    prev.q[b] = q;
+    out.quaternion[b](i, 0) = q.w();
+    out.quaternion[b](i, 1) = q.x();
+    out.quaternion[b](i, 2) = q.y();
+    out.quaternion[b](i, 3) = q.z();
+    const core::Vec3 e = matrix_to_euler(q.toRotationMatrix(), opt.euler[b], i == 0 ? nullptr : &prev.e[b]);
+    prev.e[b] = e;
+    out.euler[b].row(i) = e.transpose();
+  }
+}
+
+// Row i of the joint positions and (if asked) the pose matrices.
+void store_joints(const core::Mat3 (&g)[3], const core::Vec3& s, const core::Vec3& elbow, const core::Vec3& wrist,
+                  Eigen::Index i, bool pose_matrices, ArmSolution& out) {
+  if (pose_matrices) {
+    store_pose(out.pose[kUpperArm], i, g[kUpperArm], s);
+    store_pose(out.pose[kForearm], i, g[kForearm], elbow);
+    store_pose(out.pose[kHand], i, g[kHand], wrist);
+  }
+  out.shoulder.row(i) = s.transpose();
+  out.elbow.row(i) = elbow.transpose();
+  out.wrist.row(i) = wrist.transpose();
+}
+
+}  // namespace
+
+ArmSolution solve_arm(const ArmRig& rig, const core::Positions& targets,
+                      const core::RowMatrix& parent_pose, const ArmSolveOptions& opt) {
+  rig.validate();
+  check_solve_inputs(targets, parent_pose, opt);
+  const Eigen::Index n = targets.rows();
+  const ArmRest a = arm_rest(rig, opt.reach_margin);
+  ArmSolution out = sized_solution(n, a, opt.pose_matrices);
+  Continuity prev;
   double side = -1.0;
   for (Eigen::Index i = 0; i < n; ++i) {
-    // The parent's motion carries the shoulder (rigid).
-    core::Mat3 pr = rp;
-    core::Vec3 pp = pos(rig.parent);
-    if (parent_pose.size() != 0) {
-      core::Mat4 m;
-      for (int a = 0; a < 4; ++a)
-        for (int b = 0; b < 4; ++b) m(a, b) = parent_pose(i, a * 4 + b);
-      if (!is_rigid(m))
-        core::throw_invalid_argument("parent_pose[" + std::to_string(i) + "]", "must be a rigid transform");
-      pr = rotation_of(rot(m));
-      pp = pos(m);
-    }
-    const core::Mat3 carry = pr * rp.transpose();  // rest -> pose rotation of the parent
-    const core::Vec3 s = pp + carry * (head_u - pos(rig.parent));
-
-    const core::Vec3 target = targets.row(i).transpose();
-    core::Vec3 w = target - s;
-    double d = w.norm();
-    out.max_target_distance = std::max(out.max_target_distance, d);
-    core::Vec3 wn = d > 1e-12 ? core::Vec3(w / d) : core::Vec3(carry * (head_h - head_u).normalized());
-    if (d < lo - 1e-12 || d > hi + 1e-12) ++out.unreachable;
-    d = std::clamp(d, lo, hi);
-    const core::Vec3 wrist = s + d * wn;
-
-    // Hand: palm normal along w, then the roll phi_z = C v_x.
-    const Eigen::Index i0 = i > 0 ? i - 1 : i, i1 = i + 1 < n ? i + 1 : i;
-    const double vx = i1 > i0 ? (targets.row(i1) - targets.row(i0)).dot(left.transpose()) * opt.fps /
-                                    static_cast<double>(i1 - i0)
-                              : 0.0;
-    const double phi_z = opt.wrist_exaggeration * vx;
+    const CarriedShoulder sh = carried_shoulder(a, parent_pose, i);
+    const Reach r = clamp_reach(a, sh, targets.row(i).transpose(), out);
+    const double phi_z = wrist_roll(targets, i, a.left, opt);
     out.roll[i] = phi_z;
-    const core::Vec3 f0 = swing_apply(fwd, wn, up, up);
-    const core::Vec3 fingers = (Eigen::AngleAxisd(phi_z, wn) * f0).normalized();
-
-    // Arm plane containing the palm line; the lower elbow.
-    const double fu = fingers.dot(up);
-    if (i == 0 || std::abs(fu) >= 0.1) side = fu >= 0.0 ? -1.0 : 1.0;
-    const double ca = std::clamp((l1 * l1 + d * d - l2 * l2) / (2.0 * l1 * d), -1.0, 1.0);
-    const double sa = std::sqrt(std::max(0.0, 1.0 - ca * ca));
-    const core::Vec3 elbow = s + l1 * (ca * wn + side * sa * fingers);
-    const core::Vec3 normal = side * fingers.cross(wn);
-
-    core::Mat3 g[3];
-    g[kUpperArm] = frame_of(elbow - s, normal) * local_frame[kUpperArm];
-    g[kForearm] = frame_of(wrist - elbow, normal) * local_frame[kForearm];
-    g[kHand] = frame_of(fingers, wn) * local_frame[kHand];
-
-    core::Mat3 local[3];
-    local[kUpperArm] = ru.transpose() * rp * pr.transpose() * g[kUpperArm];
-    local[kForearm] = rf.transpose() * ru * g[kUpperArm].transpose() * g[kForearm];
-    local[kHand] = rh.transpose() * rf * g[kForearm].transpose() * g[kHand];
-
-    if (opt.pose_matrices) {
-      store_pose(out.pose[kUpperArm], i, g[kUpperArm], s);
-      store_pose(out.pose[kForearm], i, g[kForearm], elbow);
-      store_pose(out.pose[kHand], i, g[kHand], wrist);
-    }
-    out.shoulder.row(i) = s.transpose();
-    out.elbow.row(i) = elbow.transpose();
-    out.wrist.row(i) = wrist.transpose();
-
-    for (int b = 0; b < 3; ++b) {
-      Eigen::Quaterniond q(local[b]);
-      q.normalize();
-      if (i == 0 ? q.w() < 0.0 : q.coeffs().dot(prev_q[b].coeffs()) < 0.0) q.coeffs() = -q.coeffs();
-      prev_q[b] = q;
-      out.quaternion[b](i, 0) = q.w();
-      out.quaternion[b](i, 1) = q.x();
-      out.quaternion[b](i, 2) = q.y();
-      out.quaternion[b](i, 3) = q.z();
-      // The Euler angles of the quaternion's own matrix, so both describe
-      // one rotation.
-      const core::Vec3 e = matrix_to_euler(q.toRotationMatrix(), opt.euler[b], i == 0 ? nullptr : &prev_e[b]);
-      prev_e[b] = e;
-      out.euler[b].row(i) = e.transpose();
-    }
+    const core::Vec3 fingers = hand_fingers(a, r.wn, phi_z);
+    const ArmPlane plane = arm_plane(a, sh.s, r, fingers, i == 0, side);
+    core::Mat3 g[3], local[3];
+    bone_rotations(a, sh.pr, sh.s, plane, r, fingers, g, local);
+    store_joints(g, sh.s, plane.elbow, r.wrist, i, opt.pose_matrices, out);
+    store_rotations(local, i, opt, prev, out);
   }
   if (n > 0) out.unreachable_fraction = static_cast<double>(out.unreachable) / static_cast<double>(n);
-  out.max_reach_ratio = out.max_target_distance / (l1 + l2);
+  out.max_reach_ratio = out.max_target_distance / (a.l1 + a.l2);
   return out;
 }
 
