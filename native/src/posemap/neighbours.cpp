@@ -63,92 +63,140 @@ Neighbours make_neighbours(long n, int k) {
   return nb;
 }
 
-}  // namespace
-
-Neighbours posture_neighbours(const core::RowMatrix& quats, const std::vector<double>& bone_weights,
-                              int k, int threads) {
+// The number of bones of `quats` (4 columns w, x, y, z each); throws naming
+// "postures" otherwise.
+int checked_bone_count(const core::RowMatrix& quats) {
   if (quats.cols() == 0 || quats.cols() % 4 != 0) {
     core::Location where;
     where.field = "postures";
     throw core::Error(core::ErrorKind::kInvalidArgument,
                       "expected 4 columns (w, x, y, z) per bone, got " + std::to_string(quats.cols()), where);
   }
-  const long n = static_cast<long>(quats.rows());
-  const int bones = static_cast<int>(quats.cols() / 4);
-  check_k(n, k);
-  std::vector<double> w(bones, 1.0);
+  return static_cast<int>(quats.cols() / 4);
+}
+
+struct BoneWeights {
+  std::vector<double> w;  // per bone, finite, >= 0
+  double sum = 0.0;       // > 0
+};
+
+// One weight per bone, all 1 when none are given; throws naming
+// "bone_weights" on a wrong count, a negative or non-finite weight or all zero.
+BoneWeights checked_bone_weights(const std::vector<double>& bone_weights, int bones) {
+  BoneWeights out{std::vector<double>(bones, 1.0), 0.0};
   if (!bone_weights.empty()) {
-    if (static_cast<int>(bone_weights.size()) != bones || quats.cols() % 4 != 0) {
+    if (static_cast<int>(bone_weights.size()) != bones) {
       core::Location where;
       where.field = "bone_weights";
       throw core::Error(core::ErrorKind::kInvalidArgument, "expected one weight per bone", where);
     }
-    w = bone_weights;
+    out.w = bone_weights;
   }
-  double weight_sum = 0.0;
-  for (double x : w) {
+  for (double x : out.w) {
     if (!(x >= 0.0) || !std::isfinite(x)) {
       core::Location where;
       where.field = "bone_weights";
       throw core::Error(core::ErrorKind::kInvalidArgument, "must be finite and >= 0", where);
     }
-    weight_sum += x;
+    out.sum += x;
   }
-  if (!(weight_sum > 0.0)) {
+  if (!(out.sum > 0.0)) {
     core::Location where;
     where.field = "bone_weights";
     throw core::Error(core::ErrorKind::kInvalidArgument, "at least one bone weight must be > 0", where);
   }
-  // Each bone's quaternion components as single-precision columns. The chord
-  // c = |a - s b| = sqrt(2 - 2 |a . b|) bounds the angle, 2 c <= angle, so a
-  // frame whose partial sum of 2 w c over some bones already exceeds the
-  // k-th best distance is not a neighbour. The k best start from the frames
-  // nearest in time (in a take they are near), which makes the bound tight.
+  return out;
+}
+
+// What every frame's search shares. The chord c = |a - s b| =
+// sqrt(2 - 2 |a . b|) bounds the angle, 2 c <= angle, so a frame whose
+// partial sum of 2 w c over some bones already exceeds the k-th best
+// distance is not a neighbour. The k best start from the frames nearest in
+// time (in a take they are near), which makes the bound tight.
+struct PostureSearch {
+  const core::RowMatrix& quats;  // frames x 4 bones
+  const std::vector<double>& w;  // per bone
+  int bones = 0, k = 0;
+  long n = 0;                        // frames
+  std::vector<Eigen::ArrayXf> comp;  // per quaternion column: its values in single precision
+  std::vector<int> order;            // bones of weight > 0, heaviest first
+  float slack = 0.0f;                // single precision's error in the sum of 2 w c
+};
+
+PostureSearch posture_search(const core::RowMatrix& quats, const BoneWeights& weights, int bones, int k) {
+  PostureSearch s{quats, weights.w, bones, k, static_cast<long>(quats.rows()), {}, {}, 0.0f};
   const long bones_l = bones;
-  std::vector<Eigen::ArrayXf> comp(4 * bones_l);
-  for (long c = 0; c < 4 * bones_l; ++c) comp[c] = quats.col(c).cast<float>().array();
-  std::vector<int> order(bones);
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](int a, int b) { return w[a] > w[b]; });
-  while (!order.empty() && w[order.back()] == 0.0) order.pop_back();
-  const float slack = static_cast<float>(2e-3 * weight_sum);  // single precision's error in 2 w c
+  s.comp.resize(4 * bones_l);
+  for (long c = 0; c < 4 * bones_l; ++c) s.comp[c] = quats.col(c).cast<float>().array();
+  const std::vector<double>& w = weights.w;
+  s.order.resize(bones);
+  std::iota(s.order.begin(), s.order.end(), 0);
+  std::sort(s.order.begin(), s.order.end(), [&](int a, int b) { return w[a] > w[b]; });
+  while (!s.order.empty() && w[s.order.back()] == 0.0) s.order.pop_back();
+  s.slack = static_cast<float>(2e-3 * weights.sum);
+  return s;
+}
+
+// Into `alive`, the frames outside [lo, hi] whose chord bound, summed bone
+// by bone in s.order (all frames vectorised for the first, the survivors
+// after), stays within the k-th best distance plus the slack.
+void chord_survivors(const PostureSearch& s, const double* qi, long lo, long hi, const Best& best,
+                     Eigen::ArrayXf& partial, std::vector<long>& alive) {
+  const auto& comp = s.comp;
+  partial.setZero();
+  alive.clear();
+  for (std::size_t o = 0; o < s.order.size(); ++o) {
+    const int b = s.order[o];
+    const float limit = static_cast<float>(best.worst()) + s.slack;
+    const float x0 = static_cast<float>(qi[4 * b]), x1 = static_cast<float>(qi[4 * b + 1]);
+    const float x2 = static_cast<float>(qi[4 * b + 2]), x3 = static_cast<float>(qi[4 * b + 3]);
+    const float wb = static_cast<float>(2.0 * s.w[b]);
+    if (o == 0) {  // every frame, vectorised
+      partial = wb * (2.0f - 2.0f * (x0 * comp[4 * b] + x1 * comp[4 * b + 1] + x2 * comp[4 * b + 2] +
+                                     x3 * comp[4 * b + 3]).abs()).max(0.0f).sqrt();
+      for (long j = 0; j < s.n; ++j)
+        if (partial[j] <= limit && (j < lo || j > hi)) alive.push_back(j);
+    } else {  // the survivors only
+      std::size_t kept = 0;
+      for (long j : alive) {
+        const float d = x0 * comp[4 * b][j] + x1 * comp[4 * b + 1][j] + x2 * comp[4 * b + 2][j] +
+                        x3 * comp[4 * b + 3][j];
+        partial[j] += wb * std::sqrt(std::max(0.0f, 2.0f - 2.0f * std::fabs(d)));
+        if (partial[j] <= limit) alive[kept++] = j;
+      }
+      alive.resize(kept);
+    }
+  }
+}
+
+// Row i of `nb`: the k nearest frames to frame i, exact distances.
+void nearest_postures(const PostureSearch& s, long i, Eigen::ArrayXf& partial, std::vector<long>& alive,
+                      Neighbours& nb) {
+  const double* qi = s.quats.row(i).data();
+  auto exact = [&](long j) { return posture_distance(qi, s.quats.row(j).data(), s.bones, s.w.data()); };
+  Best best{s.k, {}};
+  const long lo = std::max(0L, i - s.k), hi = std::min(s.n - 1, i + s.k);
+  for (long j = lo; j <= hi; ++j)
+    if (j != i) best.offer(exact(j), j);
+  chord_survivors(s, qi, lo, hi, best, partial, alive);
+  for (long j : alive) best.offer(exact(j), j);
+  keep_nearest(best.heap, s.k, i, nb);
+}
+
+}  // namespace
+
+Neighbours posture_neighbours(const core::RowMatrix& quats, const std::vector<double>& bone_weights,
+                              int k, int threads) {
+  const int bones = checked_bone_count(quats);
+  const long n = static_cast<long>(quats.rows());
+  check_k(n, k);
+  const BoneWeights weights = checked_bone_weights(bone_weights, bones);
+  const PostureSearch search = posture_search(quats, weights, bones, k);
   Neighbours nb = make_neighbours(n, k);
   detail::parallel_chunks(n, kBlock, detail::thread_count(threads), [&](long begin, long end) {
     Eigen::ArrayXf partial(n);
     std::vector<long> alive;
-    for (long i = begin; i < end; ++i) {
-      const double* qi = quats.row(i).data();
-      Best best{k, {}};
-      const long lo = std::max(0L, i - k), hi = std::min(n - 1, i + k);
-      for (long j = lo; j <= hi; ++j)
-        if (j != i) best.offer(posture_distance(qi, quats.row(j).data(), bones, w.data()), j);
-      partial.setZero();
-      alive.clear();
-      for (std::size_t o = 0; o < order.size(); ++o) {
-        const int b = order[o];
-        const float limit = static_cast<float>(best.worst()) + slack;
-        const float x0 = static_cast<float>(qi[4 * b]), x1 = static_cast<float>(qi[4 * b + 1]);
-        const float x2 = static_cast<float>(qi[4 * b + 2]), x3 = static_cast<float>(qi[4 * b + 3]);
-        const float wb = static_cast<float>(2.0 * w[b]);
-        if (o == 0) {  // every frame, vectorised
-          partial = wb * (2.0f - 2.0f * (x0 * comp[4 * b] + x1 * comp[4 * b + 1] + x2 * comp[4 * b + 2] +
-                                         x3 * comp[4 * b + 3]).abs()).max(0.0f).sqrt();
-          for (long j = 0; j < n; ++j)
-            if (partial[j] <= limit && (j < lo || j > hi)) alive.push_back(j);
-        } else {  // the survivors only
-          std::size_t kept = 0;
-          for (long j : alive) {
-            const float d = x0 * comp[4 * b][j] + x1 * comp[4 * b + 1][j] + x2 * comp[4 * b + 2][j] +
-                            x3 * comp[4 * b + 3][j];
-            partial[j] += wb * std::sqrt(std::max(0.0f, 2.0f - 2.0f * std::fabs(d)));
-            if (partial[j] <= limit) alive[kept++] = j;
-          }
-          alive.resize(kept);
-        }
-      }
-      for (long j : alive) best.offer(posture_distance(qi, quats.row(j).data(), bones, w.data()), j);
-      keep_nearest(best.heap, k, i, nb);
-    }
+    for (long i = begin; i < end; ++i) nearest_postures(search, i, partial, alive, nb);
   });
   return nb;
 }
