@@ -42,6 +42,7 @@ import bpy
 
 from .core import WARNING_PREFIX, error, midimotion, scene_fps
 from . import keyframes, rig
+from ..midimotion import generation
 
 SIDES = tuple(rig.ARM_ROLES)  # "left", "right"
 
@@ -55,7 +56,7 @@ def _song_track(song, track_index):
         raise error("the song has no track with notes")
     if track_index >= len(tracks):
         raise error("the song has %d tracks (0..%d); track %d does not exist"
-                     % (len(tracks), len(tracks) - 1, track_index), "track")
+                    % (len(tracks), len(tracks) - 1, track_index), "track")
     tr = tracks[track_index]
     if not np.asarray(tr.notes.onset_s).size:
         raise error("track %d (%s) has no notes" % (track_index, tr.name or "unnamed"), "track")
@@ -89,7 +90,6 @@ def rig_arms(obj):
     bone_map = rig.mapping(obj)
     rest = rig.rest_pose(obj, bone_map)
     names, parents = rest["names"], rest["parent_names"]
-    arm_roles = rig.ARM_ROLES["left"] + rig.ARM_ROLES["right"]
     # The forearm and hand sit directly under the mapped bone above them, or with bones in between.
     direct = [True] * len(names)
     for side in SIDES:
@@ -100,7 +100,7 @@ def rig_arms(obj):
         rest=rest["rest"], pose=rest["pose"], parent_rest=rest["parent_rest"], parent_pose=rest["parent_pose"],
         length=rest["length"], child_of_mapped_above=direct, rotation_modes=rest["rotation_modes"], names=names)
     return {"object": obj, "map": bone_map, "rest": rest, "switches": rig.fk_switches(obj, bone_map),
-            "native": native, "roles": arm_roles}
+            "native": native}
 
 
 def bone_rotations(arms, solution):
@@ -122,7 +122,7 @@ def _action_name(song_name, track_index, speed, seed):
 def make_params(scene, settings, seed):
     params = midimotion._core.GenerateParams()
     params.fps = scene_fps(scene)
-    params.speed = list(midimotion.generation.SPEEDS).index(settings["speed"])
+    params.speed = list(generation.SPEEDS).index(settings["speed"])
     params.seed = int(seed)
     params.wrist_exaggeration = float(settings["wrist_exaggeration"])
     params.validate()
@@ -141,8 +141,6 @@ def solve_variations(scene, arms, model, notes, program, duration_s, settings, s
     on_rig``), nothing written. Returns per variation (peaks {side: times
     s}, report, solution {side: IK dict, 'bones': the six bones' curves and
     keys}, the native variation, seconds per stage)."""
-    from ..midimotion import generation
-
     params = make_params(scene, settings, seed)
     out = []
     t0 = time.perf_counter()
