@@ -46,12 +46,12 @@ generate::RigAtRest rig_of(const Array& rest, const Array& pose, const Array& pa
   const auto len = role_values(length, "length");
   const auto direct = role_values(child_of_mapped_above, "child_of_mapped_above");
   const auto modes = role_values(rotation_modes, "rotation_modes");
+  const auto bone_names = names.empty() ? std::vector<std::string>(kRigRoles) : role_values(names, "names");
   generate::RigAtRest rig;
   for (int i = 0; i < kRigRoles; ++i) {
     auto& b = rig.bones[i];
     b.rest = r[i], b.pose = p[i], b.parent_rest = pr[i], b.parent_pose = pp[i];
-    b.length = len[i], b.child_of_mapped_above = direct[i], b.rotation_mode = modes[i];
-    if (!names.empty()) b.name = role_values(names, "names")[i];
+    b.length = len[i], b.child_of_mapped_above = direct[i], b.rotation_mode = modes[i], b.name = bone_names[i];
   }
   rig.validate();
   return rig;
