@@ -215,6 +215,226 @@ void append_metric_cues(const Track& tr, const core::Meter& meter, const std::ve
   append_columns(cue, f);
 }
 
+// Appends the cue columns MusicParams asks for (note cues, then metric cues).
+void append_cues(const Track& tr, const core::Meter& meter, const core::MusicParams& params,
+                 const std::vector<double>& times, Features& f) {
+  if (params.note_cues) append_note_cues(tr, times, f);
+  if (params.metric_cues) append_metric_cues(tr, meter, times, f);
+}
+
+// The argument checks made before the notes are read, in the order their errors are reported.
+void check_arguments(const core::NoteArrays& notes, const core::MusicParams& params, double fps,
+                     Eigen::Index frames) {
+  params.validate();
+  core::Location where;
+  where.field = "fps";
+  core::check_frame_rate(fps, core::ErrorKind::kInvalidArgument, where);
+  if (frames < -1) core::throw_invalid_argument("frames", "must be -1 (cover the notes) or >= 0");
+  notes.meter.validate("notes.meter");
+}
+
+// The checked frame count; frames = -1 covers the notes up to the last offset.
+Eigen::Index covering_frames(const Track& tr, double fps, Eigen::Index frames) {
+  core::Location where;
+  where.field = "frames";
+  // Notes beyond the duration limit would size the fine series past it.
+  if (!tr.empty()) core::check_duration(tr.last_offset(), core::ErrorKind::kInvalidArgument, where);
+  if (frames == -1 && !tr.empty()) {
+    frames = static_cast<Eigen::Index>(std::ceil(tr.last_offset() * fps - 1e-9)) + 1;
+  }
+  if (frames == -1) frames = 0;
+  core::check_frame_count(frames, core::ErrorKind::kInvalidArgument, where);
+  return frames;
+}
+
+// Features of n frames with every spatial input 0 and every temporal input the cap.
+Features blank_features(int program, const core::MusicParams& params, double fps, Eigen::Index n) {
+  Features f;
+  f.fps = fps;
+  f.sustained = is_sustained(program, params);
+  f.spatial.setZero(n, kSpatialInputs);
+  f.temporal.setConstant(n, kTemporalInputs, params.missing_peak_cap_s);
+  f.contour.setZero(n);
+  f.loudness.setZero(n);
+  return f;
+}
+
+// A track without notes: every feature 0 or the cap, with a warning.
+void fill_silent_track(const core::MusicParams& params, Features& f) {
+  const Eigen::Index n = f.spatial.rows();
+  f.warnings.push_back({"the track has no notes: every feature is 0 or the cap", {}});
+  if (n > 0) f.spatial.col(spatial::kPhraseDuration).setZero();
+  for (int c = spatial::kPitchMaxToMin; c <= spatial::kLoudnessMaxToMin; ++c)
+    f.spatial.col(c).setConstant(params.missing_peak_cap_s);
+  if (params.cue_inputs() > 0) append_columns(core::RowMatrix::Zero(n, params.cue_inputs()), f);
+}
+
+std::vector<double> frame_times(Eigen::Index n, double fps) {
+  std::vector<double> times(static_cast<std::size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) times[static_cast<std::size_t>(i)] = static_cast<double>(i) / fps;
+  return times;
+}
+
+// Contour (pf) and loudness (lf) at kFineRate_hz over a span that does not
+// depend on fps beyond the last frame.
+void sample_fine_series(const Track& tr, const core::MusicParams& params, double kappa, double last_frame,
+                        FineSeries& pf, FineSeries& lf) {
+  const double start = std::min(0.0, tr.on.front()) - params.window_s - 1.0;
+  const double stop = std::max(last_frame, tr.last_offset()) + 1.0;
+  const double j0 = std::floor(start * kFineRate_hz);
+  const auto count = static_cast<std::size_t>(std::ceil(stop * kFineRate_hz) - j0);
+  detail::Times ft;
+  ft.first = (j0 + 0.5) / kFineRate_hz;
+  ft.step = 1.0 / kFineRate_hz;
+  for (FineSeries* s : {&pf, &lf}) {
+    s->t0 = j0 / kFineRate_hz;
+    s->rate = kFineRate_hz;
+    s->x.resize(count);
+  }
+  detail::contour_at(tr, params.contour_smoothing_s, ft, count, pf.x.data());
+  detail::loudness_at(tr, kappa, ft, count, lf.x.data());
+  pf.set_reference();
+  lf.set_reference();
+}
+
+// Contour and loudness maxima and minima (seconds) on the fine series.
+void find_peaks(const FineSeries& pf, const FineSeries& lf, const core::MusicParams& params, Features& f) {
+  const auto pe = core::find_extrema(pf.x.data(), static_cast<Eigen::Index>(pf.x.size()),
+                                     params.pitch_prominence);
+  const auto le = core::find_extrema(lf.x.data(), static_cast<Eigen::Index>(lf.x.size()),
+                                     params.loudness_prominence);
+  f.pitch_maxima_s = times_of(pe.maxima, pf);
+  f.pitch_minima_s = times_of(pe.minima, pf);
+  f.loudness_maxima_s = times_of(le.maxima, lf);
+  f.loudness_minima_s = times_of(le.minima, lf);
+}
+
+void record_phrases(const Phrasing& ph, Features& f) {
+  f.phrase_end_s = ph.end;
+  for (std::size_t k = 0; k < ph.start.size(); ++k) f.phrases.emplace_back(ph.start[k], ph.end[k]);
+}
+
+// Inputs 1-20: p and L at 10 evenly spaced times across W, oldest first;
+// the last (at t) is also Features::contour and ::loudness.
+void sample_windows(const Track& tr, const core::MusicParams& params, double kappa,
+                    const std::vector<double>& times, Features& f) {
+  const Eigen::Index n = f.spatial.rows();
+  std::vector<double> shifted(times.size()), p(times.size()), l(times.size());
+  for (int k = 0; k < kWindowSamples; ++k) {
+    const double d = params.window_s * static_cast<double>(kWindowSamples - 1 - k) /
+                     static_cast<double>(kWindowSamples - 1);
+    for (std::size_t i = 0; i < times.size(); ++i) shifted[i] = times[i] - d;
+    detail::contour_at(tr, params.contour_smoothing_s, {shifted.data()}, shifted.size(), p.data());
+    detail::loudness_at(tr, kappa, {shifted.data()}, shifted.size(), l.data());
+    for (Eigen::Index i = 0; i < n; ++i) {
+      f.spatial(i, spatial::kPitch + k) = p[static_cast<std::size_t>(i)];
+      f.spatial(i, spatial::kLoudness + k) = l[static_cast<std::size_t>(i)];
+    }
+  }
+  f.contour = f.spatial.col(spatial::kPitch + kWindowSamples - 1);
+  f.loudness = f.spatial.col(spatial::kLoudness + kWindowSamples - 1);
+}
+
+using InputRow = core::RowMatrix::RowXpr;
+
+// Inputs 21-23: onsets per second in W1, W2, W3.
+void onset_density(const std::vector<double>& onsets, const core::MusicParams& params, double t,
+                   InputRow row) {
+  auto count_before = [&](double x) {  // onsets < x
+    return static_cast<double>(std::lower_bound(onsets.begin(), onsets.end(), x) - onsets.begin());
+  };
+  auto count_at_or_before = [&](double x) {
+    return static_cast<double>(std::upper_bound(onsets.begin(), onsets.end(), x) - onsets.begin());
+  };
+  const double tw = params.window_s, t2 = params.split2_s, t3 = params.split3_s;
+  row(spatial::kDensity + 0) = (count_before(t - t2) - count_before(t - tw)) / (tw - t2);
+  row(spatial::kDensity + 1) = (count_before(t - t3) - count_before(t - t2)) / (t2 - t3);
+  row(spatial::kDensity + 2) = (count_at_or_before(t) - count_before(t - t3)) / t3;
+}
+
+// Running integrals of the contour and loudness at the four window edges
+// t - T_W, t - T_2, t - T_3, t; they only move forward with t.
+struct WindowSums {
+  WindowSums(const FineSeries& pf_, const FineSeries& lf_, const core::MusicParams& params)
+      : pf(pf_), lf(lf_), edges{params.window_s, params.split2_s, params.split3_s, 0.0},
+        pcur(4, detail::RunningIntegral(pf_)), lcur(4, detail::RunningIntegral(lf_)) {}
+  const FineSeries& pf;
+  const FineSeries& lf;
+  const double edges[4];
+  std::vector<detail::RunningIntegral> pcur, lcur;
+};
+
+// Inputs 24-35: contour and loudness means and variances over W1, W2, W3.
+void window_means_and_variances(WindowSums& ws, double t, InputRow row) {
+  double p1[4], p2[4], l1[4], l2[4];
+  for (int e = 0; e < 4; ++e) {
+    ws.pcur[static_cast<std::size_t>(e)].at(t - ws.edges[e], p1[e], p2[e]);
+    ws.lcur[static_cast<std::size_t>(e)].at(t - ws.edges[e], l1[e], l2[e]);
+  }
+  for (int w = 0; w < 3; ++w) {
+    const double len = ws.edges[w] - ws.edges[w + 1];
+    double m, v;
+    detail::window_stats(ws.pf, len, p1[w], p2[w], p1[w + 1], p2[w + 1], m, v);
+    row(spatial::kPitchMean + w) = m;
+    row(spatial::kPitchVar + w) = v;
+    detail::window_stats(ws.lf, len, l1[w], l2[w], l1[w + 1], l2[w + 1], m, v);
+    row(spatial::kLoudnessMean + w) = m;
+    row(spatial::kLoudnessVar + w) = v;
+  }
+}
+
+// Inputs 36-39: extremum flags and maximum-to-minimum times.
+void extremum_inputs(const Features& f, double t, double dt, double cap, InputRow row) {
+  row(spatial::kPitchFlag) = extremum_flag(f.pitch_maxima_s, f.pitch_minima_s, t, dt);
+  row(spatial::kLoudnessFlag) = extremum_flag(f.loudness_maxima_s, f.loudness_minima_s, t, dt);
+  row(spatial::kPitchMaxToMin) = max_to_min(f.pitch_maxima_s, f.pitch_minima_s, t, cap);
+  row(spatial::kLoudnessMaxToMin) = max_to_min(f.loudness_maxima_s, f.loudness_minima_s, t, cap);
+}
+
+// Inputs 40-41: phrase-end flag and the duration of the phrase that owns t.
+void phrase_inputs(const Phrasing& ph, double t, double dt, InputRow row) {
+  const long k = last_at_or_before(ph.end, t + dt);  // latest end <= t + dt
+  bool flag = k >= 0 && ph.end[static_cast<std::size_t>(k)] >= t - dt;
+  row(spatial::kPhraseEndFlag) = flag ? 1.0 : 0.0;
+  long p = last_at_or_before(ph.start, t);
+  if (p < 0) p = 0;
+  row(spatial::kPhraseDuration) = ph.end[static_cast<std::size_t>(p)] - ph.start[static_cast<std::size_t>(p)];
+}
+
+// Temporal inputs: times since the recent maxima and until the next, capped.
+void temporal_inputs(const Features& f, double t, double cap, InputRow trow) {
+  for (int which = 0; which < 2; ++which) {
+    const auto& mx = which == 0 ? f.pitch_maxima_s : f.loudness_maxima_s;
+    const int since = which == 0 ? temporal::kSincePitchMax : temporal::kSinceLoudnessMax;
+    const int until = which == 0 ? temporal::kUntilPitchMax : temporal::kUntilLoudnessMax;
+    const long k = last_at_or_before(mx, t);
+    for (int j = 0; j < kPeakHistory; ++j) {
+      const long q = k - j;
+      trow(since + j) = q >= 0 ? std::min(cap, t - mx[static_cast<std::size_t>(q)]) : cap;
+    }
+    trow(until) = (k + 1 < static_cast<long>(mx.size()))
+                      ? std::min(cap, mx[static_cast<std::size_t>(k + 1)] - t)
+                      : cap;
+  }
+}
+
+// Inputs 21-41 and the temporal inputs, in one forward sweep over the frames.
+void sweep_frames(const Track& tr, const core::MusicParams& params, const FineSeries& pf, const FineSeries& lf,
+                  const Phrasing& ph, const std::vector<double>& times, Features& f) {
+  const double cap = params.missing_peak_cap_s;
+  const double dt = params.flag_dt_s;
+  const std::vector<double>& onsets = tr.on;  // sorted
+  WindowSums ws(pf, lf, params);
+  for (Eigen::Index i = 0; i < f.spatial.rows(); ++i) {
+    const double t = times[static_cast<std::size_t>(i)];
+    onset_density(onsets, params, t, f.spatial.row(i));
+    window_means_and_variances(ws, t, f.spatial.row(i));
+    extremum_inputs(f, t, dt, cap, f.spatial.row(i));
+    phrase_inputs(ph, t, dt, f.spatial.row(i));
+    temporal_inputs(f, t, cap, f.temporal.row(i));
+  }
+}
+
 }  // namespace
 
 std::vector<double> pitch_contour_at(const core::NoteArrays& notes, const core::MusicParams& params,
@@ -239,171 +459,30 @@ std::vector<double> loudness_at(const core::NoteArrays& notes, int program,
 
 Features extract_features(const core::NoteArrays& notes, int program,
                           const core::MusicParams& params, double fps, Eigen::Index frames) {
-  params.validate();
-  core::Location where;
-  where.field = "fps";
-  core::check_frame_rate(fps, core::ErrorKind::kInvalidArgument, where);
-  if (frames < -1) core::throw_invalid_argument("frames", "must be -1 (cover the notes) or >= 0");
-  notes.meter.validate("notes.meter");
+  check_arguments(notes, params, fps, frames);
   const Track tr = detail::make_track(notes);
-  where.field = "frames";
-  // Notes beyond the duration limit would size the fine series past it.
-  if (!tr.empty()) core::check_duration(tr.last_offset(), core::ErrorKind::kInvalidArgument, where);
-  if (frames == -1 && !tr.empty()) {
-    frames = static_cast<Eigen::Index>(std::ceil(tr.last_offset() * fps - 1e-9)) + 1;
-  }
-  if (frames == -1) frames = 0;
-  core::check_frame_count(frames, core::ErrorKind::kInvalidArgument, where);
-
-  Features f;
-  f.fps = fps;
-  f.sustained = is_sustained(program, params);
-  const double kappa = effective_kappa(program, params);
-  const double cap = params.missing_peak_cap_s;
-  const double dt = params.flag_dt_s;
-  const Eigen::Index n = frames;
-  f.spatial.setZero(n, kSpatialInputs);
-  f.temporal.setConstant(n, kTemporalInputs, cap);
-  f.contour.setZero(n);
-  f.loudness.setZero(n);
+  const Eigen::Index n = covering_frames(tr, fps, frames);
+  Features f = blank_features(program, params, fps, n);
   if (tr.empty()) {
-    f.warnings.push_back({"the track has no notes: every feature is 0 or the cap", {}});
-    if (n > 0) f.spatial.col(spatial::kPhraseDuration).setZero();
-    for (int c = spatial::kPitchMaxToMin; c <= spatial::kLoudnessMaxToMin; ++c)
-      f.spatial.col(c).setConstant(cap);
-    if (params.cue_inputs() > 0) append_columns(core::RowMatrix::Zero(n, params.cue_inputs()), f);
+    fill_silent_track(params, f);
     return f;
   }
-
-  std::vector<double> times(static_cast<std::size_t>(n));
-  for (Eigen::Index i = 0; i < n; ++i) times[static_cast<std::size_t>(i)] = static_cast<double>(i) / fps;
-  const double last_frame = n > 0 ? times.back() : 0.0;
-
-  // Fine samples over a span that does not depend on fps beyond the last frame.
+  const double kappa = effective_kappa(program, params);
+  const std::vector<double> times = frame_times(n, fps);
   FineSeries pf, lf;
-  {
-    const double start = std::min(0.0, tr.on.front()) - params.window_s - 1.0;
-    const double stop = std::max(last_frame, tr.last_offset()) + 1.0;
-    const double j0 = std::floor(start * kFineRate_hz);
-    const auto count = static_cast<std::size_t>(std::ceil(stop * kFineRate_hz) - j0);
-    detail::Times ft;
-    ft.first = (j0 + 0.5) / kFineRate_hz;
-    ft.step = 1.0 / kFineRate_hz;
-    for (FineSeries* s : {&pf, &lf}) {
-      s->t0 = j0 / kFineRate_hz;
-      s->rate = kFineRate_hz;
-      s->x.resize(count);
-    }
-    detail::contour_at(tr, params.contour_smoothing_s, ft, count, pf.x.data());
-    detail::loudness_at(tr, kappa, ft, count, lf.x.data());
-    pf.set_reference();
-    lf.set_reference();
-  }
-  const auto pe = core::find_extrema(pf.x.data(), static_cast<Eigen::Index>(pf.x.size()),
-                                     params.pitch_prominence);
-  const auto le = core::find_extrema(lf.x.data(), static_cast<Eigen::Index>(lf.x.size()),
-                                     params.loudness_prominence);
-  f.pitch_maxima_s = times_of(pe.maxima, pf);
-  f.pitch_minima_s = times_of(pe.minima, pf);
-  f.loudness_maxima_s = times_of(le.maxima, lf);
-  f.loudness_minima_s = times_of(le.minima, lf);
-
+  sample_fine_series(tr, params, kappa, n > 0 ? times.back() : 0.0, pf, lf);
+  find_peaks(pf, lf, params, f);
   const Phrasing ph = phrases_of(tr, params.phrase_factor);
-  f.phrase_end_s = ph.end;
-  for (std::size_t k = 0; k < ph.start.size(); ++k) f.phrases.emplace_back(ph.start[k], ph.end[k]);
-  if (n == 0) {
-    if (params.note_cues) append_note_cues(tr, times, f);
-    if (params.metric_cues) append_metric_cues(tr, notes.meter, times, f);
-    return f;
-  }
-
-  // 1-20: p and L at 10 evenly spaced times across W, oldest first.
-  std::vector<double> shifted(times.size()), p(times.size()), l(times.size());
-  for (int k = 0; k < kWindowSamples; ++k) {
-    const double d = params.window_s * static_cast<double>(kWindowSamples - 1 - k) /
-                     static_cast<double>(kWindowSamples - 1);
-    for (std::size_t i = 0; i < times.size(); ++i) shifted[i] = times[i] - d;
-    detail::contour_at(tr, params.contour_smoothing_s, {shifted.data()}, shifted.size(), p.data());
-    detail::loudness_at(tr, kappa, {shifted.data()}, shifted.size(), l.data());
-    for (Eigen::Index i = 0; i < n; ++i) {
-      f.spatial(i, spatial::kPitch + k) = p[static_cast<std::size_t>(i)];
-      f.spatial(i, spatial::kLoudness + k) = l[static_cast<std::size_t>(i)];
+  record_phrases(ph, f);
+  if (n > 0) {
+    sample_windows(tr, params, kappa, times, f);
+    sweep_frames(tr, params, pf, lf, ph, times, f);
+    if (params.piece_normalise) {
+      standardise_columns(f.spatial);
+      standardise_columns(f.temporal);
     }
   }
-  f.contour = f.spatial.col(spatial::kPitch + kWindowSamples - 1);
-  f.loudness = f.spatial.col(spatial::kLoudness + kWindowSamples - 1);
-
-  const std::vector<double>& onsets = tr.on;  // sorted
-  auto count_before = [&](double x) {  // onsets < x
-    return static_cast<double>(std::lower_bound(onsets.begin(), onsets.end(), x) - onsets.begin());
-  };
-  auto count_at_or_before = [&](double x) {
-    return static_cast<double>(std::upper_bound(onsets.begin(), onsets.end(), x) - onsets.begin());
-  };
-  const double tw = params.window_s, t2 = params.split2_s, t3 = params.split3_s;
-  // Running integrals at the four window edges t - T_W, t - T_2, t - T_3, t.
-  const double edges[4] = {tw, t2, t3, 0.0};
-  std::vector<detail::RunningIntegral> pcur(4, detail::RunningIntegral(pf)), lcur(4, detail::RunningIntegral(lf));
-
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const double t = times[static_cast<std::size_t>(i)];
-    auto row = f.spatial.row(i);
-    // 21-23 density.
-    row(spatial::kDensity + 0) = (count_before(t - t2) - count_before(t - tw)) / (tw - t2);
-    row(spatial::kDensity + 1) = (count_before(t - t3) - count_before(t - t2)) / (t2 - t3);
-    row(spatial::kDensity + 2) = (count_at_or_before(t) - count_before(t - t3)) / t3;
-    // 24-35 window means and variances.
-    double p1[4], p2[4], l1[4], l2[4];
-    for (int e = 0; e < 4; ++e) {
-      pcur[static_cast<std::size_t>(e)].at(t - edges[e], p1[e], p2[e]);
-      lcur[static_cast<std::size_t>(e)].at(t - edges[e], l1[e], l2[e]);
-    }
-    for (int w = 0; w < 3; ++w) {
-      const double len = edges[w] - edges[w + 1];
-      double m, v;
-      detail::window_stats(pf, len, p1[w], p2[w], p1[w + 1], p2[w + 1], m, v);
-      row(spatial::kPitchMean + w) = m;
-      row(spatial::kPitchVar + w) = v;
-      detail::window_stats(lf, len, l1[w], l2[w], l1[w + 1], l2[w + 1], m, v);
-      row(spatial::kLoudnessMean + w) = m;
-      row(spatial::kLoudnessVar + w) = v;
-    }
-    // 36-39 flags and maximum-to-minimum times.
-    row(spatial::kPitchFlag) = extremum_flag(f.pitch_maxima_s, f.pitch_minima_s, t, dt);
-    row(spatial::kLoudnessFlag) = extremum_flag(f.loudness_maxima_s, f.loudness_minima_s, t, dt);
-    row(spatial::kPitchMaxToMin) = max_to_min(f.pitch_maxima_s, f.pitch_minima_s, t, cap);
-    row(spatial::kLoudnessMaxToMin) = max_to_min(f.loudness_maxima_s, f.loudness_minima_s, t, cap);
-    // 40-41 phrases.
-    {
-      const long k = last_at_or_before(ph.end, t + dt);  // latest end <= t + dt
-      bool flag = k >= 0 && ph.end[static_cast<std::size_t>(k)] >= t - dt;
-      row(spatial::kPhraseEndFlag) = flag ? 1.0 : 0.0;
-      long p = last_at_or_before(ph.start, t);
-      if (p < 0) p = 0;
-      row(spatial::kPhraseDuration) = ph.end[static_cast<std::size_t>(p)] - ph.start[static_cast<std::size_t>(p)];
-    }
-    // Temporal inputs.
-    auto trow = f.temporal.row(i);
-    for (int which = 0; which < 2; ++which) {
-      const auto& mx = which == 0 ? f.pitch_maxima_s : f.loudness_maxima_s;
-      const int since = which == 0 ? temporal::kSincePitchMax : temporal::kSinceLoudnessMax;
-      const int until = which == 0 ? temporal::kUntilPitchMax : temporal::kUntilLoudnessMax;
-      const long k = last_at_or_before(mx, t);
-      for (int j = 0; j < kPeakHistory; ++j) {
-        const long q = k - j;
-        trow(since + j) = q >= 0 ? std::min(cap, t - mx[static_cast<std::size_t>(q)]) : cap;
-      }
-      trow(until) = (k + 1 < static_cast<long>(mx.size()))
-                        ? std::min(cap, mx[static_cast<std::size_t>(k + 1)] - t)
-                        : cap;
-    }
-  }
-  if (params.piece_normalise) {
-    standardise_columns(f.spatial);
-    standardise_columns(f.temporal);
-  }
-  if (params.note_cues) append_note_cues(tr, times, f);
-  if (params.metric_cues) append_metric_cues(tr, notes.meter, times, f);
+  append_cues(tr, notes.meter, params, times, f);
   return f;
 }
 
