@@ -139,6 +139,134 @@ void ease(const std::vector<double>& times, const std::vector<core::Vec3>& pts, 
   }
 }
 
+// The argument checks made before the notes are read, in the order their errors are reported.
+void check_take_arguments(double fps, Eigen::Index frames, double offset_s) {
+  core::Location where;
+  where.field = "fps";
+  core::check_frame_rate(fps, core::ErrorKind::kInvalidArgument, where);
+  if (!(offset_s >= 0) || !std::isfinite(offset_s))
+    core::throw_invalid_argument("PerformerHabits", "offset_s", "must be finite and >= 0");
+  if (frames < -1) core::throw_invalid_argument("PerformerHabits", "frames", "must be -1 (cover the music) or >= 0");
+}
+
+// The checked frame count; frames = -1 covers offset_s + the music + 1 s.
+Eigen::Index covering_frames(const core::NoteArrays& notes, double fps, Eigen::Index frames, double offset_s) {
+  double last_off = 0.0;
+  for (double o : notes.offset_s) last_off = std::max(last_off, o);
+  core::Location where;
+  where.field = "frames";
+  if (frames == -1) {
+    core::check_duration(offset_s + last_off + 1.0, core::ErrorKind::kInvalidArgument, where);
+    frames = static_cast<Eigen::Index>(std::ceil((offset_s + last_off + 1.0) * fps));
+  }
+  core::check_frame_count(frames, core::ErrorKind::kInvalidArgument, where);
+  return frames;
+}
+
+// Music time of each frame (take time - offset_s).
+std::vector<double> music_times(Eigen::Index frames, double fps, double offset_s) {
+  std::vector<double> at(static_cast<std::size_t>(frames));
+  for (Eigen::Index i = 0; i < frames; ++i)
+    at[static_cast<std::size_t>(i)] = static_cast<double>(i) / fps - offset_s;  // music time
+  return at;
+}
+
+struct Peak {
+  double time;
+  double reach;  // d, metres
+  double theta;  // axis, radians from straight up towards the hand's side
+};
+
+// Step 3 and the reach and axis of step 4: one hand's kept calls, moved by
+// the timing error, sorted by time. The random draws happen for every call,
+// in order, so one skipped peak does not shift the others' draws.
+std::vector<Peak> jittered_peaks(const std::vector<Call>& calls, const PerformerHabits& h, core::Rng& rng) {
+  std::vector<Peak> peaks;
+  for (const Call& c : calls) {
+    const double u = rng.uniform();
+    const double jitter = rng.normal() * h.timing_jitter_s;
+    const double reach_noise = rng.normal() * h.spatial_jitter_m;
+    if (u < h.skip_probability) continue;
+    const double oct = (c.pitch - 60.0) / 12.0;
+    const double d = std::max(0.05, h.reach_m + h.register_reach_m * oct +
+                                        h.loudness_reach_m * std::min(c.loudness, 1.5) +
+                                        h.density_reach_m * std::min(c.density, 16.0) + reach_noise);
+    const double theta = (h.direction_deg + h.register_direction_deg * oct) * core::kPi / 180.0;
+    peaks.push_back({c.time + jitter, d, theta});
+  }
+  std::sort(peaks.begin(), peaks.end(), [](const Peak& a, const Peak& b) { return a.time < b.time; });
+  return peaks;
+}
+
+struct Point {
+  double time;
+  core::Vec3 point;
+};
+
+// p pulled inside 0.95 arm_length_m of the shoulder.
+core::Vec3 within_reach(core::Vec3 p, const core::Vec3& shoulder, double arm_length_m) {
+  const core::Vec3 d = p - shoulder;
+  const double lim = 0.95 * arm_length_m;
+  return d.norm() > lim ? core::Vec3(shoulder + d * (lim / d.norm())) : p;
+}
+
+// End of step 3 and step 4: the peaks re-thinned to min_interval_s / 2 and
+// placed, swinging out-up, in-down, out-up... about the rest point (side
+// s = +1 left, -1 right).
+std::vector<Point> placed_peaks(const std::vector<Peak>& peaks, const PerformerHabits& h, double s,
+                                const core::Vec3& rest) {
+  const core::Vec3 shoulder(s * 0.18, 0.0, 0.0);
+  std::vector<Point> thin;
+  for (const Peak& p : peaks) {
+    if (!thin.empty() && p.time - thin.back().time < 0.5 * h.min_interval_s) continue;
+    const double sign = (thin.size() % 2 == 0) ? 1.0 : -1.0;  // out-up, in-down, out-up...
+    const core::Vec3 pt = rest + sign * p.reach * core::Vec3(s * std::sin(p.theta), std::cos(p.theta), 0.0) +
+                          core::Vec3(0.0, 0.0, h.forward_m);
+    thin.push_back({p.time, within_reach(pt, shoulder, h.arm_length_m)});
+  }
+  return thin;
+}
+
+// Control points: rest, peak, rest at midpoints, ..., peak, rest (only rest
+// without peaks). Appends the peak times to `record`.
+void control_points(const std::vector<Point>& thin, const core::Vec3& rest, std::vector<double>& times,
+                    std::vector<core::Vec3>& pts, std::vector<double>& record) {
+  if (thin.empty()) {
+    times = {0.0};
+    pts = {rest};
+    return;
+  }
+  const double lead = thin.size() > 1 ? std::min(1.0, 0.5 * (thin[1].time - thin[0].time)) : 0.5;
+  times.push_back(thin.front().time - lead);
+  pts.push_back(rest);
+  for (std::size_t q = 0; q < thin.size(); ++q) {
+    if (q > 0) {
+      times.push_back(0.5 * (thin[q - 1].time + thin[q].time));
+      pts.push_back(rest);
+    }
+    times.push_back(thin[q].time);
+    pts.push_back(thin[q].point);
+    record.push_back(thin[q].time);
+  }
+  const double tail = thin.size() > 1 ? std::min(1.0, 0.5 * (thin[thin.size() - 1].time -
+                                                             thin[thin.size() - 2].time))
+                                      : 0.5;
+  times.push_back(thin.back().time + tail);
+  pts.push_back(rest);
+}
+
+// Steps 3-5 for one hand (side_index 0 left, 1 right): its peaks and its positions at `at`.
+void perform_hand(int side_index, const std::vector<Call>& calls, const PerformerHabits& h, core::Rng& rng,
+                  const std::vector<double>& at, Performance& perf) {
+  const double s = side_index == 0 ? 1.0 : -1.0;
+  const core::Vec3 rest(s * 0.25, -0.20, 0.30);
+  const std::vector<Point> thin = placed_peaks(jittered_peaks(calls, h, rng), h, s, rest);
+  std::vector<double> times;
+  std::vector<core::Vec3> pts;
+  control_points(thin, rest, times, pts, side_index == 0 ? perf.left_peaks_s : perf.right_peaks_s);
+  ease(times, pts, at, side_index == 0 ? perf.take.left : perf.take.right);
+}
+
 }  // namespace
 
 void PerformerHabits::validate() const {
@@ -196,93 +324,15 @@ std::vector<double> ReferencePerformer::calls(const core::NoteArrays& notes) con
 Performance ReferencePerformer::perform(const core::NoteArrays& notes, int program, std::uint64_t seed,
                                         double fps, Eigen::Index frames, double offset_s) const {
   const PerformerHabits& h = habits_;
-  core::Location where;
-  where.field = "fps";
-  core::check_frame_rate(fps, core::ErrorKind::kInvalidArgument, where);
-  if (!(offset_s >= 0) || !std::isfinite(offset_s))
-    core::throw_invalid_argument("PerformerHabits", "offset_s", "must be finite and >= 0");
-  if (frames < -1) core::throw_invalid_argument("PerformerHabits", "frames", "must be -1 (cover the music) or >= 0");
-  const std::vector<Group> groups = groups_of(notes);
-  const std::vector<Call> calls = scored_calls(groups, h);
-  double last_off = 0.0;
-  for (double o : notes.offset_s) last_off = std::max(last_off, o);
-  where.field = "frames";
-  if (frames == -1) {
-    core::check_duration(offset_s + last_off + 1.0, core::ErrorKind::kInvalidArgument, where);
-    frames = static_cast<Eigen::Index>(std::ceil((offset_s + last_off + 1.0) * fps));
-  }
-  core::check_frame_count(frames, core::ErrorKind::kInvalidArgument, where);
+  check_take_arguments(fps, frames, offset_s);
+  const std::vector<Call> calls = scored_calls(groups_of(notes), h);
+  frames = covering_frames(notes, fps, frames, offset_s);
 
   Performance perf;
   for (const Call& c : calls) perf.called_s.push_back(c.time);
   core::Rng rng(seed);
-  std::vector<double> at(static_cast<std::size_t>(frames));
-  for (Eigen::Index i = 0; i < frames; ++i)
-    at[static_cast<std::size_t>(i)] = static_cast<double>(i) / fps - offset_s;  // music time
-
-  for (int side_index = 0; side_index < 2; ++side_index) {
-    const double s = side_index == 0 ? 1.0 : -1.0;
-    const core::Vec3 rest(s * 0.25, -0.20, 0.30);
-    const core::Vec3 shoulder(s * 0.18, 0.0, 0.0);
-    auto reachable = [&](core::Vec3 p) {
-      const core::Vec3 d = p - shoulder;
-      const double lim = 0.95 * h.arm_length_m;
-      return d.norm() > lim ? core::Vec3(shoulder + d * (lim / d.norm())) : p;
-    };
-    // Step 3: skips and jitter (the random draws happen for every call, in
-    // order, so one skipped peak does not shift the others' draws).
-    struct Peak { double time; double reach; double theta; };
-    std::vector<Peak> peaks;
-    for (const Call& c : calls) {
-      const double u = rng.uniform();
-      const double jitter = rng.normal() * h.timing_jitter_s;
-      const double reach_noise = rng.normal() * h.spatial_jitter_m;
-      if (u < h.skip_probability) continue;
-      const double oct = (c.pitch - 60.0) / 12.0;
-      const double d = std::max(0.05, h.reach_m + h.register_reach_m * oct +
-                                          h.loudness_reach_m * std::min(c.loudness, 1.5) +
-                                          h.density_reach_m * std::min(c.density, 16.0) + reach_noise);
-      const double theta = (h.direction_deg + h.register_direction_deg * oct) * core::kPi / 180.0;
-      peaks.push_back({c.time + jitter, d, theta});
-    }
-    std::sort(peaks.begin(), peaks.end(), [](const Peak& a, const Peak& b) { return a.time < b.time; });
-    struct Point { double time; core::Vec3 point; };
-    std::vector<Point> thin;
-    for (const Peak& p : peaks) {
-      if (!thin.empty() && p.time - thin.back().time < 0.5 * h.min_interval_s) continue;
-      const double sign = (thin.size() % 2 == 0) ? 1.0 : -1.0;  // out-up, in-down, out-up...
-      const core::Vec3 pt = rest + sign * p.reach * core::Vec3(s * std::sin(p.theta), std::cos(p.theta), 0.0) +
-                            core::Vec3(0.0, 0.0, h.forward_m);
-      thin.push_back({p.time, reachable(pt)});
-    }
-    // Control points: rest, peak, rest at midpoints, ..., peak, rest.
-    std::vector<double> times;
-    std::vector<core::Vec3> pts;
-    auto& record = side_index == 0 ? perf.left_peaks_s : perf.right_peaks_s;
-    if (thin.empty()) {
-      times = {0.0};
-      pts = {rest};
-    } else {
-      const double lead = thin.size() > 1 ? std::min(1.0, 0.5 * (thin[1].time - thin[0].time)) : 0.5;
-      times.push_back(thin.front().time - lead);
-      pts.push_back(rest);
-      for (std::size_t q = 0; q < thin.size(); ++q) {
-        if (q > 0) {
-          times.push_back(0.5 * (thin[q - 1].time + thin[q].time));
-          pts.push_back(rest);
-        }
-        times.push_back(thin[q].time);
-        pts.push_back(thin[q].point);
-        record.push_back(thin[q].time);
-      }
-      const double tail = thin.size() > 1 ? std::min(1.0, 0.5 * (thin[thin.size() - 1].time -
-                                                                 thin[thin.size() - 2].time))
-                                          : 0.5;
-      times.push_back(thin.back().time + tail);
-      pts.push_back(rest);
-    }
-    ease(times, pts, at, side_index == 0 ? perf.take.left : perf.take.right);
-  }
+  const std::vector<double> at = music_times(frames, fps, offset_s);
+  for (int side_index = 0; side_index < 2; ++side_index) perform_hand(side_index, calls, h, rng, at, perf);
   perf.take.fps = fps;
   perf.take.start_s = 0.0;
   perf.take.left_arm_length = h.arm_length_m;
