@@ -34,12 +34,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   check(again.frames() == clip.frames() && again.skeleton.joints.size() == clip.skeleton.joints.size());
   for (std::size_t j = 0; j < clip.skeleton.joints.size(); ++j)
     check(again.skeleton.joints[j].channels == clip.skeleton.joints[j].channels);
-  // Values are written with enough digits to read back exactly (rotations
-  // in degrees, as read).
+  // Values read back within the writer's stated precision (bvh_writer.h:
+  // 9 significant digits, tiny values as 0; rotations in degrees, as read).
   check(again.values.rows() == clip.values.rows() && again.values.cols() == clip.values.cols());
   for (Eigen::Index i = 0; i < clip.values.size(); ++i) {
     const double a = clip.values.data()[i], b = again.values.data()[i];
-    check(std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(a)));
+    check(std::abs(a - b) <= 5.0000001e-9 * std::abs(a) + 5e-13);
   }
   return 0;
 }

@@ -86,3 +86,20 @@ TEST(BvhWriter, RefusesWhatBvhCannotHold) {
     EXPECT_EQ(e.where().path, "/nonexistent-folder/x.bvh");
   }
 }
+
+TEST(BvhWriter, NumbersReadBackWithinNineSignificantDigits) {
+  // The worst case of 9 digits (a mantissa just above 1, and one of 1.111...
+  // with many digits, as a fuzzer wrote it) and the tiny values written as 0.
+  io::Clip c = small_clip();
+  const double worst[] = {1.000000005e7, 1.111111111111111e119, -9.999999995e-3, 4.9e-13, 123.456789012345};
+  for (int k = 0; k < 5; ++k) c.values(1, k) = worst[k];
+  io::BvhOptions opt;
+  opt.metres_per_unit = 1.0;
+  const io::Clip back = io::parse_bvh(io::format_bvh(c), "round-trip.bvh", opt);
+  for (Eigen::Index i = 0; i < c.values.size(); ++i) {
+    const double a = c.values.data()[i], b = back.values.data()[i];
+    EXPECT_LE(std::abs(a - b), 5e-9 * std::abs(a) + 5e-13) << i;
+  }
+  EXPECT_EQ(back.values(1, 3), 0.0);
+  EXPECT_NE(back.values(1, 1), c.values(1, 1));  // 9 digits, not exact: the bound is what is promised
+}

@@ -7,6 +7,12 @@
 // from the clip's radians_per_unit to degrees; lengths are written in the
 // skeleton's file units. The file is written to a temporary file beside
 // `path` and renamed, so a failed write leaves nothing half-written.
+//
+// [D] Numbers are written with 9 significant digits ("%.9g"): a value reads
+// back within half a unit of its 9th digit, at most 5e-9 of it (0.5 of a
+// unit in the last place; far below what a pose or a mocap device
+// resolves), and values under 5e-13 in magnitude as 0 (no "-0" or 1e-17
+// noise in the file).
 #pragma once
 
 #include <string>
