@@ -43,6 +43,7 @@ void MusicParams::validate() const {
     throw_invalid_argument(s, "note_cues", "must be 0 (thesis inputs) or 1 (with note-level cues)");
   if (piece_normalise != 0 && piece_normalise != 1) throw_invalid_argument(s, "piece_normalise", "must be 0 or 1");
   if (metric_cues != 0 && metric_cues != 1) throw_invalid_argument(s, "metric_cues", "must be 0 or 1");
+  if (causal != 0 && causal != 1) throw_invalid_argument(s, "causal", "must be 0 or 1");
 }
 
 void MotionParams::validate() const {

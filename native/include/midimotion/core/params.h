@@ -52,6 +52,11 @@ struct MusicParams {
   // bar, metric strength, from the notes' beat grid) appended after the
   // note-level cues; 0: none. A model file without the field: 0.
   int metric_cues = 0;
+  // 1: every input from the music heard up to the frame's time only
+  // (music/causal_features.h lists each window that changes), for live
+  // mode; 0: the whole file is known in advance. A model file without the
+  // field: 0.
+  int causal = 0;
 
   // Columns the cues add to each network's inputs.
   int cue_inputs() const { return (note_cues ? kNoteCueInputs : 0) + (metric_cues ? kMetricCueInputs : 0); }
@@ -72,6 +77,7 @@ struct MusicParams {
     v("note_cues", note_cues);
     v("piece_normalise", piece_normalise);
     v("metric_cues", metric_cues);
+    v("causal", causal);
   }
   void validate() const;
 };
