@@ -7,6 +7,7 @@
 
 #include "midimotion/core/limits.h"
 #include "midimotion/core/peaks.h"
+#include "midimotion/music/causal_features.h"
 #include "signals.h"
 
 namespace midimotion::music {
@@ -460,6 +461,7 @@ std::vector<double> loudness_at(const core::NoteArrays& notes, int program,
 Features extract_features(const core::NoteArrays& notes, int program,
                           const core::MusicParams& params, double fps, Eigen::Index frames) {
   check_arguments(notes, params, fps, frames);
+  if (params.causal) return extract_causal_features(notes, program, params, fps, frames);
   const Track tr = detail::make_track(notes);
   const Eigen::Index n = covering_frames(tr, fps, frames);
   Features f = blank_features(program, params, fps, n);

@@ -15,10 +15,13 @@
 // What changes against the offline features (every window that looks ahead) [D]:
 // - Onset groups: a group's top pitch, loudness sum and size count only its
 //   notes begun at or before t (a rolled chord grows over its 20 ms).
-// - Contour: the held contour r steps at every onset that raises its
-//   group's top pitch so far; before the first onset it holds the first
-//   group's first pitch (known from that onset on; frames before any note
-//   are silent, below). Smoothing: a trailing triangular kernel over
+// - Contour: the held contour r steps at each group's first onset to the
+//   group's top pitch so far (a later note of the group raises that same
+//   step: samples already taken keep the value known then, at most about 1%
+//   of the step apart under the smoothing kernel's first 20 ms; a rolled
+//   chord makes no dip); before the first onset it holds the first group's
+//   pitch (known from that onset on; frames before any note are silent,
+//   below). Smoothing: a trailing triangular kernel over
 //   [t - contour_smoothing_s, t], i.e. the offline centred kernel delayed by
 //   half its width.
 // - Fine series: contour and loudness sampled at kFineRate_hz at the cell
@@ -36,16 +39,21 @@
 //   found maximum, -1 of the latest found minimum, the more recently found
 //   one winning (a tie gives +1): the width of the offline flag, starting
 //   when the music has shown the extremum.
-// - Inputs 38/39: the most recent found maximum and the first found minimum
-//   after it; the cap when either is missing.
+// - Inputs 38/39: from the latest found maximum that has a found minimum
+//   after it to that minimum (the latest maximum to its minimum once both
+//   are heard: offline, that minimum may lie in the future); the cap
+//   without such a pair.
 // - Temporal inputs: "time since" over the found maxima; "time to next"
 //   is always the cap (the future is unknown).
 // - Phrases: a phrase ends at onset group k when the time since its onset
 //   exceeds phrase_factor times the mean inter-onset interval of the groups
 //   so far (at least one interval); the phrase-end flag is 1 within
-//   [that moment, + 2 flag_dt_s]. The phrase duration is the time from the
-//   first onset of the phrase that owns t to t (to the end time of its last
-//   group's latest offset once it has ended).
+//   [that moment, + 2 flag_dt_s]. The mean is that of the intervals up to
+//   group k, so the moment is fixed at group k's onset. The phrase duration
+//   is the time from the first onset of the phrase that owns t to t (to the
+//   moment it ended, once it has; the gap belongs to the ended phrase until
+//   the next onset). Music times must be >= 0 (the history before 0 is
+//   silence, as offline).
 // - Note-level cues: the latest onset group at or before t (not the
 //   nearest). Offset t - onset in [0, 0.5 s]; "over next" and "interval to
 //   next" are 0; the gap after is the time since the onset so far (clamped
@@ -107,8 +115,8 @@ class CausalMusic {
   double next_time() const;  // next_frame() / fps, seconds
   int spatial_width() const;
   int temporal_width() const;
-  // Onset groups begun so far, and the index of the phrase that owns the
-  // last computed frame (0 before the first phrase ends).
+  // Onset groups begun so far, and the number of phrases ended by the last
+  // computed frame (a new phrase's material follows each end).
   std::size_t groups() const;
   int phrase() const;
   // Contour and loudness at the last computed frame (unnormalised).
