@@ -3,6 +3,12 @@
 //
 // Frame grid: frame i is at music time t_i = i / fps seconds (i = 0..frames-1).
 //
+// These features know the whole file in advance (windows look ahead: the
+// centred smoothing, extrema, "time to next", phrases, the cues of the next
+// group). MusicParams::causal = 1 computes the same columns from the music
+// heard up to each frame only, for live mode: music/causal_features.h lists
+// every window that changes.
+//
 // Every continuous quantity is evaluated at exact times, never by scanning
 // the frames, so the features at a given time do not depend on the frame
 // rate. The work is a few sweeps over the notes and the frames:
