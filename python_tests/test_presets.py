@@ -1,7 +1,8 @@
 """Training presets (issue 10): ``thesis`` is the thesis's method exactly,
 ``fidelity`` (the default) adds note-level cues, per-piece normalisation,
-weight decay and rate-following candidate peaks; the held-out check says
-how well a model predicts music it did not train on."""
+weight decay and rate-following candidate peaks; ``causal`` (issue 15) is
+fidelity on the music heard so far only, for Live Dance; the held-out check
+says how well a model predicts music it did not train on."""
 
 import json
 
@@ -60,7 +61,7 @@ def test_thesis_preset_trains_and_generates_as_the_spec_defaults_bit_for_bit():
 
 
 def test_fidelity_preset_is_the_default_and_generation_follows_the_models_preset():
-    assert DEFAULT_PRESET == "fidelity" and set(PRESETS) == {"thesis", "fidelity"}
+    assert DEFAULT_PRESET == "fidelity" and set(PRESETS) == {"thesis", "fidelity", "causal"}
     m = train_prepared(with_preset("fidelity"))
     assert preset_of(m) == "fidelity"
     assert m.music.note_cues == 1 and m.music.piece_normalise == 1 and m.learn.weight_decay == 0.01
@@ -128,3 +129,47 @@ def test_weight_decay_selection_scores_each_candidate_on_left_out_pieces():
     assert all(h["folds"] == 3 for h in checks.values())
     score = {d: h["peak_r"] + h["reach_r"] for d, h in checks.items()}
     assert score[best] == max(score.values())
+
+
+def test_causal_preset_is_fidelity_on_causal_music_inputs_and_the_model_records_it():
+    music, motion, lp = preset_params("causal", learn=learn())
+    f_music, f_motion, f_lp = preset_params("fidelity", learn=learn())
+    assert music.to_dict() == dict(f_music.to_dict(), causal=1)
+    assert motion.to_dict() == f_motion.to_dict()
+    assert lp.to_dict() == dict(f_lp.to_dict(), preset=2)
+    m = train_prepared(with_preset("causal"))
+    assert preset_of(m) == "causal"
+    assert m.music.causal == 1 and m.learn.preset == 2 and m.music.note_cues == 1 and m.music.metric_cues == 1
+    again = _core.learn.Model.from_json(m.to_json(), "causal.json")
+    assert preset_of(again) == "causal" and again.music.causal == 1
+    # The other presets keep their codes and the whole file's inputs.
+    assert [preset_of(_core.learn.Model.from_json(_with_code(m, code), "m.json")) for code in (0, 1)] == [
+        "thesis", "fidelity"]
+    assert preset_params("fidelity")[0].causal == 0 and preset_params("thesis")[0].causal == 0
+
+
+def _with_code(model, code):
+    doc = json.loads(model.to_json())
+    doc["learn"]["preset"] = code
+    return json.dumps(doc)
+
+
+def test_a_causal_model_generates_offline_as_the_fidelity_method_does():
+    m = train_prepared(with_preset("causal"))
+    notes, program, _ = small_set().pieces[0].load_notes()
+    auto = generate(m, notes, program, _core.GenerateParams(fps=30.0, seed=3))
+    rate = generate(m, notes, program, _core.GenerateParams(fps=30.0, seed=3, peak_sampling=1, amplitude_sampling=1,
+                                                               peak_power=2.0, depth=1))
+    assert np.array_equal(np.asarray(auto.take.left), np.asarray(rate.take.left))
+
+
+def test_train_command_takes_the_causal_preset(cli, tmp_path):
+    manifest = str(tmp_path / "examples.json")
+    small_set([1, 2]).save(manifest)
+    out = str(tmp_path / "model.json")
+    proc = cli("train", manifest, "-o", out, "--iterations", "20", "--threads", "1", "--preset", "causal",
+               "--no-held-out")
+    m = _core.learn.load_model(out)
+    assert preset_of(m) == "causal" and m.music.causal == 1 and m.learn.weight_decay == 0.01
+    assert "preset causal" in proc.stdout
+    assert "causal" in cli("train", "--help").stdout

@@ -29,7 +29,9 @@ class MIDIMOTION_PG_train(bpy.types.PropertyGroup):
         name="Method",
         items=(("fidelity", "Fidelity", "Note-level cues, per-piece normalisation and weight decay: follows the "
                 "performer best on music it has not seen (the default)"),
-               ("thesis", "Thesis", "The method of the thesis exactly, for comparison")),
+               ("thesis", "Thesis", "The method of the thesis exactly, for comparison"),
+               ("causal", "Causal (Live)", "Fidelity, learned from the music heard up to each moment only, as "
+                "Live Dance hears it: for models that dance live to a MIDI keyboard")),
         default="fidelity", description="How the networks learn (a training preset)")
     held_out_check: BoolProperty(
         name="Check on Unseen Music", default=True,

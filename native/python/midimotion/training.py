@@ -20,7 +20,11 @@ per-piece normalisation of music/features.h and weight decay; a model
 trained with it also generates differently (generate/generator.h: candidate
 peaks that follow the predicted rate on the sharpened peak(t), amplitudes at
 the predicted means). Each step won on the fidelity benchmark
-(bench/fidelity, where their gains are listed).
+(bench/fidelity, where their gains are listed). ``causal`` is ``fidelity``
+with every music input taken from the music heard up to each frame only
+(``MusicParams.causal``, music/causal_features.h), so a model trained with it
+sees in training the inputs it gets live (``midimotion.live``); it generates
+as ``fidelity`` does.
 ``held_out`` retrains with each piece left out (or, with one piece, each half
 of it) and says how well the model predicts music it did not train on.
 """
@@ -40,7 +44,11 @@ HAND_NAMES = ("left", "right")
 PRESETS = {
     "thesis": {"music": {"note_cues": 0, "piece_normalise": 0, "metric_cues": 0}, "learn": {"weight_decay": 0.0, "preset": 0}},
     "fidelity": {"music": {"note_cues": 1, "piece_normalise": 1, "metric_cues": 1}, "learn": {"weight_decay": 0.01, "preset": 1}},
+    "causal": {"music": {"note_cues": 1, "piece_normalise": 1, "metric_cues": 1, "causal": 1},
+               "learn": {"weight_decay": 0.01, "preset": 2}},
 }
+# LearnParams.preset as each preset records it in the model.
+PRESET_CODES = {name: stages["learn"]["preset"] for name, stages in PRESETS.items()}
 DEFAULT_PRESET = "fidelity"
 
 
@@ -60,8 +68,10 @@ def preset_params(name, music=None, motion=None, learn=None):
 
 
 def preset_of(model):
-    """The preset name a model was trained with."""
-    return "fidelity" if int(model.learn.preset) == 1 else "thesis"
+    """The preset name a model was trained with (a model of an unknown
+    code, written by a later version, reads as thesis)."""
+    code = int(model.learn.preset)
+    return next((name for name, c in PRESET_CODES.items() if c == code), "thesis")
 
 
 def _params(cls, value):

@@ -7,8 +7,9 @@ the music analysis, motion analysis and learning is an option named after
 its field (``--window-s``, ``--peak-prominence``, ``--hidden-units`` ...),
 generated from the parameter structs, so a new field needs no edit here.
 
-``--preset`` picks the method (``fidelity``, the default, or ``thesis``,
-the thesis's method exactly; see ``midimotion.training.PRESETS``); options
+``--preset`` picks the method (``fidelity``, the default; ``thesis``, the
+thesis's method exactly; or ``causal``, fidelity on the music heard so far
+only, for Live Dance; see ``midimotion.training.PRESETS``); options
 given explicitly override the preset. After training, each piece is left
 out in turn (``--no-held-out`` skips it) and the report says how well the
 model predicts music it did not train on.
@@ -39,7 +40,8 @@ def register(subparsers):
     from ..training import DEFAULT_PRESET, PRESETS
     parser.add_argument("--preset", choices=sorted(PRESETS), default=DEFAULT_PRESET,
                         help="method: fidelity (note-level cues, per-piece normalisation, weight decay; "
-                             "the default) or thesis (the thesis's method exactly)")
+                             "the default), thesis (the thesis's method exactly) or causal (fidelity from "
+                             "the music heard so far only: for Live Dance)")
     parser.add_argument("--no-held-out", dest="held_out", action="store_false",
                         help="skip the held-out check (retraining with each piece left out)")
     for group, cls_name, title in GROUPS:
