@@ -38,15 +38,20 @@ def session():
     return state["session"]
 
 
+def input_choice(scene):
+    """The MIDI input chosen in the panel, as the ``open`` arguments of a
+    MidiRecordSession (or a LiveSession): {'source', 'port', 'path'}."""
+    p = scene.midimotion_midi_record
+    return {"source": p.source, "port": p.port if p.source == "alsa" else "",
+            "path": bpy.path.abspath(p.raw_path) if p.source == "replay" else ""}
+
+
 def open_input(scene, clock=None, script=None, jitter_s=0.0, disconnect_at_s=-1.0):
     """Opens and starts the input chosen in the panel (the fake's script,
     jitter, disconnection and clock are for tests)."""
     close_input()
-    p = scene.midimotion_midi_record
-    s = mm_midi_record.MidiRecordSession.open(
-        p.source, port=p.port if p.source == "alsa" else "",
-        path=bpy.path.abspath(p.raw_path) if p.source == "replay" else "",
-        clock=clock, script=script, jitter_s=jitter_s, disconnect_at_s=disconnect_at_s)
+    s = mm_midi_record.MidiRecordSession.open(clock=clock, script=script, jitter_s=jitter_s,
+                                              disconnect_at_s=disconnect_at_s, **input_choice(scene))
     s.start()
     state["session"] = s
     return s
@@ -198,6 +203,26 @@ def _write_kept(write, base, ext, warnings):
         return path
 
 
+def keep_song(scene, song, base, render_sound, warnings):
+    """A take's notes kept: ``song`` (an io.Song) saved as a MIDI file named
+    after ``base`` in the take folder (see _write_kept) and stored in the
+    .blend as a song, as Import MIDI does (its sound rendered when
+    ``render_sound``); what went wrong on the way is appended to
+    ``warnings``. Returns (song PropertyGroup, native Song, path)."""
+    path = _write_kept(lambda f: midimotion._core.io.write_midi(song, f), base, ".mid", warnings)
+    song_pg, native = songs.import_song(scene, path)
+    if bpy.data.filepath and not path.startswith(_temporary_folder()):
+        song_pg.filepath = bpy.path.relpath(path)
+    if not native.note_count:
+        warnings.append("no notes were played during the take")
+    if render_sound:
+        try:
+            songs.render_sound(scene, song_pg)
+        except RuntimeError as exc:
+            warnings.append("no sound: %s" % exc)
+    return song_pg, native, path
+
+
 def finish_take(context):
     """Ends the take (at the end frame, on Esc or after a disconnection):
     the notes so far are saved as a MIDI file at the panel's tempo, stored
@@ -222,17 +247,7 @@ def finish_take(context):
     if p.save_raw:  # first: the raw bytes are the take itself
         raw_path = _write_kept(lambda f: midimotion._core.io.write_raw_recording(out["raw"], f), base, ".mmraw",
                                warnings)
-    path = _write_kept(lambda f: midimotion._core.io.write_midi(out["song"], f), base, ".mid", warnings)
-    song_pg, song = songs.import_song(scene, path)
-    if bpy.data.filepath and not path.startswith(_temporary_folder()):
-        song_pg.filepath = bpy.path.relpath(path)
-    if not song.note_count:
-        warnings.append("no notes were played during the take")
-    if p.render_sound:
-        try:
-            songs.render_sound(scene, song_pg)
-        except RuntimeError as exc:
-            warnings.append("no sound: %s" % exc)
+    song_pg, song, path = keep_song(scene, out["song"], base, p.render_sound, warnings)
     piece = examples.add_piece(scene, action.name, song_pg.name, 0)
     take = armature_io.take_from_action(scene, obj)
     fps = scene_fps(scene)

@@ -10,6 +10,18 @@ from .main_panel import SidebarPanel
 ORDER = 65
 
 
+def draw_midi_input(layout, record):
+    """The MIDI input chooser of Record MIDI (``scene.midimotion_midi_record``):
+    the source and its port (with Refresh) or recording."""
+    layout.prop(record, "source")
+    if record.source == "alsa":
+        row = layout.row(align=True)
+        row.prop(record, "port", text="")
+        row.operator("midimotion.midi_inputs_refresh", text="", icon="FILE_REFRESH")
+    elif record.source == "replay":
+        layout.prop(record, "raw_path")
+
+
 class MIDIMOTION_PT_midi_record(SidebarPanel, bpy.types.Panel):
     bl_label = "Record MIDI"
     bl_idname = "MIDIMOTION_PT_midi_record"
@@ -24,13 +36,7 @@ class MIDIMOTION_PT_midi_record(SidebarPanel, bpy.types.Panel):
         s = midi_record.session()
         col = layout.column()
         col.enabled = s is None
-        col.prop(p, "source")
-        if p.source == "alsa":
-            row = col.row(align=True)
-            row.prop(p, "port", text="")
-            row.operator("midimotion.midi_inputs_refresh", text="", icon="FILE_REFRESH")
-        elif p.source == "replay":
-            col.prop(p, "raw_path")
+        draw_midi_input(col, p)
         col.prop(p, "action")
         obj = midi_record.target(context)[0]
         col.label(text="Armature: %s" % (obj.name if obj is not None else "none"), icon="ARMATURE_DATA")
