@@ -45,12 +45,13 @@ def curve_motion(model, hand, peak, mu_m, mu_v, seed, params=None, no_trim=False
     p = _core.GenerateParams() if params is None else params
     p = _core.GenerateParams.from_dict(p.to_dict())
     p.seed = seed
+    fidelity_like = int(model.learn.preset) in (1, 2)  # causal (2) generates as fidelity (1)
     if p.peak_sampling < 0:  # as the model's preset, as generation from a model does
-        p.peak_sampling = int(model.learn.preset)
+        p.peak_sampling = int(fidelity_like)
     if p.amplitude_sampling < 0:
-        p.amplitude_sampling = int(model.learn.preset)
+        p.amplitude_sampling = int(fidelity_like)
     if p.peak_power == 0.0:
-        p.peak_power = 2.0 if int(model.learn.preset) == 1 else 1.0
+        p.peak_power = 2.0 if fidelity_like else 1.0
     z = np.zeros_like(peak)
     big = 1e6 if no_trim else None
     out = _core.generate.generate_hand(
@@ -85,11 +86,14 @@ def score_motion(truth, hands_positions, rng):
 
 
 # The trained methods: a preset of midimotion.training plus parameter
-# overrides per stage (music, learn, generate). "thesis" and "fidelity" are
-# the presets exactly as the CLI and the add-on train them.
+# overrides per stage (music, learn, generate). "thesis", "fidelity" and
+# "causal" are the presets exactly as the CLI and the add-on train them;
+# "live" methods are danced as Live Dance dances (the causal generator fed
+# note by note, _core.generate.causal_run), the others by generate().
 METHODS = {
     "thesis": {"preset": "thesis"},
     "fidelity": {"preset": "fidelity"},
+    "causal": {"preset": "causal", "live": True},
 }
 # The steps from one to the other (--variants), to measure each change's gain.
 VARIANTS = {
@@ -179,6 +183,15 @@ def _train_fold(pieces, takes, train_idx, test_idx, trained, train_takes, nets, 
     return models
 
 
+def dance(method, model, notes, program, params, frames):
+    """A method's motion over `frames` frames: {hand: frames x 3, body frame}."""
+    if METHODS[method].get("live"):
+        r = _core.generate.causal_run(model, notes, params, frames=frames, program=program)
+        return {h: np.asarray(r[h]) for h in HANDS}
+    r = generate(model, notes, program, params, duration_s=frames / fb.FPS)
+    return {"left": np.asarray(r.take.left), "right": np.asarray(r.take.right)}
+
+
 def _score_seed(results, pname, models, trained, fold_piece, seed, stages, rng):
     """One seed on one test piece: every method's motion, the baselines and,
     with stages, the curves of each stage, scored into results."""
@@ -187,8 +200,7 @@ def _score_seed(results, pname, models, trained, fold_piece, seed, stages, rng):
     for m in trained:
         model = models[m][0]
         params = params_of(m, "generate", _core.GenerateParams(fps=fb.FPS, seed=seed))
-        r = generate(model, notes, program, params, duration_s=frames / fb.FPS)
-        pos = {"left": np.asarray(r.take.left), "right": np.asarray(r.take.right)}
+        pos = dance(m, model, notes, program, params, frames)
         results[m][pname].add(score_motion(truth, pos, rng))
         if stages:
             _score_predicted_curves(results, pname, m, models[m], j, truth, seed, params, rng)
