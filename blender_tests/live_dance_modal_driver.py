@@ -11,7 +11,8 @@ and records (RESULTS.json); the test asserts on the record:
 
 - ``scenarios.<name>``: ``samples`` ([t, the session's timeline now, the
   newest frame's time, the left forearm's and hand's rotations] every POLL_S
-  while the operator ran), ``draws`` ([t, the left hand's rotation] each
+  while the operator ran), ``esc_returned`` / ``right_click_returned``
+  ([value, returned...] per event), ``draws`` ([t, the left hand's rotation] each
   time the 3D View's main region was drawn during the dance), what the
   operator returned, the arm bones' rotations before and after, and the
   songs and Actions afterwards;
@@ -32,7 +33,7 @@ import bpy
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from addon_install import ADDON  # noqa: E402
-from windowed_driver import Session  # noqa: E402
+from windowed_driver import Session, press_in_view3d, spy_operator, window  # noqa: E402
 
 RESULTS_PATH, ADDON_ZIP, REPO = sys.argv[sys.argv.index("--") + 1:][:3]
 POLL_S = 0.02
@@ -55,30 +56,6 @@ def ops():
 
 def live():
     return importlib.import_module(ADDON + ".blender.live")
-
-
-def spy_operator(cls):
-    invoke, modal = cls.invoke, cls.modal
-
-    def spied_invoke(self, context, event):
-        result = invoke(self, context, event)
-        record()["invoke_returned"] = sorted(result)
-        return result
-
-    def spied_modal(self, context, event):
-        result = modal(self, context, event)
-        if event.type in ("ESC", "RIGHTMOUSE") and event.value == "PRESS":
-            record().setdefault("stop_returned", []).append([event.type] + sorted(result))
-        if result & {"FINISHED", "CANCELLED"}:
-            record()["modal_returned"] = sorted(result)
-            record()["timer_removed"] = self._timer is None
-        return result
-
-    cls.invoke, cls.modal = spied_invoke, spied_modal
-
-
-def window():
-    return bpy.context.window_manager.windows[0]
 
 
 def rig():
@@ -150,11 +127,8 @@ def run_until_closed(stop_event, stop_after_s, timeout_s=15.0):
         sample()
         s = live().session()
         if "t_stop" not in rec and s is not None and s.timeline_now() >= stop_after_s:
-            _win, area, _region = view3d()
-            x, y = area.x + area.width // 2, area.y + area.height // 2
             rec["t_stop"], rec["timeline_at_stop"] = now(), s.timeline_now()
-            window().event_simulate(stop_event, "PRESS", x=x, y=y)
-            window().event_simulate(stop_event, "RELEASE", x=x, y=y)
+            press_in_view3d(stop_event)
         if time.monotonic() > end:
             raise TimeoutError("the dance did not end within %.0f s" % timeout_s)
         yield POLL_S
@@ -194,7 +168,7 @@ def flow():
 
 
 def setup():
-    spy_operator(ops().MIDIMOTION_OT_live_dance)
+    spy_operator(ops().MIDIMOTION_OT_live_dance, record, (("ESC", "esc_returned"), ("RIGHTMOUSE", "right_click_returned")))
     bpy.types.SpaceView3D.draw_handler_add(drawn, (), "WINDOW", "POST_PIXEL")
 
 

@@ -32,7 +32,7 @@ import bpy
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from addon_install import ADDON  # noqa: E402
-from windowed_driver import Session  # noqa: E402
+from windowed_driver import Session, press_in_view3d, spy_operator, window  # noqa: E402
 
 RESULTS_PATH, ADDON_ZIP, REPO = sys.argv[sys.argv.index("--") + 1:][:3]
 POLL_S = 0.02
@@ -56,30 +56,6 @@ def ops():
 
 def recording():
     return importlib.import_module(ADDON + ".blender.midi_record")
-
-
-def spy_operator(cls):
-    invoke, modal = cls.invoke, cls.modal
-
-    def spied_invoke(self, context, event):
-        result = invoke(self, context, event)
-        record()["invoke_returned"] = sorted(result)
-        return result
-
-    def spied_modal(self, context, event):
-        result = modal(self, context, event)
-        if event.type == "ESC":
-            record().setdefault("esc_returned", []).append([event.value] + sorted(result))
-        if result & {"FINISHED", "CANCELLED"}:
-            record()["modal_returned"] = sorted(result)
-            record()["timer_removed"] = self._timer is None
-        return result
-
-    cls.invoke, cls.modal = spied_invoke, spied_modal
-
-
-def window():
-    return bpy.context.window_manager.windows[0]
 
 
 def frame_changed(scene, *args):
@@ -140,11 +116,8 @@ def run_until_closed(esc_after_s=None, stop_after_s=None, timeout_s=15.0):
         s = recording().session()
         if (esc_after_s is not None and "t_esc" not in rec and s is not None and s.phase == "recording"
                 and s.timeline_now() >= esc_after_s):
-            area = next(a for a in window().screen.areas if a.type == "VIEW_3D")
-            x, y = area.x + area.width // 2, area.y + area.height // 2
             rec["t_esc"], rec["timeline_at_esc"] = now(), s.timeline_now()
-            window().event_simulate("ESC", "PRESS", x=x, y=y)
-            window().event_simulate("ESC", "RELEASE", x=x, y=y)
+            press_in_view3d("ESC")
         if (stop_after_s is not None and "t_stop" not in rec and s is not None and s.phase == "recording"
                 and s.timeline_now() >= stop_after_s):
             rec["t_stop"], rec["timeline_at_stop"] = now(), s.timeline_now()
@@ -185,7 +158,7 @@ def flow():
 
 
 def setup():
-    spy_operator(ops().MIDIMOTION_OT_midi_record)
+    spy_operator(ops().MIDIMOTION_OT_midi_record, record)
     bpy.app.handlers.frame_change_pre.append(frame_changed)
 
 

@@ -60,7 +60,7 @@ def test_the_windowed_run_ends_cleanly(run):
 def test_esc_stops_the_dance_and_keeps_the_notes_and_the_motion(run):
     rec = scenario(run, "esc")
     assert rec["invoke_returned"] == ["RUNNING_MODAL"]
-    assert rec["stop_returned"][0] == ["ESC", "FINISHED"]
+    assert rec["esc_returned"][0] == ["PRESS", "FINISHED"]
     assert rec["modal_returned"] == ["FINISHED"] and rec["timer_removed"] and rec["session_closed"]
     _assert_the_dance_keeps_up_and_moves(run, rec)
     (song,) = rec["songs"]
@@ -73,7 +73,7 @@ def test_esc_stops_the_dance_and_keeps_the_notes_and_the_motion(run):
 
 def test_a_right_click_stops_the_dance_and_the_arms_return_to_their_pose(run):
     rec = scenario(run, "right_click")
-    assert rec["stop_returned"][0] == ["RIGHTMOUSE", "FINISHED"]
+    assert rec["right_click_returned"][0] == ["PRESS", "FINISHED"]
     assert rec["modal_returned"] == ["FINISHED"] and rec["timer_removed"] and rec["session_closed"]
     _assert_the_dance_keeps_up_and_moves(run, rec)
     flat = [[v for q in rec[k] for v in q] for k in ("after", "before")]
