@@ -50,10 +50,6 @@ def record():
     return RESULTS["scenarios"][STATE["scenario"]]
 
 
-def ops():
-    return importlib.import_module(ADDON + ".ops.live_ops")
-
-
 def live():
     return importlib.import_module(ADDON + ".blender.live")
 
@@ -168,7 +164,8 @@ def flow():
 
 
 def setup():
-    spy_operator(ops().MIDIMOTION_OT_live_dance, record, (("ESC", "esc_returned"), ("RIGHTMOUSE", "right_click_returned")))
+    operator = importlib.import_module(ADDON + ".ops.live_ops").MIDIMOTION_OT_live_dance
+    spy_operator(operator, record, (("ESC", "esc_returned"), ("RIGHTMOUSE", "right_click_returned")))
     bpy.types.SpaceView3D.draw_handler_add(drawn, (), "WINDOW", "POST_PIXEL")
 
 
