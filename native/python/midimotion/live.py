@@ -71,11 +71,12 @@ class LiveSession(MidiRecordSession):
         if not max_s > 0:
             raise argument_error("the longest take must be positive, not %g s" % max_s, field="max_s")
         # The dance first: a model it cannot dance fails before the input starts.
-        self.dance = _core.generate.LiveDance(model, params if params is not None else _core.GenerateParams(),
-                                              program=int(program), meter=meter, rig=rig)
+        dance = _core.generate.LiveDance(model, params if params is not None else _core.GenerateParams(),
+                                         program=int(program), meter=meter, rig=rig)
         # Anchored before the input starts (a fake on a simulated clock plays at once).
         self.recorder.anchor(0.0)
         super().start()
+        self.dance = dance
         # The record session's take, from timeline 0 without a count-in.
         self.start_s, self.end_s, self.music_due = 0.0, float(max_s), self.now()
         self.phase = "recording"
