@@ -43,14 +43,6 @@ from .midi_record import SOURCES, MidiRecordSession  # noqa: F401  (SOURCES re-e
 MAX_S = 4 * 3600.0
 
 
-def feed_messages(dance, times_s, status, data1, data2):
-    """Feeds timeline messages (parallel sequences: seconds, status byte, two
-    data bytes) to a ``_core.generate.LiveDance``; returns how many came late."""
-    messages = [_core.capture.MidiMessage(float(t), int(s), int(a), int(b))
-                for t, s, a, b in zip(times_s, status, data1, data2)]
-    return int(dance.feed(messages)) if messages else 0
-
-
 class LiveSession(MidiRecordSession):
     """One MIDI input dancing a model; see the module docstring."""
 
@@ -95,7 +87,7 @@ class LiveSession(MidiRecordSession):
             due += 1
         if due:
             batch, self._pending = self._pending[:due], self._pending[due:]
-            self.late += feed_messages(dance, *zip(*batch))
+            self.late += int(dance.feed(batch))
         dance.advance(now)
         return self.latest()
 
