@@ -32,70 +32,71 @@ double clamp_start_accel(double a, double d, bool* clamped) {
   return c;
 }
 
-QuarticCurve::QuarticCurve(std::vector<double> times, std::vector<double> values,
-                           double start_accel)
-    : times_(std::move(times)), values_(std::move(values)) {
-  if (times_.empty()) core::throw_invalid_argument("times", "a curve needs at least one control point");
-  if (times_.size() != values_.size()) core::throw_invalid_argument("values", "must have as many entries as times");
-  for (std::size_t i = 0; i < times_.size(); ++i) {
-    if (!std::isfinite(times_[i]) || !std::isfinite(values_[i]))
-      core::throw_invalid_argument("times[" + std::to_string(i) + "]", "control points must be finite");
-    if (i > 0 && !(times_[i] > times_[i - 1]))
-      core::throw_invalid_argument("times[" + std::to_string(i) + "]", "control times must be strictly increasing");
-  }
+QuarticChain::QuarticChain(double start_accel) : start_accel_(start_accel) {
   if (!std::isfinite(start_accel)) core::throw_invalid_argument("start_accel", "must be finite");
-  const std::size_t n = segments();
-  accel_.resize(n);
-  clamped_.assign(n, 0);
-  // The carried acceleration, converted to the next segment's u units.
-  double carry = n > 0 ? start_accel * (times_[1] - times_[0]) * (times_[1] - times_[0]) : 0.0;
-  for (std::size_t k = 0; k < n; ++k) {
-    const double d = values_[k + 1] - values_[k];
-    bool was_clamped = false;
-    const double a = clamp_start_accel(carry, d, &was_clamped);
-    accel_[k] = a;
-    if (was_clamped) {
-      clamped_[k] = 1;
-      ++clamps_;
-    }
-    if (k + 1 < n) {
-      const double r = (times_[k + 2] - times_[k + 1]) / (times_[k + 1] - times_[k]);
-      carry = (a - 12.0 * d) * r * r;
-    }
-  }
 }
 
-long QuarticCurve::find(double t) const {
+void QuarticChain::append(double t, double value) {
+  if (!std::isfinite(t)) core::throw_invalid_argument("t", "control times must be finite");
+  if (!std::isfinite(value)) core::throw_invalid_argument("value", "control points must be finite");
+  if (!times_.empty() && !(t > times_.back()))
+    core::throw_invalid_argument("t", "control times must be strictly increasing (" + std::to_string(t) +
+                                          " after " + std::to_string(times_.back()) + ")");
+  times_.push_back(t);
+  values_.push_back(value);
+  const std::size_t n = segments();
+  if (n == 0) return;
+  const std::size_t k = n - 1;  // the new segment
+  // The carried acceleration, converted to the new segment's u units.
+  double carry;
+  if (k == 0) {
+    carry = start_accel_ * (times_[1] - times_[0]) * (times_[1] - times_[0]);
+  } else {
+    const double r = (times_[k + 1] - times_[k]) / (times_[k] - times_[k - 1]);
+    carry = (accel_[k - 1] - 12.0 * (values_[k] - values_[k - 1])) * r * r;
+  }
+  bool was_clamped = false;
+  accel_.push_back(clamp_start_accel(carry, values_[k + 1] - values_[k], &was_clamped));
+  clamped_.push_back(was_clamped ? 1 : 0);
+  if (was_clamped) ++clamps_;
+}
+
+long QuarticChain::find(double t) const {
   if (t < times_.front()) return -1;
   if (t >= times_.back()) return static_cast<long>(segments());
   auto it = std::upper_bound(times_.begin(), times_.end(), t);
   return static_cast<long>(it - times_.begin()) - 1;
 }
 
-double QuarticCurve::value(double t) const {
+QuarticSegment QuarticChain::segment(long k) const {
+  return QuarticSegment{values_[k], values_[k + 1] - values_[k], accel_[k]};
+}
+
+double QuarticChain::value(double t) const {
+  if (times_.empty()) return 0.0;
   const long k = find(t);
   if (k < 0) return values_.front();
   if (k >= static_cast<long>(segments())) return values_.back();
-  const double T = times_[k + 1] - times_[k];
-  return QuarticSegment{values_[k], values_[k + 1] - values_[k], accel_[k]}.value((t - times_[k]) / T);
+  return segment(k).value((t - times_[k]) / duration(k));
 }
 
-double QuarticCurve::velocity(double t) const {
+double QuarticChain::velocity(double t) const {
+  if (times_.empty()) return 0.0;
   const long k = find(t);
   if (k < 0 || k >= static_cast<long>(segments())) return 0.0;
-  const double T = times_[k + 1] - times_[k];
-  return QuarticSegment{values_[k], values_[k + 1] - values_[k], accel_[k]}.d1((t - times_[k]) / T) / T;
+  const double T = duration(k);
+  return segment(k).d1((t - times_[k]) / T) / T;
 }
 
-double QuarticCurve::acceleration(double t) const {
+double QuarticChain::acceleration(double t) const {
+  if (times_.empty()) return 0.0;
   const long k = find(t);
   if (k < 0 || k >= static_cast<long>(segments())) return 0.0;
-  const double T = times_[k + 1] - times_[k];
-  return QuarticSegment{values_[k], values_[k + 1] - values_[k], accel_[k]}.d2((t - times_[k]) / T) /
-         (T * T);
+  const double T = duration(k);
+  return segment(k).d2((t - times_[k]) / T) / (T * T);
 }
 
-void QuarticCurve::sample(double fps, Eigen::Index frames, double* values, double* velocities,
+void QuarticChain::sample(double fps, Eigen::Index frames, double* values, double* velocities,
                           Eigen::Index stride) const {
   // Frame times increase, so the segment index only moves forward.
   const long n = static_cast<long>(segments());
@@ -109,8 +110,8 @@ void QuarticCurve::sample(double fps, Eigen::Index frames, double* values, doubl
     } else if (k >= n) {
       v = values_.back();
     } else {
-      const double T = times_[k + 1] - times_[k];
-      const QuarticSegment s{values_[k], values_[k + 1] - values_[k], accel_[k]};
+      const double T = duration(k);
+      const QuarticSegment s = segment(k);
       const double u = (t - times_[k]) / T;
       v = s.value(u);
       dv = s.d1(u) / T;
@@ -118,6 +119,19 @@ void QuarticCurve::sample(double fps, Eigen::Index frames, double* values, doubl
     if (values) values[i * stride] = v;
     if (velocities) velocities[i * stride] = dv;
   }
+}
+
+QuarticCurve::QuarticCurve(std::vector<double> times, std::vector<double> values, double start_accel) {
+  if (times.empty()) core::throw_invalid_argument("times", "a curve needs at least one control point");
+  if (times.size() != values.size()) core::throw_invalid_argument("values", "must have as many entries as times");
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    if (!std::isfinite(times[i]) || !std::isfinite(values[i]))
+      core::throw_invalid_argument("times[" + std::to_string(i) + "]", "control points must be finite");
+    if (i > 0 && !(times[i] > times[i - 1]))
+      core::throw_invalid_argument("times[" + std::to_string(i) + "]", "control times must be strictly increasing");
+  }
+  chain_ = QuarticChain(start_accel);
+  for (std::size_t i = 0; i < times.size(); ++i) chain_.append(times[i], values[i]);
 }
 
 }  // namespace midimotion::generate

@@ -52,15 +52,22 @@ struct QuarticSegment {
 double clamp_start_accel(double a, double d, bool* clamped);
 
 // A curve through control points (t_i, p_i) with zero velocity at each,
-// built from chained quartic segments. Before the first control time the
+// built one control point at a time: append(t, p) adds the segment from the
+// last point to (t, p), its start acceleration carried from the segment
+// before (clamped and counted as above). Before the first control time the
 // curve holds p_0; after the last it holds p_n.
-class QuarticCurve {
+//
+// Appending never changes the curve at or before the last control time it
+// had (a segment depends only on the points before it): only the hold after
+// the old last point is replaced. QuarticCurve is this chain built at once.
+class QuarticChain {
  public:
-  QuarticCurve() = default;
-  // times strictly increasing (seconds), values the same length (>= 1);
-  // start_accel is the acceleration at the first point in units per s^2.
-  // Throws InvalidArgument naming the field on bad input.
-  QuarticCurve(std::vector<double> times, std::vector<double> values, double start_accel = 0.0);
+  // start_accel: the acceleration at the first point, units per s^2; finite.
+  explicit QuarticChain(double start_accel = 0.0);
+
+  // t in seconds, finite and after the last control time; value finite.
+  // Throws InvalidArgument naming `t` or `value`.
+  void append(double t, double value);
 
   double value(double t) const;
   double velocity(double t) const;      // per second
@@ -71,6 +78,8 @@ class QuarticCurve {
   void sample(double fps, Eigen::Index frames, double* values, double* velocities,
               Eigen::Index stride = 1) const;
 
+  bool empty() const { return times_.empty(); }
+  double start_accel() const { return start_accel_; }
   const std::vector<double>& times() const { return times_; }
   const std::vector<double>& values() const { return values_; }
   // Start acceleration of each segment, per u^2, after clamping.
@@ -83,10 +92,50 @@ class QuarticCurve {
  private:
   // Segment holding t (times_[k] <= t < times_[k+1]) or -1 / segments() outside.
   long find(double t) const;
+  QuarticSegment segment(long k) const;
+  double duration(long k) const { return times_[k + 1] - times_[k]; }
 
+  double start_accel_ = 0.0;  // per s^2
   std::vector<double> times_, values_, accel_;
   std::vector<std::uint8_t> clamped_;
   int clamps_ = 0;
+};
+
+// A curve through control points (t_i, p_i) with zero velocity at each,
+// built from chained quartic segments (a QuarticChain given every point at
+// once). Before the first control time the curve holds p_0; after the last
+// it holds p_n.
+class QuarticCurve {
+ public:
+  QuarticCurve() = default;
+  // times strictly increasing (seconds), values the same length (>= 1);
+  // start_accel is the acceleration at the first point in units per s^2.
+  // Throws InvalidArgument naming the field on bad input.
+  QuarticCurve(std::vector<double> times, std::vector<double> values, double start_accel = 0.0);
+
+  double value(double t) const { return chain_.value(t); }
+  double velocity(double t) const { return chain_.velocity(t); }          // per second
+  double acceleration(double t) const { return chain_.acceleration(t); }  // per second^2
+
+  // Samples frames i = 0..frames-1 at t = i / fps: values and velocities
+  // (either pointer may be null); stride is the distance between outputs.
+  void sample(double fps, Eigen::Index frames, double* values, double* velocities,
+              Eigen::Index stride = 1) const {
+    chain_.sample(fps, frames, values, velocities, stride);
+  }
+
+  const std::vector<double>& times() const { return chain_.times(); }
+  const std::vector<double>& values() const { return chain_.values(); }
+  // Start acceleration of each segment, per u^2, after clamping.
+  const std::vector<double>& segment_accel() const { return chain_.segment_accel(); }
+  // 1 where the carried acceleration was clamped at a segment's start.
+  const std::vector<std::uint8_t>& clamped() const { return chain_.clamped(); }
+  int clamps() const { return chain_.clamps(); }
+  std::size_t segments() const { return chain_.segments(); }
+  const QuarticChain& chain() const { return chain_; }
+
+ private:
+  QuarticChain chain_;
 };
 
 }  // namespace midimotion::generate
