@@ -25,7 +25,8 @@ midimotion_add_module(io DEPS midimotion::core PRIVATE_DEPS nlohmann_json::nlohm
 midimotion_add_module(music DEPS midimotion::core)
 midimotion_add_module(motion DEPS midimotion::core)
 midimotion_add_module(learn DEPS midimotion::core PRIVATE_DEPS nlohmann_json::nlohmann_json)
-midimotion_add_module(generate DEPS midimotion::core midimotion::io midimotion::music midimotion::motion midimotion::learn)
+midimotion_add_module(generate DEPS midimotion::core midimotion::io midimotion::music midimotion::motion midimotion::learn
+                      midimotion::capture)
 midimotion_add_module(posemap DEPS midimotion::core)
 if(MIDIMOTION_WITH_HIDAPI)
   midimotion_add_module(capture DEPS midimotion::core midimotion::io PRIVATE_DEPS PkgConfig::HIDAPI)

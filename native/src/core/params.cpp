@@ -70,7 +70,8 @@ void LearnParams::validate() const {
   non_negative(s, "trim_start_s", trim_start_s);
   non_negative(s, "trim_end_s", trim_end_s);
   if (threads < 0) throw_invalid_argument(s, "threads", "must be >= 0 (0 = all hardware threads)");
-  if (preset != 0 && preset != 1) throw_invalid_argument(s, "preset", "must be 0 (thesis) or 1 (fidelity)");
+  if (preset < 0 || preset > 2)
+    throw_invalid_argument(s, "preset", "must be 0 (thesis), 1 (fidelity) or 2 (causal)");
 }
 
 double speed_factor(Speed sp) {

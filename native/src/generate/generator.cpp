@@ -134,17 +134,6 @@ std::vector<double> mass_quantiles(const core::Vector& p, double fps, const Hump
   return out;
 }
 
-// A truncated normal draw (> 0) by resampling; the mean floored at 0 when
-// 64 draws fail (a prediction whose mass is far below zero).
-double positive_normal(double mean, double sd, core::Rng& rng, int* rejected) {
-  for (int i = 0; i < 64; ++i) {
-    const double x = rng.normal(mean, std::max(0.0, sd));
-    if (x > 0.0) return x;
-    ++*rejected;
-  }
-  return std::max(mean, 0.0);
-}
-
 }  // namespace
 
 std::uint64_t hand_stream_seed(std::uint64_t seed, int hand) {
@@ -156,7 +145,10 @@ namespace {
 // The depth draws' own stream (step 5), mixed into the hand's seed.
 constexpr std::uint64_t kDepthStream = 0xD1B54A32D192ED03ULL;
 
-// A peak's elevation out of the frontal plane (step 5), +-80 degrees at most.
+}  // namespace
+
+std::uint64_t depth_stream_seed(std::uint64_t seed, int hand) { return hand_stream_seed(seed, hand) ^ kDepthStream; }
+
 double peak_elevation(const HandLimits& limits, core::Rng& rng) {
   const double lim = 80.0 * core::kPi / 180.0;
   const double phi = limits.depth_sd_rad > 0.0 ? rng.normal(limits.depth_mean_rad, limits.depth_sd_rad)
@@ -164,12 +156,60 @@ double peak_elevation(const HandLimits& limits, core::Rng& rng) {
   return std::clamp(phi, -lim, lim);
 }
 
-}  // namespace
+double positive_normal(double mean, double sd, core::Rng& rng, int* rejected) {
+  for (int i = 0; i < 64; ++i) {
+    const double x = rng.normal(mean, std::max(0.0, sd));
+    if (x > 0.0) return x;
+    ++*rejected;
+  }
+  return std::max(mean, 0.0);
+}
+
+HeldAxis draw_held_axis(const std::vector<double>& axes_rad, double axis_sigma_max_deg, core::Rng& rng) {
+  HeldAxis a;
+  a.theta = axes_rad[static_cast<std::size_t>(rng.below(axes_rad.size()))];
+  a.sigma = (1.0 - rng.uniform()) * axis_sigma_max_deg * core::kPi / 180.0;  // (0, max]
+  return a;
+}
+
+long axis_interval(double t_s, double axis_hold_s) {
+  return static_cast<long>(core::saturating_round(std::floor(t_s / axis_hold_s), -(1L << 62), 1L << 62));
+}
+
+core::Vec3 peak_offset(double dist, double theta, double phi) {
+  return core::Vec3(dist * std::sin(theta) * std::cos(phi), dist * std::cos(theta) * std::cos(phi),
+                    dist * std::sin(phi));
+}
+
+double retarget_scale(const Retarget& retarget, const HandLimits& limits) {
+  return retarget.rig_arm_length > 0.0 ? retarget.rig_arm_length / limits.arm_length : 1.0;
+}
+
+core::Vec3 retarget_point(const Retarget& retarget, const HandLimits& limits, const core::Vec3& body) {
+  return retarget.rig_shoulder + retarget_scale(retarget, limits) * (body - retarget.performer_shoulder);
+}
 
 double min_segment_duration(double amplitude, double v_max, double a_max, double speed_factor) {
   const double A = std::abs(amplitude);
   return std::max(kQuarticSpeedFactor * A / v_max, std::sqrt(kQuarticAccelFactor * A / a_max)) *
          speed_factor;
+}
+
+void validate_limits(const HandLimits& limits) {
+  if (!(limits.v_max > 0.0) || !std::isfinite(limits.v_max))
+    core::throw_invalid_argument("limits.v_max", "must be > 0");
+  if (!(limits.a_max > 0.0) || !std::isfinite(limits.a_max))
+    core::throw_invalid_argument("limits.a_max", "must be > 0");
+  if (!(limits.arm_length > 0.0) || !std::isfinite(limits.arm_length))
+    core::throw_invalid_argument("limits.arm_length", "must be > 0");
+  if (!limits.centre.allFinite()) core::throw_invalid_argument("limits.centre", "must be finite");
+}
+
+void validate_retarget(const Retarget& retarget) {
+  if (!(retarget.rig_arm_length >= 0.0) || !std::isfinite(retarget.rig_arm_length))
+    core::throw_invalid_argument("retarget.rig_arm_length", "must be >= 0 (0 = the performer's)");
+  if (!retarget.performer_shoulder.allFinite() || !retarget.rig_shoulder.allFinite())
+    core::throw_invalid_argument("retarget", "shoulder positions must be finite");
 }
 
 void HandGenerationJob::validate() const {
@@ -188,17 +228,8 @@ void HandGenerationJob::validate() const {
   }
   if ((curves.sigma_m.array() < 0).any()) core::throw_invalid_argument("curves.sigma_m", "must be >= 0");
   if ((curves.sigma_v.array() < 0).any()) core::throw_invalid_argument("curves.sigma_v", "must be >= 0");
-  if (!(limits.v_max > 0.0) || !std::isfinite(limits.v_max))
-    core::throw_invalid_argument("limits.v_max", "must be > 0");
-  if (!(limits.a_max > 0.0) || !std::isfinite(limits.a_max))
-    core::throw_invalid_argument("limits.a_max", "must be > 0");
-  if (!(limits.arm_length > 0.0) || !std::isfinite(limits.arm_length))
-    core::throw_invalid_argument("limits.arm_length", "must be > 0");
-  if (!limits.centre.allFinite()) core::throw_invalid_argument("limits.centre", "must be finite");
-  if (!(retarget.rig_arm_length >= 0.0) || !std::isfinite(retarget.rig_arm_length))
-    core::throw_invalid_argument("retarget.rig_arm_length", "must be >= 0 (0 = the performer's)");
-  if (!retarget.performer_shoulder.allFinite() || !retarget.rig_shoulder.allFinite())
-    core::throw_invalid_argument("retarget", "shoulder positions must be finite");
+  validate_limits(limits);
+  validate_retarget(retarget);
   for (std::size_t i = 0; i < phrases.size(); ++i) {
     if (!(phrases[i].second >= phrases[i].first) || !std::isfinite(phrases[i].first) ||
         !std::isfinite(phrases[i].second) || (i > 0 && phrases[i].first < phrases[i - 1].first))
@@ -302,10 +333,10 @@ std::vector<Peak> sample_peaks(const KeptPeaks& kept, const std::vector<Candidat
   const auto& c = job.curves;
   const auto& P = job.params;
   const double fps = c.fps;
-  core::Rng depth_rng(hand_stream_seed(P.seed, job.hand) ^ kDepthStream);  // step 5, a stream of its own
+  core::Rng depth_rng(depth_stream_seed(P.seed, job.hand));  // step 5, a stream of its own
   std::vector<Peak> peaks;
   long epoch = std::numeric_limits<long>::min();
-  double theta_k = 0.0, sigma_theta = 0.0;
+  HeldAxis axis;
   const bool by_phrase = P.hold_axis_per_phrase && !job.phrases.empty();
   for (const auto& [t, idx] : kept) {
     long e;
@@ -314,18 +345,17 @@ std::vector<Peak> sample_peaks(const KeptPeaks& kept, const std::vector<Candidat
                                  [](double x, const std::pair<double, double>& ph) { return x < ph.first; });
       e = static_cast<long>(it - job.phrases.begin()) - 1;  // -1: before the first phrase
     } else {
-      e = static_cast<long>(core::saturating_round(std::floor(t / P.axis_hold_s), -(1L << 62), 1L << 62));
+      e = axis_interval(t, P.axis_hold_s);
     }
     if (e != epoch) {
       epoch = e;
-      theta_k = axes_rad[static_cast<std::size_t>(rng.below(axes_rad.size()))];
-      sigma_theta = (1.0 - rng.uniform()) * P.axis_sigma_max_deg * core::kPi / 180.0;  // (0, max]
+      axis = draw_held_axis(axes_rad, P.axis_sigma_max_deg, rng);
       ++rep.axis_changes;
     }
     Peak q;
     q.t = t;
     q.prob = cand[idx].prob;
-    q.theta = rng.normal(theta_k, sigma_theta);
+    q.theta = rng.normal(axis.theta, axis.sigma);
     q.phi = P.depth == 1 ? peak_elevation(job.limits, depth_rng) : 0.0;
     if (P.amplitude_sampling == 1) {
       q.m = std::max(0.0, at(c.mu_m, fps, t));
@@ -344,10 +374,6 @@ std::vector<Peak> sample_peaks(const KeptPeaks& kept, const std::vector<Candidat
 // lead-out at the centre.
 void place_control_points(const std::vector<Peak>& peaks, const HandGenerationJob& job, double speed,
                           std::vector<double>& ct, std::vector<core::Vec3>& cp, GenerationReport& rep) {
-  auto along = [](double dist, double theta, double phi) {
-    return core::Vec3(dist * std::sin(theta) * std::cos(phi), dist * std::cos(theta) * std::cos(phi),
-                      dist * std::sin(phi));
-  };
   if (!peaks.empty()) {
     const double d0 = peaks.front().m + peaks.front().sv;
     ct.push_back(peaks.front().t - std::max(job.lead_min_s, segment_min(job, speed, d0)));
@@ -357,17 +383,17 @@ void place_control_points(const std::vector<Peak>& peaks, const HandGenerationJo
     const Peak& a = peaks[q];
     const double da = a.m + a.sv;
     ct.push_back(a.t);
-    cp.push_back(along(da, a.theta, a.phi));
+    cp.push_back(peak_offset(da, a.theta, a.phi));
     if (q + 1 < peaks.size()) {
       const Peak& b = peaks[q + 1];
       const double db = b.m + b.sv;
       const double r1 = a.m - a.sv, r2 = b.m - b.sv;
       ct.push_back(0.5 * (a.t + b.t));
       if (r1 < da && r1 < db) {
-        cp.push_back(along(r1, a.theta, a.phi));
+        cp.push_back(peak_offset(r1, a.theta, a.phi));
         ++rep.minima_first;
       } else if (r2 < da && r2 < db) {
-        cp.push_back(along(r2, b.theta, b.phi));
+        cp.push_back(peak_offset(r2, b.theta, b.phi));
         ++rep.minima_second;
       } else {
         cp.push_back(core::Vec3::Zero());
@@ -389,13 +415,10 @@ void place_control_points(const std::vector<Peak>& peaks, const HandGenerationJo
 // Step 8 (applied to the control points: the quartic is affine-equivariant,
 // so interpolating retargeted points equals retargeting the curve).
 void retarget_control_points(const HandGenerationJob& job, const std::vector<core::Vec3>& cp, HandMotion& out) {
-  const double k = job.retarget.rig_arm_length > 0.0 ? job.retarget.rig_arm_length / job.limits.arm_length : 1.0;
   out.control_points.resize(static_cast<Eigen::Index>(cp.size()), 3);
-  for (std::size_t i = 0; i < cp.size(); ++i) {
-    const core::Vec3 body = job.limits.centre + cp[i];
+  for (std::size_t i = 0; i < cp.size(); ++i)
     out.control_points.row(static_cast<Eigen::Index>(i)) =
-        (job.retarget.rig_shoulder + k * (body - job.retarget.performer_shoulder)).transpose();
-  }
+        retarget_point(job.retarget, job.limits, job.limits.centre + cp[i]).transpose();
 }
 
 // Step 7: per-axis quartic interpolation of the control points, sampled at

@@ -181,6 +181,8 @@ void check_solve_inputs(const core::Positions& targets, const core::RowMatrix& p
   const Eigen::Index n = targets.rows();
   if (parent_pose.size() != 0 && (parent_pose.rows() != n || parent_pose.cols() != 16))
     core::throw_invalid_argument("parent_pose", "must be empty or frames x 16 (one 4x4 matrix per frame)");
+  if (opt.first_elbow_side != 0.0 && opt.first_elbow_side != 1.0 && opt.first_elbow_side != -1.0)
+    core::throw_invalid_argument("first_elbow_side", "must be -1, +1 or 0 (chosen)");
 }
 
 // The arm at rest as the solver uses it, derived once per solve.
@@ -282,6 +284,7 @@ ArmSolution sized_solution(Eigen::Index n, const ArmRest& a, bool pose_matrices)
   out.elbow.resize(n, 3);
   out.wrist.resize(n, 3);
   out.roll.resize(n);
+  out.elbow_side.resize(n);
   return out;
 }
 
@@ -350,13 +353,18 @@ struct ArmPlane {
   core::Vec3 normal;  // solved hinge axis (plane normal)
 };
 
+// How a frame's elbow side is found: from its fingers, from them unless they
+// are almost horizontal (then the previous frame's), or as given.
+enum class SideRule { kChoose, kKeepWhenHorizontal, kGiven };
+
 // The elbow in the plane through S and T containing the fingers, on the
 // lower side; `side` keeps the previous frame's side when the fingers are
-// almost horizontal (first frame: always chosen).
+// almost horizontal (first frame: always chosen, unless given).
 ArmPlane arm_plane(const ArmRest& a, const core::Vec3& s, const Reach& r, const core::Vec3& fingers,
-                   bool first, double& side) {
+                   SideRule rule, double& side) {
   const double fu = fingers.dot(a.up);
-  if (first || std::abs(fu) >= 0.1) side = fu >= 0.0 ? -1.0 : 1.0;
+  if (rule == SideRule::kChoose || (rule == SideRule::kKeepWhenHorizontal && std::abs(fu) >= 0.1))
+    side = fu >= 0.0 ? -1.0 : 1.0;
   const double l1 = a.l1, l2 = a.l2, d = r.d;
   const double ca = std::clamp((l1 * l1 + d * d - l2 * l2) / (2.0 * l1 * d), -1.0, 1.0);
   const double sa = std::sqrt(std::max(0.0, 1.0 - ca * ca));
@@ -425,14 +433,18 @@ ArmSolution solve_arm(const ArmRig& rig, const core::Positions& targets,
   const ArmRest a = arm_rest(rig, opt.reach_margin);
   ArmSolution out = sized_solution(n, a, opt.pose_matrices);
   Continuity prev;
-  double side = -1.0;
+  double side = opt.first_elbow_side != 0.0 ? opt.first_elbow_side : -1.0;
   for (Eigen::Index i = 0; i < n; ++i) {
     const CarriedShoulder sh = carried_shoulder(a, parent_pose, i);
     const Reach r = clamp_reach(a, sh, targets.row(i).transpose(), out);
     const double phi_z = wrist_roll(targets, i, a.left, opt);
     out.roll[i] = phi_z;
     const core::Vec3 fingers = hand_fingers(a, r.wn, phi_z);
-    const ArmPlane plane = arm_plane(a, sh.s, r, fingers, i == 0, side);
+    const SideRule rule = i > 0                          ? SideRule::kKeepWhenHorizontal
+                          : opt.first_elbow_side != 0.0 ? SideRule::kGiven
+                                                        : SideRule::kChoose;
+    const ArmPlane plane = arm_plane(a, sh.s, r, fingers, rule, side);
+    out.elbow_side[i] = side;
     core::Mat3 g[3], local[3];
     bone_rotations(a, sh.pr, sh.s, plane, r, fingers, g, local);
     store_joints(g, sh.s, plane.elbow, r.wrist, i, opt.pose_matrices, out);

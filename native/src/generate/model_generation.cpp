@@ -7,6 +7,38 @@
 
 namespace midimotion::generate {
 
+HandPlan hand_plan(const learn::Model& model, int hand, const RigPlacement& rig) {
+  const learn::HandModel& hm = model.hand(hand);
+  const double rig_arm = rig.arm_length[hand];
+  const double arm = hm.arm_length > 0.0 ? hm.arm_length : (rig_arm > 0 ? rig_arm : 1.0);
+  const double k = rig_arm > 0.0 ? rig_arm / arm : 1.0;
+  HandPlan plan;
+  plan.moves = hm.trained && hm.v_max > 0.0 && hm.a_max > 0.0;
+  plan.rest = k * hm.centre;
+  plan.limits.v_max = hm.v_max;
+  plan.limits.a_max = hm.a_max;
+  plan.limits.arm_length = arm;
+  plan.limits.centre = hm.centre;
+  plan.limits.depth_mean_rad = hm.depth_mean_rad;
+  plan.limits.depth_sd_rad = hm.depth_sd_rad;
+  plan.retarget.rig_arm_length = rig_arm;
+  plan.retarget.rig_shoulder = rig.shoulder[hand];
+  plan.retarget.performer_shoulder = rig.shoulder[hand] / k;
+  return plan;
+}
+
+bool generates_like_fidelity(int preset) { return preset == 1 || preset == 2; }
+
+core::GenerateParams params_for_preset(const core::GenerateParams& params, int preset) {
+  const bool fidelity = generates_like_fidelity(preset);
+  core::GenerateParams p = params;
+  if (p.peak_sampling < 0) p.peak_sampling = fidelity ? 1 : 0;
+  if (p.amplitude_sampling < 0) p.amplitude_sampling = fidelity ? 1 : 0;
+  if (p.peak_power == 0.0) p.peak_power = fidelity ? 2.0 : 1.0;
+  if (p.depth < 0) p.depth = fidelity ? 1 : 0;
+  return p;
+}
+
 MotionResult generate_motion(const learn::Model& model, const music::Features& features,
                              const core::GenerateParams& params, const RigPlacement& rig,
                              Eigen::Index frames) {
@@ -26,14 +58,12 @@ MotionResult generate_motion(const learn::Model& model, const music::Features& f
   }
   MotionResult out;
   for (int h = 0; h < 2; ++h) {
-    const learn::HandModel& hm = model.hand(h);
     HandMotion& motion = out.hands[h];
-    const double arm = hm.arm_length > 0.0 ? hm.arm_length : (rig.arm_length[h] > 0 ? rig.arm_length[h] : 1.0);
-    const double k = rig.arm_length[h] > 0.0 ? rig.arm_length[h] / arm : 1.0;
-    if (!hm.trained || !(hm.v_max > 0.0) || !(hm.a_max > 0.0)) {
+    const HandPlan plan = hand_plan(model, h, rig);
+    if (!plan.moves) {
       motion.fps = params.fps;
       motion.positions = core::Positions(frames, 3);
-      motion.positions.rowwise() = (k * hm.centre).transpose();
+      motion.positions.rowwise() = plan.rest.transpose();
       motion.velocities = core::Positions::Zero(frames, 3);
       continue;
     }
@@ -47,21 +77,10 @@ MotionResult generate_motion(const learn::Model& model, const music::Features& f
     job.curves.sigma_m = p.sigma_m;
     job.curves.mu_v = p.mu_v;
     job.curves.sigma_v = p.sigma_v;
-    job.limits.v_max = hm.v_max;
-    job.limits.a_max = hm.a_max;
-    job.limits.arm_length = arm;
-    job.limits.centre = hm.centre;
-    job.limits.depth_mean_rad = hm.depth_mean_rad;
-    job.limits.depth_sd_rad = hm.depth_sd_rad;
-    job.retarget.rig_arm_length = rig.arm_length[h];
-    job.retarget.rig_shoulder = rig.shoulder[h];
-    job.retarget.performer_shoulder = rig.shoulder[h] / k;
+    job.limits = plan.limits;
+    job.retarget = plan.retarget;
     job.phrases = features.phrases;
-    job.params = params;
-    if (job.params.peak_sampling < 0) job.params.peak_sampling = model.learn.preset == 1 ? 1 : 0;
-    if (job.params.amplitude_sampling < 0) job.params.amplitude_sampling = model.learn.preset == 1 ? 1 : 0;
-    if (job.params.peak_power == 0.0) job.params.peak_power = model.learn.preset == 1 ? 2.0 : 1.0;
-    if (job.params.depth < 0) job.params.depth = model.learn.preset == 1 ? 1 : 0;
+    job.params = params_for_preset(params, model.learn.preset);
     job.peak_dt_s = model.motion.peak_dt_s;
     job.frames = frames;
     motion = generate_hand(job);

@@ -52,16 +52,9 @@ SideSolution solve_side(const RigArms& arms, int side, const core::Positions& mo
                         const core::GenerateParams& params) {
   SideSolution s;
   s.targets = body_to_armature(motion, arms.body);
-  if (arms.parent_posed[side]) s.parent_pose = repeated(arms.parent_pose[side], s.targets.rows());
-  ArmSolveOptions opt;
-  opt.fps = params.fps;
-  opt.wrist_exaggeration = params.wrist_exaggeration;
-  opt.reach_margin = params.reach_margin;
+  s.parent_pose = held_parent_pose(arms, side, s.targets.rows());
+  ArmSolveOptions opt = arm_solve_options(rig, side, params);
   opt.pose_matrices = true;
-  for (int b = 0; b < 3; ++b) {
-    const std::string& mode = rig.bones[arm_role(side, b)].rotation_mode;
-    opt.euler[b] = core::is_euler_order(mode) ? euler_order_from_name(mode) : EulerOrder::kXYZ;
-  }
   s.ik = solve_arm(arms.arm[side], s.targets, s.parent_pose, opt);
   return s;
 }
@@ -107,6 +100,28 @@ double sparse_hand_error(const RigArms& arms, const RigVariation& v, int side) {
 }
 
 }  // namespace
+
+const char* rig_role_name(int role) {
+  if (role < 0 || role >= kRigRoles) core::throw_invalid_argument("role", "must be 0..6, not " + std::to_string(role));
+  return kRoleNames[role];
+}
+
+ArmSolveOptions arm_solve_options(const RigAtRest& rig, int side, const core::GenerateParams& params) {
+  ArmSolveOptions opt;
+  opt.fps = params.fps;
+  opt.wrist_exaggeration = params.wrist_exaggeration;
+  opt.reach_margin = params.reach_margin;
+  opt.pose_matrices = false;
+  for (int b = 0; b < 3; ++b) {
+    const std::string& mode = rig.bones[arm_role(side, b)].rotation_mode;
+    opt.euler[b] = core::is_euler_order(mode) ? euler_order_from_name(mode) : EulerOrder::kXYZ;
+  }
+  return opt;
+}
+
+core::RowMatrix held_parent_pose(const RigArms& arms, int side, Eigen::Index frames) {
+  return arms.parent_posed[side] ? repeated(arms.parent_pose[side], frames) : core::RowMatrix();
+}
 
 void RigAtRest::validate() const {
   for (int role = 0; role < kRigRoles; ++role) {

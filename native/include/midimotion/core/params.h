@@ -113,9 +113,10 @@ struct LearnParams {
   double trim_end_s = 2.0;        // default end trim of a take; >= 0
   std::uint64_t seed = 1;         // initial weights
   int threads = 0;                // networks trained at once; 0 = hardware threads
-  // The preset the model was trained with (0 thesis, 1 fidelity; see
-  // midimotion/presets.py); generation follows it where GenerateParams says
-  // "as the model" (-1). A model file without the field is a thesis model.
+  // The preset the model was trained with (0 thesis, 1 fidelity, 2 causal:
+  // fidelity on causal features, for live mode; see midimotion/presets.py);
+  // generation follows it where GenerateParams says "as the model" (-1; 2
+  // generates as 1). A model file without the field is a thesis model.
   int preset = 0;
 
   template <class V>

@@ -75,6 +75,7 @@
 #include <vector>
 
 #include "midimotion/core/params.h"
+#include "midimotion/core/rng.h"
 #include "midimotion/core/types.h"
 
 namespace midimotion::generate {
@@ -159,5 +160,39 @@ std::uint64_t hand_stream_seed(std::uint64_t seed, int hand);
 double min_segment_duration(double amplitude, double v_max, double a_max, double speed_factor);
 
 HandMotion generate_hand(const HandGenerationJob& job);
+
+// ---- Steps shared with the causal generator (generate/live.h) ----------
+
+// Throw InvalidArgument naming the field ("limits.v_max", "retarget", ...),
+// as HandGenerationJob::validate does.
+void validate_limits(const HandLimits& limits);
+void validate_retarget(const Retarget& retarget);
+
+// The random stream of one hand's depth draws (step 5): the hand's seed
+// mixed with a constant, so the other choices are as without depth.
+std::uint64_t depth_stream_seed(std::uint64_t seed, int hand);
+// A peak's elevation out of the frontal plane (step 5), rad, +-80 degrees at most.
+double peak_elevation(const HandLimits& limits, core::Rng& rng);
+// A normal draw > 0 by resampling (step 3); after 64 rejections (each
+// counted in *rejected) the mean, floored at 0.
+double positive_normal(double mean, double sd, core::Rng& rng, int* rejected);
+
+// The primary axis held for a phrase or an axis_hold_s interval (step 4).
+struct HeldAxis {
+  double theta = 0.0;  // theta_k, rad
+  double sigma = 0.0;  // sigma_theta, rad, in (0, axis_sigma_max_deg]
+};
+// One of `axes_rad` at random and a new sigma_theta (two draws, in that order).
+HeldAxis draw_held_axis(const std::vector<double>& axes_rad, double axis_sigma_max_deg, core::Rng& rng);
+// The axis_hold_s interval that holds time t_s (step 4), floor(t_s / axis_hold_s).
+long axis_interval(double t_s, double axis_hold_s);
+
+// The offset from the motion centre at distance `dist` (m) in direction
+// theta (from body y towards body x) and elevation phi (rad), body frame (step 5).
+core::Vec3 peak_offset(double dist, double theta, double phi);
+// Step 8 for one body-frame point: rig_shoulder + k (p - performer_shoulder).
+core::Vec3 retarget_point(const Retarget& retarget, const HandLimits& limits, const core::Vec3& body);
+// k of step 8: rig / performer arm length (1 when the rig's is 0).
+double retarget_scale(const Retarget& retarget, const HandLimits& limits);
 
 }  // namespace midimotion::generate

@@ -116,6 +116,11 @@ struct ArmSolveOptions {
   // Euler order of the upper arm, forearm and hand outputs.
   std::array<EulerOrder, 3> euler = {EulerOrder::kXYZ, EulerOrder::kXYZ, EulerOrder::kXYZ};
   bool pose_matrices = true;  // fill ArmSolution::pose (frames x 16 per bone)
+  // Frame 0's elbow side (-1 or +1, ArmSolution::elbow_side) as an earlier
+  // solve of that frame found it, taken as it is; 0 = chosen from frame 0's
+  // fingers. Lets a solve that goes on from an earlier one (live mode, frame
+  // by frame) keep the side's hysteresis.
+  double first_elbow_side = 0.0;
 };
 
 enum ArmBone : int { kUpperArm = 0, kForearm = 1, kHand = 2 };
@@ -127,6 +132,7 @@ struct ArmSolution {
   std::array<core::RowMatrix, 3> pose;        // frames x 16: pose matrices, row-major (if asked)
   core::Positions shoulder, elbow, wrist;     // solved joint positions, armature space
   core::Vector roll;                          // phi_z per frame, rad
+  core::Vector elbow_side;                    // per frame: -1 or +1, the side of the arm plane the elbow takes
   int unreachable = 0;                        // targets clamped to the reachable shell
   double unreachable_fraction = 0.0;          // unreachable / frames, [0, 1]
   double max_target_distance = 0.0;           // largest |T - S| before clamping, armature units

@@ -31,6 +31,25 @@ struct MotionResult {
   std::array<bool, 2> trained = {false, false};  // false: that hand rests at its centre
 };
 
+// How hand h (0 left, 1 right) of `model` is set up for `rig`: its limits
+// and retargeting, or, for a hand that rests (see generate_motion), only
+// its retargeted centre.
+struct HandPlan {
+  bool moves = false;     // trained, with v_max and a_max > 0
+  HandLimits limits;      // from the model (arm length: the model's, else the rig's, else 1 m)
+  Retarget retarget;      // to the rig's arm length and shoulders
+  core::Vec3 rest = core::Vec3::Zero();  // the centre scaled to the rig (body frame, m)
+};
+HandPlan hand_plan(const learn::Model& model, int hand, const RigPlacement& rig);
+
+// Whether a model trained with `preset` (LearnParams::preset) generates as
+// the fidelity preset: 1 (fidelity) and 2 (causal, for live mode: the
+// fidelity method on causal features) [D].
+bool generates_like_fidelity(int preset);
+// `params` with every field that says "as the model's preset" (peak_sampling
+// and amplitude_sampling -1, peak_power 0, depth -1) set for `preset`.
+core::GenerateParams params_for_preset(const core::GenerateParams& params, int preset);
+
 // frames = -1 covers the features. The model's hands that were not trained
 // rest at their motion centre (reported through `trained`), and so do hands
 // whose examples never moved (v_max or a_max 0: a performer who stood still

@@ -51,6 +51,9 @@ enum RigRole : int {
 constexpr int kRigRoles = 7;
 // The role of side s (0 left, 1 right) and arm bone b (ArmBone).
 constexpr int arm_role(int side, int bone) { return 1 + 3 * side + bone; }
+// A role's name: "chest", "left_upper_arm", "left_forearm", "left_hand",
+// "right_upper_arm", "right_forearm", "right_hand".
+const char* rig_role_name(int role);
 
 // One mapped bone as read from the rig.
 struct RigBone {
@@ -78,6 +81,14 @@ struct RigArms {
   std::array<double, 2> arm_length = {0.0, 0.0};      // upper arm + forearm length
 };
 RigArms rig_arms(const RigAtRest& rig);
+
+// How generation solves side s (0 left, 1 right) of the rig: the IK options
+// (params' fps, wrist exaggeration and reach margin; each bone's Euler
+// order from its rotation mode; no pose matrices).
+ArmSolveOptions arm_solve_options(const RigAtRest& rig, int side, const core::GenerateParams& params);
+// The upper arm's parent of side s held as posed over `frames` frames
+// (frames x 16), or empty when it is at rest.
+core::RowMatrix held_parent_pose(const RigArms& arms, int side, Eigen::Index frames);
 
 // Which keys to write.
 enum class KeyChoice : int { kEveryFrame = 0, kReduced = 1, kSparse = 2 };
