@@ -9,10 +9,14 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Geometry>
+
 #include "midimotion/core/error.h"
 #include "midimotion/core/math.h"
 #include "midimotion/core/rng.h"
+#include "midimotion/generate/model_generation.h"
 #include "midimotion/generate/quartic.h"
+#include "midimotion/music/causal_features.h"
 
 namespace mg = midimotion::generate;
 namespace core = midimotion::core;
@@ -317,4 +321,358 @@ TEST(LiveHand, ErrorsNameTheField) {
   p.mu_v = NAN;
   EXPECT_EQ(error_field([&] { h.step(p); }), "prediction.mu_v");
   EXPECT_EQ(h.frames(), 0);
+}
+
+// ---- LiveDance and causal_run ---------------------------------------------
+
+namespace {
+
+// A model with random networks (the causal fidelity inputs), both hands trained.
+midimotion::learn::Model made_up_model(std::uint64_t seed = 3) {
+  namespace ml = midimotion::learn;
+  ml::Model m;
+  m.music.causal = 1;
+  m.music.note_cues = 1;
+  m.music.metric_cues = 1;
+  m.music.piece_normalise = 1;
+  m.learn.preset = 2;
+  core::Rng rng(seed);
+  for (int h = 0; h < 2; ++h) {
+    ml::HandModel& hm = m.hand(h);
+    const int ns = ml::spatial_inputs(m.music), nt = ml::temporal_inputs(m.music);
+    hm.spatial = ml::Network(ns, 5, 4);
+    hm.temporal = ml::Network(nt, 5, 1);
+    hm.spatial.initialise(rng);
+    hm.temporal.initialise(rng);
+    hm.spatial_norm.mean = core::Vector::Zero(ns);
+    hm.spatial_norm.scale = core::Vector::Ones(ns);
+    hm.temporal_norm.mean = core::Vector::Zero(nt);
+    hm.temporal_norm.scale = core::Vector::Constant(nt, 2.0);
+    hm.target_scale = Eigen::Vector4d(0.4, 0.05, 0.006, 0.002);
+    hm.arm_length = 0.6;
+    hm.v_max = 1.2;
+    hm.a_max = 14.0;
+    hm.centre = core::Vec3(h == 0 ? 0.2 : -0.2, -0.3, 0.25);
+    hm.depth_sd_rad = 0.2;
+    hm.trained = true;
+  }
+  return m;
+}
+
+// A made-up 12 s track with chords (some rolled), rests and loudness changes.
+core::NoteArrays made_up_track(std::uint64_t seed = 8) {
+  core::Rng rng(seed);
+  core::NoteArrays n;
+  double t = 0.3;
+  while (t < 12.0) {
+    const int chord = rng.uniform() < 0.3 ? 3 : 1;
+    const int base = 48 + static_cast<int>(rng.below(30));
+    const double len = 0.1 + 0.6 * rng.uniform();
+    for (int c = 0; c < chord; ++c)
+      n.push_back(t + 0.004 * c, t + len, base + 4 * c, 30 + static_cast<int>(rng.below(97)), 0);
+    t += 0.12 + (rng.uniform() < 0.1 ? 1.5 : 0.4) * rng.uniform();
+  }
+  return n;
+}
+
+core::Mat4 rest_bone(const core::Vec3& head, const core::Vec3& tail, const core::Vec3& roll) {
+  const core::Vec3 y = (tail - head).normalized();
+  const core::Vec3 x = y.cross(roll).normalized();
+  core::Mat4 m = core::Mat4::Identity();
+  m.block<3, 1>(0, 0) = x;
+  m.block<3, 1>(0, 1) = y;
+  m.block<3, 1>(0, 2) = x.cross(y);
+  m.block<3, 1>(0, 3) = head;
+  return m;
+}
+
+// A character facing -Y, Z up, arms out, metres; the bones' rotation modes
+// mixed (quaternions and Euler orders).
+mg::RigAtRest made_up_rig() {
+  mg::RigAtRest rig;
+  const char* modes[7] = {"XYZ", "QUATERNION", "XYZ", "YXZ", "QUATERNION", "ZXY", "XZY"};
+  rig.bones[mg::kChest].rest = rest_bone({0, 0, 1.2}, {0, 0, 1.5}, {1, 0, 0});
+  rig.bones[mg::kChest].length = 0.3;
+  for (int side = 0; side < 2; ++side) {
+    const double sx = side == 0 ? 1.0 : -1.0;
+    const core::Vec3 joints[4] = {{sx * 0.18, 0.0, 1.4}, {sx * 0.47, 0.02, 1.4}, {sx * 0.74, 0.04, 1.4},
+                                  {sx * 0.84, 0.06, 1.4}};
+    for (int b = 0; b < 3; ++b) {
+      mg::RigBone& bone = rig.bones[mg::arm_role(side, b)];
+      bone.rest = rest_bone(joints[b], joints[b + 1], {0, 0, 1});
+      bone.length = (joints[b + 1] - joints[b]).norm();
+      bone.parent_rest = b == 0 ? rig.bones[mg::kChest].rest : rig.bones[mg::arm_role(side, b - 1)].rest;
+    }
+  }
+  for (int role = 0; role < mg::kRigRoles; ++role) {
+    mg::RigBone& bone = rig.bones[role];
+    bone.pose = bone.rest;
+    bone.parent_pose = bone.parent_rest;
+    bone.rotation_mode = modes[role];
+  }
+  return rig;
+}
+
+core::GenerateParams live_params(std::uint64_t seed = 5) {
+  core::GenerateParams p;
+  p.fps = 30.0;
+  p.speed = 0;
+  p.seed = seed;
+  return p;
+}
+
+// Every value of two results equal within `tol`.
+void expect_same_result(const mg::LiveResult& a, const mg::LiveResult& b, double tol) {
+  for (int h = 0; h < 2; ++h) {
+    ASSERT_EQ(a.positions[h].rows(), b.positions[h].rows());
+    EXPECT_LE((a.positions[h] - b.positions[h]).cwiseAbs().maxCoeff(), tol);
+    ASSERT_EQ(a.peak_times_s[h].size(), b.peak_times_s[h].size());
+    for (std::size_t k = 0; k < a.peak_times_s[h].size(); ++k)
+      EXPECT_NEAR(a.peak_times_s[h][k], b.peak_times_s[h][k], tol);
+    EXPECT_EQ(a.reports[h].candidates, b.reports[h].candidates);
+    EXPECT_EQ(a.reports[h].trimmed, b.reports[h].trimmed);
+  }
+  ASSERT_EQ(a.rigged, b.rigged);
+  for (int k = 0; k < 6 && a.rigged; ++k) {
+    ASSERT_EQ(a.bones[k].rows(), b.bones[k].rows());
+    ASSERT_EQ(a.bones[k].cols(), b.bones[k].cols());
+    EXPECT_LE((a.bones[k] - b.bones[k]).cwiseAbs().maxCoeff(), tol) << mg::rig_role_name(k + 1);
+    EXPECT_EQ(a.modes[k], b.modes[k]);
+  }
+}
+
+struct TimedEvent {
+  double t;
+  int type;  // 0 on, 1 off
+  std::size_t note;
+  double given = 0.0;  // the time as given (before a late event is moved)
+};
+
+// The notes' events in the order causal_run feeds them.
+std::vector<TimedEvent> events_of(const core::NoteArrays& notes) {
+  std::vector<TimedEvent> out;
+  for (const auto& e : midimotion::music::note_events(notes)) out.push_back({e.time, e.type, e.note});
+  return out;
+}
+
+void give(mg::LiveDance& d, const core::NoteArrays& notes, const TimedEvent& e, double t) {
+  if (e.type == 0) {
+    d.note_on(t, notes.pitch[e.note], notes.velocity[e.note]);
+  } else {
+    d.note_off(t, notes.pitch[e.note]);
+  }
+}
+
+}  // namespace
+
+TEST(LiveDance, FedEventByEventWithAdvanceEqualsCausalRunOnTheSameNotes) {
+  const auto model = made_up_model();
+  const auto notes = made_up_track();
+  const mg::RigAtRest rig = made_up_rig();
+  const mg::LiveResult offline = mg::causal_run(model, notes, live_params(), -1, 0, nullptr, &rig);
+  ASSERT_GT(offline.positions[0].rows(), 300);
+  EXPECT_GT(offline.reports[0].peaks + offline.reports[1].peaks, 5);
+  // A live loop: every few milliseconds the events heard since the last
+  // tick, then the frames up to the tick.
+  mg::LiveDance live(model, live_params(), 0, notes.meter, &rig);
+  const auto events = events_of(notes);
+  core::Rng rng(12);
+  std::size_t next = 0;
+  const double end_s = static_cast<double>(offline.positions[0].rows() - 1) / 30.0;
+  for (double tick = 0.0; tick < end_s; tick += 0.005 + 0.05 * rng.uniform()) {
+    for (; next < events.size() && events[next].t <= tick; ++next) give(live, notes, events[next], events[next].t);
+    live.advance(tick);
+  }
+  for (; next < events.size(); ++next) give(live, notes, events[next], events[next].t);
+  live.advance(end_s);
+  EXPECT_EQ(live.late(), 0);
+  expect_same_result(live.result(), offline, 1e-12);
+}
+
+TEST(LiveDance, LateEventsAreMovedJustAfterTheLastFrameAndCounted) {
+  const auto model = made_up_model();
+  const auto notes = made_up_track(9);
+  const mg::RigAtRest rig = made_up_rig();
+  // Events given only after the frames up to each tick: those of the
+  // frames computed since are late.
+  mg::LiveDance live(model, live_params(), 0, notes.meter, &rig);
+  const auto events = events_of(notes);
+  std::vector<double> moved_on(notes.size()), moved_off(notes.size());
+  std::size_t next = 0;
+  int late = 0;
+  double last = 0.0;
+  const double end_s = 13.5;
+  for (double tick = 0.0; tick < end_s; tick += 0.1) {
+    live.advance(tick);
+    std::vector<TimedEvent> now;
+    const double after = std::nextafter(live.time_s(), INFINITY);
+    for (; next < events.size() && events[next].t <= tick; ++next) {
+      TimedEvent e = events[next];
+      e.given = e.t;
+      e.t = std::max({e.t, after, last});
+      last = e.t;
+      late += e.t != events[next].t ? 1 : 0;
+      now.push_back(e);
+    }
+    // At equal moved times, the order causal_run uses (ons, then pitch).
+    std::stable_sort(now.begin(), now.end(), [&](const TimedEvent& a, const TimedEvent& b) {
+      if (a.t != b.t) return a.t < b.t;
+      if (a.type != b.type) return a.type < b.type;
+      return notes.pitch[a.note] < notes.pitch[b.note];
+    });
+    for (const TimedEvent& e : now) {
+      give(live, notes, e, e.given);
+      (e.type == 0 ? moved_on : moved_off)[e.note] = e.t;
+    }
+  }
+  ASSERT_EQ(next, events.size());
+  live.advance(end_s);
+  EXPECT_GT(late, 10);
+  EXPECT_EQ(live.late(), late);
+  EXPECT_EQ(live.result().late, late);
+  core::NoteArrays moved;
+  for (std::size_t i = 0; i < notes.size(); ++i)
+    moved.push_back(moved_on[i], moved_off[i], notes.pitch[i], notes.velocity[i], 0);
+  const Eigen::Index frames = live.frames();
+  expect_same_result(live.result(), mg::causal_run(model, moved, live_params(), frames, 0, nullptr, &rig), 1e-12);
+}
+
+TEST(LiveDance, NoFrameDependsOnNotesAfterItsTime) {
+  // The notes as known at time T (later onsets gone, later offsets not yet
+  // heard) give the same frames up to T, bones included.
+  const auto model = made_up_model();
+  const auto notes = made_up_track();
+  const mg::RigAtRest rig = made_up_rig();
+  const mg::LiveResult whole = mg::causal_run(model, notes, live_params(), -1, 0, nullptr, &rig);
+  for (double T : {2.0, 5.55, 9.0}) {
+    core::NoteArrays known;
+    for (std::size_t i = 0; i < notes.size(); ++i)
+      if (notes.onset_s[i] <= T)
+        known.push_back(notes.onset_s[i], notes.offset_s[i] <= T ? notes.offset_s[i] : T + 100.0, notes.pitch[i],
+                        notes.velocity[i], 0);
+    const Eigen::Index upto = static_cast<Eigen::Index>(std::floor(T * 30.0)) + 1;
+    const mg::LiveResult part = mg::causal_run(model, known, live_params(), upto, 0, nullptr, &rig);
+    for (int h = 0; h < 2; ++h) EXPECT_EQ(part.positions[h], whole.positions[h].topRows(upto)) << "T " << T;
+    for (int k = 0; k < 6; ++k) EXPECT_EQ(part.bones[k], whole.bones[k].topRows(upto)) << "T " << T;
+  }
+}
+
+TEST(LiveDance, FeedTakesNoteOnsOffsAndZeroVelocityOnsAsOffs) {
+  const auto model = made_up_model();
+  std::vector<midimotion::capture::MidiMessage> messages = {
+      {0.5, 0x90, 60, 100}, {0.5, 0x91, 64, 90}, {0.7, 0xB0, 64, 127},  // a control change: ignored
+      {0.9, 0x80, 60, 0},   {1.1, 0x91, 64, 0},  {1.5, 0x90, 67, 80}};
+  mg::LiveDance fed(model, live_params());
+  EXPECT_EQ(fed.feed(messages), 0);
+  fed.advance(3.0);
+  mg::LiveDance called(model, live_params());
+  called.note_on(0.5, 60, 100);
+  called.note_on(0.5, 64, 90);
+  called.note_off(0.9, 60);
+  called.note_off(1.1, 64);
+  called.note_on(1.5, 67, 80);
+  called.advance(3.0);
+  expect_same_result(fed.result(), called.result(), 0.0);
+  // The same messages again, now behind the computed frames: all late.
+  EXPECT_EQ(fed.feed({{1.0, 0x90, 62, 70}, {2.0, 0x80, 62, 0}}), 2);
+  EXPECT_EQ(fed.late(), 2);
+}
+
+TEST(LiveDance, AHandNotTrainedRestsAtItsCentre) {
+  auto model = made_up_model();
+  model.right.trained = false;
+  model.left.v_max = 0.0;  // a performer who never moved that hand
+  const auto notes = made_up_track();
+  const mg::LiveResult r = mg::causal_run(model, notes, live_params());
+  for (int h = 0; h < 2; ++h) {
+    EXPECT_FALSE(r.trained[h]);
+    for (Eigen::Index i = 0; i < r.positions[h].rows(); ++i)
+      ASSERT_EQ(r.positions[h].row(i), model.hand(h).centre.transpose());
+    EXPECT_TRUE(r.peak_times_s[h].empty());
+  }
+  // On a rig the centre is scaled to the rig's arm (upper arm + forearm).
+  const mg::RigAtRest rig = made_up_rig();
+  const mg::LiveResult on_rig = mg::causal_run(model, notes, live_params(), 10, 0, nullptr, &rig);
+  const double k = mg::rig_arms(rig).arm_length[1] / model.right.arm_length;
+  EXPECT_LT((on_rig.positions[1].row(9) - k * model.right.centre.transpose()).norm(), 1e-12);
+}
+
+TEST(LiveDance, BonesEqualTheOfflineSolveOfTheSameTargets) {
+  // Frame i's bones come from [p(i-1), p(i), p(i+1)] with the elbow side
+  // carried in: the solve of the whole take gives the same rotations (but
+  // at its last frame, whose roll is one-sided offline).
+  const auto model = made_up_model();
+  const mg::RigAtRest rig = made_up_rig();
+  const mg::LiveResult r = mg::causal_run(model, made_up_track(), live_params(), -1, 0, nullptr, &rig);
+  const mg::RigArms arms = mg::rig_arms(rig);
+  const Eigen::Index n = r.positions[0].rows();
+  for (int side = 0; side < 2; ++side) {
+    mg::ArmSolveOptions opt = mg::arm_solve_options(rig, side, live_params());
+    const mg::ArmSolution s = mg::solve_arm(arms.arm[side], mg::body_to_armature(r.positions[side], arms.body),
+                                            mg::held_parent_pose(arms, side, n), opt);
+    for (int b = 0; b < 3; ++b) {
+      const int k = mg::arm_role(side, b) - 1;
+      const core::RowMatrix& offline = r.modes[k] == "QUATERNION" ? s.quaternion[b] : s.euler[b];
+      const auto diff = (r.bones[k].topRows(n - 1) - offline.topRows(n - 1)).cwiseAbs().maxCoeff();
+      EXPECT_LE(diff, 1e-12) << mg::rig_role_name(k + 1);
+    }
+  }
+}
+
+TEST(LiveDance, TheSameSeedGivesTheSameDanceAnotherSeedAnother) {
+  const auto model = made_up_model();
+  const auto notes = made_up_track();
+  const auto a = mg::causal_run(model, notes, live_params(5)), b = mg::causal_run(model, notes, live_params(5));
+  expect_same_result(a, b, 0.0);
+  const auto c = mg::causal_run(model, notes, live_params(6));
+  EXPECT_NE(a.peak_times_s[0], c.peak_times_s[0]);
+}
+
+TEST(LiveDance, ErrorsNameTheField) {
+  const auto model = made_up_model();
+  mg::LiveDance d(model, live_params());
+  EXPECT_EQ(error_field([&] { d.note_on(0.5, 200, 90); }), "pitch");
+  EXPECT_EQ(error_field([&] { d.note_on(0.5, 60, 0); }), "velocity");
+  EXPECT_EQ(error_field([&] { d.note_on(NAN, 60, 90); }), "t_s");
+  EXPECT_EQ(error_field([&] { d.note_off(INFINITY, 60); }), "t_s");
+  EXPECT_EQ(error_field([&] { d.advance(NAN); }), "t_s");
+  EXPECT_EQ(error_field([&] { d.advance(1e12); }), "t_s");
+  EXPECT_EQ(d.frames(), 0);
+  EXPECT_EQ(error_field([&] { d.bone(1, 0); }), "rig");
+  EXPECT_EQ(error_field([&] { d.position(0, 0); }), "frame");
+  core::GenerateParams bad = live_params();
+  bad.fps = 0.0;
+  EXPECT_EQ(error_field([&] { mg::LiveDance x(model, bad); }), "GenerateParams.fps");
+  EXPECT_EQ(error_field([&] { mg::causal_run(model, made_up_track(), live_params(), -2); }), "frames");
+  core::NoteArrays reversed;
+  reversed.push_back(2.0, 1.0, 60, 90, 0);
+  EXPECT_EQ(error_field([&] { mg::causal_run(model, reversed, live_params()); }), "notes[0]");
+  mg::RigAtRest rig = made_up_rig();
+  rig.bones[mg::kLeftHand].rotation_mode = "AXIS_ANGLE";
+  EXPECT_EQ(error_field([&] { mg::LiveDance x(model, live_params(), 0, {}, &rig); }), "left_hand.rotation_mode");
+}
+
+TEST(LiveDance, ACausalModelGeneratesAsTheFidelityPreset) {
+  core::GenerateParams p;  // every field "as the model's preset"
+  const core::GenerateParams causal = mg::params_for_preset(p, 2), fidelity = mg::params_for_preset(p, 1);
+  EXPECT_EQ(causal.peak_sampling, 1);
+  EXPECT_EQ(causal.amplitude_sampling, fidelity.amplitude_sampling);
+  EXPECT_EQ(causal.peak_power, 2.0);
+  EXPECT_EQ(causal.depth, 1);
+  EXPECT_EQ(mg::params_for_preset(p, 0).peak_power, 1.0);
+  EXPECT_TRUE(mg::generates_like_fidelity(2));
+  EXPECT_FALSE(mg::generates_like_fidelity(0));
+  // generate_motion: a causal model moves as the same model marked fidelity.
+  auto model = made_up_model();
+  const auto notes = made_up_track();
+  const auto features = midimotion::music::extract_features(notes, 0, model.music, 30.0, -1);
+  const auto as_causal = mg::generate_motion(model, features, live_params());
+  model.learn.preset = 1;
+  const auto as_fidelity = mg::generate_motion(model, features, live_params());
+  EXPECT_EQ(as_causal.take.left, as_fidelity.take.left);
+  EXPECT_EQ(as_causal.take.right, as_fidelity.take.right);
+  model.learn.preset = 2;
+  EXPECT_NO_THROW(model.learn.validate());
+  model.learn.preset = 3;
+  EXPECT_EQ(error_field([&] { model.learn.validate(); }), "LearnParams.preset");
 }

@@ -75,28 +75,44 @@ double LiveDance::time_s() const { return static_cast<double>(frames_ - 1) / par
 // previous event.
 double LiveDance::event_time(double t_s, bool* late) {
   if (!std::isfinite(t_s)) core::throw_invalid_argument("t_s", "a note event's time must be finite");
-  const double after_frame = std::nextafter(time_s(), std::numeric_limits<double>::infinity());
+  const double after_frame = frames_ > 0 ? std::nextafter(time_s(), std::numeric_limits<double>::infinity()) : 0.0;
   const double t = std::max({t_s, after_frame, last_event_s_});
   *late = t != t_s;
   return t;
 }
 
 bool LiveDance::note_on(double t_s, int pitch, int velocity) {
+  if (pitch < 0 || pitch > 127) core::throw_invalid_argument("pitch", "must be 0..127");
+  if (velocity < 1 || velocity > 127) core::throw_invalid_argument("velocity", "must be 1..127");
   bool late = false;
   const double t = event_time(t_s, &late);
-  music_.note_on(t, pitch, velocity);
+  held_.push_back({t, pitch, velocity});
   last_event_s_ = t;
   late_ += late ? 1 : 0;
   return late;
 }
 
 bool LiveDance::note_off(double t_s, int pitch) {
+  if (pitch < 0 || pitch > 127) core::throw_invalid_argument("pitch", "must be 0..127");
   bool late = false;
   const double t = event_time(t_s, &late);
-  music_.note_off(t, pitch);
+  held_.push_back({t, pitch, 0});
   last_event_s_ = t;
   late_ += late ? 1 : 0;
   return late;
+}
+
+// The held events at or before t_s, to the music stream (before its frame at t_s).
+void LiveDance::give_events_until(double t_s) {
+  while (!held_.empty() && held_.front().t_s <= t_s) {
+    const HeldEvent& e = held_.front();
+    if (e.velocity > 0) {
+      music_.note_on(e.t_s, e.pitch, e.velocity);
+    } else {
+      music_.note_off(e.t_s, e.pitch);
+    }
+    held_.pop_front();
+  }
 }
 
 int LiveDance::feed(const std::vector<capture::MidiMessage>& messages) {
@@ -132,6 +148,7 @@ void LiveDance::compute_frame() {
   const double fps = params_.fps;
   const double t = static_cast<double>(frames_) / fps;
   core::RowMatrix spatial(1, music_.spatial_width()), temporal(1, music_.temporal_width());
+  give_events_until(t);
   music_.next(spatial.data(), temporal.data());
   const int phrase = music_.phrase();
   for (int h = 0; h < 2; ++h) {
@@ -247,61 +264,23 @@ LiveResult LiveDance::result() const {
 
 // ---- causal_run ------------------------------------------------------------
 
-namespace {
-
-struct NoteEvent {
-  double t;
-  int off;  // 0 note-on, 1 note-off: ons first at equal times
-  std::size_t note;
-};
-
-// Every note-on and note-off of `notes`, in time order.
-std::vector<NoteEvent> note_events(const core::NoteArrays& notes) {
-  const std::size_t n = notes.size();
-  if (notes.offset_s.size() != n || notes.pitch.size() != n || notes.velocity.size() != n)
-    core::throw_invalid_argument("notes", "onset_s, offset_s, pitch and velocity must have the same length");
-  std::vector<NoteEvent> events;
-  events.reserve(2 * n);
-  for (std::size_t i = 0; i < n; ++i) {
-    events.push_back({notes.onset_s[i], 0, i});
-    events.push_back({notes.offset_s[i], 1, i});
-  }
-  std::stable_sort(events.begin(), events.end(), [](const NoteEvent& a, const NoteEvent& b) {
-    return a.t != b.t ? a.t < b.t : a.off < b.off;
-  });
-  return events;
-}
-
-// Frames covering the notes: ceil(last offset * fps) + 1 (0 without notes).
-Eigen::Index covering_frames(const core::NoteArrays& notes, double fps, Eigen::Index frames) {
-  core::Location where;
-  where.field = "frames";
-  if (frames < -1) core::throw_invalid_argument("frames", "must be -1 (cover the notes) or >= 0");
-  if (frames == -1) {
-    double last = 0.0;
-    for (double t : notes.offset_s) last = std::max(last, t);
-    if (!notes.empty()) core::check_duration(last, core::ErrorKind::kInvalidArgument, where);
-    frames = notes.empty() ? 0 : static_cast<Eigen::Index>(std::ceil(last * fps - 1e-9)) + 1;
-  }
-  core::check_frame_count(frames, core::ErrorKind::kInvalidArgument, where);
-  return frames;
-}
-
-}  // namespace
-
 LiveResult causal_run(const learn::Model& model, const core::NoteArrays& notes, const core::GenerateParams& params,
                       Eigen::Index frames, int program, const core::Meter* meter, const RigAtRest* rig) {
   LiveDance dance(model, params, program, meter ? *meter : notes.meter, rig);
   const double fps = dance.fps();
-  const Eigen::Index n = covering_frames(notes, fps, frames);
+  const std::size_t n_notes = notes.size();
+  if (notes.offset_s.size() != n_notes || notes.pitch.size() != n_notes || notes.velocity.size() != n_notes)
+    core::throw_invalid_argument("notes", "onset_s, offset_s, pitch and velocity must have the same length");
+  const std::vector<music::NoteEvent> events = music::note_events(notes);
+  const Eigen::Index n = music::causal_frames(notes, fps, frames);
   const double end_s = static_cast<double>(n - 1) / fps;  // the last frame's time
-  for (const NoteEvent& e : note_events(notes)) {
+  for (const music::NoteEvent& e : events) {
     // The frames before the event, then the event (so it is never late).
-    dance.advance(std::min(std::nextafter(e.t, -std::numeric_limits<double>::infinity()), end_s));
-    if (e.off) {
-      dance.note_off(e.t, notes.pitch[e.note]);
+    dance.advance(std::min(std::nextafter(e.time, -std::numeric_limits<double>::infinity()), end_s));
+    if (e.type == 1) {
+      dance.note_off(e.time, notes.pitch[e.note]);
     } else {
-      dance.note_on(e.t, notes.pitch[e.note], notes.velocity[e.note]);
+      dance.note_on(e.time, notes.pitch[e.note], notes.velocity[e.note]);
     }
   }
   dance.advance(end_s);

@@ -503,15 +503,6 @@ void CausalMusic::record(Features& out) const {
   for (const auto& p : out.phrases) out.phrase_end_s.push_back(p.second);
 }
 
-namespace {
-
-// Every note's on and off in time order (an onset before an offset at the same time).
-struct NoteEvent {
-  double time;
-  int type;  // 0 on, 1 off
-  std::size_t note;
-};
-
 std::vector<NoteEvent> note_events(const core::NoteArrays& notes) {
   std::vector<NoteEvent> ev;
   ev.reserve(2 * notes.size());
@@ -532,7 +523,19 @@ std::vector<NoteEvent> note_events(const core::NoteArrays& notes) {
   return ev;
 }
 
-}  // namespace
+Eigen::Index causal_frames(const core::NoteArrays& notes, double fps, Eigen::Index frames) {
+  if (frames < -1) core::throw_invalid_argument("frames", "must be -1 (cover the notes) or >= 0");
+  core::Location where;
+  where.field = "frames";
+  if (frames == -1) {
+    double last = 0.0;
+    for (double o : notes.offset_s) last = std::max(last, o);
+    core::check_duration(last, core::ErrorKind::kInvalidArgument, where);
+    frames = notes.size() ? static_cast<Eigen::Index>(std::ceil(last * fps - 1e-9)) + 1 : 0;
+  }
+  core::check_frame_count(frames, core::ErrorKind::kInvalidArgument, where);
+  return frames;
+}
 
 Features extract_causal_features(const core::NoteArrays& notes, int program, const core::MusicParams& params,
                                  double fps, Eigen::Index frames) {
@@ -542,19 +545,7 @@ Features extract_causal_features(const core::NoteArrays& notes, int program, con
   CausalMusic stream(params, program, fps, notes.meter);
   if (frames < -1) core::throw_invalid_argument("frames", "must be -1 (cover the notes) or >= 0");
   const std::vector<NoteEvent> ev = note_events(notes);
-  if (frames == -1) {
-    double last = 0.0;
-    for (double o : notes.offset_s) last = std::max(last, o);
-    core::Location where;
-    where.field = "frames";
-    core::check_duration(last, core::ErrorKind::kInvalidArgument, where);
-    frames = n ? static_cast<Eigen::Index>(std::ceil(last * fps - 1e-9)) + 1 : 0;
-  }
-  {
-    core::Location where;
-    where.field = "frames";
-    core::check_frame_count(frames, core::ErrorKind::kInvalidArgument, where);
-  }
+  frames = causal_frames(notes, fps, frames);
   Features f;
   f.fps = fps;
   f.spatial.resize(frames, stream.spatial_width());

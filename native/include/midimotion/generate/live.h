@@ -68,13 +68,18 @@
 //    against the previous frame's angles (the offline continuity).
 //  - Note events in music seconds (the timeline's seconds, music time 0 at
 //    timeline 0), non-decreasing. An event at or before the last computed
-//    frame's time, or before the previous event, is moved to just after
-//    both (the next representable time) and counted as late.
+//    frame's time, or before the previous event, or before 0, is moved to
+//    just after the frame (the next representable time), to the previous
+//    event's time or to 0, whichever is latest, and counted as late. An
+//    event ahead of the computed frames is held until the first frame at
+//    or after its time is computed (the music stream takes it then), so
+//    events given early and events given on time make the same dance.
 //  - The history (positions, bone values, peaks, control points) is kept,
 //    so a take can be saved as an Action.
 #pragma once
 
 #include <array>
+#include <deque>
 #include <memory>
 #include <string>
 #include <vector>
@@ -226,6 +231,13 @@ class LiveDance {
   void compute_frame();
   void solve_bones(Eigen::Index frame);
   double event_time(double t_s, bool* late);
+  void give_events_until(double t_s);
+
+  struct HeldEvent {
+    double t_s;
+    int pitch;
+    int velocity;  // 0: a note-off
+  };
 
   learn::Model model_;
   core::GenerateParams params_;
@@ -234,16 +246,17 @@ class LiveDance {
   std::array<core::Vec3, 2> rest_ = {core::Vec3::Zero(), core::Vec3::Zero()};
   std::unique_ptr<Rig> rig_;
   std::array<std::vector<double>, 2> positions_;  // per hand: frames x 3, row-major
+  std::deque<HeldEvent> held_;  // events not yet given to music_, in time order
   Eigen::Index frames_ = 0;
   double last_event_s_ = -1e300;
   int late_ = 0;
 };
 
-// The offline causal run: a LiveDance fed every note of `notes` in time
-// order (note-ons before note-offs at equal times), each event given before
-// the first frame at or after its time, advanced over `frames` frames (-1:
-// cover the notes, ceil(last offset * fps) + 1 frames as extract_features);
-// meter nullptr: the notes' own.
+// The offline causal run: a LiveDance fed every note of `notes` in the
+// order extract_causal_features feeds them (music::note_events), each event
+// given before the first frame at or after its time, advanced over `frames`
+// frames (-1: cover the notes, music::causal_frames); meter nullptr: the
+// notes' own. Throws core::Error naming the field.
 LiveResult causal_run(const learn::Model& model, const core::NoteArrays& notes,
                       const core::GenerateParams& params = {}, Eigen::Index frames = -1, int program = 0,
                       const core::Meter* meter = nullptr, const RigAtRest* rig = nullptr);

@@ -136,6 +136,21 @@ class CausalMusic {
   std::unique_ptr<Impl> impl_;
 };
 
+// A note's onset or offset, as the stream is fed a file's notes.
+struct NoteEvent {
+  double time;       // music seconds
+  int type;          // 0 on, 1 off
+  std::size_t note;  // index into the NoteArrays
+};
+// Every note's on and off in time order: at equal times onsets first, then
+// by pitch, then by note index. Throws kInvalidArgument ("notes[i]") unless
+// 0 <= onset <= offset, both finite.
+std::vector<NoteEvent> note_events(const core::NoteArrays& notes);
+// The frame count of a causal run over `notes`: `frames` checked, or for
+// -1 ceil(last offset * fps) + 1 (0 without notes), as extract_features.
+// Throws kInvalidArgument naming "frames".
+Eigen::Index causal_frames(const core::NoteArrays& notes, double fps, Eigen::Index frames);
+
 // The causal features of `notes` on frames 0..frames-1 (extract_features
 // with params.causal = 1 calls this): the stream fed with every note in
 // time order. frames = -1 covers the notes as extract_features does.
