@@ -1,6 +1,7 @@
 // Helpers shared by the capture binding files (bind_capture.cpp for trackers,
 // bind_midi_input.cpp for MIDI): device handles, device info, enumeration,
-// replay sources and waiting on a recorder thread. Conversion only.
+// replay sources, waiting on a recorder thread, and MIDI messages in.
+// Conversion only.
 #pragma once
 
 #include <chrono>
@@ -10,9 +11,56 @@
 
 #include "bind_util.h"
 #include "midimotion/capture/device.h"
+#include "midimotion/capture/midi_input.h"
 #include "midimotion/io/raw_recording.h"
 
 namespace midimotion::python {
+
+// MIDI messages from a messages dict of columns {time_s, status, data1,
+// data2} (what MidiRecorder.poll and .messages return) or from a sequence
+// of messages, each (time_s, status, data1, data2) or an object with those
+// attributes. Throws InvalidArgument naming the key or "messages[i]".
+inline std::vector<capture::MidiMessage> midi_messages_of(const py::dict& d) {
+  for (const char* key : {"time_s", "status", "data1", "data2"})
+    if (!d.contains(key)) bad(key, "the messages dict has no '" + std::string(key) + "'");
+  using Ints = py::array_t<int, py::array::c_style | py::array::forcecast>;
+  const auto t = from_numpy<double>(d["time_s"].cast<Array>(), "time_s");
+  const auto s = from_numpy<int>(d["status"].cast<Ints>(), "status");
+  const auto a = from_numpy<int>(d["data1"].cast<Ints>(), "data1");
+  const auto b = from_numpy<int>(d["data2"].cast<Ints>(), "data2");
+  return capture::midi_messages_from_columns(t, s, a, b);
+}
+inline std::vector<capture::MidiMessage> midi_messages_of(const py::handle& messages) {
+  if (py::isinstance<py::dict>(messages)) return midi_messages_of(py::reinterpret_borrow<py::dict>(messages));
+  if (!py::isinstance<py::sequence>(messages) || py::isinstance<py::str>(messages))
+    bad("messages", "expected a messages dict (time_s, status, data1, data2) or a list of messages");
+  std::vector<double> t;
+  std::vector<int> s, a, b;
+  std::size_t i = 0;
+  for (const py::handle item : messages) {
+    const std::string field = "messages[" + std::to_string(i++) + "]";
+    try {
+      if (py::hasattr(item, "status")) {
+        t.push_back(item.attr("time_s").cast<double>());
+        s.push_back(item.attr("status").cast<int>());
+        a.push_back(item.attr("data1").cast<int>());
+        b.push_back(item.attr("data2").cast<int>());
+        continue;
+      }
+      const py::sequence m = py::reinterpret_borrow<py::sequence>(item);
+      if (!py::isinstance<py::sequence>(item) || py::len(m) != 4) bad(field, "expected (time_s, status, data1, data2)");
+      t.push_back(m[0].cast<double>());
+      s.push_back(m[1].cast<int>());
+      a.push_back(m[2].cast<int>());
+      b.push_back(m[3].cast<int>());
+    } catch (const py::error_already_set&) {
+      bad(field, "expected (time_s, status, data1, data2) numbers");
+    } catch (const py::cast_error&) {
+      bad(field, "expected (time_s, status, data1, data2) numbers");
+    }
+  }
+  return capture::midi_messages_from_columns(t, s, a, b);
+}
 
 // A device not yet handed to a recorder, with the clock it stamps on.
 struct DeviceHandle {

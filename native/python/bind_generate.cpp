@@ -30,6 +30,7 @@ namespace py = pybind11;
 namespace midimotion::python {
 
 void bind_generate_rig(py::module_& m);
+void bind_live(py::module_& m);
 
 namespace {
 
@@ -521,6 +522,7 @@ void bind_euler(py::module_& m) {
 
 void bind_generate(py::module_& m) {
   bind_generate_rig(m);
+  bind_live(m);
   m.attr("QUARTIC_SPEED_FACTOR") = generate::kQuarticSpeedFactor;
   m.attr("QUARTIC_ACCEL_FACTOR") = generate::kQuarticAccelFactor;
   m.attr("EULER_ORDERS") = py::make_tuple("XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX");

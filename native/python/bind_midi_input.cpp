@@ -33,17 +33,6 @@ py::dict messages_dict(const std::vector<MidiMessage>& m) {
   return d;
 }
 
-std::vector<MidiMessage> messages_from(const py::dict& d) {
-  for (const char* key : {"time_s", "status", "data1", "data2"})
-    if (!d.contains(key)) bad(key, "the messages dict has no '" + std::string(key) + "'");
-  using Ints = py::array_t<int, py::array::c_style | py::array::forcecast>;
-  const auto t = from_numpy<double>(d["time_s"].cast<Array>(), "time_s");
-  const auto s = from_numpy<int>(d["status"].cast<Ints>(), "status");
-  const auto a = from_numpy<int>(d["data1"].cast<Ints>(), "data1");
-  const auto b = from_numpy<int>(d["data2"].cast<Ints>(), "data2");
-  return midi_messages_from_columns(t, s, a, b);
-}
-
 MidiTakeOptions take_options(double begin_s, py::object end_s, double bpm, int tpq, int numerator, int denominator,
                              const std::string& name) {
   MidiTakeOptions o;
@@ -70,7 +59,7 @@ FakeMidiOptions fake_options(py::object script, double jitter_s, std::uint64_t s
                              bool interleave_realtime, bool send_sysex, double disconnect_at_s, double duration_s,
                              bool realtime) {
   FakeMidiOptions o;
-  o.script = script.is_none() ? fake_midi_script() : messages_from(script.cast<py::dict>());
+  o.script = script.is_none() ? fake_midi_script() : midi_messages_of(script.cast<py::dict>());
   o.jitter_s = jitter_s;
   o.seed = seed;
   o.running_status = running_status;
@@ -143,7 +132,7 @@ void bind_midi_devices(py::module_& m) {
   m.def("midi_song",
         [](const py::dict& messages, double begin_s, py::object end_s, double bpm, int tpq, int numerator,
            int denominator, const std::string& name) {
-          const auto msgs = messages_from(messages);
+          const auto msgs = midi_messages_of(messages);
           const auto o = take_options(begin_s, end_s, bpm, tpq, numerator, denominator, name);
           py::gil_scoped_release nogil;
           return song_from_midi(msgs, o);
