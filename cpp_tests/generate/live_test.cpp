@@ -9,11 +9,10 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Geometry>
-
 #include "midimotion/core/error.h"
 #include "midimotion/core/math.h"
 #include "midimotion/core/rng.h"
+#include "midimotion/generate/bvh_arms.h"
 #include "midimotion/generate/model_generation.h"
 #include "midimotion/generate/quartic.h"
 #include "midimotion/music/causal_features.h"
@@ -359,57 +358,30 @@ midimotion::learn::Model made_up_model(std::uint64_t seed = 3) {
   return m;
 }
 
-// A made-up 12 s track with chords (some rolled), rests and loudness changes.
+// A made-up 12 s track: phrases of arpeggiated chords (their notes 4 ms
+// apart) and single notes, louder and softer, with a rest between phrases.
 core::NoteArrays made_up_track(std::uint64_t seed = 8) {
   core::Rng rng(seed);
   core::NoteArrays n;
-  double t = 0.3;
-  while (t < 12.0) {
-    const int chord = rng.uniform() < 0.3 ? 3 : 1;
-    const int base = 48 + static_cast<int>(rng.below(30));
-    const double len = 0.1 + 0.6 * rng.uniform();
-    for (int c = 0; c < chord; ++c)
-      n.push_back(t + 0.004 * c, t + len, base + 4 * c, 30 + static_cast<int>(rng.below(97)), 0);
-    t += 0.12 + (rng.uniform() < 0.1 ? 1.5 : 0.4) * rng.uniform();
+  for (double phrase = 0.3; phrase < 12.0; phrase += 2.6 + rng.uniform()) {
+    const int root = 45 + static_cast<int>(rng.below(24));
+    double t = phrase;
+    for (int k = 0; k < 6; ++k, t += 0.18 + 0.25 * rng.uniform()) {
+      const int voices = k % 3 == 0 ? 3 : 1;
+      const double hold = 0.08 + 0.5 * rng.uniform();
+      const int loud = 40 + static_cast<int>(rng.below(80));
+      for (int v = 0; v < voices; ++v) n.push_back(t + 0.004 * v, t + hold, root + 2 * k + 3 * v, loud, 0);
+    }
   }
   return n;
 }
 
-core::Mat4 rest_bone(const core::Vec3& head, const core::Vec3& tail, const core::Vec3& roll) {
-  const core::Vec3 y = (tail - head).normalized();
-  const core::Vec3 x = y.cross(roll).normalized();
-  core::Mat4 m = core::Mat4::Identity();
-  m.block<3, 1>(0, 0) = x;
-  m.block<3, 1>(0, 1) = y;
-  m.block<3, 1>(0, 2) = x.cross(y);
-  m.block<3, 1>(0, 3) = head;
-  return m;
-}
-
-// A character facing -Y, Z up, arms out, metres; the bones' rotation modes
-// mixed (quaternions and Euler orders).
+// The BVH skeleton's rig (body frame Y up, generate/bvh_arms.h) with its
+// bones' rotation modes mixed: quaternions and Euler orders.
 mg::RigAtRest made_up_rig() {
-  mg::RigAtRest rig;
+  mg::RigAtRest rig = mg::bvh_arms_rig({0.62, 0.58});
   const char* modes[7] = {"XYZ", "QUATERNION", "XYZ", "YXZ", "QUATERNION", "ZXY", "XZY"};
-  rig.bones[mg::kChest].rest = rest_bone({0, 0, 1.2}, {0, 0, 1.5}, {1, 0, 0});
-  rig.bones[mg::kChest].length = 0.3;
-  for (int side = 0; side < 2; ++side) {
-    const double sx = side == 0 ? 1.0 : -1.0;
-    const core::Vec3 joints[4] = {{sx * 0.18, 0.0, 1.4}, {sx * 0.47, 0.02, 1.4}, {sx * 0.74, 0.04, 1.4},
-                                  {sx * 0.84, 0.06, 1.4}};
-    for (int b = 0; b < 3; ++b) {
-      mg::RigBone& bone = rig.bones[mg::arm_role(side, b)];
-      bone.rest = rest_bone(joints[b], joints[b + 1], {0, 0, 1});
-      bone.length = (joints[b + 1] - joints[b]).norm();
-      bone.parent_rest = b == 0 ? rig.bones[mg::kChest].rest : rig.bones[mg::arm_role(side, b - 1)].rest;
-    }
-  }
-  for (int role = 0; role < mg::kRigRoles; ++role) {
-    mg::RigBone& bone = rig.bones[role];
-    bone.pose = bone.rest;
-    bone.parent_pose = bone.parent_rest;
-    bone.rotation_mode = modes[role];
-  }
+  for (int role = 0; role < mg::kRigRoles; ++role) rig.bones[role].rotation_mode = modes[role];
   return rig;
 }
 
@@ -615,6 +587,8 @@ TEST(LiveDance, BonesEqualTheOfflineSolveOfTheSameTargets) {
       const core::RowMatrix& offline = r.modes[k] == "QUATERNION" ? s.quaternion[b] : s.euler[b];
       const auto diff = (r.bones[k].topRows(n - 1) - offline.topRows(n - 1)).cwiseAbs().maxCoeff();
       EXPECT_LE(diff, 1e-12) << mg::rig_role_name(k + 1);
+      const double range = (r.bones[k].colwise().maxCoeff() - r.bones[k].colwise().minCoeff()).maxCoeff();
+      EXPECT_GT(range, 0.01) << mg::rig_role_name(k + 1) << " hardly moves";
     }
   }
 }
