@@ -548,6 +548,20 @@ TEST(LiveDance, FeedTakesNoteOnsOffsAndZeroVelocityOnsAsOffs) {
   // The same messages again, now behind the computed frames: all late.
   EXPECT_EQ(fed.feed({{1.0, 0x90, 62, 70}, {2.0, 0x80, 62, 0}}), 2);
   EXPECT_EQ(fed.late(), 2);
+  // Before any frame, only a time before 0 is late (moved to 0); one
+  // before the previous event is moved to its time.
+  mg::LiveDance fresh(model, live_params());
+  EXPECT_TRUE(fresh.note_on(-0.5, 60, 90));
+  EXPECT_FALSE(fresh.note_on(0.0, 62, 90));
+  EXPECT_FALSE(fresh.note_on(0.4, 64, 90));
+  EXPECT_TRUE(fresh.note_off(0.2, 60));
+  EXPECT_EQ(fresh.late(), 2);
+  mg::LiveDance same(model, live_params());
+  for (int pitch : {60, 62, 64}) same.note_on(pitch == 64 ? 0.4 : 0.0, pitch, 90);
+  same.note_off(0.4, 60);
+  fresh.advance(2.0);
+  same.advance(2.0);
+  expect_same_result(fresh.result(), same.result(), 0.0);
 }
 
 TEST(LiveDance, AHandNotTrainedRestsAtItsCentre) {

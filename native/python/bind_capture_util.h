@@ -1,5 +1,6 @@
 // Helpers shared by the capture binding files (bind_capture.cpp for trackers,
-// bind_midi_input.cpp for MIDI): device handles, device info, enumeration,
+// bind_midi_input.cpp for MIDI; bind_live.cpp takes MIDI messages through
+// them too): device handles, device info, enumeration,
 // replay sources, waiting on a recorder thread, and MIDI messages in.
 // Conversion only.
 #pragma once

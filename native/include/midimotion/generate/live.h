@@ -3,6 +3,8 @@
 // events as they come and computes frame after frame from what has been
 // heard; causal_run is a LiveDance fed a whole file.
 //
+// (Sources: src/generate/live_hand.cpp for LiveHand, live.cpp for the rest.)
+//
 // LiveHand is one hand's causal generator (generator.h's steps, each made
 // from the frames so far). Per frame i, at music time t = i / fps, it takes
 // the networks' outputs at that frame and the phrase index of the frame,
@@ -26,8 +28,10 @@
 //  4. Axes (step 4): r primary axes drawn at the start; a new axis with a
 //     new sigma_theta when the frame's phrase index differs from the held
 //     axis's (hold_axis_per_phrase and a phrase index >= 0) or else when
-//     the peak time t_p enters a new axis_hold_s interval; theta ~
-//     N(theta_k, sigma_theta^2). Elevation as step 5 (its own stream).
+//     the hand's way to the peak starts (at max(t, time of the last control
+//     point)) in a new axis_hold_s interval: the peak's own time depends on
+//     its direction, through T_seg (6). theta ~ N(theta_k, sigma_theta^2).
+//     Elevation as step 5 (its own stream).
 //  5. Control points: the peak point centre + peak_offset(dist, theta, phi)
 //     at t_p = max(t, time of the last control point) + T_seg, and the
 //     minimum after it at t_p + T_seg, along the peak's direction at
@@ -75,7 +79,7 @@
 //    or after its time is computed (the music stream takes it then), so
 //    events given early and events given on time make the same dance.
 //  - The history (positions, bone values, peaks, control points) is kept,
-//    so a take can be saved as an Action.
+//    so a take can be keyed afterwards.
 #pragma once
 
 #include <array>
