@@ -18,8 +18,8 @@ and records (RESULTS.json); the test asserts on the record:
   songs and Actions afterwards;
 - ``ticks``: when a separate app timer fired (gaps show a blocked UI thread).
 
-Scenarios: ``esc`` (the fake keyboard's default script; Esc 2 s into the
-dance; notes and motion kept) and ``right_click`` (a right-click 1 s in;
+Scenarios: ``esc`` (the fake keyboard's default script; Esc 4 s into the
+dance; notes and motion kept) and ``right_click`` (a right-click 3.5 s in;
 nothing kept). Exit status: 0 when all ran (the driver quits), 1 when it
 raised, 2 when the watchdog stopped a stuck run.
 """
@@ -89,7 +89,8 @@ def setup_scene():
     bpy.context.view_layer.objects.active = obj
     obj.select_set(True)
     train_model(scene)
-    scene.midimotion_live.model = "tiny"
+    # The tiny model's left hand makes its first peak 2.5 s into the fake's script.
+    scene.midimotion_live.model, scene.midimotion_live.speed = "tiny", "fast"
     p = scene.midimotion_midi_record
     p.source, p.bpm, p.render_sound = "fake", 120.0, False
 
@@ -154,9 +155,9 @@ def scenario(name, stop_event, stop_after_s, keep):
 def flow():
     setup_scene()
     yield 0.5
-    yield from scenario("esc", "ESC", 2.0, keep=True)
+    yield from scenario("esc", "ESC", 4.0, keep=True)
     yield 0.3
-    yield from scenario("right_click", "RIGHTMOUSE", 1.0, keep=False)
+    yield from scenario("right_click", "RIGHTMOUSE", 3.5, keep=False)
     write()
     bpy.context.preferences.view.use_save_prompt = False
     bpy.ops.wm.quit_blender()
