@@ -14,9 +14,10 @@ that frame. Measured through the binding, as the add-on calls it, with the
 rig's IK (the BVH writer's arm skeleton) and without. The model is a small
 one trained with the causal preset on the bundled synthetic example set:
 the cost does not depend on what it learned, only on its size (the default
-6 hidden units). Reported: median and worst over the note groups, the frame
-alone (frames without a note), and the ratio budget / measured (above 1:
-within the frame budget of 1/fps).
+6 hidden units). Reported: median, 99th percentile and worst over the note
+groups, the same for a frame alone (frames without a note), and the ratio
+budget / measured (above 1: within the frame budget of 1/fps). The worst
+case on a shared machine is mostly the scheduler's (a preempted call).
 """
 
 import argparse
@@ -48,9 +49,9 @@ def small_causal_model(fps):
 
 
 def densest_track(path):
-    song = _core.io.read_midi(path)
-    tracks = [t for t in song.tracks if np.asarray(t.notes.onset_s).size]
-    return max(tracks, key=lambda t: np.asarray(t.notes.onset_s).size)
+    """(index, track) of the file's track with most notes."""
+    tracks = list(enumerate(_core.io.read_midi(path).tracks))
+    return max(tracks, key=lambda it: np.asarray(it[1].notes.onset_s).size)
 
 
 def note_groups(notes, fps):
@@ -100,8 +101,11 @@ def measure(model, notes, fps, rig):
 
 
 def line(what, seconds, budget):
-    med, worst = float(np.median(seconds)), float(np.max(seconds))
-    return "| %s | %.3f ms | %.0fx | %.3f ms | %.0fx |" % (what, med * 1e3, budget / med, worst * 1e3, budget / worst)
+    """A table row: median, 99th percentile and worst, each with budget / measured."""
+    cells = []
+    for value in (np.median(seconds), np.percentile(seconds, 99), np.max(seconds)):
+        cells.append("%.3f ms | %.0fx" % (value * 1e3, budget / value))
+    return "| %s | %s |" % (what, " | ".join(cells))
 
 
 def main():
@@ -115,17 +119,18 @@ def main():
         print("skipped: the shared MIDI file %s is not there (../shared/data/midi beside the checkout, or "
               "MIDIMOTION_SHARED_MIDI)" % args.file)
         return
-    track = densest_track(path)
+    index, track = densest_track(path)
     budget = 1.0 / args.fps
     model = small_causal_model(args.fps)
     rig = _core.generate.RigAtRest.bvh_arms((0.6, 0.6))
-    rows = ["| path | note to frame, median | budget / median | worst | budget / worst |", "|---|---:|---:|---:|---:|"]
+    rows = ["| path | median | budget / median | 99th percentile | budget / p99 | worst | budget / worst |",
+            "|---|---:|---:|---:|---:|---:|---:|"]
     for name, r in (("with the rig's IK", rig), ("hands only", None)):
         groups, plain, dance = measure(model, track.notes, args.fps, r)
         rows.append(line("%s: a note-on to its frame" % name, groups, budget))
         rows.append(line("%s: a frame without notes" % name, plain, budget))
-    print("%s, track %r: %d notes in %d groups over %.1f s; %d frames at %g fps (budget %.2f ms)"
-          % (args.file, track.name, np.asarray(track.notes.onset_s).size, len(groups), dance.time_s, dance.frames,
+    print("%s, track %d: %d notes in %d groups over %.1f s; %d frames at %g fps (budget %.2f ms)"
+          % (args.file, index, np.asarray(track.notes.onset_s).size, len(groups), dance.time_s, dance.frames,
              args.fps, budget * 1e3))
     print("\n".join(rows))
 
