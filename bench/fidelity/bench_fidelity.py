@@ -113,6 +113,10 @@ VARIANTS = {
     "fidelity, decay selected": {"preset": "fidelity", "select": True},
     "fidelity, 1000 it.": {"preset": "fidelity", "learn": {"max_iterations": 1000}},
     "fidelity, 10 hidden, 1000 it.": {"preset": "fidelity", "learn": {"max_iterations": 1000, "hidden_units": 10}},
+    # The causal networks through the offline generator (whole-file peak rule): separates
+    # what the causal inputs cost from what deciding each peak live costs.
+    "causal, generated offline": {"preset": "causal"},
+    "causal, peak power 1": {"preset": "causal", "live": True, "generate": {"peak_power": 1.0}},
 }
 
 
