@@ -295,6 +295,46 @@ TEST(ArmIk, QuaternionsAndEulersAreContinuous) {
   }
 }
 
+// A solve that goes on from an earlier one (live mode): given the earlier
+// solve's elbow side at its first frame, the frames after it are the
+// earlier solve's, side hysteresis included.
+TEST(ArmIk, AGivenFirstElbowSideContinuesAnEarlierSolve) {
+  core::Rng rng(12);
+  const TestRig tr = make_rig(core::Mat3::Identity(), core::Vec3::Zero(), 1.0, true, rng);
+  const core::Vec3 sh = pos(tr.rig.upper_arm);
+  const int n = 600;
+  core::Positions t(n, 3);
+  for (int i = 0; i < n; ++i) {  // sweeps in front and to the side, fingers often near horizontal
+    const double a = 2 * kPi * i / n;
+    t.row(i) = (sh + 0.5 * core::Vec3(0.5 + 0.4 * std::cos(3 * a), 0.15 * std::sin(5 * a), -0.6 * std::sin(a)))
+                   .transpose();
+  }
+  mg::ArmSolveOptions opt;
+  opt.wrist_exaggeration = 0.4;
+  const auto whole = mg::solve_arm(tr.rig, t, core::RowMatrix(), opt);
+  int kept_by_hysteresis = 0;
+  for (int k = 1; k < n - 2; k += 3) {
+    mg::ArmSolveOptions from_k = opt;
+    from_k.first_elbow_side = whole.elbow_side[k];
+    const auto rest = mg::solve_arm(tr.rig, t.bottomRows(n - k), core::RowMatrix(), from_k);
+    ASSERT_EQ(rest.elbow_side, whole.elbow_side.tail(n - k)) << "from frame " << k;
+    // Row 0's roll is one-sided here, central in the whole solve; the rows after agree.
+    EXPECT_LE((rest.elbow.bottomRows(n - k - 1) - whole.elbow.bottomRows(n - k - 1)).cwiseAbs().maxCoeff(), 1e-12);
+    from_k.first_elbow_side = -whole.elbow_side[k];
+    const auto other = mg::solve_arm(tr.rig, t.bottomRows(n - k), core::RowMatrix(), from_k);
+    if (other.elbow_side[1] != whole.elbow_side[k + 1]) ++kept_by_hysteresis;
+  }
+  EXPECT_GT(kept_by_hysteresis, 0) << "the path never has near-horizontal fingers";
+  mg::ArmSolveOptions bad = opt;
+  bad.first_elbow_side = 0.5;
+  try {
+    mg::solve_arm(tr.rig, t, core::RowMatrix(), bad);
+    ADD_FAILURE() << "0.5 was taken";
+  } catch (const midimotion::core::Error& e) {
+    EXPECT_EQ(e.where().field, "first_elbow_side");
+  }
+}
+
 TEST(Euler, RoundTripsInEveryOrder) {
   core::Rng rng(13);
   for (int o = 0; o < 6; ++o) {
