@@ -298,17 +298,27 @@ TEST(ArmIk, QuaternionsAndEulersAreContinuous) {
 // A solve that goes on from an earlier one (live mode): given the earlier
 // solve's elbow side at its first frame, the frames after it are the
 // earlier solve's, side hysteresis included.
+namespace {
+
+// n targets sweeping in front of and beside `shoulder`, the fingers often
+// near horizontal.
+core::Positions sweeps(const core::Vec3& shoulder, int n) {
+  core::Positions t(n, 3);
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * kPi * i / n;
+    const core::Vec3 d(0.5 + 0.4 * std::cos(3 * a), 0.15 * std::sin(5 * a), -0.6 * std::sin(a));
+    t.row(i) = (shoulder + 0.5 * d).transpose();
+  }
+  return t;
+}
+
+}  // namespace
+
 TEST(ArmIk, AGivenFirstElbowSideContinuesAnEarlierSolve) {
   core::Rng rng(12);
   const TestRig tr = make_rig(core::Mat3::Identity(), core::Vec3::Zero(), 1.0, true, rng);
-  const core::Vec3 sh = pos(tr.rig.upper_arm);
   const int n = 600;
-  core::Positions t(n, 3);
-  for (int i = 0; i < n; ++i) {  // sweeps in front and to the side, fingers often near horizontal
-    const double a = 2 * kPi * i / n;
-    t.row(i) = (sh + 0.5 * core::Vec3(0.5 + 0.4 * std::cos(3 * a), 0.15 * std::sin(5 * a), -0.6 * std::sin(a)))
-                   .transpose();
-  }
+  const core::Positions t = sweeps(pos(tr.rig.upper_arm), n);
   mg::ArmSolveOptions opt;
   opt.wrist_exaggeration = 0.4;
   const auto whole = mg::solve_arm(tr.rig, t, core::RowMatrix(), opt);
