@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "midimotion/core/error.h"
-#include "midimotion/core/rng.h"
+#include "music/made_up_tracks.h"
 
 namespace mm = midimotion;
 using mm::core::MusicParams;
@@ -32,21 +32,8 @@ MusicParams causal(int cues = 1, int normalise = 0) {
   return p;
 }
 
-// A made-up 20 s track with chords (some rolled), rests, leaps and loudness changes.
-NoteArrays random_track(std::uint64_t seed) {
-  mm::core::Rng rng(seed);
-  NoteArrays n;
-  double t = 0.3;
-  while (t < 20.0) {
-    const int chord = rng.uniform() < 0.3 ? 3 : 1;
-    const int base = 48 + static_cast<int>(rng.below(30));
-    const double len = 0.1 + 0.6 * rng.uniform();
-    for (int c = 0; c < chord; ++c)
-      n.push_back(t + 0.004 * c, t + len, base + 4 * c, 30 + static_cast<int>(rng.below(97)), 0);
-    t += 0.12 + (rng.uniform() < 0.1 ? 1.5 : 0.4) * rng.uniform();
-  }
-  return n;
-}
+// A made-up 20 s track whose chords are rolled over 8 ms.
+NoteArrays random_track(std::uint64_t seed) { return mm::test::random_track(seed, 0.004); }
 
 // The notes as known at time t: onsets after t gone, offsets after t unknown (far away).
 NoteArrays known_at(const NoteArrays& n, double t) {
