@@ -213,6 +213,19 @@ def test_poll_says_why_not(make_rigs, model_json):
     assert _live().why_not(bpy.context) == "Select the armature to dance"
 
 
+def test_record_midi_waits_while_a_live_dance_runs(make_rigs, model_json):
+    midi_record = importlib.import_module(ADDON + ".blender.midi_record")
+    _scene(make_rigs, model_json)
+    live = _live()
+    assert midi_record.why_not(bpy.context) != "A live dance is running"
+    live.state["modal"] = True
+    try:
+        assert midi_record.why_not(bpy.context) == "A live dance is running"
+        assert not bpy.ops.midimotion.midi_record.poll()
+    finally:
+        live.state["modal"] = False
+
+
 def test_the_panel_draws_with_this_blenders_layout(make_rigs, model_json):
     from test_compat import _Layout
 

@@ -65,6 +65,18 @@ def close_input():
         s.stop()
 
 
+def why_not(context):
+    """Why Record MIDI cannot start now ('' when it can), for the operator's poll."""
+    from . import live  # live builds on this module
+
+    if state["modal"]:
+        return "A take is being recorded"
+    if live.state["modal"]:
+        return "A live dance is running"
+    why = target(context)[2]
+    return why[:1].upper() + why[1:]
+
+
 def target(context):
     """(armature, Action, why not): what the take plays; `why` is '' when both are there."""
     action = context.scene.midimotion_midi_record.action

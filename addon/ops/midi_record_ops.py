@@ -39,8 +39,7 @@ class MIDIMOTION_OT_midi_record(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        why = "A take is being recorded" if midi_record.state["modal"] else midi_record.target(context)[2]
-        return poll_message(cls, why[:1].upper() + why[1:])
+        return poll_message(cls, midi_record.why_not(context))
 
     def invoke(self, context, event):
         try:
