@@ -268,9 +268,6 @@ LiveResult causal_run(const learn::Model& model, const core::NoteArrays& notes, 
                       Eigen::Index frames, int program, const core::Meter* meter, const RigAtRest* rig) {
   LiveDance dance(model, params, program, meter ? *meter : notes.meter, rig);
   const double fps = dance.fps();
-  const std::size_t n_notes = notes.size();
-  if (notes.offset_s.size() != n_notes || notes.pitch.size() != n_notes || notes.velocity.size() != n_notes)
-    core::throw_invalid_argument("notes", "onset_s, offset_s, pitch and velocity must have the same length");
   const std::vector<music::NoteEvent> events = music::note_events(notes);
   const Eigen::Index n = music::causal_frames(notes, fps, frames);
   const double end_s = static_cast<double>(n - 1) / fps;  // the last frame's time

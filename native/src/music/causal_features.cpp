@@ -504,6 +504,9 @@ void CausalMusic::record(Features& out) const {
 }
 
 std::vector<NoteEvent> note_events(const core::NoteArrays& notes) {
+  const std::size_t n = notes.size();
+  if (notes.offset_s.size() != n || notes.pitch.size() != n || notes.velocity.size() != n)
+    core::throw_invalid_argument("notes", "onset_s, offset_s, pitch and velocity must have the same length");
   std::vector<NoteEvent> ev;
   ev.reserve(2 * notes.size());
   for (std::size_t i = 0; i < notes.size(); ++i) {
@@ -539,12 +542,8 @@ Eigen::Index causal_frames(const core::NoteArrays& notes, double fps, Eigen::Ind
 
 Features extract_causal_features(const core::NoteArrays& notes, int program, const core::MusicParams& params,
                                  double fps, Eigen::Index frames) {
-  const std::size_t n = notes.size();
-  if (notes.offset_s.size() != n || notes.pitch.size() != n || notes.velocity.size() != n)
-    core::throw_invalid_argument("notes", "onset_s, offset_s, pitch and velocity must have the same length");
-  CausalMusic stream(params, program, fps, notes.meter);
-  if (frames < -1) core::throw_invalid_argument("frames", "must be -1 (cover the notes) or >= 0");
   const std::vector<NoteEvent> ev = note_events(notes);
+  CausalMusic stream(params, program, fps, notes.meter);
   frames = causal_frames(notes, fps, frames);
   Features f;
   f.fps = fps;
@@ -565,7 +564,7 @@ Features extract_causal_features(const core::NoteArrays& notes, int program, con
     f.loudness[i] = stream.loudness();
   }
   stream.record(f);
-  if (n == 0) f.warnings.push_back({"the track has no notes: every feature is 0 or the cap", {}});
+  if (notes.empty()) f.warnings.push_back({"the track has no notes: every feature is 0 or the cap", {}});
   return f;
 }
 

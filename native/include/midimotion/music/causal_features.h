@@ -143,8 +143,8 @@ struct NoteEvent {
   std::size_t note;  // index into the NoteArrays
 };
 // Every note's on and off in time order: at equal times onsets first, then
-// by pitch, then by note index. Throws kInvalidArgument ("notes[i]") unless
-// 0 <= onset <= offset, both finite.
+// by pitch, then by note index. Throws kInvalidArgument ("notes") when the
+// arrays' lengths differ, ("notes[i]") unless 0 <= onset <= offset, both finite.
 std::vector<NoteEvent> note_events(const core::NoteArrays& notes);
 // The frame count of a causal run over `notes`: `frames` checked, or for
 // -1 ceil(last offset * fps) + 1 (0 without notes), as extract_features.
