@@ -631,6 +631,9 @@ TEST(LiveDance, ErrorsNameTheField) {
   core::GenerateParams bad = live_params();
   bad.fps = 0.0;
   EXPECT_EQ(error_field([&] { mg::LiveDance x(model, bad); }), "GenerateParams.fps");
+  auto onsets = model;
+  onsets.learn.peak_rows = 1;  // its peak(t) needs the whole file's onsets
+  EXPECT_EQ(error_field([&] { mg::LiveDance x(onsets, live_params()); }), "model.learn.peak_rows");
   EXPECT_EQ(error_field([&] { mg::causal_run(model, made_up_track(), live_params(), -2); }), "frames");
   core::NoteArrays reversed;
   reversed.push_back(2.0, 1.0, 60, 90, 0);

@@ -2,10 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <vector>
 #include <nlohmann/json.hpp>
 
 #include "midimotion/core/error.h"
@@ -170,6 +172,83 @@ TEST(Train, RefusesUnusableData) {
   EXPECT_THROW(train(made_up_pieces(), made_up_stats(), {}, {}, bad), core::Error);
 }
 
+// Every 7th frame an onset group, some of them in the trimmed start.
+std::vector<PieceData> pieces_with_onsets() {
+  auto pieces = made_up_pieces();
+  for (auto& pd : pieces)
+    for (Eigen::Index i = 0; i < pd.spatial.rows(); i += 7) pd.onset_frames.push_back(i);
+  return pieces;
+}
+
+TEST(Train, PeakRowsOneTrainsTheTemporalNetworkOnTheUsableOnsetFramesOnly) {
+  const auto pieces = pieces_with_onsets();
+  core::LearnParams lp = quick();
+  lp.peak_rows = 1;
+  const Model onsets = train(pieces, made_up_stats(), {}, {}, lp);
+  // The reference: every-frame training on examples whose only usable frames
+  // are the usable onset frames gives the same temporal network, bit for bit.
+  auto reduced = pieces;
+  std::array<long, 2> rows{0, 0};
+  for (auto& pd : reduced)
+    for (int h = 0; h < 2; ++h) {
+      HandTargetData& ht = h == 0 ? pd.left : pd.right;
+      for (Eigen::Index i = 0; i < static_cast<Eigen::Index>(ht.valid.size()); ++i) {
+        ht.valid[i] = ht.valid[i] && i % 7 == 0;
+        rows[h] += ht.valid[i];
+      }
+    }
+  const Model reference = train(reduced, made_up_stats(), {}, {}, quick());
+  const Model every_frame = train(pieces, made_up_stats(), {}, {}, quick());
+  for (int h = 0; h < 2; ++h) {
+    EXPECT_EQ(onsets.hand(h).temporal.w1, reference.hand(h).temporal.w1);
+    EXPECT_EQ(onsets.hand(h).temporal.w2, reference.hand(h).temporal.w2);
+    EXPECT_EQ(onsets.hand(h).temporal_norm.mean, reference.hand(h).temporal_norm.mean);
+    // The spatial network still learns from every usable frame.
+    EXPECT_EQ(onsets.hand(h).spatial.w1, every_frame.hand(h).spatial.w1);
+  }
+  EXPECT_EQ(onsets.report.left.temporal.rows, rows[0]);
+  EXPECT_EQ(onsets.report.right.temporal.rows, rows[1]);
+  EXPECT_EQ(onsets.report.left.spatial.rows, 260 + 310);
+  EXPECT_EQ(onsets.learn.peak_rows, 1);
+}
+
+// The error train() throws, or a failure.
+core::Error train_error(const std::vector<PieceData>& pieces, const core::MusicParams& music,
+                        const core::LearnParams& learn) {
+  try {
+    train(pieces, made_up_stats(), music, {}, learn);
+  } catch (const core::Error& e) {
+    return e;
+  }
+  ADD_FAILURE() << "trained";
+  return core::Error(core::ErrorKind::kUnsupported, "none");
+}
+
+TEST(Train, PeakRowsOneRefusesCausalInputsBadOnsetFramesAndNoOnsetOnAUsableFrame) {
+  core::LearnParams lp = quick();
+  lp.peak_rows = 1;
+  core::MusicParams causal;
+  causal.causal = 1;
+  core::Error e = train_error(pieces_with_onsets(), causal, lp);
+  EXPECT_EQ(e.kind(), core::ErrorKind::kInvalidArgument);
+  EXPECT_EQ(e.where().field, "learn.peak_rows");
+  for (const std::vector<Eigen::Index>& bad : {std::vector<Eigen::Index>{5, 3}, std::vector<Eigen::Index>{1000},
+                                               std::vector<Eigen::Index>{4, 4}}) {
+    auto pieces = pieces_with_onsets();
+    pieces[1].onset_frames = bad;
+    e = train_error(pieces, {}, lp);
+    EXPECT_EQ(e.kind(), core::ErrorKind::kInvalidArgument);
+    EXPECT_EQ(e.where().field, "pieces[1].onset_frames");
+  }
+  auto trimmed = made_up_pieces();
+  for (auto& pd : trimmed) pd.onset_frames = {0, 10, 39};  // all in the trimmed start
+  e = train_error(trimmed, {}, lp);
+  EXPECT_EQ(e.kind(), core::ErrorKind::kInvalidData);
+  EXPECT_EQ(e.where().field, "left");
+  lp.peak_rows = 2;
+  EXPECT_EQ(train_error(pieces_with_onsets(), {}, lp).where().field, "LearnParams.peak_rows");
+}
+
 // ---- JSON ------------------------------------------------------------------
 
 TEST(ModelJson, RoundTripIsExact) {
@@ -248,12 +327,18 @@ TEST(ModelJson, FileWithoutTheLaterFieldsIsAThesisModel) {
   doc["music"].erase("note_cues");
   doc["music"].erase("piece_normalise");
   doc["learn"].erase("preset");
+  doc["learn"].erase("peak_rows");
   const Model back = model_from_json(doc.dump(), "old.json");
+  EXPECT_EQ(back.learn.peak_rows, 0);
   EXPECT_EQ(back.music.note_cues, 0);
   EXPECT_EQ(back.music.piece_normalise, 0);
   EXPECT_EQ(back.learn.preset, 0);
   EXPECT_EQ(back.left.spatial.w1, m.left.spatial.w1);
   expect_refused([](json& d) { d["music"]["note_cues"] = 2; }, "music.note_cues");
+  expect_refused([](json& d) { d["learn"]["peak_rows"] = 2; }, "learn.peak_rows");
+  Model onsets = m;
+  onsets.learn.peak_rows = 1;
+  EXPECT_EQ(model_from_json(model_to_json(onsets), "new.json").learn.peak_rows, 1);
 }
 
 TEST(Train, NoteCuesWidenBothNetworksAndTheModelChecksTheWidth) {

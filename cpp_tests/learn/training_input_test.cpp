@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <vector>
+
 #include "midimotion/core/error.h"
 
 namespace midimotion::learn {
@@ -79,6 +82,33 @@ TEST(TrainingInput, KeepFramesClearsValidAndEmptiesAHandLeftWithout) {
   EXPECT_TRUE(k.right.valid.empty());  // its valid frames 1 and 3 are both masked
   EXPECT_THROW(keep_frames(p, {1, 0}), core::Error);
   EXPECT_TRUE(keep_frames(HandTargetData{}, {1, 0}).valid.empty());  // nothing to restrict
+}
+
+TEST(TrainingInput, OnsetFramesRoundEachTimeToItsFrameOnceInsideTheGrid) {
+  // 10 fps, 5 frames: 0.04 -> 0, 0.06 and 0.14 -> 1 (once), 0.25 -> 3 (half
+  // up, as std::round), -0.2 and 0.5 outside.
+  const std::vector<Eigen::Index> expected = {0, 1, 3};
+  EXPECT_EQ(onset_frames({-0.2, 0.04, 0.06, 0.14, 0.25, 0.5}, 10.0, 5), expected);
+  EXPECT_TRUE(onset_frames({}, 10.0, 5).empty());
+  for (const std::vector<double>& bad : {std::vector<double>{0.3, 0.2}, std::vector<double>{0.1, NAN}}) {
+    try {
+      onset_frames(bad, 10.0, 5);
+      ADD_FAILURE() << "accepted";
+    } catch (const core::Error& e) {
+      EXPECT_EQ(e.kind(), core::ErrorKind::kInvalidArgument);
+      EXPECT_EQ(e.where().field, "onsets_s");
+    }
+  }
+}
+
+TEST(TrainingInput, KeepFramesKeepsTheOnsetFrames) {
+  Columns c(4);
+  PieceData pd;
+  pd.spatial = core::RowMatrix::Zero(4, 2);
+  pd.temporal = core::RowMatrix::Zero(4, 2);
+  pd.left = hand_target_data(c.view(), 4);
+  pd.onset_frames = {1, 3};
+  EXPECT_EQ(keep_frames(pd, {1, 1, 0, 0}).onset_frames, pd.onset_frames);
 }
 
 }  // namespace

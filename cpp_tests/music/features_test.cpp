@@ -140,6 +140,19 @@ TEST(MusicFeatures, ChordTakesHighestPitchAndSumsLoudness) {
   EXPECT_EQ(g.phrases.size(), 1u);
 }
 
+TEST(MusicFeatures, OnsetGroupsAreTheFirstOnsetOfEachChordOfTheWholeTrack) {
+  // A chord rolled within 20 ms is one group; 30 ms later is another. Causal
+  // features, computed from the whole file in training, list the same.
+  const auto n = notes({{0.5, 1.5, 60, 64}, {0.505, 1.5, 64, 64}, {0.515, 1.5, 67, 64},
+                        {0.55, 1.5, 72, 64}, {2.0, 2.5, 62, 64}});
+  MusicParams p;
+  const std::vector<double> expected = {0.5, 0.55, 2.0};
+  EXPECT_EQ(mm::music::extract_features(n, 0, p, 10.0, -1).onset_groups_s, expected);
+  p.causal = 1;
+  EXPECT_EQ(mm::music::extract_features(n, 0, p, 10.0, -1).onset_groups_s, expected);
+  EXPECT_TRUE(mm::music::extract_features(NoteArrays{}, 0, MusicParams{}, 10.0, 5).onset_groups_s.empty());
+}
+
 TEST(MusicFeatures, TrillUnsmoothedHasPeaksSmoothedHasNone) {
   MusicParams p;
   p.contour_smoothing_s = 0.0;

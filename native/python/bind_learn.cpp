@@ -9,11 +9,13 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <string>
 
 #include "bind_util.h"
 #include "midimotion/core/error.h"
 #include "midimotion/core/rng.h"
+#include "midimotion/generate/model_generation.h"
 #include "midimotion/learn/mlp.h"
 #include "midimotion/learn/model.h"
 #include "midimotion/learn/scg.h"
@@ -151,6 +153,16 @@ learn::Objective python_objective(py::object f) {
 }
 
 
+py::dict prediction_dict(const learn::Prediction& p) {
+  py::dict d;
+  d["peak"] = p.peak;
+  d["mu_m"] = p.mu_m;
+  d["sigma_m"] = p.sigma_m;
+  d["mu_v"] = p.mu_v;
+  d["sigma_v"] = p.sigma_v;
+  return d;
+}
+
 // One piece's training input from a PieceData object or a dict (see train).
 learn::PieceData piece_arg(const py::handle& obj, std::size_t index) {
   if (py::isinstance<learn::PieceData>(obj)) return obj.cast<const learn::PieceData&>();
@@ -163,6 +175,11 @@ learn::PieceData piece_arg(const py::handle& obj, std::size_t index) {
   pd.temporal = matrix_arg(d["temporal"], at + ".temporal", -1);
   pd.left = hand_targets(item(d, "left"), at + ".left");
   pd.right = hand_targets(item(d, "right"), at + ".right");
+  if (d.contains("onset_frames"))
+    for (const double i : vector_arg(d["onset_frames"], at + ".onset_frames")) {
+      if (!(i >= 0.0 && i < 1e15) || i != std::floor(i)) bad(at + ".onset_frames", "must be frame indices");
+      pd.onset_frames.push_back(static_cast<Eigen::Index>(i));  // order and range checked by train()
+    }
   return pd;
 }
 
@@ -188,6 +205,7 @@ learn::PieceData piece_data(const music::Features& f, const motion::PieceTargets
   };
   pd.left = hand(t.left);
   pd.right = hand(t.right);
+  pd.onset_frames = learn::onset_frames(f.onset_groups_s, f.fps, f.frames());
   return pd;
 }
 
@@ -389,16 +407,23 @@ void bind_model(py::module_& m) {
           py::gil_scoped_release release;
           p = mo.predict(h, s, t);
         }
-        py::dict d;
-        d["peak"] = p.peak;
-        d["mu_m"] = p.mu_m;
-        d["sigma_m"] = p.sigma_m;
-        d["mu_v"] = p.mu_v;
-        d["sigma_v"] = p.sigma_v;
-        return d;
+        return prediction_dict(p);
       }, py::arg("hand"), py::arg("spatial"), py::arg("temporal"),
-         "Per-frame predictions {peak, mu_m, sigma_m, mu_v, sigma_v} (metres, metres^2) for "
+         "The networks' outputs per frame {peak, mu_m, sigma_m, mu_v, sigma_v} (metres, metres^2) for "
          "hand 'left'/'right' (or 0/1) from frames x 41 spatial and frames x 22 temporal inputs (each + 13 note cues when model.music.note_cues).")
+      .def("predicted_curves", [](const Model& mo, const py::object& hand, const music::Features& features) {
+        const int h = hand_index(hand);
+        if (!mo.hand(h).trained) bad("hand", "this hand of the model was not trained");
+        learn::Prediction p;
+        {
+          py::gil_scoped_release release;
+          p = generate::predicted_curves(mo, h, features);
+        }
+        return prediction_dict(p);
+      }, py::arg("hand"), py::arg("features"),
+         "The curves generation follows, per frame {peak, mu_m, sigma_m, mu_v, sigma_v}, from music.Features: "
+         "predict(), except that a model trained at onset groups (learn.peak_rows 1) gives peak(t) at the "
+         "onsets (generate/model_generation.h).")
       .def("__repr__", [](const Model& mo) {
         return "<Model v" + std::to_string(mo.version) + ", " + std::to_string(mo.learn.hidden_units) +
                " hidden units, left " + (mo.left.trained ? "trained" : "untrained") + ", right " +
@@ -422,6 +447,10 @@ void bind_training_input(py::module_& m) {
       .def_property_readonly("frames", [](const learn::PieceData& p) { return p.spatial.rows(); })
       .def_readonly("spatial", &learn::PieceData::spatial)
       .def_readonly("temporal", &learn::PieceData::temporal)
+      .def_property_readonly("onset_frames", [](const learn::PieceData& p) {
+        std::vector<long long> v(p.onset_frames.begin(), p.onset_frames.end());
+        return to_numpy(v);
+      }, "The frames of the music's onset groups (the temporal rows under learn.peak_rows 1).")
       .def("hand_targets", [](const learn::PieceData& p, const py::object& hand) {
         return hand_targets_dict(hand_index(hand) == 0 ? p.left : p.right);
       }, py::arg("hand"), "None, or {mu_m, sigma_m, mu_v, sigma_v, peak, valid} arrays (copies).")
@@ -453,7 +482,7 @@ void bind_train(py::module_& m) {
      py::arg("progress") = py::none(),
      "Trains all networks of a model with the GIL released.\n\n"
      "pieces: list of PieceData, or of dicts {spatial: frames x 41, temporal: frames x 22 (each + 13 with "
-     "music.note_cues), left/right: None or "
+     "music.note_cues), optional onset_frames (the temporal rows under learn.peak_rows 1), left/right: None or "
      "{valid: frames, targets: frames x 5 (mu_m, sigma_m, mu_v, sigma_v, peak) or those five "
      "arrays by name}}. stats: a MotionStats, or {window_frames, left/right: {arm_length, v_max, a_max, "
      "centre}}. "

@@ -40,6 +40,7 @@ void bind_music(py::module_& m) {
       .def_property_readonly("loudness_maxima_s", [](const Features& f) { return to_numpy(f.loudness_maxima_s); })
       .def_property_readonly("loudness_minima_s", [](const Features& f) { return to_numpy(f.loudness_minima_s); })
       .def_property_readonly("phrase_end_s", [](const Features& f) { return to_numpy(f.phrase_end_s); })
+      .def_property_readonly("onset_groups_s", [](const Features& f) { return to_numpy(f.onset_groups_s); })
       .def_property_readonly("phrases", [](const Features& f) { return pairs_array(f.phrases); },
                              "phrases x 2: (first onset, end) in seconds")
       .def_property_readonly("warnings", [](const Features& f) { return warnings_to_python(f.warnings); })

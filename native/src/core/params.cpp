@@ -72,6 +72,8 @@ void LearnParams::validate() const {
   if (threads < 0) throw_invalid_argument(s, "threads", "must be >= 0 (0 = all hardware threads)");
   if (preset < 0 || preset > 2)
     throw_invalid_argument(s, "preset", "must be 0 (thesis), 1 (fidelity) or 2 (causal)");
+  if (peak_rows < 0 || peak_rows > 1)
+    throw_invalid_argument(s, "peak_rows", "must be 0 (every frame) or 1 (onset groups)");
 }
 
 double speed_factor(Speed sp) {

@@ -34,11 +34,19 @@ const core::GenerateParams& validated(const core::GenerateParams& params) {
   return params;
 }
 
+const learn::Model& live_model(const learn::Model& model) {
+  if (model.learn.peak_rows != 0)
+    core::throw_invalid_argument("model.learn.peak_rows",
+                                 "this model predicts peaks at the onsets of a whole file; dance live with a "
+                                 "model of the causal preset");
+  return model;
+}
+
 }  // namespace
 
 LiveDance::LiveDance(const learn::Model& model, const core::GenerateParams& params, int program, core::Meter meter,
                      const RigAtRest* rig)
-    : model_(model),
+    : model_(live_model(model)),
       params_(params_for_preset(validated(params), model.learn.preset)),
       music_(model.music, program, params_.fps, std::move(meter)) {
   RigPlacement placement;

@@ -1,9 +1,12 @@
 #include "midimotion/generate/model_generation.h"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "midimotion/core/error.h"
 #include "midimotion/core/limits.h"
+#include "midimotion/learn/training_input.h"
 
 namespace midimotion::generate {
 
@@ -39,6 +42,24 @@ core::GenerateParams params_for_preset(const core::GenerateParams& params, int p
   return p;
 }
 
+learn::Prediction predicted_curves(const learn::Model& model, int hand, const music::Features& features) {
+  learn::Prediction p = model.predict(hand, features.spatial, features.temporal);
+  if (model.learn.peak_rows != 1) return p;
+  const Eigen::Index n = features.frames();
+  const double fps = features.fps, dt = model.motion.peak_dt_s + 1e-9;
+  core::Vector peak = core::Vector::Zero(n);
+  for (const double on : features.onset_groups_s) {
+    const std::vector<Eigen::Index> at = learn::onset_frames({on}, fps, n);
+    if (at.empty()) continue;
+    const double pg = p.peak(at.front());
+    const auto lo = static_cast<Eigen::Index>(std::max(0.0, std::ceil((on - dt) * fps)));
+    const auto hi = static_cast<Eigen::Index>(std::min(static_cast<double>(n - 1), std::floor((on + dt) * fps)));
+    for (Eigen::Index i = lo; i <= hi; ++i) peak(i) = std::max(peak(i), pg);
+  }
+  p.peak = peak;
+  return p;
+}
+
 MotionResult generate_motion(const learn::Model& model, const music::Features& features,
                              const core::GenerateParams& params, const RigPlacement& rig,
                              Eigen::Index frames) {
@@ -68,7 +89,7 @@ MotionResult generate_motion(const learn::Model& model, const music::Features& f
       continue;
     }
     out.trained[h] = true;
-    const learn::Prediction p = model.predict(h, features.spatial, features.temporal);
+    const learn::Prediction p = predicted_curves(model, h, features);
     HandGenerationJob job;
     job.hand = h;
     job.curves.fps = features.fps;

@@ -274,7 +274,7 @@ class Reader {
       const std::string name(field);
       if ((name == "note_cues" || name == "piece_normalise" || name == "preset" ||
            name == "peak_sampling" || name == "amplitude_sampling" ||
-           name == "peak_power" || name == "metric_cues" || name == "causal") && !v.contains(field)) return;
+           name == "peak_power" || name == "metric_cues" || name == "causal" || name == "peak_rows") && !v.contains(field)) return;
       const json& f = member(v, path, field);
       const std::string at = path + "." + field;
       if constexpr (std::is_same_v<T, bool>) {

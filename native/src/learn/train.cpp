@@ -8,6 +8,7 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <utility>
 
 #include "midimotion/core/error.h"
 #include "midimotion/core/rng.h"
@@ -53,6 +54,12 @@ std::array<long, 2> count_valid_frames(const std::vector<PieceData>& pieces, con
     if (pd.temporal.rows() != frames)
       core::throw_invalid_argument(at + ".temporal", "must have as many frames as spatial");
     frames_total += static_cast<long>(frames);
+    for (std::size_t k = 0; k < pd.onset_frames.size(); ++k) {
+      const Eigen::Index i = pd.onset_frames[k];
+      if (i < 0 || i >= frames || (k > 0 && i <= pd.onset_frames[k - 1]))
+        core::throw_invalid_argument(at + ".onset_frames", "must be ascending frames of the piece, each once (entry " +
+                                                               std::to_string(k) + ")");
+    }
     for (int h = 0; h < 2; ++h) {
       const HandTargetData& ht = h == 0 ? pd.left : pd.right;
       const std::string hat = at + (h == 0 ? ".left" : ".right");
@@ -71,6 +78,30 @@ std::array<long, 2> count_valid_frames(const std::vector<PieceData>& pieces, con
     }
   }
   return rows;
+}
+
+// The temporal rows of hand h under peak_rows 1: the inputs and peak
+// targets of its valid frames at onset groups (replacing xt and peak).
+void onset_rows(int h, const std::vector<PieceData>& pieces, core::RowMatrix& xt, core::Vector& peak) {
+  std::vector<std::pair<const PieceData*, Eigen::Index>> at;
+  for (const PieceData& pd : pieces) {
+    const HandTargetData& ht = h == 0 ? pd.left : pd.right;
+    if (ht.valid.empty()) continue;
+    for (const Eigen::Index i : pd.onset_frames)
+      if (ht.valid[static_cast<std::size_t>(i)]) at.emplace_back(&pd, i);
+  }
+  if (at.empty())
+    throw core::Error(core::ErrorKind::kInvalidData,
+                      "learn.peak_rows is 1 but no onset group of the music falls on a usable frame of this hand",
+                      core::Location{{}, -1, -1, h == 0 ? "left" : "right"});
+  xt.resize(static_cast<Eigen::Index>(at.size()), xt.cols());
+  peak.resize(xt.rows());
+  for (Eigen::Index r = 0; r < xt.rows(); ++r) {
+    const PieceData& pd = *at[static_cast<std::size_t>(r)].first;
+    const Eigen::Index i = at[static_cast<std::size_t>(r)].second;
+    xt.row(r) = pd.temporal.row(i);
+    peak(r) = (h == 0 ? pd.left : pd.right).targets(i, kPeak);
+  }
 }
 
 // Adds the two jobs of hand h (temporal, then spatial) trained on its `rows`
@@ -100,9 +131,11 @@ void add_hand_jobs(int h, long rows, const std::vector<PieceData>& pieces, const
   Job jt;
   jt.hand = h;
   jt.spatial = false;
+  core::Vector peak = y.col(kPeak);
+  if (learn.peak_rows == 1) onset_rows(h, pieces, xt, peak);
   hm.temporal_norm = Standardisation::fit(xt);
   jt.x = hm.temporal_norm.apply(xt);
-  jt.t = y.col(kPeak).cwiseMax(0.0).cwiseMin(1.0);
+  jt.t = peak.cwiseMax(0.0).cwiseMin(1.0);
   jt.net = &hm.temporal;
   jt.norm = &hm.temporal_norm;
   jt.report = &hr.temporal;
@@ -238,6 +271,9 @@ Model train(const std::vector<PieceData>& pieces, const MotionStats& stats,
   music.validate();
   motion.validate();
   learn.validate();
+  if (learn.peak_rows == 1 && music.causal)
+    core::throw_invalid_argument("learn.peak_rows",
+                                 "onset-group rows need the whole file; causal (live) inputs train on every frame");
   const auto t_start = std::chrono::steady_clock::now();
 
   Model model;

@@ -1,6 +1,7 @@
 #include "midimotion/learn/training_input.h"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "midimotion/core/error.h"
@@ -50,6 +51,23 @@ PieceData keep_frames(const PieceData& piece, const std::vector<std::uint8_t>& k
   out.temporal = piece.temporal;
   out.left = keep_frames(piece.left, keep);
   out.right = keep_frames(piece.right, keep);
+  out.onset_frames = piece.onset_frames;
+  return out;
+}
+
+std::vector<Eigen::Index> onset_frames(const std::vector<double>& onsets_s, double fps, Eigen::Index frames) {
+  std::vector<Eigen::Index> out;
+  for (std::size_t k = 0; k < onsets_s.size(); ++k) {
+    const double t = onsets_s[k];
+    if (!std::isfinite(t) || (k > 0 && t < onsets_s[k - 1]))
+      throw core::Error(core::ErrorKind::kInvalidArgument,
+                        "must be finite and ascending (entry " + std::to_string(k) + ")",
+                        core::Location{{}, -1, -1, "onsets_s"});
+    const double x = std::round(t * fps);
+    if (x < 0.0 || x >= static_cast<double>(frames)) continue;
+    const auto i = static_cast<Eigen::Index>(x);
+    if (out.empty() || out.back() != i) out.push_back(i);
+  }
   return out;
 }
 

@@ -461,10 +461,15 @@ std::vector<double> loudness_at(const core::NoteArrays& notes, int program,
 Features extract_features(const core::NoteArrays& notes, int program,
                           const core::MusicParams& params, double fps, Eigen::Index frames) {
   check_arguments(notes, params, fps, frames);
-  if (params.causal) return extract_causal_features(notes, program, params, fps, frames);
+  if (params.causal) {
+    Features f = extract_causal_features(notes, program, params, fps, frames);
+    f.onset_groups_s = detail::make_track(notes).group_on;
+    return f;
+  }
   const Track tr = detail::make_track(notes);
   const Eigen::Index n = covering_frames(tr, fps, frames);
   Features f = blank_features(program, params, fps, n);
+  f.onset_groups_s = tr.group_on;
   if (tr.empty()) {
     fill_silent_track(params, f);
     return f;

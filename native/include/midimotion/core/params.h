@@ -118,6 +118,13 @@ struct LearnParams {
   // generation follows it where GenerateParams says "as the model" (-1; 2
   // generates as 1). A model file without the field is a thesis model.
   int preset = 0;
+  // The rows the temporal (peak) network trains on: 0 every valid frame (the
+  // thesis); 1 the valid frames at the music's onset groups only, and its
+  // peak(t) is then that network's output at each group spread over the
+  // group's onset +- MotionParams::peak_dt_s (learn/train.h, generate/
+  // model_generation.h; issue 10). A model file without the field trains and
+  // generates per frame (0).
+  int peak_rows = 0;
 
   template <class V>
   void visit(V&& v) {
@@ -134,6 +141,7 @@ struct LearnParams {
     v("seed", seed);
     v("threads", threads);
     v("preset", preset);
+    v("peak_rows", peak_rows);
   }
   void validate() const;
 };

@@ -196,7 +196,9 @@ class LiveDance {
   // The model (copied), params (the model's preset resolves its "as the
   // model" fields), the track's General MIDI program (0-based), its meter
   // (empty: none) and the rig (nullptr: none; copied). Throws core::Error
-  // naming the field.
+  // naming the field, also for a model trained at onset groups
+  // (LearnParams::peak_rows 1: its peak(t) needs every onset of the piece in
+  // advance).
   LiveDance(const learn::Model& model, const core::GenerateParams& params, int program = 0, core::Meter meter = {},
             const RigAtRest* rig = nullptr);
   ~LiveDance();

@@ -1,5 +1,5 @@
 // Generation of both hands from a trained model and a piece's music
-// features: the thin wrapper that runs learn::Model::predict per hand and
+// features: the thin wrapper that runs the model per hand (predicted_curves) and
 // hands the predicted curves, the performer's limits and the phrases to
 // generate_hand (generator.h).
 #pragma once
@@ -49,6 +49,16 @@ bool generates_like_fidelity(int preset);
 // `params` with every field that says "as the model's preset" (peak_sampling
 // and amplitude_sampling -1, peak_power 0, depth -1) set for `preset`.
 core::GenerateParams params_for_preset(const core::GenerateParams& params, int preset);
+
+// What `model` predicts for hand h (0 left, 1 right) on the features' frames:
+// learn::Model::predict, except that a model trained with LearnParams::
+// peak_rows 1 predicts peak(t) at the onset groups only [D, issue 10]: the
+// temporal network's output p_g at group g's frame (learn::onset_frames of
+// Features::onset_groups_s) holds within onset_g +- the model's
+// MotionParams::peak_dt_s, as a target peak(t) holds around a performer's
+// peak; where groups overlap the larger p_g, elsewhere 0. The networks must
+// be trained for the hand.
+learn::Prediction predicted_curves(const learn::Model& model, int hand, const music::Features& features);
 
 // frames = -1 covers the features. The model's hands that were not trained
 // rest at their motion centre (reported through `trained`), and so do hands

@@ -22,6 +22,10 @@ struct PieceData {
   core::RowMatrix spatial;   // frames x 41
   core::RowMatrix temporal;  // frames x 22
   HandTargetData left, right;
+  // The frames of the music's onset groups (training_input.h, onset_frames):
+  // ascending, each once, in [0, frames). The temporal network's rows when
+  // LearnParams::peak_rows is 1; unused otherwise.
+  std::vector<Eigen::Index> onset_frames;
 };
 
 struct HandMotionStats {
@@ -36,13 +40,18 @@ struct MotionStats {
 };
 
 // Trains the temporal and spatial network of each hand that has valid
-// frames, each network from its own seed derived from learn.seed, on
+// frames (with learn.peak_rows 1 [D, issue 10], the temporal network only on
+// the valid frames of PieceData::onset_frames: whether the performer peaks
+// at an onset group, learned from the groups themselves, not from every
+// frame between them), each network from its own seed derived from learn.seed, on
 // learn.threads threads (0 = hardware). The result does not depend on the
 // thread count. progress(step, total, error) is called from worker threads
 // (one call at a time) with step = iterations done over all networks and
 // total = their sum of iteration limits; returning false cancels all and
 // throws Error(kCancelled). Throws kInvalidArgument on inconsistent shapes
-// or parameters, kInvalidData when no hand has a valid frame.
+// or parameters (peak_rows 1 with music.causal: live inputs have no whole
+// file to find the groups in), kInvalidData when no hand has a valid frame or
+// (peak_rows 1) a hand with valid frames has none at an onset group.
 Model train(const std::vector<PieceData>& pieces, const MotionStats& stats,
             const core::MusicParams& music, const core::MotionParams& motion,
             const core::LearnParams& learn, const core::ProgressFn& progress = {});

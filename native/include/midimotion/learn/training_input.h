@@ -43,7 +43,15 @@ HandTargetData hand_target_data(const HandTargetColumns& columns, Eigen::Index f
 // frame of a non-empty hand.
 HandTargetData keep_frames(const HandTargetData& hand, const std::vector<std::uint8_t>& keep);
 
-// Both hands of `piece` restricted to `keep` (one entry per frame).
+// Both hands of `piece` restricted to `keep` (one entry per frame); the
+// onset frames stay.
 PieceData keep_frames(const PieceData& piece, const std::vector<std::uint8_t>& keep);
+
+// The frame of each onset time (seconds, ascending; music::Features::
+// onset_groups_s) on a grid of `frames` frames at `fps`: round(t fps), those
+// inside [0, frames), each once [D: two groups on one frame share it].
+// Throws core::Error(kInvalidArgument, field "onsets_s") for a non-finite or
+// descending time.
+std::vector<Eigen::Index> onset_frames(const std::vector<double>& onsets_s, double fps, Eigen::Index frames);
 
 }  // namespace midimotion::learn

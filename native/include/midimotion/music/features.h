@@ -216,6 +216,11 @@ struct Features {
   std::vector<double> loudness_maxima_s, loudness_minima_s;  // loudness extrema, seconds
   std::vector<double> phrase_end_s;                          // one per phrase
   std::vector<std::pair<double, double>> phrases;            // (first onset, end), seconds
+  // The first onset of every onset group (see above) of the whole track,
+  // seconds, ascending (also for causal features, which are computed from
+  // the whole file in training): the rows of a temporal network trained at
+  // onset groups (LearnParams::peak_rows).
+  std::vector<double> onset_groups_s;
   core::Warnings warnings;
 
   Eigen::Index frames() const { return spatial.rows(); }

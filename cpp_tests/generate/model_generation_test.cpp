@@ -1,0 +1,80 @@
+// The curves generation follows from a model: the networks' outputs per
+// frame, or, for a model trained at onset groups, peak(t) at the onsets.
+#include "midimotion/generate/model_generation.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "midimotion/core/rng.h"
+#include "midimotion/music/features.h"
+
+namespace midimotion::generate {
+namespace {
+
+// A model with random networks on the thesis's inputs, both hands trained.
+learn::Model random_model(int peak_rows) {
+  learn::Model m;
+  m.learn.peak_rows = peak_rows;
+  m.motion.peak_dt_s = 0.1;
+  core::Rng rng(9);
+  for (int h = 0; h < 2; ++h) {
+    learn::HandModel& hm = m.hand(h);
+    hm.temporal = learn::Network(learn::kTemporalInputs, 4, 1);
+    hm.spatial = learn::Network(learn::kSpatialInputs, 4, 4);
+    hm.temporal.initialise(rng);
+    hm.spatial.initialise(rng);
+    hm.temporal_norm = {core::Vector::Zero(learn::kTemporalInputs), core::Vector::Ones(learn::kTemporalInputs)};
+    hm.spatial_norm = {core::Vector::Zero(learn::kSpatialInputs), core::Vector::Ones(learn::kSpatialInputs)};
+    hm.trained = true;
+  }
+  return m;
+}
+
+// Onsets at 0.5 s (a chord), 0.62 s (boxes overlapping), 1.3 s and 2.0 s, at 20 fps.
+music::Features made_up_features() {
+  core::NoteArrays n;
+  n.push_back(0.5, 1.0, 60, 80, 0);
+  n.push_back(0.5, 1.0, 64, 70, 0);
+  n.push_back(0.62, 1.0, 67, 90, 0);
+  n.push_back(1.3, 1.6, 72, 60, 0);
+  n.push_back(2.0, 2.4, 65, 100, 0);
+  return music::extract_features(n, 0, core::MusicParams{}, 20.0, -1);
+}
+
+TEST(PredictedCurves, EveryFrameModelGivesTheNetworksOutputs) {
+  const learn::Model m = random_model(0);
+  const music::Features f = made_up_features();
+  const learn::Prediction raw = m.predict(1, f.spatial, f.temporal);
+  const learn::Prediction p = predicted_curves(m, 1, f);
+  EXPECT_EQ(p.peak, raw.peak);
+  EXPECT_EQ(p.mu_v, raw.mu_v);
+}
+
+TEST(PredictedCurves, OnsetModelHoldsEachGroupsOutputWithinPeakDtOfItsOnsetAndIsZeroElsewhere) {
+  const learn::Model m = random_model(1);
+  const music::Features f = made_up_features();
+  ASSERT_EQ(f.onset_groups_s, (std::vector<double>{0.5, 0.62, 1.3, 2.0}));
+  const learn::Prediction raw = m.predict(0, f.spatial, f.temporal);
+  const learn::Prediction p = predicted_curves(m, 0, f);
+  // Worked out frame by frame: group g's value is the network at frame
+  // round(20 onset_g); a frame within 0.1 s of several takes the largest.
+  int zeros = 0, held = 0;
+  for (Eigen::Index i = 0; i < f.frames(); ++i) {
+    const double t = static_cast<double>(i) / 20.0;
+    double expected = 0.0;
+    for (const double on : f.onset_groups_s)
+      if (std::abs(t - on) <= 0.1 + 1e-9)
+        expected = std::max(expected, raw.peak(static_cast<Eigen::Index>(std::lround(on * 20.0))));
+    EXPECT_DOUBLE_EQ(p.peak(i), expected) << "frame " << i;
+    (expected == 0.0 ? zeros : held) += 1;
+  }
+  EXPECT_EQ(held, 5 + 4 + 5 + 5 - 2);  // 0.4..0.6, 0.52..0.72 (two shared), 1.2..1.4, 1.9..2.1
+  EXPECT_GT(zeros, 0);
+  EXPECT_EQ(p.mu_m, raw.mu_m);
+  EXPECT_EQ(p.sigma_v, raw.sigma_v);
+}
+
+}  // namespace
+}  // namespace midimotion::generate
