@@ -9,6 +9,7 @@ calls (background mode has no event loop, so the test steps the timeline).
 """
 
 import importlib
+import json
 import os
 import types
 
@@ -161,6 +162,7 @@ def test_the_notes_and_the_motion_are_kept_when_asked_and_the_users_action_is_no
 
 def test_what_is_missing_is_said_before_the_input_opens(make_rigs, model_json):
     scene, rig, mm = _scene(make_rigs, model_json)
+    models = importlib.import_module(ADDON + ".blender.models")
     live = _live()
     err = mm._core.MidiMotionError
     scene.midimotion_live.model = ""
@@ -170,6 +172,13 @@ def test_what_is_missing_is_said_before_the_input_opens(make_rigs, model_json):
     scene.midimotion_live.model = "gone"
     with pytest.raises(err, match="no model named 'gone'"):
         live.start(bpy.context)
+    onsets = json.loads(model_json)
+    onsets["learn"]["peak_rows"] = 1  # a fidelity model: peaks at the onsets of a whole song
+    models.store_model(scene, mm._core.learn.Model.from_json(json.dumps(onsets), "fidelity"), "whole songs")
+    scene.midimotion_live.model = "whole songs"
+    with pytest.raises(err, match="Causal \\(Live\\) method") as e:
+        live.start(bpy.context)
+    assert e.value.field == "model"
     scene.midimotion_live.model = "tiny"
     bpy.ops.mesh.primitive_cube_add()
     with pytest.raises(err, match="select the armature") as e:

@@ -71,6 +71,10 @@ def _model(scene):
         raise error("choose a trained model for Live Dance (Train, or import one)", "model")
     model = models.load_model(scene, name)
     preset = mm_training.preset_of(model)
+    if int(model.learn.peak_rows) == 1:
+        raise error("model %r (the %s method) places its peaks at the onsets of a whole song, which a live dance "
+                    "does not know in advance; train with the Causal (Live) method for Live Dance" % (name, preset),
+                    "model")
     warnings = []
     if preset != "causal":
         warnings.append("model %r was trained with the %s method, on whole songs: live it hears only the music "

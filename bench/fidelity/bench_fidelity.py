@@ -102,6 +102,7 @@ VARIANTS = {
     "thesis + cues + decay 0.01": {"preset": "thesis", "music": {"note_cues": 1}, "learn": {"weight_decay": 0.01}},
     "thesis + cues + decay + rate peaks": {"preset": "thesis", "music": {"note_cues": 1},
                                            "learn": {"weight_decay": 0.01}, "generate": {"peak_sampling": 1}},
+    "fidelity, peak(t) every frame": {"preset": "fidelity", "learn": {"peak_rows": 0}},
     "fidelity, no metric cues": {"preset": "fidelity", "music": {"metric_cues": 0}},
     "fidelity, decay 0.003": {"preset": "fidelity", "learn": {"weight_decay": 0.003}},
     "fidelity, decay 0.03": {"preset": "fidelity", "learn": {"weight_decay": 0.03}},
@@ -227,7 +228,7 @@ def _score_predicted_curves(results, pname, m, trained_model, j, truth, seed, pa
     model, _prepared, test_prep = trained_model
     frames = truth.frames
     feats = test_prep.pieces[j].features
-    pred = {h: model.predict(h, feats.spatial, feats.temporal) for h in HANDS}
+    pred = {h: model.predicted_curves(h, feats) for h in HANDS}
     results["%s curves, no trimming" % m][pname].add(curves_score(model, truth, pred, frames, seed, params, True, rng))
     means = {h: dict(pred[h], sigma_m=np.zeros(frames), sigma_v=np.zeros(frames)) for h in HANDS}
     results["%s curves, means only" % m][pname].add(curves_score(model, truth, means, frames, seed, params, False, rng))

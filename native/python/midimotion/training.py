@@ -16,12 +16,16 @@ Presets (``PRESETS``): ``thesis`` is the method of the thesis exactly;
 ``fidelity`` (the default, ``DEFAULT_PRESET``) adds the note-level cues, the
 metric cues (position in the beat and bar, metric strength, from the MIDI
 file's tempo map and time signatures) and
-per-piece normalisation of music/features.h and weight decay; a model
+per-piece normalisation of music/features.h and weight decay, and trains
+the temporal network at the music's onset groups only (``LearnParams.
+peak_rows`` 1: whether the performer peaks at each group, its peak(t) then
+held around each onset, generate/model_generation.h); a model
 trained with it also generates differently (generate/generator.h: candidate
 peaks that follow the predicted rate on the sharpened peak(t), amplitudes at
 the predicted means). Each step won on the fidelity benchmark
 (bench/fidelity, where their gains are listed). ``causal`` is ``fidelity``
-with every music input taken from the music heard up to each frame only
+(its temporal network trained on every frame, since live there is no whole
+file to find the onsets in) with every music input taken from the music heard up to each frame only
 (``MusicParams.causal``, music/causal_features.h), so a model trained with it
 sees in training the inputs it gets live (``midimotion.live``); it generates
 as ``fidelity`` does.
@@ -42,10 +46,12 @@ HAND_NAMES = ("left", "right")
 # Per stage, the fields a preset sets (an option given explicitly wins).
 # Measured gains: bench/fidelity/README.md.
 PRESETS = {
-    "thesis": {"music": {"note_cues": 0, "piece_normalise": 0, "metric_cues": 0}, "learn": {"weight_decay": 0.0, "preset": 0}},
-    "fidelity": {"music": {"note_cues": 1, "piece_normalise": 1, "metric_cues": 1}, "learn": {"weight_decay": 0.01, "preset": 1}},
+    "thesis": {"music": {"note_cues": 0, "piece_normalise": 0, "metric_cues": 0},
+               "learn": {"weight_decay": 0.0, "preset": 0, "peak_rows": 0}},
+    "fidelity": {"music": {"note_cues": 1, "piece_normalise": 1, "metric_cues": 1},
+                 "learn": {"weight_decay": 0.01, "preset": 1, "peak_rows": 1}},
     "causal": {"music": {"note_cues": 1, "piece_normalise": 1, "metric_cues": 1, "causal": 1},
-               "learn": {"weight_decay": 0.01, "preset": 2}},
+               "learn": {"weight_decay": 0.01, "preset": 2, "peak_rows": 0}},
 }
 # LearnParams.preset as each preset records it in the model.
 PRESET_CODES = {name: stages["learn"]["preset"] for name, stages in PRESETS.items()}
@@ -197,7 +203,7 @@ def learned_curves(model, prepared_piece, hands=HAND_NAMES):
     for hand in hands:
         if not model.hand(hand).trained:
             continue
-        entry = {"predicted": model.predict(hand, f.spatial, f.temporal)}
+        entry = {"predicted": model.predicted_curves(hand, f)}
         t = prepared_piece.hand_targets(hand)
         if t is not None:
             entry["valid"] = t.pop("valid")
@@ -340,7 +346,7 @@ def predictions_and_targets(model, pieces):
             if t is None or not model.hand(hand).trained:
                 continue
             m = t["valid"].astype(bool)
-            pr = model.predict(hand, f.spatial, f.temporal)
+            pr = model.predicted_curves(hand, f)
             pp.append(np.asarray(pr["peak"])[m])
             tp.append(t["peak"][m])
             pv.append(np.sqrt(np.maximum(np.asarray(pr["mu_v"])[m], 0.0)))
