@@ -138,14 +138,18 @@ def seeds_model_json():
         return out
     sys.path.insert(0, os.path.dirname(os.path.dirname(c.__file__)))
     from midimotion.examples import ExampleSet
-    from midimotion.training import train_example_set
+    from midimotion.training import preset_params, train_example_set
 
-    model = train_example_set(ExampleSet.load(os.path.join(EXAMPLES, "examples.json")),
-                              learn=c.LearnParams(max_iterations=2, hidden_units=2))
-    path = os.path.join(tempfile.gettempdir(), "midimotion-seed-model.json")
-    model.save(path)
-    out["trained.json"] = open(path, "rb").read()
-    os.remove(path)
+    examples = ExampleSet.load(os.path.join(EXAMPLES, "examples.json"))
+    small = dict(max_iterations=2, hidden_units=2)
+    # The thesis's networks, and the default method's peak trees (a few small ones).
+    for name, model in (("trained.json", train_example_set(examples, learn=c.LearnParams(**small))),
+                        ("trees.json", train_example_set(examples, *preset_params(
+                            "fidelity", learn=c.LearnParams(tree_rounds=3, tree_depth=2, **small))))):
+        path = os.path.join(tempfile.gettempdir(), "midimotion-seed-" + name)
+        model.save(path)
+        out[name] = open(path, "rb").read()
+        os.remove(path)
     return out
 
 

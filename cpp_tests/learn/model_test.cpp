@@ -13,6 +13,7 @@
 #include "midimotion/core/error.h"
 #include "midimotion/core/rng.h"
 #include "midimotion/learn/train.h"
+#include "midimotion/learn/trees.h"
 
 namespace midimotion::learn {
 namespace {
@@ -249,6 +250,50 @@ TEST(Train, PeakRowsOneRefusesCausalInputsBadOnsetFramesAndNoOnsetOnAUsableFrame
   EXPECT_EQ(train_error(pieces_with_onsets(), {}, lp).where().field, "LearnParams.peak_rows");
 }
 
+core::LearnParams with_trees() {
+  core::LearnParams lp = quick();
+  lp.peak_model = 1;
+  lp.tree_rounds = 30;
+  return lp;
+}
+
+TEST(Train, PeakModelOneBoostsTreesOnTheTemporalRowsAndPredictsWithThem) {
+  const auto pieces = made_up_pieces();
+  long last = 0, total = 0;
+  const Model m = train(pieces, made_up_stats(), {}, {}, with_trees(), [&](long step, long all, double) {
+    last = step, total = all;
+    return true;
+  });
+  EXPECT_EQ(last, total);  // the trees count as the network's iterations would
+  // The reference: the same trees boosted directly on the left hand's
+  // usable rows, standardised, and its targets.
+  core::RowMatrix x(260 + 310, kTemporalInputs);
+  core::Vector t(x.rows());
+  Eigen::Index r = 0;
+  for (const PieceData& pd : pieces)
+    for (Eigen::Index i = 0; i < pd.temporal.rows(); ++i)
+      if (pd.left.valid[static_cast<std::size_t>(i)]) x.row(r) = pd.temporal.row(i), t(r++) = pd.left.targets(i, kPeak);
+  TreeOptions o;
+  o.rounds = 30;
+  const TreeEnsemble ref = boost_trees(Standardisation::fit(x).apply(x), t, o);
+  const TreeEnsemble& got = m.left.temporal_trees;
+  ASSERT_EQ(got.trees.size(), 30u);
+  EXPECT_EQ(got.base, ref.base);
+  for (std::size_t k = 0; k < 30; ++k) {
+    EXPECT_EQ(got.trees[k].feature, ref.trees[k].feature);
+    EXPECT_EQ(got.trees[k].value, ref.trees[k].value);
+  }
+  const Prediction p = m.predict(0, pieces[0].spatial, pieces[0].temporal);
+  const core::Vector expected = ref.evaluate(m.left.temporal_norm.apply(pieces[0].temporal)).cwiseMax(0.0).cwiseMin(1.0);
+  EXPECT_EQ(p.peak, expected);
+  EXPECT_EQ(m.report.left.temporal.iterations, 30);
+  EXPECT_EQ(m.report.left.temporal.rows, 260 + 310);
+  EXPECT_EQ(m.report.left.temporal.stop_reason, "max_iterations");
+  EXPECT_LT(m.report.left.temporal.final_error, m.report.left.temporal.initial_error);
+  // The targets step at temporal input 0 < 1: the trees find it.
+  EXPECT_EQ(got.trees[0].feature[0], 0);
+}
+
 // ---- JSON ------------------------------------------------------------------
 
 TEST(ModelJson, RoundTripIsExact) {
@@ -262,6 +307,38 @@ TEST(ModelJson, RoundTripIsExact) {
   const json doc = json::parse(text);
   EXPECT_EQ(doc["format"], "midimotion-model");
   EXPECT_EQ(doc["version"], 1);
+}
+
+TEST(ModelJson, TreesRoundTripExactlyAndBadNodesNameTheirPath) {
+  const Model m = train(made_up_pieces(), made_up_stats(), {}, {}, with_trees());
+  const std::string text = model_to_json(m);
+  const Model back = model_from_json(text, "trees.json");
+  EXPECT_EQ(model_to_json(back), text);
+  EXPECT_EQ(back.predict(1, made_up_pieces()[0].spatial, made_up_pieces()[0].temporal).peak,
+            m.predict(1, made_up_pieces()[0].spatial, made_up_pieces()[0].temporal).peak);
+  const json doc = json::parse(text);
+  auto refused = [&](const std::function<void(json&)>& edit, const std::string& field) {
+    json d = doc;
+    edit(d);
+    try {
+      model_from_json(d.dump(), "edited.json");
+      ADD_FAILURE() << "accepted a model with a bad " << field;
+    } catch (const core::Error& e) {
+      EXPECT_EQ(e.where().field, field) << e.what();
+      EXPECT_EQ(e.kind(), core::ErrorKind::kCorrupt);
+    }
+  };
+  const std::string tree0 = "hands.left.temporal.trees[0]";
+  refused([](json& d) { d["hands"]["left"]["temporal"]["trees"][0]["left"][0] = 0; }, tree0 + ".left[0]");
+  refused([](json& d) { d["hands"]["left"]["temporal"]["trees"][0]["right"][0] = 99; }, tree0 + ".right[0]");
+  refused([](json& d) { d["hands"]["left"]["temporal"]["trees"][0]["feature"][0] = 22; }, tree0 + ".feature[0]");
+  refused([](json& d) { d["hands"]["left"]["temporal"]["trees"][0]["value"].erase(0); }, tree0 + ".value");
+  refused([](json& d) { d["hands"]["left"]["temporal"]["trees"] = json::array(); }, "hands.left.temporal.trees");
+  refused([](json& d) { d["hands"]["left"]["temporal"]["base"] = "x"; }, "hands.left.temporal.base");
+  refused([](json& d) { d["learn"]["peak_model"] = 0; }, "hands.left.temporal.base");  // trees are not a network
+  Model no_trees = m;
+  no_trees.left.temporal_trees = {};
+  EXPECT_THROW(model_to_json(no_trees), core::Error);
 }
 
 TEST(ModelJson, SaveIsAtomicAndLoadReadsIt) {

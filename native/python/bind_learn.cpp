@@ -360,6 +360,17 @@ void bind_solver(py::module_& m) {
 void bind_model(py::module_& m) {
   py::class_<HandModel>(m, "HandModel", "The networks and motion statistics of one hand.")
       .def_readonly("temporal", &HandModel::temporal)
+      .def_property_readonly("temporal_trees", [](const HandModel& h) -> py::object {
+        if (h.temporal_trees.empty()) return py::none();
+        py::dict d;
+        d["inputs"] = h.temporal_trees.inputs;
+        d["base"] = h.temporal_trees.base;
+        d["trees"] = h.temporal_trees.trees.size();
+        std::size_t nodes = 0;
+        for (const auto& t : h.temporal_trees.trees) nodes += t.size();
+        d["nodes"] = nodes;
+        return d;
+      }, "The peak model of learn.peak_model 1 in brief {inputs, base, trees, nodes}; None with a network.")
       .def_readonly("spatial", &HandModel::spatial)
       .def_property_readonly("temporal_mean", [](const HandModel& h) { return h.temporal_norm.mean; })
       .def_property_readonly("temporal_scale", [](const HandModel& h) { return h.temporal_norm.scale; })

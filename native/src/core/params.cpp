@@ -74,6 +74,13 @@ void LearnParams::validate() const {
     throw_invalid_argument(s, "preset", "must be 0 (thesis), 1 (fidelity) or 2 (causal)");
   if (peak_rows < 0 || peak_rows > 1)
     throw_invalid_argument(s, "peak_rows", "must be 0 (every frame) or 1 (onset groups)");
+  if (peak_model < 0 || peak_model > 1)
+    throw_invalid_argument(s, "peak_model", "must be 0 (network) or 1 (boosted trees)");
+  if (tree_rounds < 1 || tree_rounds > 100000) throw_invalid_argument(s, "tree_rounds", "must be in 1..100000");
+  if (tree_depth < 1 || tree_depth > 16) throw_invalid_argument(s, "tree_depth", "must be in 1..16");
+  if (!(tree_shrinkage > 0.0 && tree_shrinkage <= 1.0))
+    throw_invalid_argument(s, "tree_shrinkage", "must be in (0, 1]");
+  if (tree_min_leaf < 1) throw_invalid_argument(s, "tree_min_leaf", "must be >= 1");
 }
 
 double speed_factor(Speed sp) {

@@ -63,8 +63,11 @@ Prediction Model::predict(int index, const core::RowMatrix& spatial,
                       where);
   }
   Prediction p;
-  const core::RowMatrix yt = h.temporal.evaluate(h.temporal_norm.apply(temporal));
-  p.peak = yt.col(0);
+  const core::RowMatrix xt = h.temporal_norm.apply(temporal);
+  if (learn.peak_model == 1)
+    p.peak = h.temporal_trees.evaluate(xt).cwiseMax(0.0).cwiseMin(1.0);  // a probability, as the targets
+  else
+    p.peak = h.temporal.evaluate(xt).col(0);
   const core::RowMatrix ys = h.spatial.evaluate(h.spatial_norm.apply(spatial));
   p.mu_m = ys.col(0) * h.target_scale[0];
   p.sigma_m = ys.col(1) * h.target_scale[1];

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <string>
 #include <type_traits>
+#include <utility>
 
 #include "midimotion/core/error.h"
 #include "midimotion/learn/model.h"
@@ -77,6 +78,30 @@ json network_json(const Network& net, const Standardisation& norm, const std::st
   return o;
 }
 
+json trees_json(const TreeEnsemble& e, const Standardisation& norm, const std::string& path) {
+  json o = json::object();
+  o["inputs"] = e.inputs;
+  o["mean"] = vector_json(norm.mean, path + ".mean");
+  o["scale"] = vector_json(norm.scale, path + ".scale");
+  o["base"] = number(e.base, path + ".base");
+  json trees = json::array();
+  for (std::size_t k = 0; k < e.trees.size(); ++k) {
+    const RegressionTree& t = e.trees[k];
+    const std::string at = path + ".trees[" + std::to_string(k) + "]";
+    json tj = json::object();
+    tj["feature"] = t.feature;
+    tj["left"] = t.left;
+    tj["right"] = t.right;
+    tj["threshold"] = vector_json(Eigen::Map<const core::Vector>(t.threshold.data(), static_cast<Eigen::Index>(t.size())),
+                                  at + ".threshold");
+    tj["value"] = vector_json(Eigen::Map<const core::Vector>(t.value.data(), static_cast<Eigen::Index>(t.size())),
+                              at + ".value");
+    trees.push_back(std::move(tj));
+  }
+  o["trees"] = std::move(trees);
+  return o;
+}
+
 json network_report_json(const NetworkReport& r, const std::string& path) {
   json o = json::object();
   o["trained"] = r.trained;
@@ -92,7 +117,7 @@ json network_report_json(const NetworkReport& r, const std::string& path) {
   return o;
 }
 
-json hand_json(const HandModel& h, const std::string& path) {
+json hand_json(const HandModel& h, int peak_model, const std::string& path) {
   json o = json::object();
   o["trained"] = h.trained;
   o["arm_length"] = number(h.arm_length, path + ".arm_length");
@@ -105,7 +130,13 @@ json hand_json(const HandModel& h, const std::string& path) {
     o["depth_sd_rad"] = number(h.depth_sd_rad, path + ".depth_sd_rad");
   }
   if (h.trained) {
-    o["temporal"] = network_json(h.temporal, h.temporal_norm, path + ".temporal");
+    if (peak_model == 1 && h.temporal_trees.empty()) {
+      core::Location where;
+      where.field = path + ".temporal";
+      throw core::Error(core::ErrorKind::kInvalidData, "learn.peak_model is 1 but the hand has no trees", where);
+    }
+    o["temporal"] = peak_model == 1 ? trees_json(h.temporal_trees, h.temporal_norm, path + ".temporal")
+                                    : network_json(h.temporal, h.temporal_norm, path + ".temporal");
     o["spatial"] = network_json(h.spatial, h.spatial_norm, path + ".spatial");
   }
   return o;
@@ -274,7 +305,9 @@ class Reader {
       const std::string name(field);
       if ((name == "note_cues" || name == "piece_normalise" || name == "preset" ||
            name == "peak_sampling" || name == "amplitude_sampling" ||
-           name == "peak_power" || name == "metric_cues" || name == "causal" || name == "peak_rows") && !v.contains(field)) return;
+           name == "peak_power" || name == "metric_cues" || name == "causal" || name == "peak_rows" ||
+           name == "peak_model" || name == "tree_rounds" || name == "tree_depth" || name == "tree_shrinkage" ||
+           name == "tree_min_leaf") && !v.contains(field)) return;
       const json& f = member(v, path, field);
       const std::string at = path + "." + field;
       if constexpr (std::is_same_v<T, bool>) {
@@ -326,6 +359,53 @@ class Reader {
     net.b2 = vector(member(v, path, "b2"), path + ".b2", outputs);
   }
 
+  // Boosted trees (learn.peak_model 1): every node's children come after it
+  // and inside its tree, so evaluation always ends at a leaf.
+  void trees(const json& v, const std::string& path, int inputs, TreeEnsemble& e, Standardisation& norm) const {
+    if (!v.is_object()) fail(path, "must be an object");
+    only_keys(v, path, {"inputs", "mean", "scale", "base", "trees"});
+    if (integer(member(v, path, "inputs"), path + ".inputs", 1, 1 << 20) != inputs)
+      fail(path + ".inputs", "must be " + std::to_string(inputs));
+    e.inputs = inputs;
+    norm.mean = vector(member(v, path, "mean"), path + ".mean", inputs);
+    norm.scale = vector(member(v, path, "scale"), path + ".scale", inputs);
+    for (Eigen::Index i = 0; i < inputs; ++i)
+      if (!(norm.scale[i] > 0.0)) fail(path + ".scale[" + std::to_string(i) + "]", "must be > 0");
+    e.base = real(member(v, path, "base"), path + ".base");
+    const json& list = member(v, path, "trees");
+    if (!list.is_array() || list.empty()) fail(path + ".trees", "must be a non-empty array of trees");
+    e.trees.clear();
+    for (std::size_t k = 0; k < list.size(); ++k)
+      e.trees.push_back(tree(list[k], path + ".trees[" + std::to_string(k) + "]", inputs));
+  }
+
+  RegressionTree tree(const json& v, const std::string& path, int inputs) const {
+    if (!v.is_object()) fail(path, "must be an object");
+    only_keys(v, path, {"feature", "threshold", "left", "right", "value"});
+    const json& feature = member(v, path, "feature");
+    if (!feature.is_array() || feature.empty()) fail(path + ".feature", "must be a non-empty array");
+    const auto n = static_cast<Eigen::Index>(feature.size());
+    const core::Vector threshold = vector(member(v, path, "threshold"), path + ".threshold", n);
+    const core::Vector value = vector(member(v, path, "value"), path + ".value", n);
+    const json& left = member(v, path, "left");
+    const json& right = member(v, path, "right");
+    for (const auto& [a, name] : {std::pair<const json*, const char*>{&left, "left"}, {&right, "right"}})
+      if (!a->is_array() || static_cast<Eigen::Index>(a->size()) != n)
+        fail(path + "." + name, "must have " + std::to_string(n) + " entries");
+    RegressionTree t;
+    for (Eigen::Index k = 0; k < n; ++k) {
+      const std::string at = "[" + std::to_string(k) + "]";
+      const int f = static_cast<int>(integer(feature[k], path + ".feature" + at, -1, inputs - 1));
+      const long long lo = f < 0 ? -1 : k + 1, hi = f < 0 ? -1 : n - 1;
+      t.feature.push_back(f);
+      t.left.push_back(static_cast<int>(integer(left[k], path + ".left" + at, lo, hi)));
+      t.right.push_back(static_cast<int>(integer(right[k], path + ".right" + at, lo, hi)));
+      t.threshold.push_back(threshold[k]);
+      t.value.push_back(value[k]);
+    }
+    return t;
+  }
+
   NetworkReport network_report(const json& v, const std::string& path) const {
     if (!v.is_object()) fail(path, "must be an object");
     only_keys(v, path, {"trained", "rows", "iterations", "successful_steps", "initial_error",
@@ -363,8 +443,9 @@ class Reader {
     if (!(h.depth_sd_rad >= 0.0) || h.depth_sd_rad > 3.2) fail(path + ".depth_sd_rad", "must be within [0, pi]");
   }
 
-  void hand(const json& v, const std::string& path, int hidden, const core::MusicParams& music,
+  void hand(const json& v, const std::string& path, const core::LearnParams& learn, const core::MusicParams& music,
             HandModel& h) const {
+    const int hidden = learn.hidden_units;
     if (!v.is_object()) fail(path, "must be an object");
     only_keys(v, path, {"trained", "arm_length", "v_max", "a_max", "centre", "target_scale",
                         "depth_mean_rad", "depth_sd_rad", "temporal", "spatial"});
@@ -382,8 +463,12 @@ class Reader {
       if (!(h.target_scale[k] > 0.0))
         fail(path + ".target_scale[" + std::to_string(k) + "]", "must be > 0");
     if (h.trained) {
-      network(member(v, path, "temporal"), path + ".temporal", temporal_inputs(music), hidden, 1,
-              h.temporal, h.temporal_norm);
+      if (learn.peak_model == 1)
+        trees(member(v, path, "temporal"), path + ".temporal", temporal_inputs(music), h.temporal_trees,
+              h.temporal_norm);
+      else
+        network(member(v, path, "temporal"), path + ".temporal", temporal_inputs(music), hidden, 1,
+                h.temporal, h.temporal_norm);
       network(member(v, path, "spatial"), path + ".spatial", spatial_inputs(music), hidden,
               kSpatialOutputs, h.spatial, h.spatial_norm);
     } else if (v.contains("temporal") || v.contains("spatial")) {
@@ -408,8 +493,8 @@ std::string model_to_json(const Model& m) {
   o["learn"] = params_json(m.learn, "learn");
   o["window_frames"] = m.window_frames;
   o["hands"] = json::object();
-  o["hands"]["left"] = hand_json(m.left, "hands.left");
-  o["hands"]["right"] = hand_json(m.right, "hands.right");
+  o["hands"]["left"] = hand_json(m.left, m.learn.peak_model, "hands.left");
+  o["hands"]["right"] = hand_json(m.right, m.learn.peak_model, "hands.right");
   json r = json::object();
   r["pieces"] = m.report.pieces;
   r["frames"] = m.report.frames;
@@ -461,8 +546,8 @@ Model model_from_document(const json& doc, const Reader& rd) {
       rd.integer(rd.member(doc, "", "window_frames"), "window_frames", 0, 1 << 30));
   const json& hands = rd.member(doc, "", "hands");
   rd.only_keys(hands, "hands", {"left", "right"});
-  rd.hand(rd.member(hands, "hands", "left"), "hands.left", m.learn.hidden_units, m.music, m.left);
-  rd.hand(rd.member(hands, "hands", "right"), "hands.right", m.learn.hidden_units, m.music, m.right);
+  rd.hand(rd.member(hands, "hands", "left"), "hands.left", m.learn, m.music, m.left);
+  rd.hand(rd.member(hands, "hands", "right"), "hands.right", m.learn, m.music, m.right);
   const json& r = rd.member(doc, "", "report");
   rd.only_keys(r, "report", {"pieces", "frames", "threads", "seconds", "left", "right"});
   m.report.pieces = static_cast<int>(rd.integer(rd.member(r, "report", "pieces"), "report.pieces", 0, 1 << 30));

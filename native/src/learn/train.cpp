@@ -13,6 +13,7 @@
 #include "midimotion/core/error.h"
 #include "midimotion/core/rng.h"
 #include "midimotion/learn/scg.h"
+#include "midimotion/learn/trees.h"
 
 namespace midimotion::learn {
 
@@ -24,6 +25,7 @@ struct Job {
   bool spatial = false;  // spatial (41 -> 4) or temporal (22 -> 1)
   core::RowMatrix x, t;
   Network* net = nullptr;
+  TreeEnsemble* trees = nullptr;  // the temporal job of learn.peak_model 1: trees instead of net
   Standardisation* norm = nullptr;
   NetworkReport* report = nullptr;
   std::uint64_t seed = 0;
@@ -137,6 +139,7 @@ void add_hand_jobs(int h, long rows, const std::vector<PieceData>& pieces, const
   jt.x = hm.temporal_norm.apply(xt);
   jt.t = peak.cwiseMax(0.0).cwiseMin(1.0);
   jt.net = &hm.temporal;
+  if (learn.peak_model == 1) jt.trees = &hm.temporal_trees;
   jt.norm = &hm.temporal_norm;
   jt.report = &hr.temporal;
   jt.seed = network_seed(learn.seed, 2 * h);
@@ -173,6 +176,7 @@ class JobPool {
 
  private:
   void run_job(std::size_t j);
+  void run_tree_job(std::size_t j);
   bool report_progress(std::size_t j, long step, double error);
   void work();
 
@@ -201,8 +205,35 @@ bool JobPool::report_progress(std::size_t j, long step, double error) {
   return true;
 }
 
+// The peak model of learn.peak_model 1; its progress counts as the
+// network's would (max_iterations steps over all its trees).
+void JobPool::run_tree_job(std::size_t j) {
+  Job& job = jobs_[j];
+  const auto t0 = std::chrono::steady_clock::now();
+  TreeOptions opt;
+  opt.rounds = learn_.tree_rounds;
+  opt.depth = learn_.tree_depth;
+  opt.shrinkage = learn_.tree_shrinkage;
+  opt.min_leaf = learn_.tree_min_leaf;
+  const long steps = learn_.max_iterations;
+  BoostReport rep;
+  *job.trees = boost_trees(job.x, job.t.col(0), opt, [this, j, steps, &opt](int done, double error) {
+    return report_progress(j, done * steps / opt.rounds, error);
+  }, &rep);
+  NetworkReport& nr = *job.report;
+  nr.trained = true;
+  nr.rows = static_cast<long>(job.x.rows());
+  nr.iterations = nr.successful_steps = rep.rounds;
+  nr.initial_error = rep.initial_error;
+  nr.final_error = rep.final_error;
+  nr.stop_reason = rep.cancelled ? "cancelled" : "max_iterations";
+  nr.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (rep.cancelled) cancelled_.store(true);
+}
+
 void JobPool::run_job(std::size_t j) {
   Job& job = jobs_[j];
+  if (job.trees != nullptr) return run_tree_job(j);
   const auto t0 = std::chrono::steady_clock::now();
   *job.net = Network(job.spatial ? spatial_inputs(music_) : temporal_inputs(music_), learn_.hidden_units,
                      job.spatial ? kSpatialOutputs : 1);

@@ -125,6 +125,15 @@ struct LearnParams {
   // model_generation.h; issue 10). A model file without the field trains and
   // generates per frame (0).
   int peak_rows = 0;
+  // The peak model: 0 the temporal network (SPEC 4); 1 gradient-boosted
+  // regression trees on the same standardised inputs (learn/trees.h; issue
+  // 10), grown with the four tree_ fields below (used only then). A model
+  // file without the fields has a network (0).
+  int peak_model = 0;
+  int tree_rounds = 200;         // trees; 1..100000
+  int tree_depth = 3;            // levels of splits per tree; 1..16
+  double tree_shrinkage = 0.05;  // each tree's weight; (0, 1]
+  int tree_min_leaf = 20;        // rows on each side of a split; >= 1
 
   template <class V>
   void visit(V&& v) {
@@ -142,6 +151,11 @@ struct LearnParams {
     v("threads", threads);
     v("preset", preset);
     v("peak_rows", peak_rows);
+    v("peak_model", peak_model);
+    v("tree_rounds", tree_rounds);
+    v("tree_depth", tree_depth);
+    v("tree_shrinkage", tree_shrinkage);
+    v("tree_min_leaf", tree_min_leaf);
   }
   void validate() const;
 };

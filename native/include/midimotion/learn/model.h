@@ -1,5 +1,5 @@
 // A trained model (SPEC 4): per hand a temporal network (22 music inputs ->
-// peak probability) and a spatial network (41 inputs -> mu_m, sigma_m, mu_v,
+// peak probability; or boosted trees, learn.peak_model 1, trees.h) and a spatial network (41 inputs -> mu_m, sigma_m, mu_v,
 // sigma_v), the normalisation of their inputs and outputs, the performer's
 // motion statistics, every parameter of the analyses that produced the
 // training data, and the training report. Saved as versioned plain JSON.
@@ -11,6 +11,7 @@
 #include "midimotion/core/params.h"
 #include "midimotion/core/types.h"
 #include "midimotion/learn/mlp.h"
+#include "midimotion/learn/trees.h"
 
 namespace midimotion::learn {
 
@@ -41,7 +42,7 @@ struct NetworkReport {
   int iterations = 0;
   int successful_steps = 0;
   double initial_error = 0.0;  // error of the initial weights
-  double final_error = 0.0;    // mean error per frame (relative cross-entropy + decay)
+  double final_error = 0.0;    // mean error per frame (relative cross-entropy + decay; trees: squared)
   long function_evaluations = 0;
   long gradient_evaluations = 0;
   std::string stop_reason;     // a stop_reason_name(), "" when not trained
@@ -61,7 +62,8 @@ struct TrainingReport {
 };
 
 struct HandModel {
-  Network temporal;              // 22 -> H -> 1
+  Network temporal;              // 22 -> H -> 1 (learn.peak_model 0)
+  TreeEnsemble temporal_trees;   // the peak model instead, learn.peak_model 1 (then temporal is unused)
   Network spatial;               // 41 -> H -> 4
   Standardisation temporal_norm;  // of the 22 temporal inputs
   Standardisation spatial_norm;   // of the 41 spatial inputs

@@ -43,7 +43,9 @@ struct MotionStats {
 // frames (with learn.peak_rows 1 [D, issue 10], the temporal network only on
 // the valid frames of PieceData::onset_frames: whether the performer peaks
 // at an onset group, learned from the groups themselves, not from every
-// frame between them), each network from its own seed derived from learn.seed, on
+// frame between them; with learn.peak_model 1 as boosted regression trees,
+// learn/trees.h, on the same standardised rows, their rounds counted in
+// progress as max_iterations steps), each network from its own seed derived from learn.seed, on
 // learn.threads threads (0 = hardware). The result does not depend on the
 // thread count. progress(step, total, error) is called from worker threads
 // (one call at a time) with step = iterations done over all networks and
