@@ -58,7 +58,9 @@ def test_train_operator_stores_the_model_and_shows_curves(mm, scene_with_example
     model = models.load_model(scene, "Tiny")
     assert model.left.trained and model.right.trained
     assert model.learn.max_iterations == 25 and model.learn.fps == 30.0
-    assert model.report["left"]["temporal"]["iterations"] == 25
+    assert model.report["left"]["spatial"]["iterations"] == 25
+    # The default method's peak model: its trees, all of them grown.
+    assert model.report["left"]["temporal"]["iterations"] == model.learn.tree_rounds == 200
     # The default method, and its held-out fidelity in words, with the warning
     # that two pieces are few.
     assert mm.training.preset_of(model) == "fidelity"

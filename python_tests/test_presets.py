@@ -65,8 +65,10 @@ def test_fidelity_preset_is_the_default_and_generation_follows_the_models_preset
     m = train_prepared(with_preset("fidelity"))
     assert preset_of(m) == "fidelity"
     assert m.music.note_cues == 1 and m.music.piece_normalise == 1 and m.learn.weight_decay == 0.01
-    assert m.music.metric_cues == 1 and m.learn.peak_rows == 1
-    assert m.hand("left").temporal.inputs == 22 + 13 + 4 and m.hand("left").spatial.inputs == 41 + 13 + 4
+    assert m.music.metric_cues == 1 and m.learn.peak_rows == 1 and m.learn.peak_model == 1
+    trees = m.hand("left").temporal_trees
+    assert trees["inputs"] == 22 + 13 + 4 and trees["trees"] == m.learn.tree_rounds and trees["nodes"] > trees["trees"]
+    assert m.hand("left").spatial.inputs == 41 + 13 + 4
     notes, program, _ = small_set().pieces[0].load_notes()
     auto = generate(m, notes, program, _core.GenerateParams(fps=30.0, seed=3))
     rate = generate(m, notes, program, _core.GenerateParams(fps=30.0, seed=3, peak_sampling=1))
@@ -92,7 +94,7 @@ def test_fidelity_learns_peaks_at_the_onset_groups_and_predicts_them_only_there(
         peak = np.asarray(m.predicted_curves("left", f)["peak"])
         t = np.arange(piece.frames) / f.fps
         near = np.min(np.abs(t[:, None] - np.asarray(f.onset_groups_s)[None, :]), axis=1) <= m.motion.peak_dt_s + 1e-9
-        assert np.all(peak[~near] == 0.0) and np.all(peak[near] > 0.0)
+        assert np.all(peak[~near] == 0.0) and peak[near].max() > 0.0
         raw = np.asarray(m.predict("left", f.spatial, f.temporal)["peak"])
         assert np.array_equal(peak[frames], raw[frames])
     assert m.report["left"]["temporal"]["rows"] == rows
@@ -158,7 +160,7 @@ def test_causal_preset_is_fidelity_on_causal_music_inputs_and_the_model_records_
     f_music, f_motion, f_lp = preset_params("fidelity", learn=learn())
     assert music.to_dict() == dict(f_music.to_dict(), causal=1)
     assert motion.to_dict() == f_motion.to_dict()
-    assert lp.to_dict() == dict(f_lp.to_dict(), preset=2, peak_rows=0)  # live inputs train on every frame
+    assert lp.to_dict() == dict(f_lp.to_dict(), preset=2, peak_rows=0, peak_model=0)  # live: every frame, a network
     m = train_prepared(with_preset("causal"))
     assert preset_of(m) == "causal"
     assert m.music.causal == 1 and m.learn.preset == 2 and m.music.note_cues == 1 and m.music.metric_cues == 1

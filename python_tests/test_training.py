@@ -142,7 +142,9 @@ def test_train_command(cli, tmp_path):
     out = str(tmp_path / "model.json")
     proc = cli("train", manifest, "-o", out, "--iterations", "20", "--hidden", "4", "--seed", "9",
                "--kappa", "0.6", "--peak-dt-s", "0.08", "--threads", "1")
-    assert "left  temporal" in proc.stdout and "max_iterations" in proc.stdout
+    # The default method's peak model is boosted trees, its spatial model a network.
+    assert "left  trees" in proc.stdout and "rounds" in proc.stdout and "left  spatial" in proc.stdout
+    assert "max_iterations" in proc.stdout
     m = L.load_model(out)
     assert m.learn.hidden_units == 4 and m.learn.max_iterations == 20 and m.learn.seed == 9
     assert m.music.kappa == 0.6 and m.motion.peak_dt_s == 0.08

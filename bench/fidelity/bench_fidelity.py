@@ -102,7 +102,11 @@ VARIANTS = {
     "thesis + cues + decay 0.01": {"preset": "thesis", "music": {"note_cues": 1}, "learn": {"weight_decay": 0.01}},
     "thesis + cues + decay + rate peaks": {"preset": "thesis", "music": {"note_cues": 1},
                                            "learn": {"weight_decay": 0.01}, "generate": {"peak_sampling": 1}},
-    "fidelity, peak(t) every frame": {"preset": "fidelity", "learn": {"peak_rows": 0}},
+    # The peak model's steps: a network on every frame (fidelity before them), a
+    # network at onset groups, trees on every frame; the preset is trees at onset groups.
+    "fidelity, peak network every frame": {"preset": "fidelity", "learn": {"peak_rows": 0, "peak_model": 0}},
+    "fidelity, peak network at onsets": {"preset": "fidelity", "learn": {"peak_model": 0}},
+    "fidelity, peak trees every frame": {"preset": "fidelity", "learn": {"peak_rows": 0}},
     "fidelity, no metric cues": {"preset": "fidelity", "music": {"metric_cues": 0}},
     "fidelity, decay 0.003": {"preset": "fidelity", "learn": {"weight_decay": 0.003}},
     "fidelity, decay 0.03": {"preset": "fidelity", "learn": {"weight_decay": 0.03}},

@@ -17,15 +17,16 @@ Presets (``PRESETS``): ``thesis`` is the method of the thesis exactly;
 metric cues (position in the beat and bar, metric strength, from the MIDI
 file's tempo map and time signatures) and
 per-piece normalisation of music/features.h and weight decay, and trains
-the temporal network at the music's onset groups only (``LearnParams.
+the peak model at the music's onset groups only (``LearnParams.
 peak_rows`` 1: whether the performer peaks at each group, its peak(t) then
-held around each onset, generate/model_generation.h); a model
+held around each onset, generate/model_generation.h) as boosted regression
+trees instead of the temporal network (``peak_model`` 1, learn/trees.h); a model
 trained with it also generates differently (generate/generator.h: candidate
 peaks that follow the predicted rate on the sharpened peak(t), amplitudes at
 the predicted means). Each step won on the fidelity benchmark
 (bench/fidelity, where their gains are listed). ``causal`` is ``fidelity``
-(its temporal network trained on every frame, since live there is no whole
-file to find the onsets in) with every music input taken from the music heard up to each frame only
+(with the temporal network of the thesis on every frame, since live there
+is no whole file to find the onsets in) with every music input taken from the music heard up to each frame only
 (``MusicParams.causal``, music/causal_features.h), so a model trained with it
 sees in training the inputs it gets live (``midimotion.live``); it generates
 as ``fidelity`` does.
@@ -47,11 +48,11 @@ HAND_NAMES = ("left", "right")
 # Measured gains: bench/fidelity/README.md.
 PRESETS = {
     "thesis": {"music": {"note_cues": 0, "piece_normalise": 0, "metric_cues": 0},
-               "learn": {"weight_decay": 0.0, "preset": 0, "peak_rows": 0}},
+               "learn": {"weight_decay": 0.0, "preset": 0, "peak_rows": 0, "peak_model": 0}},
     "fidelity": {"music": {"note_cues": 1, "piece_normalise": 1, "metric_cues": 1},
-                 "learn": {"weight_decay": 0.01, "preset": 1, "peak_rows": 1}},
+                 "learn": {"weight_decay": 0.01, "preset": 1, "peak_rows": 1, "peak_model": 1}},
     "causal": {"music": {"note_cues": 1, "piece_normalise": 1, "metric_cues": 1, "causal": 1},
-               "learn": {"weight_decay": 0.01, "preset": 2, "peak_rows": 0}},
+               "learn": {"weight_decay": 0.01, "preset": 2, "peak_rows": 0, "peak_model": 0}},
 }
 # LearnParams.preset as each preset records it in the model.
 PRESET_CODES = {name: stages["learn"]["preset"] for name, stages in PRESETS.items()}
@@ -221,14 +222,16 @@ MIN_COVERED_S = 30.0
 
 
 def coverage(model):
-    """{hand: {'rows', 'seconds'}}: the frames each hand's networks trained on
-    (after trims and invalid frames) and the seconds of music they cover at
-    the model's fps; plus 'frames' and 'seconds' of all the pieces."""
+    """{hand: {'rows', 'seconds'}}: the frames each hand's spatial network
+    trained on (every usable frame, after trims and invalid frames; the peak
+    model of learn.peak_rows 1 trains on the onset groups among them) and the
+    seconds of music they cover at the model's fps; plus 'frames' and
+    'seconds' of all the pieces."""
     r = model.report
     fps = float(model.learn.fps)
     out = {"frames": int(r["frames"]), "seconds": float(r["frames"]) / fps}
     for hand in HAND_NAMES:
-        rows = int(r[hand]["temporal"]["rows"]) if r[hand]["temporal"]["trained"] else 0
+        rows = int(r[hand]["spatial"]["rows"]) if r[hand]["spatial"]["trained"] else 0
         out[hand] = {"rows": rows, "seconds": rows / fps}
     return out
 
@@ -259,15 +262,17 @@ def report_lines(model, seconds=None):
     rows used and the music they cover, and warnings (lines starting
     'warning: ') when that is below MIN_COVERED_S."""
     r = model.report
+    trees = int(model.learn.peak_model) == 1
     lines = []
     for hand in HAND_NAMES:
         for net in ("temporal", "spatial"):
             n = r[hand][net]
+            name, steps = ("trees", "rounds") if trees and net == "temporal" else (net, "iterations")
             if not n["trained"]:
-                lines.append("%-5s %-8s not trained (no usable frames)" % (hand, net))
+                lines.append("%-5s %-8s not trained (no usable frames)" % (hand, name))
                 continue
-            lines.append("%-5s %-8s %6d rows  %4d iterations  error %.6g -> %.6g  (%s, %.2f s)"
-                         % (hand, net, n["rows"], n["iterations"], n["initial_error"], n["final_error"],
+            lines.append("%-5s %-8s %6d rows  %4d %-10s  error %.6g -> %.6g  (%s, %.2f s)"
+                         % (hand, name, n["rows"], n["iterations"], steps, n["initial_error"], n["final_error"],
                             n["stop_reason"], n["seconds"]))
     total = "%d pieces, %d frames, %d threads, training %.2f s" % (r["pieces"], r["frames"], r["threads"],
                                                                    r["seconds"])
