@@ -81,8 +81,8 @@ def test_train_operator_stores_the_model_and_shows_curves(mm, scene_with_example
     frames = models.prepare_scene(scene).pieces[0].frames
     fc = next(f for f in fcurves if f.data_path == '["left_peak_predicted"]')
     assert len(fc.keyframe_points) == frames
-    pred = model.predict("left", *[getattr(models.prepare_scene(scene).pieces[0].features, a)
-                                   for a in ("spatial", "temporal")])["peak"]
+    # The curves generation follows (the default method's peaks at onset groups).
+    pred = model.predicted_curves("left", models.prepare_scene(scene).pieces[0].features)["peak"]
     # Key i is at music time i / 30 s, i.e. scene frame start + (i / 30) * scene fps.
     scene_fps = scene.render.fps / scene.render.fps_base
     co = fc.keyframe_points[45].co

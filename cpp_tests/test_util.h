@@ -6,9 +6,12 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <string>
 #include <vector>
+
+#include "midimotion/core/error.h"
 
 namespace midimotion::testing {
 
@@ -29,6 +32,18 @@ inline std::filesystem::path shared_data_dir() {
 inline std::vector<unsigned char> read_bytes(const std::filesystem::path& p) {
   std::ifstream f(p, std::ios::binary);
   return std::vector<unsigned char>(std::istreambuf_iterator<char>(f), {});
+}
+
+// The core::Error that `f` throws, to check its kind and place; a test
+// failure (and an error of kind kUnsupported saying so) when it throws none.
+inline core::Error thrown_error(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const core::Error& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no core::Error was thrown";
+  return core::Error(core::ErrorKind::kUnsupported, "no error");
 }
 
 }  // namespace midimotion::testing

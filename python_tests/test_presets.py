@@ -95,6 +95,9 @@ def test_fidelity_learns_peaks_at_the_onset_groups_and_predicts_them_only_there(
         t = np.arange(piece.frames) / f.fps
         near = np.min(np.abs(t[:, None] - np.asarray(f.onset_groups_s)[None, :]), axis=1) <= m.motion.peak_dt_s + 1e-9
         assert np.all(peak[~near] == 0.0) and peak[near].max() > 0.0
+        # The groups of these pieces lie further apart than 2 peak_dt, so each
+        # onset frame holds its own group's output (overlaps: the C++ tests).
+        assert np.min(np.diff(np.asarray(f.onset_groups_s))) > 2 * m.motion.peak_dt_s
         raw = np.asarray(m.predict("left", f.spatial, f.temporal)["peak"])
         assert np.array_equal(peak[frames], raw[frames])
     assert m.report["left"]["temporal"]["rows"] == rows

@@ -43,8 +43,9 @@ def _summary(model):
         if not model.hand(hand).trained:
             parts.append("%s: untrained" % hand)
             continue
-        parts.append("%s: peak %.3g, spatial %.3g" % (hand, r[hand]["temporal"]["final_error"],
-                                                       r[hand]["spatial"]["final_error"]))
+        peak = "peak trees" if int(model.learn.peak_model) == 1 else "peak"  # squared error, not cross-entropy
+        parts.append("%s: %s %.3g, spatial %.3g" % (hand, peak, r[hand]["temporal"]["final_error"],
+                                                     r[hand]["spatial"]["final_error"]))
     return "%s; %s; %s" % (mm_training.preset_of(model), mm_training.coverage_line(model), "; ".join(parts))
 
 

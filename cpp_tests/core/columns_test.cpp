@@ -7,6 +7,7 @@
 #include <string>
 
 #include "midimotion/core/error.h"
+#include "test_util.h"
 
 namespace mm = midimotion;
 using mm::core::meter_from_columns;
@@ -15,14 +16,9 @@ using mm::core::notes_from_columns;
 namespace {
 
 std::string field_of_error(void (*build)()) {
-  try {
-    build();
-  } catch (const mm::core::Error& e) {
-    EXPECT_EQ(e.kind(), mm::core::ErrorKind::kInvalidArgument);
-    return e.where().field;
-  }
-  ADD_FAILURE() << "no error";
-  return "";
+  const mm::core::Error e = mm::testing::thrown_error(build);
+  EXPECT_EQ(e.kind(), mm::core::ErrorKind::kInvalidArgument);
+  return e.where().field;
 }
 
 TEST(Columns, MeterKeepsValidColumns) {

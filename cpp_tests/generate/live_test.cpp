@@ -16,6 +16,7 @@
 #include "midimotion/generate/model_generation.h"
 #include "midimotion/generate/quartic.h"
 #include "midimotion/music/causal_features.h"
+#include "test_util.h"
 
 namespace mg = midimotion::generate;
 namespace core = midimotion::core;
@@ -32,15 +33,8 @@ void random_points(core::Rng& rng, int n, std::vector<double>& t, std::vector<do
   }
 }
 
-// The field an error names, or "" when `f` does not throw core::Error.
-std::string error_field(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const core::Error& e) {
-    return e.where().field;
-  }
-  return "";
-}
+// The field the error `f` throws names.
+std::string error_field(const std::function<void()>& f) { return midimotion::testing::thrown_error(f).where().field; }
 
 mg::LiveHandSetup hand_setup(std::uint64_t seed = 1) {
   mg::LiveHandSetup s;

@@ -76,5 +76,17 @@ TEST(PredictedCurves, OnsetModelHoldsEachGroupsOutputWithinPeakDtOfItsOnsetAndIs
   EXPECT_EQ(p.sigma_v, raw.sigma_v);
 }
 
+TEST(PredictedCurves, EachGroupHoldsAtLeastItsOwnFrameWhateverPeakDt) {
+  learn::Model m = random_model(1);
+  m.motion.peak_dt_s = 0.001;  // less than half a frame at 20 fps
+  const music::Features f = made_up_features();
+  const learn::Prediction raw = m.predict(0, f.spatial, f.temporal);
+  const learn::Prediction p = predicted_curves(m, 0, f);
+  for (Eigen::Index i = 0; i < f.frames(); ++i) {
+    const bool own = i == 10 || i == 12 || i == 26 || i == 40;  // round(20 x 0.5, 0.62, 1.3, 2.0)
+    EXPECT_EQ(p.peak(i), own ? raw.peak(i) : 0.0) << "frame " << i;
+  }
+}
+
 }  // namespace
 }  // namespace midimotion::generate

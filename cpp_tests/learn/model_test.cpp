@@ -14,6 +14,7 @@
 #include "midimotion/core/rng.h"
 #include "midimotion/learn/train.h"
 #include "midimotion/learn/trees.h"
+#include "test_util.h"
 
 namespace midimotion::learn {
 namespace {
@@ -213,16 +214,10 @@ TEST(Train, PeakRowsOneTrainsTheTemporalNetworkOnTheUsableOnsetFramesOnly) {
   EXPECT_EQ(onsets.learn.peak_rows, 1);
 }
 
-// The error train() throws, or a failure.
+// The error train() throws.
 core::Error train_error(const std::vector<PieceData>& pieces, const core::MusicParams& music,
                         const core::LearnParams& learn) {
-  try {
-    train(pieces, made_up_stats(), music, {}, learn);
-  } catch (const core::Error& e) {
-    return e;
-  }
-  ADD_FAILURE() << "trained";
-  return core::Error(core::ErrorKind::kUnsupported, "none");
+  return testing::thrown_error([&] { train(pieces, made_up_stats(), music, {}, learn); });
 }
 
 TEST(Train, PeakRowsOneRefusesCausalInputsBadOnsetFramesAndNoOnsetOnAUsableFrame) {
@@ -338,7 +333,10 @@ TEST(ModelJson, TreesRoundTripExactlyAndBadNodesNameTheirPath) {
   refused([](json& d) { d["learn"]["peak_model"] = 0; }, "hands.left.temporal.base");  // trees are not a network
   Model no_trees = m;
   no_trees.left.temporal_trees = {};
-  EXPECT_THROW(model_to_json(no_trees), core::Error);
+  EXPECT_EQ(testing::thrown_error([&] { model_to_json(no_trees); }).where().field, "hands.left.temporal");
+  EXPECT_EQ(testing::thrown_error([&] { no_trees.predict(0, made_up_pieces()[0].spatial, made_up_pieces()[0].temporal); })
+                .where().field,
+            "hands.left.temporal");
 }
 
 TEST(ModelJson, SaveIsAtomicAndLoadReadsIt) {
@@ -404,9 +402,12 @@ TEST(ModelJson, FileWithoutTheLaterFieldsIsAThesisModel) {
   doc["music"].erase("note_cues");
   doc["music"].erase("piece_normalise");
   doc["learn"].erase("preset");
-  doc["learn"].erase("peak_rows");
+  for (const char* f : {"peak_rows", "peak_model", "tree_rounds", "tree_depth", "tree_shrinkage", "tree_min_leaf"})
+    doc["learn"].erase(f);
   const Model back = model_from_json(doc.dump(), "old.json");
   EXPECT_EQ(back.learn.peak_rows, 0);
+  EXPECT_EQ(back.learn.peak_model, 0);
+  EXPECT_EQ(back.learn.tree_rounds, core::LearnParams{}.tree_rounds);
   EXPECT_EQ(back.music.note_cues, 0);
   EXPECT_EQ(back.music.piece_normalise, 0);
   EXPECT_EQ(back.learn.preset, 0);

@@ -14,6 +14,7 @@
 
 #include "midimotion/core/error.h"
 #include "midimotion/core/rng.h"
+#include "test_util.h"
 
 namespace midimotion::learn {
 namespace {
@@ -126,13 +127,9 @@ TEST(BoostTrees, ConstantTargetsGiveLeavesOnlyAndTheMean) {
 }
 
 std::string field_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const core::Error& e) {
-    EXPECT_EQ(e.kind(), core::ErrorKind::kInvalidArgument);
-    return e.where().field;
-  }
-  return "(accepted)";
+  const core::Error e = testing::thrown_error(f);
+  EXPECT_EQ(e.kind(), core::ErrorKind::kInvalidArgument);
+  return e.where().field;
 }
 
 TEST(BoostTrees, RefusesBadInputNamingTheField) {

@@ -358,7 +358,9 @@ void bind_solver(py::module_& m) {
 }
 
 void bind_model(py::module_& m) {
-  py::class_<HandModel>(m, "HandModel", "The networks and motion statistics of one hand.")
+  py::class_<HandModel>(m, "HandModel",
+                        "The networks and motion statistics of one hand (with learn.peak_model 1 the peak model is "
+                        "temporal_trees and temporal is an empty network).")
       .def_readonly("temporal", &HandModel::temporal)
       .def_property_readonly("temporal_trees", [](const HandModel& h) -> py::object {
         if (h.temporal_trees.empty()) return py::none();

@@ -51,9 +51,11 @@ learn::Prediction predicted_curves(const learn::Model& model, int hand, const mu
   for (const double on : features.onset_groups_s) {
     const std::vector<Eigen::Index> at = learn::onset_frames({on}, fps, n);
     if (at.empty()) continue;
-    const double pg = p.peak(at.front());
-    const auto lo = static_cast<Eigen::Index>(std::max(0.0, std::ceil((on - dt) * fps)));
-    const auto hi = static_cast<Eigen::Index>(std::min(static_cast<double>(n - 1), std::floor((on + dt) * fps)));
+    const Eigen::Index own = at.front();
+    const double pg = p.peak(own);
+    const auto lo = std::min(own, static_cast<Eigen::Index>(std::max(0.0, std::ceil((on - dt) * fps))));
+    const auto hi =
+        std::max(own, static_cast<Eigen::Index>(std::min(static_cast<double>(n - 1), std::floor((on + dt) * fps))));
     for (Eigen::Index i = lo; i <= hi; ++i) peak(i) = std::max(peak(i), pg);
   }
   p.peak = peak;

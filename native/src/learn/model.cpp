@@ -63,6 +63,12 @@ Prediction Model::predict(int index, const core::RowMatrix& spatial,
                       where);
   }
   Prediction p;
+  if (learn.peak_model == 1 && h.temporal_trees.inputs != temporal.cols()) {
+    core::Location where;
+    where.field = index == 0 ? "hands.left.temporal" : "hands.right.temporal";
+    throw core::Error(core::ErrorKind::kInvalidData, "learn.peak_model is 1 but this hand has no peak trees of its inputs",
+                      where);
+  }
   const core::RowMatrix xt = h.temporal_norm.apply(temporal);
   if (learn.peak_model == 1)
     p.peak = h.temporal_trees.evaluate(xt).cwiseMax(0.0).cwiseMin(1.0);  // a probability, as the targets

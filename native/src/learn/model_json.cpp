@@ -117,7 +117,7 @@ json network_report_json(const NetworkReport& r, const std::string& path) {
   return o;
 }
 
-json hand_json(const HandModel& h, int peak_model, const std::string& path) {
+json hand_json(const HandModel& h, int peak_model, int temporal_inputs, const std::string& path) {
   json o = json::object();
   o["trained"] = h.trained;
   o["arm_length"] = number(h.arm_length, path + ".arm_length");
@@ -130,10 +130,15 @@ json hand_json(const HandModel& h, int peak_model, const std::string& path) {
     o["depth_sd_rad"] = number(h.depth_sd_rad, path + ".depth_sd_rad");
   }
   if (h.trained) {
-    if (peak_model == 1 && h.temporal_trees.empty()) {
+    const TreeEnsemble& trees = h.temporal_trees;
+    if (peak_model == 1 && (trees.inputs != temporal_inputs || trees.trees.empty() ||
+                            h.temporal_norm.mean.size() != temporal_inputs)) {
       core::Location where;
       where.field = path + ".temporal";
-      throw core::Error(core::ErrorKind::kInvalidData, "learn.peak_model is 1 but the hand has no trees", where);
+      throw core::Error(core::ErrorKind::kInvalidData,
+                        "learn.peak_model is 1 but the hand has no peak trees of its " +
+                            std::to_string(temporal_inputs) + " inputs; the model cannot be saved",
+                        where);
     }
     o["temporal"] = peak_model == 1 ? trees_json(h.temporal_trees, h.temporal_norm, path + ".temporal")
                                     : network_json(h.temporal, h.temporal_norm, path + ".temporal");
@@ -493,8 +498,8 @@ std::string model_to_json(const Model& m) {
   o["learn"] = params_json(m.learn, "learn");
   o["window_frames"] = m.window_frames;
   o["hands"] = json::object();
-  o["hands"]["left"] = hand_json(m.left, m.learn.peak_model, "hands.left");
-  o["hands"]["right"] = hand_json(m.right, m.learn.peak_model, "hands.right");
+  o["hands"]["left"] = hand_json(m.left, m.learn.peak_model, temporal_inputs(m.music), "hands.left");
+  o["hands"]["right"] = hand_json(m.right, m.learn.peak_model, temporal_inputs(m.music), "hands.right");
   json r = json::object();
   r["pieces"] = m.report.pieces;
   r["frames"] = m.report.frames;

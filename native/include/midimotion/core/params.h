@@ -118,9 +118,9 @@ struct LearnParams {
   // generation follows it where GenerateParams says "as the model" (-1; 2
   // generates as 1). A model file without the field is a thesis model.
   int preset = 0;
-  // The rows the temporal (peak) network trains on: 0 every valid frame (the
-  // thesis); 1 the valid frames at the music's onset groups only, and its
-  // peak(t) is then that network's output at each group spread over the
+  // The rows the peak model (temporal network or trees) trains on: 0 every
+  // valid frame (the thesis); 1 the valid frames at the music's onset groups
+  // only, and its peak(t) is then that model's output at each group spread over the
   // group's onset +- MotionParams::peak_dt_s (learn/train.h, generate/
   // model_generation.h; issue 10). A model file without the field trains and
   // generates per frame (0).

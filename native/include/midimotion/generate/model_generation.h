@@ -53,11 +53,11 @@ core::GenerateParams params_for_preset(const core::GenerateParams& params, int p
 // What `model` predicts for hand h (0 left, 1 right) on the features' frames:
 // learn::Model::predict, except that a model trained with LearnParams::
 // peak_rows 1 predicts peak(t) at the onset groups only [D, issue 10]: the
-// temporal network's output p_g at group g's frame (learn::onset_frames of
+// peak model's output p_g at group g's frame (learn::onset_frames of
 // Features::onset_groups_s) holds within onset_g +- the model's
-// MotionParams::peak_dt_s, as a target peak(t) holds around a performer's
-// peak; where groups overlap the larger p_g, elsewhere 0. The networks must
-// be trained for the hand.
+// MotionParams::peak_dt_s (and always on that frame, however small dt), as a
+// target peak(t) holds around a performer's peak; where groups overlap the
+// larger p_g, elsewhere 0. The hand must be trained.
 learn::Prediction predicted_curves(const learn::Model& model, int hand, const music::Features& features);
 
 // frames = -1 covers the features. The model's hands that were not trained

@@ -103,8 +103,12 @@ struct Model {
   const HandModel& hand(int index) const;
 
   // Predictions for hand 0 (left) or 1 (right) from the music features of a
-  // piece (frames x 41 and frames x 22, same frame count). Throws
-  // kInvalidArgument on wrong shapes, kInvalidData if the hand is untrained.
+  // piece (frames x 41 and frames x 22, same frame count): the models'
+  // outputs on every frame. For a model trained at onset groups
+  // (learn.peak_rows 1) the peak(t) that generation follows is
+  // generate::predicted_curves, not this. Throws kInvalidArgument on wrong
+  // shapes, kInvalidData if the hand is untrained (or, learn.peak_model 1,
+  // has no trees of its inputs).
   Prediction predict(int hand, const core::RowMatrix& spatial, const core::RowMatrix& temporal) const;
 };
 

@@ -23,7 +23,7 @@ struct PieceData {
   core::RowMatrix temporal;  // frames x 22
   HandTargetData left, right;
   // The frames of the music's onset groups (training_input.h, onset_frames):
-  // ascending, each once, in [0, frames). The temporal network's rows when
+  // ascending, each once, in [0, frames). The peak model's rows when
   // LearnParams::peak_rows is 1; unused otherwise.
   std::vector<Eigen::Index> onset_frames;
 };
@@ -39,8 +39,8 @@ struct MotionStats {
   HandMotionStats left, right;
 };
 
-// Trains the temporal and spatial network of each hand that has valid
-// frames (with learn.peak_rows 1 [D, issue 10], the temporal network only on
+// Trains the peak model (the temporal network) and the spatial network of
+// each hand that has valid frames (with learn.peak_rows 1 [D, issue 10], the peak model only on
 // the valid frames of PieceData::onset_frames: whether the performer peaks
 // at an onset group, learned from the groups themselves, not from every
 // frame between them; with learn.peak_model 1 as boosted regression trees,

@@ -218,8 +218,8 @@ struct Features {
   std::vector<std::pair<double, double>> phrases;            // (first onset, end), seconds
   // The first onset of every onset group (see above) of the whole track,
   // seconds, ascending (also for causal features, which are computed from
-  // the whole file in training): the rows of a temporal network trained at
-  // onset groups (LearnParams::peak_rows).
+  // the whole file in training): the rows of a peak model trained at onset
+  // groups (LearnParams::peak_rows).
   std::vector<double> onset_groups_s;
   core::Warnings warnings;
 
