@@ -27,8 +27,9 @@ class MIDIMOTION_PG_train(bpy.types.PropertyGroup):
                                description="Name to store the trained model under (replaced if it exists)")
     preset: EnumProperty(
         name="Method",
-        items=(("fidelity", "Fidelity", "Note-level cues, per-piece normalisation and weight decay: follows the "
-                "performer best on music it has not seen (the default)"),
+        items=(("fidelity", "Fidelity", "Note-level cues, per-piece normalisation, weight decay and peaks learned "
+                "at the music's onsets by boosted trees: follows the performer best on music it has not seen "
+                "(the default)"),
                ("thesis", "Thesis", "The method of the thesis exactly, for comparison"),
                ("causal", "Causal (Live)", "Fidelity, learned from the music heard up to each moment only, as "
                 "Live Dance hears it: for models that dance live to a MIDI keyboard")),

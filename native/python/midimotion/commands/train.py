@@ -1,8 +1,9 @@
 """``midimotion train EXAMPLES.json -o MODEL.json``: train a model.
 
 Reads the example set, extracts music features, analyses the motion and
-trains the four networks (SPEC 4), printing progress and a final report per
-network (rows, iterations, error, why it stopped, time). Every parameter of
+trains the four models (SPEC 4: networks; the fidelity preset's peak
+models are boosted trees, learn/trees.h), printing progress and a final
+report per model (rows, iterations or rounds, error, why it stopped, time). Every parameter of
 the music analysis, motion analysis and learning is an option named after
 its field (``--window-s``, ``--peak-prominence``, ``--hidden-units`` ...),
 generated from the parameter structs, so a new field needs no edit here.
