@@ -304,6 +304,28 @@ TEST(ModelJson, RoundTripIsExact) {
   EXPECT_EQ(doc["version"], 1);
 }
 
+// The text of the small thesis model most JSON tests edit.
+const std::string& thesis_text() {
+  static const std::string text = model_to_json(trained_model());
+  return text;
+}
+
+// Loads `base` (the thesis model's text) after `edit` and expects an error of
+// `kind` naming `field`.
+void expect_refused(const std::function<void(json&)>& edit, const std::string& field,
+                    core::ErrorKind kind = core::ErrorKind::kCorrupt, const std::string& base = thesis_text()) {
+  json doc = json::parse(base);
+  edit(doc);
+  try {
+    model_from_json(doc.dump(), "edited.json");
+    ADD_FAILURE() << "accepted a model with a bad " << field;
+  } catch (const core::Error& e) {
+    EXPECT_EQ(e.where().field, field) << e.what();
+    EXPECT_EQ(e.kind(), kind) << e.what();
+    EXPECT_EQ(e.where().path, "edited.json");
+  }
+}
+
 TEST(ModelJson, TreesRoundTripExactlyAndBadNodesNameTheirPath) {
   const Model m = train(made_up_pieces(), made_up_stats(), {}, {}, with_trees());
   const std::string text = model_to_json(m);
@@ -311,17 +333,8 @@ TEST(ModelJson, TreesRoundTripExactlyAndBadNodesNameTheirPath) {
   EXPECT_EQ(model_to_json(back), text);
   EXPECT_EQ(back.predict(1, made_up_pieces()[0].spatial, made_up_pieces()[0].temporal).peak,
             m.predict(1, made_up_pieces()[0].spatial, made_up_pieces()[0].temporal).peak);
-  const json doc = json::parse(text);
   auto refused = [&](const std::function<void(json&)>& edit, const std::string& field) {
-    json d = doc;
-    edit(d);
-    try {
-      model_from_json(d.dump(), "edited.json");
-      ADD_FAILURE() << "accepted a model with a bad " << field;
-    } catch (const core::Error& e) {
-      EXPECT_EQ(e.where().field, field) << e.what();
-      EXPECT_EQ(e.kind(), core::ErrorKind::kCorrupt);
-    }
+    expect_refused(edit, field, core::ErrorKind::kCorrupt, text);
   };
   const std::string tree0 = "hands.left.temporal.trees[0]";
   refused([](json& d) { d["hands"]["left"]["temporal"]["trees"][0]["left"][0] = 0; }, tree0 + ".left[0]");
@@ -353,21 +366,6 @@ TEST(ModelJson, SaveIsAtomicAndLoadReadsIt) {
   std::filesystem::remove_all(dir);
 }
 
-// Loads `doc` after `edit` and expects an error of `kind` naming `field`.
-void expect_refused(const std::function<void(json&)>& edit, const std::string& field,
-                    core::ErrorKind kind = core::ErrorKind::kCorrupt) {
-  static const std::string base = model_to_json(trained_model());
-  json doc = json::parse(base);
-  edit(doc);
-  try {
-    model_from_json(doc.dump(), "edited.json");
-    ADD_FAILURE() << "accepted a model with a bad " << field;
-  } catch (const core::Error& e) {
-    EXPECT_EQ(e.where().field, field) << e.what();
-    EXPECT_EQ(e.kind(), kind) << e.what();
-    EXPECT_EQ(e.where().path, "edited.json");
-  }
-}
 
 TEST(ModelJson, RefusesWrongFormatOrVersion) {
   EXPECT_THROW(model_from_json("not json", "x"), core::Error);

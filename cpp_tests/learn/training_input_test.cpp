@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "midimotion/core/error.h"
+#include "test_util.h"
 
 namespace midimotion::learn {
 namespace {
@@ -91,13 +92,9 @@ TEST(TrainingInput, OnsetFramesRoundEachTimeToItsFrameOnceInsideTheGrid) {
   EXPECT_EQ(onset_frames({-0.2, 0.04, 0.06, 0.14, 0.25, 0.5}, 10.0, 5), expected);
   EXPECT_TRUE(onset_frames({}, 10.0, 5).empty());
   for (const std::vector<double>& bad : {std::vector<double>{0.3, 0.2}, std::vector<double>{0.1, NAN}}) {
-    try {
-      onset_frames(bad, 10.0, 5);
-      ADD_FAILURE() << "accepted";
-    } catch (const core::Error& e) {
-      EXPECT_EQ(e.kind(), core::ErrorKind::kInvalidArgument);
-      EXPECT_EQ(e.where().field, "onsets_s");
-    }
+    const core::Error e = testing::thrown_error([&] { onset_frames(bad, 10.0, 5); });
+    EXPECT_EQ(e.kind(), core::ErrorKind::kInvalidArgument);
+    EXPECT_EQ(e.where().field, "onsets_s");
   }
 }
 
