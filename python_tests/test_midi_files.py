@@ -231,6 +231,54 @@ def test_tonejs_debussy_tempo_and_sustain(shared_data):
     assert c["controller"].dtype == np.uint8 and len(c["time_s"]) == len(c["value"])
 
 
+def pedal_reference(song, track):
+    """The held intervals of controller 64 (values >= 64) on the channels of
+    the track's notes, from every track's control changes in time order: a
+    state machine written for this test, over the events the reader lists."""
+    channels = set(np.asarray(song.tracks[track].notes.channel).tolist())
+    events = []
+    for k, t in enumerate(song.tracks):
+        e = t.controller_events(64)
+        events += [(int(tick), k, i, float(ts), int(ch), int(v) >= 64)
+                   for i, (tick, ts, ch, v) in enumerate(zip(e["tick"], e["time_s"], e["channel"], e["value"]))
+                   if int(ch) in channels]
+    held, since, out = set(), 0.0, []
+    for _tick, _k, _i, ts, ch, down in sorted(events):
+        before = bool(held)
+        (held.add if down else held.discard)(ch)
+        if not before and held:
+            since = ts
+        elif before and not held and ts > since:
+            out.append((since, ts))
+    if held and song.duration_s > since:
+        out.append((since, song.duration_s))
+    return out
+
+
+@pytest.mark.parametrize("name, track", [("tonejs_debussy_claire_de_lune.mid", 2),
+                                         ("pfa_Mozart_Sonata_Facile_1.mid", 1), ("miditok_Maestro_1.mid", 1)])
+def test_the_notes_carry_the_sustain_pedal_of_their_channels(shared_data, name, track):
+    song = load(shared_data, name)
+    pedal = song.tracks[track].notes.pedal
+    want = pedal_reference(song, track)
+    assert len(want) > 100
+    assert list(zip(pedal.down_s.tolist(), pedal.up_s.tolist())) == pytest.approx(want, abs=1e-12)
+    assert pedal.held_at(want[0][0]) and not pedal.held_at(want[0][0] - 1e-6)
+
+
+def test_a_pedal_is_checked_when_made_and_carried_by_notes_and_excerpts():
+    p = midimotion._core.Pedal([0.5, 2.0], [1.0, 3.0])
+    assert len(p) == 2 and p.held_at(0.5) and not p.held_at(1.0)
+    assert p.shifted(0.5).down_s.tolist() == [0.0, 1.5]
+    with pytest.raises(midimotion._core.MidiMotionError) as err:
+        midimotion._core.Pedal([0.5, 0.8], [1.0, 3.0])
+    assert err.value.field == "pedal[1]"
+    n = midimotion._core.NoteArrays([0.0], [1.0], [60], [80])
+    assert len(n.pedal) == 0
+    n.pedal = p
+    assert n.pedal.up_s.tolist() == [1.0, 3.0]
+
+
 TRUTHS = ("tonejs_bach_846.mid", "tonejs_bach_format0.mid", "tonejs_debussy_claire_de_lune.mid",
           "tonejs_bartok_concerto_for_orchestra_1.mid", "tonejs_beethoven_symphony_7_2_singletrack.mid")
 

@@ -271,6 +271,23 @@ TEST(MidiTakeSong, HeldCountInAndOrphanNotesAreHandledAndWarned) {
   EXPECT_DOUBLE_EQ(s.duration_s, 3.0);
 }
 
+TEST(MidiTakeSong, TheSustainPedalPlayedIsOnTheNotes) {
+  // The pedal pressed at 1.5 and 2.2 s and released at 2.0 (take time
+  // 0.5, 1.2 and 1.0 from begin_s 1.0), still held at the end (3.0).
+  const std::vector<MidiMessage> tl = {
+      {1.2, 0x90, 60, 70}, {1.5, 0xB0, 64, 127}, {2.0, 0xB0, 64, 0}, {2.2, 0xB0, 64, 100}, {2.4, 0x80, 60, 0}};
+  MidiTakeOptions o;
+  o.begin_s = 1.0;
+  o.end_s = 4.0;
+  const io::Song song = song_from_midi(tl, o);
+  const core::Pedal& p = song.tracks[0].notes.pedal;
+  ASSERT_EQ(p.size(), 2u);
+  EXPECT_NEAR(p.down_s[0], 0.5, 1e-12);
+  EXPECT_NEAR(p.up_s[0], 1.0, 1e-12);
+  EXPECT_NEAR(p.down_s[1], 1.2, 1e-12);
+  EXPECT_NEAR(p.up_s[1], 3.0, 1e-12);
+}
+
 TEST(MidiTakeSong, BadOptionsNameTheField) {
   MidiTakeOptions o;
   o.bpm = 0;

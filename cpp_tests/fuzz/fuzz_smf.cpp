@@ -32,6 +32,13 @@ void check_song(const io::Song& s) {
       if (i > 0) check(t.note_on_tick[i] >= t.note_on_tick[i - 1]);
     }
     check(t.controllers.time_s.size() == t.controllers.size());
+    // The sustain pedal: only on tracks with notes, sorted disjoint intervals.
+    check(n.pedal.empty() || !n.empty());
+    try {
+      n.pedal.validate();
+    } catch (const core::Error&) {
+      check(false);
+    }
   }
 }
 

@@ -190,6 +190,27 @@ void bind_meter(py::module_& m) {
       .def("__len__", &core::Meter::size);
 }
 
+void bind_pedal(py::module_& m) {
+  py::class_<core::Pedal>(m, "Pedal",
+                          "The sustain pedal as the intervals it is held, [down_s[k], up_s[k]) seconds "
+                          "(core/pedal.h).")
+      .def(py::init<>())
+      .def(py::init([](const Array& down_s, const Array& up_s) {
+             core::Pedal p;
+             p.down_s = from_numpy<double>(down_s, "down_s");
+             p.up_s = from_numpy<double>(up_s, "up_s");
+             p.validate("pedal");
+             return p;
+           }),
+           py::arg("down_s"), py::arg("up_s"))
+      .def_property_readonly("down_s", [](const core::Pedal& p) { return to_numpy(p.down_s); })
+      .def_property_readonly("up_s", [](const core::Pedal& p) { return to_numpy(p.up_s); })
+      .def("shifted", &core::Pedal::shifted, py::arg("start_s"),
+           "The same intervals moved by -start_s (for an excerpt starting at start_s).")
+      .def("held_at", &core::Pedal::held_at, py::arg("t_s"))
+      .def("__len__", &core::Pedal::size);
+}
+
 void bind_note_arrays(py::module_& m) {
   py::class_<core::NoteArrays>(m, "NoteArrays",
                                "Notes of one track as parallel arrays (times in seconds).")
@@ -215,6 +236,10 @@ void bind_note_arrays(py::module_& m) {
           "meter", [](const core::NoteArrays& n) { return n.meter; },
           [](core::NoteArrays& n, const core::Meter& g) { n.meter = g; },
           "The track's beat grid (empty when no metre is known; the MIDI reader fills it).")
+      .def_property(
+          "pedal", [](const core::NoteArrays& n) { return n.pedal; },
+          [](core::NoteArrays& n, const core::Pedal& p) { n.pedal = p; },
+          "The track's sustain pedal (empty when none is known; the MIDI reader fills it).")
       .def("__len__", &core::NoteArrays::size);
 }
 
@@ -264,6 +289,7 @@ void bind_core(py::module_& m) {
   bind_error(m);  // first: every later binding may raise it
   bind_take(m);
   bind_meter(m);
+  bind_pedal(m);
   bind_note_arrays(m);
   bind_all_params(m);
   bind_limits(m);

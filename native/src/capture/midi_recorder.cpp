@@ -189,6 +189,7 @@ io::Song song_from_midi(const std::vector<MidiMessage>& timeline_messages, const
   song.duration_s = duration;
   song.tracks.push_back(std::move(tr));
   song.tracks[0].end_tick = song.tick_at(duration);
+  song.tracks[0].notes.pedal = io::pedal_of(song, 0);
   return song;
 }
 

@@ -192,6 +192,7 @@ class Reader {
   void end_track(TrackScan& s, const std::uint8_t* e, const std::uint8_t* chunk, std::int64_t tick,
                  unsigned channel_mask);
   void finish();
+  void store_pedals();
 
   const std::uint8_t* base_;
   std::size_t size_;
@@ -720,6 +721,42 @@ void Reader::finish() {
     }
     budget -= shared.size();
     tr.notes.meter = shared;
+  }
+  store_pedals();
+}
+
+
+// The sustain pedal of every track with notes (io::pedal_of). Tracks whose
+// notes use the same channels share one result (types 0/1); each other set
+// of channels reads every control change of the file once more, within a
+// budget for the whole file (the tracks beyond it get none, with a warning).
+void Reader::store_pedals() {
+  std::size_t controls = 0;
+  for (const auto& tr : song_.tracks) controls += tr.controllers.size();
+  std::size_t spent = 0;
+  std::vector<std::pair<unsigned, core::Pedal>> done;  // by channel set
+  for (std::size_t i = 0; i < song_.tracks.size(); ++i) {
+    core::NoteArrays& notes = song_.tracks[i].notes;
+    if (notes.empty()) continue;
+    unsigned mask = 0;
+    for (const std::uint8_t ch : notes.channel) mask |= 1u << ch;
+    auto same = std::find_if(done.begin(), done.end(), [mask](const auto& d) { return d.first == mask; });
+    if (song_.format != 2 && same != done.end()) {
+      notes.pedal = same->second;
+      continue;
+    }
+    if (spent > kMaxPedalControls) {
+      core::Location where;
+      where.path = song_.path;
+      song_.warnings.push_back(core::Warning{
+          "the sustain pedal of the tracks from " + std::to_string(i) + " on is left out (more than " +
+              std::to_string(kMaxPedalControls) + " control changes read for it)",
+          where});
+      break;
+    }
+    spent += controls;
+    notes.pedal = pedal_of(song_, static_cast<int>(i));
+    done.emplace_back(mask, notes.pedal);
   }
 }
 

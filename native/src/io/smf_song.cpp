@@ -1,6 +1,7 @@
 // The SMF data types' small helpers (timing of a song, arrays).
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "midimotion/io/smf.h"
@@ -101,5 +102,52 @@ core::Meter meter_of(const Song& song, int track) {
 }
 
 std::int64_t Song::tick_at(double seconds, int track) const { return timing_of(*this, track).tick(seconds); }
+
+
+namespace {
+
+struct PedalEvent {
+  double time_s;
+  int channel;
+  bool down;
+};
+
+// The controller-64 events on the given channels (a bit mask) of the tracks
+// that share track `track`'s timeline, in time order (stable; seconds, so
+// that a track recorded in seconds only, without ticks, is read too).
+std::vector<PedalEvent> pedal_events(const Song& song, int track, unsigned channels) {
+  std::vector<PedalEvent> ev;
+  for (std::size_t i = 0; i < song.tracks.size(); ++i) {
+    if (song.format == 2 && static_cast<int>(i) != track) continue;
+    const ControllerArrays& c = song.tracks[i].controllers;
+    const std::size_t n = std::min({c.time_s.size(), c.channel.size(), c.controller.size(), c.value.size()});
+    for (std::size_t k = 0; k < n; ++k)
+      if (c.controller[k] == 64 && c.channel[k] < 16 && (channels >> c.channel[k]) & 1u)
+        ev.push_back(PedalEvent{c.time_s[k], c.channel[k], c.value[k] >= 64});
+  }
+  std::stable_sort(ev.begin(), ev.end(), [](const PedalEvent& a, const PedalEvent& b) { return a.time_s < b.time_s; });
+  return ev;
+}
+
+}  // namespace
+
+core::Pedal pedal_of(const Song& song, int track) {
+  core::Pedal p;
+  if (track < 0 || track >= static_cast<int>(song.tracks.size())) return p;
+  unsigned channels = 0;
+  for (const std::uint8_t ch : song.tracks[static_cast<std::size_t>(track)].notes.channel)
+    if (ch < 16) channels |= 1u << ch;
+  const double end = song.format == 2 ? song.tracks[static_cast<std::size_t>(track)].end_s : song.duration_s;
+  unsigned held = 0;  // the channels holding the pedal
+  double since = 0.0;
+  for (const PedalEvent& e : pedal_events(song, track, channels)) {
+    const unsigned before = held;
+    held = e.down ? (held | 1u << e.channel) : (held & ~(1u << e.channel));
+    if (!before && held) since = e.time_s;
+    if (before && !held && e.time_s > since) p.push_back(since, e.time_s);
+  }
+  if (held && std::max(end, since) > since) p.push_back(since, end);
+  return p;
+}
 
 }  // namespace midimotion::io

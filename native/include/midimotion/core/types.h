@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "midimotion/core/meter.h"
+#include "midimotion/core/pedal.h"
 
 namespace midimotion::core {
 
@@ -31,6 +32,7 @@ struct NoteArrays {
   std::vector<std::uint8_t> velocity;  // 1..127
   std::vector<std::uint8_t> channel;   // 0..15
   Meter meter;
+  Pedal pedal;  // the sustain pedal (core/pedal.h); empty when none is known
 
   std::size_t size() const { return onset_s.size(); }
   bool empty() const { return onset_s.empty(); }

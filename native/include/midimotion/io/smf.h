@@ -188,6 +188,24 @@ struct Song {
 inline constexpr std::size_t kMaxMeterBeats = 1000000;
 core::Meter meter_of(const Song& song, int track);
 
+// The sustain pedal of track `track`'s notes (core/pedal.h), in seconds on
+// that track's timeline. The reader stores it in the notes.pedal of every
+// track with notes. Decisions [D]:
+// - Types 0 and 1: the controller-64 events of every track on the channels
+//   the track's notes use (a type 1 file often keeps the pedal on a track of
+//   its own); type 2: the track's own. Events are taken in time order
+//   (stable: by track, then file order); seconds, not ticks, so a track
+//   recorded in seconds (capture/midi_recorder.h) has its pedal too.
+// - With the notes on several channels, the pedal is held while any of
+//   those channels holds it.
+// - A pedal still held at the end is released at the latest track end
+//   (type 2: the track's end); an interval of zero length is dropped.
+// The reader computes it once per set of channels, reading at most
+// kMaxPedalControls control changes for the whole file (a warning names the
+// tracks left without).
+inline constexpr std::size_t kMaxPedalControls = 64000000;
+core::Pedal pedal_of(const Song& song, int track);
+
 // Reads a file (SMF or RIFF RMID). Throws core::Error (kIo when it cannot be
 // read, kNotFormat, kCorrupt).
 Song read_smf(const std::string& path, const ReadOptions& options = {});
