@@ -10,6 +10,7 @@
 
 #include "midimotion/core/error.h"
 #include "music/made_up_tracks.h"
+#include "test_util.h"
 
 namespace mm = midimotion;
 using mm::core::MusicParams;
@@ -452,6 +453,55 @@ TEST(MusicFeatures, InconsistentMeterIsRefusedNamingTheBeat) {
   } catch (const mm::core::Error& e) {
     EXPECT_EQ(e.where().field, "notes.meter[1]");
   }
+}
+
+TEST(MusicFeatures, PedalCuesDescribeThePedalAroundTheNearestGroup) {
+  // Groups at 0, 0.5, 1.0 and 2.0 s; the pedal held on [0.1, 0.9) and
+  // [1.05, 3): pressed 0.1 s after the first group and 0.05 s after the third.
+  NoteArrays n = notes({{0.0, 0.2, 60, 80}, {0.5, 0.7, 62, 80}, {1.0, 1.2, 64, 80}, {2.0, 2.2, 65, 80}});
+  n.pedal.push_back(0.1, 0.9);
+  n.pedal.push_back(1.05, 3.0);
+  MusicParams p;
+  p.note_cues = p.metric_cues = 1;
+  const auto without = mm::music::extract_features(n, 0, p, 100.0, 250);
+  p.pedal_cues = 1;
+  const auto f = mm::music::extract_features(n, 0, p, 100.0, 250);
+  const int w = mm::core::kPedalCueInputs, before = 22 + mm::core::kNoteCueInputs + mm::core::kMetricCueInputs;
+  EXPECT_EQ(f.spatial, without.spatial);  // the temporal inputs only
+  ASSERT_EQ(f.temporal.cols(), before + w);
+  EXPECT_EQ(f.temporal.leftCols(before), without.temporal);  // appended last, nothing else moves
+  namespace pe = mm::music::pedal;
+  auto cue = [&](double t, int c) { return f.temporal(at(t, 100.0), before + c); };
+  // Worked out by hand: (held at the group's onset, nearest press - onset).
+  EXPECT_EQ(cue(0.1, pe::kHeld), 0.0);  // group 0 at 0.0: pressed only after it
+  EXPECT_NEAR(cue(0.1, pe::kPressOffset), 0.1, 1e-12);
+  EXPECT_EQ(cue(0.6, pe::kHeld), 1.0);  // group 0.5: held; the nearest press 0.1 (-0.4)
+  EXPECT_NEAR(cue(0.6, pe::kPressOffset), -0.4, 1e-12);
+  EXPECT_EQ(cue(0.9, pe::kHeld), 0.0);  // group 1.0: released at 0.9, pressed at 1.05
+  EXPECT_NEAR(cue(0.9, pe::kPressOffset), 0.05, 1e-12);
+  EXPECT_EQ(cue(2.4, pe::kHeld), 1.0);  // group 2.0: press 0.95 s before, clamped
+  EXPECT_EQ(cue(2.4, pe::kPressOffset), -pe::kPressCap_s);
+  // No pedal known: not held, no press (the cap) on every frame.
+  n.pedal = {};
+  const auto none = mm::music::extract_features(n, 0, p, 100.0, 250);
+  EXPECT_TRUE((none.temporal.col(before + pe::kHeld).array() == 0.0).all());
+  EXPECT_TRUE((none.temporal.col(before + pe::kPressOffset).array() == pe::kPressCap_s).all());
+  // A track without notes gets the same.
+  const auto silent = mm::music::extract_features(NoteArrays{}, 0, p, 100.0, 20);
+  ASSERT_EQ(silent.temporal.cols(), before + w);
+  EXPECT_TRUE((silent.temporal.col(before + pe::kHeld).array() == 0.0).all());
+  EXPECT_TRUE((silent.temporal.col(before + pe::kPressOffset).array() == pe::kPressCap_s).all());
+}
+
+TEST(MusicFeatures, PedalCuesAreRefusedForCausalInputsAndABrokenPedalIsNamed) {
+  MusicParams p;
+  p.pedal_cues = p.causal = 1;
+  EXPECT_EQ(mm::testing::thrown_error([&] { p.validate(); }).where().field, "MusicParams.pedal_cues");
+  NoteArrays n = notes({{0.0, 0.2, 60, 80}});
+  n.pedal.push_back(0.5, 0.4);
+  p.causal = 0;
+  EXPECT_EQ(mm::testing::thrown_error([&] { mm::music::extract_features(n, 0, p, 100.0, 10); }).where().field,
+            "notes.pedal[0]");
 }
 
 }  // namespace

@@ -80,6 +80,7 @@ void bind_music(py::module_& m) {
   m.attr("TEMPORAL_NAMES") = names_tuple(music::temporal_names().data(), music::kTemporalInputs);
   m.attr("CUE_NAMES") = names_tuple(music::cue_names().data(), core::kNoteCueInputs);
   m.attr("METRIC_CUE_NAMES") = names_tuple(music::metric_cue_names().data(), core::kMetricCueInputs);
+  m.attr("PEDAL_CUE_NAMES") = names_tuple(music::pedal_cue_names().data(), core::kPedalCueInputs);
 }
 
 }  // namespace midimotion::python

@@ -44,6 +44,9 @@ void MusicParams::validate() const {
   if (piece_normalise != 0 && piece_normalise != 1) throw_invalid_argument(s, "piece_normalise", "must be 0 or 1");
   if (metric_cues != 0 && metric_cues != 1) throw_invalid_argument(s, "metric_cues", "must be 0 or 1");
   if (causal != 0 && causal != 1) throw_invalid_argument(s, "causal", "must be 0 or 1");
+  if (pedal_cues != 0 && pedal_cues != 1) throw_invalid_argument(s, "pedal_cues", "must be 0 or 1");
+  if (pedal_cues && causal)
+    throw_invalid_argument(s, "pedal_cues", "needs the whole file: the causal (live) inputs have no pedal cues");
 }
 
 void MotionParams::validate() const {

@@ -228,8 +228,8 @@ CausalMusic& CausalMusic::operator=(CausalMusic&&) noexcept = default;
 
 double CausalMusic::next_time() const { return static_cast<double>(frame_) / fps_; }
 
-int CausalMusic::spatial_width() const { return kSpatialInputs + impl_->params.cue_inputs(); }
-int CausalMusic::temporal_width() const { return kTemporalInputs + impl_->params.cue_inputs(); }
+int CausalMusic::spatial_width() const { return kSpatialInputs + impl_->params.spatial_cue_inputs(); }
+int CausalMusic::temporal_width() const { return kTemporalInputs + impl_->params.temporal_cue_inputs(); }
 std::size_t CausalMusic::groups() const { return impl_->groups.size(); }
 int CausalMusic::phrase() const { return impl_->phrase; }
 double CausalMusic::contour() const { return impl_->contour_now; }
@@ -458,7 +458,7 @@ void CausalMusic::Impl::compute(double t, double* srow, double* trow) {
   const long now = pitch.end() - 1;
   contour_now = pitch.at(now);
   loudness_now = loud.at(now);
-  const int cue_width = params.cue_inputs();
+  const int cue_width = params.spatial_cue_inputs();  // the same for both: no pedal cues with causal
   std::fill(srow, srow + kSpatialInputs + cue_width, 0.0);
   std::fill(trow, trow + kTemporalInputs + cue_width, params.missing_peak_cap_s);
   std::fill(trow + kTemporalInputs, trow + kTemporalInputs + cue_width, 0.0);

@@ -171,12 +171,23 @@ std::size_t nearest_group(const std::vector<double>& gon, double t) {
   return static_cast<std::size_t>(k);
 }
 
+void append_columns(const core::RowMatrix& cue, core::RowMatrix& m) {
+  const Eigen::Index w = m.cols();
+  m.conservativeResize(Eigen::NoChange, w + cue.cols());
+  m.rightCols(cue.cols()) = cue;
+}
+
 void append_columns(const core::RowMatrix& cue, Features& f) {
-  for (core::RowMatrix* m : {&f.spatial, &f.temporal}) {
-    const Eigen::Index w = m->cols();
-    m->conservativeResize(Eigen::NoChange, w + cue.cols());
-    m->rightCols(cue.cols()) = cue;
-  }
+  append_columns(cue, f.spatial);
+  append_columns(cue, f.temporal);
+}
+
+// The pedal cues of frames without a known pedal: never held, no press.
+core::RowMatrix no_pedal(Eigen::Index n) {
+  core::RowMatrix cue(n, core::kPedalCueInputs);
+  cue.col(pedal::kHeld).setZero();
+  cue.col(pedal::kPressOffset).setConstant(pedal::kPressCap_s);
+  return cue;
 }
 
 // Appends the kNoteCueInputs columns to both input matrices.
@@ -216,11 +227,26 @@ void append_metric_cues(const Track& tr, const core::Meter& meter, const std::ve
   append_columns(cue, f);
 }
 
-// Appends the cue columns MusicParams asks for (note cues, then metric cues).
-void append_cues(const Track& tr, const core::Meter& meter, const core::MusicParams& params,
+// Appends the kPedalCueInputs columns (MusicParams::pedal_cues) to the temporal inputs.
+void append_pedal_cues(const Track& tr, const core::Pedal& pedal, const std::vector<double>& times, Features& f) {
+  const Eigen::Index n = f.temporal.rows();
+  core::RowMatrix cue = no_pedal(n);
+  const auto& gon = tr.group_on;
+  for (Eigen::Index i = 0; i < n && !gon.empty(); ++i) {
+    const double on = gon[nearest_group(gon, times[static_cast<std::size_t>(i)])];
+    cue(i, pedal::kHeld) = pedal.held_at(on) ? 1.0 : 0.0;
+    cue(i, pedal::kPressOffset) =
+        std::clamp(pedal.to_nearest_press(on, pedal::kPressCap_s), -pedal::kPressCap_s, pedal::kPressCap_s);
+  }
+  append_columns(cue, f.temporal);
+}
+
+// Appends the cue columns MusicParams asks for (note, metric, then pedal cues).
+void append_cues(const Track& tr, const core::NoteArrays& notes, const core::MusicParams& params,
                  const std::vector<double>& times, Features& f) {
   if (params.note_cues) append_note_cues(tr, times, f);
-  if (params.metric_cues) append_metric_cues(tr, meter, times, f);
+  if (params.metric_cues) append_metric_cues(tr, notes.meter, times, f);
+  if (params.pedal_cues) append_pedal_cues(tr, notes.pedal, times, f);
 }
 
 // The argument checks made before the notes are read, in the order their errors are reported.
@@ -232,6 +258,7 @@ void check_arguments(const core::NoteArrays& notes, const core::MusicParams& par
   core::check_frame_rate(fps, core::ErrorKind::kInvalidArgument, where);
   if (frames < -1) core::throw_invalid_argument("frames", "must be -1 (cover the notes) or >= 0");
   notes.meter.validate("notes.meter");
+  notes.pedal.validate("notes.pedal");
 }
 
 // The checked frame count; frames = -1 covers the notes up to the last offset.
@@ -267,7 +294,8 @@ void fill_silent_track(const core::MusicParams& params, Features& f) {
   if (n > 0) f.spatial.col(spatial::kPhraseDuration).setZero();
   for (int c = spatial::kPitchMaxToMin; c <= spatial::kLoudnessMaxToMin; ++c)
     f.spatial.col(c).setConstant(params.missing_peak_cap_s);
-  if (params.cue_inputs() > 0) append_columns(core::RowMatrix::Zero(n, params.cue_inputs()), f);
+  if (params.spatial_cue_inputs() > 0) append_columns(core::RowMatrix::Zero(n, params.spatial_cue_inputs()), f);
+  if (params.pedal_cues) append_columns(no_pedal(n), f.temporal);
 }
 
 std::vector<double> frame_times(Eigen::Index n, double fps) {
@@ -489,7 +517,7 @@ Features extract_features(const core::NoteArrays& notes, int program,
       standardise_columns(f.temporal);
     }
   }
-  append_cues(tr, notes.meter, params, times, f);
+  append_cues(tr, notes, params, times, f);
   return f;
 }
 
@@ -521,6 +549,11 @@ const std::array<const char*, core::kNoteCueInputs>& cue_names() {
 const std::array<const char*, core::kMetricCueInputs>& metric_cue_names() {
   static const std::array<const char*, core::kMetricCueInputs> names = {
       "cue_beat_phase", "cue_bar_phase_cos", "cue_bar_phase_sin", "cue_metric_strength"};
+  return names;
+}
+
+const std::array<const char*, core::kPedalCueInputs>& pedal_cue_names() {
+  static const std::array<const char*, core::kPedalCueInputs> names = {"cue_pedal_held", "cue_pedal_press_s"};
   return names;
 }
 

@@ -25,6 +25,8 @@ enum class Sustain : int {
 inline constexpr int kNoteCueInputs = 13;
 // Number of metric cue inputs appended after them when MusicParams::metric_cues is 1.
 inline constexpr int kMetricCueInputs = 4;
+// Number of sustain-pedal cue inputs appended after those when MusicParams::pedal_cues is 1.
+inline constexpr int kPedalCueInputs = 2;
 
 // Music analysis, SPEC 3. Times in seconds, pitches in semitones.
 struct MusicParams {
@@ -57,9 +59,16 @@ struct MusicParams {
   // mode; 0: the whole file is known in advance. A model file without the
   // field: 0.
   int causal = 0;
+  // 1: the sustain-pedal cues of music/features.h (the pedal held at the
+  // nearest onset group, and the time from it to the nearest press)
+  // appended to the temporal inputs after the metric cues; 0: none. Needs the whole file (causal
+  // 0). A model file without the field: 0.
+  int pedal_cues = 0;
 
-  // Columns the cues add to each network's inputs.
-  int cue_inputs() const { return (note_cues ? kNoteCueInputs : 0) + (metric_cues ? kMetricCueInputs : 0); }
+  // Columns the cues add to the spatial and to the temporal inputs (the
+  // pedal cues go to the temporal inputs only: music/features.h).
+  int spatial_cue_inputs() const { return (note_cues ? kNoteCueInputs : 0) + (metric_cues ? kMetricCueInputs : 0); }
+  int temporal_cue_inputs() const { return spatial_cue_inputs() + (pedal_cues ? kPedalCueInputs : 0); }
 
   template <class V>
   void visit(V&& v) {
@@ -78,6 +87,7 @@ struct MusicParams {
     v("piece_normalise", piece_normalise);
     v("metric_cues", metric_cues);
     v("causal", causal);
+    v("pedal_cues", pedal_cues);
   }
   void validate() const;
 };

@@ -22,8 +22,8 @@ constexpr int kModelVersion = 1;
 
 // Inputs of each network under the music parameters: the thesis's, plus the
 // note-level cues when music.note_cues is set.
-inline int spatial_inputs(const core::MusicParams& music) { return kSpatialInputs + music.cue_inputs(); }
-inline int temporal_inputs(const core::MusicParams& music) { return kTemporalInputs + music.cue_inputs(); }
+inline int spatial_inputs(const core::MusicParams& music) { return kSpatialInputs + music.spatial_cue_inputs(); }
+inline int temporal_inputs(const core::MusicParams& music) { return kTemporalInputs + music.temporal_cue_inputs(); }
 constexpr const char* kModelFormat = "midimotion-model";
 
 // x' = (x - mean) / scale per input column; a constant column has scale 1.

@@ -100,8 +100,7 @@
 //   minus the mean top pitch of the track's groups, in octaves (per-piece
 //   normalised). Density: onset groups within +-1 s of the group's onset,
 //   per second.
-// - Not (yet) included: the sustain pedal (controllers are not part of
-//   core::NoteArrays).
+// - The sustain pedal is described by its own cues (below).
 // Cost: O(groups + frames log groups).
 //
 // Metric cues (MusicParams::metric_cues = 1; issue 10): 4 columns appended
@@ -124,6 +123,26 @@
 //   must learn to ignore: the cues say where the notation puts an onset,
 //   not where a listener hears the beat.
 // - The cues are not standardised by piece_normalise (already relative).
+//
+// Sustain-pedal cues (MusicParams::pedal_cues = 1; issue 10): 2 columns
+// appended to the temporal inputs only, after the metric cues (or after
+// whichever cues come before), in the order of namespace pedal below,
+// describing the same nearest onset group by the pedal around it
+// (core/pedal.h: NoteArrays::pedal, which the SMF reader fills from
+// controller 64). Decisions [D]:
+// - Temporal inputs only: they say when a pianist-dancer moves. In the
+//   spatial inputs too they cost the oscillation sizes of performers who
+//   ignore the pedal (bench/fidelity: the accents performer's sqrt(mu_v) r
+//   0.28 -> 0.09), because the pedal differs from piece to piece.
+// - Held: 1 when the pedal is down at the group's first onset, else 0.
+// - Press: seconds from the group's first onset to the nearest pedal press
+//   (negative when the press came first), clamped to +-0.5 s; +0.5 with no
+//   press at all. A pianist changing the pedal with the harmony presses just
+//   after the new chord, so a small positive value marks a harmonic arrival.
+// - Notes without a known pedal (made in memory, a file without controller
+//   64) give 0 and +0.5 on every frame: columns the model learns to ignore.
+// - Not for causal features (MusicParams::validate refuses the pair): live,
+//   the press after an onset is not yet heard.
 //
 // Per-piece normalisation (MusicParams::piece_normalise = 1) [D]: each of
 // the thesis's 41 spatial and 22 temporal columns is standardised over the
@@ -205,9 +224,16 @@ inline constexpr int kBarSin = 2;     // sin(2 pi bar phase), [-1, 1]
 inline constexpr int kStrength = 3;   // [0, 1]
 }  // namespace metric
 
+// Column indices of the sustain-pedal cues, counted from the first pedal column.
+namespace pedal {
+inline constexpr int kHeld = 0;          // 0 or 1
+inline constexpr int kPressOffset = 1;   // s, [-0.5, 0.5]; +0.5 without a press
+inline constexpr double kPressCap_s = 0.5;
+}  // namespace pedal
+
 struct Features {
-  core::RowMatrix spatial;   // frames x 41, SPEC 3 order (+ 13 with note_cues, + 4 with metric_cues)
-  core::RowMatrix temporal;  // frames x 22, SPEC 3 order (+ 13 with note_cues, + 4 with metric_cues)
+  core::RowMatrix spatial;   // frames x 41, SPEC 3 order (+ 13 note_cues, + 4 metric_cues)
+  core::RowMatrix temporal;  // frames x 22, SPEC 3 order (+ 13 note_cues, + 4 metric_cues, + 2 pedal_cues)
   double fps = 60.0;
   core::Vector contour;      // p(t_i), semitones (smoothed)
   core::Vector loudness;     // L(t_i)
@@ -251,5 +277,6 @@ const std::array<const char*, kSpatialInputs>& spatial_names();
 const std::array<const char*, kTemporalInputs>& temporal_names();
 const std::array<const char*, core::kNoteCueInputs>& cue_names();
 const std::array<const char*, core::kMetricCueInputs>& metric_cue_names();
+const std::array<const char*, core::kPedalCueInputs>& pedal_cue_names();
 
 }  // namespace midimotion::music

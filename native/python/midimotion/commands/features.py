@@ -4,7 +4,8 @@ Writes, for every frame (frame i at i / fps seconds), the 41 spatial and 22
 temporal inputs of SPEC 3 as CSV with the header ``time`` + the names in
 ``_core.music.SPATIAL_NAMES`` + ``_core.music.TEMPORAL_NAMES`` (with
 ``--note-cues 1`` each followed by the 13 ``CUE_NAMES``, with
-``--metric-cues 1`` then by the 4 ``METRIC_CUE_NAMES``), and prints a
+``--metric-cues 1`` then by the 4 ``METRIC_CUE_NAMES``; with ``--pedal-cues
+1`` the temporal ones end with the 2 ``PEDAL_CUE_NAMES``), and prints a
 short summary (frames, extrema, phrases, sustain). Every ``MusicParams``
 field is an option (``--window-s 4``...), generated from
 ``MusicParams.fields()`` so a new parameter needs no edit here.
@@ -62,8 +63,9 @@ def run(args):
     table = np.column_stack([f.times, f.spatial, f.temporal])
     cues = tuple(_core.music.CUE_NAMES) if params.note_cues else ()
     cues += tuple(_core.music.METRIC_CUE_NAMES) if params.metric_cues else ()
+    pedal = tuple(_core.music.PEDAL_CUE_NAMES) if params.pedal_cues else ()  # temporal only
     header = ",".join(("time",) + tuple(_core.music.SPATIAL_NAMES) + cues + tuple(_core.music.TEMPORAL_NAMES) +
-                      tuple("temporal_" + c for c in cues))
+                      tuple("temporal_" + c for c in cues + pedal))
     if args.output == "-":
         np.savetxt(sys.stdout, table, delimiter=",", fmt="%.9g", header=header, comments="")
     else:
