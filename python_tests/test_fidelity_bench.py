@@ -33,7 +33,7 @@ def bench(request):
     import bench_fidelity as bf  # noqa: E402
     results, nets, performers, seconds = bf.run(folder, PERFORMERS, seeds=1, stages=True, names=SLICE,
                                                 methods=("thesis", "fidelity"),
-                                                folds=((0, 1), (2, 3)), excerpt_s=45.0)
+                                                splits=(((0, 1), (2, 3)), ((2, 3), (0, 1))), excerpt_s=45.0)
     print("\n" + bf.table(results, nets, performers))
     return results, nets
 
@@ -106,3 +106,25 @@ def test_excerpts_keep_the_beat_grid_and_the_pulse_performer_calls_strong_beats(
         return np.mean(np.min(np.abs(calls[:, None] - downbeats[None, :]), axis=1) < 0.05)
     assert len(with_metre) > len(without)
     assert on_downbeats(with_metre) > on_downbeats(without) + 0.1, (on_downbeats(with_metre), on_downbeats(without))
+
+
+def test_the_pedal_cues_let_the_peak_model_follow_a_pedalling_performer():
+    # The pedalling performer peaks where a pedal press follows an onset;
+    # trained on one piece with a pedal, scored on another: with the pedal
+    # cues (the fidelity preset) its timing carries over, without them the
+    # model cannot tell those onsets from the others.
+    import fidelity as fb
+    import bench_fidelity as bf
+    folder = fb.data_dir()
+    names = fb.PEDAL_PIECES[:2]
+    if folder is None or any(not os.path.exists(os.path.join(folder, f)) for f, _ in names):
+        pytest.skip("../shared/data/midi lacks the pedal pieces (%s); skipping the pedal check"
+                    % ", ".join(f for f, _ in names))
+    bf.METHODS.setdefault("fidelity, no pedal cues", bf.VARIANTS["fidelity, no pedal cues"])
+    results, _nets, _p, _s = bf.run(folder, ["pedalling"], seeds=1, names=names, splits=(((0,), (1,)), ((1,), (0,))),
+                                    methods=("fidelity", "fidelity, no pedal cues"), excerpt_s=45.0,
+                                    family=fb.PEDAL_PERFORMERS)
+    with_cues = results["fidelity"]["pedalling"].normalised_f1()
+    without = results["fidelity, no pedal cues"]["pedalling"].normalised_f1()
+    print("pedalling performer, peak F1 with / without the pedal cues: %.2f / %.2f" % (with_cues, without))
+    assert with_cues > without + 0.15, (with_cues, without)

@@ -66,8 +66,9 @@ def test_fidelity_preset_is_the_default_and_generation_follows_the_models_preset
     assert preset_of(m) == "fidelity"
     assert m.music.note_cues == 1 and m.music.piece_normalise == 1 and m.learn.weight_decay == 0.01
     assert m.music.metric_cues == 1 and m.learn.peak_rows == 1 and m.learn.peak_model == 1
+    assert m.music.pedal_cues == 1  # the peak model's inputs only
     trees = m.hand("left").temporal_trees
-    assert trees["inputs"] == 22 + 13 + 4 and trees["trees"] == m.learn.tree_rounds and trees["nodes"] > trees["trees"]
+    assert trees["inputs"] == 22 + 13 + 4 + 2 and trees["trees"] == m.learn.tree_rounds and trees["nodes"] > trees["trees"]
     assert m.hand("left").spatial.inputs == 41 + 13 + 4
     notes, program, _ = small_set().pieces[0].load_notes()
     auto = generate(m, notes, program, _core.GenerateParams(fps=30.0, seed=3))
@@ -161,7 +162,7 @@ def test_weight_decay_selection_scores_each_candidate_on_left_out_pieces():
 def test_causal_preset_is_fidelity_on_causal_music_inputs_and_the_model_records_it():
     music, motion, lp = preset_params("causal", learn=learn())
     f_music, f_motion, f_lp = preset_params("fidelity", learn=learn())
-    assert music.to_dict() == dict(f_music.to_dict(), causal=1)
+    assert music.to_dict() == dict(f_music.to_dict(), causal=1, pedal_cues=0)  # live: the press after an onset is unheard
     assert motion.to_dict() == f_motion.to_dict()
     assert lp.to_dict() == dict(f_lp.to_dict(), preset=2, peak_rows=0, peak_model=0)  # live: every frame, a network
     m = train_prepared(with_preset("causal"))

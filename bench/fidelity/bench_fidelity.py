@@ -108,6 +108,7 @@ VARIANTS = {
     "fidelity, peak network at onsets": {"preset": "fidelity", "learn": {"peak_model": 0}},
     "fidelity, peak trees every frame": {"preset": "fidelity", "learn": {"peak_rows": 0}},
     "fidelity, no metric cues": {"preset": "fidelity", "music": {"metric_cues": 0}},
+    "fidelity, no pedal cues": {"preset": "fidelity", "music": {"pedal_cues": 0}},
     "fidelity, decay 0.003": {"preset": "fidelity", "learn": {"weight_decay": 0.003}},
     "fidelity, decay 0.03": {"preset": "fidelity", "learn": {"weight_decay": 0.03}},
     "fidelity, 10 hidden": {"preset": "fidelity", "learn": {"hidden_units": 10}},
@@ -141,13 +142,13 @@ def train(es, method):
     return train_prepared(prepared), prepared
 
 
-def run(folder, performers=None, seeds=3, stages=False, names=fb.PIECES, folds=fb.FOLDS,
-        excerpt_s=fb.EXCERPT_S, methods=None, train_pieces=None, train_takes=None):
-    """Every method on every performer; returns (results, nets, performers, seconds):
-    results[method][performer] is a fidelity.Tally, nets[method][performer] a list of
-    network_scores per fold."""
+def run(folder, performers=None, seeds=3, stages=False, names=fb.PIECES, splits=fb.SPLITS,
+        excerpt_s=fb.EXCERPT_S, methods=None, train_pieces=None, train_takes=None, family=fb.PERFORMERS):
+    """Every method on every performer of `family`; returns (results, nets, performers,
+    seconds): results[method][performer] is a fidelity.Tally, nets[method][performer] a
+    list of network_scores per split ((training pieces, scored pieces) by index)."""
     pieces = fb.load_pieces(folder, names, excerpt_s)
-    performers = list(fb.PERFORMERS) if not performers else list(performers)
+    performers = list(family) if not performers else list(performers)
     trained = list(METHODS) if not methods else list(methods)
     seeds = list(range(1, seeds + 1))
     rows = trained + ["onset-sync", "random"]
@@ -159,11 +160,10 @@ def run(folder, performers=None, seeds=3, stages=False, names=fb.PIECES, folds=f
     rng = np.random.default_rng(7)
     t0 = time.perf_counter()
     for pi, pname in enumerate(performers):
-        habits = fb.PERFORMERS[pname]
+        habits = family[pname]
         takes = [fb.perform_takes(pc, habits, fb.TAKES, 100 * pi + i + 1) for i, pc in enumerate(pieces)]
-        for fold in range(len(folds)):
-            train_idx = folds[fold][:train_pieces]
-            test_idx = folds[(fold + 1) % len(folds)]
+        for train_idx, test_idx in splits:
+            train_idx = train_idx[:train_pieces]
             models = _train_fold(pieces, takes, train_idx, test_idx, trained, train_takes, nets, pname)
             rate = sum(len(p) for i in train_idx
                        for t in fb.motion_peaks(takes[i], takes[i][0].frames) for p in t.values())
@@ -299,17 +299,22 @@ def main():
     ap.add_argument("--variants", action="store_true", help="also the variants tried on the way")
     ap.add_argument("--train-pieces", type=int, help="train on only the first N pieces of each fold")
     ap.add_argument("--train-takes", type=int, help="train on only the first N takes of each piece")
+    ap.add_argument("--pedal", action="store_true",
+                    help="the pedalling performer on the pieces with a sustain pedal, leave one piece out")
     args = ap.parse_args()
     if args.variants:
         METHODS.update(VARIANTS)
     folder = fb.data_dir()
     if folder is None:
         sys.exit("the shared MIDI folder (../shared/data/midi beside the checkout) is not there")
-    results, nets, performers, seconds = run(folder, args.performer, args.seeds, args.stages, methods=args.method,
-                                             train_pieces=args.train_pieces, train_takes=args.train_takes)
+    names, splits, family = ((fb.PEDAL_PIECES, fb.PEDAL_SPLITS, fb.PEDAL_PERFORMERS) if args.pedal
+                             else (fb.PIECES, fb.SPLITS, fb.PERFORMERS))
+    results, nets, performers, seconds = run(folder, args.performer, args.seeds, args.stages, names=names,
+                                             splits=splits, methods=args.method, train_pieces=args.train_pieces,
+                                             train_takes=args.train_takes, family=family)
     print(table(results, nets, performers))
-    print("\n%d performers, %d pieces in %d folds, %d takes each (trained on %s pieces, %s takes), %d seeds; %.1f s"
-          % (len(performers), len(fb.PIECES), len(fb.FOLDS), fb.TAKES, args.train_pieces or "all",
+    print("\n%d performers, %d pieces in %d splits, %d takes each (trained on %s pieces, %s takes), %d seeds; %.1f s"
+          % (len(performers), len(names), len(splits), fb.TAKES, args.train_pieces or "all",
              args.train_takes or "all", args.seeds, seconds))
 
 

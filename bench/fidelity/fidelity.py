@@ -65,6 +65,19 @@ PIECES = (
     ("drywetmidi_satsara1.mid", None),             # Satie sarabande, chords
 )
 FOLDS = ((0, 1, 2, 3), (4, 5, 6, 7))
+# Each fold is trained on and scored on the other.
+SPLITS = ((FOLDS[0], FOLDS[1]), (FOLDS[1], FOLDS[0]))
+
+# The pieces whose scored track has a sustain pedal (controller 64: on the
+# notes' own track, or on a track of its own in the Mozart), for the
+# pedalling performer (--pedal); each is scored on its own, trained on the
+# other two (leave one piece out).
+PEDAL_PIECES = (
+    ("pfa_Mozart_Sonata_Facile_1.mid", None),
+    ("tonejs_debussy_claire_de_lune.mid", None),
+    ("miditok_Maestro_1.mid", None),
+)
+PEDAL_SPLITS = (((1, 2), (0,)), ((0, 2), (1,)), ((0, 1), (2,)))
 
 # The family of performers: habits from reference_performer.h, each with its
 # own cues, weights, thresholds and take-to-take variation.
@@ -83,6 +96,13 @@ PERFORMERS = {
     "pulse": dict(loudness_accent_weight=0.3, pitch_leap_weight=0.3, onset_weight=0.4,
                   metric_weight=0.6, peak_threshold=0.6, min_interval_s=0.25, density_reach_m=0.01,
                   timing_jitter_s=0.02, skip_probability=0.05),
+}
+# A pianist-dancer who moves with the sustain pedal: a peak on the onset
+# group that a pedal press follows (a harmonic arrival). Scored on
+# PEDAL_PIECES only: most of the family's pieces have no pedal.
+PEDAL_PERFORMERS = {
+    "pedalling": dict(loudness_accent_weight=0.0, pitch_leap_weight=0.0, pedal_weight=1.0, peak_threshold=0.5,
+                      loudness_reach_m=0.10, timing_jitter_s=0.03, skip_probability=0.1, min_interval_s=0.3),
 }
 
 
@@ -113,6 +133,7 @@ class ExcerptPiece(Piece):
                                        np.asarray(n.pitch)[keep], np.asarray(n.velocity)[keep],
                                        np.asarray(n.channel)[keep])
         self._notes.meter = n.meter.shifted(start)  # the beat grid on the excerpt's timeline
+        self._notes.pedal = n.pedal.shifted(start)  # and the sustain pedal
         self._program = int(t.program)
         self._duration = float(np.max(np.asarray(self._notes.offset_s)))
 

@@ -179,4 +179,24 @@ TEST(ReferencePerformer, MetricHabitCallsStrongBeats) {
   EXPECT_THROW(ReferencePerformer{h}, mm::core::Error);
 }
 
+TEST(ReferencePerformer, PedalHabitCallsTheGroupsAPressFollows) {
+  // Equal notes every 0.5 s; presses 0.1 s after the group at 1.0, 0.35 s
+  // after the one at 2.0 (too late: the window ends at 0.3), 0.04 s before
+  // the one at 3.0 (inside the 0.05 s allowed before) and 0.2 s before 3.5
+  // (too early). With only the pedal habit, the groups at 1.0 and 3.0 call.
+  mm::core::NoteArrays n;
+  for (int k = 0; k < 8; ++k) n.push_back(0.5 * k, 0.5 * k + 0.3, 60, 80, 0);
+  for (const double press : {1.1, 2.35, 2.96}) n.pedal.push_back(press, press + 0.2);
+  n.pedal.push_back(3.3, 3.4);
+  PerformerHabits h;
+  h.loudness_accent_weight = h.pitch_leap_weight = 0.0;
+  h.pedal_weight = 1.0;
+  h.min_interval_s = 0.0;
+  EXPECT_EQ(ReferencePerformer(h).calls(n), (std::vector<double>{1.0, 3.0}));
+  n.pedal = {};
+  EXPECT_TRUE(ReferencePerformer(h).calls(n).empty());
+  h.pedal_weight = -1.0;
+  EXPECT_THROW(ReferencePerformer{h}, mm::core::Error);
+}
+
 }  // namespace

@@ -16,12 +16,14 @@ namespace {
 
 constexpr double kGroupTolerance_s = 0.02;
 constexpr std::size_t kContextGroups = 8;
+constexpr double kPedalBefore_s = 0.05, kPedalAfter_s = 0.3;  // a press this close marks the group
 
 struct Group {
   double on;
   double top;       // highest pitch
   double loudness;  // sum of velocity / 127
   double strength = 0.0;  // metric strength of the onset on notes.meter (core/meter.h)
+  bool pedal = false;     // a pedal press follows the onset closely (notes.pedal, core/pedal.h)
 };
 
 std::vector<Group> groups_of(const core::NoteArrays& notes) {
@@ -49,6 +51,13 @@ std::vector<Group> groups_of(const core::NoteArrays& notes) {
   if (!notes.meter.empty()) {
     notes.meter.validate("notes.meter");
     for (Group& x : g) x.strength = core::metric_position(notes.meter, x.on).strength;
+  }
+  if (!notes.pedal.empty()) {
+    notes.pedal.validate("notes.pedal");
+    for (Group& x : g) {
+      const double d = notes.pedal.to_nearest_press(x.on, 1e9);
+      x.pedal = d > -kPedalBefore_s && d < kPedalAfter_s;
+    }
   }
   return g;
 }
@@ -103,7 +112,7 @@ std::vector<Call> scored_calls(const std::vector<Group>& g, const PerformerHabit
                          h.context_accent_weight * (context_accent ? 1.0 : 0.0) +
                          h.leap_down_weight * (leap_down ? 1.0 : 0.0) +
                          h.phrase_end_weight * (phrase_end ? 1.0 : 0.0) +
-                         h.metric_weight * g[k].strength;
+                         h.metric_weight * g[k].strength + h.pedal_weight * (g[k].pedal ? 1.0 : 0.0);
     if (score >= h.peak_threshold)
       calls.push_back({g[k].on, score, g[k].top, g[k].loudness, density_around(g, k)});
   }
@@ -311,6 +320,8 @@ void PerformerHabits::validate() const {
   if (!finite(density_reach_m)) core::throw_invalid_argument("PerformerHabits", "density_reach_m", "must be finite");
   if (!(metric_weight >= 0) || !finite(metric_weight))
     core::throw_invalid_argument("PerformerHabits", "metric_weight", "must be >= 0");
+  if (!(pedal_weight >= 0) || !finite(pedal_weight))
+    core::throw_invalid_argument("PerformerHabits", "pedal_weight", "must be >= 0");
 }
 
 ReferencePerformer::ReferencePerformer(PerformerHabits habits) : habits_(habits) { habits_.validate(); }

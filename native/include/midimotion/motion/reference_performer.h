@@ -28,7 +28,11 @@
 //    metric strength of the group's onset on the notes' beat grid
 //    (core::metric_position: 1 downbeat, 0.5 secondary, 0.25 other beats,
 //    0.125 half beats, 0 elsewhere and without a grid), so strong beats
-//    weigh more. A group with score >=
+//    weigh more; with pedal_weight > 0 the score also adds pedal_weight *
+//    [pedal], where [pedal] = 1 when the nearest sustain-pedal press
+//    (notes.pedal, core/pedal.h) lies between 0.05 s before the onset and
+//    0.3 s after it (a harmonic arrival that a pianist pedals; no pedal known:
+//    0). A group with score >=
 //    peak_threshold calls for a motion peak at its onset. Of two calls closer
 //    than min_interval_s the higher score stays (the earlier on a tie).
 // 3. Per hand, each call is skipped with skip_probability; the others move
@@ -91,6 +95,7 @@ struct PerformerHabits {
   double gap_factor = 2.0;              // a gap is this times the recent mean IOI; > 1
   double density_reach_m = 0.0;         // m per onset group per second around the peak
   double metric_weight = 0.0;           // >= 0: score per unit of metric strength of the onset
+  double pedal_weight = 0.0;            // >= 0: score of a group that a pedal press follows
 
   template <class V>
   void visit(V&& v) {
@@ -117,6 +122,7 @@ struct PerformerHabits {
     v("gap_factor", gap_factor);
     v("density_reach_m", density_reach_m);
     v("metric_weight", metric_weight);
+    v("pedal_weight", pedal_weight);
   }
   // Throws core::Error(kInvalidArgument) naming the field.
   void validate() const;
