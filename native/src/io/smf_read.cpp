@@ -725,7 +725,6 @@ void Reader::finish() {
   store_pedals();
 }
 
-
 // The sustain pedal of every track with notes (io::pedal_of). Tracks whose
 // notes use the same channels share one result (types 0/1); each other set
 // of channels reads every control change of the file once more, within a
