@@ -67,6 +67,7 @@ def test_fidelity_preset_is_the_default_and_generation_follows_the_models_preset
     assert m.music.note_cues == 1 and m.music.piece_normalise == 1 and m.learn.weight_decay == 0.01
     assert m.music.metric_cues == 1 and m.learn.peak_rows == 1 and m.learn.peak_model == 1
     assert m.music.pedal_cues == 1  # the peak model's inputs only
+    assert m.learn.peak_targets == 1
     trees = m.hand("left").temporal_trees
     assert trees["inputs"] == 22 + 13 + 4 + 2 and trees["trees"] == m.learn.tree_rounds and trees["nodes"] > trees["trees"]
     assert m.hand("left").spatial.inputs == 41 + 13 + 4
@@ -103,6 +104,32 @@ def test_fidelity_learns_peaks_at_the_onset_groups_and_predicts_them_only_there(
         assert np.array_equal(peak[frames], raw[frames])
     assert m.report["left"]["temporal"]["rows"] == rows
     assert m.report["left"]["spatial"]["rows"] > rows
+
+
+def test_fidelity_counts_each_peak_once_at_its_nearest_onset_group():
+    # learn.peak_targets 1: the peak model's target at a group is the
+    # fraction of covering takes with a peak whose nearest group it is
+    # (within peak_dt), computed here from the analysis' own peak times.
+    prepared = with_preset("fidelity")
+    dt = prepared.motion.peak_dt_s
+    for piece in prepared.pieces:
+        groups = np.asarray(piece.features.onset_groups_s)
+        frames = np.asarray(piece.data.onset_frames)
+        hand = piece.targets.left
+        count = np.zeros(len(frames))
+        for times in hand.peak_times_s:
+            hit = set()
+            for t in np.asarray(times):
+                g = int(np.argmin(np.abs(groups - t)))  # the earlier at a tie, as argmin
+                f = int(np.floor(groups[g] * piece.features.fps + 0.5))  # halves up, as onset_frames
+                if abs(groups[g] - t) <= dt and f in frames:
+                    hit.add(int(np.searchsorted(frames, f)))
+            for k in hit:
+                count[k] += 1
+        covering = np.asarray(hand.takes_covering)[frames]
+        want = np.where(covering > 0, np.minimum(1.0, count / np.maximum(covering, 1)), 0.0)
+        got = piece.data.onset_peak("left")
+        assert np.allclose(got, want, atol=1e-12) and got.max() > 0.0
 
 
 def test_held_out_check_scores_left_out_pieces_and_warns_in_words():
@@ -164,7 +191,7 @@ def test_causal_preset_is_fidelity_on_causal_music_inputs_and_the_model_records_
     f_music, f_motion, f_lp = preset_params("fidelity", learn=learn())
     assert music.to_dict() == dict(f_music.to_dict(), causal=1, pedal_cues=0)  # live: the press after an onset is unheard
     assert motion.to_dict() == f_motion.to_dict()
-    assert lp.to_dict() == dict(f_lp.to_dict(), preset=2, peak_rows=0, peak_model=0)  # live: every frame, a network
+    assert lp.to_dict() == dict(f_lp.to_dict(), preset=2, peak_rows=0, peak_model=0, peak_targets=0)  # live: every frame
     m = train_prepared(with_preset("causal"))
     assert preset_of(m) == "causal"
     assert m.music.causal == 1 and m.learn.preset == 2 and m.music.note_cues == 1 and m.music.metric_cues == 1

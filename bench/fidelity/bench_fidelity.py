@@ -109,6 +109,7 @@ VARIANTS = {
     "fidelity, peak trees every frame": {"preset": "fidelity", "learn": {"peak_rows": 0}},
     "fidelity, no metric cues": {"preset": "fidelity", "music": {"metric_cues": 0}},
     "fidelity, no pedal cues": {"preset": "fidelity", "music": {"pedal_cues": 0}},
+    "fidelity, peak targets at frames": {"preset": "fidelity", "learn": {"peak_targets": 0}},
     "fidelity, decay 0.003": {"preset": "fidelity", "learn": {"weight_decay": 0.003}},
     "fidelity, decay 0.03": {"preset": "fidelity", "learn": {"weight_decay": 0.03}},
     "fidelity, 10 hidden": {"preset": "fidelity", "learn": {"hidden_units": 10}},

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <vector>
 #include <nlohmann/json.hpp>
 
@@ -243,6 +244,45 @@ TEST(Train, PeakRowsOneRefusesCausalInputsBadOnsetFramesAndNoOnsetOnAUsableFrame
   EXPECT_EQ(e.where().field, "left");
   lp.peak_rows = 2;
   EXPECT_EQ(train_error(pieces_with_onsets(), {}, lp).where().field, "LearnParams.peak_rows");
+}
+
+TEST(Train, PeakTargetsOneTrainsOnEachHandsOnsetPeakTargets) {
+  // The reference: the same onset rows with the frames' peak(t) replaced by
+  // the onset targets gives the same temporal network, bit for bit.
+  auto pieces = pieces_with_onsets();
+  auto replaced = pieces;
+  for (std::size_t p = 0; p < pieces.size(); ++p)
+    for (int h = 0; h < 2; ++h) {
+      HandTargetData& ht = h == 0 ? pieces[p].left : pieces[p].right;
+      HandTargetData& ref = h == 0 ? replaced[p].left : replaced[p].right;
+      if (ht.valid.empty()) continue;
+      ht.onset_peak.resize(static_cast<Eigen::Index>(pieces[p].onset_frames.size()));
+      for (Eigen::Index k = 0; k < ht.onset_peak.size(); ++k) {
+        ht.onset_peak(k) = (k % 3 == 0) ? 0.25 * static_cast<double>(h + 1) : 0.0;
+        ref.targets(pieces[p].onset_frames[static_cast<std::size_t>(k)], kPeak) = ht.onset_peak(k);
+      }
+    }
+  core::LearnParams lp = quick();
+  lp.peak_rows = 1;
+  const Model reference = train(replaced, made_up_stats(), {}, {}, lp);
+  lp.peak_targets = 1;
+  const Model m = train(pieces, made_up_stats(), {}, {}, lp);
+  for (int h = 0; h < 2; ++h) {
+    EXPECT_EQ(m.hand(h).temporal.w1, reference.hand(h).temporal.w1);
+    EXPECT_EQ(m.hand(h).temporal.w2, reference.hand(h).temporal.w2);
+    EXPECT_EQ(m.hand(h).spatial.w1, reference.hand(h).spatial.w1);  // peak(t) is not a spatial target
+  }
+  EXPECT_EQ(m.learn.peak_targets, 1);
+  // Refused: a hand without its onset targets, a non-finite one, and
+  // peak_targets 1 without onset rows.
+  auto missing = pieces;
+  missing[1].left.onset_peak.resize(0);
+  EXPECT_EQ(train_error(missing, {}, lp).where().field, "pieces[1].left.onset_peak");
+  auto nan = pieces;
+  nan[0].right.onset_peak(7) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(train_error(nan, {}, lp).where().field, "pieces[0].right.onset_peak");
+  lp.peak_rows = 0;
+  EXPECT_EQ(train_error(pieces, {}, lp).where().field, "LearnParams.peak_targets");
 }
 
 core::LearnParams with_trees() {

@@ -98,6 +98,30 @@ TEST(TrainingInput, OnsetFramesRoundEachTimeToItsFrameOnceInsideTheGrid) {
   }
 }
 
+TEST(TrainingInput, OnsetPeakTargetsCountEachPeakOnceAtItsNearestGroup) {
+  // 10 fps, 20 frames; groups at 0.5, 0.6, 1.2 and 1.9 s (frames 5, 6, 12, 19).
+  // Take A: 0.56 and 0.58 are nearest the group at 0.6 (once for the take);
+  // 1.35 is 0.15 s from 1.2, beyond dt. Take B: 0.45 -> the group at 0.5;
+  // 1.9 -> the group at 1.9, which only take B covers.
+  const std::vector<double> groups{0.5, 0.6, 1.2, 1.9};
+  std::vector<int> covering(20, 2);
+  covering[19] = 1;
+  const core::Vector t = onset_peak_targets(groups, 10.0, 20, {{0.56, 0.58, 1.35}, {0.45, 1.9}}, covering, 0.1);
+  ASSERT_EQ(t.size(), 4);
+  EXPECT_DOUBLE_EQ(t(0), 0.5);
+  EXPECT_DOUBLE_EQ(t(1), 0.5);
+  EXPECT_DOUBLE_EQ(t(2), 0.0);
+  EXPECT_DOUBLE_EQ(t(3), 1.0);
+  // A peak half-way between two groups counts for the earlier.
+  const core::Vector tie = onset_peak_targets({0.5, 1.0}, 4.0, 8, {{0.75}}, std::vector<int>(8, 1), 0.3);
+  EXPECT_DOUBLE_EQ(tie(0), 1.0);
+  EXPECT_DOUBLE_EQ(tie(1), 0.0);
+  // No take covers the frame: 0.
+  EXPECT_DOUBLE_EQ(onset_peak_targets({0.5}, 10.0, 20, {{0.5}}, std::vector<int>(20, 0), 0.1)(0), 0.0);
+  const core::Error e = testing::thrown_error([&] { onset_peak_targets(groups, 10.0, 20, {}, {1, 2}, 0.1); });
+  EXPECT_EQ(e.where().field, "takes_covering");
+}
+
 TEST(TrainingInput, KeepFramesKeepsTheOnsetFrames) {
   Columns c(4);
   PieceData pd;

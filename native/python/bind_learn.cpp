@@ -72,6 +72,11 @@ learn::HandTargetData hand_targets(const py::object& obj, const std::string& fie
       for (std::size_t i = 0; i < c.size(); ++i) out.targets(static_cast<Eigen::Index>(i), k) = c[i];
     }
   }
+  py::object onset_peak = item(d, "onset_peak");  // optional: learn.peak_targets 1
+  if (!onset_peak.is_none()) {
+    const auto c = vector_arg(onset_peak, field + ".onset_peak");
+    out.onset_peak = Eigen::Map<const core::Vector>(c.data(), static_cast<Eigen::Index>(c.size()));
+  }
   return out;
 }
 
@@ -196,12 +201,17 @@ learn::MotionStats stats_arg(const py::object& obj) {
 
 // The training input of one piece: its music features and the motion
 // analysis' targets on the same frames.
-learn::PieceData piece_data(const music::Features& f, const motion::PieceTargets& t) {
+learn::PieceData piece_data(const music::Features& f, const motion::PieceTargets& t, double peak_dt_s) {
   learn::PieceData pd;
   pd.spatial = f.spatial;
   pd.temporal = f.temporal;
   auto hand = [&](const motion::HandTargets& h) {
-    return learn::hand_target_data({h.mu_m, h.sigma_m, h.mu_v, h.sigma_v, h.peak, h.valid}, f.frames());
+    learn::HandTargetData d =
+        learn::hand_target_data({h.mu_m, h.sigma_m, h.mu_v, h.sigma_v, h.peak, h.valid}, f.frames());
+    if (!d.valid.empty())
+      d.onset_peak = learn::onset_peak_targets(f.onset_groups_s, f.fps, f.frames(), h.peak_times_s, h.takes_covering,
+                                               peak_dt_s);
+    return d;
   };
   pd.left = hand(t.left);
   pd.right = hand(t.right);
@@ -454,9 +464,10 @@ void bind_model(py::module_& m) {
 void bind_training_input(py::module_& m) {
   py::class_<learn::PieceData>(m, "PieceData",
                                "The training input of one piece: music features and per-hand targets.")
-      .def(py::init(&piece_data), py::arg("features"), py::arg("targets"),
+      .def(py::init(&piece_data), py::arg("features"), py::arg("targets"), py::arg("peak_dt_s") = 0.1,
            "From music.Features and the motion analysis' PieceTargets of the same frames (a hand "
-           "without a valid frame has no targets).")
+           "without a valid frame has no targets); peak_dt_s (MotionParams.peak_dt_s) for the onset "
+           "groups' peak targets (learn.peak_targets 1).")
       .def_property_readonly("frames", [](const learn::PieceData& p) { return p.spatial.rows(); })
       .def_readonly("spatial", &learn::PieceData::spatial)
       .def_readonly("temporal", &learn::PieceData::temporal)
@@ -467,6 +478,11 @@ void bind_training_input(py::module_& m) {
       .def("hand_targets", [](const learn::PieceData& p, const py::object& hand) {
         return hand_targets_dict(hand_index(hand) == 0 ? p.left : p.right);
       }, py::arg("hand"), "None, or {mu_m, sigma_m, mu_v, sigma_v, peak, valid} arrays (copies).")
+      .def("onset_peak", [](const learn::PieceData& p, const py::object& hand) -> py::object {
+        const learn::HandTargetData& t = hand_index(hand) == 0 ? p.left : p.right;
+        if (t.valid.empty()) return py::none();
+        return py::cast(core::Vector(t.onset_peak));
+      }, py::arg("hand"), "None, or the peak target of each onset frame under learn.peak_targets 1.")
       .def("keep_frames", [](const learn::PieceData& p, const py::object& mask) {
         return learn::keep_frames(p, mask_arg(mask));
       }, py::arg("mask"), "A copy whose frames stay valid only where mask (one entry per frame) is true.");

@@ -48,11 +48,11 @@ HAND_NAMES = ("left", "right")
 # Measured gains: bench/fidelity/README.md.
 PRESETS = {
     "thesis": {"music": {"note_cues": 0, "piece_normalise": 0, "metric_cues": 0, "pedal_cues": 0},
-               "learn": {"weight_decay": 0.0, "preset": 0, "peak_rows": 0, "peak_model": 0}},
+               "learn": {"weight_decay": 0.0, "preset": 0, "peak_rows": 0, "peak_model": 0, "peak_targets": 0}},
     "fidelity": {"music": {"note_cues": 1, "piece_normalise": 1, "metric_cues": 1, "pedal_cues": 1},
-                 "learn": {"weight_decay": 0.01, "preset": 1, "peak_rows": 1, "peak_model": 1}},
+                 "learn": {"weight_decay": 0.01, "preset": 1, "peak_rows": 1, "peak_model": 1, "peak_targets": 1}},
     "causal": {"music": {"note_cues": 1, "piece_normalise": 1, "metric_cues": 1, "pedal_cues": 0, "causal": 1},
-               "learn": {"weight_decay": 0.01, "preset": 2, "peak_rows": 0, "peak_model": 0}},
+               "learn": {"weight_decay": 0.01, "preset": 2, "peak_rows": 0, "peak_model": 0, "peak_targets": 0}},
 }
 # LearnParams.preset as each preset records it in the model.
 PRESET_CODES = {name: stages["learn"]["preset"] for name, stages in PRESETS.items()}
@@ -93,7 +93,7 @@ class PreparedPiece:
     """One piece ready for training: its features and per-hand targets, and
     the two as the native training input (``data``)."""
 
-    def __init__(self, name, notes, program, duration_s, features, targets, data=None):
+    def __init__(self, name, notes, program, duration_s, features, targets, data=None, peak_dt_s=0.1):
         self.name = name
         self.notes = notes
         self.program = program
@@ -101,12 +101,13 @@ class PreparedPiece:
         self.features = features  # _core.music.Features
         self.targets = targets    # _core.motion.PieceTargets (left/right HandTargets)
         self._data = data
+        self.peak_dt_s = peak_dt_s  # MotionParams.peak_dt_s of the targets
 
     @property
     def data(self):
         """The ``_core.learn.PieceData`` the networks train on (made on first use)."""
         if self._data is None:
-            self._data = _core.learn.PieceData(self.features, self.targets)
+            self._data = _core.learn.PieceData(self.features, self.targets, self.peak_dt_s)
         return self._data
 
     @property
@@ -165,7 +166,8 @@ def prepare(example_set, music=None, motion=None, learn=None):
                       "hands": [t.hands_code for t in piece.takes],
                       "frames": frames})
     analysis = _core.motion.analyse(takes, motion, fps)
-    pieces = [PreparedPiece(piece.name, notes, program, duration_s, features, analysis.pieces[i])
+    pieces = [PreparedPiece(piece.name, notes, program, duration_s, features, analysis.pieces[i],
+                            peak_dt_s=motion.peak_dt_s)
               for i, (piece, notes, program, duration_s, features) in enumerate(loaded)]
     return Prepared(pieces, analysis, music, motion, learn, time.perf_counter() - t0)
 
@@ -291,7 +293,7 @@ class _BlockPiece(PreparedPiece):
 
     def __init__(self, piece, mask):
         super().__init__(piece.name, piece.notes, piece.program, piece.duration_s, piece.features, piece.targets,
-                         piece.data.keep_frames(mask))
+                         piece.data.keep_frames(mask), peak_dt_s=piece.peak_dt_s)
 
 
 def _folds(prepared):

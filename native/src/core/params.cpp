@@ -79,6 +79,10 @@ void LearnParams::validate() const {
     throw_invalid_argument(s, "peak_rows", "must be 0 (every frame) or 1 (onset groups)");
   if (peak_model < 0 || peak_model > 1)
     throw_invalid_argument(s, "peak_model", "must be 0 (network) or 1 (boosted trees)");
+  if (peak_targets < 0 || peak_targets > 1)
+    throw_invalid_argument(s, "peak_targets", "must be 0 (the frame's peak(t)) or 1 (each peak at its nearest onset group)");
+  if (peak_targets == 1 && peak_rows != 1)
+    throw_invalid_argument(s, "peak_targets", "1 needs peak_rows 1 (the peak model trained at onset groups)");
   if (tree_rounds < 1 || tree_rounds > 100000) throw_invalid_argument(s, "tree_rounds", "must be in 1..100000");
   if (tree_depth < 1 || tree_depth > 16) throw_invalid_argument(s, "tree_depth", "must be in 1..16");
   if (!(tree_shrinkage > 0.0 && tree_shrinkage <= 1.0))

@@ -311,7 +311,7 @@ class Reader {
       if ((name == "note_cues" || name == "piece_normalise" || name == "preset" ||
            name == "peak_sampling" || name == "amplitude_sampling" ||
            name == "peak_power" || name == "metric_cues" || name == "causal" || name == "pedal_cues" || name == "peak_rows" ||
-           name == "peak_model" || name == "tree_rounds" || name == "tree_depth" || name == "tree_shrinkage" ||
+           name == "peak_model" || name == "peak_targets" || name == "tree_rounds" || name == "tree_depth" || name == "tree_shrinkage" ||
            name == "tree_min_leaf") && !v.contains(field)) return;
       const json& f = member(v, path, field);
       const std::string at = path + "." + field;

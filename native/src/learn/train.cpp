@@ -83,14 +83,35 @@ std::array<long, 2> count_valid_frames(const std::vector<PieceData>& pieces, con
 }
 
 // The temporal rows of hand h under peak_rows 1: the inputs and peak
-// targets of its valid frames at onset groups (replacing xt and peak).
-void onset_rows(int h, const std::vector<PieceData>& pieces, core::RowMatrix& xt, core::Vector& peak) {
-  std::vector<std::pair<const PieceData*, Eigen::Index>> at;
-  for (const PieceData& pd : pieces) {
+// targets of its valid frames at onset groups (replacing xt and peak); the
+// targets are the frames' peak(t), or under peak_targets 1 the hand's
+// onset_peak.
+void onset_rows(int h, const std::vector<PieceData>& pieces, bool onset_peak, core::RowMatrix& xt,
+                core::Vector& peak) {
+  struct Row {
+    const PieceData* piece;
+    Eigen::Index frame;
+    double target;
+  };
+  std::vector<Row> at;
+  for (std::size_t p = 0; p < pieces.size(); ++p) {
+    const PieceData& pd = pieces[p];
     const HandTargetData& ht = h == 0 ? pd.left : pd.right;
     if (ht.valid.empty()) continue;
-    for (const Eigen::Index i : pd.onset_frames)
-      if (ht.valid[static_cast<std::size_t>(i)]) at.emplace_back(&pd, i);
+    if (onset_peak && ht.onset_peak.size() != static_cast<Eigen::Index>(pd.onset_frames.size()))
+      core::throw_invalid_argument("pieces[" + std::to_string(p) + "]." + (h == 0 ? "left" : "right") + ".onset_peak",
+                                   "learn.peak_targets 1 needs one target per onset frame (" +
+                                       std::to_string(pd.onset_frames.size()) + ")");
+    for (std::size_t k = 0; k < pd.onset_frames.size(); ++k) {
+      const Eigen::Index i = pd.onset_frames[k];
+      if (!ht.valid[static_cast<std::size_t>(i)]) continue;
+      const double t = onset_peak ? ht.onset_peak(static_cast<Eigen::Index>(k)) : ht.targets(i, kPeak);
+      if (!std::isfinite(t))
+        core::throw_invalid_argument("pieces[" + std::to_string(p) + "]." + (h == 0 ? "left" : "right") +
+                                         ".onset_peak",
+                                     "a usable onset frame has a non-finite target (entry " + std::to_string(k) + ")");
+      at.push_back({&pd, i, t});
+    }
   }
   if (at.empty())
     throw core::Error(core::ErrorKind::kInvalidData,
@@ -99,10 +120,9 @@ void onset_rows(int h, const std::vector<PieceData>& pieces, core::RowMatrix& xt
   xt.resize(static_cast<Eigen::Index>(at.size()), xt.cols());
   peak.resize(xt.rows());
   for (Eigen::Index r = 0; r < xt.rows(); ++r) {
-    const PieceData& pd = *at[static_cast<std::size_t>(r)].first;
-    const Eigen::Index i = at[static_cast<std::size_t>(r)].second;
-    xt.row(r) = pd.temporal.row(i);
-    peak(r) = (h == 0 ? pd.left : pd.right).targets(i, kPeak);
+    const Row& row = at[static_cast<std::size_t>(r)];
+    xt.row(r) = row.piece->temporal.row(row.frame);
+    peak(r) = row.target;
   }
 }
 
@@ -134,7 +154,7 @@ void add_hand_jobs(int h, long rows, const std::vector<PieceData>& pieces, const
   jt.hand = h;
   jt.spatial = false;
   core::Vector peak = y.col(kPeak);
-  if (learn.peak_rows == 1) onset_rows(h, pieces, xt, peak);
+  if (learn.peak_rows == 1) onset_rows(h, pieces, learn.peak_targets == 1, xt, peak);
   hm.temporal_norm = Standardisation::fit(xt);
   jt.x = hm.temporal_norm.apply(xt);
   jt.t = peak.cwiseMax(0.0).cwiseMin(1.0);

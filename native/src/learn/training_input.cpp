@@ -71,4 +71,36 @@ std::vector<Eigen::Index> onset_frames(const std::vector<double>& onsets_s, doub
   return out;
 }
 
+core::Vector onset_peak_targets(const std::vector<double>& onsets_s, double fps, Eigen::Index frames,
+                                const std::vector<std::vector<double>>& peak_times_s,
+                                const std::vector<int>& takes_covering, double dt_s) {
+  const std::vector<Eigen::Index> at = onset_frames(onsets_s, fps, frames);
+  if (static_cast<Eigen::Index>(takes_covering.size()) != frames)
+    throw core::Error(core::ErrorKind::kInvalidArgument, "must have one entry per frame (" + std::to_string(frames) + ")",
+                      core::Location{{}, -1, -1, "takes_covering"});
+  core::Vector count = core::Vector::Zero(static_cast<Eigen::Index>(at.size()));
+  std::vector<std::size_t> hit;  // the entries of `at` one take's peaks reach
+  for (const std::vector<double>& take : peak_times_s) {
+    hit.clear();
+    for (const double t : take) {
+      const auto next = std::lower_bound(onsets_s.begin(), onsets_s.end(), t);
+      auto g = next;  // the nearest group; the earlier at a tie
+      if (next == onsets_s.end() || (next != onsets_s.begin() && t - *(next - 1) <= *next - t)) g = next - 1;
+      if (g == onsets_s.end() || !(std::abs(*g - t) <= dt_s)) continue;
+      const double x = std::round(*g * fps);  // its frame, as onset_frames rounds it
+      if (x < 0.0 || x >= static_cast<double>(frames)) continue;
+      const auto a = std::lower_bound(at.begin(), at.end(), static_cast<Eigen::Index>(x));
+      if (a != at.end() && *a == static_cast<Eigen::Index>(x)) hit.push_back(static_cast<std::size_t>(a - at.begin()));
+    }
+    std::sort(hit.begin(), hit.end());
+    hit.erase(std::unique(hit.begin(), hit.end()), hit.end());
+    for (const std::size_t k : hit) count(static_cast<Eigen::Index>(k)) += 1.0;
+  }
+  for (Eigen::Index k = 0; k < count.size(); ++k) {
+    const int n = takes_covering[static_cast<std::size_t>(at[static_cast<std::size_t>(k)])];
+    count(k) = n > 0 ? std::min(1.0, count(k) / n) : 0.0;
+  }
+  return count;
+}
+
 }  // namespace midimotion::learn

@@ -140,6 +140,12 @@ struct LearnParams {
   // 10), grown with the four tree_ fields below (used only then). A model
   // file without the fields has a network (0).
   int peak_model = 0;
+  // The peak model's target at an onset group under peak_rows 1: 0 the
+  // frame's peak(t) (SPEC 2: the fraction of takes with a peak within +-dt,
+  // so one peak raises every group within dt of it); 1 each take's peak
+  // counted once, for the group nearest to it (learn/training_input.h,
+  // onset_peak_targets; issue 10). A model file without the field: 0.
+  int peak_targets = 0;
   int tree_rounds = 200;         // trees; 1..100000
   int tree_depth = 3;            // levels of splits per tree; 1..16
   double tree_shrinkage = 0.05;  // each tree's weight; (0, 1]
@@ -162,6 +168,7 @@ struct LearnParams {
     v("preset", preset);
     v("peak_rows", peak_rows);
     v("peak_model", peak_model);
+    v("peak_targets", peak_targets);
     v("tree_rounds", tree_rounds);
     v("tree_depth", tree_depth);
     v("tree_shrinkage", tree_shrinkage);

@@ -16,6 +16,10 @@ namespace midimotion::learn {
 struct HandTargetData {
   core::RowMatrix targets;        // frames x 5, or 0 rows when the hand has no takes
   std::vector<std::uint8_t> valid;  // frames entries; nonzero = use this frame
+  // The peak target of each of PieceData::onset_frames under
+  // LearnParams::peak_targets 1 ([0, 1]; training_input.h,
+  // onset_peak_targets); empty when not made.
+  core::Vector onset_peak;
 };
 
 struct PieceData {

@@ -54,4 +54,19 @@ PieceData keep_frames(const PieceData& piece, const std::vector<std::uint8_t>& k
 // descending time.
 std::vector<Eigen::Index> onset_frames(const std::vector<double>& onsets_s, double fps, Eigen::Index frames);
 
+// The peak target of each frame of onset_frames(onsets_s, fps, frames)
+// under LearnParams::peak_targets 1. Decisions [D]:
+// - Each motion peak of each take (peak_times_s[k], music seconds) counts
+//   once, for the onset group nearest to it (the earlier at a tie), when it
+//   lies within dt_s of that group's onset; a take counts once per group.
+// - The target is the count over the takes covering the group's frame
+//   (takes_covering, one entry per frame), at most 1; 0 where none covers.
+// So, unlike peak(t) at the frame, a peak between two close groups raises
+// one of them, not both: the trees learn which onset the performer moves on.
+// Throws core::Error(kInvalidArgument) naming "takes_covering" when it does
+// not have one entry per frame, as onset_frames for the onsets.
+core::Vector onset_peak_targets(const std::vector<double>& onsets_s, double fps, Eigen::Index frames,
+                                const std::vector<std::vector<double>>& peak_times_s,
+                                const std::vector<int>& takes_covering, double dt_s);
+
 }  // namespace midimotion::learn
