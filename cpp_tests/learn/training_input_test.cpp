@@ -116,6 +116,8 @@ TEST(TrainingInput, OnsetPeakTargetsCountEachPeakOnceAtItsNearestGroup) {
   const core::Vector tie = onset_peak_targets({0.5, 1.0}, 4.0, 8, {{0.75}}, std::vector<int>(8, 1), 0.3);
   EXPECT_DOUBLE_EQ(tie(0), 1.0);
   EXPECT_DOUBLE_EQ(tie(1), 0.0);
+  // No onset group at all (a piece without notes): no targets.
+  EXPECT_EQ(onset_peak_targets({}, 10.0, 20, {{0.5}}, std::vector<int>(20, 1), 0.1).size(), 0);
   // No take covers the frame: 0.
   EXPECT_DOUBLE_EQ(onset_peak_targets({0.5}, 10.0, 20, {{0.5}}, std::vector<int>(20, 0), 0.1)(0), 0.0);
   const core::Error e = testing::thrown_error([&] { onset_peak_targets(groups, 10.0, 20, {}, {1, 2}, 0.1); });

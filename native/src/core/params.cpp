@@ -80,7 +80,8 @@ void LearnParams::validate() const {
   if (peak_model < 0 || peak_model > 1)
     throw_invalid_argument(s, "peak_model", "must be 0 (network) or 1 (boosted trees)");
   if (peak_targets < 0 || peak_targets > 1)
-    throw_invalid_argument(s, "peak_targets", "must be 0 (the frame's peak(t)) or 1 (each peak at its nearest onset group)");
+    throw_invalid_argument(s, "peak_targets",
+                           "must be 0 (the frame's peak(t)) or 1 (each peak at its nearest onset group)");
   if (peak_targets == 1 && peak_rows != 1)
     throw_invalid_argument(s, "peak_targets", "1 needs peak_rows 1 (the peak model trained at onset groups)");
   if (tree_rounds < 1 || tree_rounds > 100000) throw_invalid_argument(s, "tree_rounds", "must be in 1..100000");

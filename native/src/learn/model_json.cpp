@@ -310,9 +310,11 @@ class Reader {
       const std::string name(field);
       if ((name == "note_cues" || name == "piece_normalise" || name == "preset" ||
            name == "peak_sampling" || name == "amplitude_sampling" ||
-           name == "peak_power" || name == "metric_cues" || name == "causal" || name == "pedal_cues" || name == "peak_rows" ||
-           name == "peak_model" || name == "peak_targets" || name == "tree_rounds" || name == "tree_depth" || name == "tree_shrinkage" ||
-           name == "tree_min_leaf") && !v.contains(field)) return;
+           name == "peak_power" || name == "metric_cues" || name == "causal" || name == "pedal_cues" ||
+           name == "peak_rows" || name == "peak_model" || name == "peak_targets" || name == "tree_rounds" ||
+           name == "tree_depth" || name == "tree_shrinkage" || name == "tree_min_leaf") &&
+          !v.contains(field))
+        return;
       const json& f = member(v, path, field);
       const std::string at = path + "." + field;
       if constexpr (std::is_same_v<T, bool>) {

@@ -76,9 +76,11 @@ core::Vector onset_peak_targets(const std::vector<double>& onsets_s, double fps,
                                 const std::vector<int>& takes_covering, double dt_s) {
   const std::vector<Eigen::Index> at = onset_frames(onsets_s, fps, frames);
   if (static_cast<Eigen::Index>(takes_covering.size()) != frames)
-    throw core::Error(core::ErrorKind::kInvalidArgument, "must have one entry per frame (" + std::to_string(frames) + ")",
+    throw core::Error(core::ErrorKind::kInvalidArgument,
+                      "must have one entry per frame (" + std::to_string(frames) + ")",
                       core::Location{{}, -1, -1, "takes_covering"});
   core::Vector count = core::Vector::Zero(static_cast<Eigen::Index>(at.size()));
+  if (onsets_s.empty()) return count;
   std::vector<std::size_t> hit;  // the entries of `at` one take's peaks reach
   for (const std::vector<double>& take : peak_times_s) {
     hit.clear();
@@ -89,8 +91,9 @@ core::Vector onset_peak_targets(const std::vector<double>& onsets_s, double fps,
       if (g == onsets_s.end() || !(std::abs(*g - t) <= dt_s)) continue;
       const double x = std::round(*g * fps);  // its frame, as onset_frames rounds it
       if (x < 0.0 || x >= static_cast<double>(frames)) continue;
-      const auto a = std::lower_bound(at.begin(), at.end(), static_cast<Eigen::Index>(x));
-      if (a != at.end() && *a == static_cast<Eigen::Index>(x)) hit.push_back(static_cast<std::size_t>(a - at.begin()));
+      const auto frame = static_cast<Eigen::Index>(x);
+      const auto a = std::lower_bound(at.begin(), at.end(), frame);
+      if (a != at.end() && *a == frame) hit.push_back(static_cast<std::size_t>(a - at.begin()));
     }
     std::sort(hit.begin(), hit.end());
     hit.erase(std::unique(hit.begin(), hit.end()), hit.end());
