@@ -67,8 +67,9 @@ def test_fidelity_preset_is_the_default_and_generation_follows_the_models_preset
     assert m.music.note_cues == 1 and m.music.piece_normalise == 1 and m.learn.weight_decay == 0.01
     assert m.music.metric_cues == 1 and m.learn.peak_rows == 1 and m.learn.peak_model == 1
     assert m.music.pedal_cues == 1  # the peak model's inputs only
-    assert m.learn.peak_targets == 1
+    assert m.learn.peak_targets == 1 and m.learn.peak_context == 1
     trees = m.hand("left").temporal_trees
+    assert trees["context_trees"] == m.learn.tree_rounds  # the second stage, with the neighbours
     assert trees["inputs"] == 22 + 13 + 4 + 2 and trees["trees"] == m.learn.tree_rounds and trees["nodes"] > trees["trees"]
     assert m.hand("left").spatial.inputs == 41 + 13 + 4
     notes, program, _ = small_set().pieces[0].load_notes()
@@ -100,8 +101,12 @@ def test_fidelity_learns_peaks_at_the_onset_groups_and_predicts_them_only_there(
         # The groups of these pieces lie further apart than 2 peak_dt, so each
         # onset frame holds its own group's output (overlaps: the C++ tests).
         assert np.min(np.diff(np.asarray(f.onset_groups_s))) > 2 * m.motion.peak_dt_s
-        raw = np.asarray(m.predict("left", f.spatial, f.temporal)["peak"])
-        assert np.array_equal(peak[frames], raw[frames])
+        # At the onset frames: the peak model's output there (with the second
+        # stage, learn.peak_context 1, which sees the first's at the neighbours).
+        at = np.asarray(m.onset_peaks("left", f.temporal, frames, f.fps))
+        assert np.array_equal(peak[frames], at)
+        first = np.clip(np.asarray(m.predict("left", f.spatial, f.temporal)["peak"])[frames], 0, 1)
+        assert not np.array_equal(at, first)
     assert m.report["left"]["temporal"]["rows"] == rows
     assert m.report["left"]["spatial"]["rows"] > rows
 
@@ -191,7 +196,7 @@ def test_causal_preset_is_fidelity_on_causal_music_inputs_and_the_model_records_
     f_music, f_motion, f_lp = preset_params("fidelity", learn=learn())
     assert music.to_dict() == dict(f_music.to_dict(), causal=1, pedal_cues=0)  # live: the press after an onset is unheard
     assert motion.to_dict() == f_motion.to_dict()
-    assert lp.to_dict() == dict(f_lp.to_dict(), preset=2, peak_rows=0, peak_model=0, peak_targets=0)  # live: every frame
+    assert lp.to_dict() == dict(f_lp.to_dict(), preset=2, peak_rows=0, peak_model=0, peak_targets=0, peak_context=0)  # live: every frame
     m = train_prepared(with_preset("causal"))
     assert preset_of(m) == "causal"
     assert m.music.causal == 1 and m.learn.preset == 2 and m.music.note_cues == 1 and m.music.metric_cues == 1

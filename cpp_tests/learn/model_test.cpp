@@ -13,6 +13,7 @@
 
 #include "midimotion/core/error.h"
 #include "midimotion/core/rng.h"
+#include "midimotion/learn/peak_context.h"
 #include "midimotion/learn/train.h"
 #include "midimotion/learn/trees.h"
 #include "test_util.h"
@@ -329,6 +330,79 @@ TEST(Train, PeakModelOneBoostsTreesOnTheTemporalRowsAndPredictsWithThem) {
   EXPECT_EQ(got.trees[0].feature[0], 0);
 }
 
+core::LearnParams with_context() {  // trees that fit the few onset rows closely
+  core::LearnParams lp = with_trees();
+  lp.peak_rows = 1;
+  lp.peak_context = 1;
+  lp.tree_shrinkage = 0.3;
+  lp.tree_min_leaf = 5;
+  return lp;
+}
+
+// Onset targets with a refractory habit: a peak where temporal input 0 is
+// below 4 (half the onsets), unless the previous onset (7 frames, 0.117 s,
+// before) had one: something the first stage, which sees one onset's
+// inputs, cannot know.
+std::vector<PieceData> refractory_pieces() {
+  auto pieces = pieces_with_onsets();
+  for (PieceData& pd : pieces)
+    for (HandTargetData* ht : {&pd.left, &pd.right}) {
+      if (ht->valid.empty()) continue;
+      bool before = false;
+      for (const Eigen::Index i : pd.onset_frames) {
+        const bool cue = pd.temporal(i, 0) < 4.0;
+        ht->targets(i, kPeak) = cue && !before ? 0.75 : 0.0;
+        before = cue;
+      }
+    }
+  return pieces;
+}
+
+TEST(Train, PeakContextOneAddsASecondStageThatSeesTheFirstAtTheNeighbours) {
+  const auto pieces = refractory_pieces();
+  const std::vector<PieceData> first_piece{pieces[0]};  // one piece: each half's outputs from the other
+  const Model m = train(first_piece, made_up_stats(), {}, {}, with_context());
+  const TreeEnsemble& second = m.left.temporal_context;
+  EXPECT_EQ(second.inputs, kTemporalInputs + kPeakContextInputs);
+  EXPECT_EQ(second.trees.size(), 30u);
+  // On the other piece, onset_peaks is the second stage on the standardised
+  // inputs and the context columns of the first stage's outputs.
+  const PieceData& pd = pieces[1];
+  std::vector<Eigen::Index> frames;
+  std::vector<double> times;
+  for (const Eigen::Index i : pd.onset_frames)
+    if (pd.left.valid[static_cast<std::size_t>(i)]) {
+      frames.push_back(i);
+      times.push_back(static_cast<double>(i) / 60.0);
+    }
+  core::RowMatrix rows(static_cast<Eigen::Index>(frames.size()), kTemporalInputs);
+  core::Vector target(rows.rows());
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    rows.row(static_cast<Eigen::Index>(k)) = pd.temporal.row(frames[k]);
+    target(static_cast<Eigen::Index>(k)) = pd.left.targets(frames[k], kPeak);
+  }
+  const core::RowMatrix xt = m.left.temporal_norm.apply(rows);
+  const core::Vector first = m.left.temporal_trees.evaluate(xt).cwiseMax(0.0).cwiseMin(1.0);
+  core::RowMatrix x2(xt.rows(), xt.cols() + kPeakContextInputs);
+  x2 << xt, peak_context_columns(times, first);
+  const core::Vector want = second.evaluate(x2).cwiseMax(0.0).cwiseMin(1.0);
+  EXPECT_EQ(m.onset_peaks(0, pd.temporal, frames, 60.0), want);
+  // The habit depends on the previous onset: on the piece it did not see,
+  // the second stage follows it better than the first.
+  EXPECT_LT((want - target).squaredNorm(), 0.8 * (first - target).squaredNorm());
+  // Without the context the same call gives the same first stage alone.
+  core::LearnParams lp = with_context();
+  lp.peak_context = 0;
+  const Model one = train(first_piece, made_up_stats(), {}, {}, lp);
+  EXPECT_EQ(one.left.temporal_trees.trees[0].value, m.left.temporal_trees.trees[0].value);
+  EXPECT_EQ(one.onset_peaks(0, pd.temporal, frames, 60.0), first);
+  // Refused: without trees at onset rows, and frames out of order.
+  lp = with_context();
+  lp.peak_model = 0;
+  EXPECT_EQ(train_error(pieces, {}, lp).where().field, "LearnParams.peak_context");
+  EXPECT_EQ(testing::thrown_error([&] { m.onset_peaks(0, pd.temporal, {7, 0}, 60.0); }).where().field, "frames");
+}
+
 // ---- JSON ------------------------------------------------------------------
 
 TEST(ModelJson, RoundTripIsExact) {
@@ -390,6 +464,28 @@ TEST(ModelJson, TreesRoundTripExactlyAndBadNodesNameTheirPath) {
   EXPECT_EQ(testing::thrown_error([&] { no_trees.predict(0, made_up_pieces()[0].spatial, made_up_pieces()[0].temporal); })
                 .where().field,
             "hands.left.temporal");
+}
+
+TEST(ModelJson, TheSecondStageRoundTripsAndIsRequiredExactlyWithPeakContext) {
+  const auto pieces = pieces_with_onsets();
+  const Model m = train(pieces, made_up_stats(), {}, {}, with_context());
+  const std::string text = model_to_json(m);
+  const Model back = model_from_json(text, "context.json");
+  EXPECT_EQ(model_to_json(back), text);
+  EXPECT_EQ(back.onset_peaks(1, pieces[0].temporal, pieces[0].onset_frames, 60.0),
+            m.onset_peaks(1, pieces[0].temporal, pieces[0].onset_frames, 60.0));
+  auto refused = [&](const std::function<void(json&)>& edit, const std::string& field) {
+    expect_refused(edit, field, core::ErrorKind::kCorrupt, text);
+  };
+  refused([](json& d) { d["hands"]["left"]["temporal"].erase("context"); }, "hands.left.temporal.context");
+  refused([](json& d) { d["hands"]["left"]["temporal"]["context"]["inputs"] = 22; },
+          "hands.left.temporal.context.inputs");
+  refused([](json& d) { d["learn"]["peak_context"] = 0; }, "hands.left.temporal.context");
+  Model no_second = m;
+  no_second.right.temporal_context = {};
+  EXPECT_EQ(testing::thrown_error([&] { model_to_json(no_second); }).where().field, "hands.right.temporal");
+  EXPECT_EQ(testing::thrown_error([&] { no_second.onset_peaks(1, pieces[0].temporal, {0}, 60.0); }).where().field,
+            "hands.right.temporal");
 }
 
 TEST(ModelJson, SaveIsAtomicAndLoadReadsIt) {

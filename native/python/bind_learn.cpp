@@ -381,8 +381,10 @@ void bind_model(py::module_& m) {
         std::size_t nodes = 0;
         for (const auto& t : h.temporal_trees.trees) nodes += t.size();
         d["nodes"] = nodes;
+        d["context_trees"] = h.temporal_context.trees.size();  // learn.peak_context 1: the second stage
         return d;
-      }, "The peak model of learn.peak_model 1 in brief {inputs, base, trees, nodes}; None with a network.")
+      }, "The peak model of learn.peak_model 1 in brief {inputs, base, trees, nodes, context_trees}; None with "
+         "a network.")
       .def_readonly("spatial", &HandModel::spatial)
       .def_property_readonly("temporal_mean", [](const HandModel& h) { return h.temporal_norm.mean; })
       .def_property_readonly("temporal_scale", [](const HandModel& h) { return h.temporal_norm.scale; })
@@ -434,6 +436,16 @@ void bind_model(py::module_& m) {
       }, py::arg("hand"), py::arg("spatial"), py::arg("temporal"),
          "The networks' outputs per frame {peak, mu_m, sigma_m, mu_v, sigma_v} (metres, metres^2) for "
          "hand 'left'/'right' (or 0/1) from frames x 41 spatial and frames x 22 temporal inputs (each + 13 note cues when model.music.note_cues).")
+      .def("onset_peaks", [](const Model& mo, const py::object& hand, const py::object& temporal,
+                             const std::vector<long long>& frames, double fps) {
+        const int h = hand_index(hand);
+        const core::RowMatrix t = matrix_arg(temporal, "temporal", learn::temporal_inputs(mo.music));
+        const std::vector<Eigen::Index> f(frames.begin(), frames.end());
+        py::gil_scoped_release release;
+        return mo.onset_peaks(h, t, f, fps);
+      }, py::arg("hand"), py::arg("temporal"), py::arg("frames"), py::arg("fps"),
+         "The peak trees' output at the onset frames (ascending rows of temporal), with "
+         "learn.peak_context 1 the second stage's (learn/model.h).")
       .def("predicted_curves", [](const Model& mo, const py::object& hand, const music::Features& features) {
         const int h = hand_index(hand);
         if (!mo.hand(h).trained) bad("hand", "this hand of the model was not trained");

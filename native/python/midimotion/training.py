@@ -48,11 +48,14 @@ HAND_NAMES = ("left", "right")
 # Measured gains: bench/fidelity/README.md.
 PRESETS = {
     "thesis": {"music": {"note_cues": 0, "piece_normalise": 0, "metric_cues": 0, "pedal_cues": 0},
-               "learn": {"weight_decay": 0.0, "preset": 0, "peak_rows": 0, "peak_model": 0, "peak_targets": 0}},
+               "learn": {"weight_decay": 0.0, "preset": 0, "peak_rows": 0, "peak_model": 0, "peak_targets": 0,
+                         "peak_context": 0}},
     "fidelity": {"music": {"note_cues": 1, "piece_normalise": 1, "metric_cues": 1, "pedal_cues": 1},
-                 "learn": {"weight_decay": 0.01, "preset": 1, "peak_rows": 1, "peak_model": 1, "peak_targets": 1}},
+                 "learn": {"weight_decay": 0.01, "preset": 1, "peak_rows": 1, "peak_model": 1, "peak_targets": 1,
+                           "peak_context": 1}},
     "causal": {"music": {"note_cues": 1, "piece_normalise": 1, "metric_cues": 1, "pedal_cues": 0, "causal": 1},
-               "learn": {"weight_decay": 0.01, "preset": 2, "peak_rows": 0, "peak_model": 0, "peak_targets": 0}},
+               "learn": {"weight_decay": 0.01, "preset": 2, "peak_rows": 0, "peak_model": 0, "peak_targets": 0,
+                         "peak_context": 0}},
 }
 # LearnParams.preset as each preset records it in the model.
 PRESET_CODES = {name: stages["learn"]["preset"] for name, stages in PRESETS.items()}

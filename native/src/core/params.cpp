@@ -82,6 +82,10 @@ void LearnParams::validate() const {
   if (peak_targets < 0 || peak_targets > 1)
     throw_invalid_argument(s, "peak_targets",
                            "must be 0 (the frame's peak(t)) or 1 (each peak at its nearest onset group)");
+  if (peak_context < 0 || peak_context > 1)
+    throw_invalid_argument(s, "peak_context", "must be 0 (one stage) or 1 (a second stage with the neighbours)");
+  if (peak_context == 1 && (peak_rows != 1 || peak_model != 1))
+    throw_invalid_argument(s, "peak_context", "1 needs peak_rows 1 and peak_model 1 (trees at onset groups)");
   if (peak_targets == 1 && peak_rows != 1)
     throw_invalid_argument(s, "peak_targets", "1 needs peak_rows 1 (the peak model trained at onset groups)");
   if (tree_rounds < 1 || tree_rounds > 100000) throw_invalid_argument(s, "tree_rounds", "must be in 1..100000");

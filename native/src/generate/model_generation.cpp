@@ -47,12 +47,22 @@ learn::Prediction predicted_curves(const learn::Model& model, int hand, const mu
   if (model.learn.peak_rows != 1) return p;
   const Eigen::Index n = features.frames();
   const double fps = features.fps, dt = model.motion.peak_dt_s + 1e-9;
+  // The peak model's output at each onset frame (with learn.peak_context 1,
+  // its second stage, which needs all of them at once).
+  const std::vector<Eigen::Index> frames = learn::onset_frames(features.onset_groups_s, fps, n);
+  core::Vector at_frame = core::Vector::Zero(n);
+  if (model.learn.peak_model == 1) {
+    const core::Vector out = model.onset_peaks(hand, features.temporal, frames, fps);
+    for (std::size_t k = 0; k < frames.size(); ++k) at_frame(frames[k]) = out(static_cast<Eigen::Index>(k));
+  } else {
+    for (const Eigen::Index i : frames) at_frame(i) = p.peak(i);
+  }
   core::Vector peak = core::Vector::Zero(n);
   for (const double on : features.onset_groups_s) {
     const std::vector<Eigen::Index> at = learn::onset_frames({on}, fps, n);
     if (at.empty()) continue;
     const Eigen::Index own = at.front();
-    const double pg = p.peak(own);
+    const double pg = at_frame(own);
     const auto lo = std::min(own, static_cast<Eigen::Index>(std::max(0.0, std::ceil((on - dt) * fps))));
     const auto hi =
         std::max(own, static_cast<Eigen::Index>(std::min(static_cast<double>(n - 1), std::floor((on + dt) * fps))));

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "midimotion/core/error.h"
+#include "midimotion/learn/peak_context.h"
 
 namespace midimotion::learn {
 
@@ -42,6 +43,51 @@ const HandModel& Model::hand(int index) const {
   core::throw_invalid_argument("hand", "must be 0 (left) or 1 (right)");
 }
 
+// Throws kInvalidData naming the hand's temporal model when its trees (and,
+// with learn.peak_context 1, the second stage) do not take `inputs` columns.
+void Model::check_trees(int index, Eigen::Index inputs) const {
+  const HandModel& h = hand(index);
+  const bool context = learn.peak_context == 1;
+  if (h.temporal_trees.inputs == inputs && (!context || h.temporal_context.inputs == inputs + kPeakContextInputs))
+    return;
+  core::Location where;
+  where.field = index == 0 ? "hands.left.temporal" : "hands.right.temporal";
+  throw core::Error(core::ErrorKind::kInvalidData,
+                    context ? "learn.peak_context is 1 but this hand has no two stages of peak trees of its inputs"
+                            : "learn.peak_model is 1 but this hand has no peak trees of its inputs",
+                    where);
+}
+
+core::Vector Model::onset_peaks(int index, const core::RowMatrix& temporal, const std::vector<Eigen::Index>& frames,
+                                double fps) const {
+  const HandModel& h = hand(index);
+  if (learn.peak_model != 1) core::throw_invalid_argument("learn.peak_model", "onset_peaks needs the peak trees (1)");
+  if (temporal.cols() != temporal_inputs(music))
+    core::throw_invalid_argument("temporal", "expected " + std::to_string(temporal_inputs(music)) + " columns, got " +
+                                                 std::to_string(temporal.cols()));
+  if (!h.trained) {
+    core::Location where;
+    where.field = index == 0 ? "hands.left" : "hands.right";
+    throw core::Error(core::ErrorKind::kInvalidData, "the model has no trained networks for this hand", where);
+  }
+  check_trees(index, temporal.cols());
+  core::RowMatrix rows(static_cast<Eigen::Index>(frames.size()), temporal.cols());
+  std::vector<double> times(frames.size());
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    const Eigen::Index i = frames[k];
+    if (i < 0 || i >= temporal.rows() || (k > 0 && i <= frames[k - 1]))
+      core::throw_invalid_argument("frames", "must be ascending rows of temporal (entry " + std::to_string(k) + ")");
+    rows.row(static_cast<Eigen::Index>(k)) = temporal.row(i);
+    times[k] = static_cast<double>(i) / fps;
+  }
+  const core::RowMatrix xt = h.temporal_norm.apply(rows);
+  const core::Vector first = h.temporal_trees.evaluate(xt).cwiseMax(0.0).cwiseMin(1.0);
+  if (learn.peak_context != 1) return first;
+  core::RowMatrix x2(xt.rows(), xt.cols() + kPeakContextInputs);
+  x2 << xt, peak_context_columns(times, first);
+  return h.temporal_context.evaluate(x2).cwiseMax(0.0).cwiseMin(1.0);
+}
+
 Prediction Model::predict(int index, const core::RowMatrix& spatial,
                           const core::RowMatrix& temporal) const {
   const HandModel& h = hand(index);
@@ -63,12 +109,7 @@ Prediction Model::predict(int index, const core::RowMatrix& spatial,
                       where);
   }
   Prediction p;
-  if (learn.peak_model == 1 && h.temporal_trees.inputs != temporal.cols()) {
-    core::Location where;
-    where.field = index == 0 ? "hands.left.temporal" : "hands.right.temporal";
-    throw core::Error(core::ErrorKind::kInvalidData, "learn.peak_model is 1 but this hand has no peak trees of its inputs",
-                      where);
-  }
+  if (learn.peak_model == 1) check_trees(index, temporal.cols());
   const core::RowMatrix xt = h.temporal_norm.apply(temporal);
   if (learn.peak_model == 1)
     p.peak = h.temporal_trees.evaluate(xt).cwiseMax(0.0).cwiseMin(1.0);  // a probability, as the targets

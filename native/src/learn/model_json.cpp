@@ -10,8 +10,9 @@
 #include <utility>
 
 #include "midimotion/core/error.h"
-#include "midimotion/learn/model.h"
 #include "midimotion/core/file_io.h"
+#include "midimotion/learn/model.h"
+#include "midimotion/learn/peak_context.h"
 
 namespace midimotion::learn {
 
@@ -78,11 +79,10 @@ json network_json(const Network& net, const Standardisation& norm, const std::st
   return o;
 }
 
-json trees_json(const TreeEnsemble& e, const Standardisation& norm, const std::string& path) {
+// {inputs, base, trees}: an ensemble whose inputs come standardised already.
+json ensemble_json(const TreeEnsemble& e, const std::string& path) {
   json o = json::object();
   o["inputs"] = e.inputs;
-  o["mean"] = vector_json(norm.mean, path + ".mean");
-  o["scale"] = vector_json(norm.scale, path + ".scale");
   o["base"] = number(e.base, path + ".base");
   json trees = json::array();
   for (std::size_t k = 0; k < e.trees.size(); ++k) {
@@ -102,6 +102,16 @@ json trees_json(const TreeEnsemble& e, const Standardisation& norm, const std::s
   return o;
 }
 
+// The peak trees with their standardisation, and with learn.peak_context 1
+// the second stage as "context".
+json trees_json(const HandModel& h, bool context, const std::string& path) {
+  json o = ensemble_json(h.temporal_trees, path);
+  o["mean"] = vector_json(h.temporal_norm.mean, path + ".mean");
+  o["scale"] = vector_json(h.temporal_norm.scale, path + ".scale");
+  if (context) o["context"] = ensemble_json(h.temporal_context, path + ".context");
+  return o;
+}
+
 json network_report_json(const NetworkReport& r, const std::string& path) {
   json o = json::object();
   o["trained"] = r.trained;
@@ -117,7 +127,9 @@ json network_report_json(const NetworkReport& r, const std::string& path) {
   return o;
 }
 
-json hand_json(const HandModel& h, int peak_model, int temporal_inputs, const std::string& path) {
+json hand_json(const HandModel& h, const core::LearnParams& learn, int temporal_inputs, const std::string& path) {
+  const int peak_model = learn.peak_model;
+  const bool context = learn.peak_context == 1;
   json o = json::object();
   o["trained"] = h.trained;
   o["arm_length"] = number(h.arm_length, path + ".arm_length");
@@ -131,8 +143,11 @@ json hand_json(const HandModel& h, int peak_model, int temporal_inputs, const st
   }
   if (h.trained) {
     const TreeEnsemble& trees = h.temporal_trees;
+    const TreeEnsemble& second = h.temporal_context;
     if (peak_model == 1 && (trees.inputs != temporal_inputs || trees.trees.empty() ||
-                            h.temporal_norm.mean.size() != temporal_inputs)) {
+                            h.temporal_norm.mean.size() != temporal_inputs ||
+                            (context && (second.inputs != temporal_inputs + kPeakContextInputs ||
+                                         second.trees.empty())))) {
       core::Location where;
       where.field = path + ".temporal";
       throw core::Error(core::ErrorKind::kInvalidData,
@@ -140,7 +155,7 @@ json hand_json(const HandModel& h, int peak_model, int temporal_inputs, const st
                             std::to_string(temporal_inputs) + " inputs; the model cannot be saved",
                         where);
     }
-    o["temporal"] = peak_model == 1 ? trees_json(h.temporal_trees, h.temporal_norm, path + ".temporal")
+    o["temporal"] = peak_model == 1 ? trees_json(h, context, path + ".temporal")
                                     : network_json(h.temporal, h.temporal_norm, path + ".temporal");
     o["spatial"] = network_json(h.spatial, h.spatial_norm, path + ".spatial");
   }
@@ -311,7 +326,8 @@ class Reader {
       if ((name == "note_cues" || name == "piece_normalise" || name == "preset" ||
            name == "peak_sampling" || name == "amplitude_sampling" ||
            name == "peak_power" || name == "metric_cues" || name == "causal" || name == "pedal_cues" ||
-           name == "peak_rows" || name == "peak_model" || name == "peak_targets" || name == "tree_rounds" ||
+           name == "peak_rows" || name == "peak_model" || name == "peak_targets" || name == "peak_context" ||
+           name == "tree_rounds" ||
            name == "tree_depth" || name == "tree_shrinkage" || name == "tree_min_leaf") &&
           !v.contains(field))
         return;
@@ -368,16 +384,30 @@ class Reader {
 
   // Boosted trees (learn.peak_model 1): every node's children come after it
   // and inside its tree, so evaluation always ends at a leaf.
-  void trees(const json& v, const std::string& path, int inputs, TreeEnsemble& e, Standardisation& norm) const {
+  // The peak trees (and, with `context`, their second stage) of a hand.
+  void trees(const json& v, const std::string& path, int inputs, bool context, HandModel& h) const {
     if (!v.is_object()) fail(path, "must be an object");
-    only_keys(v, path, {"inputs", "mean", "scale", "base", "trees"});
+    only_keys(v, path, {"inputs", "mean", "scale", "base", "trees", "context"});
+    ensemble(v, path, inputs, h.temporal_trees);
+    h.temporal_norm.mean = vector(member(v, path, "mean"), path + ".mean", inputs);
+    h.temporal_norm.scale = vector(member(v, path, "scale"), path + ".scale", inputs);
+    for (Eigen::Index i = 0; i < inputs; ++i)
+      if (!(h.temporal_norm.scale[i] > 0.0)) fail(path + ".scale[" + std::to_string(i) + "]", "must be > 0");
+    if (context) {
+      const json& c = member(v, path, "context");
+      if (!c.is_object()) fail(path + ".context", "must be an object");
+      only_keys(c, path + ".context", {"inputs", "base", "trees"});
+      ensemble(c, path + ".context", inputs + kPeakContextInputs, h.temporal_context);
+    } else if (v.contains("context")) {
+      fail(path + ".context", "is present but learn.peak_context is 0");
+    }
+  }
+
+  // inputs, base and the trees of one ensemble.
+  void ensemble(const json& v, const std::string& path, int inputs, TreeEnsemble& e) const {
     if (integer(member(v, path, "inputs"), path + ".inputs", 1, 1 << 20) != inputs)
       fail(path + ".inputs", "must be " + std::to_string(inputs));
     e.inputs = inputs;
-    norm.mean = vector(member(v, path, "mean"), path + ".mean", inputs);
-    norm.scale = vector(member(v, path, "scale"), path + ".scale", inputs);
-    for (Eigen::Index i = 0; i < inputs; ++i)
-      if (!(norm.scale[i] > 0.0)) fail(path + ".scale[" + std::to_string(i) + "]", "must be > 0");
     e.base = real(member(v, path, "base"), path + ".base");
     const json& list = member(v, path, "trees");
     if (!list.is_array() || list.empty()) fail(path + ".trees", "must be a non-empty array of trees");
@@ -471,8 +501,7 @@ class Reader {
         fail(path + ".target_scale[" + std::to_string(k) + "]", "must be > 0");
     if (h.trained) {
       if (learn.peak_model == 1)
-        trees(member(v, path, "temporal"), path + ".temporal", temporal_inputs(music), h.temporal_trees,
-              h.temporal_norm);
+        trees(member(v, path, "temporal"), path + ".temporal", temporal_inputs(music), learn.peak_context == 1, h);
       else
         network(member(v, path, "temporal"), path + ".temporal", temporal_inputs(music), hidden, 1,
                 h.temporal, h.temporal_norm);
@@ -500,8 +529,8 @@ std::string model_to_json(const Model& m) {
   o["learn"] = params_json(m.learn, "learn");
   o["window_frames"] = m.window_frames;
   o["hands"] = json::object();
-  o["hands"]["left"] = hand_json(m.left, m.learn.peak_model, temporal_inputs(m.music), "hands.left");
-  o["hands"]["right"] = hand_json(m.right, m.learn.peak_model, temporal_inputs(m.music), "hands.right");
+  o["hands"]["left"] = hand_json(m.left, m.learn, temporal_inputs(m.music), "hands.left");
+  o["hands"]["right"] = hand_json(m.right, m.learn, temporal_inputs(m.music), "hands.right");
   json r = json::object();
   r["pieces"] = m.report.pieces;
   r["frames"] = m.report.frames;

@@ -12,6 +12,7 @@
 
 #include "midimotion/core/error.h"
 #include "midimotion/core/rng.h"
+#include "midimotion/learn/peak_context.h"
 #include "midimotion/learn/scg.h"
 #include "midimotion/learn/trees.h"
 
@@ -26,6 +27,9 @@ struct Job {
   core::RowMatrix x, t;
   Network* net = nullptr;
   TreeEnsemble* trees = nullptr;  // the temporal job of learn.peak_model 1: trees instead of net
+  TreeEnsemble* context = nullptr;  // and its second stage, learn.peak_context 1
+  // Under learn.peak_rows 1, each row's piece and onset frame (for the second stage).
+  std::vector<std::pair<std::size_t, Eigen::Index>> rows_at;
   Standardisation* norm = nullptr;
   NetworkReport* report = nullptr;
   std::uint64_t seed = 0;
@@ -87,9 +91,9 @@ std::array<long, 2> count_valid_frames(const std::vector<PieceData>& pieces, con
 // targets are the frames' peak(t), or under peak_targets 1 the hand's
 // onset_peak.
 void onset_rows(int h, const std::vector<PieceData>& pieces, bool onset_peak, core::RowMatrix& xt,
-                core::Vector& peak) {
+                core::Vector& peak, std::vector<std::pair<std::size_t, Eigen::Index>>& rows_at) {
   struct Row {
-    const PieceData* piece;
+    std::size_t piece;
     Eigen::Index frame;
     double target;
   };
@@ -110,7 +114,7 @@ void onset_rows(int h, const std::vector<PieceData>& pieces, bool onset_peak, co
         core::throw_invalid_argument("pieces[" + std::to_string(p) + "]." + (h == 0 ? "left" : "right") +
                                          ".onset_peak",
                                      "a usable onset frame has a non-finite target (entry " + std::to_string(k) + ")");
-      at.push_back({&pd, i, t});
+      at.push_back({p, i, t});
     }
   }
   if (at.empty())
@@ -119,10 +123,12 @@ void onset_rows(int h, const std::vector<PieceData>& pieces, bool onset_peak, co
                       core::Location{{}, -1, -1, h == 0 ? "left" : "right"});
   xt.resize(static_cast<Eigen::Index>(at.size()), xt.cols());
   peak.resize(xt.rows());
+  rows_at.clear();
   for (Eigen::Index r = 0; r < xt.rows(); ++r) {
     const Row& row = at[static_cast<std::size_t>(r)];
-    xt.row(r) = row.piece->temporal.row(row.frame);
+    xt.row(r) = pieces[row.piece].temporal.row(row.frame);
     peak(r) = row.target;
+    rows_at.emplace_back(row.piece, row.frame);
   }
 }
 
@@ -154,12 +160,13 @@ void add_hand_jobs(int h, long rows, const std::vector<PieceData>& pieces, const
   jt.hand = h;
   jt.spatial = false;
   core::Vector peak = y.col(kPeak);
-  if (learn.peak_rows == 1) onset_rows(h, pieces, learn.peak_targets == 1, xt, peak);
+  if (learn.peak_rows == 1) onset_rows(h, pieces, learn.peak_targets == 1, xt, peak, jt.rows_at);
   hm.temporal_norm = Standardisation::fit(xt);
   jt.x = hm.temporal_norm.apply(xt);
   jt.t = peak.cwiseMax(0.0).cwiseMin(1.0);
   jt.net = &hm.temporal;
   if (learn.peak_model == 1) jt.trees = &hm.temporal_trees;
+  if (learn.peak_context == 1) jt.context = &hm.temporal_context;
   jt.norm = &hm.temporal_norm;
   jt.report = &hr.temporal;
   jt.seed = network_seed(learn.seed, 2 * h);
@@ -182,6 +189,72 @@ void add_hand_jobs(int h, long rows, const std::vector<PieceData>& pieces, const
 // Runs the jobs on a small pool of threads; each job is independent and
 // deterministic. Progress sums the iterations of all jobs; a callback that
 // returns false, or a job that fails, stops the others.
+// Rows of x whose entry in `take` is true, and their targets.
+void select_rows(const core::RowMatrix& x, const core::Vector& t, const std::vector<bool>& take, core::RowMatrix& xs,
+                 core::Vector& ts) {
+  const auto n = static_cast<Eigen::Index>(std::count(take.begin(), take.end(), true));
+  xs.resize(n, x.cols());
+  ts.resize(n);
+  for (Eigen::Index r = 0, k = 0; r < x.rows(); ++r)
+    if (take[static_cast<std::size_t>(r)]) {
+      xs.row(k) = x.row(r);
+      ts(k++) = t(r);
+    }
+}
+
+// Out-of-fold first-stage outputs of the job's rows (learn/peak_context.h):
+// each piece's rows from trees trained on the other pieces' rows; with one
+// piece, each half of its rows (by frame) from the other half.
+core::Vector out_of_fold(const Job& job, const TreeOptions& opt) {
+  const Eigen::Index n = job.x.rows();
+  std::vector<int> fold(static_cast<std::size_t>(n));
+  std::vector<std::size_t> pieces;
+  for (const auto& [piece, frame] : job.rows_at)
+    if (std::find(pieces.begin(), pieces.end(), piece) == pieces.end()) pieces.push_back(piece);
+  if (pieces.size() >= 2) {
+    for (Eigen::Index r = 0; r < n; ++r)
+      fold[static_cast<std::size_t>(r)] = static_cast<int>(
+          std::find(pieces.begin(), pieces.end(), job.rows_at[static_cast<std::size_t>(r)].first) - pieces.begin());
+  } else {
+    for (Eigen::Index r = 0; r < n; ++r) fold[static_cast<std::size_t>(r)] = 2 * r < n ? 0 : 1;  // rows by frame
+  }
+  const int folds = *std::max_element(fold.begin(), fold.end()) + 1;
+  core::Vector out = core::Vector::Zero(n);
+  for (int f = 0; f < folds; ++f) {
+    std::vector<bool> train(static_cast<std::size_t>(n));
+    for (Eigen::Index r = 0; r < n; ++r) train[static_cast<std::size_t>(r)] = fold[static_cast<std::size_t>(r)] != f;
+    core::RowMatrix xs;
+    core::Vector ts;
+    select_rows(job.x, job.t.col(0), train, xs, ts);
+    if (xs.rows() == 0) continue;  // one row in all: nothing to learn from
+    const TreeEnsemble trees = boost_trees(xs, ts, opt);
+    const core::Vector p = trees.evaluate(job.x).cwiseMax(0.0).cwiseMin(1.0);
+    for (Eigen::Index r = 0; r < n; ++r)
+      if (!train[static_cast<std::size_t>(r)]) out(r) = p(r);
+  }
+  return out;
+}
+
+// The second stage's rows: the standardised inputs and the context columns
+// of the out-of-fold outputs, per piece at frame / fps seconds.
+core::RowMatrix second_stage_inputs(const Job& job, const TreeOptions& opt, double fps) {
+  const core::Vector p = out_of_fold(job, opt);
+  core::RowMatrix x2(job.x.rows(), job.x.cols() + kPeakContextInputs);
+  x2.leftCols(job.x.cols()) = job.x;
+  for (Eigen::Index r0 = 0; r0 < job.x.rows();) {  // the rows of one piece are consecutive, frames ascending
+    Eigen::Index r1 = r0;
+    std::vector<double> times;
+    while (r1 < job.x.rows() && job.rows_at[static_cast<std::size_t>(r1)].first ==
+                                    job.rows_at[static_cast<std::size_t>(r0)].first) {
+      times.push_back(static_cast<double>(job.rows_at[static_cast<std::size_t>(r1)].second) / fps);
+      ++r1;
+    }
+    x2.block(r0, job.x.cols(), r1 - r0, kPeakContextInputs) = peak_context_columns(times, p.segment(r0, r1 - r0));
+    r0 = r1;
+  }
+  return x2;
+}
+
 class JobPool {
  public:
   JobPool(std::vector<Job>& jobs, const core::MusicParams& music, const core::LearnParams& learn,
@@ -240,6 +313,8 @@ void JobPool::run_tree_job(std::size_t j) {
   *job.trees = boost_trees(job.x, job.t.col(0), opt, [this, j, steps, &opt](int done, double error) {
     return report_progress(j, done * steps / opt.rounds, error);
   }, &rep);
+  if (job.context != nullptr && !rep.cancelled && !cancelled_.load())
+    *job.context = boost_trees(second_stage_inputs(job, opt, learn_.fps), job.t.col(0), opt);
   NetworkReport& nr = *job.report;
   nr.trained = true;
   nr.rows = static_cast<long>(job.x.rows());

@@ -146,6 +146,12 @@ struct LearnParams {
   // counted once, for the group nearest to it (learn/training_input.h,
   // onset_peak_targets; issue 10). A model file without the field: 0.
   int peak_targets = 0;
+  // 1: a second stage of trees sees, beside the inputs, the first stage's
+  // outputs at the neighbouring onset groups (learn/peak_context.h: a
+  // performer who has just moved does not move again at once), trained on
+  // out-of-fold first-stage outputs; needs peak_rows 1 and peak_model 1.
+  // 0: one stage. A model file without the field: 0.
+  int peak_context = 0;
   int tree_rounds = 200;         // trees; 1..100000
   int tree_depth = 3;            // levels of splits per tree; 1..16
   double tree_shrinkage = 0.05;  // each tree's weight; (0, 1]
@@ -169,6 +175,7 @@ struct LearnParams {
     v("peak_rows", peak_rows);
     v("peak_model", peak_model);
     v("peak_targets", peak_targets);
+    v("peak_context", peak_context);
     v("tree_rounds", tree_rounds);
     v("tree_depth", tree_depth);
     v("tree_shrinkage", tree_shrinkage);

@@ -7,6 +7,7 @@
 
 #include <array>
 #include <string>
+#include <vector>
 
 #include "midimotion/core/params.h"
 #include "midimotion/core/types.h"
@@ -64,6 +65,9 @@ struct TrainingReport {
 struct HandModel {
   Network temporal;              // 22 -> H -> 1 (learn.peak_model 0)
   TreeEnsemble temporal_trees;   // the peak model instead, learn.peak_model 1 (then temporal is unused)
+  // learn.peak_context 1: the second stage, on the standardised temporal
+  // inputs and the kPeakContextInputs columns of learn/peak_context.h.
+  TreeEnsemble temporal_context;
   Network spatial;               // 41 -> H -> 4
   Standardisation temporal_norm;  // of the 22 temporal inputs
   Standardisation spatial_norm;   // of the 41 spatial inputs
@@ -110,6 +114,18 @@ struct Model {
   // shapes, kInvalidData if the hand is untrained (or, learn.peak_model 1,
   // has no trees of its inputs).
   Prediction predict(int hand, const core::RowMatrix& spatial, const core::RowMatrix& temporal) const;
+
+  // The peak model's output in [0, 1] at the onset frames `frames`
+  // (ascending rows of temporal, at frame / fps seconds) of a hand trained
+  // with learn.peak_model 1: the trees' output there, or with
+  // learn.peak_context 1 the second stage's, which also sees the first
+  // stage's outputs at the neighbouring frames. Throws as predict, and
+  // kInvalidArgument for a frame outside temporal.
+  core::Vector onset_peaks(int hand, const core::RowMatrix& temporal, const std::vector<Eigen::Index>& frames,
+                           double fps) const;
+
+ private:
+  void check_trees(int hand, Eigen::Index inputs) const;
 };
 
 // JSON (format "midimotion-model", version 1). model_from_json validates
