@@ -186,9 +186,6 @@ void add_hand_jobs(int h, long rows, const std::vector<PieceData>& pieces, const
   hm.trained = true;
 }
 
-// Runs the jobs on a small pool of threads; each job is independent and
-// deterministic. Progress sums the iterations of all jobs; a callback that
-// returns false, or a job that fails, stops the others.
 // Rows of x whose entry in `take` is true, and their targets.
 void select_rows(const core::RowMatrix& x, const core::Vector& t, const std::vector<bool>& take, core::RowMatrix& xs,
                  core::Vector& ts) {
@@ -255,6 +252,9 @@ core::RowMatrix second_stage_inputs(const Job& job, const TreeOptions& opt, doub
   return x2;
 }
 
+// Runs the jobs on a small pool of threads; each job is independent and
+// deterministic. Progress sums the iterations of all jobs; a callback that
+// returns false, or a job that fails, stops the others.
 class JobPool {
  public:
   JobPool(std::vector<Job>& jobs, const core::MusicParams& music, const core::LearnParams& learn,
