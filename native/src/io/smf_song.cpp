@@ -146,7 +146,7 @@ core::Pedal pedal_of(const Song& song, int track) {
     if (!before && held) since = e.time_s;
     if (before && !held && e.time_s > since) p.push_back(since, e.time_s);
   }
-  if (held && std::max(end, since) > since) p.push_back(since, end);
+  if (held && end > since) p.push_back(since, end);
   return p;
 }
 

@@ -102,18 +102,17 @@ void onset_rows(int h, const std::vector<PieceData>& pieces, bool onset_peak, co
     const PieceData& pd = pieces[p];
     const HandTargetData& ht = h == 0 ? pd.left : pd.right;
     if (ht.valid.empty()) continue;
+    const std::string field = "pieces[" + std::to_string(p) + "]." + (h == 0 ? "left" : "right") + ".onset_peak";
     if (onset_peak && ht.onset_peak.size() != static_cast<Eigen::Index>(pd.onset_frames.size()))
-      core::throw_invalid_argument("pieces[" + std::to_string(p) + "]." + (h == 0 ? "left" : "right") + ".onset_peak",
-                                   "learn.peak_targets 1 needs one target per onset frame (" +
-                                       std::to_string(pd.onset_frames.size()) + ")");
+      core::throw_invalid_argument(field, "learn.peak_targets 1 needs one target per onset frame (" +
+                                              std::to_string(pd.onset_frames.size()) + ")");
     for (std::size_t k = 0; k < pd.onset_frames.size(); ++k) {
       const Eigen::Index i = pd.onset_frames[k];
       if (!ht.valid[static_cast<std::size_t>(i)]) continue;
       const double t = onset_peak ? ht.onset_peak(static_cast<Eigen::Index>(k)) : ht.targets(i, kPeak);
       if (!std::isfinite(t))
-        core::throw_invalid_argument("pieces[" + std::to_string(p) + "]." + (h == 0 ? "left" : "right") +
-                                         ".onset_peak",
-                                     "a usable onset frame has a non-finite target (entry " + std::to_string(k) + ")");
+        core::throw_invalid_argument(field, "a usable onset frame has a non-finite target (entry " +
+                                                std::to_string(k) + ")");
       at.push_back({p, i, t});
     }
   }

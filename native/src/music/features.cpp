@@ -232,12 +232,15 @@ void append_pedal_cues(const Track& tr, const core::Pedal& pedal, const std::vec
   const Eigen::Index n = f.temporal.rows();
   core::RowMatrix cue = no_pedal(n);
   const auto& gon = tr.group_on;
-  for (Eigen::Index i = 0; i < n && !gon.empty(); ++i) {
-    const double on = gon[nearest_group(gon, times[static_cast<std::size_t>(i)])];
-    cue(i, pedal::kHeld) = pedal.held_at(on) ? 1.0 : 0.0;
-    cue(i, pedal::kPressOffset) =
-        std::clamp(pedal.to_nearest_press(on, pedal::kPressCap_s), -pedal::kPressCap_s, pedal::kPressCap_s);
+  core::RowMatrix at = no_pedal(static_cast<Eigen::Index>(gon.size()));  // per group
+  for (std::size_t g = 0; g < gon.size(); ++g) {
+    const auto k = static_cast<Eigen::Index>(g);
+    at(k, pedal::kHeld) = pedal.held_at(gon[g]) ? 1.0 : 0.0;
+    at(k, pedal::kPressOffset) =
+        std::clamp(pedal.to_nearest_press(gon[g], pedal::kPressCap_s), -pedal::kPressCap_s, pedal::kPressCap_s);
   }
+  for (Eigen::Index i = 0; i < n && !gon.empty(); ++i)
+    cue.row(i) = at.row(static_cast<Eigen::Index>(nearest_group(gon, times[static_cast<std::size_t>(i)])));
   append_columns(cue, f.temporal);
 }
 
