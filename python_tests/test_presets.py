@@ -219,7 +219,7 @@ def test_a_causal_model_generates_offline_as_the_fidelity_method_does():
     notes, program, _ = small_set().pieces[0].load_notes()
     auto = generate(m, notes, program, _core.GenerateParams(fps=30.0, seed=3))
     rate = generate(m, notes, program, _core.GenerateParams(fps=30.0, seed=3, peak_sampling=1, amplitude_sampling=1,
-                                                               peak_power=2.0, depth=1))
+                                                               peak_power=2.0, depth=1, swing=1, trim_profile=1))
     assert np.array_equal(np.asarray(auto.take.left), np.asarray(rate.take.left))
 
 

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <set>
@@ -402,4 +403,120 @@ TEST(Generator, DepthTiltsEachPeakOutOfTheFrontalPlaneAndChangesNothingElse) {
   EXPECT_NEAR(mean, 30.0 * core::kPi / 180.0, 4.0 * se);
   EXPECT_GT(std::sqrt(var), 5.0 * core::kPi / 180.0);
   EXPECT_LT(std::sqrt(var), 15.0 * core::kPi / 180.0);
+}
+
+TEST(Generator, EaseTrimmingUsesTheHalfCosineFactors) {
+  // A half-cosine rise D over T peaks at pi/2 D / T in speed and pi^2/2 D / T^2
+  // in acceleration (derivatives of D (1 - cos(pi t / T)) / 2).
+  const double D = 0.1, T = 0.3;
+  double vpeak = 0.0, apeak = 0.0;
+  for (int i = 0; i <= 3000; ++i) {
+    const double t = T * i / 3000.0;
+    vpeak = std::max(vpeak, std::abs(D * core::kPi / (2 * T) * std::sin(core::kPi * t / T)));
+    apeak = std::max(apeak, std::abs(D * core::kPi * core::kPi / (2 * T * T) * std::cos(core::kPi * t / T)));
+  }
+  EXPECT_NEAR(mg::kEaseSpeedFactor * D / T, vpeak, 1e-9);
+  EXPECT_NEAR(mg::kEaseAccelFactor * D / (T * T), apeak, 1e-9);
+  EXPECT_NEAR(mg::min_segment_duration(D, 1.0, 1000.0, 1.0, 1), vpeak * T / 1.0, 1e-9);
+  EXPECT_NEAR(mg::min_segment_duration(D, 1000.0, 20.0, 1.5, 1), 1.5 * std::sqrt(apeak * T * T / 20.0), 1e-9);
+  // Shorter than the thesis's quartic, so fewer peaks are trimmed.
+  EXPECT_LT(mg::min_segment_duration(D, 1.0, 20.0, 1.0, 1), mg::min_segment_duration(D, 1.0, 20.0, 1.0, 0));
+  Synthetic s = make_synthetic();
+  for (Eigen::Index i = 0; i < s.job.curves.size(); ++i) s.job.curves.mu_v[i] = 0.01;  // A = 0.2 m
+  s.job.params.trim_profile = 0;
+  const double quartic = mean_peaks(s.job, 1, 20);
+  s.job.params.trim_profile = 1;
+  const double ease = mean_peaks(s.job, 1, 20);
+  EXPECT_GT(ease, quartic);
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    s.job.params.seed = seed;
+    const auto m = mg::generate_hand(s.job);
+    const double gap = 2.0 * mg::min_segment_duration(0.2, 1.0, 20.0, 1.5, 1);
+    for (std::size_t q = 1; q < m.peak_times_s.size(); ++q)
+      EXPECT_GE(m.peak_times_s[q] - m.peak_times_s[q - 1], gap * (1 - 1e-9)) << "seed " << seed;
+  }
+}
+
+namespace {
+
+// Times of the maxima of |p - mean(p)| (the motion's own mean, as the motion
+// analysis of SPEC 2 measures dist) with a prominence of at least 5 % of
+// its range on both sides, found by a plain scan.
+std::vector<double> own_mean_maxima(const core::Positions& p, double fps) {
+  const core::Vec3 mean = p.colwise().mean().transpose();
+  std::vector<double> d(static_cast<std::size_t>(p.rows()));
+  for (Eigen::Index i = 0; i < p.rows(); ++i) d[static_cast<std::size_t>(i)] = (p.row(i).transpose() - mean).norm();
+  const double lo = *std::min_element(d.begin(), d.end()), hi = *std::max_element(d.begin(), d.end());
+  const double need = 0.05 * (hi - lo);
+  std::vector<double> out;
+  for (std::size_t i = 1; i + 1 < d.size(); ++i) {
+    if (!(d[i] > d[i - 1] && d[i] >= d[i + 1])) continue;
+    double left = d[i], right = d[i];
+    for (std::size_t j = i; j-- > 0 && d[j] <= d[i];) left = std::min(left, d[j]);
+    for (std::size_t j = i + 1; j < d.size() && d[j] <= d[i]; ++j) right = std::min(right, d[j]);
+    if (d[i] - left >= need && d[i] - right >= need) out.push_back(static_cast<double>(i) / fps);
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(Generator, SwingAlternatesTheAxisEndsThroughTheCentre) {
+  Synthetic s = make_synthetic(60.0);
+  s.job.curves.sigma_m.setZero();
+  s.job.curves.sigma_v.setZero();
+  s.job.params.seed = 11;
+  s.job.params.swing = 1;
+  s.job.params.axis_hold_s = 1e6;  // one held axis
+  s.job.params.depth = 1;
+  s.job.limits.depth_mean_rad = 0.3;
+  const auto m = mg::generate_hand(s.job);
+  const core::Vec3 centre = s.job.limits.centre;
+  ASSERT_GE(m.peak_times_s.size(), 5u);
+  ASSERT_EQ(m.control_times_s.size(), 2 * m.peak_times_s.size() + 1);
+  EXPECT_EQ(m.report.minima_centre, static_cast<int>(m.peak_times_s.size()) - 1);
+  for (Eigen::Index i = 1; i + 1 < m.control_points.rows(); ++i) {
+    const core::Vec3 off = m.control_points.row(i).transpose() - centre;
+    if (i % 2 == 0) {  // a minimum: the centre
+      EXPECT_NEAR(off.norm(), 0.0, 1e-15);
+      continue;
+    }
+    EXPECT_NEAR(off.norm(), 0.25, 1e-12);  // a peak: m + sqrt(v), as without swing
+    EXPECT_NEAR(off.z(), 0.25 * std::sin(0.3), 1e-12);  // the elevation is kept on both ends
+    if (i + 2 < m.control_points.rows() - 1) {
+      const core::Vec3 next = m.control_points.row(i + 2).transpose() - centre;
+      // In the frontal plane the next peak points the other way along the
+      // held axis (each direction drawn with an sd of at most 5 degrees).
+      const double cos_angle = off.head<2>().normalized().dot(next.head<2>().normalized());
+      EXPECT_LT(cos_angle, -std::cos(30.0 * core::kPi / 180.0)) << "peak " << i;
+    }
+  }
+}
+
+TEST(Generator, SwingKeepsTheMotionCentredSoItsOwnMaximaAreThePeaks) {
+  // The property that matters downstream: the generated motion, measured
+  // from its own mean, has one maximum of dist per generated peak, at the
+  // peak. With the thesis's one-sided geometry the mean lies near the local
+  // motion centre, so each minimum point is a maximum too.
+  Synthetic s = make_synthetic(60.0);
+  s.job.curves.sigma_m.setZero();
+  s.job.curves.sigma_v.setZero();
+  s.job.params.axis_hold_s = 1e6;  // one held axis for the whole take
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    s.job.params.seed = seed;
+    s.job.params.swing = 1;
+    const auto m = mg::generate_hand(s.job);
+    const std::vector<double> maxima = own_mean_maxima(m.positions, 60.0);
+    ASSERT_GE(m.peak_times_s.size(), 10u);
+    EXPECT_EQ(maxima.size(), m.peak_times_s.size()) << "seed " << seed;
+    for (double t : m.peak_times_s) {
+      double best = 1e9;
+      for (double x : maxima) best = std::min(best, std::abs(x - t));
+      EXPECT_LE(best, 1.5 / 60.0) << "seed " << seed << " peak at " << t;
+    }
+    s.job.params.swing = 0;
+    const auto one_side = mg::generate_hand(s.job);
+    EXPECT_GT(static_cast<double>(own_mean_maxima(one_side.positions, 60.0).size()),
+              1.5 * static_cast<double>(one_side.peak_times_s.size())) << "seed " << seed;
+  }
 }

@@ -644,7 +644,12 @@ TEST(LiveDance, ACausalModelGeneratesAsTheFidelityPreset) {
   EXPECT_EQ(causal.amplitude_sampling, fidelity.amplitude_sampling);
   EXPECT_EQ(causal.peak_power, 2.0);
   EXPECT_EQ(causal.depth, 1);
-  EXPECT_EQ(mg::params_for_preset(p, 0).peak_power, 1.0);
+  EXPECT_EQ(causal.swing, 1);
+  EXPECT_EQ(causal.trim_profile, 1);
+  const core::GenerateParams thesis = mg::params_for_preset(p, 0);
+  EXPECT_EQ(thesis.peak_power, 1.0);
+  EXPECT_EQ(thesis.swing, 0);
+  EXPECT_EQ(thesis.trim_profile, 0);
   EXPECT_TRUE(mg::generates_like_fidelity(2));
   EXPECT_FALSE(mg::generates_like_fidelity(0));
   // generate_motion: a causal model moves as the same model marked fidelity.
@@ -660,4 +665,24 @@ TEST(LiveDance, ACausalModelGeneratesAsTheFidelityPreset) {
   EXPECT_NO_THROW(model.learn.validate());
   model.learn.preset = 3;
   EXPECT_EQ(error_field([&] { model.learn.validate(); }), "LearnParams.preset");
+}
+
+TEST(LiveHand, SwingAlternatesTheAxisEndsThroughTheCentre) {
+  mg::LiveHandSetup s = hand_setup(5);
+  s.params.swing = 1;
+  s.params.amplitude_sampling = 1;  // every peak at m + sqrt(v) = 0.25 m
+  s.params.axis_hold_s = 1e6;       // one held axis
+  const mg::LiveHand h = run_hand(s, 3600, [](Eigen::Index) { return constant(0.3); });
+  ASSERT_GT(h.report().peaks, 6);
+  EXPECT_EQ(h.report().minima_centre, h.report().peaks);  // after every peak, the centre
+  const core::Positions cp = h.control_points();
+  std::vector<core::Vec3> peaks;  // the points m + sqrt(v) = 0.25 m from the centre
+  for (Eigen::Index i = 0; i < cp.rows(); ++i) {
+    const core::Vec3 off = cp.row(i).transpose() - s.limits.centre;
+    if (off.norm() > 0.2) peaks.push_back(off);
+    else EXPECT_NEAR(off.norm(), 0.0, 1e-12) << "point " << i;  // every other point is the centre
+  }
+  ASSERT_EQ(static_cast<int>(peaks.size()), h.report().peaks);
+  for (std::size_t k = 1; k < peaks.size(); ++k)
+    EXPECT_LT(peaks[k].normalized().dot(peaks[k - 1].normalized()), -std::cos(30.0 * core::kPi / 180.0)) << k;
 }

@@ -37,9 +37,10 @@ namespace {
 // The quartic segments (generate/quartic.h).
 void bind_quartic(py::module_& m) {
   m.def("min_segment_duration", &generate::min_segment_duration, py::arg("amplitude"),
-        py::arg("v_max"), py::arg("a_max"), py::arg("speed_factor") = 1.0,
-        "Shortest duration (s) of one quartic segment of rise `amplitude` (m) within v_max "
-        "(m/s) and a_max (m/s^2), times the speed factor s (SPEC 5 step 2).");
+        py::arg("v_max"), py::arg("a_max"), py::arg("speed_factor") = 1.0, py::arg("profile") = 0,
+        "Shortest duration (s) of one segment of rise `amplitude` (m) within v_max (m/s) and "
+        "a_max (m/s^2), times the speed factor s (SPEC 5 step 2); profile 0 the thesis's "
+        "quartic, 1 a half-cosine ease (GenerateParams.trim_profile).");
 
   m.def(
       "quartic_curve",
@@ -126,6 +127,9 @@ minima_centre, axis_changes, resampled, unreachable, t_seg_min_s}.)doc");
 
 // Both hands from a model and features (generate/model_generation.h).
 void bind_model_generation(py::module_& m) {
+  m.def("params_for_preset", &generate::params_for_preset, py::arg("params"), py::arg("preset"),
+        "The GenerateParams with each 'as the model' field (-1, or peak_power 0) resolved as a model "
+        "trained with `preset` (0 thesis, 1 fidelity, 2 causal) generates.");
   m.def(
       "generate",
       [](const learn::Model& model, const music::Features& features, py::object params,

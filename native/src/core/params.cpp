@@ -145,6 +145,10 @@ void GenerateParams::validate() const {
     throw_invalid_argument(s, "peak_power", "must be 0 (as the model) or in [1, 16]");
   if (depth < -1 || depth > 1)
     throw_invalid_argument(s, "depth", "must be -1 (as the model), 0 (frontal plane) or 1 (the examples')");
+  if (swing < -1 || swing > 1)
+    throw_invalid_argument(s, "swing", "must be -1 (as the model), 0 (thesis) or 1 (through the centre)");
+  if (trim_profile < -1 || trim_profile > 1)
+    throw_invalid_argument(s, "trim_profile", "must be -1 (as the model), 0 (thesis quartic) or 1 (ease)");
 }
 
 }  // namespace midimotion::core

@@ -189,10 +189,12 @@ core::Vec3 retarget_point(const Retarget& retarget, const HandLimits& limits, co
   return retarget.rig_shoulder + retarget_scale(retarget, limits) * (body - retarget.performer_shoulder);
 }
 
-double min_segment_duration(double amplitude, double v_max, double a_max, double speed_factor) {
+double min_segment_duration(double amplitude, double v_max, double a_max, double speed_factor, int profile) {
   const double A = std::abs(amplitude);
-  return std::max(kQuarticSpeedFactor * A / v_max, std::sqrt(kQuarticAccelFactor * A / a_max)) *
-         speed_factor;
+  const bool ease = profile == 1;
+  const double speed = ease ? kEaseSpeedFactor : kQuarticSpeedFactor;
+  const double accel = ease ? kEaseAccelFactor : kQuarticAccelFactor;
+  return std::max(speed * A / v_max, std::sqrt(accel * A / a_max)) * speed_factor;
 }
 
 void validate_limits(const HandLimits& limits) {
@@ -258,7 +260,7 @@ using KeptPeaks = std::set<std::pair<double, std::size_t>>;  // (time, candidate
 
 // The shortest segment that covers `amplitude` within the hand's limits.
 double segment_min(const HandGenerationJob& job, double speed, double amplitude) {
-  return min_segment_duration(amplitude, job.limits.v_max, job.limits.a_max, speed);
+  return min_segment_duration(amplitude, job.limits.v_max, job.limits.a_max, speed, job.params.trim_profile);
 }
 
 // Step 1: candidate peaks (rate sampling on the sharpened curve, see generator.h).
@@ -356,6 +358,7 @@ std::vector<Peak> sample_peaks(const KeptPeaks& kept, const std::vector<Candidat
     q.t = t;
     q.prob = cand[idx].prob;
     q.theta = rng.normal(axis.theta, axis.sigma);
+    if (P.swing == 1 && peaks.size() % 2 == 1) q.theta += core::kPi;  // the axis's other end
     q.phi = P.depth == 1 ? peak_elevation(job.limits, depth_rng) : 0.0;
     if (P.amplitude_sampling == 1) {
       q.m = std::max(0.0, at(c.mu_m, fps, t));
@@ -389,7 +392,10 @@ void place_control_points(const std::vector<Peak>& peaks, const HandGenerationJo
       const double db = b.m + b.sv;
       const double r1 = a.m - a.sv, r2 = b.m - b.sv;
       ct.push_back(0.5 * (a.t + b.t));
-      if (r1 < da && r1 < db) {
+      if (job.params.swing == 1) {  // the next peak is on the other end: through the centre
+        cp.push_back(core::Vec3::Zero());
+        ++rep.minima_centre;
+      } else if (r1 < da && r1 < db) {
         cp.push_back(peak_offset(r1, a.theta, a.phi));
         ++rep.minima_first;
       } else if (r2 < da && r2 < db) {

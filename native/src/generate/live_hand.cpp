@@ -98,7 +98,8 @@ void LiveHand::fire(double t, const FramePrediction& p, int phrase) {
   const double t_last = chain_[0].times().back();
   const double t_start = std::max(t, t_last);
   choose_axis(t_start, phrase);
-  const double theta = rng_.normal(axis_.theta, axis_.sigma);
+  double theta = rng_.normal(axis_.theta, axis_.sigma);
+  if (P.swing == 1 && report_.peaks % 2 == 1) theta += core::kPi;  // the axis's other end
   const double phi = P.depth == 1 ? peak_elevation(setup_.limits, depth_rng_) : 0.0;
   double m, sv;
   if (P.amplitude_sampling == 1) {
@@ -109,7 +110,9 @@ void LiveHand::fire(double t, const FramePrediction& p, int phrase) {
     sv = std::sqrt(positive_normal(p.mu_v, p.sigma_v, rng_, &report_.resampled));
   }
   const core::Vec3 peak = peak_offset(m + sv, theta, phi);
-  const core::Vec3 minimum = peak_offset(std::max(0.0, m - sv), theta, phi);
+  // With swing the next peak lies on the other end: the hand passes through the centre.
+  const double dip = P.swing == 1 ? 0.0 : std::max(0.0, m - sv);
+  const core::Vec3 minimum = peak_offset(dip, theta, phi);
   const double rise = std::max({2.0 * std::sqrt(std::max(p.mu_v, 0.0)), (peak - last_offset_).norm(),
                                 (minimum - peak).norm()});
   const double t_seg =
@@ -119,7 +122,7 @@ void LiveHand::fire(double t, const FramePrediction& p, int phrase) {
   const double t_peak = t_start + t_seg;
   append_point(t_peak, peak);
   append_point(t_peak + t_seg, minimum);
-  ++(m - sv > 0.0 ? report_.minima_first : report_.minima_centre);
+  ++(dip > 0.0 ? report_.minima_first : report_.minima_centre);
   pending_s_ = t_peak;
   peak_times_.push_back(t_peak);
   ++report_.peaks;

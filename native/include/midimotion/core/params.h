@@ -220,6 +220,17 @@ struct GenerateParams {
   // (the model's depth_mean_rad, depth_sd_rad), -1 as the model's preset
   // (1 for fidelity, 0 otherwise).
   int depth = -1;
+  // Sides of the held axis (generator.h steps 4 and 6): 0 thesis (every
+  // peak towards theta(t_q), minima at m - sqrt(v) on the same side), 1
+  // swing (consecutive peaks alternate between the axis's two ends, and the
+  // hand passes through the centre between them), -1 as the model's preset
+  // (1 for fidelity, 0 otherwise).
+  int swing = -1;
+  // Trimming's segment profile (generator.h step 2): 0 thesis (the quartic
+  // of steepest start, factors 16/9 and 12), 1 ease (a half-cosine ease,
+  // factors pi/2 and pi^2/2), -1 as the model's preset (1 for fidelity, 0
+  // otherwise).
+  int trim_profile = -1;
 
   template <class V>
   void visit(V&& v) {
@@ -236,6 +247,8 @@ struct GenerateParams {
     v("amplitude_sampling", amplitude_sampling);
     v("peak_power", peak_power);
     v("depth", depth);
+    v("swing", swing);
+    v("trim_profile", trim_profile);
   }
   void validate() const;
 };

@@ -35,7 +35,16 @@
 //     peak -> minimum -> peak, so the peaks need 2 T_min for the curve to stay
 //     within v_max and a_max]. Candidates are taken in decreasing probability
 //     and kept when they are far enough from every candidate kept before, so
-//     of two close candidates the more probable survives.
+//     of two close candidates the more probable survives. With trim_profile
+//     1 (ease) [D, issue 10]: T_seg = max(pi/2 A / v_max, sqrt(pi^2/2 A /
+//     a_max)) * s, the limits of a half-cosine ease, a smooth rest-to-rest
+//     move as the performer's limits were measured on. The quartic of
+//     steepest start asks 1.56 times the ease's duration, so it dropped
+//     peaks that the performer's own limits allow; the quartic chain
+//     carries its acceleration across segments and seldom starts at its
+//     steepest (on the fidelity benchmark, at the medium speed, the
+//     generated motion's 99th percentiles of speed and acceleration stayed
+//     below 0.8 and 0.9 of the performer's limits on every piece).
 //  3. At each kept peak: m ~ N(mu_m, sigma_m^2), m > 0 and v ~ N(mu_v,
 //     sigma_v^2), v > 0 (resampled; after 64 tries the mean, floored at 0),
 //     dist = m + sqrt(v). With amplitude_sampling 1 (means) [D, issue 10]:
@@ -46,7 +55,15 @@
 //     (one of the r at random, with a new sigma_theta uniform in
 //     (0, axis_sigma_max_deg]) whenever a peak enters a new musical phrase
 //     (phrases known and hold_axis_per_phrase) or a new axis_hold_s interval;
-//     theta(t_q) ~ N(theta_k, sigma_theta^2).
+//     theta(t_q) ~ N(theta_k, sigma_theta^2). With swing 1 [D, issue 10]
+//     every second peak of the hand lies on the axis's other end,
+//     theta(t_q) + pi: the hand swings through the centre from one end to
+//     the other. With every peak on one side (the thesis's rule) the
+//     motion's own mean, from which the motion analysis (SPEC 2) measures
+//     dist, lies near the local motion centre, so the generated hand's dist
+//     had a maximum at each minimum point as well as at each peak (1.45
+//     times the peaks asked for, given the performer's own peak times), and
+//     its oscillations measured from there were not the predicted ones.
 //  5. Peak point relative to the global motion centre, frontal plane:
 //     x = dist sin(theta), y = dist cos(theta), z = 0 (body frame). With
 //     GenerateParams::depth 1 [D, issue 12] the point leaves the plane by an
@@ -59,7 +76,8 @@
 //  6. Minimum between peaks q and q+1 at the midpoint time: candidate r,
 //     dist = m_q - sqrt(v_q) along theta_q, if it is below both peaks' dists;
 //     else candidate r+1, dist = m_{q+1} - sqrt(v_{q+1}) along theta_{q+1}, if
-//     below both; else the global motion centre.
+//     below both; else the global motion centre. With swing 1 the minimum is
+//     the global motion centre (the two peaks lie on opposite ends).
 //  7. Per-axis quartic interpolation through all control points (see
 //     quartic.h). The hand rests at the motion centre before the first and
 //     after the last peak; it leaves and returns over one lead segment of
@@ -155,9 +173,15 @@ struct HandMotion {
 // The random stream of one hand: the same (seed, hand) gives the same motion.
 std::uint64_t hand_stream_seed(std::uint64_t seed, int hand);
 
-// Minimum duration of one quartic segment of rise `amplitude` (m) within
-// the limits, times the speed factor s (SPEC 5 step 2).
-double min_segment_duration(double amplitude, double v_max, double a_max, double speed_factor);
+// The half-cosine ease's factors (trim_profile 1): peak |velocity| = pi/2
+// |D| / T and peak |acceleration| = pi^2/2 |D| / T^2.
+inline constexpr double kEaseSpeedFactor = 1.5707963267948966;
+inline constexpr double kEaseAccelFactor = 4.934802200544679;
+
+// Minimum duration of one segment of rise `amplitude` (m) within the limits,
+// times the speed factor s (SPEC 5 step 2): profile 0 the quartic of
+// steepest start (quartic.h's factors), 1 the half-cosine ease (step 2).
+double min_segment_duration(double amplitude, double v_max, double a_max, double speed_factor, int profile = 0);
 
 HandMotion generate_hand(const HandGenerationJob& job);
 

@@ -30,12 +30,15 @@
 //     axis's (hold_axis_per_phrase and a phrase index >= 0) or else when
 //     the hand's way to the peak starts (at max(t, time of the last control
 //     point)) in a new axis_hold_s interval: the peak's own time depends on
-//     its direction, through T_seg (6). theta ~ N(theta_k, sigma_theta^2).
+//     its direction, through T_seg (6). theta ~ N(theta_k, sigma_theta^2);
+//     with swing 1 every second peak of the hand at theta + pi (generator.h
+//     step 4).
 //     Elevation as step 5 (its own stream).
 //  5. Control points: the peak point centre + peak_offset(dist, theta, phi)
 //     at t_p = max(t, time of the last control point) + T_seg, and the
 //     minimum after it at t_p + T_seg, along the peak's direction at
-//     distance max(0, m - sqrt(v)) from the centre. When the hand is
+//     distance max(0, m - sqrt(v)) from the centre (with swing 1 the
+//     centre itself: the next peak lies on the other end). When the hand is
 //     holding (t > time of the last control point) a hold point (t, the
 //     last point) is appended first.
 //  6. T_seg = min_segment_duration(R, v_max, a_max, speed factor) (the
@@ -45,7 +48,9 @@
 //     |velocity| <= v_max / s and |acceleration| <= a_max / s^2 (each axis'
 //     quartic stays under 16/9 |D_axis| / T and 12 |D_axis| / T^2, quartic.h,
 //     so the 3-D speed under 16/9 |D| / T). At least one frame, 1 / fps,
-//     so control times increase strictly.
+//     so control times increase strictly. [D] trim_profile does not apply:
+//     here T_seg is the segment's duration itself, not only a gap between
+//     peaks, so the quartic's own factors keep the bound.
 //  7. Causality: appending never changes the curve at or before
 //     max(t, time of the last control point) (quartic.h), so after frame i
 //     the values up to frame i + 1's time are final: frame i + 1's position
