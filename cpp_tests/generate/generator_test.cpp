@@ -520,3 +520,32 @@ TEST(Generator, SwingKeepsTheMotionCentredSoItsOwnMaximaAreThePeaks) {
               1.5 * static_cast<double>(one_side.peak_times_s.size())) << "seed " << seed;
   }
 }
+
+TEST(Generator, CandidatesAtOneTimeWithoutAmplitudeStayOneFrameApart) {
+  // Two humps that share their valley frame (a dip of 0.1 between two
+  // maxima) both draw that frame often (the thesis's rule, jitter clamped
+  // to the hump); with mu_v = 0 the segments need no time, so only the
+  // one-frame floor keeps the two peaks apart (else the quartic chain gets
+  // two equal control times and generation fails).
+  mg::HandGenerationJob job;
+  const Eigen::Index n = 120;
+  job.curves.fps = 60.0;
+  job.curves.peak = core::Vector::Zero(n);
+  job.curves.peak.segment(50, 5) << 0.5, 1.0, 0.9, 1.0, 0.5;
+  job.curves.mu_m = core::Vector::Constant(n, 0.2);
+  job.curves.sigma_m = core::Vector::Zero(n);
+  job.curves.mu_v = core::Vector::Zero(n);
+  job.curves.sigma_v = core::Vector::Zero(n);
+  job.params.peak_sampling = 0;
+  job.params.amplitude_sampling = 1;
+  int pairs = 0;
+  for (std::uint64_t seed = 1; seed <= 400; ++seed) {
+    job.params.seed = seed;
+    mg::HandMotion m;
+    ASSERT_NO_THROW(m = mg::generate_hand(job)) << "seed " << seed;
+    for (std::size_t q = 1; q < m.peak_times_s.size(); ++q)
+      EXPECT_GE(m.peak_times_s[q] - m.peak_times_s[q - 1], 1.0 / 60.0 - 1e-12) << "seed " << seed;
+    pairs += m.peak_times_s.size() == 2 ? 1 : 0;
+  }
+  EXPECT_GT(pairs, 100);  // both humps usually become peaks
+}

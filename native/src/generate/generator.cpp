@@ -295,9 +295,12 @@ KeptPeaks trim_candidates(const std::vector<Candidate>& cand, const HandGenerati
                           GenerationReport& rep) {
   const auto& c = job.curves;
   const double fps = c.fps;
+  // [D] At least one curve frame apart, whatever the amplitude: with mu_v <= 0
+  // the segments need no time, and two candidates at one time (two humps
+  // sharing their valley frame) would give the quartic chain equal times.
   auto gap_needed = [&](double t1, double t2) {
     const double v = std::max({at(c.mu_v, fps, t1), at(c.mu_v, fps, t2), 0.0});
-    return 2.0 * segment_min(job, speed, 2.0 * std::sqrt(v));
+    return std::max(2.0 * segment_min(job, speed, 2.0 * std::sqrt(v)), 1.0 / fps);
   };
   std::vector<std::size_t> order(cand.size());
   std::iota(order.begin(), order.end(), std::size_t{0});

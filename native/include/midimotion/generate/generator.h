@@ -33,7 +33,9 @@
 //     A = 2 sqrt(max mu_v at the two times) [D: SPEC's T_min bounds ONE
 //     quartic segment of rise A; between two peaks there are two segments,
 //     peak -> minimum -> peak, so the peaks need 2 T_min for the curve to stay
-//     within v_max and a_max]. Candidates are taken in decreasing probability
+//     within v_max and a_max], and never less than one curve frame (1 / fps:
+//     with mu_v <= 0 the segments need no time, and two humps that share
+//     their valley frame can both draw it) [D]. Candidates are taken in decreasing probability
 //     and kept when they are far enough from every candidate kept before, so
 //     of two close candidates the more probable survives. With trim_profile
 //     1 (ease) [D, issue 10]: T_seg = max(pi/2 A / v_max, sqrt(pi^2/2 A /
