@@ -128,3 +128,14 @@ def test_the_pedal_cues_let_the_peak_model_follow_a_pedalling_performer():
     without = results["fidelity, no pedal cues"]["pedalling"].normalised_f1()
     print("pedalling performer, peak F1 with / without the pedal cues: %.2f / %.2f" % (with_cues, without))
     assert with_cues > without + 0.15, (with_cues, without)
+
+
+def test_generation_from_the_true_curves_makes_no_motion_peaks_of_its_own(bench):
+    # Untrimmed, from the performer's own curves, the generated motion has
+    # about as many motion peaks as the performer (the thesis's one-sided
+    # geometry made 1.5 times as many: each minimum point was a maximum of
+    # dist from the motion's own mean), most of them on the performer's.
+    results, _ = bench
+    t = pooled(results, "target curves, rate, no trimming")
+    assert 0.7 < t.rate_ratio() < 1.2, t.rate_ratio()
+    assert t.normalised_f1() > 0.7, t.normalised_f1()

@@ -39,19 +39,19 @@ def onset_times(notes, min_gap=0.22):
     return np.asarray(out)
 
 
-def curve_motion(model, hand, peak, mu_m, mu_v, seed, params=None, no_trim=False, sigma_m=None, sigma_v=None):
-    """One hand's motion from given curves through the native generator."""
+# The preset whose generator the baselines and the target-curve rows use
+# (the default one), whatever the first method of the run is.
+DEFAULT_PRESET = 1
+
+
+def curve_motion(model, hand, peak, mu_m, mu_v, seed, params=None, no_trim=False, sigma_m=None, sigma_v=None,
+                 preset=None):
+    """One hand's motion from given curves through the native generator, its
+    "as the model" settings resolved for `preset` (None: the model's)."""
     hm = model.hand(hand)
     p = _core.GenerateParams() if params is None else params
-    p = _core.GenerateParams.from_dict(p.to_dict())
+    p = _core.generate.params_for_preset(p, int(model.learn.preset) if preset is None else preset)
     p.seed = seed
-    fidelity_like = int(model.learn.preset) in (1, 2)  # causal (2) generates as fidelity (1)
-    if p.peak_sampling < 0:  # as the model's preset, as generation from a model does
-        p.peak_sampling = int(fidelity_like)
-    if p.amplitude_sampling < 0:
-        p.amplitude_sampling = int(fidelity_like)
-    if p.peak_power == 0.0:
-        p.peak_power = 2.0 if fidelity_like else 1.0
     z = np.zeros_like(peak)
     big = 1e6 if no_trim else None
     out = _core.generate.generate_hand(
@@ -115,6 +115,11 @@ VARIANTS = {
     "fidelity, decay 0.03": {"preset": "fidelity", "learn": {"weight_decay": 0.03}},
     "fidelity, 10 hidden": {"preset": "fidelity", "learn": {"hidden_units": 10}},
     "fidelity, speed fast": {"preset": "fidelity", "generate": {"speed": 0}},
+    # Generation's geometry and trimming (generator.h steps 2 and 4): the thesis's.
+    "fidelity, peaks on one side": {"preset": "fidelity", "generate": {"swing": 0}},
+    "fidelity, quartic trimming": {"preset": "fidelity", "generate": {"trim_profile": 0}},
+    "fidelity, quartic trimming, fast": {"preset": "fidelity", "generate": {"trim_profile": 0, "speed": 0}},
+    "fidelity, one side, quartic trimming": {"preset": "fidelity", "generate": {"swing": 0, "trim_profile": 0}},
     "fidelity, amplitudes drawn": {"preset": "fidelity", "generate": {"amplitude_sampling": 0}},
     "fidelity, peak power 1": {"preset": "fidelity", "generate": {"peak_power": 1.0}},
     "fidelity, peak power 3": {"preset": "fidelity", "generate": {"peak_power": 3.0}},
@@ -155,7 +160,9 @@ def run(folder, performers=None, seeds=3, stages=False, names=fb.PIECES, splits=
     seeds = list(range(1, seeds + 1))
     rows = trained + ["onset-sync", "random"]
     if stages:
-        rows += ["%s curves, no trimming" % m for m in trained] + ["%s curves, means only" % m for m in trained] + [
+        rows += ["%s curves, no trimming" % m for m in trained] + ["%s curves, means only" % m for m in trained]
+        rows += ["target peaks, %s amplitudes" % m for m in trained] + ["%s peaks, target amplitudes" % m for m in trained]
+        rows += [
             "target curves", "target curves, no trimming", "target curves, rate", "target curves, rate, no trimming"]
     results = {m: {p: fb.Tally() for p in performers} for m in rows}
     nets = {m: {p: [] for p in performers} for m in trained}
@@ -212,7 +219,12 @@ def _score_seed(results, pname, models, trained, fold_piece, seed, stages, rng):
         model = models[m][0]
         params = params_of(m, "generate", _core.GenerateParams(fps=fb.FPS, seed=seed))
         pos = dance(m, model, notes, program, params, frames)
-        results[m][pname].add(score_motion(truth, pos, rng))
+        tally = score_motion(truth, pos, rng)
+        tally.limits = [fb.limit_ratios(pos[h], model.hand(h).v_max, model.hand(h).a_max) for h in HANDS]
+        if seed == 1:
+            tally.own_limits = [fb.limit_ratios(getattr(take, h), model.hand(h).v_max, model.hand(h).a_max)
+                                for take in truth.takes for h in HANDS]
+        results[m][pname].add(tally)
         if stages:
             _score_predicted_curves(results, pname, m, models[m], j, truth, seed, params, rng)
     model0, prepared0, test_prep0 = models[trained[0]]
@@ -225,12 +237,14 @@ def _score_seed(results, pname, models, trained, fold_piece, seed, stages, rng):
                                   ("target curves, no trimming", True, thesis_params),
                                   ("target curves, rate", False, rate_params),
                                   ("target curves, rate, no trimming", True, rate_params)):
-            results[name][pname].add(curves_score(model0, truth, tgt, frames, seed, gp, no_trim, rng))
+            results[name][pname].add(curves_score(model0, truth, tgt, frames, seed, gp, no_trim, rng,
+                                                  preset=DEFAULT_PRESET))
 
 
 def _score_predicted_curves(results, pname, m, trained_model, j, truth, seed, params, rng):
     """A method's predicted curves through the generator without trimming,
-    and its means alone (sigmas zero)."""
+    its means alone (sigmas zero), and its peak(t) and its amplitudes each
+    with the performer's own other half (the targets)."""
     model, _prepared, test_prep = trained_model
     frames = truth.frames
     feats = test_prep.pieces[j].features
@@ -238,6 +252,20 @@ def _score_predicted_curves(results, pname, m, trained_model, j, truth, seed, pa
     results["%s curves, no trimming" % m][pname].add(curves_score(model, truth, pred, frames, seed, params, True, rng))
     means = {h: dict(pred[h], sigma_m=np.zeros(frames), sigma_v=np.zeros(frames)) for h in HANDS}
     results["%s curves, means only" % m][pname].add(curves_score(model, truth, means, frames, seed, params, False, rng))
+    tgt = {h: test_prep.pieces[j].hand_targets(h) for h in HANDS}
+    for name, peaks, amplitudes in (("target peaks, %s amplitudes" % m, tgt, pred),
+                                    ("%s peaks, target amplitudes" % m, pred, tgt)):
+        mixed = {h: mixed_curves(peaks[h], amplitudes[h]) for h in HANDS}
+        results[name][pname].add(curves_score(model, truth, mixed, frames, seed, params, False, rng))
+
+
+def mixed_curves(peaks, amplitudes):
+    """peak(t) of one set of curves with mu_m, sigma_m, mu_v, sigma_v of another."""
+    n = min(len(peaks["peak"]), len(amplitudes["mu_m"]))
+    out = {"peak": np.asarray(peaks["peak"])[:n]}
+    for k in ("mu_m", "sigma_m", "mu_v", "sigma_v"):
+        out[k] = np.asarray(amplitudes[k])[:n]
+    return out
 
 
 def _score_baselines(results, pname, model0, prepared0, notes, duration, truth, seed, rate, rng):
@@ -253,18 +281,19 @@ def _score_baselines(results, pname, model0, prepared0, notes, duration, truth, 
         tally = fb.Tally()
         for h in HANDS:
             const = np.ones(frames)
-            mo = curve_motion(model0, h, humps_at(times, frames), const * mean_m[h], const * mean_v[h], seed, params)
+            mo = curve_motion(model0, h, humps_at(times, frames), const * mean_m[h], const * mean_v[h], seed, params,
+                              preset=DEFAULT_PRESET)
             tally.add(truth.score(times, np.asarray(mo["positions"]), rng, h))
         results[name][pname].add(tally)
 
 
-def curves_score(model, truth, curves, frames, seed, params, no_trim, rng):
+def curves_score(model, truth, curves, frames, seed, params, no_trim, rng, preset=None):
     pos = {}
     for h in HANDS:
         c = curves[h]
         n = min(frames, len(c["peak"]))
         mo = curve_motion(model, h, *(np.asarray(c[k])[:n] for k in ("peak", "mu_m", "mu_v")), seed, params,
-                          no_trim, np.asarray(c["sigma_m"])[:n], np.asarray(c["sigma_v"])[:n])
+                          no_trim, np.asarray(c["sigma_m"])[:n], np.asarray(c["sigma_v"])[:n], preset)
         pos[h] = np.asarray(mo["positions"])
     return score_motion(truth, pos, rng)
 
@@ -292,6 +321,22 @@ def table(results, nets, performers):
     return "\n".join(lines)
 
 
+def limits_table(results, methods, performers):
+    """The generated motion against the performer's limits (v_max, a_max of
+    the training pieces): 99th percentiles per hand and take, median and largest."""
+    lines = ["| motion, 99th percentile / the training limit | speed: median, largest | "
+             "acceleration: median, largest |", "|---|---|---|"]
+
+    def row(name, ratios):
+        r = np.asarray(ratios)
+        lines.append("| %s | %.2f, %.2f | %.2f, %.2f |" % (name, np.nanmedian(r[:, 0]), np.nanmax(r[:, 0]),
+                                                         np.nanmedian(r[:, 1]), np.nanmax(r[:, 1])))
+    for m in methods:
+        row(m, [x for p in performers for x in results[m][p].limits])
+    row("the performer's own takes", [x for p in performers for x in results[methods[0]][p].own_limits])
+    return "\n".join(lines)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--seeds", type=int, default=3, help="generation seeds per piece (default 3)")
@@ -303,6 +348,8 @@ def main():
     ap.add_argument("--train-takes", type=int, help="train on only the first N takes of each piece")
     ap.add_argument("--pedal", action="store_true",
                     help="the pedalling performer on the pieces with a sustain pedal, leave one piece out")
+    ap.add_argument("--limits", action="store_true",
+                    help="also the generated motion's speed and acceleration against the performer's limits")
     args = ap.parse_args()
     if args.variants:
         METHODS.update(VARIANTS)
@@ -315,6 +362,8 @@ def main():
                                              splits=splits, methods=args.method, train_pieces=args.train_pieces,
                                              train_takes=args.train_takes, family=family)
     print(table(results, nets, performers))
+    if args.limits:
+        print("\n" + limits_table(results, [m for m in (args.method or METHODS) if m in nets], performers))
     print("\n%d performers, %d pieces in %d splits, %d takes each (trained on %s pieces, %s takes), %d seeds; %.1f s"
           % (len(performers), len(names), len(splits), fb.TAKES, args.train_pieces or "all",
              args.train_takes or "all", args.seeds, seconds))

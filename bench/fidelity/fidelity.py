@@ -253,14 +253,26 @@ def corr(a, b):
     return float(np.corrcoef(a, b)[0, 1])
 
 
+def limit_ratios(positions, v_max, a_max):
+    """The 99th percentiles of a hand's speed and acceleration (central
+    differences, as the motion analysis measures v_max and a_max) over the
+    given limits (nan where a limit is 0: a hand that never moved in the examples)."""
+    p = np.asarray(positions)
+    v = np.linalg.norm(p[2:] - p[:-2], axis=1) * FPS * 0.5
+    a = np.linalg.norm(p[2:] - 2.0 * p[1:-1] + p[:-2], axis=1) * FPS * FPS
+    return tuple(float(np.percentile(x, 99)) / lim if lim > 0 else float("nan") for x, lim in ((v, v_max), (a, a_max)))
+
+
 class Tally:
-    """Pooled sums of one method on one performer."""
+    """Pooled sums of one method on one performer (and, for trained methods,
+    limit_ratios of each generated hand and of the performer's own takes)."""
 
     def __init__(self):
         self.f1 = self.rand = self.ceil = self.rand_ceil = self.reach = self.reach_ceil = 0.0
         self.n = 0
         self.peaks = self.ref_peaks = 0
         self.seconds = 0.0
+        self.limits, self.own_limits = [], []
 
     def add(self, other):
         for k, v in other.__dict__.items():
@@ -284,6 +296,7 @@ class PieceTruth:
     """The performer's takes of one unseen piece, ready to score against."""
 
     def __init__(self, takes, duration):
+        self.takes = takes
         self.duration = duration
         self.frames = takes[0].frames
         peaks = motion_peaks(takes, self.frames)
