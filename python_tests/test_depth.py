@@ -77,7 +77,10 @@ def test_the_fidelity_preset_leaves_the_frontal_plane_and_the_thesis_stays_in_it
                 np.testing.assert_allclose(z, 0.0, atol=1e-12)
 
 
-def test_depth_changes_no_peak_time_and_no_distance_from_the_centre(models, track):
+def test_depth_changes_no_peak_time_and_no_peak_distance_from_the_centre(models, track):
+    # Control points: rest, peak, minimum, peak, ..., peak, rest. The fidelity
+    # model swings: each minimum is the centre in the frontal plane, at its
+    # two peaks' mean depth.
     m = models["fidelity"]
     flat, deep = _generate(m, track, depth=0), _generate(m, track, depth=1)
     for side in ("left", "right"):
@@ -85,10 +88,13 @@ def test_depth_changes_no_peak_time_and_no_distance_from_the_centre(models, trac
         a, b = flat.hands[side], deep.hands[side]
         np.testing.assert_array_equal(a["control_times_s"], b["control_times_s"])
         centre = np.asarray(m.hand(side).centre)
-        da = np.linalg.norm(np.asarray(a["control_points"]) - centre, axis=1)
-        db = np.linalg.norm(np.asarray(b["control_points"]) - centre, axis=1)
-        np.testing.assert_allclose(db, da, atol=1e-12)
-        assert np.abs(np.asarray(b["control_points"])[:, 2] - centre[2]).max() > 0.005
+        pa, pb = np.asarray(a["control_points"]) - centre, np.asarray(b["control_points"]) - centre
+        assert len(pb) >= 5
+        peaks, minima = slice(1, -1, 2), slice(2, -1, 2)
+        np.testing.assert_allclose(np.linalg.norm(pb[peaks], axis=1), np.linalg.norm(pa[peaks], axis=1), atol=1e-12)
+        np.testing.assert_allclose(pb[minima, :2], 0.0, atol=1e-12)
+        np.testing.assert_allclose(pb[minima, 2], 0.5 * (pb[1:-2:2, 2] + pb[3:-1:2, 2]), atol=1e-12)
+        assert np.abs(pb[peaks, 2]).max() > 0.005
     # -1 is the model's preset: the fidelity model's depth is on.
     auto = _generate(m, track)
     np.testing.assert_array_equal(np.asarray(auto.take.left), np.asarray(deep.take.left))

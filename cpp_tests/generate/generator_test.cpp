@@ -362,6 +362,20 @@ TEST(Generator, ValidateNamesTheField) {
   j = s.job;
   j.params.speed = 7;
   expect_field(j, "GenerateParams.speed");
+  for (int bad : {-2, 2}) {
+    j = s.job;
+    j.params.swing = bad;
+    expect_field(j, "GenerateParams.swing");
+    j = s.job;
+    j.params.trim_profile = bad;
+    expect_field(j, "GenerateParams.trim_profile");
+  }
+  try {
+    mg::min_segment_duration(0.1, 1.0, 10.0, 1.0, 2);
+    ADD_FAILURE() << "no error for profile 2";
+  } catch (const core::Error& e) {
+    EXPECT_EQ(e.where().field, "profile");
+  }
 }
 
 TEST(Generator, DepthTiltsEachPeakOutOfTheFrontalPlaneAndChangesNothingElse) {
@@ -477,8 +491,11 @@ TEST(Generator, SwingAlternatesTheAxisEndsThroughTheCentre) {
   EXPECT_EQ(m.report.minima_centre, static_cast<int>(m.peak_times_s.size()) - 1);
   for (Eigen::Index i = 1; i + 1 < m.control_points.rows(); ++i) {
     const core::Vec3 off = m.control_points.row(i).transpose() - centre;
-    if (i % 2 == 0) {  // a minimum: the centre
-      EXPECT_NEAR(off.norm(), 0.0, 1e-15);
+    if (i % 2 == 0) {  // a minimum: the centre, at the mean depth of its two peaks
+      const core::Vec3 before = m.control_points.row(i - 1).transpose() - centre;
+      const core::Vec3 after = m.control_points.row(i + 1).transpose() - centre;
+      EXPECT_NEAR(off.head<2>().norm(), 0.0, 1e-15);
+      EXPECT_NEAR(off.z(), 0.5 * (before.z() + after.z()), 1e-15);
       continue;
     }
     EXPECT_NEAR(off.norm(), 0.25, 1e-12);  // a peak: m + sqrt(v), as without swing
@@ -502,9 +519,14 @@ TEST(Generator, SwingKeepsTheMotionCentredSoItsOwnMaximaAreThePeaks) {
   s.job.curves.sigma_m.setZero();
   s.job.curves.sigma_v.setZero();
   s.job.params.axis_hold_s = 1e6;  // one held axis for the whole take
-  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
     s.job.params.seed = seed;
     s.job.params.swing = 1;
+    // In the frontal plane and with depth (as the fidelity preset: both
+    // ends forward of the plane).
+    s.job.params.depth = seed > 5 ? 1 : 0;
+    s.job.limits.depth_mean_rad = 0.3;
+    s.job.limits.depth_sd_rad = 0.1;
     const auto m = mg::generate_hand(s.job);
     const std::vector<double> maxima = own_mean_maxima(m.positions, 60.0);
     ASSERT_GE(m.peak_times_s.size(), 10u);

@@ -23,7 +23,9 @@ held around each onset, generate/model_generation.h) as boosted regression
 trees instead of the temporal network (``peak_model`` 1, learn/trees.h); a model
 trained with it also generates differently (generate/generator.h: candidate
 peaks that follow the predicted rate on the sharpened peak(t), amplitudes at
-the predicted means). Each step won on the fidelity benchmark
+the predicted means, peaks out of the frontal plane as the examples', each
+hand swinging through its centre between the two ends of its axis, and
+trimming by a smooth ease's limits). Each step won on the fidelity benchmark
 (bench/fidelity, where their gains are listed). ``causal`` is ``fidelity``
 (with the temporal network of the thesis on every frame, since live there
 is no whole file to find the onsets in) with every music input taken from the music heard up to each frame only

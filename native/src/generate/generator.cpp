@@ -189,7 +189,14 @@ core::Vec3 retarget_point(const Retarget& retarget, const HandLimits& limits, co
   return retarget.rig_shoulder + retarget_scale(retarget, limits) * (body - retarget.performer_shoulder);
 }
 
+double swung(double theta, long peak_index, int swing) {
+  return swing == 1 && peak_index % 2 == 1 ? theta + core::kPi : theta;
+}
+
+core::Vec3 swing_minimum(const core::Vec3& a, const core::Vec3& b) { return {0.0, 0.0, 0.5 * (a.z() + b.z())}; }
+
 double min_segment_duration(double amplitude, double v_max, double a_max, double speed_factor, int profile) {
+  if (profile != 0 && profile != 1) core::throw_invalid_argument("profile", "must be 0 (quartic) or 1 (ease)");
   const double A = std::abs(amplitude);
   const bool ease = profile == 1;
   const double speed = ease ? kEaseSpeedFactor : kQuarticSpeedFactor;
@@ -260,7 +267,8 @@ using KeptPeaks = std::set<std::pair<double, std::size_t>>;  // (time, candidate
 
 // The shortest segment that covers `amplitude` within the hand's limits.
 double segment_min(const HandGenerationJob& job, double speed, double amplitude) {
-  return min_segment_duration(amplitude, job.limits.v_max, job.limits.a_max, speed, job.params.trim_profile);
+  const int profile = job.params.trim_profile == 1 ? 1 : 0;  // -1 unresolved: the thesis's
+  return min_segment_duration(amplitude, job.limits.v_max, job.limits.a_max, speed, profile);
 }
 
 // Step 1: candidate peaks (rate sampling on the sharpened curve, see generator.h).
@@ -361,7 +369,7 @@ std::vector<Peak> sample_peaks(const KeptPeaks& kept, const std::vector<Candidat
     q.t = t;
     q.prob = cand[idx].prob;
     q.theta = rng.normal(axis.theta, axis.sigma);
-    if (P.swing == 1 && peaks.size() % 2 == 1) q.theta += core::kPi;  // the axis's other end
+    q.theta = swung(q.theta, static_cast<long>(peaks.size()), P.swing);
     q.phi = P.depth == 1 ? peak_elevation(job.limits, depth_rng) : 0.0;
     if (P.amplitude_sampling == 1) {
       q.m = std::max(0.0, at(c.mu_m, fps, t));
@@ -380,9 +388,13 @@ std::vector<Peak> sample_peaks(const KeptPeaks& kept, const std::vector<Candidat
 // lead-out at the centre.
 void place_control_points(const std::vector<Peak>& peaks, const HandGenerationJob& job, double speed,
                           std::vector<double>& ct, std::vector<core::Vec3>& cp, GenerationReport& rep) {
+  // The lead segments are single quartic segments: the quartic's factors
+  // bound them whatever trim_profile says.
+  auto lead = [&](double rise) {
+    return std::max(job.lead_min_s, min_segment_duration(rise, job.limits.v_max, job.limits.a_max, speed, 0));
+  };
   if (!peaks.empty()) {
-    const double d0 = peaks.front().m + peaks.front().sv;
-    ct.push_back(peaks.front().t - std::max(job.lead_min_s, segment_min(job, speed, d0)));
+    ct.push_back(peaks.front().t - lead(peaks.front().m + peaks.front().sv));
     cp.push_back(core::Vec3::Zero());
   }
   for (std::size_t q = 0; q < peaks.size(); ++q) {
@@ -396,7 +408,7 @@ void place_control_points(const std::vector<Peak>& peaks, const HandGenerationJo
       const double r1 = a.m - a.sv, r2 = b.m - b.sv;
       ct.push_back(0.5 * (a.t + b.t));
       if (job.params.swing == 1) {  // the next peak is on the other end: through the centre
-        cp.push_back(core::Vec3::Zero());
+        cp.push_back(swing_minimum(peak_offset(da, a.theta, a.phi), peak_offset(db, b.theta, b.phi)));
         ++rep.minima_centre;
       } else if (r1 < da && r1 < db) {
         cp.push_back(peak_offset(r1, a.theta, a.phi));
@@ -411,8 +423,7 @@ void place_control_points(const std::vector<Peak>& peaks, const HandGenerationJo
     }
   }
   if (!peaks.empty()) {
-    const double dn = peaks.back().m + peaks.back().sv;
-    ct.push_back(peaks.back().t + std::max(job.lead_min_s, segment_min(job, speed, dn)));
+    ct.push_back(peaks.back().t + lead(peaks.back().m + peaks.back().sv));
     cp.push_back(core::Vec3::Zero());
   }
   if (ct.empty()) {  // no peak at all: the hand rests at the centre

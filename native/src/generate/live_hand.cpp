@@ -98,8 +98,7 @@ void LiveHand::fire(double t, const FramePrediction& p, int phrase) {
   const double t_last = chain_[0].times().back();
   const double t_start = std::max(t, t_last);
   choose_axis(t_start, phrase);
-  double theta = rng_.normal(axis_.theta, axis_.sigma);
-  if (P.swing == 1 && report_.peaks % 2 == 1) theta += core::kPi;  // the axis's other end
+  const double theta = swung(rng_.normal(axis_.theta, axis_.sigma), report_.peaks, P.swing);
   const double phi = P.depth == 1 ? peak_elevation(setup_.limits, depth_rng_) : 0.0;
   double m, sv;
   if (P.amplitude_sampling == 1) {
@@ -110,9 +109,10 @@ void LiveHand::fire(double t, const FramePrediction& p, int phrase) {
     sv = std::sqrt(positive_normal(p.mu_v, p.sigma_v, rng_, &report_.resampled));
   }
   const core::Vec3 peak = peak_offset(m + sv, theta, phi);
-  // With swing the next peak lies on the other end: the hand passes through the centre.
+  // With swing the next peak lies on the other end: the hand passes through the
+  // centre (at this peak's depth; the next one's is not known yet).
   const double dip = P.swing == 1 ? 0.0 : std::max(0.0, m - sv);
-  const core::Vec3 minimum = peak_offset(dip, theta, phi);
+  const core::Vec3 minimum = P.swing == 1 ? swing_minimum(peak, peak) : peak_offset(dip, theta, phi);
   const double rise = std::max({2.0 * std::sqrt(std::max(p.mu_v, 0.0)), (peak - last_offset_).norm(),
                                 (minimum - peak).norm()});
   const double t_seg =

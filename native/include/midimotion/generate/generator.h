@@ -41,12 +41,15 @@
 //     1 (ease) [D, issue 10]: T_seg = max(pi/2 A / v_max, sqrt(pi^2/2 A /
 //     a_max)) * s, the limits of a half-cosine ease, a smooth rest-to-rest
 //     move as the performer's limits were measured on. The quartic of
-//     steepest start asks 1.56 times the ease's duration, so it dropped
-//     peaks that the performer's own limits allow; the quartic chain
-//     carries its acceleration across segments and seldom starts at its
-//     steepest (on the fidelity benchmark, at the medium speed, the
-//     generated motion's 99th percentiles of speed and acceleration stayed
-//     below 0.8 and 0.9 of the performer's limits on every piece).
+//     steepest start asks 1.56 times the ease's duration where acceleration
+//     binds (1.13 where speed does), so it dropped peaks that the
+//     performer's own limits allow; the quartic chain carries its
+//     acceleration across segments and seldom starts at its steepest. With
+//     swing 1 a segment's rise is m + sqrt(v) (peak to centre), not A;
+//     trimming keeps A, and the bound is measured instead: on the fidelity
+//     benchmark, at the medium speed, the generated motion's 99th
+//     percentiles of speed and acceleration were at most 0.80 and 0.86 of
+//     the performer's limits on every piece (bench/fidelity --limits).
 //  3. At each kept peak: m ~ N(mu_m, sigma_m^2), m > 0 and v ~ N(mu_v,
 //     sigma_v^2), v > 0 (resampled; after 64 tries the mean, floored at 0),
 //     dist = m + sqrt(v). With amplitude_sampling 1 (means) [D, issue 10]:
@@ -60,8 +63,10 @@
 //     theta(t_q) ~ N(theta_k, sigma_theta^2). With swing 1 [D, issue 10]
 //     every second peak of the hand lies on the axis's other end,
 //     theta(t_q) + pi: the hand swings through the centre from one end to
-//     the other. With every peak on one side (the thesis's rule) the
-//     motion's own mean, from which the motion analysis (SPEC 2) measures
+//     the other (in the frontal plane; with depth 1 both ends keep their
+//     elevation, as the examples' peaks do, step 6). With every peak on one
+//     side (the thesis's rule) the motion's own mean, from which the motion
+//     analysis (SPEC 2) measures
 //     dist, lies near the local motion centre, so the generated hand's dist
 //     had a maximum at each minimum point as well as at each peak (1.45
 //     times the peaks asked for, given the performer's own peak times), and
@@ -79,11 +84,16 @@
 //     dist = m_q - sqrt(v_q) along theta_q, if it is below both peaks' dists;
 //     else candidate r+1, dist = m_{q+1} - sqrt(v_{q+1}) along theta_{q+1}, if
 //     below both; else the global motion centre. With swing 1 the minimum is
-//     the global motion centre (the two peaks lie on opposite ends).
+//     the global motion centre in the frontal plane, at the mean depth (z)
+//     of the two peaks, which lie on opposite ends (with depth 0, the centre
+//     itself): the hand swings through the centre and keeps its elevation,
+//     so depth adds no oscillation of its own to dist (a return to z = 0
+//     between two forward peaks made about one extra maximum per ten peaks).
 //  7. Per-axis quartic interpolation through all control points (see
 //     quartic.h). The hand rests at the motion centre before the first and
-//     after the last peak; it leaves and returns over one lead segment of
-//     2 T_seg (at least lead_min_s) [D].
+//     after the last peak; it leaves and returns over one lead segment,
+//     T_seg of the rise m + sqrt(v) by the quartic's factors whatever
+//     trim_profile says (at least lead_min_s) [D].
 //  8. Retarget: body-frame positions p become
 //     rig_shoulder + k (p - performer_shoulder), k = rig / performer arm
 //     length (the shoulders default to the body origin, i.e. scaling about
@@ -153,7 +163,7 @@ struct GenerationReport {
   int clamps = 0;        // quartic accelerations clamped, all axes (step 7)
   int minima_first = 0;  // minimum from peak q (rule 1)
   int minima_second = 0; // from peak q+1 (rule 2)
-  int minima_centre = 0; // at the motion centre (rule 3)
+  int minima_centre = 0; // at the motion centre (rule 3, and every minimum with swing 1)
   int axis_changes = 0;  // new theta_k choices
   int resampled = 0;     // m or v draws rejected for being <= 0
   int unreachable = 0;   // IK targets clamped to the reachable shell (filled by the IK)
@@ -212,6 +222,13 @@ struct HeldAxis {
 HeldAxis draw_held_axis(const std::vector<double>& axes_rad, double axis_sigma_max_deg, core::Rng& rng);
 // The axis_hold_s interval that holds time t_s (step 4), floor(t_s / axis_hold_s).
 long axis_interval(double t_s, double axis_hold_s);
+
+// Step 4 with swing 1: the direction of the hand's peak number `peak_index`
+// (0 the first), theta + pi for every second one; theta otherwise.
+double swung(double theta, long peak_index, int swing);
+// Step 6 with swing 1: the minimum between the peak offsets a and b, the
+// centre in the frontal plane at their mean depth (z).
+core::Vec3 swing_minimum(const core::Vec3& a, const core::Vec3& b);
 
 // The offset from the motion centre at distance `dist` (m) in direction
 // theta (from body y towards body x) and elevation phi (rad), body frame (step 5).

@@ -38,7 +38,8 @@
 //     at t_p = max(t, time of the last control point) + T_seg, and the
 //     minimum after it at t_p + T_seg, along the peak's direction at
 //     distance max(0, m - sqrt(v)) from the centre (with swing 1 the
-//     centre itself: the next peak lies on the other end). When the hand is
+//     centre at the peak's depth, swing_minimum: the next peak lies on the
+//     other end). When the hand is
 //     holding (t > time of the last control point) a hold point (t, the
 //     last point) is appended first.
 //  6. T_seg = min_segment_duration(R, v_max, a_max, speed factor) (the
@@ -122,8 +123,9 @@ struct LiveHandSetup {
   Retarget retarget;
   // params.fps is the frame rate of the outputs and of the predictions.
   // peak_sampling is not used ([D] 1); amplitude_sampling 1 = means, else
-  // draws; peak_power <= 1 (0 unresolved) = 1; depth 1 = elevation, else flat
-  // (params_for_preset resolves them for a model).
+  // draws; peak_power <= 1 (0 unresolved) = 1; depth 1 = elevation, else flat;
+  // swing 1 = alternate ends, else one side; trim_profile is not used ([D]
+  // 6) (params_for_preset resolves them for a model).
   core::GenerateParams params;
   double peak_dt_s = 0.1;  // dt of the peak(t) targets (MotionParams), s; > 0
 

@@ -46,8 +46,9 @@ HandPlan hand_plan(const learn::Model& model, int hand, const RigPlacement& rig)
 // the fidelity preset: 1 (fidelity) and 2 (causal, for live mode: the
 // fidelity method on causal features) [D].
 bool generates_like_fidelity(int preset);
-// `params` with every field that says "as the model's preset" (peak_sampling
-// and amplitude_sampling -1, peak_power 0, depth -1) set for `preset`.
+// `params` with every field that says "as the model's preset" (peak_sampling,
+// amplitude_sampling, depth, swing and trim_profile -1, peak_power 0) set
+// for `preset`.
 core::GenerateParams params_for_preset(const core::GenerateParams& params, int preset);
 
 // What `model` predicts for hand h (0 left, 1 right) on the features' frames:
