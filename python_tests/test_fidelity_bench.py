@@ -133,7 +133,7 @@ def test_the_pedal_cues_let_the_peak_model_follow_a_pedalling_performer():
 def test_generation_from_the_true_curves_makes_no_motion_peaks_of_its_own(bench):
     # Untrimmed, from the performer's own curves, the generated motion has
     # about as many motion peaks as the performer (the thesis's one-sided
-    # geometry made 1.5 times as many: each minimum point was a maximum of
+    # geometry made about 1.45 times as many: each minimum point was a maximum of
     # dist from the motion's own mean), most of them on the performer's.
     results, _ = bench
     t = pooled(results, "target curves, rate, no trimming")

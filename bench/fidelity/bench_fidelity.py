@@ -25,7 +25,8 @@ import numpy as np  # noqa: E402
 import fidelity as fb  # noqa: E402
 from midimotion import _core  # noqa: E402
 from midimotion.generation import generate  # noqa: E402
-from midimotion.training import prepare, preset_params, select_weight_decay, train_prepared  # noqa: E402
+from midimotion.training import (DEFAULT_PRESET as DEFAULT_PRESET_NAME, PRESET_CODES, prepare,  # noqa: E402
+                                 preset_params, select_weight_decay, train_prepared)
 
 HANDS = ("left", "right")
 
@@ -41,7 +42,7 @@ def onset_times(notes, min_gap=0.22):
 
 # The preset whose generator the baselines and the target-curve rows use
 # (the default one), whatever the first method of the run is.
-DEFAULT_PRESET = 1
+DEFAULT_PRESET = PRESET_CODES[DEFAULT_PRESET_NAME]
 
 
 def curve_motion(model, hand, peak, mu_m, mu_v, seed, params=None, no_trim=False, sigma_m=None, sigma_v=None,
@@ -60,7 +61,7 @@ def curve_motion(model, hand, peak, mu_m, mu_v, seed, params=None, no_trim=False
         # A hand whose examples never moved has no limits (0): the baselines then use
         # the generator's defaults.
         v_max=big or (hm.v_max if hm.v_max > 0 else 1.0), a_max=big or (hm.a_max if hm.a_max > 0 else 10.0),
-        arm_length=hm.arm_length, centre=hm.centre)
+        arm_length=hm.arm_length, centre=hm.centre, depth_mean_rad=hm.depth_mean_rad, depth_sd_rad=hm.depth_sd_rad)
     return out
 
 
@@ -232,9 +233,9 @@ def _score_seed(results, pname, models, trained, fold_piece, seed, stages, rng):
     if stages:
         tgt = {h: test_prep0.pieces[j].hand_targets(h) for h in HANDS}
         rate_params = _core.GenerateParams(fps=fb.FPS, seed=seed, peak_sampling=1)
-        thesis_params = _core.GenerateParams(fps=fb.FPS, seed=seed, peak_sampling=0)
-        for name, no_trim, gp in (("target curves", False, thesis_params),
-                                  ("target curves, no trimming", True, thesis_params),
+        hump_params = _core.GenerateParams(fps=fb.FPS, seed=seed, peak_sampling=0)  # the thesis's candidate rule
+        for name, no_trim, gp in (("target curves", False, hump_params),
+                                  ("target curves, no trimming", True, hump_params),
                                   ("target curves, rate", False, rate_params),
                                   ("target curves, rate, no trimming", True, rate_params)):
             results[name][pname].add(curves_score(model0, truth, tgt, frames, seed, gp, no_trim, rng,
@@ -328,7 +329,9 @@ def limits_table(results, methods, performers):
              "acceleration: median, largest |", "|---|---|---|"]
 
     def row(name, ratios):
-        r = np.asarray(ratios)
+        r = np.asarray(ratios, dtype=float).reshape(-1, 2)
+        if not len(r):
+            return
         lines.append("| %s | %.2f, %.2f | %.2f, %.2f |" % (name, np.nanmedian(r[:, 0]), np.nanmax(r[:, 0]),
                                                          np.nanmedian(r[:, 1]), np.nanmax(r[:, 1])))
     for m in methods:
