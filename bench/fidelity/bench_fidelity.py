@@ -162,7 +162,8 @@ def run(folder, performers=None, seeds=3, stages=False, names=fb.PIECES, splits=
     rows = trained + ["onset-sync", "random"]
     if stages:
         rows += ["%s curves, no trimming" % m for m in trained] + ["%s curves, means only" % m for m in trained]
-        rows += ["target peaks, %s amplitudes" % m for m in trained] + ["%s peaks, target amplitudes" % m for m in trained]
+        rows += ["target peaks, %s amplitudes" % m for m in trained]
+        rows += ["%s peaks, target amplitudes" % m for m in trained]
         rows += [
             "target curves", "target curves, no trimming", "target curves, rate", "target curves, rate, no trimming"]
     results = {m: {p: fb.Tally() for p in performers} for m in rows}

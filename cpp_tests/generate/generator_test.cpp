@@ -442,13 +442,18 @@ TEST(Generator, EaseTrimmingUsesTheHalfCosineFactors) {
   s.job.params.trim_profile = 1;
   const double ease = mean_peaks(s.job, 1, 20);
   EXPECT_GT(ease, quartic);
+  // Kept peaks are the ease's gap apart, and some closer than the quartic's.
+  const double gap = 2.0 * mg::min_segment_duration(0.2, 1.0, 20.0, 1.5, 1);
+  double closest = 1e9;
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {
     s.job.params.seed = seed;
     const auto m = mg::generate_hand(s.job);
-    const double gap = 2.0 * mg::min_segment_duration(0.2, 1.0, 20.0, 1.5, 1);
-    for (std::size_t q = 1; q < m.peak_times_s.size(); ++q)
+    for (std::size_t q = 1; q < m.peak_times_s.size(); ++q) {
       EXPECT_GE(m.peak_times_s[q] - m.peak_times_s[q - 1], gap * (1 - 1e-9)) << "seed " << seed;
+      closest = std::min(closest, m.peak_times_s[q] - m.peak_times_s[q - 1]);
+    }
   }
+  EXPECT_LT(closest, 2.0 * mg::min_segment_duration(0.2, 1.0, 20.0, 1.5, 0));
 }
 
 namespace {

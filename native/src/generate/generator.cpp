@@ -368,8 +368,7 @@ std::vector<Peak> sample_peaks(const KeptPeaks& kept, const std::vector<Candidat
     Peak q;
     q.t = t;
     q.prob = cand[idx].prob;
-    q.theta = rng.normal(axis.theta, axis.sigma);
-    q.theta = swung(q.theta, static_cast<long>(peaks.size()), P.swing);
+    q.theta = swung(rng.normal(axis.theta, axis.sigma), static_cast<long>(peaks.size()), P.swing);
     q.phi = P.depth == 1 ? peak_elevation(job.limits, depth_rng) : 0.0;
     if (P.amplitude_sampling == 1) {
       q.m = std::max(0.0, at(c.mu_m, fps, t));

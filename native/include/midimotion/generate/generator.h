@@ -35,9 +35,10 @@
 //     peak -> minimum -> peak, so the peaks need 2 T_min for the curve to stay
 //     within v_max and a_max], and never less than one curve frame (1 / fps:
 //     with mu_v <= 0 the segments need no time, and two humps that share
-//     their valley frame can both draw it) [D]. Candidates are taken in decreasing probability
-//     and kept when they are far enough from every candidate kept before, so
-//     of two close candidates the more probable survives. With trim_profile
+//     their valley frame can both draw it) [D]. Candidates are taken in
+//     decreasing probability and kept when they are far enough from every
+//     candidate kept before, so of two close candidates the more probable
+//     survives. With trim_profile
 //     1 (ease) [D, issue 10]: T_seg = max(pi/2 A / v_max, sqrt(pi^2/2 A /
 //     a_max)) * s, the limits of a half-cosine ease, a smooth rest-to-rest
 //     move as the performer's limits were measured on. The quartic of
@@ -66,11 +67,11 @@
 //     the other (in the frontal plane; with depth 1 both ends keep their
 //     elevation, as the examples' peaks do, step 6). With every peak on one
 //     side (the thesis's rule) the motion's own mean, from which the motion
-//     analysis (SPEC 2) measures
-//     dist, lies near the local motion centre, so the generated hand's dist
-//     had a maximum at each minimum point as well as at each peak (1.45
-//     times the peaks asked for, given the performer's own peak times), and
-//     its oscillations measured from there were not the predicted ones.
+//     analysis (SPEC 2) measures dist, lies near the local motion centre, so
+//     the generated hand's dist had a maximum at each minimum point as well
+//     as at each peak (1.45 times the peaks asked for, given the performer's
+//     own peak times), and its oscillations measured from there were not the
+//     predicted ones.
 //  5. Peak point relative to the global motion centre, frontal plane:
 //     x = dist sin(theta), y = dist cos(theta), z = 0 (body frame). With
 //     GenerateParams::depth 1 [D, issue 12] the point leaves the plane by an
