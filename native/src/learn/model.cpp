@@ -43,6 +43,15 @@ const HandModel& Model::hand(int index) const {
   core::throw_invalid_argument("hand", "must be 0 (left) or 1 (right)");
 }
 
+// Throws kInvalidData naming the hand when it was not trained.
+void Model::check_trained(int index) const {
+  if (hand(index).trained) return;
+  core::Location where;
+  where.field = index == 0 ? "hands.left" : "hands.right";
+  throw core::Error(core::ErrorKind::kInvalidData,
+                    "the model has no trained networks for this hand (its examples had no motion of it)", where);
+}
+
 // Throws kInvalidData naming the hand's temporal model when its trees (and,
 // with learn.peak_context 1, the second stage) do not take `inputs` columns.
 void Model::check_trees(int index, Eigen::Index inputs) const {
@@ -65,11 +74,7 @@ core::Vector Model::onset_peaks(int index, const core::RowMatrix& temporal, cons
   if (temporal.cols() != temporal_inputs(music))
     core::throw_invalid_argument("temporal", "expected " + std::to_string(temporal_inputs(music)) + " columns, got " +
                                                  std::to_string(temporal.cols()));
-  if (!h.trained) {
-    core::Location where;
-    where.field = index == 0 ? "hands.left" : "hands.right";
-    throw core::Error(core::ErrorKind::kInvalidData, "the model has no trained networks for this hand", where);
-  }
+  check_trained(index);
   check_trees(index, temporal.cols());
   core::RowMatrix rows(static_cast<Eigen::Index>(frames.size()), temporal.cols());
   std::vector<double> times(frames.size());
@@ -100,14 +105,7 @@ Prediction Model::predict(int index, const core::RowMatrix& spatial,
   if (spatial.rows() != temporal.rows())
     core::throw_invalid_argument("temporal", "spatial has " + std::to_string(spatial.rows()) + " frames but temporal " +
                                                  std::to_string(temporal.rows()));
-  if (!h.trained) {
-    core::Location where;
-    where.field = index == 0 ? "hands.left" : "hands.right";
-    throw core::Error(core::ErrorKind::kInvalidData,
-                      "the model has no trained networks for this hand (its examples had no "
-                      "motion of it)",
-                      where);
-  }
+  check_trained(index);
   Prediction p;
   if (learn.peak_model == 1) check_trees(index, temporal.cols());
   const core::RowMatrix xt = h.temporal_norm.apply(temporal);

@@ -382,8 +382,6 @@ class Reader {
     net.b2 = vector(member(v, path, "b2"), path + ".b2", outputs);
   }
 
-  // Boosted trees (learn.peak_model 1): every node's children come after it
-  // and inside its tree, so evaluation always ends at a leaf.
   // The peak trees (and, with `context`, their second stage) of a hand.
   void trees(const json& v, const std::string& path, int inputs, bool context, HandModel& h) const {
     if (!v.is_object()) fail(path, "must be an object");
@@ -403,7 +401,9 @@ class Reader {
     }
   }
 
-  // inputs, base and the trees of one ensemble.
+  // inputs, base and the trees of one ensemble of boosted trees: every
+  // node's children come after it and inside its tree, so evaluation always
+  // ends at a leaf.
   void ensemble(const json& v, const std::string& path, int inputs, TreeEnsemble& e) const {
     if (integer(member(v, path, "inputs"), path + ".inputs", 1, 1 << 20) != inputs)
       fail(path + ".inputs", "must be " + std::to_string(inputs));

@@ -125,6 +125,7 @@ struct Model {
                            double fps) const;
 
  private:
+  void check_trained(int hand) const;
   void check_trees(int hand, Eigen::Index inputs) const;
 };
 
