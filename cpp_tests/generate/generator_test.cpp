@@ -232,9 +232,9 @@ TEST(Generator, FlatPredictionRestsAtTheCentre) {
 }
 
 TEST(Generator, RateSamplingFollowsTheMassOfEachHump) {
-  // Plateaus of height 1 that are 2 dt wide (one target peak each) or 4 dt
-  // plus a frame wide (two peaks next to each other), and a low hump of half
-  // a peak's mass; the rate rule gives 1, 2 and on average 0.5 candidates.
+  // Plateaus of height 1 of one target peak's mass (2 dt fps frames) or two
+  // (next to each other), and a low hump of half a peak's mass; the rate
+  // rule gives 1, 2 and on average 0.5 candidates.
   const double fps = 60.0;
   const Eigen::Index n = 60 * 60;
   mg::HandGenerationJob job = make_synthetic(60.0).job;
@@ -248,12 +248,12 @@ TEST(Generator, RateSamplingFollowsTheMassOfEachHump) {
   std::vector<double> single, dbl, low;
   for (double t = 2.0; t < 56.0; t += 6.0) {
     const auto i = static_cast<Eigen::Index>(std::lround(t * fps));
-    c.peak.segment(i - 6, 13).setConstant(1.0);        // 13 frames = one peak (2 dt fps + 1)
-    c.peak.segment(i + 114, 26).setConstant(1.0);      // two peaks' mass, 2 s later
-    c.peak.segment(i + 234, 13).setConstant(0.5);      // half a peak, 4 s later
-    single.push_back(t);
-    dbl.push_back(t + 126.5 / fps);
-    low.push_back(t + 4.0);
+    c.peak.segment(i - 6, 12).setConstant(1.0);        // 12 frames = one peak (2 dt fps)
+    c.peak.segment(i + 114, 24).setConstant(1.0);      // two peaks' mass, 2 s later
+    c.peak.segment(i + 234, 12).setConstant(0.5);      // half a peak, 4 s later
+    single.push_back(t - 0.5 / fps);
+    dbl.push_back(t + 125.5 / fps);
+    low.push_back(t + 4.0 - 0.5 / fps);
   }
   job.params.peak_sampling = 1;
   job.params.speed = 0;
@@ -279,6 +279,34 @@ TEST(Generator, RateSamplingFollowsTheMassOfEachHump) {
   EXPECT_LE(mg::generate_hand(job).report.candidates, static_cast<int>(3 * single.size()));
 }
 
+TEST(Generator, RateSamplingKeepsEveryTargetPeakThatFallsBetweenFrames) {
+  // Target peaks as the motion analysis writes them (peak(t) = 1 on the
+  // frames within +-dt of each peak, 12 frames when the peak falls between
+  // two frames) give one candidate each, whatever the seed: each carries one
+  // peak's mass (target_peak_mass = 2 dt fps). With 2 dt fps + 1 as the mass
+  // one peak in 13 was lost.
+  const double fps = 60.0, dt = 0.1;
+  EXPECT_DOUBLE_EQ(mg::target_peak_mass(dt, fps), 12.0);
+  mg::HandGenerationJob job = make_synthetic(60.0).job;
+  auto& c = job.curves;
+  c.peak.setZero();
+  std::vector<double> peaks;
+  for (double t = 1.0 + 0.37 / fps; t < 58.0; t += 1.3) peaks.push_back(t);
+  for (Eigen::Index i = 0; i < c.peak.size(); ++i)
+    for (double t : peaks)
+      if (std::abs(static_cast<double>(i) / fps - t) <= dt) c.peak[i] = 1.0;
+  job.peak_dt_s = dt;
+  job.params.peak_sampling = 1;
+  job.limits.v_max = job.limits.a_max = 1e6;  // no trimming
+  for (int k = 0; k < 50; ++k) {
+    job.params.seed = 700 + static_cast<std::uint64_t>(k);
+    const auto out = mg::generate_hand(job);
+    ASSERT_EQ(out.report.candidates, static_cast<int>(peaks.size())) << "seed " << job.params.seed;
+    for (std::size_t q = 0; q < peaks.size(); ++q)
+      EXPECT_NEAR(out.peak_times_s[q], peaks[q], 1.0 / fps) << "seed " << job.params.seed;
+  }
+}
+
 TEST(Generator, MeanAmplitudesPutEveryPeakAtTheMeanDistance) {
   Synthetic s = make_synthetic(30.0);
   s.job.params.amplitude_sampling = 1;
@@ -300,15 +328,15 @@ TEST(Generator, MeanAmplitudesPutEveryPeakAtTheMeanDistance) {
 }
 
 TEST(Generator, PeakPowerMovesCandidatesToTheConfidentHumpKeepingTheRate) {
-  // Two humps of one peak's mass each: one tall and narrow (1.0 over 13
-  // frames), one low and wide (0.25 over 52 frames). At power 1 both get one
+  // Two humps of one peak's mass each: one tall and narrow (1.0 over 12
+  // frames), one low and wide (0.25 over 48 frames). At power 1 both get one
   // candidate; at power 2 mass moves to the tall one (rescaled to the same
   // total, then clamped at 1): it keeps its one, the low one gets 0.4 on
   // average.
   mg::HandGenerationJob job = make_synthetic(20.0).job;
   job.curves.peak.setZero();
-  job.curves.peak.segment(294, 13).setConstant(1.0);   // around 5 s
-  job.curves.peak.segment(874, 52).setConstant(0.25);  // around 15 s
+  job.curves.peak.segment(294, 12).setConstant(1.0);   // around 5 s
+  job.curves.peak.segment(876, 48).setConstant(0.25);  // around 15 s
   job.params.peak_sampling = 1;
   job.limits.v_max = job.limits.a_max = 1e6;
   auto count = [&](double power) {
@@ -323,8 +351,8 @@ TEST(Generator, PeakPowerMovesCandidatesToTheConfidentHumpKeepingTheRate) {
   const auto [tall1, low1] = count(1.0);
   EXPECT_NEAR(tall1, 1.0, 1e-9);
   EXPECT_NEAR(low1, 1.0, 1e-9);
-  // Power 2: masses 13 and 52/16 = 3.25, scaled by 26 / 16.25 = 1.6 and clamped
-  // at 1: the tall hump keeps 13 (e = 1), the low one 5.2 (e = 0.4).
+  // Power 2: masses 12 and 48/16 = 3, scaled by 24 / 15 = 1.6 and clamped
+  // at 1: the tall hump keeps 12 (e = 1), the low one 4.8 (e = 0.4).
   const auto [tall2, low2] = count(2.0);
   EXPECT_NEAR(tall2, 1.0, 1e-9);
   EXPECT_NEAR(low2, 0.4, 0.12);

@@ -140,6 +140,8 @@ std::uint64_t hand_stream_seed(std::uint64_t seed, int hand) {
   return seed ^ (0x9E3779B97F4A7C15ULL * static_cast<std::uint64_t>(hand + 1));
 }
 
+double target_peak_mass(double peak_dt_s, double fps) { return 2.0 * peak_dt_s * fps; }
+
 namespace {
 
 // The depth draws' own stream (step 5), mixed into the hand's seed.
@@ -282,7 +284,7 @@ std::vector<Candidate> sample_candidates(const HandGenerationJob& job, core::Rng
   rep.humps = static_cast<int>(humps.size());
   std::vector<Candidate> cand;
   if (P.peak_sampling == 1) {
-    const double per_peak = 2.0 * job.peak_dt_s * fps + 1.0;
+    const double per_peak = target_peak_mass(job.peak_dt_s, fps);
     for (const Hump& h : humps) {
       const double e = hump_mass(peak_curve, h) / per_peak;
       const int k = static_cast<int>(std::floor(e)) + (rng.uniform() < e - std::floor(e) ? 1 : 0);

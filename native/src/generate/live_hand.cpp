@@ -47,7 +47,7 @@ LiveHand::LiveHand(const LiveHandSetup& setup)
   const core::GenerateParams& P = setup_.params;
   fps_ = P.fps;
   speed_ = core::speed_factor(static_cast<core::Speed>(P.speed));
-  per_peak_ = 2.0 * setup_.peak_dt_s * fps_ + 1.0;
+  per_peak_ = target_peak_mass(setup_.peak_dt_s, fps_);
   axes_.resize(static_cast<std::size_t>(P.primary_axes));
   for (auto& th : axes_) th = rng_.uniform(-core::kPi, core::kPi);
   draw_threshold(true);

@@ -15,8 +15,11 @@
 //     drawn within the hump with density proportional to peak(t)
 //     (peak_sampling 0, the thesis's rule). With peak_sampling 1 (rate)
 //     [D, issue 10]: a target peak(t) is 1 within +-peak_dt_s of each of a
-//     take's peaks, so one peak carries a mass of about
-//     w = 2 peak_dt_s fps + 1 frames of peak(t); a hump of mass M holds
+//     take's peaks, so one peak carries a mass of
+//     w = 2 peak_dt_s fps frames of peak(t) on average (target_peak_mass;
+//     2 peak_dt_s fps + 1 before, the count of a peak that falls on a
+//     frame, which lost one candidate in 13 of the target peaks off the
+//     frame grid: bench/fidelity README); a hump of mass M holds
 //     e = M / w peaks on average, and gets floor(e) candidates plus one more
 //     with probability e - floor(e), at the (j + 1/2) / k quantiles of its
 //     mass (k candidates; one candidate sits at the hump's median). The
@@ -185,6 +188,12 @@ struct HandMotion {
 
 // The random stream of one hand: the same (seed, hand) gives the same motion.
 std::uint64_t hand_stream_seed(std::uint64_t seed, int hand);
+
+// The mass (frames x height) of one target peak of height 1 in peak(t):
+// 2 peak_dt_s fps, the mean count of frames within +-peak_dt_s of a time
+// that falls anywhere between two frames (12 or 13 frames at 0.1 s and 60
+// fps; 13 only when the time falls on a frame) [D, issue 10].
+double target_peak_mass(double peak_dt_s, double fps);
 
 // The half-cosine ease's factors (trim_profile 1): peak |velocity| = pi/2
 // |D| / T and peak |acceleration| = pi^2/2 |D| / T^2.

@@ -15,7 +15,7 @@
 //     clamp(peak, 0, 1)^peak_power (no rescaling to the curve's total mass:
 //     the future is unknown); an accumulator A += q per frame; a candidate
 //     fires when A >= threshold, then A -= threshold. threshold = w u with
-//     w = 2 peak_dt_s fps + 1 (one target peak's mass, generator.h step 1)
+//     w = target_peak_mass (one target peak's mass, generator.h step 1)
 //     and u ~ U(0.5, 1.5) from the hand's stream, drawn at the start (that
 //     first threshold halved, as the offline median candidate) and after
 //     each fire. The expected count follows the predicted mass (about
