@@ -68,6 +68,7 @@ def test_fidelity_preset_is_the_default_and_generation_follows_the_models_preset
     assert m.music.metric_cues == 1 and m.learn.peak_rows == 1 and m.learn.peak_model == 1
     assert m.music.pedal_cues == 1  # the peak model's inputs only
     assert m.learn.peak_targets == 1 and m.learn.peak_context == 1
+    assert m.learn.amplitude_rows == 1  # the spatial network fit at the performer's peaks
     trees = m.hand("left").temporal_trees
     assert trees["context_trees"] == m.learn.tree_rounds  # the second stage, with the neighbours
     assert trees["inputs"] == 22 + 13 + 4 + 2 and trees["trees"] == m.learn.tree_rounds and trees["nodes"] > trees["trees"]
@@ -85,10 +86,12 @@ def test_fidelity_preset_is_the_default_and_generation_follows_the_models_preset
 def test_fidelity_learns_peaks_at_the_onset_groups_and_predicts_them_only_there():
     prepared = with_preset("fidelity")
     m = train_prepared(prepared)
-    rows = 0
+    rows = at_peaks = 0
     for piece in prepared.pieces:
         f = piece.features
         frames = np.asarray(piece.data.onset_frames)
+        left = piece.hand_targets("left")
+        at_peaks += int(np.count_nonzero(left["valid"].astype(bool) & (left["peak"] >= 0.5)))
         # The onset frames are the groups' onsets on the frame grid (halves
         # rounded up), once each.
         expected = np.unique(np.floor(np.asarray(f.onset_groups_s) * f.fps + 0.5).astype(int))
@@ -108,7 +111,8 @@ def test_fidelity_learns_peaks_at_the_onset_groups_and_predicts_them_only_there(
         first = np.clip(np.asarray(m.predict("left", f.spatial, f.temporal)["peak"])[frames], 0, 1)
         assert not np.array_equal(at, first)
     assert m.report["left"]["temporal"]["rows"] == rows
-    assert m.report["left"]["spatial"]["rows"] > rows
+    # learn.amplitude_rows 1: the spatial network at the frames of the performer's peaks.
+    assert 0 < m.report["left"]["spatial"]["rows"] == at_peaks
 
 
 def test_fidelity_counts_each_peak_once_at_its_nearest_onset_group():
@@ -196,7 +200,8 @@ def test_causal_preset_is_fidelity_on_causal_music_inputs_and_the_model_records_
     f_music, f_motion, f_lp = preset_params("fidelity", learn=learn())
     assert music.to_dict() == dict(f_music.to_dict(), causal=1, pedal_cues=0)  # live: the press after an onset is unheard
     assert motion.to_dict() == f_motion.to_dict()
-    assert lp.to_dict() == dict(f_lp.to_dict(), preset=2, peak_rows=0, peak_model=0, peak_targets=0, peak_context=0)  # live: every frame
+    assert lp.to_dict() == dict(f_lp.to_dict(), preset=2, peak_rows=0, peak_model=0, peak_targets=0, peak_context=0,
+                                   amplitude_rows=0)  # live: every frame
     m = train_prepared(with_preset("causal"))
     assert preset_of(m) == "causal"
     assert m.music.causal == 1 and m.learn.preset == 2 and m.music.note_cues == 1 and m.music.metric_cues == 1

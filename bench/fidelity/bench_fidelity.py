@@ -122,6 +122,7 @@ VARIANTS = {
     "fidelity, quartic trimming, fast": {"preset": "fidelity", "generate": {"trim_profile": 0, "speed": 0}},
     "fidelity, one side, quartic trimming": {"preset": "fidelity", "generate": {"swing": 0, "trim_profile": 0}},
     "fidelity, amplitudes drawn": {"preset": "fidelity", "generate": {"amplitude_sampling": 0}},
+    "fidelity, amplitudes learned at every frame": {"preset": "fidelity", "learn": {"amplitude_rows": 0}},
     "fidelity, peak power 1": {"preset": "fidelity", "generate": {"peak_power": 1.0}},
     "fidelity, peak power 3": {"preset": "fidelity", "generate": {"peak_power": 3.0}},
     "fidelity, decay selected": {"preset": "fidelity", "select": True},
@@ -131,6 +132,7 @@ VARIANTS = {
     # what the causal inputs cost from what deciding each peak live costs.
     "causal, generated offline": {"preset": "causal"},
     "causal, peak power 1": {"preset": "causal", "live": True, "generate": {"peak_power": 1.0}},
+    "causal, amplitudes learned at the peaks": {"preset": "causal", "live": True, "learn": {"amplitude_rows": 1}},
 }
 
 

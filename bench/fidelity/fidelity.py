@@ -28,7 +28,8 @@ of every excerpt are left out):
   (take k against the mean of the others).
 - **Networks**: on the unseen pieces, AUC of the predicted peak(t) for frames
   whose target peak(t) is at least one half, the correlation of predicted and
-  target peak(t), and of predicted and target sqrt(mu_v).
+  target peak(t), and of predicted and target sqrt(mu_v) on the frames whose
+  target peak(t) is at least one half (where generation reads it).
 """
 
 import math
@@ -351,8 +352,9 @@ def auc(score, label):
 
 
 def network_scores(model, prepared):
-    """AUC and correlation of peak(t), correlation of sqrt(mu_v), over the
-    valid frames of the prepared (unseen) pieces and both hands."""
+    """AUC and correlation of peak(t) over the valid frames of the prepared
+    (unseen) pieces and both hands, correlation of sqrt(mu_v) over those at
+    the performer's peaks."""
     parts = training.predictions_and_targets(model, prepared.pieces)
     pp, tp, pv, tv = (np.concatenate(x) for x in parts)
-    return {"auc": auc(pp, tp >= 0.5), "peak_r": corr(pp, tp), "reach_r": corr(pv, tv)}
+    return {"auc": auc(pp, tp >= 0.5), "peak_r": corr(pp, tp), "reach_r": training.reach_correlation(pv, tv, tp)}

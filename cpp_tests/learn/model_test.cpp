@@ -216,6 +216,53 @@ TEST(Train, PeakRowsOneTrainsTheTemporalNetworkOnTheUsableOnsetFramesOnly) {
   EXPECT_EQ(onsets.learn.peak_rows, 1);
 }
 
+TEST(Train, AmplitudeRowsOneTrainsTheSpatialNetworkOnThePeakFramesOnly) {
+  // made_up_pieces: target peak(t) 0.75 where temporal column 0 < 1 (about
+  // one frame in eight), 0 elsewhere.
+  const auto pieces = made_up_pieces();
+  core::LearnParams lp = quick();
+  lp.amplitude_rows = 1;
+  const Model at_peaks = train(pieces, made_up_stats(), {}, {}, lp);
+  // The reference: every-frame training on examples whose only usable frames
+  // are those with target peak(t) >= 1/2 gives the same spatial network,
+  // standardisation and target scales, bit for bit.
+  auto reduced = pieces;
+  std::array<long, 2> rows{0, 0};
+  for (auto& pd : reduced)
+    for (int h = 0; h < 2; ++h) {
+      HandTargetData& ht = h == 0 ? pd.left : pd.right;
+      for (Eigen::Index i = 0; i < static_cast<Eigen::Index>(ht.valid.size()); ++i) {
+        ht.valid[i] = ht.valid[i] && ht.targets(i, kPeak) >= 0.5;
+        rows[h] += ht.valid[i];
+      }
+    }
+  ASSERT_GT(rows[0], 20);
+  ASSERT_LT(rows[0], 570 / 4);
+  const Model reference = train(reduced, made_up_stats(), {}, {}, quick());
+  const Model every_frame = train(pieces, made_up_stats(), {}, {}, quick());
+  for (int h = 0; h < 2; ++h) {
+    EXPECT_EQ(at_peaks.hand(h).spatial.w1, reference.hand(h).spatial.w1);
+    EXPECT_EQ(at_peaks.hand(h).spatial.w2, reference.hand(h).spatial.w2);
+    EXPECT_EQ(at_peaks.hand(h).spatial_norm.mean, reference.hand(h).spatial_norm.mean);
+    EXPECT_EQ(at_peaks.hand(h).target_scale, reference.hand(h).target_scale);
+    // The peak model still learns from every usable frame.
+    EXPECT_EQ(at_peaks.hand(h).temporal.w1, every_frame.hand(h).temporal.w1);
+  }
+  EXPECT_EQ(at_peaks.report.left.spatial.rows, rows[0]);
+  EXPECT_EQ(at_peaks.report.right.spatial.rows, rows[1]);
+  EXPECT_EQ(at_peaks.report.left.temporal.rows, 260 + 310);
+  EXPECT_EQ(at_peaks.learn.amplitude_rows, 1);
+  // A hand without a frame at a peak learns from every usable frame.
+  auto no_peaks = pieces;
+  for (auto& pd : no_peaks)
+    for (HandTargetData* ht : {&pd.left, &pd.right})
+      if (ht->targets.rows() > 0) ht->targets.col(kPeak).setZero();
+  const Model flat = train(no_peaks, made_up_stats(), {}, {}, lp);
+  const Model flat_every = train(no_peaks, made_up_stats(), {}, {}, quick());
+  EXPECT_EQ(flat.left.spatial.w1, flat_every.left.spatial.w1);
+  EXPECT_EQ(flat.report.left.spatial.rows, 260 + 310);
+}
+
 // The error train() throws.
 core::Error train_error(const std::vector<PieceData>& pieces, const core::MusicParams& music,
                         const core::LearnParams& learn) {
@@ -536,11 +583,13 @@ TEST(ModelJson, FileWithoutTheLaterFieldsIsAThesisModel) {
   doc["music"].erase("note_cues");
   doc["music"].erase("piece_normalise");
   doc["learn"].erase("preset");
-  for (const char* f : {"peak_rows", "peak_model", "tree_rounds", "tree_depth", "tree_shrinkage", "tree_min_leaf"})
+  for (const char* f : {"peak_rows", "peak_model", "amplitude_rows", "tree_rounds", "tree_depth", "tree_shrinkage",
+                        "tree_min_leaf"})
     doc["learn"].erase(f);
   const Model back = model_from_json(doc.dump(), "old.json");
   EXPECT_EQ(back.learn.peak_rows, 0);
   EXPECT_EQ(back.learn.peak_model, 0);
+  EXPECT_EQ(back.learn.amplitude_rows, 0);
   EXPECT_EQ(back.learn.tree_rounds, core::LearnParams{}.tree_rounds);
   EXPECT_EQ(back.music.note_cues, 0);
   EXPECT_EQ(back.music.piece_normalise, 0);
@@ -548,6 +597,7 @@ TEST(ModelJson, FileWithoutTheLaterFieldsIsAThesisModel) {
   EXPECT_EQ(back.left.spatial.w1, m.left.spatial.w1);
   expect_refused([](json& d) { d["music"]["note_cues"] = 2; }, "music.note_cues");
   expect_refused([](json& d) { d["learn"]["peak_rows"] = 2; }, "learn.peak_rows");
+  expect_refused([](json& d) { d["learn"]["amplitude_rows"] = 2; }, "learn.amplitude_rows");
   Model onsets = m;
   onsets.learn.peak_rows = 1;
   EXPECT_EQ(model_from_json(model_to_json(onsets), "new.json").learn.peak_rows, 1);

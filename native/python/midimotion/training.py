@@ -51,13 +51,13 @@ HAND_NAMES = ("left", "right")
 PRESETS = {
     "thesis": {"music": {"note_cues": 0, "piece_normalise": 0, "metric_cues": 0, "pedal_cues": 0},
                "learn": {"weight_decay": 0.0, "preset": 0, "peak_rows": 0, "peak_model": 0, "peak_targets": 0,
-                         "peak_context": 0}},
+                         "peak_context": 0, "amplitude_rows": 0}},
     "fidelity": {"music": {"note_cues": 1, "piece_normalise": 1, "metric_cues": 1, "pedal_cues": 1},
                  "learn": {"weight_decay": 0.01, "preset": 1, "peak_rows": 1, "peak_model": 1, "peak_targets": 1,
-                           "peak_context": 1}},
+                           "peak_context": 1, "amplitude_rows": 1}},
     "causal": {"music": {"note_cues": 1, "piece_normalise": 1, "metric_cues": 1, "pedal_cues": 0, "causal": 1},
                "learn": {"weight_decay": 0.01, "preset": 2, "peak_rows": 0, "peak_model": 0, "peak_targets": 0,
-                         "peak_context": 0}},
+                         "peak_context": 0, "amplitude_rows": 0}},
 }
 # LearnParams.preset as each preset records it in the model.
 PRESET_CODES = {name: stages["learn"]["preset"] for name, stages in PRESETS.items()}
@@ -334,6 +334,14 @@ def _corr(a, b):
     return float(np.corrcoef(a, b)[0, 1])
 
 
+def reach_correlation(pv, tv, tp):
+    """Correlation of predicted and target sqrt(mu_v) on the frames whose
+    target peak(t) is at least one half: generation reads the amplitudes at
+    its peaks only (and learn.amplitude_rows 1 fits them only there)."""
+    at = np.asarray(tp) >= 0.5
+    return _corr(np.asarray(pv)[at], np.asarray(tv)[at])
+
+
 def _words(value, levels):
     for threshold, text in levels:
         if value >= threshold:
@@ -374,8 +382,9 @@ def held_out(prepared, progress=None):
 
     Returns a dict: folds, peak_auc (predicted peak(t) ranks the frames near
     the performer's peaks above the others: 0.5 chance, 1 perfect),
-    peak_r and reach_r (correlations of peak(t) and of sqrt(mu_v), the
-    oscillation size, with the targets), rate (predicted over actual peak
+    peak_r and reach_r (correlations of peak(t), and of sqrt(mu_v), the
+    oscillation size, at the frames of the performer's peaks, with the
+    targets), rate (predicted over actual peak
     mass), ``peaks_text``/``reach_text`` in words and ``warnings``.
     progress(step, total, error) -> bool as for training (steps of all folds)."""
     folds = _folds(prepared)
@@ -402,7 +411,7 @@ def held_out(prepared, progress=None):
         out["warnings"].append("No held-out frames could be scored (check takes and trims).")
         return out
     pp, tp, pv, tv = (np.concatenate(x) for x in (pp, tp, pv, tv))
-    out.update(peak_auc=_auc(pp, tp >= 0.5), peak_r=_corr(pp, tp), reach_r=_corr(pv, tv),
+    out.update(peak_auc=_auc(pp, tp >= 0.5), peak_r=_corr(pp, tp), reach_r=reach_correlation(pv, tv, tp),
                rate=float(pp.sum() / tp.sum()) if tp.sum() > 0 else float("nan"))
     auc, rr = out["peak_auc"], out["reach_r"]
     out["peaks_text"] = _words(auc if auc == auc else 0.5, PEAK_WORDS)

@@ -88,6 +88,8 @@ void LearnParams::validate() const {
     throw_invalid_argument(s, "peak_context", "1 needs peak_rows 1 and peak_model 1 (trees at onset groups)");
   if (peak_targets == 1 && peak_rows != 1)
     throw_invalid_argument(s, "peak_targets", "1 needs peak_rows 1 (the peak model trained at onset groups)");
+  if (amplitude_rows < 0 || amplitude_rows > 1)
+    throw_invalid_argument(s, "amplitude_rows", "must be 0 (every frame) or 1 (the frames at the performer's peaks)");
   if (tree_rounds < 1 || tree_rounds > 100000) throw_invalid_argument(s, "tree_rounds", "must be in 1..100000");
   if (tree_depth < 1 || tree_depth > 16) throw_invalid_argument(s, "tree_depth", "must be in 1..16");
   if (!(tree_shrinkage > 0.0 && tree_shrinkage <= 1.0))

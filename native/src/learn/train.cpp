@@ -131,6 +131,24 @@ void onset_rows(int h, const std::vector<PieceData>& pieces, bool onset_peak, co
   }
 }
 
+// Under learn.amplitude_rows 1, keeps the rows of xs and y whose target
+// peak(t) is at least one half (a performer's peak within +-dt in most
+// takes); keeps every row when none is.
+void keep_peak_rows(core::RowMatrix& xs, core::RowMatrix& y) {
+  std::vector<Eigen::Index> keep;
+  for (Eigen::Index r = 0; r < y.rows(); ++r)
+    if (y(r, kPeak) >= 0.5) keep.push_back(r);
+  if (keep.empty()) return;
+  const auto n = static_cast<Eigen::Index>(keep.size());
+  core::RowMatrix x2(n, xs.cols()), y2(n, y.cols());
+  for (Eigen::Index k = 0; k < n; ++k) {
+    x2.row(k) = xs.row(keep[static_cast<std::size_t>(k)]);
+    y2.row(k) = y.row(keep[static_cast<std::size_t>(k)]);
+  }
+  xs.swap(x2);
+  y.swap(y2);
+}
+
 // Adds the two jobs of hand h (temporal, then spatial) trained on its `rows`
 // valid frames, and fills the hand's standardisations and target scales.
 void add_hand_jobs(int h, long rows, const std::vector<PieceData>& pieces, const core::MusicParams& music,
@@ -150,6 +168,8 @@ void add_hand_jobs(int h, long rows, const std::vector<PieceData>& pieces, const
   }
   if (!xs.allFinite() || !xt.allFinite())
     core::throw_invalid_argument(h == 0 ? "left" : "right", "the music features of a valid frame are not finite");
+  core::Vector peak = y.col(kPeak);
+  if (learn.amplitude_rows == 1) keep_peak_rows(xs, y);
   // Spatial targets into [0, 1]: divide by target_scale x the maximum.
   for (int k = 0; k < kSpatialOutputs; ++k) {
     const double mx = y.col(k).cwiseAbs().maxCoeff();
@@ -158,7 +178,6 @@ void add_hand_jobs(int h, long rows, const std::vector<PieceData>& pieces, const
   Job jt;
   jt.hand = h;
   jt.spatial = false;
-  core::Vector peak = y.col(kPeak);
   if (learn.peak_rows == 1) onset_rows(h, pieces, learn.peak_targets == 1, xt, peak, jt.rows_at);
   hm.temporal_norm = Standardisation::fit(xt);
   jt.x = hm.temporal_norm.apply(xt);
@@ -174,7 +193,7 @@ void add_hand_jobs(int h, long rows, const std::vector<PieceData>& pieces, const
   js.spatial = true;
   hm.spatial_norm = Standardisation::fit(xs);
   js.x = hm.spatial_norm.apply(xs);
-  js.t.resize(rows, kSpatialOutputs);
+  js.t.resize(xs.rows(), kSpatialOutputs);
   for (int k = 0; k < kSpatialOutputs; ++k) js.t.col(k) = (y.col(k) / hm.target_scale[k]).cwiseMax(0.0).cwiseMin(1.0);
   js.net = &hm.spatial;
   js.norm = &hm.spatial_norm;

@@ -152,6 +152,15 @@ struct LearnParams {
   // out-of-fold first-stage outputs; needs peak_rows 1 and peak_model 1.
   // 0: one stage. A model file without the field: 0.
   int peak_context = 0;
+  // The rows the spatial network (mu_m, sigma_m, mu_v, sigma_v) trains on:
+  // 0 every valid frame (the thesis); 1 the valid frames whose target
+  // peak(t) is at least 1/2, i.e. within +-MotionParams::peak_dt_s of a
+  // peak of most takes, every valid frame when there is none [D, issue
+  // 10]. Generation reads the amplitudes at its peaks only; between peaks
+  // the targets are interpolations of the neighbouring peaks' values, which
+  // the network otherwise spends its fit on. Its standardisation and target
+  // scales come from the same rows. A model file without the field: 0.
+  int amplitude_rows = 0;
   int tree_rounds = 200;         // trees; 1..100000
   int tree_depth = 3;            // levels of splits per tree; 1..16
   double tree_shrinkage = 0.05;  // each tree's weight; (0, 1]
@@ -176,6 +185,7 @@ struct LearnParams {
     v("peak_model", peak_model);
     v("peak_targets", peak_targets);
     v("peak_context", peak_context);
+    v("amplitude_rows", amplitude_rows);
     v("tree_rounds", tree_rounds);
     v("tree_depth", tree_depth);
     v("tree_shrinkage", tree_shrinkage);

@@ -49,7 +49,9 @@ struct MotionStats {
 // at an onset group, learned from the groups themselves, not from every
 // frame between them; with learn.peak_model 1 as boosted regression trees,
 // learn/trees.h, on the same standardised rows, their rounds counted in
-// progress as max_iterations steps), each network from its own seed derived from learn.seed, on
+// progress as max_iterations steps; with learn.amplitude_rows 1 the spatial
+// network only on the valid frames whose target peak(t) is at least 1/2,
+// every valid frame when none is), each network from its own seed derived from learn.seed, on
 // learn.threads threads (0 = hardware). The result does not depend on the
 // thread count. progress(step, total, error) is called from worker threads
 // (one call at a time) with step = iterations done over all networks and
