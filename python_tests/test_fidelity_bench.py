@@ -31,8 +31,9 @@ def bench(request):
     if missing:
         pytest.skip("the shared MIDI folder lacks %s" % ", ".join(missing))
     import bench_fidelity as bf  # noqa: E402
+    bf.METHODS.setdefault("fidelity, no peak threshold", bf.VARIANTS["fidelity, no peak threshold"])
     results, nets, performers, seconds = bf.run(folder, PERFORMERS, seeds=1, stages=True, names=SLICE,
-                                                methods=("thesis", "fidelity"),
+                                                methods=("thesis", "fidelity", "fidelity, no peak threshold"),
                                                 splits=(((0, 1), (2, 3)), ((2, 3), (0, 1))), excerpt_s=45.0)
     print("\n" + bf.table(results, nets, performers))
     return results, nets
@@ -79,6 +80,15 @@ def test_fidelity_preset_beats_the_thesis_on_unseen_pieces(bench):
     auc = {m: sum(x["auc"] for p in PERFORMERS for x in nets[m][p]) / sum(len(nets[m][p]) for p in PERFORMERS)
            for m in ("fidelity", "thesis")}
     assert auc["fidelity"] > 0.6 and auc["fidelity"] > auc["thesis"] + 0.05, auc
+
+
+def test_the_peak_threshold_keeps_the_performers_peaks_that_the_trees_are_unsure_of(bench):
+    # On unseen music the peak trees give the performer's peaks well under 1:
+    # drawn by their probability many are left out (GenerateParams.peak_threshold).
+    results, _ = bench
+    fid, plain = pooled(results, "fidelity"), pooled(results, "fidelity, no peak threshold")
+    assert fid.rate_ratio() > plain.rate_ratio() + 0.1, (fid.rate_ratio(), plain.rate_ratio())
+    assert fid.normalised_f1() > plain.normalised_f1(), (fid.normalised_f1(), plain.normalised_f1())
 
 
 def test_excerpts_keep_the_beat_grid_and_the_pulse_performer_calls_strong_beats():

@@ -125,6 +125,10 @@ VARIANTS = {
     "fidelity, amplitudes learned at every frame": {"preset": "fidelity", "learn": {"amplitude_rows": 0}},
     "fidelity, peak power 1": {"preset": "fidelity", "generate": {"peak_power": 1.0}},
     "fidelity, peak power 3": {"preset": "fidelity", "generate": {"peak_power": 3.0}},
+    "fidelity, no peak threshold": {"preset": "fidelity", "generate": {"peak_threshold": 0.0}},
+    "fidelity, peak threshold 0.2": {"preset": "fidelity", "generate": {"peak_threshold": 0.2}},
+    "fidelity, peak threshold 0.45": {"preset": "fidelity", "generate": {"peak_threshold": 0.45}},
+    "fidelity, peak threshold, power 1": {"preset": "fidelity", "generate": {"peak_power": 1.0}},
     "fidelity, decay selected": {"preset": "fidelity", "select": True},
     "fidelity, 1000 it.": {"preset": "fidelity", "learn": {"max_iterations": 1000}},
     "fidelity, 10 hidden, 1000 it.": {"preset": "fidelity", "learn": {"max_iterations": 1000, "hidden_units": 10}},
@@ -235,7 +239,9 @@ def _score_seed(results, pname, models, trained, fold_piece, seed, stages, rng):
     _score_baselines(results, pname, model0, prepared0, notes, duration, truth, seed, rate, rng)
     if stages:
         tgt = {h: test_prep0.pieces[j].hand_targets(h) for h in HANDS}
-        rate_params = _core.GenerateParams(fps=fb.FPS, seed=seed, peak_sampling=1)
+        # The targets' peak(t) is the performer's own frequency of a peak: no
+        # threshold (it calibrates the networks' predictions).
+        rate_params = _core.GenerateParams(fps=fb.FPS, seed=seed, peak_sampling=1, peak_threshold=0.0)
         hump_params = _core.GenerateParams(fps=fb.FPS, seed=seed, peak_sampling=0)  # the thesis's candidate rule
         for name, no_trim, gp in (("target curves", False, hump_params),
                                   ("target curves, no trimming", True, hump_params),
@@ -257,10 +263,11 @@ def _score_predicted_curves(results, pname, m, trained_model, j, truth, seed, pa
     means = {h: dict(pred[h], sigma_m=np.zeros(frames), sigma_v=np.zeros(frames)) for h in HANDS}
     results["%s curves, means only" % m][pname].add(curves_score(model, truth, means, frames, seed, params, False, rng))
     tgt = {h: test_prep.pieces[j].hand_targets(h) for h in HANDS}
-    for name, peaks, amplitudes in (("target peaks, %s amplitudes" % m, tgt, pred),
-                                    ("%s peaks, target amplitudes" % m, pred, tgt)):
+    unthresholded = _core.GenerateParams.from_dict(dict(params.to_dict(), peak_threshold=0.0))
+    for name, peaks, amplitudes, gp in (("target peaks, %s amplitudes" % m, tgt, pred, unthresholded),
+                                        ("%s peaks, target amplitudes" % m, pred, tgt, params)):
         mixed = {h: mixed_curves(peaks[h], amplitudes[h]) for h in HANDS}
-        results[name][pname].add(curves_score(model, truth, mixed, frames, seed, params, False, rng))
+        results[name][pname].add(curves_score(model, truth, mixed, frames, seed, gp, False, rng))
 
 
 def mixed_curves(peaks, amplitudes):

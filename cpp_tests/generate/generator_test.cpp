@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 #include <set>
@@ -358,6 +359,47 @@ TEST(Generator, PeakPowerMovesCandidatesToTheConfidentHumpKeepingTheRate) {
   EXPECT_NEAR(low2, 0.4, 0.12);
 }
 
+TEST(Generator, PeakThresholdRampsTheCurveBeforeTheRateRule) {
+  // Plateaus of one target peak's mass (12 frames) at heights 0.15, 0.3 and
+  // 0.5. Threshold 0.3 (ramp 0.2 .. 0.4, power 1): the first never gives a
+  // candidate, the second on average half the time, the last always; with
+  // no threshold each on average its height.
+  mg::HandGenerationJob job = make_synthetic(60.0).job;
+  auto& c = job.curves;
+  c.peak.setZero();
+  const double heights[3] = {0.15, 0.3, 0.5};
+  std::vector<double> at[3];
+  for (double t = 2.0; t < 56.0; t += 3.0) {
+    const int k = static_cast<int>(at[0].size() + at[1].size() + at[2].size()) % 3;
+    c.peak.segment(static_cast<Eigen::Index>(std::lround(t * 60.0)) - 6, 12).setConstant(heights[k]);
+    at[k].push_back(t - 0.5 / 60.0);
+  }
+  job.params.peak_sampling = 1;
+  job.params.peak_power = 1.0;
+  job.limits.v_max = job.limits.a_max = 1e6;  // no trimming
+  auto mean_counts = [&](double threshold) {
+    job.params.peak_threshold = threshold;
+    std::array<double, 3> n{0, 0, 0};
+    const int seeds = 200;
+    for (int s = 0; s < seeds; ++s) {
+      job.params.seed = 900 + static_cast<std::uint64_t>(s);
+      for (double t : mg::generate_hand(job).peak_times_s)
+        for (int k = 0; k < 3; ++k)
+          for (double x : at[k]) n[static_cast<std::size_t>(k)] += std::abs(t - x) <= 1.0 / 60.0;
+    }
+    for (int k = 0; k < 3; ++k) n[static_cast<std::size_t>(k)] /= seeds * static_cast<double>(at[k].size());
+    return n;
+  };
+  const auto ramped = mean_counts(0.3);
+  EXPECT_EQ(ramped[0], 0.0);
+  EXPECT_NEAR(ramped[1], 0.5, 0.05);
+  EXPECT_EQ(ramped[2], 1.0);
+  for (double none : {0.0, -1.0}) {  // 0 none, -1 unresolved: none
+    const auto plain = mean_counts(none);
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(plain[static_cast<std::size_t>(k)], heights[k], 0.05) << none;
+  }
+}
+
 TEST(Generator, ValidateNamesTheField) {
   Synthetic s = make_synthetic(5.0);
   auto expect_field = [](mg::HandGenerationJob j, const std::string& field) {
@@ -397,6 +439,11 @@ TEST(Generator, ValidateNamesTheField) {
     j = s.job;
     j.params.trim_profile = bad;
     expect_field(j, "GenerateParams.trim_profile");
+  }
+  for (double bad : {-0.5, 1.0, std::nan("")}) {
+    j = s.job;
+    j.params.peak_threshold = bad;
+    expect_field(j, "GenerateParams.peak_threshold");
   }
   try {
     mg::min_segment_duration(0.1, 1.0, 10.0, 1.0, 2);

@@ -646,7 +646,10 @@ TEST(LiveDance, ACausalModelGeneratesAsTheFidelityPreset) {
   EXPECT_EQ(causal.depth, 1);
   EXPECT_EQ(causal.swing, 1);
   EXPECT_EQ(causal.trim_profile, 1);
+  EXPECT_EQ(causal.peak_threshold, mg::kFidelityPeakThreshold);
+  EXPECT_EQ(fidelity.peak_threshold, 0.3);
   const core::GenerateParams thesis = mg::params_for_preset(p, 0);
+  EXPECT_EQ(thesis.peak_threshold, 0.0);
   EXPECT_EQ(thesis.peak_power, 1.0);
   EXPECT_EQ(thesis.swing, 0);
   EXPECT_EQ(thesis.trim_profile, 0);

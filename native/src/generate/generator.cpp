@@ -97,10 +97,13 @@ double draw_time(const core::Vector& p, double fps, const Hump& h, core::Rng& rn
   return std::clamp(t, static_cast<double>(h.lo) / fps, static_cast<double>(h.hi) / fps);
 }
 
-// peak(t)^power (clamped to [0, 1]) rescaled to the curve's mass, then
-// clamped to 1 again; power <= 1 (0 = unresolved) leaves the curve.
-core::Vector sharpen(const core::Vector& p, double power) {
+// peak(t) through the threshold's ramp (threshold > 0), then raised to
+// power (clamped to [0, 1]) and rescaled to the curve's mass, then clamped
+// to 1 again; power <= 1 (0 = unresolved) leaves the curve.
+core::Vector sharpen(const core::Vector& p, double power, double threshold) {
   core::Vector c = p.cwiseMax(0.0).cwiseMin(1.0);
+  if (threshold > 0.0)
+    c = ((c.array() - threshold) / (2.0 * kPeakRampHalfWidth) + 0.5).cwiseMax(0.0).cwiseMin(1.0).matrix();
   if (!(power > 1.0)) return c;
   const double mass = c.sum();
   core::Vector s = c.array().pow(power).matrix();
@@ -278,7 +281,8 @@ std::vector<Candidate> sample_candidates(const HandGenerationJob& job, core::Rng
   const auto& c = job.curves;
   const auto& P = job.params;
   const double fps = c.fps;
-  const core::Vector sharpened = P.peak_sampling == 1 ? sharpen(c.peak, P.peak_power) : core::Vector();
+  const core::Vector sharpened =
+      P.peak_sampling == 1 ? sharpen(c.peak, P.peak_power, P.peak_threshold) : core::Vector();
   const core::Vector& peak_curve = P.peak_sampling == 1 ? sharpened : c.peak;
   const std::vector<Hump> humps = find_humps(peak_curve, job.min_hump_prominence);
   rep.humps = static_cast<int>(humps.size());

@@ -38,6 +38,7 @@ core::GenerateParams params_for_preset(const core::GenerateParams& params, int p
   if (p.peak_sampling < 0) p.peak_sampling = fidelity ? 1 : 0;
   if (p.amplitude_sampling < 0) p.amplitude_sampling = fidelity ? 1 : 0;
   if (p.peak_power == 0.0) p.peak_power = fidelity ? 2.0 : 1.0;
+  if (p.peak_threshold < 0.0) p.peak_threshold = fidelity ? kFidelityPeakThreshold : 0.0;
   if (p.depth < 0) p.depth = fidelity ? 1 : 0;
   if (p.swing < 0) p.swing = fidelity ? 1 : 0;
   if (p.trim_profile < 0) p.trim_profile = fidelity ? 1 : 0;

@@ -225,6 +225,13 @@ struct GenerateParams {
   // peaks where the prediction is confident. 0 = as the model's preset (2
   // for fidelity, 1 otherwise); else >= 1.
   double peak_power = 0.0;
+  // Rate sampling only (generator.h step 1): with a threshold tau in (0, 1)
+  // each frame's peak(t) p becomes clamp((p - tau) / 0.2 + 1/2, 0, 1)
+  // before peak_power: a peak wherever the prediction is above tau + 0.1, a
+  // draw between tau - 0.1 and tau + 0.1, none below. 0 = none (the curve as
+  // predicted); -1 = as the model's preset (0.3 for fidelity and causal, 0
+  // otherwise); else in [0, 1).
+  double peak_threshold = -1.0;
   // Peaks out of the frontal plane (generator.h step 5): 0 thesis (z = 0,
   // the frontal plane), 1 each peak's elevation drawn from the examples'
   // (the model's depth_mean_rad, depth_sd_rad), -1 as the model's preset
@@ -256,6 +263,7 @@ struct GenerateParams {
     v("peak_sampling", peak_sampling);
     v("amplitude_sampling", amplitude_sampling);
     v("peak_power", peak_power);
+    v("peak_threshold", peak_threshold);
     v("depth", depth);
     v("swing", swing);
     v("trim_profile", trim_profile);

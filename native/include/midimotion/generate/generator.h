@@ -26,7 +26,11 @@
 //     expected count then follows the predicted rate, and the times follow
 //     where the mass is rather than a random draw across the hump. The
 //     candidate's probability (for trimming) is min(1, e). Before that the
-//     curve (clamped to [0, 1]) is raised to peak_power and rescaled to its
+//     curve (clamped to [0, 1]) goes through the ramp of peak_threshold tau
+//     when tau > 0, clamp((p - tau) / (2 kPeakRampHalfWidth) + 1/2, 0, 1)
+//     [D, issue 10: on unseen music the peak trees' outputs at the
+//     performer's peaks are well below 1; model_generation.h,
+//     kFidelityPeakThreshold], then is raised to peak_power and rescaled to its
 //     own total mass (then clamped to 1): the predicted rate is kept, and the
 //     peaks move to where the prediction is confident (on unseen music the
 //     networks' peak(t) has a broad floor that would otherwise spread them;
@@ -194,6 +198,11 @@ std::uint64_t hand_stream_seed(std::uint64_t seed, int hand);
 // that falls anywhere between two frames (12 or 13 frames at 0.1 s and 60
 // fps; 13 only when the time falls on a frame) [D, issue 10].
 double target_peak_mass(double peak_dt_s, double fps);
+
+// Half the width of peak_threshold's ramp (generator.h step 1), peak(t)
+// units [D]: the draws between tau - 0.1 and tau + 0.1 keep variations
+// different where the prediction is unsure.
+inline constexpr double kPeakRampHalfWidth = 0.1;
 
 // The half-cosine ease's factors (trim_profile 1): peak |velocity| = pi/2
 // |D| / T and peak |acceleration| = pi^2/2 |D| / T^2.

@@ -47,9 +47,18 @@ HandPlan hand_plan(const learn::Model& model, int hand, const RigPlacement& rig)
 // fidelity method on causal features) [D].
 bool generates_like_fidelity(int preset);
 // `params` with every field that says "as the model's preset" (peak_sampling,
-// amplitude_sampling, depth, swing and trim_profile -1, peak_power 0) set
-// for `preset`.
+// amplitude_sampling, depth, swing, trim_profile and peak_threshold -1,
+// peak_power 0) set for `preset`.
 core::GenerateParams params_for_preset(const core::GenerateParams& params, int preset);
+
+// The fidelity preset's GenerateParams::peak_threshold [D, issue 10]. On
+// music the model has not seen, the peak trees' outputs are drawn towards
+// the performer's base rate: groups where the performer peaks get 0.4 to
+// 0.8 rather than 1, so drawing each by its probability (even sharpened by
+// peak_power) left out many of them and put peaks where the performer has
+// none. On the fidelity benchmark a threshold anywhere from 0.25 to 0.45
+// did better than none, 0.3 best (bench/fidelity/README.md).
+inline constexpr double kFidelityPeakThreshold = 0.3;
 
 // What `model` predicts for hand h (0 left, 1 right) on the features' frames:
 // learn::Model::predict, except that a model trained with LearnParams::
