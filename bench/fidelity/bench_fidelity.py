@@ -104,10 +104,14 @@ VARIANTS = {
     "thesis + cues + decay + rate peaks": {"preset": "thesis", "music": {"note_cues": 1},
                                            "learn": {"weight_decay": 0.01}, "generate": {"peak_sampling": 1}},
     # The peak model's steps: a network on every frame (fidelity before them), a
-    # network at onset groups, trees on every frame; the preset is trees at onset groups.
-    "fidelity, peak network every frame": {"preset": "fidelity", "learn": {"peak_rows": 0, "peak_model": 0}},
-    "fidelity, peak network at onsets": {"preset": "fidelity", "learn": {"peak_model": 0}},
-    "fidelity, peak trees every frame": {"preset": "fidelity", "learn": {"peak_rows": 0}},
+    # network at onset groups, trees on every frame; the preset is trees at onset groups
+    # (one stage in each of these: the second stage, peak_context, needs trees at onsets,
+    # and peak_targets needs onsets).
+    "fidelity, peak network every frame": {"preset": "fidelity", "learn": {
+        "peak_rows": 0, "peak_model": 0, "peak_targets": 0, "peak_context": 0}},
+    "fidelity, peak network at onsets": {"preset": "fidelity", "learn": {"peak_model": 0, "peak_context": 0}},
+    "fidelity, peak trees every frame": {"preset": "fidelity", "learn": {
+        "peak_rows": 0, "peak_targets": 0, "peak_context": 0}},
     "fidelity, no metric cues": {"preset": "fidelity", "music": {"metric_cues": 0}},
     "fidelity, no pedal cues": {"preset": "fidelity", "music": {"pedal_cues": 0}},
     "fidelity, peak targets at frames": {"preset": "fidelity", "learn": {"peak_targets": 0, "peak_context": 0}},
