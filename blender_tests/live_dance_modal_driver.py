@@ -89,8 +89,7 @@ def setup_scene():
     bpy.context.view_layer.objects.active = obj
     obj.select_set(True)
     train_model(scene)
-    # The tiny model's left hand makes its first peak about 2.05 s into the fake's
-    # script, moving from about 1.7 s (seed 1, fast).
+    # The tiny model's left hand makes its first peak 2.5 s into the fake's script.
     scene.midimotion_live.model, scene.midimotion_live.speed = "tiny", "fast"
     p = scene.midimotion_midi_record
     p.source, p.bpm, p.render_sound = "fake", 120.0, False

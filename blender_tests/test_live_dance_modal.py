@@ -43,7 +43,7 @@ def _assert_the_dance_keeps_up_and_moves(run, rec):
     lag = [s[1] - s[2] for s in samples]
     print("Live Dance: newest frame behind the timeline by", ["%.3f" % x for x in lag[::5]])
     assert min(lag) >= -1e-6 and max(lag) < MAX_GAP_S, lag
-    moving = [s for s in samples if s[2] >= 1.5]  # before the tiny model's first move (see the driver)
+    moving = [s for s in samples if s[2] >= 2.5]  # the tiny model's first peak (see the driver)
     assert len({tuple(round(v, 5) for v in s[3] + s[4]) for s in moving}) >= 2, "the arm did not move"
     last, before = samples[-1][3] + samples[-1][4], rec["before"][1] + rec["before"][2]
     assert any(abs(a - b) > 1e-3 for a, b in zip(last, before)), "the arm kept its pose from before"
