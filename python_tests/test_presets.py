@@ -98,8 +98,10 @@ def test_fidelity_learns_peaks_at_the_onset_groups_and_predicts_them_only_there(
         assert np.array_equal(frames, expected[(expected >= 0) & (expected < piece.frames)])
         rows += int(np.count_nonzero(piece.hand_targets("left")["valid"][frames]))
         peak = np.asarray(m.predicted_curves("left", f)["peak"])
-        t = np.arange(piece.frames) / f.fps
-        near = np.min(np.abs(t[:, None] - np.asarray(f.onset_groups_s)[None, :]), axis=1) <= m.motion.peak_dt_s + 1e-9
+        # Held on each onset frame and the frames within peak_dt of it (as a
+        # target marks a peak on a frame).
+        half = int(np.floor(m.motion.peak_dt_s * f.fps + 1e-9))
+        near = np.min(np.abs(np.arange(piece.frames)[:, None] - frames[None, :]), axis=1) <= half
         assert np.all(peak[~near] == 0.0) and peak[near].max() > 0.0
         # The groups of these pieces lie further apart than 2 peak_dt, so each
         # onset frame holds its own group's output (overlaps: the C++ tests).
@@ -224,7 +226,8 @@ def test_a_causal_model_generates_offline_as_the_fidelity_method_does():
     notes, program, _ = small_set().pieces[0].load_notes()
     auto = generate(m, notes, program, _core.GenerateParams(fps=30.0, seed=3))
     rate = generate(m, notes, program, _core.GenerateParams(fps=30.0, seed=3, peak_sampling=1, amplitude_sampling=1,
-                                                               peak_power=2.0, depth=1, swing=1, trim_profile=1))
+                                                               peak_power=2.0, depth=1, swing=1, trim_profile=1,
+                                                               peak_threshold=0.3))
     assert np.array_equal(np.asarray(auto.take.left), np.asarray(rate.take.left))
 
 

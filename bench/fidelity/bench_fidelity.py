@@ -66,11 +66,13 @@ def curve_motion(model, hand, peak, mu_m, mu_v, seed, params=None, no_trim=False
 
 
 def humps_at(times, frames):
-    """A peak(t) of height 1 within +-0.1 s of each time (as the targets are)."""
-    t = np.arange(frames) / fb.FPS
+    """A peak(t) of height 1 on the frames within +-0.1 s of each time's
+    nearest frame (as the targets mark a peak on a frame: one peak's mass)."""
     c = np.zeros(frames)
+    half = int(_core.generate.target_peak_half_width(fb.TOL_S, fb.FPS))
     for x in times:
-        c[np.abs(t - x) <= fb.TOL_S] = 1.0
+        f = int(round(x * fb.FPS))
+        c[max(0, f - half):max(0, min(frames, f + half + 1))] = 1.0
     return c
 
 
@@ -127,18 +129,21 @@ VARIANTS = {
     "fidelity, one side, quartic trimming": {"preset": "fidelity", "generate": {"swing": 0, "trim_profile": 0}},
     "fidelity, amplitudes drawn": {"preset": "fidelity", "generate": {"amplitude_sampling": 0}},
     "fidelity, amplitudes learned at every frame": {"preset": "fidelity", "learn": {"amplitude_rows": 0}},
+    # Both of the last two changes undone: the onset humps' width is the only change since swing and ease.
+    "fidelity, every frame, no peak threshold": {"preset": "fidelity", "learn": {"amplitude_rows": 0},
+                                                 "generate": {"peak_threshold": 0.0}},
     "fidelity, peak power 1": {"preset": "fidelity", "generate": {"peak_power": 1.0}},
     "fidelity, peak power 3": {"preset": "fidelity", "generate": {"peak_power": 3.0}},
     "fidelity, no peak threshold": {"preset": "fidelity", "generate": {"peak_threshold": 0.0}},
     "fidelity, peak threshold 0.2": {"preset": "fidelity", "generate": {"peak_threshold": 0.2}},
     "fidelity, peak threshold 0.45": {"preset": "fidelity", "generate": {"peak_threshold": 0.45}},
-    "fidelity, peak threshold, power 1": {"preset": "fidelity", "generate": {"peak_power": 1.0}},
     "fidelity, decay selected": {"preset": "fidelity", "select": True},
     "fidelity, 1000 it.": {"preset": "fidelity", "learn": {"max_iterations": 1000}},
     "fidelity, 10 hidden, 1000 it.": {"preset": "fidelity", "learn": {"max_iterations": 1000, "hidden_units": 10}},
     # The causal networks through the offline generator (whole-file peak rule): separates
     # what the causal inputs cost from what deciding each peak live costs.
     "causal, generated offline": {"preset": "causal"},
+    "causal, generated offline, no peak threshold": {"preset": "causal", "generate": {"peak_threshold": 0.0}},
     "causal, peak power 1": {"preset": "causal", "live": True, "generate": {"peak_power": 1.0}},
     "causal, amplitudes learned at the peaks": {"preset": "causal", "live": True, "learn": {"amplitude_rows": 1}},
 }

@@ -357,4 +357,5 @@ def network_scores(model, prepared):
     the performer's peaks."""
     parts = training.predictions_and_targets(model, prepared.pieces)
     pp, tp, pv, tv = (np.concatenate(x) for x in parts)
-    return {"auc": auc(pp, tp >= 0.5), "peak_r": corr(pp, tp), "reach_r": training.reach_correlation(pv, tv, tp)}
+    return {"auc": auc(pp, tp >= training.AT_PEAK), "peak_r": corr(pp, tp),
+            "reach_r": training.reach_correlation(pv, tv, tp)}

@@ -233,9 +233,9 @@ TEST(Generator, FlatPredictionRestsAtTheCentre) {
 }
 
 TEST(Generator, RateSamplingFollowsTheMassOfEachHump) {
-  // Plateaus of height 1 of one target peak's mass (2 dt fps frames) or two
-  // (next to each other), and a low hump of half a peak's mass; the rate
-  // rule gives 1, 2 and on average 0.5 candidates.
+  // Plateaus of height 1 that are 2 dt wide (one target peak each) or 4 dt
+  // plus a frame wide (two peaks next to each other), and a low hump of half
+  // a peak's mass; the rate rule gives 1, 2 and on average 0.5 candidates.
   const double fps = 60.0;
   const Eigen::Index n = 60 * 60;
   mg::HandGenerationJob job = make_synthetic(60.0).job;
@@ -249,12 +249,12 @@ TEST(Generator, RateSamplingFollowsTheMassOfEachHump) {
   std::vector<double> single, dbl, low;
   for (double t = 2.0; t < 56.0; t += 6.0) {
     const auto i = static_cast<Eigen::Index>(std::lround(t * fps));
-    c.peak.segment(i - 6, 12).setConstant(1.0);        // 12 frames = one peak (2 dt fps)
-    c.peak.segment(i + 114, 24).setConstant(1.0);      // two peaks' mass, 2 s later
-    c.peak.segment(i + 234, 12).setConstant(0.5);      // half a peak, 4 s later
-    single.push_back(t - 0.5 / fps);
-    dbl.push_back(t + 125.5 / fps);
-    low.push_back(t + 4.0 - 0.5 / fps);
+    c.peak.segment(i - 6, 13).setConstant(1.0);        // 13 frames = one peak (2 dt fps + 1)
+    c.peak.segment(i + 114, 26).setConstant(1.0);      // two peaks' mass, 2 s later
+    c.peak.segment(i + 234, 13).setConstant(0.5);      // half a peak, 4 s later
+    single.push_back(t);
+    dbl.push_back(t + 126.5 / fps);
+    low.push_back(t + 4.0);
   }
   job.params.peak_sampling = 1;
   job.params.speed = 0;
@@ -280,22 +280,23 @@ TEST(Generator, RateSamplingFollowsTheMassOfEachHump) {
   EXPECT_LE(mg::generate_hand(job).report.candidates, static_cast<int>(3 * single.size()));
 }
 
-TEST(Generator, RateSamplingKeepsEveryTargetPeakThatFallsBetweenFrames) {
+TEST(Generator, RateSamplingGivesOneCandidatePerTargetPeakAsTheAnalysisMarksIt) {
   // Target peaks as the motion analysis writes them (peak(t) = 1 on the
-  // frames within +-dt of each peak, 12 frames when the peak falls between
-  // two frames) give one candidate each, whatever the seed: each carries one
-  // peak's mass (target_peak_mass = 2 dt fps). With 2 dt fps + 1 as the mass
-  // one peak in 13 was lost.
+  // frames within +-dt of a peak on a frame: 13 at 0.1 s and 60 fps) give
+  // one candidate each, whatever the seed: each carries one peak's mass.
   const double fps = 60.0, dt = 0.1;
-  EXPECT_DOUBLE_EQ(mg::target_peak_mass(dt, fps), 12.0);
+  EXPECT_EQ(mg::target_peak_half_width(dt, fps), 6);
+  EXPECT_DOUBLE_EQ(mg::target_peak_mass(dt, fps), 13.0);
+  EXPECT_DOUBLE_EQ(mg::target_peak_mass(0.001, fps), 1.0);  // at least the peak's own frame
+  EXPECT_DOUBLE_EQ(mg::target_peak_mass(0.1, 25.0), 5.0);   // +-2.5 frames: 2 on each side
   mg::HandGenerationJob job = make_synthetic(60.0).job;
   auto& c = job.curves;
   c.peak.setZero();
   std::vector<double> peaks;
-  for (double t = 1.0 + 0.37 / fps; t < 58.0; t += 1.3) peaks.push_back(t);
+  for (Eigen::Index f = 61; f < 58 * 60; f += 78) peaks.push_back(static_cast<double>(f) / fps);
   for (Eigen::Index i = 0; i < c.peak.size(); ++i)
     for (double t : peaks)
-      if (std::abs(static_cast<double>(i) / fps - t) <= dt) c.peak[i] = 1.0;
+      if (std::abs(static_cast<double>(i) / fps - t) <= dt + 1e-9) c.peak[i] = 1.0;
   job.peak_dt_s = dt;
   job.params.peak_sampling = 1;
   job.limits.v_max = job.limits.a_max = 1e6;  // no trimming
@@ -304,7 +305,7 @@ TEST(Generator, RateSamplingKeepsEveryTargetPeakThatFallsBetweenFrames) {
     const auto out = mg::generate_hand(job);
     ASSERT_EQ(out.report.candidates, static_cast<int>(peaks.size())) << "seed " << job.params.seed;
     for (std::size_t q = 0; q < peaks.size(); ++q)
-      EXPECT_NEAR(out.peak_times_s[q], peaks[q], 1.0 / fps) << "seed " << job.params.seed;
+      EXPECT_NEAR(out.peak_times_s[q], peaks[q], 0.5 / fps) << "seed " << job.params.seed;
   }
 }
 
@@ -329,15 +330,15 @@ TEST(Generator, MeanAmplitudesPutEveryPeakAtTheMeanDistance) {
 }
 
 TEST(Generator, PeakPowerMovesCandidatesToTheConfidentHumpKeepingTheRate) {
-  // Two humps of one peak's mass each: one tall and narrow (1.0 over 12
-  // frames), one low and wide (0.25 over 48 frames). At power 1 both get one
+  // Two humps of one peak's mass each: one tall and narrow (1.0 over 13
+  // frames), one low and wide (0.25 over 52 frames). At power 1 both get one
   // candidate; at power 2 mass moves to the tall one (rescaled to the same
   // total, then clamped at 1): it keeps its one, the low one gets 0.4 on
   // average.
   mg::HandGenerationJob job = make_synthetic(20.0).job;
   job.curves.peak.setZero();
-  job.curves.peak.segment(294, 12).setConstant(1.0);   // around 5 s
-  job.curves.peak.segment(876, 48).setConstant(0.25);  // around 15 s
+  job.curves.peak.segment(294, 13).setConstant(1.0);   // around 5 s
+  job.curves.peak.segment(874, 52).setConstant(0.25);  // around 15 s
   job.params.peak_sampling = 1;
   job.limits.v_max = job.limits.a_max = 1e6;
   auto count = [&](double power) {
@@ -352,52 +353,62 @@ TEST(Generator, PeakPowerMovesCandidatesToTheConfidentHumpKeepingTheRate) {
   const auto [tall1, low1] = count(1.0);
   EXPECT_NEAR(tall1, 1.0, 1e-9);
   EXPECT_NEAR(low1, 1.0, 1e-9);
-  // Power 2: masses 12 and 48/16 = 3, scaled by 24 / 15 = 1.6 and clamped
-  // at 1: the tall hump keeps 12 (e = 1), the low one 4.8 (e = 0.4).
+  // Power 2: masses 13 and 52/16 = 3.25, scaled by 26 / 16.25 = 1.6 and clamped
+  // at 1: the tall hump keeps 13 (e = 1), the low one 5.2 (e = 0.4).
   const auto [tall2, low2] = count(2.0);
   EXPECT_NEAR(tall2, 1.0, 1e-9);
   EXPECT_NEAR(low2, 0.4, 0.12);
 }
 
 TEST(Generator, PeakThresholdRampsTheCurveBeforeTheRateRule) {
-  // Plateaus of one target peak's mass (12 frames) at heights 0.15, 0.3 and
-  // 0.5. Threshold 0.3 (ramp 0.2 .. 0.4, power 1): the first never gives a
-  // candidate, the second on average half the time, the last always; with
-  // no threshold each on average its height.
+  // Plateaus of one target peak's mass (13 frames) at heights 0.15, 0.3,
+  // 0.35 and 0.5. Threshold 0.3 (ramp 0.2 .. 0.4, power 1): the first never
+  // gives a candidate, the second on average half the time, the third three
+  // times in four, the last always; with no threshold each on average its
+  // height. At power 2 the ramp comes first: the 0.5 plateaus keep theirs.
   mg::HandGenerationJob job = make_synthetic(60.0).job;
   auto& c = job.curves;
   c.peak.setZero();
-  const double heights[3] = {0.15, 0.3, 0.5};
-  std::vector<double> at[3];
-  for (double t = 2.0; t < 56.0; t += 3.0) {
-    const int k = static_cast<int>(at[0].size() + at[1].size() + at[2].size()) % 3;
-    c.peak.segment(static_cast<Eigen::Index>(std::lround(t * 60.0)) - 6, 12).setConstant(heights[k]);
-    at[k].push_back(t - 0.5 / 60.0);
+  const double heights[4] = {0.15, 0.3, 0.35, 0.5};
+  std::vector<double> at[4];
+  for (double t = 2.0; t < 57.0; t += 2.0) {  // 28 plateaus, 7 of each height
+    const int k = static_cast<int>(at[0].size() + at[1].size() + at[2].size() + at[3].size()) % 4;
+    c.peak.segment(static_cast<Eigen::Index>(std::lround(t * 60.0)) - 6, 13).setConstant(heights[k]);
+    at[k].push_back(t);
   }
   job.params.peak_sampling = 1;
   job.params.peak_power = 1.0;
   job.limits.v_max = job.limits.a_max = 1e6;  // no trimming
-  auto mean_counts = [&](double threshold) {
+  auto mean_counts = [&](double threshold, double power) {
     job.params.peak_threshold = threshold;
-    std::array<double, 3> n{0, 0, 0};
+    job.params.peak_power = power;
+    std::array<double, 4> n{0, 0, 0, 0};
     const int seeds = 200;
     for (int s = 0; s < seeds; ++s) {
       job.params.seed = 900 + static_cast<std::uint64_t>(s);
       for (double t : mg::generate_hand(job).peak_times_s)
-        for (int k = 0; k < 3; ++k)
+        for (int k = 0; k < 4; ++k)
           for (double x : at[k]) n[static_cast<std::size_t>(k)] += std::abs(t - x) <= 1.0 / 60.0;
     }
-    for (int k = 0; k < 3; ++k) n[static_cast<std::size_t>(k)] /= seeds * static_cast<double>(at[k].size());
+    for (int k = 0; k < 4; ++k) n[static_cast<std::size_t>(k)] /= seeds * static_cast<double>(at[k].size());
     return n;
   };
-  const auto ramped = mean_counts(0.3);
+  const auto ramped = mean_counts(0.3, 1.0);
   EXPECT_EQ(ramped[0], 0.0);
   EXPECT_NEAR(ramped[1], 0.5, 0.05);
-  EXPECT_EQ(ramped[2], 1.0);
+  EXPECT_NEAR(ramped[2], 0.75, 0.05);
+  EXPECT_EQ(ramped[3], 1.0);
   for (double none : {0.0, -1.0}) {  // 0 none, -1 unresolved: none
-    const auto plain = mean_counts(none);
-    for (int k = 0; k < 3; ++k) EXPECT_NEAR(plain[static_cast<std::size_t>(k)], heights[k], 0.05) << none;
+    const auto plain = mean_counts(none, 1.0);
+    for (int k = 0; k < 4; ++k) EXPECT_NEAR(plain[static_cast<std::size_t>(k)], heights[k], 0.05) << none;
   }
+  // Power 2 after the ramp: squares 0, 0.25, 0.5625, 1 rescaled to the ramped
+  // mass (2.25 / 1.8125) and clamped: 0, 0.31, 0.70, 1.
+  const auto sharpened = mean_counts(0.3, 2.0);
+  EXPECT_EQ(sharpened[0], 0.0);
+  EXPECT_NEAR(sharpened[1], 0.25 * 2.25 / 1.8125, 0.05);
+  EXPECT_NEAR(sharpened[2], 0.5625 * 2.25 / 1.8125, 0.05);
+  EXPECT_EQ(sharpened[3], 1.0);
 }
 
 TEST(Generator, ValidateNamesTheField) {
@@ -440,7 +451,7 @@ TEST(Generator, ValidateNamesTheField) {
     j.params.trim_profile = bad;
     expect_field(j, "GenerateParams.trim_profile");
   }
-  for (double bad : {-0.5, 1.0, std::nan("")}) {
+  for (double bad : {-0.5, 0.05, 1.0, std::nan("")}) {  // 0.05: the ramp would lift p = 0
     j = s.job;
     j.params.peak_threshold = bad;
     expect_field(j, "GenerateParams.peak_threshold");

@@ -177,13 +177,13 @@ TEST(LiveHand, AppendingNeverChangesAnEarlierFrameAndTheNextFrameIsDetermined) {
 
 TEST(LiveHand, CandidatesExpectedCountFollowsThePredictedMass) {
   // A constant peak(t) = c carries a mass of c^power per frame; one peak's
-  // mass is w = 2 peak_dt_s fps frames, so about mass / w candidates.
+  // mass is w = 2 peak_dt_s fps + 1 frames, so about mass / w candidates.
   const Eigen::Index n = 60 * 600;  // ten minutes
   for (double c : {0.2, 0.6, 1.0}) {
     for (double power : {1.0, 2.0}) {
       double sum = 0.0;
       const int seeds = 12;
-      const double w = 2.0 * 0.1 * 60.0;
+      const double w = 2.0 * 0.1 * 60.0 + 1.0;
       const double expected = static_cast<double>(n) * std::pow(c, power) / w;
       for (int seed = 1; seed <= seeds; ++seed) {
         mg::LiveHandSetup s = hand_setup(static_cast<std::uint64_t>(seed));

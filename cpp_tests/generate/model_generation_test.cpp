@@ -52,25 +52,27 @@ TEST(PredictedCurves, EveryFrameModelGivesTheNetworksOutputs) {
   EXPECT_EQ(p.mu_v, raw.mu_v);
 }
 
-TEST(PredictedCurves, OnsetModelHoldsEachGroupsOutputWithinPeakDtOfItsOnsetAndIsZeroElsewhere) {
+TEST(PredictedCurves, OnsetModelHoldsEachGroupsOutputAroundItsFrameAndIsZeroElsewhere) {
   const learn::Model m = random_model(1);
   const music::Features f = made_up_features();
   ASSERT_EQ(f.onset_groups_s, (std::vector<double>{0.5, 0.62, 1.3, 2.0}));
   const learn::Prediction raw = m.predict(0, f.spatial, f.temporal);
   const learn::Prediction p = predicted_curves(m, 0, f);
-  // Worked out frame by frame: group g's value is the network at frame
-  // round(20 onset_g); a frame within 0.1 s of several takes the largest.
+  // Worked out frame by frame: group g's value is the network at its frame
+  // f_g = round(20 onset_g), held on f_g - 2 .. f_g + 2 (0.1 s at 20 fps: as
+  // the targets mark a peak on a frame, also for 0.62 s, between frames 12
+  // and 13); a frame near several takes the largest.
   int zeros = 0, held = 0;
   for (Eigen::Index i = 0; i < f.frames(); ++i) {
-    const double t = static_cast<double>(i) / 20.0;
     double expected = 0.0;
-    for (const double on : f.onset_groups_s)
-      if (std::abs(t - on) <= 0.1 + 1e-9)
-        expected = std::max(expected, raw.peak(static_cast<Eigen::Index>(std::lround(on * 20.0))));
+    for (const double on : f.onset_groups_s) {
+      const auto own = static_cast<Eigen::Index>(std::lround(on * 20.0));
+      if (std::abs(i - own) <= 2) expected = std::max(expected, raw.peak(own));
+    }
     EXPECT_DOUBLE_EQ(p.peak(i), expected) << "frame " << i;
     (expected == 0.0 ? zeros : held) += 1;
   }
-  EXPECT_EQ(held, 5 + 4 + 5 + 5 - 2);  // 0.4..0.6, 0.52..0.72 (two shared), 1.2..1.4, 1.9..2.1
+  EXPECT_EQ(held, 5 + 5 + 5 + 5 - 3);  // frames 8..12, 10..14 (three shared), 24..28, 38..42
   EXPECT_GT(zeros, 0);
   EXPECT_EQ(p.mu_m, raw.mu_m);
   EXPECT_EQ(p.sigma_v, raw.sigma_v);

@@ -41,6 +41,8 @@ void bind_quartic(py::module_& m) {
         "Shortest duration (s) of one segment of rise `amplitude` (m) within v_max (m/s) and "
         "a_max (m/s^2), times the speed factor s (SPEC 5 step 2); profile 0 the thesis's "
         "quartic, 1 a half-cosine ease (GenerateParams.trim_profile).");
+  m.def("target_peak_half_width", &generate::target_peak_half_width, py::arg("peak_dt_s"), py::arg("fps"),
+        "Frames on each side of a peak's frame that a target peak(t) marks (generator.h).");
 
   m.def(
       "quartic_curve",

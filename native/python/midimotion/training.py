@@ -20,15 +20,18 @@ per-piece normalisation of music/features.h and weight decay, and trains
 the peak model at the music's onset groups only (``LearnParams.
 peak_rows`` 1: whether the performer peaks at each group, its peak(t) then
 held around each onset, generate/model_generation.h) as boosted regression
-trees instead of the temporal network (``peak_model`` 1, learn/trees.h); a model
-trained with it also generates differently (generate/generator.h: candidate
-peaks that follow the predicted rate on the sharpened peak(t), amplitudes at
-the predicted means, peaks out of the frontal plane as the examples', each
+trees instead of the temporal network (``peak_model`` 1, learn/trees.h), and
+the spatial network at the frames of the performer's peaks only
+(``amplitude_rows`` 1); a model trained with it also generates differently
+(generate/generator.h: candidate peaks that follow the predicted rate on
+peak(t) through a threshold's ramp and sharpened (``GenerateParams.
+peak_threshold``, ``peak_power``), amplitudes at the predicted means, peaks out of the frontal plane as the examples', each
 hand swinging through its centre between the two ends of its axis, and
 trimming by a smooth ease's limits). Each step won on the fidelity benchmark
 (bench/fidelity, where their gains are listed). ``causal`` is ``fidelity``
 (with the temporal network of the thesis on every frame, since live there
-is no whole file to find the onsets in) with every music input taken from the music heard up to each frame only
+is no whole file to find the onsets in, and its spatial network on every
+frame, which measured the same live) with every music input taken from the music heard up to each frame only
 (``MusicParams.causal``, music/causal_features.h), so a model trained with it
 sees in training the inputs it gets live (``midimotion.live``); it generates
 as ``fidelity`` does.
@@ -334,11 +337,18 @@ def _corr(a, b):
     return float(np.corrcoef(a, b)[0, 1])
 
 
+# A frame at a performer's peak: its target peak(t) (the fraction of takes
+# with a peak within +-dt) is at least this (the AUC's labels, the reach
+# correlation's frames, learn.amplitude_rows' rows).
+AT_PEAK = 0.5
+
+
 def reach_correlation(pv, tv, tp):
-    """Correlation of predicted and target sqrt(mu_v) on the frames whose
-    target peak(t) is at least one half: generation reads the amplitudes at
-    its peaks only (and learn.amplitude_rows 1 fits them only there)."""
-    at = np.asarray(tp) >= 0.5
+    """Correlation of predicted and target sqrt(mu_v) on the frames at the
+    performer's peaks (target peak(t) >= AT_PEAK): generation reads the
+    amplitudes at its peaks only (and learn.amplitude_rows 1 fits them only
+    there)."""
+    at = np.asarray(tp) >= AT_PEAK
     return _corr(np.asarray(pv)[at], np.asarray(tv)[at])
 
 
@@ -382,10 +392,10 @@ def held_out(prepared, progress=None):
 
     Returns a dict: folds, peak_auc (predicted peak(t) ranks the frames near
     the performer's peaks above the others: 0.5 chance, 1 perfect),
-    peak_r and reach_r (correlations of peak(t), and of sqrt(mu_v), the
-    oscillation size, at the frames of the performer's peaks, with the
-    targets), rate (predicted over actual peak
-    mass), ``peaks_text``/``reach_text`` in words and ``warnings``.
+    peak_r (correlation of peak(t) with its target over every valid frame),
+    reach_r (correlation of sqrt(mu_v), the oscillation size, with its target
+    over the frames whose target peak(t) is at least 1/2, where generation
+    reads it), rate (predicted over actual peak mass), ``peaks_text``/``reach_text`` in words and ``warnings``.
     progress(step, total, error) -> bool as for training (steps of all folds)."""
     folds = _folds(prepared)
     per = 4 * int(prepared.learn.max_iterations)
@@ -411,7 +421,7 @@ def held_out(prepared, progress=None):
         out["warnings"].append("No held-out frames could be scored (check takes and trims).")
         return out
     pp, tp, pv, tv = (np.concatenate(x) for x in (pp, tp, pv, tv))
-    out.update(peak_auc=_auc(pp, tp >= 0.5), peak_r=_corr(pp, tp), reach_r=reach_correlation(pv, tv, tp),
+    out.update(peak_auc=_auc(pp, tp >= AT_PEAK), peak_r=_corr(pp, tp), reach_r=reach_correlation(pv, tv, tp),
                rate=float(pp.sum() / tp.sum()) if tp.sum() > 0 else float("nan"))
     auc, rr = out["peak_auc"], out["reach_r"]
     out["peaks_text"] = _words(auc if auc == auc else 0.5, PEAK_WORDS)

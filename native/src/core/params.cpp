@@ -145,8 +145,9 @@ void GenerateParams::validate() const {
     throw_invalid_argument(s, "amplitude_sampling", "must be -1 (as the model), 0 (thesis) or 1 (means)");
   if (!(peak_power == 0.0 || (peak_power >= 1.0 && peak_power <= 16.0)))
     throw_invalid_argument(s, "peak_power", "must be 0 (as the model) or in [1, 16]");
-  if (!(peak_threshold == -1.0 || (peak_threshold >= 0.0 && peak_threshold < 1.0)))
-    throw_invalid_argument(s, "peak_threshold", "must be -1 (as the model) or in [0, 1)");
+  if (!(peak_threshold == -1.0 || peak_threshold == 0.0 ||
+        (peak_threshold >= kPeakRampHalfWidth && peak_threshold < 1.0)))
+    throw_invalid_argument(s, "peak_threshold", "must be -1 (as the model), 0 (none) or in [0.1, 1)");
   if (depth < -1 || depth > 1)
     throw_invalid_argument(s, "depth", "must be -1 (as the model), 0 (frontal plane) or 1 (the examples')");
   if (swing < -1 || swing > 1)

@@ -103,7 +103,7 @@ double draw_time(const core::Vector& p, double fps, const Hump& h, core::Rng& rn
 core::Vector sharpen(const core::Vector& p, double power, double threshold) {
   core::Vector c = p.cwiseMax(0.0).cwiseMin(1.0);
   if (threshold > 0.0)
-    c = ((c.array() - threshold) / (2.0 * kPeakRampHalfWidth) + 0.5).cwiseMax(0.0).cwiseMin(1.0).matrix();
+    c = ((c.array() - threshold) / (2.0 * core::kPeakRampHalfWidth) + 0.5).cwiseMax(0.0).cwiseMin(1.0).matrix();
   if (!(power > 1.0)) return c;
   const double mass = c.sum();
   core::Vector s = c.array().pow(power).matrix();
@@ -143,7 +143,13 @@ std::uint64_t hand_stream_seed(std::uint64_t seed, int hand) {
   return seed ^ (0x9E3779B97F4A7C15ULL * static_cast<std::uint64_t>(hand + 1));
 }
 
-double target_peak_mass(double peak_dt_s, double fps) { return 2.0 * peak_dt_s * fps; }
+Eigen::Index target_peak_half_width(double peak_dt_s, double fps) {
+  return static_cast<Eigen::Index>(std::floor(peak_dt_s * fps + 1e-9));
+}
+
+double target_peak_mass(double peak_dt_s, double fps) {
+  return 2.0 * static_cast<double>(target_peak_half_width(peak_dt_s, fps)) + 1.0;
+}
 
 namespace {
 

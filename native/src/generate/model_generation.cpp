@@ -49,7 +49,8 @@ learn::Prediction predicted_curves(const learn::Model& model, int hand, const mu
   learn::Prediction p = model.predict(hand, features.spatial, features.temporal);
   if (model.learn.peak_rows != 1) return p;
   const Eigen::Index n = features.frames();
-  const double fps = features.fps, dt = model.motion.peak_dt_s + 1e-9;
+  const double fps = features.fps;
+  const Eigen::Index half = target_peak_half_width(model.motion.peak_dt_s, fps);
   // The peak model's output at each onset frame (with learn.peak_context 1,
   // its second stage, which needs all of them at once).
   const std::vector<Eigen::Index> frames = learn::onset_frames(features.onset_groups_s, fps, n);
@@ -66,9 +67,7 @@ learn::Prediction predicted_curves(const learn::Model& model, int hand, const mu
     if (at.empty()) continue;
     const Eigen::Index own = at.front();
     const double pg = at_frame(own);
-    const auto lo = std::min(own, static_cast<Eigen::Index>(std::max(0.0, std::ceil((on - dt) * fps))));
-    const auto hi =
-        std::max(own, static_cast<Eigen::Index>(std::min(static_cast<double>(n - 1), std::floor((on + dt) * fps))));
+    const Eigen::Index lo = std::max<Eigen::Index>(0, own - half), hi = std::min(n - 1, own + half);
     for (Eigen::Index i = lo; i <= hi; ++i) peak(i) = std::max(peak(i), pg);
   }
   p.peak = peak;

@@ -131,13 +131,16 @@ void onset_rows(int h, const std::vector<PieceData>& pieces, bool onset_peak, co
   }
 }
 
-// Under learn.amplitude_rows 1, keeps the rows of xs and y whose target
-// peak(t) is at least one half (a performer's peak within +-dt in most
-// takes); keeps every row when none is.
+// A frame at a performer's peak: target peak(t) (the fraction of takes with
+// a peak within +-dt) at least this.
+constexpr double kAtPeak = 0.5;
+
+// Under learn.amplitude_rows 1, keeps the rows of xs and y at a performer's
+// peak (kAtPeak); keeps every row when none is.
 void keep_peak_rows(core::RowMatrix& xs, core::RowMatrix& y) {
   std::vector<Eigen::Index> keep;
   for (Eigen::Index r = 0; r < y.rows(); ++r)
-    if (y(r, kPeak) >= 0.5) keep.push_back(r);
+    if (y(r, kPeak) >= kAtPeak) keep.push_back(r);
   if (keep.empty()) return;
   const auto n = static_cast<Eigen::Index>(keep.size());
   core::RowMatrix x2(n, xs.cols()), y2(n, y.cols());
@@ -150,7 +153,9 @@ void keep_peak_rows(core::RowMatrix& xs, core::RowMatrix& y) {
 }
 
 // Adds the two jobs of hand h (temporal, then spatial) trained on its `rows`
-// valid frames, and fills the hand's standardisations and target scales.
+// valid frames (the temporal job on its onset frames under peak_rows 1, the
+// spatial job on those at a peak under amplitude_rows 1), and fills the
+// hand's standardisations and target scales.
 void add_hand_jobs(int h, long rows, const std::vector<PieceData>& pieces, const core::MusicParams& music,
                    const core::LearnParams& learn, HandModel& hm, HandReport& hr, std::vector<Job>& jobs) {
   core::RowMatrix xs(rows, spatial_inputs(music)), xt(rows, temporal_inputs(music)), y(rows, 5);

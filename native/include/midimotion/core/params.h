@@ -156,10 +156,11 @@ struct LearnParams {
   // 0 every valid frame (the thesis); 1 the valid frames whose target
   // peak(t) is at least 1/2, i.e. within +-MotionParams::peak_dt_s of a
   // peak of most takes, every valid frame when there is none [D, issue
-  // 10]. Generation reads the amplitudes at its peaks only; between peaks
-  // the targets are interpolations of the neighbouring peaks' values, which
-  // the network otherwise spends its fit on. Its standardisation and target
-  // scales come from the same rows. A model file without the field: 0.
+  // 10]. Generation reads the amplitudes at its peaks only; elsewhere the
+  // targets are the window moments of dist between and across peaks (SPEC
+  // 2, motion/analysis.h), which the network otherwise spends its fit on.
+  // Its standardisation and target scales come from the same rows. A model
+  // file without the field: 0.
   int amplitude_rows = 0;
   int tree_rounds = 200;         // trees; 1..100000
   int tree_depth = 3;            // levels of splits per tree; 1..16
@@ -200,6 +201,11 @@ double speed_factor(Speed s);          // 1, 1.5, 2.5, 4
 const char* speed_name(Speed s);       // "fast", "medium", "slow", "very_slow"
 Speed speed_from_name(const std::string& name);  // throws kInvalidArgument
 
+// Half the width of GenerateParams::peak_threshold's ramp, peak(t) units
+// [D, issue 10]: the draws between tau - 0.1 and tau + 0.1 keep variations
+// different where the prediction is unsure.
+inline constexpr double kPeakRampHalfWidth = 0.1;
+
 // Generation, SPEC 5.
 struct GenerateParams {
   double fps = 60.0;               // output frame rate; (0, kMaxFrameRate] (limits.h)
@@ -225,12 +231,13 @@ struct GenerateParams {
   // peaks where the prediction is confident. 0 = as the model's preset (2
   // for fidelity, 1 otherwise); else >= 1.
   double peak_power = 0.0;
-  // Rate sampling only (generator.h step 1): with a threshold tau in (0, 1)
-  // each frame's peak(t) p becomes clamp((p - tau) / 0.2 + 1/2, 0, 1)
-  // before peak_power: a peak wherever the prediction is above tau + 0.1, a
-  // draw between tau - 0.1 and tau + 0.1, none below. 0 = none (the curve as
-  // predicted); -1 = as the model's preset (0.3 for fidelity and causal, 0
-  // otherwise); else in [0, 1).
+  // Rate sampling only (generator.h step 1): with a threshold tau each
+  // frame's peak(t) p becomes clamp((p - tau) / (2 h) + 1/2, 0, 1) before
+  // peak_power, h = kPeakRampHalfWidth (0.1): a peak wherever the prediction
+  // is above tau + h, a draw between tau - h and tau + h, none below. 0 =
+  // none (the curve as predicted); -1 = as the model's preset (0.3 for
+  // fidelity and causal, 0 otherwise); else in [h, 1), so that a frame
+  // without a prediction (p = 0) stays 0.
   double peak_threshold = -1.0;
   // Peaks out of the frontal plane (generator.h step 5): 0 thesis (z = 0,
   // the frontal plane), 1 each peak's elevation drawn from the examples'

@@ -16,10 +16,8 @@
 //     (peak_sampling 0, the thesis's rule). With peak_sampling 1 (rate)
 //     [D, issue 10]: a target peak(t) is 1 within +-peak_dt_s of each of a
 //     take's peaks, so one peak carries a mass of
-//     w = 2 peak_dt_s fps frames of peak(t) on average (target_peak_mass;
-//     2 peak_dt_s fps + 1 before, the count of a peak that falls on a
-//     frame, which lost one candidate in 13 of the target peaks off the
-//     frame grid: bench/fidelity README); a hump of mass M holds
+//     w = target_peak_mass frames of peak(t) (2 peak_dt_s fps + 1 when
+//     peak_dt_s fps is whole); a hump of mass M holds
 //     e = M / w peaks on average, and gets floor(e) candidates plus one more
 //     with probability e - floor(e), at the (j + 1/2) / k quantiles of its
 //     mass (k candidates; one candidate sits at the hump's median). The
@@ -27,14 +25,16 @@
 //     where the mass is rather than a random draw across the hump. The
 //     candidate's probability (for trimming) is min(1, e). Before that the
 //     curve (clamped to [0, 1]) goes through the ramp of peak_threshold tau
-//     when tau > 0, clamp((p - tau) / (2 kPeakRampHalfWidth) + 1/2, 0, 1)
+//     when tau > 0, clamp((p - tau) / (2 core::kPeakRampHalfWidth) + 1/2, 0, 1)
 //     [D, issue 10: on unseen music the peak trees' outputs at the
 //     performer's peaks are well below 1; model_generation.h,
 //     kFidelityPeakThreshold], then is raised to peak_power and rescaled to its
-//     own total mass (then clamped to 1): the predicted rate is kept, and the
-//     peaks move to where the prediction is confident (on unseen music the
-//     networks' peak(t) has a broad floor that would otherwise spread them;
-//     power 2 won on the fidelity benchmark).
+//     own total mass (then clamped to 1): the rate of the curve it is given
+//     is kept (the ramp itself raises it where p > tau), and the peaks move
+//     to where the prediction is confident (on unseen music the networks'
+//     peak(t) has a broad floor that would otherwise spread them; power 2
+//     won on the fidelity benchmark before the threshold, and with it power
+//     1 does as well, 0.88 / 0.87).
 //  2. Trimming: a pair of candidates is too close when they are less than
 //     2 T_seg apart, T_seg = max(16/9 A / v_max, sqrt(12 A / a_max)) * s with
 //     A = 2 sqrt(max mu_v at the two times) [D: SPEC's T_min bounds ONE
@@ -56,8 +56,9 @@
 //     swing 1 a segment's rise is m + sqrt(v) (peak to centre), not A;
 //     trimming keeps A, and the bound is measured instead: on the fidelity
 //     benchmark, at the medium speed, the generated motion's 99th
-//     percentiles of speed and acceleration were at most 0.80 and 0.86 of
-//     the performer's limits on every piece (bench/fidelity --limits).
+//     percentiles of speed and acceleration were at most 0.94 and 1.00 of
+//     the performer's limits on every piece (bench/fidelity --limits; 0.80
+//     and 0.86 before the peak threshold, which keeps more peaks).
 //  3. At each kept peak: m ~ N(mu_m, sigma_m^2), m > 0 and v ~ N(mu_v,
 //     sigma_v^2), v > 0 (resampled; after 64 tries the mean, floored at 0),
 //     dist = m + sqrt(v). With amplitude_sampling 1 (means) [D, issue 10]:
@@ -193,16 +194,15 @@ struct HandMotion {
 // The random stream of one hand: the same (seed, hand) gives the same motion.
 std::uint64_t hand_stream_seed(std::uint64_t seed, int hand);
 
+// The frames on each side of a peak's frame that a target peak(t) marks:
+// floor(peak_dt_s fps + 1e-9), the frames within +-peak_dt_s of a peak on a
+// frame, as the motion analysis marks them (motion/analysis.cpp,
+// peak_hits; 6 at 0.1 s and 60 fps). predicted_curves (model_generation.h)
+// holds each onset group's output over as many [D, issue 10].
+Eigen::Index target_peak_half_width(double peak_dt_s, double fps);
 // The mass (frames x height) of one target peak of height 1 in peak(t):
-// 2 peak_dt_s fps, the mean count of frames within +-peak_dt_s of a time
-// that falls anywhere between two frames (12 or 13 frames at 0.1 s and 60
-// fps; 13 only when the time falls on a frame) [D, issue 10].
+// 2 target_peak_half_width + 1 frames (13 at 0.1 s and 60 fps), at least 1.
 double target_peak_mass(double peak_dt_s, double fps);
-
-// Half the width of peak_threshold's ramp (generator.h step 1), peak(t)
-// units [D]: the draws between tau - 0.1 and tau + 0.1 keep variations
-// different where the prediction is unsure.
-inline constexpr double kPeakRampHalfWidth = 0.1;
 
 // The half-cosine ease's factors (trim_profile 1): peak |velocity| = pi/2
 // |D| / T and peak |acceleration| = pi^2/2 |D| / T^2.

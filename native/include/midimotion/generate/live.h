@@ -13,10 +13,10 @@
 // Decisions [D]:
 //  1. Candidates by integrate-and-fire on the predicted rate: q =
 //     clamp(peak, 0, 1)^peak_power (no rescaling to the curve's total mass:
-//     the future is unknown; peak_threshold is not used: it was measured on
+//     the future is unknown; peak_threshold is not used: it was chosen on
 //     the whole-file peak trees, which live mode has not); an accumulator A += q per frame; a candidate
 //     fires when A >= threshold, then A -= threshold. threshold = w u with
-//     w = target_peak_mass (one target peak's mass, generator.h step 1)
+//     w = target_peak_mass (one target peak's mass, generator.h)
 //     and u ~ U(0.5, 1.5) from the hand's stream, drawn at the start (that
 //     first threshold halved, as the offline median candidate) and after
 //     each fire. The expected count follows the predicted mass (about
@@ -125,8 +125,9 @@ struct LiveHandSetup {
   // params.fps is the frame rate of the outputs and of the predictions.
   // peak_sampling is not used ([D] 1); amplitude_sampling 1 = means, else
   // draws; peak_power <= 1 (0 unresolved) = 1; depth 1 = elevation, else flat;
-  // swing 1 = alternate ends, else one side; trim_profile is not used ([D]
-  // 6) (params_for_preset resolves them for a model).
+  // swing 1 = alternate ends, else one side; trim_profile ([D] 6) and
+  // peak_threshold ([D] 1) are not used (params_for_preset resolves them for
+  // a model).
   core::GenerateParams params;
   double peak_dt_s = 0.1;  // dt of the peak(t) targets (MotionParams), s; > 0
 

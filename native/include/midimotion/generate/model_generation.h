@@ -56,18 +56,25 @@ core::GenerateParams params_for_preset(const core::GenerateParams& params, int p
 // the performer's base rate: groups where the performer peaks get 0.4 to
 // 0.8 rather than 1, so drawing each by its probability (even sharpened by
 // peak_power) left out many of them and put peaks where the performer has
-// none. On the fidelity benchmark a threshold anywhere from 0.25 to 0.45
-// did better than none, 0.3 best (bench/fidelity/README.md).
+// none. On the fidelity benchmark a threshold anywhere from 0.2 to 0.45
+// did better than none, 0.3 best (bench/fidelity/README.md). A causal model
+// (preset 2) generates offline as fidelity does, this included, though its
+// per-frame network gains nothing from it there (peak F1 0.17 -> 0.14,
+// reach 0.18 either way); Live Dance does not use it.
 inline constexpr double kFidelityPeakThreshold = 0.3;
 
 // What `model` predicts for hand h (0 left, 1 right) on the features' frames:
 // learn::Model::predict, except that a model trained with LearnParams::
 // peak_rows 1 predicts peak(t) at the onset groups only [D, issue 10]: the
 // peak model's output p_g at group g's frame (learn::onset_frames of
-// Features::onset_groups_s) holds within onset_g +- the model's
-// MotionParams::peak_dt_s (and always on that frame, however small dt), as a
-// target peak(t) holds around a performer's peak; where groups overlap the
-// larger p_g, elsewhere 0. The hand must be trained.
+// Features::onset_groups_s) holds on that frame and on the
+// target_peak_half_width(MotionParams::peak_dt_s, fps) frames on each side
+// of it (generator.h; none with a dt under one frame), as a target peak(t)
+// holds around a performer's peak on a frame, so that each group carries one
+// target peak's mass whatever the onset's place between two frames (held
+// over the frames within +-dt of the onset time instead, an onset between
+// two frames got 12 frames at 0.1 s and 60 fps, one on a frame 13); where
+// groups overlap the larger p_g, elsewhere 0. The hand must be trained.
 learn::Prediction predicted_curves(const learn::Model& model, int hand, const music::Features& features);
 
 // frames = -1 covers the features. The model's hands that were not trained
