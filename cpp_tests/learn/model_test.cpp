@@ -184,6 +184,23 @@ std::vector<PieceData> pieces_with_onsets() {
   return pieces;
 }
 
+// `pieces` with only the usable frames where keep(hand targets, frame) holds
+// still usable; rows[h] counts them per hand.
+std::vector<PieceData> usable_only_where(const std::vector<PieceData>& pieces,
+                                         const std::function<bool(const HandTargetData&, Eigen::Index)>& keep,
+                                         std::array<long, 2>& rows) {
+  auto out = pieces;
+  for (auto& pd : out)
+    for (int h = 0; h < 2; ++h) {
+      HandTargetData& ht = h == 0 ? pd.left : pd.right;
+      for (Eigen::Index i = 0; i < static_cast<Eigen::Index>(ht.valid.size()); ++i) {
+        ht.valid[i] = ht.valid[i] && keep(ht, i);
+        rows[h] += ht.valid[i];
+      }
+    }
+  return out;
+}
+
 TEST(Train, PeakRowsOneTrainsTheTemporalNetworkOnTheUsableOnsetFramesOnly) {
   const auto pieces = pieces_with_onsets();
   core::LearnParams lp = quick();
@@ -191,16 +208,9 @@ TEST(Train, PeakRowsOneTrainsTheTemporalNetworkOnTheUsableOnsetFramesOnly) {
   const Model onsets = train(pieces, made_up_stats(), {}, {}, lp);
   // The reference: every-frame training on examples whose only usable frames
   // are the usable onset frames gives the same temporal network, bit for bit.
-  auto reduced = pieces;
   std::array<long, 2> rows{0, 0};
-  for (auto& pd : reduced)
-    for (int h = 0; h < 2; ++h) {
-      HandTargetData& ht = h == 0 ? pd.left : pd.right;
-      for (Eigen::Index i = 0; i < static_cast<Eigen::Index>(ht.valid.size()); ++i) {
-        ht.valid[i] = ht.valid[i] && i % 7 == 0;
-        rows[h] += ht.valid[i];
-      }
-    }
+  const auto reduced =
+      usable_only_where(pieces, [](const HandTargetData&, Eigen::Index i) { return i % 7 == 0; }, rows);
   const Model reference = train(reduced, made_up_stats(), {}, {}, quick());
   const Model every_frame = train(pieces, made_up_stats(), {}, {}, quick());
   for (int h = 0; h < 2; ++h) {
@@ -226,16 +236,9 @@ TEST(Train, AmplitudeRowsOneTrainsTheSpatialNetworkOnThePeakFramesOnly) {
   // The reference: every-frame training on examples whose only usable frames
   // are those with target peak(t) >= 1/2 gives the same spatial network,
   // standardisation and target scales, bit for bit.
-  auto reduced = pieces;
   std::array<long, 2> rows{0, 0};
-  for (auto& pd : reduced)
-    for (int h = 0; h < 2; ++h) {
-      HandTargetData& ht = h == 0 ? pd.left : pd.right;
-      for (Eigen::Index i = 0; i < static_cast<Eigen::Index>(ht.valid.size()); ++i) {
-        ht.valid[i] = ht.valid[i] && ht.targets(i, kPeak) >= 0.5;
-        rows[h] += ht.valid[i];
-      }
-    }
+  const auto reduced = usable_only_where(
+      pieces, [](const HandTargetData& ht, Eigen::Index i) { return ht.targets(i, kPeak) >= 0.5; }, rows);
   ASSERT_GT(rows[0], 20);
   ASSERT_LT(rows[0], 570 / 4);
   const Model reference = train(reduced, made_up_stats(), {}, {}, quick());
