@@ -25,16 +25,18 @@ the spatial network at the frames of the performer's peaks only
 (``amplitude_rows`` 1); a model trained with it also generates differently
 (generate/generator.h: candidate peaks that follow the predicted rate on
 peak(t) through a threshold's ramp and sharpened (``GenerateParams.
-peak_threshold``, ``peak_power``), amplitudes at the predicted means, peaks out of the frontal plane as the examples', each
-hand swinging through its centre between the two ends of its axis, and
-trimming by a smooth ease's limits). Each step won on the fidelity benchmark
+peak_threshold``, ``peak_power``), amplitudes at the predicted means, peaks
+out of the frontal plane as the examples', each hand swinging through its
+centre between the two ends of its axis, and trimming by a smooth ease's
+limits). Each step won on the fidelity benchmark
 (bench/fidelity, where their gains are listed). ``causal`` is ``fidelity``
 (with the temporal network of the thesis on every frame, since live there
 is no whole file to find the onsets in, and its spatial network on every
-frame, which measured the same live) with every music input taken from the music heard up to each frame only
-(``MusicParams.causal``, music/causal_features.h), so a model trained with it
-sees in training the inputs it gets live (``midimotion.live``); it generates
-as ``fidelity`` does.
+frame, which measured the same live) with every music input taken from the
+music heard up to each frame only (``MusicParams.causal``,
+music/causal_features.h), so a model trained with it sees in training the
+inputs it gets live (``midimotion.live``); it generates as ``fidelity``
+does.
 ``held_out`` retrains with each piece left out (or, with one piece, each half
 of it) and says how well the model predicts music it did not train on.
 """
@@ -395,7 +397,8 @@ def held_out(prepared, progress=None):
     peak_r (correlation of peak(t) with its target over every valid frame),
     reach_r (correlation of sqrt(mu_v), the oscillation size, with its target
     over the frames whose target peak(t) is at least 1/2, where generation
-    reads it), rate (predicted over actual peak mass), ``peaks_text``/``reach_text`` in words and ``warnings``.
+    reads it), rate (predicted over actual peak mass),
+    ``peaks_text``/``reach_text`` in words and ``warnings``.
     progress(step, total, error) -> bool as for training (steps of all folds)."""
     folds = _folds(prepared)
     per = 4 * int(prepared.learn.max_iterations)

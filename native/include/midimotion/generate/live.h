@@ -14,8 +14,9 @@
 //  1. Candidates by integrate-and-fire on the predicted rate: q =
 //     clamp(peak, 0, 1)^peak_power (no rescaling to the curve's total mass:
 //     the future is unknown; peak_threshold is not used: it was chosen on
-//     the whole-file peak trees, which live mode has not); an accumulator A += q per frame; a candidate
-//     fires when A >= threshold, then A -= threshold. threshold = w u with
+//     the whole-file peak trees, which live mode has not); an accumulator
+//     A += q per frame; a candidate fires when A >= threshold, then
+//     A -= threshold. threshold = w u with
 //     w = target_peak_mass (one target peak's mass, generator.h)
 //     and u ~ U(0.5, 1.5) from the hand's stream, drawn at the start (that
 //     first threshold halved, as the offline median candidate) and after

@@ -53,10 +53,10 @@ core::GenerateParams params_for_preset(const core::GenerateParams& params, int p
 
 // The fidelity preset's GenerateParams::peak_threshold [D, issue 10]. On
 // music the model has not seen, the peak trees' outputs are drawn towards
-// the performer's base rate: groups where the performer peaks get 0.4 to
-// 0.8 rather than 1, so drawing each by its probability (even sharpened by
-// peak_power) left out many of them and put peaks where the performer has
-// none. On the fidelity benchmark a threshold anywhere from 0.2 to 0.45
+// the performer's base rate: groups where the performer peaks get well
+// under 1, so drawing each by its probability (even sharpened by
+// peak_power) left out many of them (0.75 of the performer's peak count)
+// and put peaks where the performer has none. On the fidelity benchmark a threshold anywhere from 0.2 to 0.45
 // did better than none, 0.3 best (bench/fidelity/README.md). A causal model
 // (preset 2) generates offline as fidelity does, this included, though its
 // per-frame network gains nothing from it there (peak F1 0.17 -> 0.14,
