@@ -71,7 +71,7 @@ def humps_at(times, frames):
     c = np.zeros(frames)
     half = int(_core.generate.target_peak_half_width(fb.TOL_S, fb.FPS))
     for x in times:
-        f = int(round(x * fb.FPS))
+        f = int(np.floor(x * fb.FPS + 0.5))  # halves up, as learn::onset_frames
         c[max(0, f - half):max(0, min(frames, f + half + 1))] = 1.0
     return c
 
