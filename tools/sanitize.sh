@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The C++ suites (CTest) and the package and command-line tests (pytest)
+# The C++ suites (CTest), the package and command-line tests (pytest) and
+# the Blender tests in Debian's Blender (whose Python is /usr/bin/python3's)
 # against a build with AddressSanitizer and UndefinedBehaviorSanitizer.
 #   bash tools/sanitize.sh            (everything)
 #   bash tools/sanitize.sh REGEX      (only CTest tests and pytest names matching REGEX)
@@ -7,9 +8,10 @@
 # SANITIZE_JOBS jobs (default 1). Any sanitizer report fails its test (UBSan
 # does not recover). Python is not instrumented: the tests preload the
 # sanitizer runtimes and do not report Python's own leaks (detect_leaks=0);
-# the C++ suites do report leaks. Blender tests are not run here (Blender
-# does not load an instrumented module). Exit status non-zero when a suite
-# failed.
+# the C++ suites do report leaks. Blender is not instrumented either: it
+# runs with the runtimes preloaded and the instrumented add-on installed
+# (without Debian's Blender that suite is skipped, saying so). Exit status
+# non-zero when a suite failed.
 set -uo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${MIDIMOTION_BUILD_DIR:-$repo/build}/sanitize"
@@ -39,6 +41,19 @@ preload="$(gcc -print-file-name=libasan.so) $(gcc -print-file-name=libubsan.so)"
 LD_PRELOAD="$preload" ASAN_OPTIONS="detect_leaks=0:abort_on_error=1" MIDIMOTION_BUILD_DIR="$build" \
   /usr/bin/python3 -m pytest -q -p no:cacheprovider "$repo/python_tests" -k "not fuzz_harness${filter:+ and $filter}" \
   || status=1
+
+echo "=== Blender tests in Debian's Blender (ASan+UBSan core) ==="
+if command -v blender >/dev/null; then
+  profile="$(mktemp -d)"
+  LD_PRELOAD="$preload" ASAN_OPTIONS="detect_leaks=0:abort_on_error=1" MIDIMOTION_BUILD_DIR="$build" \
+    BLENDER_USER_CONFIG="$profile/config" BLENDER_USER_SCRIPTS="$profile/scripts" \
+    BLENDER_USER_DATAFILES="$profile/datafiles" \
+    blender -b --factory-startup --python-exit-code 1 --python "$repo/blender_tests/run.py" -- -q \
+    ${filter:+-k "$filter"} || status=1
+  rm -rf "$profile"
+else
+  echo "SKIPPED: no blender on PATH (tools/setup.sh installs Debian's)"
+fi
 
 if [ "$status" -ne 0 ]; then echo "sanitize: some tests FAILED" >&2; else echo "sanitize: all suites passed"; fi
 exit "$status"
