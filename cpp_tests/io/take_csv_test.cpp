@@ -146,6 +146,23 @@ TEST(TakeCsv, TwoRowsAMillionSecondsApartAreRefusedBeforeAllocating) {
   EXPECT_NE(e.message().find("21600"), std::string::npos) << e.what();
 }
 
+TEST(TakeCsv, ANegativeArmLengthNamesTheFileAndLineNotTheSourceLine) {
+  // Found by the take_csv fuzzer: the take's checks named the '# source:'
+  // text as the file.
+  const Error e = parse_error("# fps: 60\n# source: dance.bvh\n# right_arm_length: -0.6\n" + kHeader +
+                              "0,0,0,0,0,0,0\n");
+  EXPECT_EQ(e.kind(), ErrorKind::kInvalidData);
+  EXPECT_EQ(e.where().path, "t.csv");
+  EXPECT_EQ(e.where().line, 3);
+  EXPECT_EQ(e.where().field, "right_arm_length");
+  EXPECT_NE(e.message().find("-0.6"), std::string::npos) << e.what();
+  // A good file keeps its source.
+  const auto ok = mm::io::parse_take_csv("# fps: 60\n# source: dance.bvh\n# right_arm_length: 0.6\n" + kHeader +
+                                         "0,0,0,0,0,0,0\n", "t.csv");
+  EXPECT_EQ(ok.take.source, "dance.bvh");
+  EXPECT_EQ(ok.take.right_arm_length, 0.6);
+}
+
 TEST(TakeCsv, FrameRateAboveTheLimitNamesValueLimitAndLine) {
   const Error e = parse_error("# fps: 1e7\n" + kHeader + "0,0,0,0,0,0,0\n");
   EXPECT_EQ(e.kind(), ErrorKind::kCorrupt);

@@ -187,6 +187,16 @@ void fill_frames(const CsvRows& rows, const std::string& name, TakeCsv& out) {
 
 const char* take_csv_header() { return kHeader; }
 
+// An arm length from the metadata (0 = unknown when absent): a finite
+// number >= 0, else an error at its line.
+double arm_length(const TakeCsv& out, KeyLines& key_line, const std::string& key, const std::string& name) {
+  const std::int64_t line = key_line.count(key) ? key_line[key] : -1;
+  const double v = metadata_number(out.metadata, key, name, line, 0.0);
+  if (v < 0.0) throw core::Error(core::ErrorKind::kInvalidData, "must be >= 0 m, got " + out.metadata.at(key),
+                                 detail::at_line(name, line, key));
+  return v;
+}
+
 TakeCsv parse_take_csv(const std::string& text, const std::string& name) {
   const auto lines = detail::split_lines(text);
   TakeCsv out;
@@ -195,15 +205,14 @@ TakeCsv parse_take_csv(const std::string& text, const std::string& name) {
   check_header(lines, header, name);
   const CsvRows rows = read_rows(lines, header + 1, name);
   core::Take& take = out.take;
-  take.source = out.metadata.count("source") ? out.metadata["source"] : name;
+  take.source = name;  // the file, in any error of the checks below
   take.fps = take_fps(out, key_line, rows.t, name);
-  take.left_arm_length = metadata_number(out.metadata, "left_arm_length", name,
-                                         key_line.count("left_arm_length") ? key_line["left_arm_length"] : -1, 0.0);
-  take.right_arm_length = metadata_number(out.metadata, "right_arm_length", name,
-                                          key_line.count("right_arm_length") ? key_line["right_arm_length"] : -1, 0.0);
+  take.left_arm_length = arm_length(out, key_line, "left_arm_length", name);
+  take.right_arm_length = arm_length(out, key_line, "right_arm_length", name);
   take.start_s = rows.t.empty() ? 0.0 : rows.t[0];
   fill_frames(rows, name, out);
   take.validate();
+  if (out.metadata.count("source")) take.source = out.metadata["source"];  // where the take came from
   return out;
 }
 
