@@ -3,7 +3,7 @@
 # the Blender tests in Debian's Blender (whose Python is /usr/bin/python3's)
 # against a build with AddressSanitizer and UndefinedBehaviorSanitizer.
 #   bash tools/sanitize.sh            (everything)
-#   bash tools/sanitize.sh REGEX      (only CTest tests and pytest names matching REGEX)
+#   bash tools/sanitize.sh REGEX      (only CTest tests, pytest and Blender test names matching REGEX)
 # Builds in <build>/sanitize (MIDIMOTION_BUILD_DIR or ./build) with GCC and
 # SANITIZE_JOBS jobs (default 1). Any sanitizer report fails its test (UBSan
 # does not recover). Python is not instrumented: the tests preload the

@@ -183,19 +183,20 @@ void fill_frames(const CsvRows& rows, const std::string& name, TakeCsv& out) {
   out.metadata["resampled"] = "irregular times";
 }
 
-}  // namespace
-
-const char* take_csv_header() { return kHeader; }
-
 // An arm length from the metadata (0 = unknown when absent): a finite
 // number >= 0, else an error at its line.
-double arm_length(const TakeCsv& out, KeyLines& key_line, const std::string& key, const std::string& name) {
-  const std::int64_t line = key_line.count(key) ? key_line[key] : -1;
+double arm_length(const TakeCsv& out, const KeyLines& key_line, const std::string& key, const std::string& name) {
+  const auto at = key_line.find(key);
+  const std::int64_t line = at != key_line.end() ? at->second : -1;
   const double v = metadata_number(out.metadata, key, name, line, 0.0);
   if (v < 0.0) throw core::Error(core::ErrorKind::kInvalidData, "must be >= 0 m, got " + out.metadata.at(key),
                                  detail::at_line(name, line, key));
   return v;
 }
+
+}  // namespace
+
+const char* take_csv_header() { return kHeader; }
 
 TakeCsv parse_take_csv(const std::string& text, const std::string& name) {
   const auto lines = detail::split_lines(text);
