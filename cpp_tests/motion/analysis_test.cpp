@@ -255,3 +255,45 @@ TEST(MotionAnalysis, PeakDepthIsTheElevationOfThePeaksOutOfTheFrontalPlane) {
   EXPECT_NEAR(flat.left.depth_mean_rad, 0.0, 1e-12);
   EXPECT_NEAR(flat.left.depth_sd_rad, 0.0, 1e-12);
 }
+
+TEST(MotionAnalysis, AlignTakeCoversTheSyncedTrimmedSpanAndInterpolatesTheTakesFrames) {
+  // A 30 fps take from take time 0.5 s to 1.5 s whose left hand moves along
+  // x at 1 m/s (x = take time), synced 0.2 s late, trimmed 0.1 s and 0.3 s:
+  // it covers music 0.4 .. 1.0 s, grid frames 24 .. 60 at 60 fps, where
+  // x = i / 60 + 0.2 exactly (linear motion).
+  mm::core::Take t;
+  t.fps = 30.0;
+  t.start_s = 0.5;
+  t.left.resize(31, 3);
+  t.right.resize(31, 3);
+  for (int j = 0; j < 31; ++j) {
+    t.left.row(j) << 0.5 + j / 30.0, -0.3, 0.1;
+    t.right.row(j) << -0.2, -0.3, 0.1 + 0.5 * j / 30.0;
+  }
+  t.source = "ramp";
+  PieceTakes p = piece({sine_take(60.0, 120, 0.2, 0.1), t}, 100);
+  p.offset_s = {0.0, 0.2};
+  p.trim_start_s = {0.0, 0.1};
+  p.trim_end_s = {0.0, 0.3};
+  const auto a = mm::motion::align_take(p, 1, 60.0);
+  EXPECT_EQ(a.first, 24);
+  EXPECT_EQ(a.last, 60);
+  ASSERT_EQ(a.left.rows(), 37);
+  ASSERT_EQ(a.right.rows(), 37);
+  for (Eigen::Index i = 0; i < a.left.rows(); ++i) {
+    const double take_time = (24 + i) / 60.0 + 0.2;
+    EXPECT_NEAR(a.left(i, 0), take_time, 1e-12);
+    EXPECT_NEAR(a.right(i, 2), 0.1 + 0.5 * (take_time - 0.5), 1e-12);
+  }
+  // The first take covers the whole piece frames it has (0 .. 99 of 120 frames).
+  const auto whole = mm::motion::align_take(p, 0, 60.0);
+  EXPECT_EQ(whole.first, 0);
+  EXPECT_EQ(whole.last, 99);
+  // Synced past its end, it covers nothing; a bad take index or fps is refused.
+  p.offset_s = {0.0, 5.0};
+  const auto none = mm::motion::align_take(p, 1, 60.0);
+  EXPECT_LT(none.last, none.first);
+  EXPECT_EQ(none.left.rows(), 0);
+  EXPECT_THROW(mm::motion::align_take(p, 2, 60.0), mm::core::Error);
+  EXPECT_THROW(mm::motion::align_take(p, 0, 0.0), mm::core::Error);
+}

@@ -136,6 +136,21 @@ void bind_analysis(py::module_& m) {
         "pieces: list of dict(takes=[Take], offset_s=[...], trim_start_s=[...], trim_end_s=[...], "
         "hands=[0|1|2 or 'both'|'left'|'right'], frames=int). Targets on each piece's grid "
         "(frame i at i / fps music seconds); each take, at any rate, is resampled once onto it.");
+  m.def("align_take",
+        [](const py::dict& piece, std::size_t take, double fps) {
+          const motion::PieceTakes in = piece_from(piece, 0);
+          motion::AlignedTake a;
+          {
+            py::gil_scoped_release release;
+            a = motion::align_take(in, take, fps);
+          }
+          return py::dict(py::arg("first") = a.first, py::arg("last") = a.last, py::arg("left") = a.left,
+                          py::arg("right") = a.right);
+        },
+        py::arg("piece"), py::arg("take"), py::arg("fps") = 60.0,
+        "Take `take` of a piece (a dict as for analyse) on the piece's grid as the analysis aligns it: "
+        "dict(first, last: the grid frames it covers after sync and trims, last < first for none; "
+        "left, right: positions there, (last - first + 1) x 3).");
   m.def("percentile",
         [](std::vector<double> v, double q) { return motion::percentile(std::move(v), q); },
         py::arg("values"), py::arg("q"), "Percentile, linear between order statistics.");

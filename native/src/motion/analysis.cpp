@@ -371,4 +371,19 @@ Analysis analyse(const std::vector<PieceTakes>& pieces, const core::MotionParams
   return out;
 }
 
+AlignedTake align_take(const PieceTakes& piece, std::size_t k, double fps) {
+  if (!(fps > 0.0) || !std::isfinite(fps)) bad_argument("fps", "must be a finite number > 0");
+  check_piece(piece, 0);
+  if (k >= piece.takes.size())
+    bad_argument("take", "is " + std::to_string(k) + "; the piece has " + std::to_string(piece.takes.size()) +
+                             " takes");
+  AlignedTake out;
+  align(piece, k, fps, out.first, out.last, out.left, out.right);
+  if (out.last < out.first) {
+    out.left.resize(0, 3);
+    out.right.resize(0, 3);
+  }
+  return out;
+}
+
 }  // namespace midimotion::motion

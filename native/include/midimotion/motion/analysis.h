@@ -121,6 +121,20 @@ struct Analysis {
 // that fails Take::validate().
 Analysis analyse(const std::vector<PieceTakes>& pieces, const core::MotionParams& params, double fps);
 
+// Take k of a piece on the piece's grid as the analysis aligns it (step 2):
+// the piece frames it covers after sync and trims, first..last (last <
+// first when it covers none), and both hands' positions there, body frame,
+// metres (rows = last - first + 1; linear between the take's frames). For
+// scoring motion against the takes (midimotion.scoring).
+struct AlignedTake {
+  Eigen::Index first = 0, last = -1;
+  core::Positions left, right;
+};
+
+// Throws as analyse for a bad piece or fps, and kInvalidArgument (field
+// "take") for k out of range.
+AlignedTake align_take(const PieceTakes& piece, std::size_t k, double fps);
+
 // The q-th percentile (0..100) of values, linear between order statistics;
 // 0 for no values.
 double percentile(std::vector<double> values, double q);
