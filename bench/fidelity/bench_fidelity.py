@@ -81,10 +81,8 @@ def score_motion(truth, hands_positions, rng):
     n = min(truth.frames, len(hands_positions["left"]))
     take = _core.Take(fb.FPS, np.ascontiguousarray(hands_positions["left"][:n]),
                       np.ascontiguousarray(hands_positions["right"][:n]))
-    peaks = fb.motion_peaks([take], n)[0]
     total = fb.Tally()
-    for hand in HANDS:
-        total.add(truth.score(peaks[hand], hands_positions[hand][:truth.frames], rng, hand))
+    total.add(truth.score_motion(take, rng))
     return total
 
 

@@ -9,23 +9,14 @@ for other pieces (leave-pieces-out); the generated motion is scored against
 the performer's takes of those pieces.
 
 Scores (60 fps; the first ``TRIM_START_S`` and last ``TRIM_END_S`` seconds
-of every excerpt are left out):
+of every excerpt are left out) are those of ``midimotion.scoring``, which the
+training's held-out check uses too:
 
-- **Peak F1**: peaks are the motion peaks of SPEC 2 (prominent maxima of each
-  hand's distance from its mean position, found by ``_core.motion.analyse``,
-  the same analysis that makes the training targets). The consensus of a set
-  of takes is every local maximum of the fraction of those takes with a peak
-  within +-0.1 s that reaches one half. F1 matches peaks one to one within
-  +-0.1 s. For each take k, the method's peaks are scored against the
-  consensus of the other takes, and so is take k itself (the *ceiling*);
-  *random* is peaks at uniform random times at the same count as the scored
-  peaks. Normalised F1 = (F1 - random at the method's count) / (ceiling -
-  random at the take's count), pooled over pieces, seeds and hands: 0 is
-  chance at the same rate, 1 is as consistent as the performer.
-- **Reach**: the 1-s windowed standard deviation of the hand's distance from
-  its mean position (the local oscillation amplitude); correlation of the
-  method's with the mean of the other takes, as a fraction of the ceiling
-  (take k against the mean of the others).
+- **Peak F1**, normalised: 0 is chance at the same rate, 1 is as consistent
+  as the performer (each take against the consensus of the others).
+- **Reach**: the correlation of the 1-s windowed spread of the hand's
+  distance from its mean position with the other takes' mean, as a
+  fraction of the ceiling (take k against the mean of the others).
 - **Networks**: on the unseen pieces, AUC of the predicted peak(t) for frames
   whose target peak(t) is at least one half, the correlation of predicted and
   target peak(t), and of predicted and target sqrt(mu_v) on the frames whose
@@ -40,7 +31,7 @@ import numpy as np
 from midimotion import _core
 from midimotion.examples import ExampleSet, Piece, TakeRef
 from midimotion.generation import generate
-from midimotion import training
+from midimotion import scoring, training
 from midimotion.training import prepare, train_prepared
 
 FPS = 60.0
@@ -48,9 +39,8 @@ EXCERPT_S = 60.0
 TAKES = 4
 TRIM_START_S = 3.0
 TRIM_END_S = 2.0
-TOL_S = 0.1
-SPREAD_WINDOW_S = 1.0
-RANDOM_DRAWS = 20
+TOL_S = scoring.TOL_S
+HANDS = scoring.HANDS
 
 # (file, track or None = the track with most notes in the excerpt). Two folds
 # of four pieces of different styles and timing; each fold is trained on and
@@ -165,93 +155,16 @@ def example_set(pieces, takes_per_piece):
     return es
 
 
-# ---- scoring ---------------------------------------------------------------
+# ---- scoring (midimotion.scoring) --------------------------------------------
 
 def motion_peaks(takes, frames):
     """Per take, per hand ('left', 'right'): its motion peak times (SPEC 2), seconds."""
-    a = _core.motion.analyse([{"takes": list(takes), "frames": int(frames)}], None, FPS)
-    t = a.pieces[0]
-    return [{"left": np.asarray(t.left.peak_times_s[k]), "right": np.asarray(t.right.peak_times_s[k])}
-            for k in range(len(takes))]
+    return scoring.motion_peaks(takes, frames, FPS)
 
 
-def window(times, duration):
-    times = np.asarray(times, dtype=np.float64)
-    return times[(times >= TRIM_START_S) & (times <= duration - TRIM_END_S)]
-
-
-def consensus(peak_lists, duration):
-    """Local maxima reaching 1/2 of the fraction of lists with a peak within +-TOL_S."""
-    n = int(round(duration * FPS)) + 1
-    t = np.arange(n) / FPS
-    frac = np.zeros(n)
-    for p in peak_lists:
-        hit = np.zeros(n, dtype=bool)
-        for x in p:
-            lo, hi = np.searchsorted(t, x - TOL_S - 1e-9), np.searchsorted(t, x + TOL_S + 1e-9)
-            hit[lo:hi] = True
-        frac += hit
-    frac /= max(1, len(peak_lists))
-    out = []
-    i = 0
-    while i < n:
-        if frac[i] >= 0.5 and (i == 0 or frac[i - 1] < frac[i]):
-            j = i
-            while j + 1 < n and frac[j + 1] == frac[i]:
-                j += 1
-            if j + 1 >= n or frac[j + 1] < frac[i]:
-                out.append(0.5 * (t[i] + t[j]))
-            i = j + 1
-        else:
-            i += 1
-    return window(out, duration)
-
-
-def f1(est, ref, tol=TOL_S):
-    """F1 of one-to-one matches within tol (greedy by distance)."""
-    est, ref = np.asarray(est), np.asarray(ref)
-    if len(est) == 0 and len(ref) == 0:
-        return 1.0
-    if len(est) == 0 or len(ref) == 0:
-        return 0.0
-    d = np.abs(est[:, None] - ref[None, :])
-    pairs = np.argwhere(d <= tol)
-    order = np.argsort(d[pairs[:, 0], pairs[:, 1]], kind="stable")
-    used_e, used_r, hits = set(), set(), 0
-    for i, j in pairs[order]:
-        if i not in used_e and j not in used_r:
-            used_e.add(i)
-            used_r.add(j)
-            hits += 1
-    return 2.0 * hits / (len(est) + len(ref))
-
-
-def random_f1(count, ref, duration, rng):
-    lo, hi = TRIM_START_S, duration - TRIM_END_S
-    return float(np.mean([f1(np.sort(rng.uniform(lo, hi, count)), ref) for _ in range(RANDOM_DRAWS)]))
-
-
-def spread(positions):
-    """1-s centred windowed standard deviation of |h - mean(h)|, per frame."""
-    p = np.asarray(positions)
-    d = np.linalg.norm(p - p.mean(axis=0), axis=1)
-    w = int(round(SPREAD_WINDOW_S * FPS))
-    c1 = np.concatenate([[0.0], np.cumsum(d)])
-    c2 = np.concatenate([[0.0], np.cumsum(d * d)])
-    n = len(d)
-    lo = np.clip(np.arange(n) - w // 2, 0, n)
-    hi = np.clip(np.arange(n) + w // 2 + 1, 0, n)
-    cnt = hi - lo
-    mean = (c1[hi] - c1[lo]) / cnt
-    var = np.maximum((c2[hi] - c2[lo]) / cnt - mean * mean, 0.0)
-    return np.sqrt(var)
-
-
-def corr(a, b):
-    a, b = np.asarray(a), np.asarray(b)
-    if a.std() < 1e-12 or b.std() < 1e-12:
-        return 0.0
-    return float(np.corrcoef(a, b)[0, 1])
+def scored_span(duration):
+    """The seconds of an excerpt that are scored: all but the trims."""
+    return (TRIM_START_S, duration - TRIM_END_S)
 
 
 def limit_ratios(positions, v_max, a_max):
@@ -264,72 +177,25 @@ def limit_ratios(positions, v_max, a_max):
     return tuple(float(np.percentile(x, 99)) / lim if lim > 0 else float("nan") for x, lim in ((v, v_max), (a, a_max)))
 
 
-class Tally:
+class Tally(scoring.Tally):
     """Pooled sums of one method on one performer (and, for trained methods,
     limit_ratios of each generated hand and of the performer's own takes)."""
 
     def __init__(self):
-        self.f1 = self.rand = self.ceil = self.rand_ceil = self.reach = self.reach_ceil = 0.0
-        self.n = 0
-        self.peaks = self.ref_peaks = 0
+        super().__init__()
         self.seconds = 0.0
         self.limits, self.own_limits = [], []
 
-    def add(self, other):
-        for k, v in other.__dict__.items():
-            setattr(self, k, getattr(self, k) + v)
 
-    def normalised_f1(self):
-        den = self.ceil - self.rand_ceil
-        return (self.f1 - self.rand) / den if den > 1e-12 else float("nan")
-
-    def reach_fraction(self):
-        return self.reach / self.reach_ceil if abs(self.reach_ceil) > 1e-12 else float("nan")
-
-    def raw_f1(self):
-        return self.f1 / self.n if self.n else float("nan")
-
-    def rate_ratio(self):
-        return self.peaks / self.ref_peaks if self.ref_peaks else float("nan")
-
-
-class PieceTruth:
-    """The performer's takes of one unseen piece, ready to score against."""
+class PieceTruth(scoring.Truth):
+    """The performer's takes of one unseen piece (whole excerpts), ready to score against."""
 
     def __init__(self, takes, duration):
         self.takes = takes
-        self.duration = duration
         self.frames = takes[0].frames
         peaks = motion_peaks(takes, self.frames)
-        self.hands = {}
-        lo, hi = int(round(TRIM_START_S * FPS)), int(round((duration - TRIM_END_S) * FPS))
-        self.lo, self.hi = lo, hi
-        for hand in ("left", "right"):
-            own = [window(p[hand], duration) for p in peaks]
-            cons = [consensus([own[j] for j in range(len(own)) if j != k], duration) for k in range(len(own))]
-            spreads = [spread(getattr(t, hand))[lo:hi] for t in takes]
-            others = [np.mean([spreads[j] for j in range(len(spreads)) if j != k], axis=0)
-                      for k in range(len(spreads))]
-            self.hands[hand] = dict(own=own, cons=cons, spreads=spreads, others=others)
-
-    def score(self, peak_times, positions, rng, hand):
-        """A Tally of one hand's generated peaks (times) and positions (frames x 3 or None)."""
-        h = self.hands[hand]
-        out = Tally()
-        est = window(peak_times, self.duration)
-        sp = spread(positions)[self.lo:self.hi] if positions is not None else None
-        for k in range(len(h["own"])):
-            out.f1 += f1(est, h["cons"][k])
-            out.rand += random_f1(len(est), h["cons"][k], self.duration, rng)
-            out.ceil += f1(h["own"][k], h["cons"][k])
-            out.rand_ceil += random_f1(len(h["own"][k]), h["cons"][k], self.duration, rng)
-            out.reach_ceil += corr(h["spreads"][k], h["others"][k])
-            if sp is not None:
-                out.reach += corr(sp[:len(h["others"][k])], h["others"][k])
-            out.peaks += len(est)
-            out.ref_peaks += len(h["own"][k])
-            out.n += 1
-        return out
+        super().__init__({h: [p[h] for p in peaks] for h in HANDS},
+                         {h: [getattr(t, h) for t in takes] for h in HANDS}, duration, scored_span(duration), FPS)
 
 
 def auc(score, label):
@@ -357,5 +223,5 @@ def network_scores(model, prepared):
     the performer's peaks."""
     parts = training.predictions_and_targets(model, prepared.pieces)
     pp, tp, pv, tv = (np.concatenate(x) for x in parts)
-    return {"auc": auc(pp, tp >= training.AT_PEAK), "peak_r": corr(pp, tp),
+    return {"auc": auc(pp, tp >= training.AT_PEAK), "peak_r": scoring.corr(pp, tp),
             "reach_r": training.reach_correlation(pv, tv, tp)}
