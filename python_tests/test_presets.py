@@ -146,14 +146,36 @@ def test_fidelity_counts_each_peak_once_at_its_nearest_onset_group():
 def test_held_out_check_scores_left_out_pieces_and_warns_in_words():
     h = held_out(with_preset("fidelity"))
     assert h["folds"] == 3 and h["pieces"] == 3
-    # The pitch follower's leaps are learnable: well above chance on left-out pieces.
-    assert h["peak_auc"] > 0.7, h
+    # The pitch follower's leaps are learnable: well above chance on left-out
+    # pieces, in the generated motion (3 takes, 2 hands, 2 seeds per piece)
+    # as in the networks' predictions.
+    assert h["scored"] == 3 * 3 * 2 * 2
+    assert h["peak_f1"] > 0.7 and h["reach"] > 0.3 and h["peak_auc"] > 0.7, h
     lines = held_out_lines(h)
-    assert "peaks follow the performer" in lines[1] and "AUC" in lines[1]
+    assert lines[1] == "  peaks follow the performer %s (%.2f)" % (h["peaks_text"], h["peak_f1"])
+    assert "as consistent as the performer's own takes" in lines[3] and "AUC" in lines[4]
     assert not any("Too few pieces" in w for w in h["warnings"])
     one = held_out(prepare(small_set([1]), *preset_params("fidelity", learn=learn())))
     assert one["folds"] == 2 and "half" in held_out_lines(one)[0]
     assert any("Too few pieces (1)" in w for w in one["warnings"])
+    # One take of a piece: no performer's consistency to score the motion
+    # against; the words are the networks'.
+    es = small_set()
+    for piece in es.pieces:
+        del piece.takes[1:]
+    single = held_out(prepare(es, *preset_params("fidelity", learn=learn())))
+    assert single["scored"] == 0 and single["peak_f1"] != single["peak_f1"]
+    assert "AUC" in held_out_lines(single)[1] and any("Only one take" in w for w in single["warnings"])
+
+
+def test_held_out_check_scores_the_generated_motion_not_only_the_networks():
+    # The thesis's networks predict the pitch follower's peak(t) well on
+    # left-out pieces, but its generation puts peaks on every hump of
+    # peak(t) (bench/fidelity): the check must say so, as the benchmark does.
+    fidelity, thesis = held_out(with_preset("fidelity")), held_out(with_preset("thesis"))
+    assert thesis["peak_auc"] > 0.8
+    assert thesis["peak_f1"] < fidelity["peak_f1"] - 0.4, (thesis, fidelity)
+    assert thesis["peaks_text"] != "closely" and fidelity["peaks_text"] == "closely"
 
 
 def test_train_command_presets_and_explicit_options(cli, tmp_path):

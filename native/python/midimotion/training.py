@@ -38,7 +38,8 @@ music/causal_features.h), so a model trained with it sees in training the
 inputs it gets live (``midimotion.live``); it generates as ``fidelity``
 does.
 ``held_out`` retrains with each piece left out (or, with one piece, each half
-of it) and says how well the model predicts music it did not train on.
+of it) and says how closely the motion generated for the music it did not
+train on follows the performer's takes of it (``midimotion.scoring``).
 """
 
 import math
@@ -46,7 +47,7 @@ import time
 
 import numpy as np
 
-from . import _core
+from . import _core, generation, scoring
 
 TARGET_NAMES = ("mu_m", "sigma_m", "mu_v", "sigma_v", "peak")
 HAND_NAMES = ("left", "right")
@@ -103,7 +104,8 @@ class PreparedPiece:
     """One piece ready for training: its features and per-hand targets, and
     the two as the native training input (``data``)."""
 
-    def __init__(self, name, notes, program, duration_s, features, targets, data=None, peak_dt_s=0.1):
+    def __init__(self, name, notes, program, duration_s, features, targets, data=None, peak_dt_s=0.1,
+                 takes=None, span_s=None):
         self.name = name
         self.notes = notes
         self.program = program
@@ -112,6 +114,8 @@ class PreparedPiece:
         self.targets = targets    # _core.motion.PieceTargets (left/right HandTargets)
         self._data = data
         self.peak_dt_s = peak_dt_s  # MotionParams.peak_dt_s of the targets
+        self.takes = takes  # the motion analysis' input for this piece (takes, sync, trims), or None
+        self.span_s = (0.0, duration_s) if span_s is None else span_s  # music seconds its frames may count in
 
     @property
     def data(self):
@@ -177,7 +181,7 @@ def prepare(example_set, music=None, motion=None, learn=None):
                       "frames": frames})
     analysis = _core.motion.analyse(takes, motion, fps)
     pieces = [PreparedPiece(piece.name, notes, program, duration_s, features, analysis.pieces[i],
-                            peak_dt_s=motion.peak_dt_s)
+                            peak_dt_s=motion.peak_dt_s, takes=takes[i])
               for i, (piece, notes, program, duration_s, features) in enumerate(loaded)]
     return Prepared(pieces, analysis, music, motion, learn, time.perf_counter() - t0)
 
@@ -302,8 +306,10 @@ class _BlockPiece(PreparedPiece):
     """A prepared piece whose usable frames are limited to a mask."""
 
     def __init__(self, piece, mask):
+        kept = np.flatnonzero(mask) / piece.features.fps
         super().__init__(piece.name, piece.notes, piece.program, piece.duration_s, piece.features, piece.targets,
-                         piece.data.keep_frames(mask), peak_dt_s=piece.peak_dt_s)
+                         piece.data.keep_frames(mask), peak_dt_s=piece.peak_dt_s, takes=piece.takes,
+                         span_s=(float(kept[0]), float(kept[-1])) if len(kept) else (0.0, 0.0))
 
 
 def _folds(prepared):
@@ -361,8 +367,20 @@ def _words(value, levels):
     return levels[-1][1]
 
 
-PEAK_WORDS = ((0.85, "closely"), (0.75, "fairly well"), (0.65, "loosely"), (-1.0, "hardly better than chance"))
-REACH_WORDS = ((0.6, "closely"), (0.4, "fairly well"), (0.2, "loosely"), (-2.0, "hardly at all"))
+# Words for the generated motion's scores (midimotion.scoring: normalised
+# peak F1 and reach, 1 = as consistent as the performer's own takes). On
+# the fidelity benchmark (bench/fidelity) the default preset scores 0.89 /
+# 0.87, a peak on every onset 0.33 / 0.13, the thesis's method 0.08 / 0.12.
+PEAK_WORDS = ((0.8, "closely"), (0.6, "fairly well"), (0.3, "loosely"), (-math.inf, "hardly better than chance"))
+REACH_WORDS = ((0.8, "closely"), (0.6, "fairly well"), (0.3, "loosely"), (-math.inf, "hardly at all"))
+# Without two takes of a piece there is no performer's consistency to score
+# motion against: words for the networks' predictions instead (peak(t) AUC,
+# the oscillation size's correlation).
+NETWORK_PEAK_WORDS = ((0.85, "closely"), (0.75, "fairly well"), (0.65, "loosely"),
+                      (-math.inf, "hardly better than chance"))
+NETWORK_REACH_WORDS = ((0.6, "closely"), (0.4, "fairly well"), (0.2, "loosely"), (-math.inf, "hardly at all"))
+# The seeds of the motion generated for each left-out piece.
+CHECK_SEEDS = (1, 2)
 
 
 def predictions_and_targets(model, pieces):
@@ -386,23 +404,52 @@ def predictions_and_targets(model, pieces):
     return pp, tp, pv, tv
 
 
-def held_out(prepared, progress=None):
-    """How well a model trained like ``prepared`` predicts music it has not
-    seen: the model is retrained once per fold (each piece left out; with
-    one piece, each half), with the same parameters, and its predictions on
-    the left-out frames are compared with the performer's targets there.
+def generated_fidelity(model, pieces, motion, rng):
+    """A ``scoring.Tally`` of the motion ``model`` generates (at the default
+    speed, seeds CHECK_SEEDS) for each prepared piece, scored against the
+    piece's takes over the frames they all cover (``scoring.takes_truth``;
+    peaks found with ``motion``, the analysis parameters of the targets).
+    Pieces without two takes of a hand add nothing."""
+    total = scoring.Tally()
+    for piece in pieces:
+        if piece.takes is None:
+            continue
+        peaks = {h: getattr(piece.targets, h).peak_times_s for h in HAND_NAMES}
+        truth = scoring.takes_truth(piece.takes, peaks, piece.duration_s, piece.features.fps, piece.span_s)
+        if truth is None:
+            continue
+        for seed in CHECK_SEEDS:
+            params = _core.GenerateParams(fps=piece.features.fps, seed=seed)
+            g = generation.generate(model, piece.notes, piece.program, params, duration_s=piece.duration_s,
+                                    features=piece.features)
+            total.add(truth.score_motion(g.take, rng, motion))
+    return total
 
-    Returns a dict: folds, peak_auc (predicted peak(t) ranks the frames near
-    the performer's peaks above the others: 0.5 chance, 1 perfect),
-    peak_r (correlation of peak(t) with its target over every valid frame),
-    reach_r (correlation of sqrt(mu_v), the oscillation size, with its target
-    over the frames whose target peak(t) is at least 1/2, where generation
-    reads it), rate (predicted over actual peak mass),
-    ``peaks_text``/``reach_text`` in words and ``warnings``.
+
+def held_out(prepared, progress=None, generated=True):
+    """How well a model trained like ``prepared`` does on music it has not
+    seen: the model is retrained once per fold (each piece left out; with
+    one piece, each half), with the same parameters, and on the left-out
+    music (a) the motion it generates is scored against the performer's
+    takes (``generated_fidelity``; skipped with generated=False) and (b)
+    its networks' predictions against the targets.
+
+    Returns a dict: folds, peak_f1 and reach (the generated motion's
+    normalised peak F1 and reach, midimotion.scoring: 1 is as consistent as
+    the performer's own takes, 0 chance; nan where no left-out piece has two
+    takes), scored (take comparisons pooled in them), peak_auc (predicted
+    peak(t) ranks the frames near the performer's peaks above the others:
+    0.5 chance, 1 perfect), peak_r (correlation of peak(t) with its target
+    over every valid frame), reach_r (correlation of sqrt(mu_v), the
+    oscillation size, with its target over the frames whose target peak(t)
+    is at least 1/2, where generation reads it), rate (predicted over
+    actual peak mass), ``peaks_text``/``reach_text`` in words (of peak_f1
+    and reach; of peak_auc and reach_r when those are nan) and ``warnings``.
     progress(step, total, error) -> bool as for training (steps of all folds)."""
     folds = _folds(prepared)
     per = 4 * int(prepared.learn.max_iterations)
     pp, tp, pv, tv = [], [], [], []
+    tally, rng = scoring.Tally(), np.random.default_rng(0)
     for k, (_label, train, test) in enumerate(folds):
         sub = Prepared(train, prepared.analysis, prepared.music, prepared.motion, prepared.learn, 0.0)
 
@@ -417,29 +464,44 @@ def held_out(prepared, progress=None):
             continue  # a fold without usable frames of a hand
         for out, part in zip((pp, tp, pv, tv), predictions_and_targets(model, test)):
             out.extend(part)
-    out = {"folds": len(folds), "pieces": len(prepared.pieces), "warnings": []}
+        if generated:
+            tally.add(generated_fidelity(model, test, prepared.motion, rng))
+    out = {"folds": len(folds), "pieces": len(prepared.pieces), "warnings": [], "scored": tally.n,
+           "peak_f1": tally.normalised_f1() if tally.n else math.nan,
+           "reach": tally.reach_fraction() if tally.n else math.nan}
     if not pp:
-        out.update(peak_auc=float("nan"), peak_r=float("nan"), reach_r=float("nan"), rate=float("nan"),
+        out.update(peak_auc=math.nan, peak_r=math.nan, reach_r=math.nan, rate=math.nan,
                    peaks_text="not measured", reach_text="not measured")
         out["warnings"].append("No held-out frames could be scored (check takes and trims).")
         return out
     pp, tp, pv, tv = (np.concatenate(x) for x in (pp, tp, pv, tv))
     out.update(peak_auc=_auc(pp, tp >= AT_PEAK), peak_r=_corr(pp, tp), reach_r=reach_correlation(pv, tv, tp),
-               rate=float(pp.sum() / tp.sum()) if tp.sum() > 0 else float("nan"))
-    auc, rr = out["peak_auc"], out["reach_r"]
-    out["peaks_text"] = _words(auc if auc == auc else 0.5, PEAK_WORDS)
-    out["reach_text"] = _words(rr if rr == rr else -1.0, REACH_WORDS)
+               rate=float(pp.sum() / tp.sum()) if tp.sum() > 0 else math.nan)
+    _held_out_words(out, prepared)
+    return out
+
+
+def _held_out_words(out, prepared):
+    """peaks_text, reach_text and the warnings of a held-out check."""
+    motion = out["peak_f1"] == out["peak_f1"]
+    if motion:
+        out["peaks_text"] = _words(out["peak_f1"], PEAK_WORDS)
+        out["reach_text"] = _words(out["reach"], REACH_WORDS)
+        little_peaks, little_reach = not out["peak_f1"] >= 0.3, not out["reach"] >= 0.3
+    else:
+        out["peaks_text"] = _words(out["peak_auc"], NETWORK_PEAK_WORDS)
+        out["reach_text"] = _words(out["reach_r"], NETWORK_REACH_WORDS)
+        little_peaks, little_reach = not out["peak_auc"] >= 0.65, not out["reach_r"] >= 0.2
     takes = min((len(p.targets.left.peak_times_s) for p in prepared.pieces), default=0)
     if len(prepared.pieces) < 3:
         out["warnings"].append("Too few pieces (%d): timing learned from so little music may not carry over; "
                                "4 or more pieces of different music help most." % len(prepared.pieces))
     if takes < 2:
         out["warnings"].append("Only one take of a piece: the variation between takes cannot be learned.")
-    if not auc >= 0.65:
+    if little_peaks:
         out["warnings"].append("The model learned little about when this performer peaks on new music.")
-    if not rr >= 0.2:
+    if little_reach:
         out["warnings"].append("The model learned little about how far this performer reaches on new music.")
-    return out
 
 
 def held_out_lines(h):
@@ -447,9 +509,15 @@ def held_out_lines(h):
     if h is None:
         return []
     unit = "piece" if h["pieces"] > 1 else "half of the piece"
-    lines = ["On music it did not train on (each %s left out in turn):" % unit,
-             "  peaks follow the performer %s (AUC %.2f; 0.5 is chance)" % (h["peaks_text"], h["peak_auc"]),
-             "  reach follows the performer %s (r %.2f)" % (h["reach_text"], h["reach_r"])]
+    lines = ["On music it did not train on (each %s left out in turn):" % unit]
+    if h["peak_f1"] == h["peak_f1"]:  # its generated motion was scored
+        lines += ["  peaks follow the performer %s (%.2f)" % (h["peaks_text"], h["peak_f1"]),
+                  "  reach follows the performer %s (%.2f)" % (h["reach_text"], h["reach"]),
+                  "  (1 = as consistent as the performer's own takes)",
+                  "  networks: peak AUC %.2f, reach r %.2f" % (h["peak_auc"], h["reach_r"])]
+    else:
+        lines += ["  peaks follow the performer %s (AUC %.2f; 0.5 is chance)" % (h["peaks_text"], h["peak_auc"]),
+                  "  reach follows the performer %s (r %.2f)" % (h["reach_text"], h["reach_r"])]
     return lines + ["warning: " + w for w in h["warnings"]]
 
 
@@ -467,7 +535,7 @@ def select_weight_decay(prepared, candidates=(0.003, 0.01, 0.03), progress=None)
         def step(s, total, error, k=k):
             return progress is None or progress(k * total + s, len(candidates) * total, error)
 
-        checks[decay] = held_out(sub, step)
+        checks[decay] = held_out(sub, step, generated=False)
 
     def score(h):
         return sum(x if x == x else -1.0 for x in (h["peak_r"], h["reach_r"]))

@@ -12,8 +12,9 @@ generated from the parameter structs, so a new field needs no edit here.
 thesis's method exactly; or ``causal``, fidelity on the music heard so far
 only, for Live Dance; see ``midimotion.training.PRESETS``); options
 given explicitly override the preset. After training, each piece is left
-out in turn (``--no-held-out`` skips it) and the report says how well the
-model predicts music it did not train on.
+out in turn (``--no-held-out`` skips it) and the report says how closely
+the motion the model generates for music it did not train on follows the
+performer's takes of it.
 """
 
 import sys
