@@ -25,7 +25,7 @@ import numpy as np  # noqa: E402
 import fidelity as fb  # noqa: E402
 from midimotion import _core  # noqa: E402
 from midimotion.generation import generate  # noqa: E402
-from midimotion.training import (DEFAULT_PRESET as DEFAULT_PRESET_NAME, PRESET_CODES, prepare,  # noqa: E402
+from midimotion.training import (DEFAULT_PRESET as DEFAULT_PRESET_NAME, PRESET_CODES, held_out, prepare,  # noqa: E402
                                  preset_params, select_weight_decay, train_prepared)
 
 HANDS = ("left", "right")
@@ -164,7 +164,8 @@ def train(es, method):
 
 
 def run(folder, performers=None, seeds=3, stages=False, names=fb.PIECES, splits=fb.SPLITS,
-        excerpt_s=fb.EXCERPT_S, methods=None, train_pieces=None, train_takes=None, family=fb.PERFORMERS):
+        excerpt_s=fb.EXCERPT_S, methods=None, train_pieces=None, train_takes=None, family=fb.PERFORMERS,
+        check=False):
     """Every method on every performer of `family`; returns (results, nets, performers,
     seconds): results[method][performer] is a fidelity.Tally, nets[method][performer] a
     list of network_scores per split ((training pieces, scored pieces) by index)."""
@@ -188,7 +189,7 @@ def run(folder, performers=None, seeds=3, stages=False, names=fb.PIECES, splits=
         takes = [fb.perform_takes(pc, habits, fb.TAKES, 100 * pi + i + 1) for i, pc in enumerate(pieces)]
         for train_idx, test_idx in splits:
             train_idx = train_idx[:train_pieces]
-            models = _train_fold(pieces, takes, train_idx, test_idx, trained, train_takes, nets, pname)
+            models = _train_fold(pieces, takes, train_idx, test_idx, trained, train_takes, nets, pname, check)
             rate = sum(len(p) for i in train_idx
                        for t in fb.motion_peaks(takes[i], takes[i][0].frames) for p in t.values())
             rate /= sum(2 * fb.TAKES * pieces[i].load_notes()[2] for i in train_idx)
@@ -201,17 +202,22 @@ def run(folder, performers=None, seeds=3, stages=False, names=fb.PIECES, splits=
     return results, nets, performers, time.perf_counter() - t0
 
 
-def _train_fold(pieces, takes, train_idx, test_idx, trained, train_takes, nets, pname):
+def _train_fold(pieces, takes, train_idx, test_idx, trained, train_takes, nets, pname, check=False):
     """Every method trained on the fold's training pieces: {method: (model,
     prepared training set, prepared test set)}; the networks' scores on the
-    test pieces go into nets."""
+    test pieces go into nets (with check, also the training's held-out
+    check on the training pieces: training.held_out, as a user gets it)."""
     es = fb.example_set([pieces[i] for i in train_idx], [takes[i][:train_takes] for i in train_idx])
     test_es = fb.example_set([pieces[i] for i in test_idx], [takes[i] for i in test_idx])
     models = {}
     for m in trained:
         model, prepared = train(es, m)
         test_prep = prepare(test_es, music=model.music, learn=_core.LearnParams(fps=fb.FPS))
-        nets[m][pname].append(fb.network_scores(model, test_prep))
+        scores = fb.network_scores(model, test_prep)
+        if check:
+            h = held_out(prepared)
+            scores.update(check_f1=h["peak_f1"], check_reach=h["reach"])
+        nets[m][pname].append(scores)
         models[m] = (model, prepared, test_prep)
     return models
 
@@ -329,13 +335,18 @@ def table(results, nets, performers):
             allt.add(per[p])
         lines.append("| **%s** | **all** | **%.2f** | %.2f (%.2f) | %.2f | **%.2f** |" % (
             m, allt.normalised_f1(), allt.raw_f1(), allt.ceil / allt.n, allt.rate_ratio(), allt.reach_fraction()))
-    lines += ["", "| networks on unseen pieces | performer | peak(t) AUC | peak(t) r | sqrt(mu_v) r |", "|---|---|---:|---:|---:|"]
+    check = any("check_f1" in x for per in nets.values() for s in per.values() for x in s)
+    head = "| networks on unseen pieces | performer | peak(t) AUC | peak(t) r | sqrt(mu_v) r |"
+    lines += ["", head + (" held-out check: peak F1, reach |" if check else ""),
+              "|---|---|---:|---:|---:|" + ("---:|" if check else "")]
     for m, per in nets.items():
         for p in performers:
             s = per[p]
-            lines.append("| %s | %s | %.2f | %.2f | %.2f |" % (
-                m, p, np.mean([x["auc"] for x in s]), np.mean([x["peak_r"] for x in s]),
-                np.mean([x["reach_r"] for x in s])))
+            cells = [np.mean([x[k] for x in s]) for k in ("auc", "peak_r", "reach_r")]
+            row = "| %s | %s | %.2f | %.2f | %.2f |" % ((m, p) + tuple(cells))
+            if check:
+                row += " %.2f, %.2f |" % (np.mean([x["check_f1"] for x in s]), np.mean([x["check_reach"] for x in s]))
+            lines.append(row)
     return "\n".join(lines)
 
 
@@ -368,6 +379,8 @@ def main():
     ap.add_argument("--train-takes", type=int, help="train on only the first N takes of each piece")
     ap.add_argument("--pedal", action="store_true",
                     help="the pedalling performer on the pieces with a sustain pedal, leave one piece out")
+    ap.add_argument("--held-out", action="store_true",
+                    help="also the training's held-out check on each fold's training pieces, beside the networks")
     ap.add_argument("--limits", action="store_true",
                     help="also the generated motion's speed and acceleration against the performer's limits")
     args = ap.parse_args()
@@ -380,7 +393,7 @@ def main():
                              else (fb.PIECES, fb.SPLITS, fb.PERFORMERS))
     results, nets, performers, seconds = run(folder, args.performer, args.seeds, args.stages, names=names,
                                              splits=splits, methods=args.method, train_pieces=args.train_pieces,
-                                             train_takes=args.train_takes, family=family)
+                                             train_takes=args.train_takes, family=family, check=args.held_out)
     print(table(results, nets, performers))
     if args.limits:
         print("\n" + limits_table(results, [m for m in (args.method or METHODS) if m in nets], performers))
