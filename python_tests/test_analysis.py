@@ -101,3 +101,33 @@ def test_synthetic_example_set_reproduces(tmp_path):
     for rel in made:
         assert filecmp.cmp(os.path.join(tmp_path, rel), os.path.join(committed, rel), shallow=False), \
             "%s differs from the committed file: rerun examples/make_synthetic.py" % rel
+
+
+def test_hump_windows_follow_each_peaks_reach_on_real_dance_mocap(shared_data):
+    # MotionParams.hump_windows 1 measures m and v over each peak's own
+    # oscillation; the generator puts a peak at m + sqrt(v). On real dance
+    # (CMU subjects 5 and 60, and a BVH clip of another capture) that
+    # follows the height of each peak (its distance from the mean
+    # position) closely for every clip and hand; the window S mixes
+    # neighbouring peaks where they come faster than S (r down to 0.65).
+    d = os.path.join(shared_data, "mocap")
+    clips = {amc: _core.io.read_amc(os.path.join(d, amc), os.path.join(d, asf)) for asf, amc in (
+        ("cmu_05.asf", "cmu_05_02.amc"), ("cmu_05.asf", "cmu_05_11.amc"), ("cmu_60.asf", "cmu_60_10.amc"))}
+    clips["bvh11_131_03.bvh"] = _core.io.read_bvh(os.path.join(d, "bvh11_131_03.bvh"))
+    worst = {0: 1.0, 1: 1.0}
+    for name, clip in clips.items():
+        take = _core.io.extract_take(clip, None, 60.0)
+        n = int(take.frames)
+        targets = {mode: _core.motion.analyse([{"takes": [take], "frames": n}],
+                                              _core.MotionParams(hump_windows=mode), 60.0).pieces[0]
+                   for mode in (0, 1)}
+        for hand in ("left", "right"):
+            pos = np.asarray(getattr(take, hand))
+            height = np.linalg.norm(pos - pos.mean(axis=0), axis=1)
+            frames = np.round(np.asarray(getattr(targets[0], hand).peak_times_s[0]) * 60.0).astype(int)
+            assert len(frames) >= 4, (name, hand)
+            for mode, t in targets.items():
+                h = getattr(t, hand)
+                reach = np.asarray(h.mu_m)[frames] + np.sqrt(np.asarray(h.mu_v)[frames])
+                worst[mode] = min(worst[mode], float(np.corrcoef(reach, height[frames])[0, 1]))
+    assert worst[1] > 0.85 and worst[1] > worst[0] + 0.1, worst

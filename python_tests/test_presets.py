@@ -53,7 +53,7 @@ def test_thesis_preset_trains_and_generates_as_the_spec_defaults_bit_for_bit():
     # piece_normalise, preset) is a thesis model and generates the same motion.
     doc = json.loads(a.to_json())
     for stage, field in (("music", "note_cues"), ("music", "piece_normalise"), ("music", "metric_cues"),
-                         ("learn", "preset")):
+                         ("motion", "hump_windows"), ("learn", "preset")):
         del doc[stage][field]
     old = _core.learn.Model.from_json(json.dumps(doc), "old.json")
     g2 = generate(old, notes, program, _core.GenerateParams(fps=30.0, seed=3))
@@ -69,6 +69,7 @@ def test_fidelity_preset_is_the_default_and_generation_follows_the_models_preset
     assert m.music.pedal_cues == 1  # the peak model's inputs only
     assert m.learn.peak_targets == 1 and m.learn.peak_context == 1
     assert m.learn.amplitude_rows == 1  # the spatial network fit at the performer's peaks
+    assert m.motion.hump_windows == 1  # its targets over each peak's own oscillation
     trees = m.hand("left").temporal_trees
     assert trees["context_trees"] == m.learn.tree_rounds  # the second stage, with the neighbours
     assert trees["inputs"] == 22 + 13 + 4 + 2 and trees["trees"] == m.learn.tree_rounds and trees["nodes"] > trees["trees"]
@@ -223,7 +224,9 @@ def test_causal_preset_is_fidelity_on_causal_music_inputs_and_the_model_records_
     music, motion, lp = preset_params("causal", learn=learn())
     f_music, f_motion, f_lp = preset_params("fidelity", learn=learn())
     assert music.to_dict() == dict(f_music.to_dict(), causal=1, pedal_cues=0)  # live: the press after an onset is unheard
-    assert motion.to_dict() == f_motion.to_dict()
+    # Live: the spatial network on every frame, on SPEC's window S (each
+    # peak's own oscillation measured no change live, bench/fidelity).
+    assert motion.to_dict() == dict(f_motion.to_dict(), hump_windows=0)
     assert lp.to_dict() == dict(f_lp.to_dict(), preset=2, peak_rows=0, peak_model=0, peak_targets=0, peak_context=0,
                                    amplitude_rows=0)  # live: every frame
     m = train_prepared(with_preset("causal"))

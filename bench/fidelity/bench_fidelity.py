@@ -127,6 +127,9 @@ VARIANTS = {
     "fidelity, one side, quartic trimming": {"preset": "fidelity", "generate": {"swing": 0, "trim_profile": 0}},
     "fidelity, amplitudes drawn": {"preset": "fidelity", "generate": {"amplitude_sampling": 0}},
     "fidelity, amplitudes learned at every frame": {"preset": "fidelity", "learn": {"amplitude_rows": 0}},
+    "fidelity, amplitude windows S": {"preset": "fidelity", "motion": {"hump_windows": 0}},
+    "causal, amplitude windows per peak": {"preset": "causal", "live": True, "motion": {"hump_windows": 1}},
+    "causal, generated offline, amplitude windows per peak": {"preset": "causal", "motion": {"hump_windows": 1}},
     # Both of the last two changes undone: the onset humps' width is the only change since swing and ease.
     "fidelity, every frame, no peak threshold": {"preset": "fidelity", "learn": {"amplitude_rows": 0},
                                                  "generate": {"peak_threshold": 0.0}},
@@ -156,7 +159,7 @@ def params_of(method, stage, obj):
 def train(es, method):
     music, motion, learn = preset_params(METHODS[method]["preset"])
     learn.fps, learn.seed, learn.threads = fb.FPS, 1, 0
-    prepared = prepare(es, music=params_of(method, "music", music), motion=motion,
+    prepared = prepare(es, music=params_of(method, "music", music), motion=params_of(method, "motion", motion),
                        learn=params_of(method, "learn", learn))
     if METHODS[method].get("select"):
         prepared.learn.weight_decay = select_weight_decay(prepared)[0]
@@ -212,7 +215,7 @@ def _train_fold(pieces, takes, train_idx, test_idx, trained, train_takes, nets, 
     models = {}
     for m in trained:
         model, prepared = train(es, m)
-        test_prep = prepare(test_es, music=model.music, learn=_core.LearnParams(fps=fb.FPS))
+        test_prep = prepare(test_es, music=model.music, motion=model.motion, learn=_core.LearnParams(fps=fb.FPS))
         scores = fb.network_scores(model, test_prep)
         if check:
             h = held_out(prepared)

@@ -660,6 +660,7 @@ TEST(ModelJson, RefusesBadNumbers) {
   expect_refused([](json& d) { d["learn"]["seed"] = -1; }, "learn.seed");
   expect_refused([](json& d) { d["learn"]["max_iterations"] = 2.5; }, "learn.max_iterations");
   expect_refused([](json& d) { d["window_frames"] = -4; }, "window_frames");
+  expect_refused([](json& d) { d["motion"]["hump_windows"] = 2; }, "motion.hump_windows");
   expect_refused([](json& d) { d["hands"]["left"]["trained"] = 1; }, "hands.left.trained");
   expect_refused([](json& d) { d["report"]["right"]["spatial"]["stop_reason"] = "tired"; },
                  "report.right.spatial.stop_reason");

@@ -297,3 +297,97 @@ TEST(MotionAnalysis, AlignTakeCoversTheSyncedTrimmedSpanAndInterpolatesTheTakesF
   EXPECT_THROW(mm::motion::align_take(p, 2, 60.0), mm::core::Error);
   EXPECT_THROW(mm::motion::align_take(p, 0, 0.0), mm::core::Error);
 }
+
+TEST(MotionAnalysis, HumpWindowsGiveEachFrameTheMomentsOfItsPeaksOscillation) {
+  // A left hand swinging along x to either side, peaks at frames 60, 90,
+  // 170, 200, 320 of their own heights, each swing a raised cosine from the
+  // midpoint before its peak to the midpoint after it (the first and last
+  // as wide on their outer side as on their inner), the heights balanced so
+  // that the mean position is the rest point. The reference takes the
+  // analysis' own peaks and dist and averages directly over each peak's
+  // frames from midpoint to midpoint.
+  const double fps = 60.0;
+  const int n = 400;
+  const std::vector<double> at = {60, 90, 170, 200, 320};
+  std::vector<double> height = {0.2, 0.3, 0.25, 0.0, 0.1};
+  std::vector<double> edge = {45, 75, 130, 185, 260, 380};  // midpoints, and the outer bounds
+  // Each swing's mean is half its height: sum of sign * height * width = 0.
+  height[3] = (30 * height[0] - 55 * height[1] + 55 * height[2] + 120 * height[4]) / 75;
+  mm::core::Take t;
+  t.fps = fps;
+  t.left.resize(n, 3);
+  t.right.resize(n, 3);
+  for (int i = 0; i < n; ++i) {
+    double x = 0.0;
+    for (std::size_t q = 0; q < at.size(); ++q) {
+      if (i < edge[q] || i > edge[q + 1]) continue;
+      const double half = i < at[q] ? at[q] - edge[q] : edge[q + 1] - at[q];
+      x = (q % 2 == 0 ? 1.0 : -1.0) * height[q] * 0.5 * (1.0 + std::cos(kPi * (i - at[q]) / half));
+    }
+    t.left.row(i) << x, -0.3, 0.1;
+    t.right.row(i) << -0.2, -0.3 + 0.1 * std::sin(kPi * i / fps), 0.1;
+  }
+  t.source = "swings";
+  mm::core::MotionParams humps;
+  humps.hump_windows = 1;
+  const auto fixed = mm::motion::analyse({piece({t}, n)}, {}, fps);
+  const auto got = mm::motion::analyse({piece({t}, n)}, humps, fps);
+  const auto& L = got.pieces[0].left;
+  ASSERT_EQ(L.peak_times_s[0].size(), at.size());
+  std::vector<double> p;
+  for (double s : L.peak_times_s[0]) p.push_back(s * fps);
+  for (std::size_t q = 0; q < at.size(); ++q) EXPECT_NEAR(p[q], at[q], 1e-9);
+  // dist from the take's mean position, as the analysis measures it.
+  Eigen::RowVector3d c = t.left.colwise().mean();
+  std::vector<double> dist(n);
+  for (int i = 0; i < n; ++i) dist[i] = (t.left.row(i) - c).norm();
+  const std::size_t k = p.size();
+  std::vector<double> b(k + 1);
+  for (std::size_t j = 1; j < k; ++j) b[j] = 0.5 * (p[j - 1] + p[j]);
+  b[0] = 2 * p[0] - b[1];
+  b[k] = 2 * p[k - 1] - b[k - 1];
+  double worst = 0.0;
+  int checked = 0;
+  for (int i = 0; i < n; ++i) {
+    std::size_t j = 0;
+    while (j < k && !(b[j] <= i && (i < b[j + 1] || (j + 1 == k && i <= b[k])))) ++j;
+    if (j == k) {
+      // Outside every oscillation: the window S, as without hump windows.
+      EXPECT_EQ(L.mu_m(i), fixed.pieces[0].left.mu_m(i)) << i;
+      continue;
+    }
+    double s = 0.0, s2 = 0.0;
+    const int lo = std::max(0, static_cast<int>(std::ceil(b[j]))), hi = std::min(n - 1, static_cast<int>(std::floor(b[j + 1])));
+    for (int f = lo; f <= hi; ++f) s += dist[f];
+    const double cnt = hi - lo + 1.0, m = s / cnt;
+    for (int f = lo; f <= hi; ++f) s2 += (dist[f] - m) * (dist[f] - m);
+    worst = std::max({worst, std::abs(L.mu_m(i) - m), std::abs(L.mu_v(i) - s2 / cnt)});
+    ++checked;
+  }
+  EXPECT_LT(worst, 1e-12);
+  EXPECT_GT(checked, 300);
+  // Every swing has the same shape, so m + sqrt(v) at its peak is the same
+  // fraction of its height, h (1/2 + 1/sqrt(8)) for a raised cosine, however
+  // far apart the peaks; the window S mixes the close pairs and the long
+  // rise to 320, off by more than a tenth.
+  auto spread_of_ratios = [&](const mm::motion::HandTargets& h) {
+    double lo = 1e9, hi = -1e9;
+    for (std::size_t q = 0; q < k; ++q) {
+      const auto i = static_cast<Eigen::Index>(at[q]);
+      const double r = (h.mu_m(i) + std::sqrt(h.mu_v(i))) / height[q];
+      lo = std::min(lo, r);
+      hi = std::max(hi, r);
+      if (&h == &L) {
+        EXPECT_NEAR(r, 0.5 + 1.0 / std::sqrt(8.0), 0.02) << q;
+      }
+    }
+    return hi - lo;
+  };
+  EXPECT_LT(spread_of_ratios(L), 0.02);
+  EXPECT_GT(spread_of_ratios(fixed.pieces[0].left), 0.1);
+  // The other fields are as with the window S, and a bad value is refused.
+  EXPECT_EQ(L.peak, fixed.pieces[0].left.peak);
+  EXPECT_EQ(got.window_frames, fixed.window_frames);
+  humps.hump_windows = 2;
+  EXPECT_THROW(mm::motion::analyse({piece({t}, n)}, humps, fps), mm::core::Error);
+}

@@ -22,7 +22,9 @@ peak_rows`` 1: whether the performer peaks at each group, its peak(t) then
 held around each onset, generate/model_generation.h) as boosted regression
 trees instead of the temporal network (``peak_model`` 1, learn/trees.h), and
 the spatial network at the frames of the performer's peaks only
-(``amplitude_rows`` 1); a model trained with it also generates differently
+(``amplitude_rows`` 1), on the moments of each peak's own oscillation
+(``MotionParams.hump_windows`` 1, motion/analysis.h); a model trained with
+it also generates differently
 (generate/generator.h: candidate peaks that follow the predicted rate on
 peak(t) through a threshold's ramp and sharpened (``GenerateParams.
 peak_threshold``, ``peak_power``), amplitudes at the predicted means, peaks
@@ -56,12 +58,15 @@ HAND_NAMES = ("left", "right")
 # Measured gains: bench/fidelity/README.md.
 PRESETS = {
     "thesis": {"music": {"note_cues": 0, "piece_normalise": 0, "metric_cues": 0, "pedal_cues": 0},
+               "motion": {"hump_windows": 0},
                "learn": {"weight_decay": 0.0, "preset": 0, "peak_rows": 0, "peak_model": 0, "peak_targets": 0,
                          "peak_context": 0, "amplitude_rows": 0}},
     "fidelity": {"music": {"note_cues": 1, "piece_normalise": 1, "metric_cues": 1, "pedal_cues": 1},
+                 "motion": {"hump_windows": 1},
                  "learn": {"weight_decay": 0.01, "preset": 1, "peak_rows": 1, "peak_model": 1, "peak_targets": 1,
                            "peak_context": 1, "amplitude_rows": 1}},
     "causal": {"music": {"note_cues": 1, "piece_normalise": 1, "metric_cues": 1, "pedal_cues": 0, "causal": 1},
+               "motion": {"hump_windows": 0},
                "learn": {"weight_decay": 0.01, "preset": 2, "peak_rows": 0, "peak_model": 0, "peak_targets": 0,
                          "peak_context": 0, "amplitude_rows": 0}},
 }
@@ -79,7 +84,7 @@ def preset_params(name, music=None, motion=None, learn=None):
     music = _params(_core.MusicParams, music)
     motion = _params(_core.MotionParams, motion)
     learn = _params(_core.LearnParams, learn)
-    for stage, obj in (("music", music), ("learn", learn)):
+    for stage, obj in (("music", music), ("motion", motion), ("learn", learn)):
         for field, value in PRESETS[name].get(stage, {}).items():
             setattr(obj, field, value)
     return music, motion, learn

@@ -58,6 +58,8 @@ void MotionParams::validate() const {
     throw_invalid_argument(s, "limit_percentile", "must be in (0, 100]");
   if (window_frames < 0 || window_frames % 2 != 0)
     throw_invalid_argument(s, "window_frames", "must be 0 (derived) or an even number of frames");
+  if (hump_windows != 0 && hump_windows != 1)
+    throw_invalid_argument(s, "hump_windows", "must be 0 (the window S) or 1 (each peak's oscillation)");
 }
 
 void LearnParams::validate() const {

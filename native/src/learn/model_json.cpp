@@ -327,7 +327,7 @@ class Reader {
            name == "peak_sampling" || name == "amplitude_sampling" ||
            name == "peak_power" || name == "metric_cues" || name == "causal" || name == "pedal_cues" ||
            name == "peak_rows" || name == "peak_model" || name == "peak_targets" || name == "peak_context" ||
-           name == "amplitude_rows" || name == "tree_rounds" ||
+           name == "amplitude_rows" || name == "hump_windows" || name == "tree_rounds" ||
            name == "tree_depth" || name == "tree_shrinkage" || name == "tree_min_leaf") &&
           !v.contains(field))
         return;

@@ -217,7 +217,6 @@ HandStats hand_stats(const std::vector<Aligned>& al, int h, const core::MotionPa
   return st;
 }
 
-// Step 6: m_k and v_k of one take, the mean and variance of dist_k over
 // Step 5 (depth): the elevation of hand h's peaks out of the frontal plane.
 void peak_depth(const std::vector<Aligned>& al, int h, HandStats& st) {
   std::vector<double> phi;
@@ -238,26 +237,68 @@ void peak_depth(const std::vector<Aligned>& al, int h, HandStats& st) {
   st.depth_sd_rad = std::sqrt(var / n);
 }
 
-// V(t_i) (half = S / 2), from prefix sums around the take's mean (for
-// precision), indexed from the take's first covered frame.
-void window_moments(const Aligned& x, Eigen::Index half, std::vector<double>& mk, std::vector<double>& vk) {
-  const Eigen::Index m = x.count();
-  const double ref = std::accumulate(x.dist.begin(), x.dist.end(), 0.0) / static_cast<double>(m);
-  std::vector<double> s1(static_cast<std::size_t>(m) + 1, 0.0), s2(s1);
-  for (Eigen::Index i = 0; i < m; ++i) {
-    const double d = x.dist[static_cast<std::size_t>(i)] - ref;
-    s1[static_cast<std::size_t>(i) + 1] = s1[static_cast<std::size_t>(i)] + d;
-    s2[static_cast<std::size_t>(i) + 1] = s2[static_cast<std::size_t>(i)] + d * d;
+// Prefix sums of one take's dist around its mean (for precision), indexed
+// from its first covered frame: the mean and variance of any run of frames.
+class DistSums {
+ public:
+  explicit DistSums(const std::vector<double>& dist) : s1_(dist.size() + 1, 0.0), s2_(s1_) {
+    ref_ = std::accumulate(dist.begin(), dist.end(), 0.0) / static_cast<double>(dist.size());
+    for (std::size_t i = 0; i < dist.size(); ++i) {
+      const double d = dist[i] - ref_;
+      s1_[i + 1] = s1_[i] + d;
+      s2_[i + 1] = s2_[i] + d * d;
+    }
   }
+  // Mean and variance (divided by the count) of frames lo..hi (lo <= hi).
+  void moments(std::size_t lo, std::size_t hi, double& m, double& v) const {
+    const double cnt = static_cast<double>(hi + 1 - lo);
+    const double mean = (s1_[hi + 1] - s1_[lo]) / cnt;
+    m = mean + ref_;
+    v = std::max(0.0, (s2_[hi + 1] - s2_[lo]) / cnt - mean * mean);
+  }
+
+ private:
+  std::vector<double> s1_, s2_;
+  double ref_ = 0.0;
+};
+
+// Step 6: m_k, v_k over V(t_i) (half = S / 2), indexed from the take's first covered frame.
+void window_moments(const Aligned& x, const DistSums& sums, Eigen::Index half, std::vector<double>& mk,
+                    std::vector<double>& vk) {
+  const Eigen::Index m = x.count();
   mk.resize(static_cast<std::size_t>(m));
   vk.resize(static_cast<std::size_t>(m));
   for (Eigen::Index i = 0; i < m; ++i) {
     const auto lo = static_cast<std::size_t>(std::max<Eigen::Index>(0, i - half));
-    const auto hi = static_cast<std::size_t>(std::min<Eigen::Index>(m - 1, i + half)) + 1;
-    const double cnt = static_cast<double>(hi - lo);
-    const double mean = (s1[hi] - s1[lo]) / cnt;
-    mk[static_cast<std::size_t>(i)] = mean + ref;
-    vk[static_cast<std::size_t>(i)] = std::max(0.0, (s2[hi] - s2[lo]) / cnt - mean * mean);
+    const auto hi = static_cast<std::size_t>(std::min<Eigen::Index>(m - 1, i + half));
+    sums.moments(lo, hi, mk[static_cast<std::size_t>(i)], vk[static_cast<std::size_t>(i)]);
+  }
+}
+
+// Step 6 with hump_windows 1: the frames of each peak's oscillation get its
+// moments (bounds in analysis.h); the others keep window_moments'.
+void hump_moments(const Aligned& x, const DistSums& sums, Eigen::Index half, std::vector<double>& mk,
+                  std::vector<double>& vk) {
+  const std::size_t n = x.peaks.size();
+  if (n == 0) return;
+  const auto a = static_cast<double>(x.a);
+  std::vector<double> bound(n + 1);  // frames from the first covered one
+  for (std::size_t j = 1; j < n; ++j) bound[j] = 0.5 * (x.peaks[j - 1] + x.peaks[j]) - a;
+  const double first = x.peaks.front() - a, last = x.peaks.back() - a;
+  bound[0] = first - (n > 1 ? bound[1] - first : static_cast<double>(half));
+  bound[n] = last + (n > 1 ? last - bound[n - 1] : static_cast<double>(half));
+  const double top = static_cast<double>(x.count() - 1);
+  for (std::size_t j = 0; j < n; ++j) {
+    const double lo = std::max(0.0, std::ceil(bound[j] - 1e-9)), hi = std::min(top, std::floor(bound[j + 1] + 1e-9));
+    if (hi < lo) continue;
+    double m = 0.0, v = 0.0;
+    sums.moments(static_cast<std::size_t>(lo), static_cast<std::size_t>(hi), m, v);
+    // The frames b_j <= i < b_{j+1} (the last hump's own bound included).
+    const double end = j + 1 == n ? hi : std::min(hi, std::ceil(bound[j + 1] - 1e-9) - 1.0);
+    for (auto i = static_cast<std::size_t>(lo); static_cast<double>(i) <= end; ++i) {
+      mk[i] = m;
+      vk[i] = v;
+    }
   }
 }
 
@@ -335,7 +376,9 @@ HandTargets piece_hand_targets(const std::vector<Aligned>& al, std::size_t p, in
   if (mine.empty()) return tg;
   std::vector<std::vector<double>> mk(mine.size()), vk(mine.size());
   for (std::size_t q = 0; q < mine.size(); ++q) {
-    window_moments(*mine[q], s / 2, mk[q], vk[q]);
+    const DistSums sums(mine[q]->dist);
+    window_moments(*mine[q], sums, s / 2, mk[q], vk[q]);
+    if (params.hump_windows == 1) hump_moments(*mine[q], sums, s / 2, mk[q], vk[q]);
     auto& times = tg.peak_times_s[mine[q]->take];
     for (double pk : mine[q]->peaks) times.push_back(pk / fps);
   }

@@ -98,6 +98,11 @@ struct MotionParams {
   double peak_dt_s = 0.1;         // dt of peak_k(t): a peak within t +- dt; > 0
   double limit_percentile = 99.0; // percentile of speed/acceleration for v_max/a_max; (0, 100]
   int window_frames = 0;          // S in frames (even); 0 = derived from the examples
+  // The window of the moments m_k, v_k (motion/analysis.h): 0 the frames
+  // within S/2 (SPEC 2); 1 each peak's own oscillation, from the midpoint
+  // to the take's peak before it to the midpoint to the one after [D,
+  // issue 10]. A model file without the field was trained with 0.
+  int hump_windows = 0;
 
   template <class V>
   void visit(V&& v) {
@@ -105,6 +110,7 @@ struct MotionParams {
     v("peak_dt_s", peak_dt_s);
     v("limit_percentile", limit_percentile);
     v("window_frames", window_frames);
+    v("hump_windows", hump_windows);
   }
   void validate() const;
 };

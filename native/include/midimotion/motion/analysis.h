@@ -35,6 +35,21 @@
 // - V(t_i) = frames i - S/2 .. i + S/2 clipped to the take's covered frames;
 //   m_k and v_k are the mean and the variance (divided by the count) of dist_k
 //   there (prefix sums, O(frames)).
+// - With MotionParams::hump_windows 1 [issue 10], V(t_i) is instead the
+//   oscillation of the take's peak that frame i belongs to: with the take's
+//   peaks p_0 < ... < p_{n-1} (frame positions), bounds b_j = (p_{j-1} +
+//   p_j) / 2, b_0 = p_0 - (b_1 - p_0) and b_n = p_{n-1} + (p_{n-1} - b_{n-1})
+//   (p_0 -+ S/2 for a take's only peak); frame i with b_j <= i < b_{j+1}
+//   (i <= b_n for the last) gets the mean and variance over frames
+//   ceil(b_j) .. floor(b_{j+1}), clipped to the covered frames; frames
+//   outside every oscillation keep the window S. The generator reads m and
+//   v at its peaks and puts its minima at the midpoints between them
+//   (generate/generator.h steps 3 and 6), so these windows describe the
+//   oscillation it builds; a fixed window mixes a peak with its neighbours
+//   where peaks are closer than S and with rest where they are further
+//   apart, so m + sqrt(v) at a peak depended on the local interval as well
+//   as on the reach (on the fidelity benchmark, reach from the performer's
+//   own amplitudes: 0.85 -> 0.94 for the pulse performer).
 // - Across takes: at each frame only the takes covering it count
 //   (N_i of them): mu = mean, sigma^2 = sum (x - mu)^2 / (N_i - 1); sigma = 0
 //   where N_i = 1.
