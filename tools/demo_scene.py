@@ -2,7 +2,7 @@
 
     blender -b --factory-startup --python tools/demo_scene.py -- \
         --addon-zip BUILD/midi_motion-X-addon.zip --model MODEL.json --song SONG.mid \
-        [--track N] [--rig metarig|mixamo] [--seconds 12] [--seed 3] [--speed medium] \
+        [--track N] [--rig metarig|mixamo] [--seconds 12] [--seed 3] [--speed fast] \
         --out OUTDIR
 
 or, with Blender 4.2+ as the bpy module (tools/demo.sh does so with 5.0),
@@ -44,7 +44,7 @@ def parse_args():
     p.add_argument("--seconds", type=float, default=10.0, help="length of the rendered preview")
     p.add_argument("--fps", type=int, default=24)
     p.add_argument("--seed", type=int, default=3)
-    p.add_argument("--speed", default="medium")
+    p.add_argument("--speed", default="fast")
     p.add_argument("--resolution", type=int, nargs=2, default=(480, 360))
     p.add_argument("--out", required=True)
     return p.parse_args(argv)

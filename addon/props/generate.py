@@ -47,8 +47,9 @@ class MIDIMOTION_PG_generate(bpy.types.PropertyGroup):
     track: IntProperty(name="Track", default=-1, min=-1,
                        description="Track index in the song; -1 (Auto): the track ticked in the Songs list, "
                                    "else the first track with notes")
-    speed: EnumProperty(name="Speed", items=SPEEDS, default="medium",
-                        description="How many of the predicted peaks are kept")
+    speed: EnumProperty(name="Speed", items=SPEEDS, default="fast",
+                        description="How many of the predicted peaks are kept (Fast: as many as the performer's own "
+                                    "speed and acceleration allow)")
     seed: IntProperty(name="Seed", default=1, min=0, description="Seed of the first variation; variation k uses seed + k")
     variations: IntProperty(name="Variations", default=1, min=1, max=64,
                             description="How many Actions to make, each with its own seed")

@@ -16,7 +16,7 @@ ORDER = 66
 class MIDIMOTION_PG_live(bpy.types.PropertyGroup):
     model: StringProperty(name="Model", description="Trained model (of this scene's models) to dance with; one "
                                                     "trained with the Causal (Live) method follows its performer best")
-    speed: EnumProperty(name="Speed", items=SPEEDS, default="medium",
+    speed: EnumProperty(name="Speed", items=SPEEDS, default="fast",
                         description="How many of the predicted peaks are danced")
     seed: IntProperty(name="Seed", default=1, min=0, description="Seed of the dance's random choices")
     keep_notes: BoolProperty(name="Keep Notes", default=True,

@@ -120,6 +120,10 @@ VARIANTS = {
     "fidelity, decay 0.03": {"preset": "fidelity", "learn": {"weight_decay": 0.03}},
     "fidelity, 10 hidden": {"preset": "fidelity", "learn": {"hidden_units": 10}},
     "fidelity, speed fast": {"preset": "fidelity", "generate": {"speed": 0}},
+    "fidelity, speed medium": {"preset": "fidelity", "generate": {"speed": 1}},
+    "fidelity, speed medium, amplitude windows S": {"preset": "fidelity", "motion": {"hump_windows": 0},
+                                                    "generate": {"speed": 1}},
+    "thesis, speed medium": {"preset": "thesis", "generate": {"speed": 1}},
     # Generation's geometry and trimming (generator.h steps 2 and 4): the thesis's.
     "fidelity, peaks on one side": {"preset": "fidelity", "generate": {"swing": 0}},
     "fidelity, quartic trimming": {"preset": "fidelity", "generate": {"trim_profile": 0}},

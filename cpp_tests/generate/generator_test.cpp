@@ -523,6 +523,7 @@ TEST(Generator, EaseTrimmingUsesTheHalfCosineFactors) {
   EXPECT_LT(mg::min_segment_duration(D, 1.0, 20.0, 1.0, 1), mg::min_segment_duration(D, 1.0, 20.0, 1.0, 0));
   Synthetic s = make_synthetic();
   for (Eigen::Index i = 0; i < s.job.curves.size(); ++i) s.job.curves.mu_v[i] = 0.01;  // A = 0.2 m
+  s.job.params.speed = static_cast<int>(core::Speed::kMedium);  // s = 1.5 below
   s.job.params.trim_profile = 0;
   const double quartic = mean_peaks(s.job, 1, 20);
   s.job.params.trim_profile = 1;

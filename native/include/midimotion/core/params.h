@@ -215,7 +215,12 @@ inline constexpr double kPeakRampHalfWidth = 0.1;
 // Generation, SPEC 5.
 struct GenerateParams {
   double fps = 60.0;               // output frame rate; (0, kMaxFrameRate] (limits.h)
-  int speed = static_cast<int>(Speed::kMedium);  // a Speed value
+  // A Speed value. [D, issue 10] Fast (s = 1, the performer's own limits) by
+  // default: trimming then drops only the peaks those limits do not allow,
+  // and it won on the fidelity benchmark (bench/fidelity: peak F1 / reach
+  // 0.95 / 0.94 against 0.88 / 0.90 at medium, 1.06 of the performer's
+  // peaks against 0.91). The slower settings stay the animator's choice.
+  int speed = static_cast<int>(Speed::kFast);
   std::uint64_t seed = 1;          // every random choice of one variation
   int primary_axes = 3;            // r: primary axes per hand; >= 1
   double axis_hold_s = 2.0;        // dT_theta when no phrase is known; > 0

@@ -25,7 +25,9 @@ def register(subparsers):
     parser.add_argument("song", metavar="SONG.mid")
     parser.add_argument("--track", type=int, default=-1,
                         help="track index as `midimotion midi` lists it (default: the first with notes)")
-    parser.add_argument("--speed", default="medium", choices=("fast", "medium", "slow", "very_slow"))
+    parser.add_argument("--speed", default="fast", choices=("fast", "medium", "slow", "very_slow"),
+                        help="how many of the predicted peaks are kept (default fast: as many as the "
+                             "performer's own speed and acceleration allow)")
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--fps", type=float, default=60.0)
     parser.add_argument("--duration", type=float, default=None, metavar="S",
