@@ -116,6 +116,12 @@ def test_fidelity_learns_peaks_at_the_onset_groups_and_predicts_them_only_there(
     assert m.report["left"]["temporal"]["rows"] == rows
     # learn.amplitude_rows 1: the spatial network at the frames of the performer's peaks.
     assert 0 < m.report["left"]["spatial"]["rows"] == at_peaks
+    # The report's coverage counts the hand's usable frames, not the rows a
+    # network took from them, and this set covers more than the minimum.
+    from midimotion import training
+    usable = sum(int(np.count_nonzero(p.hand_targets("left")["valid"])) for p in prepared.pieces)
+    assert training.coverage(m)["left"]["rows"] == m.report["left"]["usable_frames"] == usable > at_peaks
+    assert training.coverage_warnings(m) == []
 
 
 def test_fidelity_counts_each_peak_once_at_its_nearest_onset_group():

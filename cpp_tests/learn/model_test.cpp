@@ -254,6 +254,9 @@ TEST(Train, AmplitudeRowsOneTrainsTheSpatialNetworkOnThePeakFramesOnly) {
   EXPECT_EQ(at_peaks.report.left.spatial.rows, rows[0]);
   EXPECT_EQ(at_peaks.report.right.spatial.rows, rows[1]);
   EXPECT_EQ(at_peaks.report.left.temporal.rows, 260 + 310);
+  // The hand's usable frames are all of them, whichever rows a network takes.
+  EXPECT_EQ(at_peaks.report.left.usable_frames, 260 + 310);
+  EXPECT_EQ(at_peaks.report.right.usable_frames, every_frame.report.right.spatial.rows);
   EXPECT_EQ(at_peaks.learn.amplitude_rows, 1);
   // A hand without a frame at a peak learns from every usable frame.
   auto no_peaks = pieces;
@@ -463,9 +466,13 @@ TEST(ModelJson, RoundTripIsExact) {
   EXPECT_EQ(back.left.spatial.w1, m.left.spatial.w1);  // every bit
   EXPECT_EQ(back.right.temporal_norm.scale, m.right.temporal_norm.scale);
   EXPECT_EQ(back.learn.seed, 17u);
-  const json doc = json::parse(text);
+  EXPECT_EQ(back.report.left.usable_frames, 260 + 310);
+  json doc = json::parse(text);
   EXPECT_EQ(doc["format"], "midimotion-model");
   EXPECT_EQ(doc["version"], 1);
+  // A file written before the report kept the usable frames reads -1 (unknown).
+  doc["report"]["left"].erase("usable_frames");
+  EXPECT_EQ(model_from_json(doc.dump(), "old.json").report.left.usable_frames, -1);
 }
 
 // The text of the small thesis model most JSON tests edit.
@@ -661,6 +668,7 @@ TEST(ModelJson, RefusesBadNumbers) {
   expect_refused([](json& d) { d["learn"]["max_iterations"] = 2.5; }, "learn.max_iterations");
   expect_refused([](json& d) { d["window_frames"] = -4; }, "window_frames");
   expect_refused([](json& d) { d["motion"]["hump_windows"] = 2; }, "motion.hump_windows");
+  expect_refused([](json& d) { d["report"]["left"]["usable_frames"] = -2; }, "report.left.usable_frames");
   expect_refused([](json& d) { d["hands"]["left"]["trained"] = 1; }, "hands.left.trained");
   expect_refused([](json& d) { d["report"]["right"]["spatial"]["stop_reason"] = "tired"; },
                  "report.right.spatial.stop_reason");

@@ -123,6 +123,7 @@ py::dict report_dict(const learn::TrainingReport& r) {
     py::dict hd;
     hd["temporal"] = network_report_dict(hr.temporal);
     hd["spatial"] = network_report_dict(hr.spatial);
+    hd["usable_frames"] = hr.usable_frames;
     d[h == 0 ? "left" : "right"] = hd;
   }
   return d;

@@ -243,16 +243,19 @@ MIN_COVERED_S = 30.0
 
 
 def coverage(model):
-    """{hand: {'rows', 'seconds'}}: the frames each hand's spatial network
-    trained on (every usable frame, after trims and invalid frames; the peak
-    model of learn.peak_rows 1 trains on the onset groups among them) and the
-    seconds of music they cover at the model's fps; plus 'frames' and
-    'seconds' of all the pieces."""
+    """{hand: {'rows', 'seconds'}}: each hand's usable frames (after trims
+    and invalid frames; its networks train on them or, with learn.peak_rows
+    / amplitude_rows 1, on the onset groups or the performer's peaks among
+    them) and the seconds of music they cover at the model's fps; plus
+    'frames' and 'seconds' of all the pieces. A model file written before
+    the report kept the usable frames gives the spatial network's rows."""
     r = model.report
     fps = float(model.learn.fps)
     out = {"frames": int(r["frames"]), "seconds": float(r["frames"]) / fps}
     for hand in HAND_NAMES:
-        rows = int(r[hand]["spatial"]["rows"]) if r[hand]["spatial"]["trained"] else 0
+        rows = int(r[hand].get("usable_frames", -1))
+        if rows < 0:
+            rows = int(r[hand]["spatial"]["rows"]) if r[hand]["spatial"]["trained"] else 0
         out[hand] = {"rows": rows, "seconds": rows / fps}
     return out
 

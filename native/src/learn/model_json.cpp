@@ -541,6 +541,7 @@ std::string model_to_json(const Model& m) {
     const std::string name = h == 0 ? "left" : "right";
     r[name]["temporal"] = network_report_json(hr.temporal, "report." + name + ".temporal");
     r[name]["spatial"] = network_report_json(hr.spatial, "report." + name + ".spatial");
+    r[name]["usable_frames"] = hr.usable_frames;
   }
   o["report"] = std::move(r);
   return o.dump(1);
@@ -594,10 +595,13 @@ Model model_from_document(const json& doc, const Reader& rd) {
     const std::string name = h == 0 ? "left" : "right";
     const std::string at = "report." + name;
     const json& hr = rd.member(r, "report", name.c_str());
-    rd.only_keys(hr, at, {"temporal", "spatial"});
+    rd.only_keys(hr, at, {"temporal", "spatial", "usable_frames"});
     HandReport& out = h == 0 ? m.report.left : m.report.right;
     out.temporal = rd.network_report(rd.member(hr, at, "temporal"), at + ".temporal");
     out.spatial = rd.network_report(rd.member(hr, at, "spatial"), at + ".spatial");
+    if (hr.contains("usable_frames"))  // optional: files written before it have none (-1)
+      out.usable_frames = static_cast<long>(
+          rd.integer(hr["usable_frames"], at + ".usable_frames", -1, 1LL << 50));
   }
   return m;
 }

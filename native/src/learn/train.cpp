@@ -450,6 +450,7 @@ Model train(const std::vector<PieceData>& pieces, const MotionStats& stats,
     hm.depth_mean_rad = hs.depth_mean_rad;
     hm.depth_sd_rad = hs.depth_sd_rad;
     HandReport& hr = h == 0 ? model.report.left : model.report.right;
+    hr.usable_frames = rows[h];
     if (rows[h] > 0) add_hand_jobs(h, rows[h], pieces, music, learn, hm, hr, jobs);
   }
 

@@ -52,6 +52,12 @@ struct NetworkReport {
 
 struct HandReport {
   NetworkReport temporal, spatial;
+  // The hand's usable frames (valid, after the takes' trims), from which
+  // each network's rows are taken (all of them, or those that
+  // learn.peak_rows / amplitude_rows select); -1 in a model file written
+  // before the field (the spatial rows were all of them then, unless
+  // amplitude_rows was 1).
+  long usable_frames = -1;
 };
 
 struct TrainingReport {
