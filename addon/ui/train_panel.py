@@ -14,18 +14,6 @@ class MIDIMOTION_UL_models(bpy.types.UIList):
         row.prop(item, "name", text="", emboss=False, icon="NETWORK_DRIVE")
 
 
-def draw_held_out(layout, text):
-    """The held-out fidelity of a model, one line each, warnings marked."""
-    if not text:
-        return
-    box = layout.box()
-    for line in text.split("\n"):
-        if line.startswith("warning: "):
-            box.label(text=line[len("warning: "):], icon="ERROR")
-        else:
-            box.label(text=line.strip())
-
-
 class MIDIMOTION_PT_train(SidebarPanel, bpy.types.Panel):
     bl_label = "Train"
     bl_idname = "MIDIMOTION_PT_train"
@@ -55,7 +43,7 @@ class MIDIMOTION_PT_train(SidebarPanel, bpy.types.Panel):
         else:
             layout.operator("midimotion.train", icon="PLAY")
         from ..blender.core import WARNING_PREFIX
-        from .main_panel import draw_report
+        from .main_panel import draw_report, draw_wrapped
 
         draw_report(layout, context, settings.status, WARNING_PREFIX)
 
@@ -64,8 +52,9 @@ class MIDIMOTION_PT_train(SidebarPanel, bpy.types.Panel):
                              "midimotion_model_index", rows=2)
         pg = models.active_model(scene)
         if pg is not None:
-            layout.label(text=pg.summary)
-            draw_held_out(layout, pg.held_out)
+            draw_wrapped(layout, context, pg.summary)
+            # The held-out fidelity (training.held_out_lines), wrapped, its warnings marked.
+            draw_report(layout, context, pg.held_out, "warning: ")
         row = layout.row(align=True)
         row.operator("midimotion.model_import", text="Load", icon="IMPORT")
         row.operator("midimotion.model_export", text="Export", icon="EXPORT")
