@@ -300,19 +300,21 @@ TEST(MotionAnalysis, AlignTakeCoversTheSyncedTrimmedSpanAndInterpolatesTheTakesF
 
 TEST(MotionAnalysis, HumpWindowsGiveEachFrameTheMomentsOfItsPeaksOscillation) {
   // A left hand swinging along x to either side, peaks at frames 60, 90,
-  // 170, 200, 320 of their own heights, each swing a raised cosine from the
-  // midpoint before its peak to the midpoint after it (the first and last
-  // as wide on their outer side as on their inner), the heights balanced so
-  // that the mean position is the rest point. The reference takes the
-  // analysis' own peaks and dist and averages directly over each peak's
-  // frames from midpoint to midpoint.
+  // 171, 200, 320 of their own heights (an odd gap, so two bounds fall
+  // between frames), each swing a raised cosine from the midpoint before
+  // its peak to the midpoint after it (the first and last as wide on their
+  // outer side as on their inner), the heights balanced so that the mean
+  // position is the rest point; the take is trimmed by 0.5 s, so its
+  // covered frames start at 30. The reference takes the analysis' own
+  // peaks and averages dist directly over each peak's frames from midpoint
+  // to midpoint.
   const double fps = 60.0;
-  const int n = 400;
-  const std::vector<double> at = {60, 90, 170, 200, 320};
+  const int n = 400, a = 30;
+  const std::vector<double> at = {60, 90, 171, 200, 320};
   std::vector<double> height = {0.2, 0.3, 0.25, 0.0, 0.1};
-  std::vector<double> edge = {45, 75, 130, 185, 260, 380};  // midpoints, and the outer bounds
+  std::vector<double> edge = {45, 75, 130.5, 185.5, 260, 380};  // midpoints, and the outer bounds
   // Each swing's mean is half its height: sum of sign * height * width = 0.
-  height[3] = (30 * height[0] - 55 * height[1] + 55 * height[2] + 120 * height[4]) / 75;
+  height[3] = (30 * height[0] - 55.5 * height[1] + 55 * height[2] + 120 * height[4]) / 74.5;
   mm::core::Take t;
   t.fps = fps;
   t.left.resize(n, 3);
@@ -330,15 +332,17 @@ TEST(MotionAnalysis, HumpWindowsGiveEachFrameTheMomentsOfItsPeaksOscillation) {
   t.source = "swings";
   mm::core::MotionParams humps;
   humps.hump_windows = 1;
-  const auto fixed = mm::motion::analyse({piece({t}, n)}, {}, fps);
-  const auto got = mm::motion::analyse({piece({t}, n)}, humps, fps);
+  PieceTakes trimmed = piece({t}, n);
+  trimmed.trim_start_s = {a / fps};
+  const auto fixed = mm::motion::analyse({trimmed}, {}, fps);
+  const auto got = mm::motion::analyse({trimmed}, humps, fps);
   const auto& L = got.pieces[0].left;
   ASSERT_EQ(L.peak_times_s[0].size(), at.size());
   std::vector<double> p;
   for (double s : L.peak_times_s[0]) p.push_back(s * fps);
   for (std::size_t q = 0; q < at.size(); ++q) EXPECT_NEAR(p[q], at[q], 1e-9);
-  // dist from the take's mean position, as the analysis measures it.
-  Eigen::RowVector3d c = t.left.colwise().mean();
+  // dist from the take's mean position over its covered frames, as the analysis measures it.
+  Eigen::RowVector3d c = t.left.bottomRows(n - a).colwise().mean();
   std::vector<double> dist(n);
   for (int i = 0; i < n; ++i) dist[i] = (t.left.row(i) - c).norm();
   const std::size_t k = p.size();
@@ -348,7 +352,8 @@ TEST(MotionAnalysis, HumpWindowsGiveEachFrameTheMomentsOfItsPeaksOscillation) {
   b[k] = 2 * p[k - 1] - b[k - 1];
   double worst = 0.0;
   int checked = 0;
-  for (int i = 0; i < n; ++i) {
+  EXPECT_EQ(L.valid[a - 1], 0);
+  for (int i = a; i < n; ++i) {
     std::size_t j = 0;
     while (j < k && !(b[j] <= i && (i < b[j + 1] || (j + 1 == k && i <= b[k])))) ++j;
     if (j == k) {
@@ -357,7 +362,8 @@ TEST(MotionAnalysis, HumpWindowsGiveEachFrameTheMomentsOfItsPeaksOscillation) {
       continue;
     }
     double s = 0.0, s2 = 0.0;
-    const int lo = std::max(0, static_cast<int>(std::ceil(b[j]))), hi = std::min(n - 1, static_cast<int>(std::floor(b[j + 1])));
+    const int lo = std::max(a, static_cast<int>(std::ceil(b[j])));
+    const int hi = std::min(n - 1, static_cast<int>(std::floor(b[j + 1])));
     for (int f = lo; f <= hi; ++f) s += dist[f];
     const double cnt = hi - lo + 1.0, m = s / cnt;
     for (int f = lo; f <= hi; ++f) s2 += (dist[f] - m) * (dist[f] - m);
@@ -390,4 +396,42 @@ TEST(MotionAnalysis, HumpWindowsGiveEachFrameTheMomentsOfItsPeaksOscillation) {
   EXPECT_EQ(got.window_frames, fixed.window_frames);
   humps.hump_windows = 2;
   EXPECT_THROW(mm::motion::analyse({piece({t}, n)}, humps, fps), mm::core::Error);
+}
+
+TEST(MotionAnalysis, HumpWindowsOfATakesOnlyPeakSpanSAroundIt) {
+  // One swing peaking at frame 100: no interval between peaks, so S falls
+  // back to 60 frames and the only oscillation is frames 70 .. 130, p -+ S/2;
+  // outside it the window S as without hump windows.
+  const double fps = 60.0;
+  const int n = 240, p = 100;
+  mm::core::Take t;
+  t.fps = fps;
+  t.left.resize(n, 3);
+  t.right.resize(n, 3);
+  for (int i = 0; i < n; ++i) {
+    const double x = std::abs(i - p) < 40 ? 0.2 * 0.5 * (1.0 + std::cos(kPi * (i - p) / 40.0)) : 0.0;
+    t.left.row(i) << x, -0.3, 0.1;
+    t.right.row(i) << -0.2, -0.3, 0.1 + x;
+  }
+  t.source = "one swing";
+  mm::core::MotionParams humps;
+  humps.hump_windows = 1;
+  const auto fixed = mm::motion::analyse({piece({t}, n)}, {}, fps);
+  const auto got = mm::motion::analyse({piece({t}, n)}, humps, fps);
+  ASSERT_EQ(got.window_frames, 60);
+  const auto& L = got.pieces[0].left;
+  ASSERT_EQ(L.peak_times_s[0].size(), 1u);
+  ASSERT_NEAR(L.peak_times_s[0][0] * fps, p, 1e-9);
+  Eigen::RowVector3d c = t.left.colwise().mean();
+  double s = 0.0, s2 = 0.0;
+  for (int f = p - 30; f <= p + 30; ++f) s += (t.left.row(f) - c).norm();
+  const double m = s / 61.0;
+  for (int f = p - 30; f <= p + 30; ++f) s2 += std::pow((t.left.row(f) - c).norm() - m, 2);
+  for (int i = p - 30; i <= p + 30; ++i) {
+    EXPECT_NEAR(L.mu_m(i), m, 1e-12) << i;
+    EXPECT_NEAR(L.mu_v(i), s2 / 61.0, 1e-12) << i;
+  }
+  EXPECT_EQ(L.mu_m(p - 31), fixed.pieces[0].left.mu_m(p - 31));
+  EXPECT_EQ(L.mu_m(p + 31), fixed.pieces[0].left.mu_m(p + 31));
+  EXPECT_NE(L.mu_m(p + 10), fixed.pieces[0].left.mu_m(p + 10));
 }

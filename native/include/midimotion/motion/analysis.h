@@ -48,8 +48,10 @@
 //   oscillation it builds; a fixed window mixes a peak with its neighbours
 //   where peaks are closer than S and with rest where they are further
 //   apart, so m + sqrt(v) at a peak depended on the local interval as well
-//   as on the reach (on the fidelity benchmark, reach from the performer's
-//   own amplitudes: 0.85 -> 0.94 for the pulse performer).
+//   as on the reach (on the fidelity benchmark, reach learned 0.89 -> 0.94
+//   at the default speed, the pulse performer's 0.80 -> 0.88 at medium; on
+//   real dance mocap m + sqrt(v) follows each peak's height with r >= 0.88
+//   against 0.65 for the window S: python_tests/test_analysis.py).
 // - Across takes: at each frame only the takes covering it count
 //   (N_i of them): mu = mean, sigma^2 = sum (x - mu)^2 / (N_i - 1); sigma = 0
 //   where N_i = 1.
