@@ -22,7 +22,7 @@ synthetic="$repo/examples/synthetic"
 song="$synthetic/songs/synthetic_heldout.mid"
 track=1
 seed=3
-speed=medium
+speed=fast
 
 echo "=== demo: build ==="
 if [ "${DEMO_SKIP_BUILD:-0}" = 1 ]; then echo "(DEMO_SKIP_BUILD=1: using the build in $build)"; else bash "$repo/tools/build.sh"; fi
