@@ -175,6 +175,24 @@ def test_held_out_check_scores_left_out_pieces_and_warns_in_words():
     assert "AUC" in held_out_lines(single)[1] and any("Only one take" in w for w in single["warnings"])
 
 
+def test_held_out_words_come_from_each_score_that_was_measured():
+    # Reach of the motion not measurable (nan) while its peaks were: the
+    # reach words are the networks', without a warning the nan would give.
+    from midimotion.training import _held_out_words
+    out = {"peak_f1": 0.9, "reach": float("nan"), "peak_auc": 0.8, "reach_r": 0.5, "scored": 8, "warnings": []}
+    _held_out_words(out, with_preset("fidelity"), True, [])
+    assert out["peaks_text"] == "closely" and out["reach_text"] == "fairly well"
+    assert out["warnings"] == []
+    out.update(pieces=3, folds=3, live=False, peak_r=0.7, rate=1.0)
+    lines = held_out_lines(out)
+    assert lines[1].endswith("(0.90)") and lines[2].endswith("(r 0.50)")
+    # Neither measured: said so, no number.
+    out = {"peak_f1": float("nan"), "reach": float("nan"), "peak_auc": float("nan"), "reach_r": float("nan"),
+           "scored": 0, "warnings": []}
+    _held_out_words(out, with_preset("fidelity"), False, [])
+    assert out["peaks_text"] == out["reach_text"] == "not measured"
+
+
 def test_held_out_check_scores_the_generated_motion_not_only_the_networks():
     # The thesis's networks predict the pitch follower's peak(t) well on
     # left-out pieces, but its generation puts peaks on every hump of
@@ -237,6 +255,9 @@ def test_causal_preset_is_fidelity_on_causal_music_inputs_and_the_model_records_
                                    amplitude_rows=0)  # live: every frame
     m = train_prepared(with_preset("causal"))
     assert preset_of(m) == "causal"
+    # Its held-out check scores the motion as Live Dance dances it, and says so.
+    h = held_out(with_preset("causal"))
+    assert h["live"] and h["scored"] > 0 and "(danced live)" in held_out_lines(h)[0]
     assert m.music.causal == 1 and m.learn.preset == 2 and m.music.note_cues == 1 and m.music.metric_cues == 1
     again = _core.learn.Model.from_json(m.to_json(), "causal.json")
     assert preset_of(again) == "causal" and again.music.causal == 1

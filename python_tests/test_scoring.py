@@ -15,8 +15,9 @@ def test_f1_matches_peaks_one_to_one_within_the_tolerance():
     assert scoring.f1([1.0, 2.0, 3.05], [1.05, 2.5, 3.0]) == 2 * 2 / 6
     # Two peaks near one reference peak: one match, not two.
     assert scoring.f1([1.0, 1.02], [1.01]) == 2 * 1 / 3
-    # The closest pair matches first: 1.09 would take 1.0 from 0.99 greedily by order.
-    assert scoring.f1([1.09, 0.99], [1.0, 1.18]) == 1.0
+    # The closest pair matches first: taken in order, 1.05 would take 1.0 from
+    # 0.99, which then has nothing within 0.1 s (F1 0.5).
+    assert scoring.f1([1.05, 0.99], [1.0, 1.12]) == 1.0
     assert scoring.f1([], []) == 1.0 and scoring.f1([1.0], []) == 0.0
 
 
@@ -79,12 +80,19 @@ def test_the_truth_of_synced_takes_scores_the_frames_all_of_them_cover():
     shifted = scoring.Tally()
     for hand in ("left", "right"):
         shifted.add(truth.score(np.asarray(peaks_at) + 0.45, None, np.random.default_rng(0), hand))
-    assert shifted.normalised_f1() < 0.2
+    assert -0.3 < shifted.normalised_f1() < 0.2
     # With one take of a hand there is nothing to compare with.
     one = dict(piece, hands=[1, 2, 2])
     assert set(scoring.takes_truth(one, peaks, 14.0, FPS).hands) == {"right"}
     two = {key: (v[:2] if isinstance(v, list) else v) for key, v in piece.items()}
     assert scoring.takes_truth(dict(two, hands=[1, 2]), peaks, 14.0, FPS) is None
+    # A take synced past the piece covers none of it and is left out, as the
+    # analysis leaves it out; the others are scored as before.
+    far = dict(piece, takes=takes + [takes[0]], offset_s=offsets + [100.0], trim_start_s=piece["trim_start_s"] + [0.0],
+               trim_end_s=piece["trim_end_s"] + [0.0], hands=[0, 0, 0, 0])
+    far_peaks = {h: list(peaks[h]) + [[]] for h in peaks}
+    kept = scoring.takes_truth(far, far_peaks, 14.0, FPS)
+    assert kept.span == truth.span and len(kept.hands["left"]["own"]) == 3
     # Fewer seconds covered by all the takes than can be scored.
     late = dict(piece, offset_s=[0.5, 1.0, -9.0])
     assert scoring.takes_truth(late, peaks, 14.0, FPS) is None

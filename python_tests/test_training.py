@@ -153,27 +153,40 @@ def test_train_command(cli, tmp_path):
     assert bad.returncode == 2 and "hidden_units" in bad.stderr
 
 
-def test_report_says_rows_used_and_music_covered_and_warns_below_the_minimum(model):
+def test_report_says_frames_used_and_music_covered_and_warns_below_the_minimum(model):
     from midimotion import training
 
     c = training.coverage(model)
     r = model.report
     for hand in ("left", "right"):
-        # The rows are the frames the networks trained on, not the pieces' frames.
-        assert c[hand]["rows"] == r[hand]["temporal"]["rows"] == r[hand]["spatial"]["rows"]
+        # The hand's usable frames (a thesis model's networks train on all of
+        # them), not the pieces' frames.
+        assert c[hand]["rows"] == r[hand]["usable_frames"] == r[hand]["temporal"]["rows"] == r[hand]["spatial"]["rows"]
         assert 0 < c[hand]["rows"] < r["frames"]  # the trims excluded some
         assert c[hand]["seconds"] == pytest.approx(c[hand]["rows"] / 30.0)
     assert c["seconds"] == pytest.approx(r["frames"] / 30.0)
     lines = training.report_lines(model)
-    assert any(line.startswith("rows used: left %d (" % c["left"]["rows"]) for line in lines)
+    assert any(line.startswith("frames used: left %d (" % c["left"]["rows"]) for line in lines)
     # This set covers more than the minimum: no warning.
     assert min(c["left"]["seconds"], c["right"]["seconds"]) > training.MIN_COVERED_S
     assert training.coverage_warnings(model) == []
     assert not any(line.startswith("warning: ") for line in lines)
     # Below a minimum: warned, naming the hand, the rows and the seconds.
+    # A model file written before the report kept the usable frames: the
+    # spatial rows, all of them for this model (amplitude_rows 0); not
+    # recorded with amplitude_rows 1, whose rows are the peaks only.
+    doc = json.loads(model.to_json())
+    for hand in ("left", "right"):
+        del doc["report"][hand]["usable_frames"]
+    old = _core.learn.Model.from_json(json.dumps(doc), "old.json")
+    assert training.coverage(old)["left"]["rows"] == r["left"]["spatial"]["rows"]
+    doc["learn"]["amplitude_rows"] = 1
+    peaks_only = _core.learn.Model.from_json(json.dumps(doc), "old.json")
+    assert training.coverage(peaks_only)["left"]["rows"] is None and training.coverage_warnings(peaks_only) == []
+    assert "left not recorded" in training.coverage_line(peaks_only)
     warnings = training.coverage_warnings(model, minimum_s=1000.0)
     assert len(warnings) == 2 and all("below the 1000 s minimum" in w for w in warnings)
-    assert "the left hand trained on %d rows, %.1f s" % (c["left"]["rows"], c["left"]["seconds"]) in warnings[0]
+    assert "the left hand has %d usable frames, %.1f s" % (c["left"]["rows"], c["left"]["seconds"]) in warnings[0]
 
 
 def test_takes_covering_a_few_seconds_of_their_songs_train_with_a_warning():
@@ -192,4 +205,4 @@ def test_takes_covering_a_few_seconds_of_their_songs_train_with_a_warning():
     assert 0.0 < c["left"]["seconds"] < training.MIN_COVERED_S
     warnings = training.coverage_warnings(model)
     assert len(warnings) == 2 and "of the 120.0 s of music" in warnings[0]
-    assert any(line.startswith("warning: the left hand trained on") for line in training.report_lines(model))
+    assert any(line.startswith("warning: the left hand has") for line in training.report_lines(model))

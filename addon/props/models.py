@@ -17,9 +17,10 @@ ORDER = 30
 class MIDIMOTION_PG_model(bpy.types.PropertyGroup):
     # name (StringProperty) comes with PropertyGroup.
     json: StringProperty(name="JSON", description="The model file's text (format midimotion-model)")
-    summary: StringProperty(name="Summary", description="Networks, rows and final errors")
+    summary: StringProperty(name="Summary", description="Networks, frames used and final errors")
     held_out: StringProperty(name="Held-out Fidelity",
-                             description="How well the model predicts music it did not train on (lines)")
+                             description="How closely the motion of a model retrained without each piece "
+                                         "follows the performer's takes of that piece (lines)")
 
 
 class MIDIMOTION_PG_train(bpy.types.PropertyGroup):
@@ -36,8 +37,8 @@ class MIDIMOTION_PG_train(bpy.types.PropertyGroup):
         default="fidelity", description="How the networks learn (a training preset)")
     held_out_check: BoolProperty(
         name="Check on Unseen Music", default=True,
-        description="After training, retrain with each piece left out in turn and say how well the model "
-                    "predicts music it did not train on (a few more trainings)")
+        description="After training, retrain with each piece left out in turn and say how closely its motion "
+                    "on the left-out music follows the performer's takes (a few more trainings)")
     hidden_units: IntProperty(name="Hidden Units", default=6, min=1, max=64,
                               description="Tanh units of each network's hidden layer")
     max_iterations: IntProperty(name="Iterations", default=300, min=1, max=100000,

@@ -28,7 +28,7 @@ from midimotion.generation import generate  # noqa: E402
 from midimotion.training import (DEFAULT_PRESET as DEFAULT_PRESET_NAME, PRESET_CODES, held_out, prepare,  # noqa: E402
                                  preset_params, select_weight_decay, train_prepared)
 
-HANDS = ("left", "right")
+HANDS = fb.HANDS
 
 
 def onset_times(notes, min_gap=0.22):
@@ -119,6 +119,7 @@ VARIANTS = {
     "fidelity, decay 0.003": {"preset": "fidelity", "learn": {"weight_decay": 0.003}},
     "fidelity, decay 0.03": {"preset": "fidelity", "learn": {"weight_decay": 0.03}},
     "fidelity, 10 hidden": {"preset": "fidelity", "learn": {"hidden_units": 10}},
+    # Fast is the default now (kept for the commands of the README's older sections).
     "fidelity, speed fast": {"preset": "fidelity", "generate": {"speed": 0}},
     "fidelity, speed medium": {"preset": "fidelity", "generate": {"speed": 1}},
     "fidelity, speed medium, amplitude windows S": {"preset": "fidelity", "motion": {"hump_windows": 0},

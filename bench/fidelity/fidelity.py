@@ -198,30 +198,11 @@ class PieceTruth(scoring.Truth):
                          {h: [getattr(t, h) for t in takes] for h in HANDS}, duration, scored_span(duration), FPS)
 
 
-def auc(score, label):
-    """Area under the ROC curve (ties count one half)."""
-    score, label = np.asarray(score), np.asarray(label, dtype=bool)
-    pos, neg = int(label.sum()), int((~label).sum())
-    if pos == 0 or neg == 0:
-        return float("nan")
-    order = np.argsort(score, kind="mergesort")
-    ranks = np.empty(len(score))
-    s = score[order]
-    i = 0
-    while i < len(s):
-        j = i
-        while j + 1 < len(s) and s[j + 1] == s[i]:
-            j += 1
-        ranks[order[i:j + 1]] = 0.5 * (i + j) + 1.0
-        i = j + 1
-    return float((ranks[label].sum() - pos * (pos + 1) / 2.0) / (pos * neg))
-
-
 def network_scores(model, prepared):
     """AUC and correlation of peak(t) over the valid frames of the prepared
     (unseen) pieces and both hands, correlation of sqrt(mu_v) over those at
     the performer's peaks."""
     parts = training.predictions_and_targets(model, prepared.pieces)
     pp, tp, pv, tv = (np.concatenate(x) for x in parts)
-    return {"auc": auc(pp, tp >= training.AT_PEAK), "peak_r": scoring.corr(pp, tp),
+    return {"auc": scoring.auc(pp, tp >= training.AT_PEAK), "peak_r": scoring.corr(pp, tp, float("nan")),
             "reach_r": training.reach_correlation(pv, tv, tp)}

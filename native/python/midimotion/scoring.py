@@ -121,12 +121,30 @@ def spread(positions, fps):
     return np.sqrt(var)
 
 
-def corr(a, b):
-    """Pearson correlation; 0 when either is constant."""
-    a, b = np.asarray(a), np.asarray(b)
-    if a.std() < 1e-12 or b.std() < 1e-12:
-        return 0.0
+def corr(a, b, degenerate=0.0):
+    """Pearson correlation; ``degenerate`` when either is constant or there
+    are fewer than 3 values (0 for reach: a constant spread follows
+    nothing; nan for a network's score that cannot be measured)."""
+    a, b = np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64)
+    if len(a) < 3 or a.std() < 1e-12 or b.std() < 1e-12:
+        return degenerate
     return float(np.corrcoef(a, b)[0, 1])
+
+
+def auc(score, label):
+    """Area under the ROC curve of ``score`` for the boolean ``label`` (ties
+    count one half); nan without both classes."""
+    score, label = np.asarray(score, dtype=np.float64), np.asarray(label, dtype=bool)
+    pos, neg = int(label.sum()), int((~label).sum())
+    if pos == 0 or neg == 0:
+        return float("nan")
+    order = np.argsort(score, kind="mergesort")
+    s = score[order]
+    ranks = np.empty(len(s))
+    _, first, counts = np.unique(s, return_index=True, return_counts=True)
+    for f, c in zip(first, counts):  # ties share their mean rank
+        ranks[order[f:f + c]] = f + (c + 1) / 2.0
+    return float((ranks[label].sum() - pos * (pos + 1) / 2.0) / (pos * neg))
 
 
 class Tally:
@@ -227,12 +245,15 @@ def takes_truth(piece_takes, peak_times, duration_s, fps, span=None):
                  analysis' HandTargets.peak_times_s; empty for a take
                  without that hand)}"""
     hands_code = list(piece_takes.get("hands") or [0] * len(piece_takes["takes"]))
-    uses = {"left": [k for k, c in enumerate(hands_code) if c in (0, 1)],
-            "right": [k for k, c in enumerate(hands_code) if c in (0, 2)]}
+    aligned = {k: _core.motion.align_take(piece_takes, k, float(fps)) for k in range(len(hands_code))}
+    # A take that covers no frame (the analysis leaves it out) is left out here too.
+    covering = [k for k, a in aligned.items() if a["last"] >= a["first"]]
+    uses = {"left": [k for k in covering if hands_code[k] in (0, 1)],
+            "right": [k for k in covering if hands_code[k] in (0, 2)]}
     uses = {h: ks for h, ks in uses.items() if len(ks) >= 2}
     if not uses:
         return None
-    aligned = {k: _core.motion.align_take(piece_takes, k, float(fps)) for k in sorted(set(sum(uses.values(), [])))}
+    aligned = {k: aligned[k] for k in sorted(set(sum(uses.values(), [])))}
     lo = max(a["first"] for a in aligned.values())
     hi = min(a["last"] for a in aligned.values())
     if span is not None:

@@ -50,9 +50,10 @@ import time
 import numpy as np
 
 from . import _core, generation, scoring
+from .errors import make_error
 
 TARGET_NAMES = ("mu_m", "sigma_m", "mu_v", "sigma_v", "peak")
-HAND_NAMES = ("left", "right")
+HAND_NAMES = scoring.HANDS  # ("left", "right")
 
 # Per stage, the fields a preset sets (an option given explicitly wins).
 # Measured gains: bench/fidelity/README.md.
@@ -248,42 +249,46 @@ def coverage(model):
     / amplitude_rows 1, on the onset groups or the performer's peaks among
     them) and the seconds of music they cover at the model's fps; plus
     'frames' and 'seconds' of all the pieces. A model file written before
-    the report kept the usable frames gives the spatial network's rows."""
+    the report kept the usable frames gives the spatial network's rows,
+    which were all of them unless amplitude_rows was 1 (then rows and
+    seconds are None: not recorded)."""
     r = model.report
     fps = float(model.learn.fps)
     out = {"frames": int(r["frames"]), "seconds": float(r["frames"]) / fps}
     for hand in HAND_NAMES:
         rows = int(r[hand].get("usable_frames", -1))
-        if rows < 0:
+        if rows < 0 and int(model.learn.amplitude_rows) == 1:
+            rows = None
+        elif rows < 0:
             rows = int(r[hand]["spatial"]["rows"]) if r[hand]["spatial"]["trained"] else 0
-        out[hand] = {"rows": rows, "seconds": rows / fps}
+        out[hand] = {"rows": rows, "seconds": None if rows is None else rows / fps}
     return out
 
 
 def coverage_warnings(model, minimum_s=MIN_COVERED_S):
-    """Warnings for hands trained on less than ``minimum_s`` of music."""
+    """Warnings for hands whose usable frames cover less than ``minimum_s`` of music."""
     c = coverage(model)
     out = []
     for hand in HAND_NAMES:
-        if c[hand]["seconds"] < minimum_s:
-            out.append("the %s hand trained on %d rows, %.1f s of the %.1f s of music (below the %.0f s minimum): "
-                       "the model has seen too few oscillations to learn from; add takes that cover more of the "
-                       "songs, or check the takes' sync and trims"
+        if c[hand]["seconds"] is not None and c[hand]["seconds"] < minimum_s:
+            out.append("the %s hand has %d usable frames, %.1f s of the %.1f s of music (below the %.0f s "
+                       "minimum): the model has seen too few oscillations to learn from; add takes that cover "
+                       "more of the songs, or check the takes' sync and trims"
                        % (hand, c[hand]["rows"], c[hand]["seconds"], c["seconds"], minimum_s))
     return out
 
 
 def coverage_line(model):
-    """'rows used: left N (x s), right M (y s) of F frames (z s of music)'."""
+    """'frames used: left N (x s), right M (y s) of F frames (z s of music)'."""
     c = coverage(model)
-    return "rows used: left %d (%.1f s), right %d (%.1f s) of %d frames (%.1f s of music)" % (
-        c["left"]["rows"], c["left"]["seconds"], c["right"]["rows"], c["right"]["seconds"], c["frames"],
-        c["seconds"])
+    hands = ["%s %d (%.1f s)" % (h, c[h]["rows"], c[h]["seconds"]) if c[h]["rows"] is not None
+             else "%s not recorded" % h for h in HAND_NAMES]
+    return "frames used: %s of %d frames (%.1f s of music)" % (", ".join(hands), c["frames"], c["seconds"])
 
 
 def report_lines(model, seconds=None):
     """A short human-readable training report (one line per network), the
-    rows used and the music they cover, and warnings (lines starting
+    frames used and the music they cover, and warnings (lines starting
     'warning: ') when that is below MIN_COVERED_S."""
     r = model.report
     trees = int(model.learn.peak_model) == 1
@@ -332,27 +337,6 @@ def _folds(prepared):
             ("second half of %s" % p.name, [_BlockPiece(p, first)], [_BlockPiece(p, ~first)])]
 
 
-def _auc(score, label):
-    score, label = np.asarray(score, dtype=np.float64), np.asarray(label, dtype=bool)
-    pos, neg = int(label.sum()), int((~label).sum())
-    if pos == 0 or neg == 0:
-        return float("nan")
-    order = np.argsort(score, kind="mergesort")
-    s = score[order]
-    ranks = np.empty(len(s))
-    _, first, counts = np.unique(s, return_index=True, return_counts=True)
-    for f, c in zip(first, counts):  # ties share their mean rank
-        ranks[order[f:f + c]] = f + (c + 1) / 2.0
-    return float((ranks[label].sum() - pos * (pos + 1) / 2.0) / (pos * neg))
-
-
-def _corr(a, b):
-    a, b = np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64)
-    if len(a) < 3 or a.std() < 1e-12 or b.std() < 1e-12:
-        return float("nan")
-    return float(np.corrcoef(a, b)[0, 1])
-
-
 # A frame at a performer's peak: its target peak(t) (the fraction of takes
 # with a peak within +-dt) is at least this (the AUC's labels, the reach
 # correlation's frames, learn.amplitude_rows' rows).
@@ -365,7 +349,7 @@ def reach_correlation(pv, tv, tp):
     amplitudes at its peaks only (and learn.amplitude_rows 1 fits them only
     there)."""
     at = np.asarray(tp) >= AT_PEAK
-    return _corr(np.asarray(pv)[at], np.asarray(tv)[at])
+    return scoring.corr(np.asarray(pv)[at], np.asarray(tv)[at], math.nan)
 
 
 def _words(value, levels):
@@ -377,8 +361,8 @@ def _words(value, levels):
 
 # Words for the generated motion's scores (midimotion.scoring: normalised
 # peak F1 and reach, 1 = as consistent as the performer's own takes). On
-# the fidelity benchmark (bench/fidelity) the default preset scores 0.89 /
-# 0.87, a peak on every onset 0.33 / 0.13, the thesis's method 0.08 / 0.12.
+# the fidelity benchmark (bench/fidelity) the default preset scores 0.95 /
+# 0.94, a peak on every onset 0.33 / 0.15, the thesis's method 0.07 / 0.12.
 PEAK_WORDS = ((0.8, "closely"), (0.6, "fairly well"), (0.3, "loosely"), (-math.inf, "hardly better than chance"))
 REACH_WORDS = ((0.8, "closely"), (0.6, "fairly well"), (0.3, "loosely"), (-math.inf, "hardly at all"))
 # Without two takes of a piece there is no performer's consistency to score
@@ -412,25 +396,46 @@ def predictions_and_targets(model, pieces):
     return pp, tp, pv, tv
 
 
-def generated_fidelity(model, pieces, motion, rng):
-    """A ``scoring.Tally`` of the motion ``model`` generates (at the default
-    speed, seeds CHECK_SEEDS) for each prepared piece, scored against the
-    piece's takes over the frames they all cover (``scoring.takes_truth``;
-    peaks found with ``motion``, the analysis parameters of the targets).
-    Pieces without two takes of a hand add nothing."""
+def _dance(model, piece, seed):
+    """The motion a user gets for a prepared piece at the default speed (a
+    ``core.Take`` on the piece's grid): generated, or, for a model of the
+    causal preset (made for Live Dance), danced as Live Dance dances it."""
+    params = _core.GenerateParams(fps=piece.features.fps, seed=seed)
+    if int(model.learn.preset) == PRESET_CODES["causal"]:
+        r = _core.generate.causal_run(model, piece.notes, params, frames=piece.frames, program=piece.program)
+        return _core.Take(params.fps, np.ascontiguousarray(r["left"]), np.ascontiguousarray(r["right"]))
+    return generation.generate(model, piece.notes, piece.program, params, duration_s=piece.frames / params.fps,
+                               features=piece.features).take
+
+
+def generated_fidelity(model, pieces, motion, rng, keep_going=None, failures=None):
+    """A ``scoring.Tally`` of the motion ``model`` makes (``_dance``; seeds
+    CHECK_SEEDS) for each prepared piece, scored against the piece's takes
+    over the frames they all cover (``scoring.takes_truth``; peaks found
+    with ``motion``, the analysis parameters of the targets). Pieces
+    without two takes of a hand add nothing; a piece whose motion cannot be
+    made adds its error to ``failures`` (a list) instead. keep_going() ->
+    bool is asked before each piece (False: MidiMotionError 'cancelled')."""
     total = scoring.Tally()
     for piece in pieces:
+        if keep_going is not None and not keep_going():
+            raise make_error("cancelled", kind="cancelled")
         if piece.takes is None:
             continue
         peaks = {h: getattr(piece.targets, h).peak_times_s for h in HAND_NAMES}
         truth = scoring.takes_truth(piece.takes, peaks, piece.duration_s, piece.features.fps, piece.span_s)
         if truth is None:
             continue
-        for seed in CHECK_SEEDS:
-            params = _core.GenerateParams(fps=piece.features.fps, seed=seed)
-            g = generation.generate(model, piece.notes, piece.program, params, duration_s=piece.duration_s,
-                                    features=piece.features)
-            total.add(truth.score_motion(g.take, rng, motion))
+        try:
+            part = scoring.Tally()
+            for seed in CHECK_SEEDS:
+                part.add(truth.score_motion(_dance(model, piece, seed), rng, motion))
+        except _core.MidiMotionError as exc:
+            if failures is None:
+                raise
+            failures.append("%s: %s" % (piece.name, exc))
+            continue
+        total.add(part)
     return total
 
 
@@ -438,26 +443,28 @@ def held_out(prepared, progress=None, generated=True):
     """How well a model trained like ``prepared`` does on music it has not
     seen: the model is retrained once per fold (each piece left out; with
     one piece, each half), with the same parameters, and on the left-out
-    music (a) the motion it generates is scored against the performer's
-    takes (``generated_fidelity``; skipped with generated=False) and (b)
-    its networks' predictions against the targets.
+    music (a) the motion it makes is scored against the performer's takes
+    (``generated_fidelity``; skipped with generated=False) and (b) its
+    networks' predictions against the targets.
 
-    Returns a dict: folds, peak_f1 and reach (the generated motion's
-    normalised peak F1 and reach, midimotion.scoring: 1 is as consistent as
-    the performer's own takes, 0 chance; nan where no left-out piece has two
-    takes), scored (take comparisons pooled in them), peak_auc (predicted
-    peak(t) ranks the frames near the performer's peaks above the others:
-    0.5 chance, 1 perfect), peak_r (correlation of peak(t) with its target
-    over every valid frame), reach_r (correlation of sqrt(mu_v), the
-    oscillation size, with its target over the frames whose target peak(t)
-    is at least 1/2, where generation reads it), rate (predicted over
-    actual peak mass), ``peaks_text``/``reach_text`` in words (of peak_f1
-    and reach; of peak_auc and reach_r when those are nan) and ``warnings``.
-    progress(step, total, error) -> bool as for training (steps of all folds)."""
+    Returns a dict: folds, peak_f1 and reach (the motion's normalised peak
+    F1 and reach, midimotion.scoring: 1 is as consistent as the
+    performer's own takes, 0 chance; nan where no left-out piece has two
+    takes of a hand), scored (take comparisons pooled in them), live (the
+    motion was danced as Live Dance dances, for a causal model), peak_auc
+    (predicted peak(t) ranks the frames near the performer's peaks above
+    the others: 0.5 chance, 1 perfect), peak_r (correlation of peak(t) with
+    its target over every valid frame), reach_r (correlation of sqrt(mu_v),
+    the oscillation size, with its target over the frames whose target
+    peak(t) is at least 1/2, where generation reads it), rate (predicted
+    over actual peak mass), ``peaks_text``/``reach_text`` in words (each of
+    its motion score, or of its network score where that is nan) and
+    ``warnings``. progress(step, total, error) -> bool as for training
+    (steps of all folds; asked again before each left-out piece's motion)."""
     folds = _folds(prepared)
     per = 4 * int(prepared.learn.max_iterations)
     pp, tp, pv, tv = [], [], [], []
-    tally, rng = scoring.Tally(), np.random.default_rng(0)
+    tally, rng, failures = scoring.Tally(), np.random.default_rng(0), []
     for k, (_label, train, test) in enumerate(folds):
         sub = Prepared(train, prepared.analysis, prepared.music, prepared.motion, prepared.learn, 0.0)
 
@@ -473,42 +480,58 @@ def held_out(prepared, progress=None, generated=True):
         for out, part in zip((pp, tp, pv, tv), predictions_and_targets(model, test)):
             out.extend(part)
         if generated:
-            tally.add(generated_fidelity(model, test, prepared.motion, rng))
+            tally.add(generated_fidelity(model, test, prepared.motion, rng,
+                                         lambda: fold_progress(per, per, math.nan), failures))
     out = {"folds": len(folds), "pieces": len(prepared.pieces), "warnings": [], "scored": tally.n,
            "peak_f1": tally.normalised_f1() if tally.n else math.nan,
-           "reach": tally.reach_fraction() if tally.n else math.nan}
-    if not pp:
-        out.update(peak_auc=math.nan, peak_r=math.nan, reach_r=math.nan, rate=math.nan,
-                   peaks_text="not measured", reach_text="not measured")
+           "reach": tally.reach_fraction() if tally.n else math.nan,
+           "live": int(prepared.learn.preset) == PRESET_CODES["causal"]}
+    if pp:
+        pp, tp, pv, tv = (np.concatenate(x) for x in (pp, tp, pv, tv))
+        out.update(peak_auc=scoring.auc(pp, tp >= AT_PEAK), peak_r=scoring.corr(pp, tp, math.nan),
+                   reach_r=reach_correlation(pv, tv, tp), rate=float(pp.sum() / tp.sum()) if tp.sum() > 0 else math.nan)
+    else:
+        out.update(peak_auc=math.nan, peak_r=math.nan, reach_r=math.nan, rate=math.nan)
         out["warnings"].append("No held-out frames could be scored (check takes and trims).")
-        return out
-    pp, tp, pv, tv = (np.concatenate(x) for x in (pp, tp, pv, tv))
-    out.update(peak_auc=_auc(pp, tp >= AT_PEAK), peak_r=_corr(pp, tp), reach_r=reach_correlation(pv, tv, tp),
-               rate=float(pp.sum() / tp.sum()) if tp.sum() > 0 else math.nan)
-    _held_out_words(out, prepared)
+    _held_out_words(out, prepared, generated, failures)
     return out
 
 
-def _held_out_words(out, prepared):
-    """peaks_text, reach_text and the warnings of a held-out check."""
-    motion = out["peak_f1"] == out["peak_f1"]
-    if motion:
-        out["peaks_text"] = _words(out["peak_f1"], PEAK_WORDS)
-        out["reach_text"] = _words(out["reach"], REACH_WORDS)
-        little_peaks, little_reach = not out["peak_f1"] >= 0.3, not out["reach"] >= 0.3
-    else:
-        out["peaks_text"] = _words(out["peak_auc"], NETWORK_PEAK_WORDS)
-        out["reach_text"] = _words(out["reach_r"], NETWORK_REACH_WORDS)
-        little_peaks, little_reach = not out["peak_auc"] >= 0.65, not out["reach_r"] >= 0.2
-    takes = min((len(p.targets.left.peak_times_s) for p in prepared.pieces), default=0)
+def _measured(value):
+    return value == value  # not nan
+
+
+def _held_out_words(out, prepared, generated, failures):
+    """peaks_text, reach_text and the warnings of a held-out check: each
+    score in words of the motion's score where it was measured, else of
+    the networks' ("not measured" without either)."""
+    for key, motion, words, net, net_words, little in (
+            ("peaks_text", "peak_f1", PEAK_WORDS, "peak_auc", NETWORK_PEAK_WORDS, (0.3, 0.65)),
+            ("reach_text", "reach", REACH_WORDS, "reach_r", NETWORK_REACH_WORDS, (0.3, 0.2))):
+        if _measured(out[motion]):
+            out[key], low = _words(out[motion], words), not out[motion] >= little[0]
+        elif _measured(out[net]):
+            out[key], low = _words(out[net], net_words), not out[net] >= little[1]
+        else:
+            out[key], low = "not measured", False
+        out["little_" + motion] = low
+    per_hand = [sum(1 for c in (p.takes or {}).get("hands") or [0] * len(p.targets.left.peak_times_s)
+                    if c in codes) for p in prepared.pieces for codes in ((0, 1), (0, 2))]
     if len(prepared.pieces) < 3:
         out["warnings"].append("Too few pieces (%d): timing learned from so little music may not carry over; "
                                "4 or more pieces of different music help most." % len(prepared.pieces))
-    if takes < 2:
-        out["warnings"].append("Only one take of a piece: the variation between takes cannot be learned.")
-    if little_peaks:
+    if min(per_hand, default=0) < 2:
+        out["warnings"].append("Only one take of a piece (of a hand): the variation between takes cannot be learned.")
+    if generated and not out["scored"] and not failures:
+        out["warnings"].append("The motion could not be scored: no left-out piece has two takes of a hand that "
+                               "cover %.0f s together; the words are of the networks' predictions."
+                               % scoring.MIN_SCORED_S)
+    if failures:
+        out["warnings"].append("The motion of %d left-out piece(s) could not be made (%s)." % (
+            len(failures), failures[0]))
+    if out.pop("little_peak_f1"):
         out["warnings"].append("The model learned little about when this performer peaks on new music.")
-    if little_reach:
+    if out.pop("little_reach"):
         out["warnings"].append("The model learned little about how far this performer reaches on new music.")
 
 
@@ -517,23 +540,26 @@ def held_out_lines(h):
     if h is None:
         return []
     unit = "piece" if h["pieces"] > 1 else "half of the piece"
-    lines = ["On music it did not train on (each %s left out in turn):" % unit]
-    if h["peak_f1"] == h["peak_f1"]:  # its generated motion was scored
-        lines += ["  peaks follow the performer %s (%.2f)" % (h["peaks_text"], h["peak_f1"]),
-                  "  reach follows the performer %s (%.2f)" % (h["reach_text"], h["reach"]),
-                  "  (1 = as consistent as the performer's own takes)",
+    danced = " (danced live)" if h["live"] else ""
+    lines = ["On music it did not train on (each %s left out in turn)%s:" % (unit, danced)]
+    rows = (("peaks follow", "peaks_text", "peak_f1", "peak_auc", "AUC %.2f; 0.5 is chance"),
+            ("reach follows", "reach_text", "reach", "reach_r", "r %.2f"))
+    for what, text, motion, net, net_text in rows:
+        value = ("%.2f" % h[motion]) if _measured(h[motion]) else (net_text % h[net]) if _measured(h[net]) else ""
+        lines.append(("  %s the performer %s (%s)" % (what, h[text], value)) if value else
+                     "  %s the performer: %s" % (what, h[text]))
+    if _measured(h["peak_f1"]) or _measured(h["reach"]):
+        lines += ["  (1 = as consistent as the performer's own takes)",
                   "  networks: peak AUC %.2f, reach r %.2f" % (h["peak_auc"], h["reach_r"])]
-    else:
-        lines += ["  peaks follow the performer %s (AUC %.2f; 0.5 is chance)" % (h["peaks_text"], h["peak_auc"]),
-                  "  reach follows the performer %s (r %.2f)" % (h["reach_text"], h["reach_r"])]
     return lines + ["warning: " + w for w in h["warnings"]]
 
 
 def select_weight_decay(prepared, candidates=(0.003, 0.01, 0.03), progress=None):
     """Model selection on the user's own examples: the weight decay among
     ``candidates`` whose held-out check (``held_out``) predicts the left-out
-    music best (the sum of the peak(t) and oscillation-size correlations).
-    Returns (decay, {decay: held-out dict}); the chosen check is the model's."""
+    music best (the sum of the peak(t) and oscillation-size correlations of
+    its networks; the checks do not generate motion, ``generated=False``).
+    Returns (decay, {decay: held-out dict})."""
     checks = {}
     for k, decay in enumerate(candidates):
         learn = _core.LearnParams.from_dict(prepared.learn.to_dict())
