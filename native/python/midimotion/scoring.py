@@ -244,7 +244,8 @@ def takes_truth(piece_takes, peak_times, duration_s, fps, span=None):
     peak_times   {hand: per take its motion peak times, music seconds (the
                  analysis' HandTargets.peak_times_s; empty for a take
                  without that hand)}"""
-    hands_code = list(piece_takes.get("hands") or [0] * len(piece_takes["takes"]))
+    names = {"both": 0, "left": 1, "right": 2}  # the analysis takes either spelling
+    hands_code = [names.get(c, c) for c in (piece_takes.get("hands") or [0] * len(piece_takes["takes"]))]
     aligned = {k: _core.motion.align_take(piece_takes, k, float(fps)) for k in range(len(hands_code))}
     # A take that covers no frame (the analysis leaves it out) is left out here too.
     covering = [k for k, a in aligned.items() if a["last"] >= a["first"]]

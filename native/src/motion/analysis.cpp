@@ -289,7 +289,8 @@ void hump_moments(const Aligned& x, const DistSums& sums, Eigen::Index half, std
   bound[n] = last + (n > 1 ? last - bound[n - 1] : static_cast<double>(half));
   const double top = static_cast<double>(x.count() - 1);
   for (std::size_t j = 0; j < n; ++j) {
-    const double lo = std::max(0.0, std::ceil(bound[j] - 1e-9)), hi = std::min(top, std::floor(bound[j + 1] + 1e-9));
+    const double lo = std::max(0.0, std::ceil(bound[j] - 1e-9));
+    const double hi = std::min(top, std::floor(bound[j + 1] + 1e-9));
     if (hi < lo) continue;
     double m = 0.0, v = 0.0;
     sums.moments(static_cast<std::size_t>(lo), static_cast<std::size_t>(hi), m, v);
