@@ -175,6 +175,33 @@ def test_held_out_check_scores_left_out_pieces_and_warns_in_words():
     assert "AUC" in held_out_lines(single)[1] and any("Only one take" in w for w in single["warnings"])
 
 
+def test_held_out_check_asks_progress_before_each_motion_and_keeps_a_failed_piece_as_a_warning(monkeypatch):
+    from midimotion import training
+    prepared = with_preset("fidelity")
+    calls = []
+    h = held_out(prepared, lambda step, total, error: calls.append((step, total, error)) or True)
+    per = 4 * prepared.learn.max_iterations
+    assert calls[-1][:2] == (3 * per, 3 * per) and all(e == e for _, _, e in calls)  # never nan
+    # Esc before a piece's motion: cancelled, nothing scored.
+    model = train_prepared(prepared)
+    with pytest.raises(_core.MidiMotionError) as exc:
+        training.generated_fidelity(model, prepared.pieces, prepared.motion, np.random.default_rng(0),
+                                    keep_going=lambda: False)
+    assert exc.value.kind == "cancelled"
+    # A piece whose motion cannot be made: the others are scored, the check says which failed.
+    real = training._dance
+
+    def fails_on_the_first_piece(model, piece, seed):
+        if piece.name == prepared.pieces[0].name:
+            raise _core.MidiMotionError("no motion here")
+        return real(model, piece, seed)
+
+    monkeypatch.setattr(training, "_dance", fails_on_the_first_piece)
+    failed = held_out(prepared)
+    assert 0 < failed["scored"] < h["scored"]
+    assert any("could not be made (%s: no motion here)" % prepared.pieces[0].name in w for w in failed["warnings"])
+
+
 def test_held_out_words_come_from_each_score_that_was_measured():
     # Reach of the motion not measurable (nan) while its peaks were: the
     # reach words are the networks', without a warning the nan would give.

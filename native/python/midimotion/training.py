@@ -465,10 +465,12 @@ def held_out(prepared, progress=None, generated=True):
     per = 4 * int(prepared.learn.max_iterations)
     pp, tp, pv, tv = [], [], [], []
     tally, rng, failures = scoring.Tally(), np.random.default_rng(0), []
+    last_error = [math.nan]  # the fold's last training error, shown again while its motion is scored
     for k, (_label, train, test) in enumerate(folds):
         sub = Prepared(train, prepared.analysis, prepared.music, prepared.motion, prepared.learn, 0.0)
 
         def fold_progress(step, total, error, k=k):
+            last_error[0] = error
             return progress is None or progress(k * per + step, len(folds) * per, error)
 
         try:
@@ -481,7 +483,7 @@ def held_out(prepared, progress=None, generated=True):
             out.extend(part)
         if generated:
             tally.add(generated_fidelity(model, test, prepared.motion, rng,
-                                         lambda: fold_progress(per, per, math.nan), failures))
+                                         lambda: fold_progress(per, per, last_error[0]), failures))
     out = {"folds": len(folds), "pieces": len(prepared.pieces), "warnings": [], "scored": tally.n,
            "peak_f1": tally.normalised_f1() if tally.n else math.nan,
            "reach": tally.reach_fraction() if tally.n else math.nan,
