@@ -539,6 +539,7 @@ void bind_learn(py::module_& m) {
   m.attr("SPATIAL_INPUTS") = learn::kSpatialInputs;
   m.attr("MODEL_VERSION") = learn::kModelVersion;
   m.attr("MODEL_FORMAT") = learn::kModelFormat;
+  m.attr("AT_PEAK") = learn::kAtPeak;
   bind_network(m);
   bind_solver(m);
   bind_model(m);

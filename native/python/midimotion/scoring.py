@@ -27,12 +27,13 @@ the mean of ``RANDOM_DRAWS`` draws.
 
 import numpy as np
 
-from . import _core
+from . import _core, examples
 
 TOL_S = 0.1
 SPREAD_WINDOW_S = 1.0
 RANDOM_DRAWS = 20
 HANDS = ("left", "right")
+HANDS_CODES = examples.HANDS  # a take's hands: 0 both, 1 left, 2 right
 
 
 def motion_peaks(takes, frames, fps, motion=None):
@@ -65,19 +66,15 @@ def consensus(peak_lists, duration_s, span, fps):
             hit[lo:hi] = True
         frac += hit
     frac /= max(1, len(peak_lists))
-    out = []
-    i = 0
-    while i < n:
-        if frac[i] >= 0.5 and (i == 0 or frac[i - 1] < frac[i]):
-            j = i
-            while j + 1 < n and frac[j + 1] == frac[i]:
-                j += 1
-            if j + 1 >= n or frac[j + 1] < frac[i]:
-                out.append(0.5 * (t[i] + t[j]))
-            i = j + 1
-        else:
-            i += 1
-    return in_span(out, span)
+    # Runs of equal frac; a run above both neighbours (the grid's ends count
+    # as lower) and at least 1/2 is a consensus peak at its middle.
+    first = np.concatenate([[0], np.flatnonzero(np.diff(frac) != 0) + 1])
+    last = np.concatenate([first[1:] - 1, [n - 1]])
+    level = frac[first]
+    before = np.concatenate([[-np.inf], level[:-1]])
+    after = np.concatenate([level[1:], [-np.inf]])
+    top = (level >= 0.5) & (before < level) & (after < level)
+    return in_span(0.5 * (t[first[top]] + t[last[top]]), span)
 
 
 def f1(est, ref, tol=TOL_S):
@@ -244,8 +241,8 @@ def takes_truth(piece_takes, peak_times, duration_s, fps, span=None):
     peak_times   {hand: per take its motion peak times, music seconds (the
                  analysis' HandTargets.peak_times_s; empty for a take
                  without that hand)}"""
-    names = {"both": 0, "left": 1, "right": 2}  # the analysis takes either spelling
-    hands_code = [names.get(c, c) for c in (piece_takes.get("hands") or [0] * len(piece_takes["takes"]))]
+    hands_code = [HANDS_CODES.index(c) if isinstance(c, str) else c  # the analysis takes either spelling
+                  for c in (piece_takes.get("hands") or [0] * len(piece_takes["takes"]))]
     aligned = {k: _core.motion.align_take(piece_takes, k, float(fps)) for k in range(len(hands_code))}
     # A take that covers no frame (the analysis leaves it out) is left out here too.
     covering = [k for k, a in aligned.items() if a["last"] >= a["first"]]

@@ -339,8 +339,8 @@ def _folds(prepared):
 
 # A frame at a performer's peak: its target peak(t) (the fraction of takes
 # with a peak within +-dt) is at least this (the AUC's labels, the reach
-# correlation's frames, learn.amplitude_rows' rows).
-AT_PEAK = 0.5
+# correlation's frames, learn.amplitude_rows' rows; learn/train.h kAtPeak).
+AT_PEAK = _core.learn.AT_PEAK
 
 
 def reach_correlation(pv, tv, tp):

@@ -131,10 +131,6 @@ void onset_rows(int h, const std::vector<PieceData>& pieces, bool onset_peak, co
   }
 }
 
-// A frame at a performer's peak: target peak(t) (the fraction of takes with
-// a peak within +-dt) at least this.
-constexpr double kAtPeak = 0.5;
-
 // Under learn.amplitude_rows 1, keeps the rows of xs and y at a performer's
 // peak (kAtPeak); keeps every row when none is.
 void keep_peak_rows(core::RowMatrix& xs, core::RowMatrix& y) {

@@ -58,7 +58,9 @@
 //     benchmark, at the medium speed, the generated motion's 99th
 //     percentiles of speed and acceleration were at most 0.94 and 1.00 of
 //     the performer's limits on every piece (bench/fidelity --limits; 0.80
-//     and 0.86 before the peak threshold, which keeps more peaks).
+//     and 0.86 before the peak threshold, which keeps more peaks); at fast,
+//     the default, at most 1.23 and 2.19 on some pieces, where the
+//     performer's own takes of the same pieces reach 2.47 and 4.79.
 //  3. At each kept peak: m ~ N(mu_m, sigma_m^2), m > 0 and v ~ N(mu_v,
 //     sigma_v^2), v > 0 (resampled; after 64 tries the mean, floored at 0),
 //     dist = m + sqrt(v). With amplitude_sampling 1 (means) [D, issue 10]:

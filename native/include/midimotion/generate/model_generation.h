@@ -56,8 +56,9 @@ core::GenerateParams params_for_preset(const core::GenerateParams& params, int p
 // the performer's base rate: groups where the performer peaks get well
 // under 1, so drawing each by its probability (even sharpened by
 // peak_power) left out many of them (0.75 of the performer's peak count)
-// and put peaks where the performer has none. On the fidelity benchmark a threshold anywhere from 0.2 to 0.45
-// did better than none, 0.3 best (bench/fidelity/README.md). A causal model
+// and put peaks where the performer has none. On the fidelity benchmark a
+// threshold anywhere from 0.2 to 0.45 did better than none, 0.3 best
+// (bench/fidelity/README.md). A causal model
 // (preset 2) generates offline as fidelity does, this included, though its
 // per-frame network gains nothing from it there (peak F1 0.17 -> 0.14,
 // reach 0.18 either way); Live Dance does not use it.

@@ -11,6 +11,12 @@
 
 namespace midimotion::learn {
 
+// A frame at a performer's peak: its target peak(t) (the fraction of
+// covering takes with a peak within +-dt) is at least this. The rows of
+// LearnParams::amplitude_rows 1, and the frames the held-out check scores
+// the oscillation size on (midimotion.training.AT_PEAK).
+inline constexpr double kAtPeak = 0.5;
+
 // Motion targets of one hand on a piece's frame grid (SPEC 2), columns
 // mu_m, sigma_m, mu_v, sigma_v (metres, metres^2) and peak ([0, 1]).
 struct HandTargetData {
