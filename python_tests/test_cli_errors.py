@@ -65,6 +65,20 @@ def test_generate_failures_are_one_line(cli, model_path, tmp_path):
     assert list(tmp_path.glob("x*.csv")) == []
 
 
+def test_a_track_whose_notes_end_past_the_duration_limit_is_named(cli, model_path, tmp_path):
+    # 96 ticks a beat at the default 120 bpm: a note held for 2^27 ticks ends
+    # after about 8 days, past the 6-hour limit of core/limits.h.
+    song = tmp_path / "endless.mid"
+    song.write_bytes(smf(0, 96, track([(0, b"\x90\x3c\x64"), (1 << 27, b"\x80\x3c\x00")])))
+    end_s = (1 << 27) / 192.0
+    assert end_s > _core.MAX_DURATION_S
+    for args in (("generate", model_path, song, "-o", tmp_path / "x.csv"),
+                 ("features", song, "--track", "0", "-o", tmp_path / "f.csv")):
+        line = one_line_failure(cli(*args, check=False), "endless.mid", "track 0", "%.1f s" % end_s, "21600 s")
+        assert "field 'frames'" not in line, line
+    assert not list(tmp_path.glob("*.csv"))
+
+
 def test_generate_variations_are_streamed_to_their_files(cli, model_path, tmp_path):
     from midimotion import generation
 

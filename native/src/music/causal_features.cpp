@@ -529,13 +529,14 @@ std::vector<NoteEvent> note_events(const core::NoteArrays& notes) {
 Eigen::Index causal_frames(const core::NoteArrays& notes, double fps, Eigen::Index frames) {
   if (frames < -1) core::throw_invalid_argument("frames", "must be -1 (cover the notes) or >= 0");
   core::Location where;
-  where.field = "frames";
   if (frames == -1) {
     double last = 0.0;
     for (double o : notes.offset_s) last = std::max(last, o);
+    where.field = "notes.offset_s";
     core::check_duration(last, core::ErrorKind::kInvalidArgument, where);
     frames = notes.size() ? static_cast<Eigen::Index>(std::ceil(last * fps - 1e-9)) + 1 : 0;
   }
+  where.field = "frames";
   core::check_frame_count(frames, core::ErrorKind::kInvalidArgument, where);
   return frames;
 }

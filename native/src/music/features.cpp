@@ -267,9 +267,9 @@ void check_arguments(const core::NoteArrays& notes, const core::MusicParams& par
 // The checked frame count; frames = -1 covers the notes up to the last offset.
 Eigen::Index covering_frames(const Track& tr, double fps, Eigen::Index frames) {
   core::Location where;
-  where.field = "frames";
-  // Notes beyond the duration limit would size the fine series past it.
+  where.field = "notes.offset_s";  // notes beyond the duration limit would size the fine series past it
   if (!tr.empty()) core::check_duration(tr.last_offset(), core::ErrorKind::kInvalidArgument, where);
+  where.field = "frames";
   if (frames == -1 && !tr.empty()) {
     frames = static_cast<Eigen::Index>(std::ceil(tr.last_offset() * fps - 1e-9)) + 1;
   }

@@ -15,6 +15,8 @@ import os
 import sys
 import tempfile
 
+from . import pick_track
+
 
 def _option(field):
     return "--" + field.replace("_", "-")
@@ -51,11 +53,9 @@ def run(args):
     from .. import _core
 
     song = _core.io.read_midi(args.midi)
-    tracks = song.tracks
-    if not 0 <= args.track < len(tracks):
-        raise _core.MidiMotionError("%s: track %d does not exist (the file has %d tracks, 0..%d)"
-                                    % (args.midi, args.track, len(tracks), len(tracks) - 1))
-    track = tracks[args.track]
+    if args.track < 0:
+        raise ValueError("--track %d: a track index is 0 or more" % args.track)
+    _, track = pick_track(song, args.track, args.midi, need_notes=False)
     params = _core.MusicParams(**{f: getattr(args, "param_" + f) for f in _core.MusicParams.fields()
                                   if getattr(args, "param_" + f) is not None})
     program = int(track.program) if args.program is None else args.program

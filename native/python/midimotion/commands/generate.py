@@ -15,6 +15,8 @@ import json
 import os
 import time
 
+from . import pick_track
+
 MAX_VARIATIONS = 1000  # [D] files one command may write; more is a loop over seeds
 
 
@@ -47,26 +49,6 @@ def _with_seed(path, seed, many):
         return path
     root, ext = os.path.splitext(path)
     return "%s-seed%d%s" % (root, seed, ext)
-
-
-def _track(song, index, path=None):
-    name = path or song_name(song)
-    tracks = song.tracks
-    if index < 0:
-        for i, t in enumerate(tracks):
-            if len(t.notes):
-                return i, t
-        raise ValueError("%s has no track with notes" % name)
-    if index >= len(tracks):
-        raise ValueError("%s has %d track(s) (0..%d); --track %d does not exist"
-                         % (name, len(tracks), len(tracks) - 1, index))
-    if not len(tracks[index].notes):
-        raise ValueError("%s: track %d has no notes" % (name, index))
-    return index, tracks[index]
-
-
-def song_name(song):
-    return getattr(song, "name", "") or "the song"
 
 
 class _OnRig:
@@ -105,7 +87,7 @@ def run(args):
         _core.check_duration(args.duration, "--duration")
     model = _core.learn.load_model(args.model)
     song = _core.io.read_midi(args.song)
-    index, track = _track(song, args.track, args.song)
+    index, track = pick_track(song, args.track, args.song)
     params = _core.GenerateParams()
     params.fps = args.fps
     params.speed = _core.speed_index(args.speed)
