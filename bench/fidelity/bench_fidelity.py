@@ -173,8 +173,9 @@ def train(es, method):
 
 def run(folder, performers=None, seeds=3, stages=False, names=fb.PIECES, splits=fb.SPLITS,
         excerpt_s=fb.EXCERPT_S, methods=None, train_pieces=None, train_takes=None, family=fb.PERFORMERS,
-        check=False):
-    """Every method on every performer of `family`; returns (results, nets, performers,
+        check=False, draws=1):
+    """Every method on every performer of `family`, over `draws` draws of the performer's
+    takes (draw 0 first; each its own skips and timing); returns (results, nets, performers,
     seconds): results[method][performer] is a fidelity.Tally, nets[method][performer] a
     list of network_scores per split ((training pieces, scored pieces) by index)."""
     pieces = fb.load_pieces(folder, names, excerpt_s)
@@ -194,18 +195,20 @@ def run(folder, performers=None, seeds=3, stages=False, names=fb.PIECES, splits=
     t0 = time.perf_counter()
     for pi, pname in enumerate(performers):
         habits = family[pname]
-        takes = [fb.perform_takes(pc, habits, fb.TAKES, 100 * pi + i + 1) for i, pc in enumerate(pieces)]
-        for train_idx, test_idx in splits:
-            train_idx = train_idx[:train_pieces]
-            models = _train_fold(pieces, takes, train_idx, test_idx, trained, train_takes, nets, pname, check)
-            rate = sum(len(p) for i in train_idx
-                       for t in fb.motion_peaks(takes[i], takes[i][0].frames) for p in t.values())
-            rate /= sum(2 * fb.TAKES * pieces[i].load_notes()[2] for i in train_idx)
-            for j, i in enumerate(test_idx):
-                notes, program, duration = pieces[i].load_notes()
-                fold_piece = (notes, program, duration, fb.PieceTruth(takes[i], duration), j, rate)
-                for seed in seeds:
-                    _score_seed(results, pname, models, trained, fold_piece, seed, stages, rng)
+        for draw in range(draws):
+            takes = [fb.perform_takes(pc, habits, fb.TAKES, 100 * pi + i + 1 + 10000 * draw)
+                     for i, pc in enumerate(pieces)]
+            for train_idx, test_idx in splits:
+                train_idx = train_idx[:train_pieces]
+                models = _train_fold(pieces, takes, train_idx, test_idx, trained, train_takes, nets, pname, check)
+                rate = sum(len(p) for i in train_idx
+                           for t in fb.motion_peaks(takes[i], takes[i][0].frames) for p in t.values())
+                rate /= sum(2 * fb.TAKES * pieces[i].load_notes()[2] for i in train_idx)
+                for j, i in enumerate(test_idx):
+                    notes, program, duration = pieces[i].load_notes()
+                    fold_piece = (notes, program, duration, fb.PieceTruth(takes[i], duration), j, rate)
+                    for seed in seeds:
+                        _score_seed(results, pname, models, trained, fold_piece, seed, stages, rng)
         print("  %s done (%.1f s)" % (pname, time.perf_counter() - t0), file=sys.stderr, flush=True)
     return results, nets, performers, time.perf_counter() - t0
 
@@ -389,6 +392,8 @@ def main():
                     help="the pedalling performer on the pieces with a sustain pedal, leave one piece out")
     ap.add_argument("--held-out", action="store_true",
                     help="also the training's held-out check on each fold's training pieces, beside the networks")
+    ap.add_argument("--draws", type=int, default=1,
+                    help="draws of the performers' takes (skips, timing) to score over (default 1: the first)")
     ap.add_argument("--limits", action="store_true",
                     help="also the generated motion's speed and acceleration against the performer's limits")
     args = ap.parse_args()
@@ -401,13 +406,15 @@ def main():
                              else (fb.PIECES, fb.SPLITS, fb.PERFORMERS))
     results, nets, performers, seconds = run(folder, args.performer, args.seeds, args.stages, names=names,
                                              splits=splits, methods=args.method, train_pieces=args.train_pieces,
-                                             train_takes=args.train_takes, family=family, check=args.held_out)
+                                             train_takes=args.train_takes, family=family, check=args.held_out,
+                                             draws=args.draws)
     print(table(results, nets, performers))
     if args.limits:
         print("\n" + limits_table(results, [m for m in (args.method or METHODS) if m in nets], performers))
-    print("\n%d performers, %d pieces in %d splits, %d takes each (trained on %s pieces, %s takes), %d seeds; %.1f s"
-          % (len(performers), len(names), len(splits), fb.TAKES, args.train_pieces or "all",
-             args.train_takes or "all", args.seeds, seconds))
+    print("\n%d performers, %d pieces in %d splits, %d takes each (trained on %s pieces, %s takes), "
+          "%d draw(s) of the takes, %d seeds; %.1f s" % (len(performers), len(names), len(splits), fb.TAKES,
+                                                       args.train_pieces or "all", args.train_takes or "all",
+                                                       args.draws, args.seeds, seconds))
 
 
 if __name__ == "__main__":

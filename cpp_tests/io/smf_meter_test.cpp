@@ -4,6 +4,7 @@
 
 #include <vector>
 
+#include "midimotion/core/limits.h"
 #include "midimotion/io/smf.h"
 #include "smf_test_bytes.h"
 
@@ -73,6 +74,19 @@ TEST(SmfMeter, ATinyBeatUnitStopsAtTheBeatCap) {
                                             0x00, 0x90, 60, 100, 0x81, 0x00, 0x80, 60, 64}}));
   const core::Meter& m = s.tracks[0].notes.meter;
   EXPECT_EQ(m.size(), io::kMaxMeterBeats);
+  m.validate();
+}
+
+TEST(SmfMeter, TheGridEndsAtTheDurationLimit) {
+  // 96 ticks per quarter at 120 bpm (0.5 s a beat): a note held for 2^27
+  // ticks ends after about 8 days; the grid stops at the first beat at or
+  // past the 6-hour limit instead of running to the note's end.
+  const io::Song s = parse(smf_file(0, 96, {{0x00, 0x90, 60, 100, 0xC0, 0x80, 0x80, 0x00, 0x80, 60, 64}}));
+  ASSERT_GT(s.duration_s, 8 * 24 * 3600.0);
+  const core::Meter& m = s.tracks[0].notes.meter;
+  ASSERT_EQ(m.size(), static_cast<std::size_t>(core::kMaxDurationS / 0.5) + 1);
+  EXPECT_DOUBLE_EQ(m.beat_s.back(), core::kMaxDurationS);
+  EXPECT_LT(m.beat_s[m.size() - 2], core::kMaxDurationS);
   m.validate();
 }
 

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "midimotion/core/limits.h"
 #include "midimotion/io/smf.h"
 #include "smf_timing.h"
 
@@ -89,6 +90,7 @@ core::Meter meter_of(const Song& song, int track) {
       break;
     }
     m.push_back(seconds(pos), beat, num);
+    if (m.beat_s.back() >= core::kMaxDurationS) break;  // no feature is computed past the limit
     const double step = tpq * 4.0 / den;
     const double next = pos + step;
     if (next_sig < sigs.size() && static_cast<double>(sigs[next_sig].tick) < next) {

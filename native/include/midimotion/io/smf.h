@@ -184,7 +184,9 @@ struct Song {
 //   signature, or rests); downbeats are never guessed from the notes.
 // - Types 0 and 1: the signatures of every track apply to all; type 2: the
 //   track's own. The grid runs from tick 0 to the first downbeat after the
-//   latest track end (type 2: the track's end), at most kMaxMeterBeats beats.
+//   latest track end (type 2: the track's end), at most kMaxMeterBeats beats,
+//   and ends with the first beat at or past core::kMaxDurationS (the music
+//   features refuse notes past it, so no later beat is ever read).
 inline constexpr std::size_t kMaxMeterBeats = 1000000;
 core::Meter meter_of(const Song& song, int track);
 
