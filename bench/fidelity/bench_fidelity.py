@@ -119,6 +119,10 @@ VARIANTS = {
     "fidelity, decay 0.003": {"preset": "fidelity", "learn": {"weight_decay": 0.003}},
     "fidelity, decay 0.03": {"preset": "fidelity", "learn": {"weight_decay": 0.03}},
     "fidelity, 10 hidden": {"preset": "fidelity", "learn": {"hidden_units": 10}},
+    "fidelity, trees depth 4": {"preset": "fidelity", "learn": {"tree_depth": 4}},
+    "fidelity, trees 400 rounds": {"preset": "fidelity", "learn": {"tree_rounds": 400}},
+    "fidelity, trees leaves of 5": {"preset": "fidelity", "learn": {"tree_min_leaf": 5}},
+    "fidelity, trees shrinkage 0.1": {"preset": "fidelity", "learn": {"tree_shrinkage": 0.1}},
     # Fast is the default now (kept for the commands of the README's older sections).
     "fidelity, speed fast": {"preset": "fidelity", "generate": {"speed": 0}},
     "fidelity, speed medium": {"preset": "fidelity", "generate": {"speed": 1}},
