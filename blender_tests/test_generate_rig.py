@@ -289,6 +289,24 @@ def test_generate_refuses_when_most_targets_are_out_of_reach(make_rigs, repo_dir
         bpy.ops.midimotion.generate()
 
 
+def test_a_song_whose_notes_end_past_the_duration_limit_is_refused_by_name(make_rigs, repo_dir, model_json,
+                                                                           tmp_path):
+    from smf_bytes import smf, track
+
+    scene, settings, (rig,) = _scene_with(make_rigs, repo_dir, model_json, ("metarig",))
+    # 96 ticks a beat at 120 bpm: a note held for 2^27 ticks ends after about 8 days.
+    path = tmp_path / "endless.mid"
+    path.write_bytes(smf(0, 96, track([(0, b"\x90\x3c\x64"), (1 << 27, b"\x80\x3c\x00")])))
+    assert "FINISHED" in bpy.ops.midimotion.import_midi(filepath=str(path), add_sound=False)
+    settings.song = scene.midimotion_songs[len(scene.midimotion_songs) - 1].name
+    settings.track = 0
+    actions_before = {a.name for a in bpy.data.actions}
+    with pytest.raises(RuntimeError, match=r"song 'endless.*': track 0: its notes end at 699050.7 s, above the "
+                                           r"limit of 21600 s \(6 hours\)"):
+        bpy.ops.midimotion.generate()
+    assert {a.name for a in bpy.data.actions} == actions_before
+
+
 def test_the_panel_keeps_the_last_report_and_its_warnings(make_rigs, repo_dir, model_json):
     scene, settings, (rig,) = _scene_with(make_rigs, repo_dir, model_json, ("metarig",))
     gen = _gen()

@@ -52,7 +52,7 @@ def test_generate_failures_are_one_line(cli, model_path, tmp_path):
     empty = smf_without_notes(tmp_path / "empty.mid")
     one_line_failure(cli("generate", model_path, empty, "-o", out, check=False), "empty.mid", "no track with notes")
     one_line_failure(cli("generate", model_path, HELDOUT, "--track", "5", "-o", out, check=False),
-                     "synthetic_heldout.mid", "--track 5")
+                     "synthetic_heldout.mid", "track 5 does not exist")
     one_line_failure(cli("generate", model_path, HELDOUT, "--duration", "nan", "-o", out, check=False),
                      "--duration", "nan")
     one_line_failure(cli("generate", model_path, HELDOUT, "--duration", "1e6", "-o", out, check=False),

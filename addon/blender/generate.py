@@ -47,22 +47,6 @@ from ..midimotion import generation
 SIDES = tuple(rig.ARM_ROLES)  # "left", "right"
 
 
-def _song_track(song, track_index):
-    tracks = song.tracks
-    if track_index < 0:
-        for i, tr in enumerate(tracks):
-            if np.asarray(tr.notes.onset_s).size:
-                return i, tr
-        raise error("the song has no track with notes")
-    if track_index >= len(tracks):
-        raise error("the song has %d tracks (0..%d); track %d does not exist"
-                    % (len(tracks), len(tracks) - 1, track_index), "track")
-    tr = tracks[track_index]
-    if not np.asarray(tr.notes.onset_s).size:
-        raise error("track %d (%s) has no notes" % (track_index, tr.name or "unnamed"), "track")
-    return track_index, tr
-
-
 def chosen_track(song_pg, track_index):
     """The one choice of track for Generate, and why: (index, name, reason).
     A Track of -1 (Auto) takes the first track ticked in the Songs list,
@@ -461,7 +445,7 @@ def _plan(context, settings, model, song_pg, song, opts, warnings):
         if track_index < 0:
             track_index = chosen_track(song_pg, track_index)[0]
             track_index = -1 if track_index is None else track_index
-        track_index, track = _song_track(song, track_index)
+        track_index, track = generation.song_track(song, track_index, "song '%s'" % song_pg.name)
         arms = rig_arms(obj)
         solved = solve_variations(scene, arms, model, track.notes, int(track.program), float(song.duration_s), opts,
                                   settings.seed, settings.variations, scene.frame_start)

@@ -16,11 +16,38 @@ Generate and ``midimotion generate --bvh`` use.
 import numpy as np
 
 from . import _core
+from .errors import argument_error
 
 SIDES = ("left", "right")
 SPEEDS = ("fast", "medium", "slow", "very_slow")
 _TOTALS = ("humps", "candidates", "peaks", "trimmed", "clamps", "minima_first", "minima_second",
            "minima_centre", "axis_changes", "resampled")
+
+
+def song_track(song, index, name="the song", need_notes=True):
+    """(index, track) of the MIDI track to dance to: ``index`` as the song
+    lists its tracks (every MTrk chunk in file order), or -1 for the first
+    with notes. Raises MidiMotionError (field "track"), naming ``name``, when
+    the track does not exist, has no notes (with ``need_notes``) or its notes
+    end past the duration limit (core/limits.h; the frames cover every
+    note)."""
+    tracks = song.tracks
+    if index < 0:
+        index = next((i for i, t in enumerate(tracks) if len(t.notes)), -1)
+        if index < 0:
+            raise argument_error("%s has no track with notes" % name, "track")
+    if index >= len(tracks):
+        raise argument_error("%s has %d track(s) (0..%d); track %d does not exist"
+                             % (name, len(tracks), len(tracks) - 1, index), "track")
+    track = tracks[index]
+    label = "track %d" % index + (" (%s)" % track.name if track.name else "")
+    if need_notes and not len(track.notes):
+        raise argument_error("%s: %s has no notes" % (name, label), "track")
+    end_s = float(np.max(track.notes.offset_s)) if len(track.notes) else 0.0
+    if end_s > _core.MAX_DURATION_S:
+        raise argument_error("%s: %s: its notes end at %.1f s, above the limit of %g s (%g hours)"
+                             % (name, label, end_s, _core.MAX_DURATION_S, _core.MAX_DURATION_S / 3600.0), "track")
+    return index, track
 
 
 class GenerationResult:

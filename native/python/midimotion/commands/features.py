@@ -15,8 +15,6 @@ import os
 import sys
 import tempfile
 
-from . import pick_track
-
 
 def _option(field):
     return "--" + field.replace("_", "-")
@@ -51,11 +49,12 @@ def run(args):
     import numpy as np
 
     from .. import _core
+    from ..generation import song_track
 
     song = _core.io.read_midi(args.midi)
     if args.track < 0:
         raise ValueError("--track %d: a track index is 0 or more" % args.track)
-    _, track = pick_track(song, args.track, args.midi, need_notes=False)
+    _, track = song_track(song, args.track, args.midi, need_notes=False)
     params = _core.MusicParams(**{f: getattr(args, "param_" + f) for f in _core.MusicParams.fields()
                                   if getattr(args, "param_" + f) is not None})
     program = int(track.program) if args.program is None else args.program

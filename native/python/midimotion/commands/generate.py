@@ -15,8 +15,6 @@ import json
 import os
 import time
 
-from . import pick_track
-
 MAX_VARIATIONS = 1000  # [D] files one command may write; more is a loop over seeds
 
 
@@ -87,7 +85,7 @@ def run(args):
         _core.check_duration(args.duration, "--duration")
     model = _core.learn.load_model(args.model)
     song = _core.io.read_midi(args.song)
-    index, track = pick_track(song, args.track, args.song)
+    index, track = generation.song_track(song, args.track, args.song)
     params = _core.GenerateParams()
     params.fps = args.fps
     params.speed = _core.speed_index(args.speed)
