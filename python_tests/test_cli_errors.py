@@ -79,6 +79,28 @@ def test_a_track_whose_notes_end_past_the_duration_limit_is_named(cli, model_pat
     assert not list(tmp_path.glob("*.csv"))
 
 
+def test_generation_past_six_hours_at_sixty_fps_is_refused_before_any_feature(cli, model_path, tmp_path):
+    # Two hours of music at 240 fps is 1,728,001 frames of motion: about 3.2 GB
+    # at the measured 1.9 KB a frame, above the limit (core/limits.h).
+    song = tmp_path / "two_hours.mid"
+    song.write_bytes(smf(0, 96, track([(0, b"\x90\x3c\x64"), (2 * 3600 * 192, b"\x80\x3c\x00")])))
+    for extra in ((), ("--bvh", tmp_path / "x.bvh")):
+        line = one_line_failure(cli("generate", model_path, song, "--fps", "240", "-o", tmp_path / "x.csv", *extra,
+                                    check=False), "1728001 frames", "2.00 hours at 240 fps",
+                                "limit of %d" % _core.MAX_GENERATED_FRAMES, "lower the frame rate")
+        assert line
+    assert not list(tmp_path.glob("x*"))
+    # The module refuses as early: the frames are checked before the features.
+    from midimotion import generation
+
+    notes = _core.io.read_midi(str(song)).tracks[0].notes
+    with pytest.raises(MidiMotionError, match="1728001 frames"):
+        generation.features_for(_core.learn.load_model(model_path), notes, 0, 240.0)
+    # A part of it at 240 fps is generated.
+    cli("generate", model_path, song, "--fps", "240", "--duration", "5", "-o", tmp_path / "part.csv")
+    assert (tmp_path / "part.csv").exists()
+
+
 def test_generate_variations_are_streamed_to_their_files(cli, model_path, tmp_path):
     from midimotion import generation
 

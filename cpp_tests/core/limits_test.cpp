@@ -48,6 +48,21 @@ TEST(Limits, FrameCountOfASpanIsBoundedBeforeAnyAllocation) {
   EXPECT_THROW(mm::core::frame_count(-1.0, 60.0, ErrorKind::kCorrupt, {}), Error);
 }
 
+TEST(Limits, GeneratedFramesStopAtSixHoursAtSixtyFps) {
+  // 6 hours at 60 fps (the grid's 1,296,001 frames) is the most one
+  // generation makes; a frame more is refused with the span, the rate and
+  // what to lower.
+  EXPECT_EQ(mm::core::kMaxGeneratedFrames, 21600 * 60 + 1);
+  EXPECT_NO_THROW(mm::core::check_generated_frames(mm::core::kMaxGeneratedFrames, 60.0, ErrorKind::kCorrupt, {}));
+  const std::string m = message_of(
+      [] { mm::core::check_generated_frames(mm::core::kMaxGeneratedFrames + 1, 240.0, ErrorKind::kCorrupt, {}); });
+  EXPECT_NE(m.find("1296002 frames"), std::string::npos) << m;
+  EXPECT_NE(m.find("1.50 hours at 240 fps"), std::string::npos) << m;
+  EXPECT_NE(m.find("limit of 1296001"), std::string::npos) << m;
+  EXPECT_NE(m.find("lower the frame rate or the duration"), std::string::npos) << m;
+  EXPECT_THROW(mm::core::check_generated_frames(-1, 60.0, ErrorKind::kCorrupt, {}), Error);
+}
+
 TEST(Limits, ToIntegerRejectsWhatDoesNotFitInsteadOfWrapping) {
   using mm::core::to_integer;
   EXPECT_EQ(to_integer<int>(42.0, ErrorKind::kCorrupt, {}, "id"), 42);

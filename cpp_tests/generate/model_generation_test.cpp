@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "midimotion/core/limits.h"
 #include "midimotion/core/rng.h"
 #include "midimotion/music/features.h"
 
@@ -88,6 +89,32 @@ TEST(PredictedCurves, EachGroupHoldsAtLeastItsOwnFrameWhateverPeakDt) {
     const bool own = i == 10 || i == 12 || i == 26 || i == 40;  // round(20 x 0.5, 0.62, 1.3, 2.0)
     EXPECT_EQ(p.peak(i), own ? raw.peak(i) : 0.0) << "frame " << i;
   }
+}
+
+TEST(GeneratedFrames, CoverTheNotesAsTheFeaturesDoUpToSixHoursAtSixtyFps) {
+  core::NoteArrays n;
+  n.push_back(0.5, 2.0, 60, 80, 0);
+  // As extract_features covers the notes: ceil(2.0 * 20) + 1 frames.
+  EXPECT_EQ(generated_frames(n, 20.0, -1), 41);
+  EXPECT_EQ(generated_frames(n, 20.0, -1), music::extract_features(n, 0, core::MusicParams{}, 20.0, -1).frames());
+  EXPECT_EQ(generated_frames(n, 20.0, 7), 7);
+  // Music of 6 hours: every frame at 60 fps, refused at 61 fps (1,317,601
+  // frames) before any feature is computed.
+  core::NoteArrays longest;
+  longest.push_back(0.0, core::kMaxDurationS, 60, 80, 0);
+  EXPECT_EQ(generated_frames(longest, 60.0, -1), core::kMaxGeneratedFrames);
+  try {
+    generated_frames(longest, 61.0, -1);
+    ADD_FAILURE() << "no error";
+  } catch (const core::Error& e) {
+    EXPECT_EQ(e.where().field, "frames");
+    EXPECT_NE(std::string(e.what()).find("1317601 frames"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(generated_frames(longest, 60.0, core::kMaxGeneratedFrames + 1), core::Error);
+  // Notes past the duration limit are refused whatever the frames asked.
+  core::NoteArrays endless;
+  endless.push_back(0.0, core::kMaxDurationS + 1.0, 60, 80, 0);
+  EXPECT_THROW(generated_frames(endless, 60.0, 100), core::Error);
 }
 
 }  // namespace

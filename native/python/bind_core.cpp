@@ -261,6 +261,7 @@ void bind_limits(py::module_& m) {
   m.attr("MAX_FRAME_RATE") = core::kMaxFrameRate;
   m.attr("MAX_DURATION_S") = core::kMaxDurationS;
   m.attr("MAX_FRAMES") = core::kMaxFrames;
+  m.attr("MAX_GENERATED_FRAMES") = core::kMaxGeneratedFrames;
   m.def("check_frame_rate", [](double fps, const std::string& field) {
     core::Location where;
     where.field = field;

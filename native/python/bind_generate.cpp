@@ -170,9 +170,13 @@ void bind_model_generation(py::module_& m) {
 
 rig_arm_length: (left, right) target shoulder-to-wrist lengths in m (0 or None: the
 performer's); rig_shoulders: (left, right) body-frame shoulder positions of the rig.
-frames: output frames (-1 covers the features). Returns dict: take (core.Take, body frame,
-retargeted), left / right (as generate_hand), trained (bool, bool): an untrained hand
-rests at its motion centre.)doc");
+frames: output frames (-1 covers the features; at most MAX_GENERATED_FRAMES). Returns dict:
+take (core.Take, body frame, retargeted), left / right (as generate_hand), trained (bool,
+bool): an untrained hand rests at its motion centre.)doc");
+  m.def("generated_frames", &generate::generated_frames, py::arg("notes"), py::arg("fps"), py::arg("frames") = -1,
+        "The frames of motion a generation at fps makes for the notes (-1 covers them, as "
+        "extract_features does); raises MidiMotionError above MAX_GENERATED_FRAMES, before "
+        "anything is allocated.");
 }
 
 // The arm IK (generate/ik.h).

@@ -91,8 +91,9 @@ def _frames(duration_s, fps):
 
 
 def features_for(model, notes, program, fps, duration_s=None):
-    """The track's music features with the model's music parameters at fps."""
-    frames = _frames(duration_s, fps)
+    """The track's music features with the model's music parameters at fps,
+    for a generation of that many frames (checked against the limit first)."""
+    frames = _core.generate.generated_frames(notes, float(fps), _frames(duration_s, fps))
     return _core.music.extract_features(notes, int(program), model.music, fps=float(fps), frames=frames)
 
 

@@ -1,6 +1,7 @@
 #include "midimotion/core/limits.h"
 
 #include <charconv>
+#include <cstdio>
 
 namespace midimotion::core {
 
@@ -28,6 +29,21 @@ void check_frame_count(std::int64_t frames, ErrorKind kind, const Location& wher
                 std::to_string(frames) + " frames is outside the limit of 0 to " + std::to_string(kMaxFrames) +
                     " frames",
                 where);
+}
+
+void check_generated_frames(std::int64_t frames, double fps, ErrorKind kind, const Location& where) {
+  check_frame_count(frames, kind, where);
+  if (frames > kMaxGeneratedFrames) {
+    char hours[32];
+    std::snprintf(hours, sizeof hours, "%.2f", static_cast<double>(frames) / fps / 3600.0);
+    throw Error(kind,
+                std::to_string(frames) + " frames of motion (" + hours + " hours at " + number(fps) +
+                    " fps) are above the limit of " +
+                    std::to_string(kMaxGeneratedFrames) +
+                    " frames of one generation (6 hours at 60 fps, about 2.4 GB): lower the frame rate or the "
+                    "duration",
+                where);
+  }
 }
 
 void check_duration(double span_s, ErrorKind kind, const Location& where) {

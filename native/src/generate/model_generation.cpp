@@ -74,6 +74,14 @@ learn::Prediction predicted_curves(const learn::Model& model, int hand, const mu
   return p;
 }
 
+Eigen::Index generated_frames(const core::NoteArrays& notes, double fps, Eigen::Index frames) {
+  const Eigen::Index n = music::feature_frames(notes, fps, frames);
+  core::Location where;
+  where.field = "frames";
+  core::check_generated_frames(n, fps, core::ErrorKind::kInvalidArgument, where);
+  return n;
+}
+
 MotionResult generate_motion(const learn::Model& model, const music::Features& features,
                              const core::GenerateParams& params, const RigPlacement& rig,
                              Eigen::Index frames) {
@@ -89,7 +97,7 @@ MotionResult generate_motion(const learn::Model& model, const music::Features& f
   {
     core::Location where;
     where.field = "frames";
-    core::check_frame_count(frames, core::ErrorKind::kInvalidArgument, where);
+    core::check_generated_frames(frames, params.fps, core::ErrorKind::kInvalidArgument, where);
   }
   MotionResult out;
   for (int h = 0; h < 2; ++h) {

@@ -181,7 +181,7 @@ RigGeneration::RigGeneration(const RigGenerationJob& job, const RigAtRest& rig) 
   variations_ = job.variations;
   rig_ = rig;
   arms_ = rig_arms(rig);
-  frames_ = output_frames(job.duration_s, job.params.fps);
+  frames_ = generated_frames(*job.notes, job.params.fps, output_frames(job.duration_s, job.params.fps));
   features_ = music::extract_features(*job.notes, job.program, model_.music, params_.fps, frames_);
 }
 

@@ -526,26 +526,11 @@ std::vector<NoteEvent> note_events(const core::NoteArrays& notes) {
   return ev;
 }
 
-Eigen::Index causal_frames(const core::NoteArrays& notes, double fps, Eigen::Index frames) {
-  if (frames < -1) core::throw_invalid_argument("frames", "must be -1 (cover the notes) or >= 0");
-  core::Location where;
-  if (frames == -1) {
-    double last = 0.0;
-    for (double o : notes.offset_s) last = std::max(last, o);
-    where.field = "notes.offset_s";
-    core::check_duration(last, core::ErrorKind::kInvalidArgument, where);
-    frames = notes.size() ? static_cast<Eigen::Index>(std::ceil(last * fps - 1e-9)) + 1 : 0;
-  }
-  where.field = "frames";
-  core::check_frame_count(frames, core::ErrorKind::kInvalidArgument, where);
-  return frames;
-}
-
 Features extract_causal_features(const core::NoteArrays& notes, int program, const core::MusicParams& params,
                                  double fps, Eigen::Index frames) {
   const std::vector<NoteEvent> ev = note_events(notes);
   CausalMusic stream(params, program, fps, notes.meter);
-  frames = causal_frames(notes, fps, frames);
+  frames = feature_frames(notes, fps, frames);
   Features f;
   f.fps = fps;
   f.spatial.resize(frames, stream.spatial_width());

@@ -264,20 +264,6 @@ void check_arguments(const core::NoteArrays& notes, const core::MusicParams& par
   notes.pedal.validate("notes.pedal");
 }
 
-// The checked frame count; frames = -1 covers the notes up to the last offset.
-Eigen::Index covering_frames(const Track& tr, double fps, Eigen::Index frames) {
-  core::Location where;
-  where.field = "notes.offset_s";  // notes beyond the duration limit would size the fine series past it
-  if (!tr.empty()) core::check_duration(tr.last_offset(), core::ErrorKind::kInvalidArgument, where);
-  where.field = "frames";
-  if (frames == -1 && !tr.empty()) {
-    frames = static_cast<Eigen::Index>(std::ceil(tr.last_offset() * fps - 1e-9)) + 1;
-  }
-  if (frames == -1) frames = 0;
-  core::check_frame_count(frames, core::ErrorKind::kInvalidArgument, where);
-  return frames;
-}
-
 // Features of n frames with every spatial input 0 and every temporal input the cap.
 Features blank_features(int program, const core::MusicParams& params, double fps, Eigen::Index n) {
   Features f;
@@ -489,6 +475,22 @@ std::vector<double> loudness_at(const core::NoteArrays& notes, int program,
   return out;
 }
 
+Eigen::Index feature_frames(const core::NoteArrays& notes, double fps, Eigen::Index frames) {
+  core::Location at_fps;
+  at_fps.field = "fps";
+  core::check_frame_rate(fps, core::ErrorKind::kInvalidArgument, at_fps);
+  if (frames < -1) core::throw_invalid_argument("frames", "must be -1 (cover the notes) or >= 0");
+  double last = 0.0;
+  for (double o : notes.offset_s) last = std::max(last, o);
+  core::Location where;
+  where.field = "notes.offset_s";  // checked whatever `frames` says: the fine series run to the last offset
+  core::check_duration(last, core::ErrorKind::kInvalidArgument, where);
+  if (frames == -1) frames = notes.size() ? static_cast<Eigen::Index>(std::ceil(last * fps - 1e-9)) + 1 : 0;
+  where.field = "frames";
+  core::check_frame_count(frames, core::ErrorKind::kInvalidArgument, where);
+  return frames;
+}
+
 Features extract_features(const core::NoteArrays& notes, int program,
                           const core::MusicParams& params, double fps, Eigen::Index frames) {
   check_arguments(notes, params, fps, frames);
@@ -498,7 +500,7 @@ Features extract_features(const core::NoteArrays& notes, int program,
     return f;
   }
   const Track tr = detail::make_track(notes);
-  const Eigen::Index n = covering_frames(tr, fps, frames);
+  const Eigen::Index n = feature_frames(notes, fps, frames);
   Features f = blank_features(program, params, fps, n);
   f.onset_groups_s = tr.group_on;
   if (tr.empty()) {

@@ -14,6 +14,14 @@
 // [D] kMaxFrames = 2^24 (16,777,216) frames per take or clip: a take of that
 //     length holds 2 x 3 doubles per frame (805 MB); 6 hours at 60 fps is
 //     1.3 M frames, 6 hours at 240 fps 5.2 M.
+// [D] kMaxGeneratedFrames = 6 hours at 60 fps + 1 (1,296,001) frames of
+//     generated motion: generation holds the music features, the predicted
+//     curves and both hands' motion for every output frame, about 1.9 KB a
+//     frame (measured: 1,851 B at 60 fps and 1,843 B at 240 fps over an
+//     hour), so at most about 2.4 GB; kMaxFrames frames would be 31 GB. The
+//     longest music at 60 fps fits; higher rates generate shorter spans
+//     (240 fps: 90 minutes). Checked (check_generated_frames) before the
+//     features are extracted.
 // [D] to_integer() takes an already rounded (floor, ceil, round) value and
 //     throws when it is not finite or not in [lo, hi]; it never wraps and
 //     never relies on undefined conversions.
@@ -32,11 +40,15 @@ namespace midimotion::core {
 inline constexpr double kMaxFrameRate = 1000.0;         // frames per second
 inline constexpr double kMaxDurationS = 6.0 * 3600.0;   // seconds
 inline constexpr std::int64_t kMaxFrames = std::int64_t{1} << 24;  // frames
+inline constexpr std::int64_t kMaxGeneratedFrames = 21600 * 60 + 1;  // frames of one generation
 
 // Throws `kind` at `where` unless 0 < fps <= kMaxFrameRate (finite).
 void check_frame_rate(double fps, ErrorKind kind, const Location& where);
 // Throws `kind` at `where` unless 0 <= frames <= kMaxFrames.
 void check_frame_count(std::int64_t frames, ErrorKind kind, const Location& where);
+// Throws `kind` at `where` unless 0 <= frames <= kMaxGeneratedFrames; the
+// message gives the frames' span at `fps` and says what to lower.
+void check_generated_frames(std::int64_t frames, double fps, ErrorKind kind, const Location& where);
 // Throws unless 0 <= span_s <= kMaxDurationS (finite).
 void check_duration(double span_s, ErrorKind kind, const Location& where);
 // Frames of a grid at `fps` from t0 to t0 + span_s inclusive:

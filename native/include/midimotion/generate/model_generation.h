@@ -78,7 +78,13 @@ inline constexpr double kFidelityPeakThreshold = 0.3;
 // groups overlap the larger p_g, elsewhere 0. The hand must be trained.
 learn::Prediction predicted_curves(const learn::Model& model, int hand, const music::Features& features);
 
-// frames = -1 covers the features. The model's hands that were not trained
+// The frames of motion a generation at `fps` makes for `notes`:
+// music::feature_frames (frames = -1 covers the notes), checked against
+// core::kMaxGeneratedFrames. Call it before extracting the features, which
+// hold about 0.7 KB a frame themselves.
+Eigen::Index generated_frames(const core::NoteArrays& notes, double fps, Eigen::Index frames);
+
+// frames = -1 covers the features; at most core::kMaxGeneratedFrames. The model's hands that were not trained
 // rest at their motion centre (reported through `trained`), and so do hands
 // whose examples never moved (v_max or a_max 0: a performer who stood still
 // through every example gives no limits to move within) [D].

@@ -146,10 +146,6 @@ struct NoteEvent {
 // by pitch, then by note index. Throws kInvalidArgument ("notes") when the
 // arrays' lengths differ, ("notes[i]") unless 0 <= onset <= offset, both finite.
 std::vector<NoteEvent> note_events(const core::NoteArrays& notes);
-// The frame count of a causal run over `notes`: `frames` checked, or for
-// -1 ceil(last offset * fps) + 1 (0 without notes), as extract_features.
-// Throws kInvalidArgument naming "frames".
-Eigen::Index causal_frames(const core::NoteArrays& notes, double fps, Eigen::Index frames);
 
 // The causal features of `notes` on frames 0..frames-1 (extract_features
 // with params.causal = 1 calls this): the stream fed with every note in
