@@ -206,3 +206,19 @@ def test_takes_covering_a_few_seconds_of_their_songs_train_with_a_warning():
     warnings = training.coverage_warnings(model)
     assert len(warnings) == 2 and "of the 120.0 s of music" in warnings[0]
     assert any(line.startswith("warning: the left hand has") for line in training.report_lines(model))
+
+
+def test_an_example_set_past_the_training_limit_is_refused_before_its_features():
+    import re
+
+    # The small set's pieces with forty times their takes at 1000 fps: well
+    # past the 2^22 take frames of one training (core/limits.h).
+    es = small_set()
+    for piece in es.pieces:
+        piece.takes = piece.takes * 40
+    with pytest.raises(MidiMotionError, match=r"above the limit of 4194304 frames of one training") as info:
+        prepare(es, learn=quick(fps=1000.0))
+    asked = int(re.search(r"takes come to (\d+) frames", str(info.value)).group(1))
+    seconds = sum(p.load_notes()[2] for p in es.pieces)
+    assert asked == pytest.approx(seconds * 1000.0 * 40 * len(small_set().pieces[0].takes), rel=1e-3)
+    assert info.value.field == "pieces"

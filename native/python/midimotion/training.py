@@ -50,7 +50,7 @@ import time
 import numpy as np
 
 from . import _core, generation, scoring
-from .errors import make_error
+from .errors import argument_error, make_error
 
 TARGET_NAMES = ("mu_m", "sigma_m", "mu_v", "sigma_v", "peak")
 HAND_NAMES = scoring.HANDS  # ("left", "right")
@@ -159,6 +159,18 @@ class Prepared:
         return [p.data for p in self.pieces], _core.learn.MotionStats(self.analysis)
 
 
+def _check_training_frames(pieces, durations_s, fps):
+    """Refuses an example set whose takes come to more than MAX_TRAINING_FRAMES
+    frames on the pieces' grids at ``fps`` (core/limits.h), before anything is
+    extracted."""
+    total = sum(int(math.ceil(d * fps - 1e-9)) * len(p.takes) for p, d in zip(pieces, durations_s))
+    if total > _core.MAX_TRAINING_FRAMES:
+        raise argument_error(
+            "the example set's takes come to %d frames (%.1f hours at %g fps), above the limit of %d frames of "
+            "one training (about 3.9 GB): train on fewer or shorter pieces or takes, or at a lower frame rate"
+            % (total, total / fps / 3600.0, fps, _core.MAX_TRAINING_FRAMES), "pieces")
+
+
 def prepare(example_set, music=None, motion=None, learn=None):
     """Features and motion targets of every piece of ``example_set`` (a
     ``midimotion.examples.ExampleSet``) at ``learn.fps`` frames per second."""
@@ -172,9 +184,10 @@ def prepare(example_set, music=None, motion=None, learn=None):
         raise _core.MidiMotionError("the example set has no pieces")
     fps = float(learn.fps)
     t0 = time.perf_counter()
+    songs = [piece.load_notes() for piece in example_set.pieces]
+    _check_training_frames(example_set.pieces, [s[2] for s in songs], fps)
     loaded, takes = [], []
-    for piece in example_set.pieces:
-        notes, program, duration_s = piece.load_notes()
+    for piece, (notes, program, duration_s) in zip(example_set.pieces, songs):
         frames = int(math.ceil(duration_s * fps - 1e-9))
         features = _core.music.extract_features(notes, program, music, fps, frames)
         loaded.append((piece, notes, program, duration_s, features))
