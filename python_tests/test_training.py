@@ -208,17 +208,27 @@ def test_takes_covering_a_few_seconds_of_their_songs_train_with_a_warning():
     assert any(line.startswith("warning: the left hand has") for line in training.report_lines(model))
 
 
-def test_an_example_set_past_the_training_limit_is_refused_before_its_features():
+def test_an_example_set_past_the_training_limits_is_refused_before_its_features():
     import re
 
-    # The small set's pieces with forty times their takes at 1000 fps: well
-    # past the 2^22 take frames of one training (core/limits.h).
+    # The small set at 1000 fps: its pieces' frames are below the 2^20 frames
+    # of music of one training, forty times its takes well past the 2^22
+    # frames of takes; ten times its pieces past the music's limit too
+    # (core/limits.h).
+    seconds = sum(p.load_notes()[2] for p in small_set().pieces)
+    takes = len(small_set().pieces[0].takes)
+    assert seconds * 1000.0 < _core.MAX_TRAINING_FRAMES
     es = small_set()
     for piece in es.pieces:
         piece.takes = piece.takes * 40
-    with pytest.raises(MidiMotionError, match=r"above the limit of 4194304 frames of one training") as info:
+    with pytest.raises(MidiMotionError, match=r"takes come to \d+ frames .*above the limit of 4194304") as info:
         prepare(es, learn=quick(fps=1000.0))
-    asked = int(re.search(r"takes come to (\d+) frames", str(info.value)).group(1))
-    seconds = sum(p.load_notes()[2] for p in es.pieces)
-    assert asked == pytest.approx(seconds * 1000.0 * 40 * len(small_set().pieces[0].takes), rel=1e-3)
+    asked = int(re.search(r"come to (\d+) frames", str(info.value)).group(1))
+    assert asked == pytest.approx(seconds * 1000.0 * 40 * takes, rel=1e-3)
     assert info.value.field == "pieces"
+    es = small_set()
+    es.pieces = es.pieces * 10
+    with pytest.raises(MidiMotionError, match=r"pieces come to \d+ frames .*above the limit of 1048576") as info:
+        prepare(es, learn=quick(fps=1000.0))
+    asked = int(re.search(r"come to (\d+) frames", str(info.value)).group(1))
+    assert asked == pytest.approx(seconds * 1000.0 * 10, rel=1e-3)

@@ -263,6 +263,7 @@ void bind_limits(py::module_& m) {
   m.attr("MAX_FRAMES") = core::kMaxFrames;
   m.attr("MAX_GENERATED_FRAMES") = core::kMaxGeneratedFrames;
   m.attr("MAX_TRAINING_FRAMES") = core::kMaxTrainingFrames;
+  m.attr("MAX_TRAINING_TAKE_FRAMES") = core::kMaxTrainingTakeFrames;
   m.def("check_frame_rate", [](double fps, const std::string& field) {
     core::Location where;
     where.field = field;

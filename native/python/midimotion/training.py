@@ -160,15 +160,20 @@ class Prepared:
 
 
 def _check_training_frames(pieces, durations_s, fps):
-    """Refuses an example set whose takes come to more than MAX_TRAINING_FRAMES
-    frames on the pieces' grids at ``fps`` (core/limits.h), before anything is
+    """Refuses an example set whose pieces come to more than MAX_TRAINING_FRAMES
+    frames at ``fps``, or their takes to more than MAX_TRAINING_TAKE_FRAMES
+    (each piece's frames times its takes; core/limits.h), before anything is
     extracted."""
-    total = sum(int(math.ceil(d * fps - 1e-9)) * len(p.takes) for p, d in zip(pieces, durations_s))
-    if total > _core.MAX_TRAINING_FRAMES:
-        raise argument_error(
-            "the example set's takes come to %d frames (%.1f hours at %g fps), above the limit of %d frames of "
-            "one training (about 3.9 GB): train on fewer or shorter pieces or takes, or at a lower frame rate"
-            % (total, total / fps / 3600.0, fps, _core.MAX_TRAINING_FRAMES), "pieces")
+    frames = [int(math.ceil(d * fps - 1e-9)) for d in durations_s]
+    for what, total, limit, size in (
+            ("pieces", sum(frames), _core.MAX_TRAINING_FRAMES, "4.2 GB"),
+            ("takes", sum(n * len(p.takes) for n, p in zip(frames, pieces)), _core.MAX_TRAINING_TAKE_FRAMES,
+             "0.5 GB")):
+        if total > limit:
+            raise argument_error(
+                "the example set's %s come to %d frames (%.1f hours at %g fps), above the limit of %d frames of "
+                "one training (about %s): train on fewer or shorter pieces or takes, or at a lower frame rate"
+                % (what, total, total / fps / 3600.0, fps, limit, size), "pieces")
 
 
 def prepare(example_set, music=None, motion=None, learn=None):

@@ -22,13 +22,18 @@
 //     longest music at 60 fps fits; higher rates generate shorter spans
 //     (240 fps: 90 minutes). Checked (check_generated_frames) before the
 //     features are extracted.
-// [D] kMaxTrainingFrames = 2^22 (4,194,304) frames of takes in one
-//     training, counted on the pieces' grids at the training's rate (each
-//     piece's frames times its takes): training holds the music features,
-//     the motion analysis and the networks' rows for them, about 0.93 KB a
-//     take frame (measured at 60 fps, 4 takes a piece, 2 and 4 pieces), so
-//     at most about 3.9 GB; 19 hours of takes at 60 fps. Checked
-//     (midimotion.training.prepare) before any piece's features.
+// [D] One training, counted on the pieces' grids at the training's rate
+//     and checked (midimotion.training.prepare) before any piece's features:
+//     kMaxTrainingFrames = 2^20 (1,048,576) frames of music, the pieces'
+//     frames in all: training holds the music features and the networks'
+//     and trees' rows for each, about 4 KB a frame whatever the takes
+//     (measured at 60 fps: 4.0 KB with 1 take a piece, 4 and 8 pieces; the
+//     same with 4 takes), so at most about 4.2 GB; 4.9 hours of music at
+//     60 fps. kMaxTrainingTakeFrames = 2^22 (4,194,304) frames of takes,
+//     each piece's frames times its takes: each take's positions (48 B a
+//     frame) and the analysis's curves of it, about 0.1 KB a frame (4 takes
+//     a piece instead of 1 added nothing measurable at 114 k take frames),
+//     so under 0.5 GB.
 // [D] to_integer() takes an already rounded (floor, ceil, round) value and
 //     throws when it is not finite or not in [lo, hi]; it never wraps and
 //     never relies on undefined conversions.
@@ -48,7 +53,8 @@ inline constexpr double kMaxFrameRate = 1000.0;         // frames per second
 inline constexpr double kMaxDurationS = 6.0 * 3600.0;   // seconds
 inline constexpr std::int64_t kMaxFrames = std::int64_t{1} << 24;  // frames
 inline constexpr std::int64_t kMaxGeneratedFrames = 21600 * 60 + 1;  // frames of one generation
-inline constexpr std::int64_t kMaxTrainingFrames = std::int64_t{1} << 22;  // take frames of one training
+inline constexpr std::int64_t kMaxTrainingFrames = std::int64_t{1} << 20;      // music frames of one training
+inline constexpr std::int64_t kMaxTrainingTakeFrames = std::int64_t{1} << 22;  // take frames of one training
 
 // Throws `kind` at `where` unless 0 < fps <= kMaxFrameRate (finite).
 void check_frame_rate(double fps, ErrorKind kind, const Location& where);
