@@ -84,10 +84,11 @@ learn::Prediction predicted_curves(const learn::Model& model, int hand, const mu
 // hold about 0.7 KB a frame themselves.
 Eigen::Index generated_frames(const core::NoteArrays& notes, double fps, Eigen::Index frames);
 
-// frames = -1 covers the features; at most core::kMaxGeneratedFrames. The model's hands that were not trained
-// rest at their motion centre (reported through `trained`), and so do hands
-// whose examples never moved (v_max or a_max 0: a performer who stood still
-// through every example gives no limits to move within) [D].
+// frames = -1 covers the features; at most core::kMaxGeneratedFrames. The
+// model's hands that were not trained rest at their motion centre (reported
+// through `trained`), and so do hands whose examples never moved (v_max or
+// a_max 0: a performer who stood still through every example gives no
+// limits to move within) [D].
 MotionResult generate_motion(const learn::Model& model, const music::Features& features,
                              const core::GenerateParams& params, const RigPlacement& rig = {},
                              Eigen::Index frames = -1);

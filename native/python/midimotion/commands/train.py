@@ -17,7 +17,6 @@ the motion the model generates for music it did not train on follows the
 performer's takes of it.
 """
 
-import sys
 import time
 
 GROUPS = (("music", "MusicParams", "music analysis (SPEC 3)"),
