@@ -198,3 +198,21 @@ def test_usage_errors_are_one_line(cli):
     proc = cli("generate", check=False)
     assert proc.returncode == 2 and len(proc.stderr.strip().splitlines()) == 1, proc.stderr
     assert "required" in proc.stderr and "Traceback" not in proc.stderr
+
+
+def test_a_folder_given_as_a_file_is_named_in_one_line(cli, model_path, tmp_path):
+    # Read as a file: before, the MIDI reader asked for the folder's "size"
+    # (out of memory) and the raw-recording reader let a stream error out.
+    folder = tmp_path / "a_folder"
+    folder.mkdir()
+    for args in (("midi", folder), ("take", folder, "-o", tmp_path / "x.csv"),
+                 ("generate", folder, HELDOUT, "-o", tmp_path / "x.csv"),
+                 ("capture", "replay", folder, "-o", tmp_path / "x.csv")):
+        one_line_failure(cli(*args, check=False), str(folder), "it is a folder, not a file")
+    # Written to as a file: refused before a temporary file is made beside it.
+    one_line_failure(cli("features", HELDOUT, "--track", "0", "-o", folder, check=False), str(folder),
+                     "it is a folder, not a file")
+    one_line_failure(cli("generate", model_path, HELDOUT, "-o", folder, check=False), str(folder),
+                     "it is a folder, not a file")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a_folder"]
+    assert list(folder.iterdir()) == []

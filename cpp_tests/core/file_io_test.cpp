@@ -60,3 +60,35 @@ TEST(WriteFileAtomically, FailureKeepsTheOldFileAndNamesThePath) {
   }
   fs::remove_all(dir);
 }
+
+TEST(ReadFile, GivesEveryByteOfAFileLargerThanItsBuffer) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "midimotion_read_file";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::string bytes;
+  for (int i = 0; i < 200000; ++i) bytes.push_back(static_cast<char>((i * 7919) % 256));  // NULs included
+  const fs::path p = dir / "data.bin";
+  {
+    std::ofstream f(p, std::ios::binary);
+    f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  }
+  EXPECT_EQ(read_file(p.string()), slurp(p));
+  EXPECT_EQ(read_file(p.string()), bytes);
+  fs::remove_all(dir);
+}
+
+TEST(ReadFile, AFolderOrAMissingFileIsAnIoErrorNamingThePath) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "midimotion_read_folder";
+  fs::create_directories(dir);
+  for (const fs::path& p : {dir, dir / "missing.mid"}) {
+    try {
+      read_file(p.string());
+      ADD_FAILURE() << p << ": no error";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::kIo) << e.what();
+      EXPECT_EQ(e.where().path, p.string());
+      EXPECT_NE(std::string(e.what()).find(p == dir ? "folder" : "No such file"), std::string::npos) << e.what();
+    }
+  }
+  fs::remove_all(dir);
+}

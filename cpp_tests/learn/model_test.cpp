@@ -556,6 +556,13 @@ TEST(ModelJson, SaveIsAtomicAndLoadReadsIt) {
   EXPECT_EQ(model_to_json(load_model(path)), model_to_json(m));
   EXPECT_THROW(save_model(m, (dir / "no_such_dir" / "m.json").string()), core::Error);
   EXPECT_THROW(load_model((dir / "missing.json").string()), core::Error);
+  try {  // a folder is an I/O error naming it, not an empty "not JSON" text
+    load_model(dir.string());
+    ADD_FAILURE() << "a folder loaded";
+  } catch (const core::Error& e) {
+    EXPECT_EQ(e.kind(), core::ErrorKind::kIo) << e.what();
+    EXPECT_EQ(e.where().path, dir.string());
+  }
   std::filesystem::remove_all(dir);
 }
 

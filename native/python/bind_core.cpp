@@ -6,6 +6,7 @@
 #include "bind_util.h"
 #include "midimotion/core/columns.h"
 #include "midimotion/core/error.h"
+#include "midimotion/core/file_io.h"
 #include "midimotion/core/limits.h"
 #include "midimotion/core/params.h"
 #include "midimotion/core/rng.h"
@@ -278,6 +279,20 @@ void bind_limits(py::module_& m) {
      "Raises MidiMotionError unless 0 <= seconds <= MAX_DURATION_S.");
 }
 
+void bind_file_io(py::module_& m) {
+  m.def(
+      "write_file",
+      [](const std::string& path, py::bytes data) {
+        const std::string bytes = data;
+        py::gil_scoped_release release;
+        core::write_file_atomically(path, bytes);
+      },
+      py::arg("path"), py::arg("data"),
+      "Writes bytes to a temporary file beside `path` and renames it over `path` "
+      "(core/file_io.h): a reader never sees half a file. Raises MidiMotionError (kind io) "
+      "naming the path.");
+}
+
 void bind_rng(py::module_& m) {
   py::class_<core::Rng>(m, "Rng", "Seeded random numbers, identical on every platform.")
       .def(py::init<std::uint64_t>(), py::arg("seed") = 0)
@@ -296,6 +311,7 @@ void bind_core(py::module_& m) {
   bind_note_arrays(m);
   bind_all_params(m);
   bind_limits(m);
+  bind_file_io(m);
   bind_rng(m);
 }
 

@@ -40,7 +40,6 @@ naming the piece and take concerned.
 import json
 import math
 import os
-import tempfile
 
 import numpy as np
 
@@ -560,19 +559,8 @@ def load_take_ref(piece, k, fps):
 
 
 def _write_bytes_atomic(path, data):
-    folder = os.path.dirname(os.path.abspath(path))
-    os.makedirs(folder, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=".tmp-", dir=folder)
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(data)
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    _core.write_file(path, data)
 
 
 def load(path, check_files=True):

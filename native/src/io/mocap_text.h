@@ -5,8 +5,6 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -16,22 +14,7 @@
 
 namespace midimotion::io::detail {
 
-inline std::string read_text_file(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) {
-    core::Location where;
-    where.path = path;
-    throw core::Error(core::ErrorKind::kIo, "cannot open the file for reading", where);
-  }
-  std::ostringstream s;
-  s << f.rdbuf();
-  if (f.bad()) {
-    core::Location where;
-    where.path = path;
-    throw core::Error(core::ErrorKind::kIo, "reading the file failed", where);
-  }
-  return s.str();
-}
+inline std::string read_text_file(const std::string& path) { return core::read_file(path); }
 
 // Writes `text` to a temporary file beside `path`, then renames it over
 // `path`, so a reader never sees a half-written file.

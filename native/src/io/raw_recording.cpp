@@ -5,8 +5,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
-#include <iterator>
 #include <nlohmann/json.hpp>
 #include <random>
 
@@ -253,10 +251,8 @@ void write_raw_recording(const RawRecording& rec, const std::string& path) {
 }
 
 RawRecording read_raw_recording(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw fail(core::ErrorKind::kIo, path, -1, "", "cannot open the file");
-  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(f)), {});
-  return parse_raw_recording(bytes.data(), bytes.size(), path);
+  const std::string bytes = core::read_file(path);
+  return parse_raw_recording(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size(), path);
 }
 
 }  // namespace midimotion::io

@@ -4,11 +4,11 @@
 #include <array>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <numeric>
 #include <string>
 #include <vector>
 
+#include "midimotion/core/file_io.h"
 #include "midimotion/io/smf.h"
 #include "smf_timing.h"
 
@@ -769,17 +769,8 @@ Song parse_smf(const std::uint8_t* data, std::size_t size, const std::string& na
 }
 
 Song read_smf(const std::string& path, const ReadOptions& options) {
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  core::Location where;
-  where.path = path;
-  if (!in) throw Error(ErrorKind::kIo, "cannot open the file for reading", where);
-  const std::streamoff size = in.tellg();
-  if (size < 0) throw Error(ErrorKind::kIo, "cannot read the file's size", where);
-  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(size));
-  in.seekg(0);
-  if (size > 0 && !in.read(reinterpret_cast<char*>(bytes.data()), size))
-    throw Error(ErrorKind::kIo, "cannot read the file", where);
-  return parse_smf(bytes.data(), bytes.size(), path, options);
+  const std::string bytes = core::read_file(path);
+  return parse_smf(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size(), path, options);
 }
 
 }  // namespace midimotion::io

@@ -1,10 +1,8 @@
 // The model file: plain JSON, versioned, validated field by field on load.
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -612,14 +610,6 @@ void save_model(const Model& model, const std::string& path) {
   core::write_file_atomically(path, model_to_json(model));
 }
 
-Model load_model(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  core::Location where;
-  where.path = path;
-  if (!f) throw core::Error(core::ErrorKind::kIo, "cannot open the model file", where);
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  return model_from_json(ss.str(), path);
-}
+Model load_model(const std::string& path) { return model_from_json(core::read_file(path), path); }
 
 }  // namespace midimotion::learn

@@ -1,4 +1,5 @@
-// Whole-file reads and atomic writes shared by every writer of the core.
+// Whole-file reads and atomic writes shared by every reader and writer of
+// the core.
 #pragma once
 
 #include <cstddef>
@@ -8,10 +9,17 @@
 
 namespace midimotion::core {
 
+// The bytes of the file at `path`. Throws Error(kIo) naming the path, with
+// the system's reason, when it cannot be opened, is a directory or a read
+// fails; nothing else escapes (no stream exception, no allocation of a size
+// the file does not have: it grows with what is read).
+std::string read_file(const std::string& path);
+
 // Writes `size` bytes to a temporary file beside `path`, then renames it over
 // `path`, so that no reader (and no crash) ever sees a half-written file and
 // an existing file is replaced whole or not at all. Throws Error(kIo) naming
-// the path; the temporary file is removed on failure.
+// the path (a folder at `path` is refused before anything is written); the
+// temporary file is removed on failure.
 void write_file_atomically(const std::string& path, const void* data, std::size_t size);
 
 inline void write_file_atomically(const std::string& path, const std::string& text) {

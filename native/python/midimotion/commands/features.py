@@ -11,9 +11,8 @@ field is an option (``--window-s 4``...), generated from
 ``MusicParams.fields()`` so a new parameter needs no edit here.
 """
 
-import os
+import io
 import sys
-import tempfile
 
 
 def _option(field):
@@ -68,16 +67,9 @@ def run(args):
     if args.output == "-":
         np.savetxt(sys.stdout, table, delimiter=",", fmt="%.9g", header=header, comments="")
     else:
-        folder = os.path.dirname(os.path.abspath(args.output))
-        fd, tmp = tempfile.mkstemp(prefix=".features-", suffix=".csv", dir=folder)
-        try:
-            with os.fdopen(fd, "w", newline="") as out:
-                np.savetxt(out, table, delimiter=",", fmt="%.9g", header=header, comments="")
-            os.replace(tmp, args.output)
-        except BaseException:
-            if os.path.exists(tmp):
-                os.unlink(tmp)
-            raise
+        text = io.StringIO()
+        np.savetxt(text, table, delimiter=",", fmt="%.9g", header=header, comments="")
+        _core.write_file(args.output, text.getvalue().encode("utf-8"))
         print("%s track %d (program %d, %d notes): %d frames at %g fps -> %s"
               % (args.midi, args.track, program, len(track.notes), f.frames, args.fps, args.output))
         print("  %d pitch maxima, %d loudness maxima, %d phrases, notes %s"
