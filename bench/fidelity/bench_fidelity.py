@@ -401,6 +401,8 @@ def main():
     ap.add_argument("--limits", action="store_true",
                     help="also the generated motion's speed and acceleration against the performer's limits")
     args = ap.parse_args()
+    if args.draws < 1:
+        ap.error("--draws must be 1 or more")
     if args.variants:
         METHODS.update(VARIANTS)
     folder = fb.data_dir()

@@ -111,10 +111,28 @@ TEST(GeneratedFrames, CoverTheNotesAsTheFeaturesDoUpToSixHoursAtSixtyFps) {
     EXPECT_NE(std::string(e.what()).find("1317601 frames"), std::string::npos) << e.what();
   }
   EXPECT_THROW(generated_frames(longest, 60.0, core::kMaxGeneratedFrames + 1), core::Error);
-  // Notes past the duration limit are refused whatever the frames asked.
+  try {  // past kMaxFrames too (21,600,001 frames): still the generation's own message
+    generated_frames(longest, 1000.0, -1);
+    ADD_FAILURE() << "no error";
+  } catch (const core::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("21600001 frames of motion"), std::string::npos) << e.what();
+  }
+  // Notes that end past the duration limit: covering them is refused, and
+  // so are offline features of any length (their fine series run to the
+  // last offset); a causal stream of 100 frames reads only those frames.
   core::NoteArrays endless;
   endless.push_back(0.0, core::kMaxDurationS + 1.0, 60, 80, 0);
-  EXPECT_THROW(generated_frames(endless, 60.0, 100), core::Error);
+  EXPECT_THROW(generated_frames(endless, 60.0, -1), core::Error);
+  EXPECT_EQ(generated_frames(endless, 60.0, 100), 100);
+  try {
+    music::extract_features(endless, 0, core::MusicParams{}, 60.0, 100);
+    ADD_FAILURE() << "no error";
+  } catch (const core::Error& e) {
+    EXPECT_EQ(e.where().field, "notes.offset_s");
+  }
+  core::MusicParams causal;
+  causal.causal = 1;
+  EXPECT_EQ(music::extract_features(endless, 0, causal, 60.0, 100).frames(), 100);
 }
 
 }  // namespace

@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <typeinfo>
+#include <utility>
 #include <vector>
 
 #include "midimotion/core/error.h"

@@ -32,7 +32,7 @@ void check_frame_count(std::int64_t frames, ErrorKind kind, const Location& wher
 }
 
 void check_generated_frames(std::int64_t frames, double fps, ErrorKind kind, const Location& where) {
-  check_frame_count(frames, kind, where);
+  if (frames < 0) check_frame_count(frames, kind, where);
   if (frames > kMaxGeneratedFrames) {
     char hours[32];
     std::snprintf(hours, sizeof hours, "%.2f", static_cast<double>(frames) / fps / 3600.0);

@@ -277,7 +277,7 @@ LiveResult causal_run(const learn::Model& model, const core::NoteArrays& notes, 
   LiveDance dance(model, params, program, meter ? *meter : notes.meter, rig);
   const double fps = dance.fps();
   const std::vector<music::NoteEvent> events = music::note_events(notes);
-  const Eigen::Index n = music::feature_frames(notes, fps, frames);
+  const Eigen::Index n = generated_frames(notes, fps, frames);
   const double end_s = static_cast<double>(n - 1) / fps;  // the last frame's time
   for (const music::NoteEvent& e : events) {
     // The frames before the event, then the event (so it is never late).

@@ -75,7 +75,8 @@ learn::Prediction predicted_curves(const learn::Model& model, int hand, const mu
 }
 
 Eigen::Index generated_frames(const core::NoteArrays& notes, double fps, Eigen::Index frames) {
-  const Eigen::Index n = music::feature_frames(notes, fps, frames);
+  if (frames < -1) core::throw_invalid_argument("frames", "must be -1 (cover the notes) or >= 0");
+  const Eigen::Index n = frames == -1 ? music::covered_frames(notes, fps) : frames;
   core::Location where;
   where.field = "frames";
   core::check_generated_frames(n, fps, core::ErrorKind::kInvalidArgument, where);

@@ -459,7 +459,7 @@ Asf parse_asf(const std::string& text, const std::string& name, const AsfOptions
 }
 
 Asf read_asf(const std::string& path, const AsfOptions& options) {
-  return parse_asf(detail::read_text_file(path), path, options);
+  return parse_asf(core::read_file(path), path, options);
 }
 
 namespace {
@@ -628,7 +628,7 @@ Clip parse_amc(const std::string& text, const std::string& name, const Asf& asf,
 }
 
 Clip read_amc(const std::string& path, const Asf& asf, double fps) {
-  return parse_amc(detail::read_text_file(path), path, asf, fps);
+  return parse_amc(core::read_file(path), path, asf, fps);
 }
 
 }  // namespace midimotion::io

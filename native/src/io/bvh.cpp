@@ -313,7 +313,7 @@ Clip parse_bvh(const std::string& text, const std::string& name, const BvhOption
 }
 
 Clip read_bvh(const std::string& path, const BvhOptions& options) {
-  return parse_bvh(detail::read_text_file(path), path, options);
+  return parse_bvh(core::read_file(path), path, options);
 }
 
 }  // namespace midimotion::io

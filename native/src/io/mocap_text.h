@@ -1,5 +1,5 @@
-// Private helpers of the mocap readers (ASF/AMC, BVH, CSV takes): whole-file
-// reads, tokenising by line, number parsing with locations, atomic writes.
+// Private helpers of the mocap readers (ASF/AMC, BVH, CSV takes): tokenising
+// by line, number parsing with locations, atomic writes.
 #pragma once
 
 #include <charconv>
@@ -13,8 +13,6 @@
 #include "midimotion/core/file_io.h"
 
 namespace midimotion::io::detail {
-
-inline std::string read_text_file(const std::string& path) { return core::read_file(path); }
 
 // Writes `text` to a temporary file beside `path`, then renames it over
 // `path`, so a reader never sees a half-written file.

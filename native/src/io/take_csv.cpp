@@ -218,7 +218,7 @@ TakeCsv parse_take_csv(const std::string& text, const std::string& name) {
 }
 
 TakeCsv read_take_csv(const std::string& path) {
-  const std::string text = detail::read_text_file(path);
+  const std::string text = core::read_file(path);
   TakeCsv out = parse_take_csv(text, path);
   return out;
 }

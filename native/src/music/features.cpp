@@ -475,17 +475,21 @@ std::vector<double> loudness_at(const core::NoteArrays& notes, int program,
   return out;
 }
 
-Eigen::Index feature_frames(const core::NoteArrays& notes, double fps, Eigen::Index frames) {
-  core::Location at_fps;
-  at_fps.field = "fps";
-  core::check_frame_rate(fps, core::ErrorKind::kInvalidArgument, at_fps);
-  if (frames < -1) core::throw_invalid_argument("frames", "must be -1 (cover the notes) or >= 0");
+Eigen::Index covered_frames(const core::NoteArrays& notes, double fps) {
+  core::Location where;
+  where.field = "fps";
+  core::check_frame_rate(fps, core::ErrorKind::kInvalidArgument, where);
   double last = 0.0;
   for (double o : notes.offset_s) last = std::max(last, o);
-  core::Location where;
-  where.field = "notes.offset_s";  // checked whatever `frames` says: the fine series run to the last offset
+  where.field = "notes.offset_s";
   core::check_duration(last, core::ErrorKind::kInvalidArgument, where);
-  if (frames == -1) frames = notes.size() ? static_cast<Eigen::Index>(std::ceil(last * fps - 1e-9)) + 1 : 0;
+  return notes.size() ? static_cast<Eigen::Index>(std::ceil(last * fps - 1e-9)) + 1 : 0;
+}
+
+Eigen::Index feature_frames(const core::NoteArrays& notes, double fps, Eigen::Index frames) {
+  if (frames < -1) core::throw_invalid_argument("frames", "must be -1 (cover the notes) or >= 0");
+  if (frames == -1) frames = covered_frames(notes, fps);
+  core::Location where;
   where.field = "frames";
   core::check_frame_count(frames, core::ErrorKind::kInvalidArgument, where);
   return frames;
@@ -500,6 +504,7 @@ Features extract_features(const core::NoteArrays& notes, int program,
     return f;
   }
   const Track tr = detail::make_track(notes);
+  covered_frames(notes, fps);  // whatever `frames` says: the fine series run to the last offset
   const Eigen::Index n = feature_frames(notes, fps, frames);
   Features f = blank_features(program, params, fps, n);
   f.onset_groups_s = tr.group_on;

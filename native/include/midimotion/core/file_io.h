@@ -11,8 +11,8 @@ namespace midimotion::core {
 
 // The bytes of the file at `path`. Throws Error(kIo) naming the path, with
 // the system's reason, when it cannot be opened, is a directory or a read
-// fails; nothing else escapes (no stream exception, no allocation of a size
-// the file does not have: it grows with what is read).
+// fails; no stream exception escapes, and nothing is allocated for a size
+// the file does not have (the bytes grow with what is read).
 std::string read_file(const std::string& path);
 
 // Writes `size` bytes to a temporary file beside `path`, then renames it over

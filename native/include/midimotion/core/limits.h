@@ -21,7 +21,8 @@
 //     hour), so at most about 2.4 GB; kMaxFrames frames would be 31 GB. The
 //     longest music at 60 fps fits; higher rates generate shorter spans
 //     (240 fps: 90 minutes). Checked (check_generated_frames) before the
-//     features are extracted.
+//     features are extracted, for offline causal runs (generate::causal_run)
+//     too; Live Dance stops at its own 4 hours (midimotion.live.MAX_S).
 // [D] One training, counted on the pieces' grids at the training's rate
 //     and checked (midimotion.training.prepare) before any piece's features:
 //     kMaxTrainingFrames = 2^20 (1,048,576) frames of music, the pieces'

@@ -271,7 +271,8 @@ class LiveDance {
 // The offline causal run: a LiveDance fed every note of `notes` in the
 // order extract_causal_features feeds them (music::note_events), each event
 // given before the first frame at or after its time, advanced over `frames`
-// frames (-1: cover the notes, music::feature_frames); meter nullptr: the
+// frames (-1: cover the notes; at most core::kMaxGeneratedFrames,
+// generated_frames in model_generation.h); meter nullptr: the
 // notes' own. Throws core::Error naming the field.
 LiveResult causal_run(const learn::Model& model, const core::NoteArrays& notes,
                       const core::GenerateParams& params = {}, Eigen::Index frames = -1, int program = 0,

@@ -78,10 +78,10 @@ inline constexpr double kFidelityPeakThreshold = 0.3;
 // groups overlap the larger p_g, elsewhere 0. The hand must be trained.
 learn::Prediction predicted_curves(const learn::Model& model, int hand, const music::Features& features);
 
-// The frames of motion a generation at `fps` makes for `notes`:
-// music::feature_frames (frames = -1 covers the notes), checked against
-// core::kMaxGeneratedFrames. Call it before extracting the features, which
-// hold about 0.7 KB a frame themselves.
+// The frames of motion a generation at `fps` makes for `notes`: `frames`, or
+// for -1 music::covered_frames, checked against core::kMaxGeneratedFrames
+// (that message first, whatever the count). Call it before extracting the
+// features, which hold about 0.7 KB a frame themselves.
 Eigen::Index generated_frames(const core::NoteArrays& notes, double fps, Eigen::Index frames);
 
 // frames = -1 covers the features; at most core::kMaxGeneratedFrames. The

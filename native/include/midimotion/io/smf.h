@@ -186,7 +186,7 @@ struct Song {
 //   track's own. The grid runs from tick 0 to the first downbeat after the
 //   latest track end (type 2: the track's end), at most kMaxMeterBeats beats,
 //   and ends with the first beat at or past core::kMaxDurationS (the music
-//   features refuse notes past it, so no later beat is ever read).
+//   features refuse notes that end past it).
 inline constexpr std::size_t kMaxMeterBeats = 1000000;
 core::Meter meter_of(const Song& song, int track);
 

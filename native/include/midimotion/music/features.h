@@ -259,13 +259,16 @@ bool program_sustains(int program);
 // Whether the notes are treated as non-decaying under params.sustain.
 bool is_sustained(int program, const core::MusicParams& params);
 
-// The frames extract_features (and extract_causal_features) give `notes` at
-// `fps`: `frames` when >= 0; -1 covers the notes, ceil(last offset * fps) + 1
-// frames (0 without notes). Throws kInvalidArgument naming "fps" for a rate
-// outside the policy of core/limits.h, "notes.offset_s"
-// when the notes end past core::kMaxDurationS (whatever `frames` says: the
-// fine series run to the last offset) and "frames" for a count below -1 or
-// above core::kMaxFrames.
+// The frames that cover `notes` at `fps`: ceil(last offset * fps) + 1 (0
+// without notes), at most kMaxDurationS * kMaxFrameRate + 1, not checked
+// against core::kMaxFrames. Throws kInvalidArgument naming "fps" for a rate
+// outside the policy of core/limits.h and "notes.offset_s" when the notes
+// end past core::kMaxDurationS. extract_features checks this whatever its
+// `frames` (its fine series run to the last offset).
+Eigen::Index covered_frames(const core::NoteArrays& notes, double fps);
+// The frames extract_features and extract_causal_features give: `frames`
+// when >= 0, -1 covered_frames; kInvalidArgument naming "frames" for a count
+// below -1 or above core::kMaxFrames.
 Eigen::Index feature_frames(const core::NoteArrays& notes, double fps, Eigen::Index frames);
 
 // The features of `notes` on frames 0..frames-1 at `fps`. frames = -1 covers
