@@ -22,7 +22,10 @@
 //     longest music at 60 fps fits; higher rates generate shorter spans
 //     (240 fps: 90 minutes). Checked (check_generated_frames) before the
 //     features are extracted, for offline causal runs (generate::causal_run)
-//     too; Live Dance stops at its own 4 hours (midimotion.live.MAX_S).
+//     too. Live Dance stops at its own 4 hours (midimotion.live.MAX_S); it
+//     and the causal run keep about 0.1 KB a frame (measured: 111 B at 60
+//     fps, 100 B at 240 fps over 20 minutes), so 4 hours at 240 fps is
+//     about 0.35 GB.
 // [D] One training, counted on the pieces' grids at the training's rate
 //     and checked (midimotion.training.prepare) before any piece's features:
 //     kMaxTrainingFrames = 2^20 (1,048,576) frames of music, the pieces'
